@@ -1,0 +1,235 @@
+//! The game-definition model. A game is data plus one function that lays out its scene for a
+//! parameter value: the world (walls), the robots, the pushable objects, the goal regions,
+//! the force law and input model, the noise and the win test. The simulation ([`crate::sim`])
+//! runs any such scene with one loop, so adding a game is adding a definition.
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use crate::rng::SimRng;
+use crate::Vec2;
+
+/// The value of the one parameter a trial varies (number of robots, visualisation mode, …).
+/// In JSON it is a bare number or a bare string.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ParameterValue {
+    Integer(u32),
+    Choice(String),
+}
+
+impl fmt::Display for ParameterValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Integer(v) => write!(f, "{v}"),
+            Self::Choice(s) => f.write_str(s),
+        }
+    }
+}
+
+/// The set of values a game's parameter may take.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParameterDomain {
+    /// Whole numbers in `min..=max`.
+    Integer { min: u32, max: u32 },
+    /// One of a fixed list of names.
+    Choice(&'static [&'static str]),
+}
+
+impl ParameterDomain {
+    pub fn contains(&self, value: &ParameterValue) -> bool {
+        match (self, value) {
+            (Self::Integer { min, max }, ParameterValue::Integer(v)) => (min..=max).contains(&v),
+            (Self::Choice(names), ParameterValue::Choice(s)) => names.contains(&s.as_str()),
+            _ => false,
+        }
+    }
+
+    /// A uniform draw over the domain, as the original drew on every page load.
+    pub fn draw_uniform(&self, rng: &mut SimRng) -> ParameterValue {
+        match *self {
+            Self::Integer { min, max } => ParameterValue::Integer(rng.range_inclusive_u32(min, max)),
+            Self::Choice(names) => {
+                let i = rng.range_inclusive_u32(0, names.len() as u32 - 1) as usize;
+                ParameterValue::Choice(names[i].to_owned())
+            }
+        }
+    }
+
+    /// Human-readable description for error messages ("an integer in 1..=500").
+    pub fn describe(&self) -> String {
+        match self {
+            Self::Integer { min, max } => format!("an integer in {min}..={max}"),
+            Self::Choice(names) => format!("one of {}", names.join(", ")),
+        }
+    }
+}
+
+/// A collision shape in body-local coordinates.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    Circle { radius: f32 },
+    /// A box given by its half extents.
+    Rect { half: Vec2 },
+    /// A convex polygon, vertices in counter-clockwise order around the body origin.
+    Polygon { vertices: Vec<Vec2> },
+}
+
+impl Shape {
+    /// A regular polygon with `sides` vertices on a circle of `radius`, the first at angle 0
+    /// (so a hexagon is pointy left and right, as the original's). Uses libm: deterministic.
+    pub fn regular_polygon(sides: u32, radius: f32) -> Self {
+        let vertices = (0..sides)
+            .map(|k| {
+                let a = 2.0 * std::f32::consts::PI * k as f32 / sides as f32;
+                Vec2::new(radius * libm::cosf(a), radius * libm::sinf(a))
+            })
+            .collect();
+        Self::Polygon { vertices }
+    }
+}
+
+/// A static wall: an axis-aligned box.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Wall {
+    pub center: Vec2,
+    pub half: Vec2,
+}
+
+/// One robot (particle) at its start position.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Robot {
+    pub position: Vec2,
+    pub radius: f32,
+    /// Force this robot receives at full control input (|u| = 1).
+    pub max_force: f32,
+}
+
+/// A pushable workpiece (the hexagon, blocks, food).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Workpiece {
+    pub shape: Shape,
+    pub position: Vec2,
+    pub angle: f32,
+    pub density: f32,
+    /// Linear and angular damping in the original's Box2DWeb units (converted by the sim).
+    pub damping_box2d: f32,
+}
+
+/// A goal region. Goals are geometry for the win test and the drawing, not bodies.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Goal {
+    pub shape: Shape,
+    pub position: Vec2,
+}
+
+/// How input becomes the control vector.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InputModel {
+    /// Arrows/WASD with a linear ramp of `ramp_ticks` (0: none).
+    Keyboard { ramp_ticks: u32 },
+}
+
+/// When a trial is won.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WinTest {
+    /// Never won (sandboxes, benchmarks, calibration scenes).
+    Never,
+    /// The goal's bounding box contains the object's bounding box (the original compared
+    /// Box2D fixture AABBs).
+    ObjectInGoal { object: usize, goal: usize },
+}
+
+/// Everything the simulation needs to run one trial.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    pub walls: Vec<Wall>,
+    pub robots: Vec<Robot>,
+    pub workpieces: Vec<Workpiece>,
+    pub goals: Vec<Goal>,
+    pub input: InputModel,
+    /// Brownian noise: per robot per tick a force of magnitude U[0, max] in a uniform
+    /// direction. 0 means no noise.
+    pub noise_max_force: f32,
+    pub win: WinTest,
+}
+
+/// What can be wrong with a request to build a game.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum GameError {
+    UnknownVariant { game: &'static str, variant: String },
+    ParameterOutsideDomain { game: &'static str, domain: String, value: String },
+}
+
+impl fmt::Display for GameError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::UnknownVariant { game, variant } => write!(f, "game {game} has no variant {variant:?}"),
+            Self::ParameterOutsideDomain { game, domain, value } => {
+                write!(f, "parameter {value} is outside the domain of {game} ({domain})")
+            }
+        }
+    }
+}
+
+impl std::error::Error for GameError {}
+
+/// A game of the platform.
+#[derive(Debug)]
+pub struct GameDefinition {
+    /// URL and database name, e.g. `varying-number`.
+    pub name: &'static str,
+    pub title: &'static str,
+    /// What the parameter is, for plots and tables ("Number of robots").
+    pub parameter_label: &'static str,
+    pub domain: ParameterDomain,
+    /// Named variants of the game's physics or rules; the first is the default and the one
+    /// experiments use.
+    pub variants: &'static [&'static str],
+    /// Longest trial accepted, in ticks; the client abandons a trial at this length.
+    pub max_ticks: u32,
+    /// Lays out the scene for a parameter value that is already known to be in the domain
+    /// and a variant known to exist. `layout` is the seed's layout stream.
+    pub build: fn(&ParameterValue, &str, &mut SimRng) -> Scene,
+}
+
+impl GameDefinition {
+    pub fn default_variant(&self) -> &'static str {
+        self.variants[0]
+    }
+
+    /// Resolves an optional variant name to one of this game's variants.
+    pub fn variant(&self, name: Option<&str>) -> Result<&'static str, GameError> {
+        match name {
+            None => Ok(self.default_variant()),
+            Some(v) => self
+                .variants
+                .iter()
+                .copied()
+                .find(|known| *known == v)
+                .ok_or_else(|| GameError::UnknownVariant { game: self.name, variant: v.to_owned() }),
+        }
+    }
+
+    /// Checks a parameter value against the domain.
+    pub fn check_parameter(&self, value: &ParameterValue) -> Result<(), GameError> {
+        if self.domain.contains(value) {
+            Ok(())
+        } else {
+            Err(GameError::ParameterOutsideDomain {
+                game: self.name,
+                domain: self.domain.describe(),
+                value: value.to_string(),
+            })
+        }
+    }
+
+    /// Builds the scene of a trial: parameter, variant and seed fully determine it.
+    pub fn scene(&self, value: &ParameterValue, variant: Option<&str>, seed: u64) -> Result<Scene, GameError> {
+        let variant = self.variant(variant)?;
+        self.check_parameter(value)?;
+        let mut layout = SimRng::new(seed, crate::rng::Stream::Layout);
+        Ok((self.build)(value, variant, &mut layout))
+    }
+}

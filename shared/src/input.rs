@@ -1,0 +1,244 @@
+//! Control input: what the player does in one tick, the keyboard model that turns held keys
+//! into one global control vector, and the run-length-encoded log of a whole trial.
+
+use serde::{Deserialize, Serialize};
+
+use crate::Vec2;
+
+/// Held direction keys as a bit set (arrows and WASD map onto the same four bits).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Keys(pub u8);
+
+impl Keys {
+    pub const LEFT: u8 = 1;
+    pub const RIGHT: u8 = 2;
+    pub const UP: u8 = 4;
+    pub const DOWN: u8 = 8;
+    /// Every bit a key set may carry; anything above is malformed input.
+    pub const ALL: u8 = 15;
+
+    pub fn none() -> Self {
+        Self(0)
+    }
+
+    pub fn held(self, bit: u8) -> bool {
+        self.0 & bit != 0
+    }
+
+    pub fn is_valid(self) -> bool {
+        self.0 & !Self::ALL == 0
+    }
+}
+
+/// Everything a player can do in one tick. Keyboard games use only `keys`; the pointer
+/// (mouse or touch, for the mouse games) is `None` unless pressed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ControlInput {
+    pub keys: Keys,
+}
+
+/// The keyboard model of the original (spec §1.2): every held direction ramps linearly from
+/// zero to full force over `ramp_ticks`, timed from the tick its key went down; pressing a
+/// direction while its opposite is held makes the newer one win; a diagonal is normalised so
+/// it is no faster than a straight push. The output is the control vector with |u| ≤ 1,
+/// +y down (the up key gives −y).
+#[derive(Clone, Debug)]
+pub struct KeyboardModel {
+    ramp_ticks: u32,
+    tick: u32,
+    /// Tick at which each direction (LEFT, RIGHT, UP, DOWN) went down, while it is held.
+    pressed_at: [Option<u32>; 4],
+}
+
+impl KeyboardModel {
+    /// `ramp_ticks == 0` means no ramp: full force from the first tick a key is held.
+    pub fn new(ramp_ticks: u32) -> Self {
+        Self { ramp_ticks, tick: 0, pressed_at: [None; 4] }
+    }
+
+    /// Advances one tick with the keys held during it, and returns the control vector.
+    pub fn control(&mut self, keys: Keys) -> Vec2 {
+        const BITS: [u8; 4] = [Keys::LEFT, Keys::RIGHT, Keys::UP, Keys::DOWN];
+        for (slot, bit) in self.pressed_at.iter_mut().zip(BITS) {
+            *slot = match (keys.held(bit), *slot) {
+                (true, Some(t)) => Some(t),
+                (true, None) => Some(self.tick),
+                (false, _) => None,
+            };
+        }
+        let [l, r, u, d] = self.pressed_at;
+        let x = self.axis(l, r);
+        let y = self.axis(u, d);
+        self.tick += 1;
+        let v = Vec2::new(x, y);
+        let len2 = v.length_squared();
+        // Diagonal normalisation of the original: normalizer = min(1, 1/|F|).
+        if len2 > 1.0 {
+            v / libm::sqrtf(len2)
+        } else {
+            v
+        }
+    }
+
+    /// One axis: −ramp(negative key) or +ramp(positive key); if both are held, the more
+    /// recently pressed one wins (the original cleared the opposite key on a press).
+    fn axis(&self, negative: Option<u32>, positive: Option<u32>) -> f32 {
+        match (negative, positive) {
+            (Some(n), Some(p)) if n > p => -self.ramp(n),
+            (Some(n), Some(p)) if p > n => self.ramp(p),
+            (Some(_), Some(_)) => 0.0,
+            (Some(n), None) => -self.ramp(n),
+            (None, Some(p)) => self.ramp(p),
+            (None, None) => 0.0,
+        }
+    }
+
+    fn ramp(&self, since: u32) -> f32 {
+        if self.ramp_ticks == 0 {
+            return 1.0;
+        }
+        let held = self.tick - since + 1;
+        (held as f32 / self.ramp_ticks as f32).min(1.0)
+    }
+}
+
+/// One run of identical inputs: `n` consecutive ticks with keys `k`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InputRun {
+    pub n: u32,
+    pub k: Keys,
+}
+
+/// The input of a whole trial, one entry per simulated tick from the first input on,
+/// run-length encoded: `[{"n":30,"k":4},{"n":12,"k":6}]` is 30 ticks of up, then 12 of
+/// up+right.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct InputLog {
+    runs: Vec<InputRun>,
+}
+
+impl InputLog {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Appends one tick of input, extending the last run when it is the same.
+    pub fn push(&mut self, input: ControlInput) {
+        match self.runs.last_mut() {
+            Some(run) if run.k == input.keys => run.n += 1,
+            _ => self.runs.push(InputRun { n: 1, k: input.keys }),
+        }
+    }
+
+    /// Builds a log from runs as given (for tests and scripted players).
+    pub fn from_runs(runs: Vec<InputRun>) -> Self {
+        Self { runs }
+    }
+
+    pub fn runs(&self) -> &[InputRun] {
+        &self.runs
+    }
+
+    /// Total number of ticks the log covers (saturating, so a hostile log cannot overflow).
+    pub fn ticks(&self) -> u64 {
+        self.runs.iter().map(|r| u64::from(r.n)).sum()
+    }
+
+    /// The inputs tick by tick.
+    pub fn iter(&self) -> impl Iterator<Item = ControlInput> + '_ {
+        self.runs
+            .iter()
+            .flat_map(|r| std::iter::repeat_n(ControlInput { keys: r.k }, r.n as usize))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const EPS: f32 = 1e-6;
+
+    fn keys(bits: u8) -> Keys {
+        Keys(bits)
+    }
+
+    #[test]
+    fn ramp_rises_linearly_to_full_force_then_stays() {
+        let mut m = KeyboardModel::new(12);
+        for i in 1..=12 {
+            let u = m.control(keys(Keys::RIGHT));
+            assert!((u.x - i as f32 / 12.0).abs() < EPS, "tick {i}: {}", u.x);
+            assert_eq!(u.y, 0.0);
+        }
+        for _ in 0..5 {
+            assert!((m.control(keys(Keys::RIGHT)).x - 1.0).abs() < EPS);
+        }
+    }
+
+    #[test]
+    fn releasing_a_key_restarts_its_ramp() {
+        let mut m = KeyboardModel::new(10);
+        for _ in 0..20 {
+            m.control(keys(Keys::UP));
+        }
+        assert_eq!(m.control(Keys::none()), Vec2::ZERO);
+        assert!((m.control(keys(Keys::UP)).y + 0.1).abs() < EPS);
+    }
+
+    #[test]
+    fn no_ramp_gives_full_force_at_once_and_up_is_negative_y() {
+        let mut m = KeyboardModel::new(0);
+        assert_eq!(m.control(keys(Keys::UP)), Vec2::new(0.0, -1.0));
+        assert_eq!(m.control(keys(Keys::LEFT)), Vec2::new(-1.0, 0.0));
+    }
+
+    #[test]
+    fn diagonal_is_normalised_not_faster() {
+        let mut m = KeyboardModel::new(0);
+        let u = m.control(keys(Keys::UP | Keys::RIGHT));
+        assert!((u.length() - 1.0).abs() < EPS);
+        assert!((u.x - std::f32::consts::FRAC_1_SQRT_2).abs() < EPS);
+        assert!(u.y < 0.0);
+    }
+
+    #[test]
+    fn partial_ramp_diagonal_is_not_inflated() {
+        // Two keys a quarter of the way up their ramps: |u| = 0.25·√2 < 1, left as it is.
+        let mut m = KeyboardModel::new(4);
+        let u = m.control(keys(Keys::DOWN | Keys::LEFT));
+        assert!((u.x + 0.25).abs() < EPS && (u.y - 0.25).abs() < EPS);
+    }
+
+    #[test]
+    fn newer_of_two_opposite_keys_wins() {
+        let mut m = KeyboardModel::new(0);
+        m.control(keys(Keys::LEFT));
+        assert_eq!(m.control(keys(Keys::LEFT | Keys::RIGHT)).x, 1.0);
+        let mut m = KeyboardModel::new(0);
+        assert_eq!(m.control(keys(Keys::LEFT | Keys::RIGHT)).x, 0.0, "pressed together: no winner");
+    }
+
+    #[test]
+    fn log_run_length_encodes_and_expands_back() {
+        let mut log = InputLog::new();
+        let seq = [0u8, 0, 4, 4, 4, 6, 0];
+        for k in seq {
+            log.push(ControlInput { keys: keys(k) });
+        }
+        assert_eq!(log.runs().len(), 4);
+        assert_eq!(log.ticks(), 7);
+        let back: Vec<u8> = log.iter().map(|i| i.keys.0).collect();
+        assert_eq!(back, seq);
+    }
+
+    #[test]
+    fn log_json_shape_is_compact_and_strict() {
+        let log = InputLog::from_runs(vec![InputRun { n: 30, k: keys(4) }]);
+        assert_eq!(serde_json::to_string(&log).unwrap(), r#"[{"n":30,"k":4}]"#);
+        assert!(serde_json::from_str::<InputLog>(r#"[{"n":1,"k":4,"x":1}]"#).is_err());
+        assert!(serde_json::from_str::<InputLog>(r#"[{"n":-1,"k":4}]"#).is_err());
+    }
+}

@@ -1,0 +1,22 @@
+//! The SwarmControl core: everything that must behave identically in the browser (wasm32)
+//! and on the server (x86_64). No I/O, no clocks, no platform maths in simulated paths.
+//!
+//! * [`time`]: simulated time (ticks at 60 Hz).
+//! * [`rng`]: the seeded random generator behind every random draw.
+//! * [`input`]: the control input of one tick, the keyboard model with its ramp, the input log.
+//! * [`game`]: the game-definition model; [`games`]: the registry of concrete games.
+//! * [`sim`]: the rapier2d simulation of a scene.
+//! * [`record`]: trial records and their replay.
+
+pub mod dynamics;
+pub mod game;
+pub mod games;
+pub mod hash;
+pub mod input;
+pub mod record;
+pub mod rng;
+pub mod sim;
+pub mod time;
+
+/// 2-D vector type of the simulation (rapier's `Vector`, a glam `Vec2`), in world units.
+pub use rapier2d::math::Vector as Vec2;

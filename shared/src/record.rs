@@ -1,0 +1,229 @@
+//! Trial records: what one trial was (game, variant, parameter, seed), what the player did
+//! (the input log) and what they claim came of it (outcome, completion ticks), and
+//! [`replay`], which re-runs a record and says what really came of it.
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use crate::game::{GameDefinition, GameError, ParameterValue};
+use crate::games;
+use crate::input::InputLog;
+use crate::rng::MAX_SEED;
+use crate::sim::Simulation;
+
+/// How a trial ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Outcome {
+    /// The win test held.
+    Won,
+    /// The player stopped (inactivity, leaving, or the game's length limit) before winning.
+    Abandoned,
+}
+
+impl Outcome {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Won => "won",
+            Self::Abandoned => "abandoned",
+        }
+    }
+}
+
+/// One trial as the client reports it. The input log starts at the first input (the
+/// simulation does not run during the overview) and has one entry per simulated tick.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrialRecord {
+    pub game: String,
+    /// Variant of the game; absent means the game's default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub variant: Option<String>,
+    pub parameter: ParameterValue,
+    pub seed: u64,
+    pub input: InputLog,
+    pub outcome: Outcome,
+    /// Ticks from the first input to the win (or to abandoning).
+    pub completion_ticks: u32,
+}
+
+/// Why a record is not acceptable as it stands.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum RecordError {
+    UnknownGame(String),
+    Game(GameError),
+    SeedTooLarge(u64),
+    EmptyRun { index: usize },
+    InvalidKeys { index: usize, keys: u8 },
+    TooLong { ticks: u64, max: u32 },
+    CompletionTooLong { ticks: u32, max: u32 },
+}
+
+impl fmt::Display for RecordError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::UnknownGame(g) => write!(f, "unknown game {g:?}"),
+            Self::Game(e) => e.fmt(f),
+            Self::SeedTooLarge(s) => write!(f, "seed {s} is larger than the largest seed {MAX_SEED}"),
+            Self::EmptyRun { index } => write!(f, "input run {index} has n = 0; every run covers at least one tick"),
+            Self::InvalidKeys { index, keys } => write!(f, "input run {index} has key bits {keys}; only bits 0-3 (left, right, up, down) exist"),
+            Self::TooLong { ticks, max } => write!(f, "input log covers {ticks} ticks, more than this game's limit of {max}"),
+            Self::CompletionTooLong { ticks, max } => write!(f, "completion_ticks {ticks} is more than this game's limit of {max}"),
+        }
+    }
+}
+
+impl std::error::Error for RecordError {}
+
+impl From<GameError> for RecordError {
+    fn from(e: GameError) -> Self {
+        Self::Game(e)
+    }
+}
+
+impl TrialRecord {
+    /// Checks everything that can be checked without simulating: the game and variant exist,
+    /// the parameter is in the domain, the seed is in range, and the log is well formed and
+    /// no longer than the game allows. Returns the game.
+    pub fn validate(&self) -> Result<&'static GameDefinition, RecordError> {
+        let game = games::find(&self.game).ok_or_else(|| RecordError::UnknownGame(self.game.clone()))?;
+        game.variant(self.variant.as_deref())?;
+        game.check_parameter(&self.parameter)?;
+        if self.seed > MAX_SEED {
+            return Err(RecordError::SeedTooLarge(self.seed));
+        }
+        for (index, run) in self.input.runs().iter().enumerate() {
+            if run.n == 0 {
+                return Err(RecordError::EmptyRun { index });
+            }
+            if !run.k.is_valid() {
+                return Err(RecordError::InvalidKeys { index, keys: run.k.0 });
+            }
+        }
+        let ticks = self.input.ticks();
+        if ticks > u64::from(game.max_ticks) {
+            return Err(RecordError::TooLong { ticks, max: game.max_ticks });
+        }
+        if self.completion_ticks > game.max_ticks {
+            return Err(RecordError::CompletionTooLong { ticks: self.completion_ticks, max: game.max_ticks });
+        }
+        Ok(game)
+    }
+}
+
+/// What replaying a record produced.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ReplayResult {
+    pub outcome: Outcome,
+    /// Ticks simulated: up to and including the winning tick, or the whole log.
+    pub ticks: u32,
+    /// [`Simulation::state_hash`] after the last simulated tick.
+    pub final_hash: u64,
+}
+
+/// Re-runs a record from its seed and input log. The replay stops at the first tick on which
+/// the win test holds; input after it is ignored.
+pub fn replay(record: &TrialRecord) -> Result<ReplayResult, RecordError> {
+    let game = record.validate()?;
+    let mut sim = Simulation::for_trial(game, &record.parameter, record.variant.as_deref(), record.seed)?;
+    let mut won = false;
+    for input in record.input.iter() {
+        if sim.step(input) {
+            won = true;
+            break;
+        }
+    }
+    Ok(ReplayResult {
+        outcome: if won { Outcome::Won } else { Outcome::Abandoned },
+        ticks: sim.tick(),
+        final_hash: sim.state_hash(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::input::{InputRun, Keys};
+
+    fn record(runs: Vec<InputRun>) -> TrialRecord {
+        TrialRecord {
+            game: "varying-number".into(),
+            variant: None,
+            parameter: ParameterValue::Integer(100),
+            seed: 9,
+            input: InputLog::from_runs(runs),
+            outcome: Outcome::Abandoned,
+            completion_ticks: 10,
+        }
+    }
+
+    #[test]
+    fn json_round_trip_and_shape() {
+        let r = record(vec![InputRun { n: 10, k: Keys(2) }]);
+        let json = serde_json::to_string(&r).unwrap();
+        assert_eq!(
+            json,
+            r#"{"game":"varying-number","parameter":100,"seed":9,"input":[{"n":10,"k":2}],"outcome":"abandoned","completion_ticks":10}"#
+        );
+        assert_eq!(serde_json::from_str::<TrialRecord>(&json).unwrap(), r);
+    }
+
+    #[test]
+    fn unknown_fields_are_rejected() {
+        let json = r#"{"game":"varying-number","parameter":100,"seed":9,"input":[],"outcome":"won","completion_ticks":1,"time":3}"#;
+        assert!(serde_json::from_str::<TrialRecord>(json).is_err());
+    }
+
+    #[test]
+    fn validation_names_what_is_wrong() {
+        let mut r = record(vec![]);
+        r.game = "chess".into();
+        assert_eq!(r.validate().unwrap_err(), RecordError::UnknownGame("chess".into()));
+
+        let mut r = record(vec![]);
+        r.parameter = ParameterValue::Integer(501);
+        assert!(r.validate().unwrap_err().to_string().contains("outside the domain"));
+
+        let mut r = record(vec![]);
+        r.parameter = ParameterValue::Choice("mean".into());
+        assert!(matches!(r.validate(), Err(RecordError::Game(_))));
+
+        let mut r = record(vec![]);
+        r.variant = Some("turbo".into());
+        assert!(r.validate().unwrap_err().to_string().contains("no variant"));
+
+        let mut r = record(vec![]);
+        r.seed = MAX_SEED + 1;
+        assert_eq!(r.validate().unwrap_err(), RecordError::SeedTooLarge(MAX_SEED + 1));
+
+        assert_eq!(record(vec![InputRun { n: 0, k: Keys(1) }]).validate().unwrap_err(), RecordError::EmptyRun { index: 0 });
+        assert!(matches!(record(vec![InputRun { n: 3, k: Keys(16) }]).validate(), Err(RecordError::InvalidKeys { .. })));
+        assert!(matches!(
+            record(vec![InputRun { n: u32::MAX, k: Keys(1) }, InputRun { n: u32::MAX, k: Keys(2) }]).validate(),
+            Err(RecordError::TooLong { .. })
+        ));
+
+        let mut r = record(vec![]);
+        r.completion_ticks = u32::MAX;
+        assert!(matches!(r.validate(), Err(RecordError::CompletionTooLong { .. })));
+        assert!(record(vec![InputRun { n: 5, k: Keys(1) }]).validate().is_ok());
+    }
+
+    #[test]
+    fn replay_stops_at_the_log_end_when_not_won() {
+        let r = record(vec![InputRun { n: 30, k: Keys(Keys::RIGHT) }, InputRun { n: 20, k: Keys(0) }]);
+        let result = replay(&r).unwrap();
+        assert_eq!(result.outcome, Outcome::Abandoned);
+        assert_eq!(result.ticks, 50);
+        assert_eq!(replay(&r).unwrap(), result, "replay is repeatable");
+    }
+
+    #[test]
+    fn different_seeds_or_inputs_give_different_hashes() {
+        let a = record(vec![InputRun { n: 30, k: Keys(Keys::RIGHT) }]);
+        let mut b = a.clone();
+        b.input = InputLog::from_runs(vec![InputRun { n: 30, k: Keys(Keys::UP) }]);
+        assert_ne!(replay(&a).unwrap().final_hash, replay(&b).unwrap().final_hash);
+    }
+}

@@ -1,0 +1,400 @@
+//! The rapier2d simulation of a [`Scene`]: zero gravity, one fixed 1/60 s step per control
+//! tick, the original's materials and (calibrated) damping, the control vector applied to
+//! every robot at its centre, optional Brownian noise, and the scene's win test.
+
+use rapier2d::prelude::{
+    ColliderBuilder, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
+};
+
+use crate::dynamics::{rapier_damping, FRICTION, RESTITUTION, ROBOT_DAMPING_BOX2D};
+use crate::game::{GameDefinition, GameError, InputModel, ParameterValue, Scene, Shape, WinTest};
+use crate::hash::StateHasher;
+use crate::input::{ControlInput, KeyboardModel};
+use crate::rng::{SimRng, Stream};
+use crate::time::DT;
+use crate::Vec2;
+
+/// Density of every robot (the original's 1.0).
+const ROBOT_DENSITY: f32 = 1.0;
+
+/// Axis-aligned box, for the win tests.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    pub min: Vec2,
+    pub max: Vec2,
+}
+
+impl Bounds {
+    pub fn contains(&self, other: &Bounds) -> bool {
+        self.min.x <= other.min.x && self.min.y <= other.min.y && other.max.x <= self.max.x && other.max.y <= self.max.y
+    }
+}
+
+/// Bounds of a shape placed at `position` with rotation `angle` (cos, sin given).
+fn shape_bounds(shape: &Shape, position: Vec2, cos: f32, sin: f32) -> Bounds {
+    let rotate = |v: Vec2| Vec2::new(cos * v.x - sin * v.y, sin * v.x + cos * v.y) + position;
+    match shape {
+        Shape::Circle { radius } => Bounds { min: position - Vec2::splat(*radius), max: position + Vec2::splat(*radius) },
+        Shape::Rect { half } => {
+            let corners = [Vec2::new(-half.x, -half.y), Vec2::new(half.x, -half.y), Vec2::new(half.x, half.y), Vec2::new(-half.x, half.y)];
+            points_bounds(corners.into_iter().map(rotate))
+        }
+        Shape::Polygon { vertices } => points_bounds(vertices.iter().copied().map(rotate)),
+    }
+}
+
+fn points_bounds(points: impl Iterator<Item = Vec2>) -> Bounds {
+    let mut b = Bounds { min: Vec2::splat(f32::INFINITY), max: Vec2::splat(f32::NEG_INFINITY) };
+    for p in points {
+        b.min = b.min.min(p);
+        b.max = b.max.max(p);
+    }
+    b
+}
+
+fn collider_for(shape: &Shape) -> ColliderBuilder {
+    match shape {
+        Shape::Circle { radius } => ColliderBuilder::ball(*radius),
+        Shape::Rect { half } => ColliderBuilder::cuboid(half.x, half.y),
+        Shape::Polygon { vertices } => ColliderBuilder::convex_hull(vertices).expect("a game's polygon is convex and not degenerate"),
+    }
+}
+
+/// One running trial.
+pub struct Simulation {
+    world: PhysicsWorld,
+    scene: Scene,
+    robots: Vec<RigidBodyHandle>,
+    workpieces: Vec<RigidBodyHandle>,
+    keyboard: KeyboardModel,
+    noise: SimRng,
+    tick: u32,
+    won: bool,
+    control: Vec2,
+}
+
+impl Simulation {
+    /// Builds the simulation of a scene; `seed` drives the noise stream.
+    pub fn new(scene: Scene, seed: u64) -> Self {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vec2::ZERO;
+        world.integration_parameters.dt = DT;
+
+        let walls = world.insert_body(RigidBodyBuilder::fixed());
+        for wall in &scene.walls {
+            let collider = ColliderBuilder::cuboid(wall.half.x, wall.half.y)
+                .translation(wall.center)
+                .friction(FRICTION)
+                .restitution(RESTITUTION);
+            world.insert_collider(collider, Some(walls));
+        }
+
+        let robot_damping = rapier_damping(ROBOT_DAMPING_BOX2D);
+        let robots = scene
+            .robots
+            .iter()
+            .map(|robot| {
+                let body = RigidBodyBuilder::dynamic()
+                    .translation(robot.position)
+                    .linear_damping(robot_damping)
+                    .angular_damping(robot_damping)
+                    // No sleeping: a resting swarm must answer the next input on the same tick
+                    // on every target, and the benchmark scenes must not idle.
+                    .can_sleep(false);
+                let collider = ColliderBuilder::ball(robot.radius)
+                    .density(ROBOT_DENSITY)
+                    .friction(FRICTION)
+                    .restitution(RESTITUTION);
+                world.insert(body, collider).0
+            })
+            .collect();
+
+        let workpieces = scene
+            .workpieces
+            .iter()
+            .map(|piece| {
+                let damping = rapier_damping(piece.damping_box2d);
+                let body = RigidBodyBuilder::dynamic()
+                    .translation(piece.position)
+                    .rotation(piece.angle)
+                    .linear_damping(damping)
+                    .angular_damping(damping)
+                    .can_sleep(false);
+                let collider = collider_for(&piece.shape)
+                    .density(piece.density)
+                    .friction(FRICTION)
+                    .restitution(RESTITUTION);
+                world.insert(body, collider).0
+            })
+            .collect();
+
+        let keyboard = match scene.input {
+            InputModel::Keyboard { ramp_ticks } => KeyboardModel::new(ramp_ticks),
+        };
+        Self {
+            world,
+            scene,
+            robots,
+            workpieces,
+            keyboard,
+            noise: SimRng::new(seed, Stream::Noise),
+            tick: 0,
+            won: false,
+            control: Vec2::ZERO,
+        }
+    }
+
+    /// The simulation of one trial of `game`.
+    pub fn for_trial(game: &GameDefinition, parameter: &ParameterValue, variant: Option<&str>, seed: u64) -> Result<Self, GameError> {
+        Ok(Self::new(game.scene(parameter, variant, seed)?, seed))
+    }
+
+    /// Runs one control tick: turns the input into the control vector, applies it (and the
+    /// noise) to every robot, steps the physics once and evaluates the win test. Returns
+    /// whether the trial is won after this tick.
+    pub fn step(&mut self, input: ControlInput) -> bool {
+        let u = match self.scene.input {
+            InputModel::Keyboard { .. } => self.keyboard.control(input.keys),
+        };
+        self.control = u;
+        let noise_max = self.scene.noise_max_force;
+        for (handle, robot) in self.robots.iter().zip(&self.scene.robots) {
+            let mut force = u * robot.max_force;
+            if noise_max > 0.0 {
+                let magnitude = self.noise.range_f32(0.0, noise_max);
+                let angle = self.noise.range_f32(0.0, 2.0 * std::f32::consts::PI);
+                let (s, c) = libm::sincosf(angle);
+                force += Vec2::new(c, s) * magnitude;
+            }
+            let body = &mut self.world.bodies[*handle];
+            body.reset_forces(false);
+            body.add_force(force, false);
+        }
+        self.world.step();
+        self.tick += 1;
+        self.won = self.won || self.win_test();
+        self.won
+    }
+
+    fn win_test(&self) -> bool {
+        match self.scene.win {
+            WinTest::Never => false,
+            WinTest::ObjectInGoal { object, goal } => {
+                let goal = &self.scene.goals[goal];
+                let goal_bounds = shape_bounds(&goal.shape, goal.position, 1.0, 0.0);
+                goal_bounds.contains(&self.workpiece_bounds(object))
+            }
+        }
+    }
+
+    /// Current bounding box of workpiece `i`.
+    pub fn workpiece_bounds(&self, i: usize) -> Bounds {
+        let (position, rotation) = self.workpiece_pose_raw(i);
+        shape_bounds(&self.scene.workpieces[i].shape, position, rotation.0, rotation.1)
+    }
+
+    fn workpiece_pose_raw(&self, i: usize) -> (Vec2, (f32, f32)) {
+        let body = &self.world.bodies[self.workpieces[i]];
+        let rot = body.rotation();
+        (body.translation(), (rot.cos(), rot.sin()))
+    }
+
+    /// Position and angle (radians, +y down so positive is clockwise on screen) of workpiece `i`.
+    pub fn workpiece_pose(&self, i: usize) -> (Vec2, f32) {
+        let body = &self.world.bodies[self.workpieces[i]];
+        (body.translation(), body.rotation().angle())
+    }
+
+    /// Centre of robot `i`.
+    pub fn robot_position(&self, i: usize) -> Vec2 {
+        self.world.bodies[self.robots[i]].translation()
+    }
+
+    /// Velocity of robot `i`.
+    pub fn robot_velocity(&self, i: usize) -> Vec2 {
+        self.world.bodies[self.robots[i]].linvel()
+    }
+
+    /// Velocity of workpiece `i`.
+    pub fn workpiece_velocity(&self, i: usize) -> Vec2 {
+        self.world.bodies[self.workpieces[i]].linvel()
+    }
+
+    /// Mass of robot `i` as the physics engine computed it.
+    pub fn robot_mass(&self, i: usize) -> f32 {
+        self.world.bodies[self.robots[i]].mass()
+    }
+
+    /// Mass of workpiece `i` as the physics engine computed it.
+    pub fn workpiece_mass(&self, i: usize) -> f32 {
+        self.world.bodies[self.workpieces[i]].mass()
+    }
+
+    pub fn robot_count(&self) -> usize {
+        self.robots.len()
+    }
+
+    /// Writes all robot centres as `x0, y0, x1, y1, …` into `out` (cleared first), so a
+    /// renderer can take the whole swarm in one call without allocating per tick.
+    pub fn robot_positions_into(&self, out: &mut Vec<f32>) {
+        out.clear();
+        for h in &self.robots {
+            let p = self.world.bodies[*h].translation();
+            out.push(p.x);
+            out.push(p.y);
+        }
+    }
+
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Ticks simulated so far.
+    pub fn tick(&self) -> u32 {
+        self.tick
+    }
+
+    pub fn is_won(&self) -> bool {
+        self.won
+    }
+
+    /// The control vector of the last tick (|u| ≤ 1).
+    pub fn control(&self) -> Vec2 {
+        self.control
+    }
+
+    /// Fingerprint of the full dynamic state (every body's position, rotation and velocity,
+    /// bit for bit, and the tick): equal hashes mean the same simulation on any target.
+    pub fn state_hash(&self) -> u64 {
+        let mut h = StateHasher::default();
+        h.u32(self.tick);
+        for handle in self.robots.iter().chain(&self.workpieces) {
+            let body = &self.world.bodies[*handle];
+            let p = body.translation();
+            let r = body.rotation();
+            let v = body.linvel();
+            for x in [p.x, p.y, r.cos(), r.sin(), v.x, v.y, body.angvel()] {
+                h.f32(x);
+            }
+        }
+        h.finish()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::{box2d_terminal_speed, OBJECT_DAMPING_BOX2D};
+    use crate::game::{Robot, Workpiece};
+    use crate::games::varying_number::{self, CONSTANT_TOTAL_FORCE, DIAMETER_FORCE};
+    use crate::input::Keys;
+
+    fn right() -> ControlInput {
+        ControlInput { keys: Keys(Keys::RIGHT) }
+    }
+
+    /// An empty field with one robot (or one workpiece pushed by nothing): a free body.
+    fn free_scene(robots: Vec<Robot>, workpieces: Vec<Workpiece>) -> Scene {
+        Scene {
+            walls: vec![],
+            robots,
+            workpieces,
+            goals: vec![],
+            input: InputModel::Keyboard { ramp_ticks: 0 },
+            noise_max_force: 0.0,
+            win: WinTest::Never,
+        }
+    }
+
+    /// Terminal speed of a lone robot of radius r under force f, after 3 s of full input.
+    fn measured_terminal_speed(r: f32, f: f32) -> (f32, f32) {
+        let robot = Robot { position: Vec2::new(0.0, 0.0), radius: r, max_force: f };
+        let mut sim = Simulation::new(free_scene(vec![robot], vec![]), 1);
+        for _ in 0..180 {
+            sim.step(right());
+        }
+        (sim.robot_velocity(0).x, sim.robot_mass(0))
+    }
+
+    #[test]
+    fn robot_terminal_speed_within_5_percent_of_box2dweb_for_every_game_force() {
+        // (radius, per-robot force): varying number at N = 1, 100, 500 in both force
+        // scalings, and the spec's r = 0.5, F = 50 example.
+        let mut cases = vec![(0.5, 50.0)];
+        for n in [1, 100, 500] {
+            let r = varying_number::radius(n);
+            cases.push((r, varying_number::robot_force(r, CONSTANT_TOTAL_FORCE)));
+            cases.push((r, varying_number::robot_force(r, DIAMETER_FORCE)));
+        }
+        for (r, f) in cases {
+            let (v, m) = measured_terminal_speed(r, f);
+            assert!((m - std::f32::consts::PI * r * r).abs() / m < 1e-3, "mass of r = {r}: {m}");
+            let expected = box2d_terminal_speed(f, m, ROBOT_DAMPING_BOX2D);
+            assert!((v - expected).abs() / expected < 0.05, "r = {r}, F = {f}: {v} vs {expected}");
+        }
+    }
+
+    #[test]
+    fn varying_number_terminal_speeds_match_the_spec_figures() {
+        // Constant total force: v* = 80/(12π) ≈ 2.12 for every N; diameter: ≈ 0.53·√N.
+        for n in [1u32, 100, 500] {
+            let r = varying_number::radius(n);
+            let (v, _) = measured_terminal_speed(r, varying_number::robot_force(r, CONSTANT_TOTAL_FORCE));
+            assert!((v - 2.122).abs() / 2.122 < 0.05, "n = {n}: {v}");
+            let (v, _) = measured_terminal_speed(r, varying_number::robot_force(r, DIAMETER_FORCE));
+            let expected = 0.5305 * (n as f32).sqrt();
+            assert!((v - expected).abs() / expected < 0.05, "n = {n}: {v} vs {expected}");
+        }
+    }
+
+    #[test]
+    fn object_damping_gives_the_box2d_terminal_speed_too() {
+        // A hexagon coasting from a known speed decays as the original's would: check the
+        // steady state under a constant force applied through a robot-free scene.
+        let hex = crate::games::maze::hexagon();
+        let mut sim = Simulation::new(free_scene(vec![], vec![hex]), 1);
+        let force = Vec2::new(30.0, 0.0);
+        for _ in 0..240 {
+            let body = &mut sim.world.bodies[sim.workpieces[0]];
+            body.reset_forces(false);
+            body.add_force(force, false);
+            sim.world.step();
+        }
+        let m = sim.workpiece_mass(0);
+        let expected = box2d_terminal_speed(force.x, m, OBJECT_DAMPING_BOX2D);
+        let v = sim.workpiece_velocity(0).x;
+        assert!((v - expected).abs() / expected < 0.05, "{v} vs {expected}");
+    }
+
+    #[test]
+    fn bounds_containment() {
+        let outer = Bounds { min: Vec2::new(0.0, 0.0), max: Vec2::new(6.0, 6.0) };
+        assert!(outer.contains(&Bounds { min: Vec2::new(1.0, 1.0), max: Vec2::new(5.0, 5.0) }));
+        assert!(!outer.contains(&Bounds { min: Vec2::new(-0.1, 1.0), max: Vec2::new(5.0, 5.0) }));
+    }
+
+    #[test]
+    fn hexagon_bounds_follow_rotation() {
+        let hex = Shape::regular_polygon(6, 2.0);
+        let b = shape_bounds(&hex, Vec2::new(10.0, 10.0), 1.0, 0.0);
+        assert!((b.max.x - 12.0).abs() < 1e-5 && (b.max.y - (10.0 + 3f32.sqrt())).abs() < 1e-5);
+        // Rotated by 30°: now pointy up and down.
+        let (s, c) = libm::sincosf(std::f32::consts::PI / 6.0);
+        let b = shape_bounds(&hex, Vec2::new(10.0, 10.0), c, s);
+        assert!((b.max.y - 12.0).abs() < 1e-5 && (b.max.x - (10.0 + 3f32.sqrt())).abs() < 1e-5);
+    }
+
+    #[test]
+    fn the_same_seed_and_input_give_the_same_state() {
+        let game = &varying_number::GAME;
+        let run = || {
+            let mut sim = Simulation::for_trial(game, &ParameterValue::Integer(137), None, 42).unwrap();
+            for i in 0..300 {
+                let k = if i % 90 < 45 { Keys::RIGHT } else { Keys::UP | Keys::RIGHT };
+                sim.step(ControlInput { keys: Keys(k) });
+            }
+            sim.state_hash()
+        };
+        assert_eq!(run(), run());
+    }
+}
