@@ -1,1 +1,49 @@
+//! The SwarmControl browser client: runs one trial of a swarm-core game on a canvas and
+//! submits its record.
+//!
+//! * [`start_play`]: the one export `static/js/play.js` calls.
+//! * [`api`]: the server calls; [`trial`]: the trial state machine; [`clock`]: frames →
+//!   ticks; [`keyboard`]: key events → key bits; [`render`]: the canvas drawing;
+//!   [`text`]: every string the player reads; [`game_loop`]: the browser wiring.
+//!
+//! Everything but `game_loop`, `render` and the fetch calls is pure and tested natively.
 
+pub mod api;
+pub mod clock;
+pub mod game_loop;
+pub mod keyboard;
+pub mod render;
+pub mod text;
+pub mod trial;
+
+use wasm_bindgen::prelude::*;
+
+/// Starts a trial on `canvas` (the `<canvas data-game="…">` of the play page): asks the
+/// server for a trial, shows the overview, then runs it from browser callbacks until it is
+/// finished and saved. Resolves once the overview is shown; rejects with a readable `Error`
+/// if no trial could be started (the message is already on the canvas and in #game-status).
+#[wasm_bindgen]
+pub async fn start_play(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+    install_panic_hook();
+    game_loop::start(canvas)
+        .await
+        .map_err(|message| js_sys::Error::new(&message).into())
+}
+
+/// Makes a panic readable: to the console and to #game-status, instead of a bare
+/// "unreachable executed" from the wasm runtime.
+fn install_panic_hook() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        std::panic::set_hook(Box::new(|info| {
+            let message = format!("SwarmControl stopped because of a bug: {info}");
+            web_sys::console::error_1(&message.as_str().into());
+            if let Some(el) = web_sys::window()
+                .and_then(|w| w.document())
+                .and_then(|d| d.get_element_by_id("game-status"))
+            {
+                el.set_text_content(Some(&message));
+            }
+        }));
+    });
+}

@@ -69,11 +69,17 @@ impl ParameterDomain {
 /// A collision shape in body-local coordinates.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
-    Circle { radius: f32 },
+    Circle {
+        radius: f32,
+    },
     /// A box given by its half extents.
-    Rect { half: Vec2 },
+    Rect {
+        half: Vec2,
+    },
     /// A convex polygon, vertices in counter-clockwise order around the body origin.
-    Polygon { vertices: Vec<Vec2> },
+    Polygon {
+        vertices: Vec<Vec2>,
+    },
 }
 
 impl Shape {
@@ -158,8 +164,15 @@ pub struct Scene {
 /// What can be wrong with a request to build a game.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum GameError {
-    UnknownVariant { game: &'static str, variant: String },
-    ParameterOutsideDomain { game: &'static str, domain: String, value: String },
+    UnknownVariant {
+        game: &'static str,
+        variant: String,
+    },
+    ParameterOutsideDomain {
+        game: &'static str,
+        domain: String,
+        value: String,
+    },
 }
 
 impl fmt::Display for GameError {
@@ -203,12 +216,16 @@ impl GameDefinition {
     pub fn variant(&self, name: Option<&str>) -> Result<&'static str, GameError> {
         match name {
             None => Ok(self.default_variant()),
-            Some(v) => self
-                .variants
-                .iter()
-                .copied()
-                .find(|known| *known == v)
-                .ok_or_else(|| GameError::UnknownVariant { game: self.name, variant: v.to_owned() }),
+            Some(v) => {
+                self.variants
+                    .iter()
+                    .copied()
+                    .find(|known| *known == v)
+                    .ok_or_else(|| GameError::UnknownVariant {
+                        game: self.name,
+                        variant: v.to_owned(),
+                    })
+            }
         }
     }
 

@@ -54,7 +54,11 @@ pub struct KeyboardModel {
 impl KeyboardModel {
     /// `ramp_ticks == 0` means no ramp: full force from the first tick a key is held.
     pub fn new(ramp_ticks: u32) -> Self {
-        Self { ramp_ticks, tick: 0, pressed_at: [None; 4] }
+        Self {
+            ramp_ticks,
+            tick: 0,
+            pressed_at: [None; 4],
+        }
     }
 
     /// Advances one tick with the keys held during it, and returns the control vector.
@@ -218,7 +222,11 @@ mod tests {
         m.control(keys(Keys::LEFT));
         assert_eq!(m.control(keys(Keys::LEFT | Keys::RIGHT)).x, 1.0);
         let mut m = KeyboardModel::new(0);
-        assert_eq!(m.control(keys(Keys::LEFT | Keys::RIGHT)).x, 0.0, "pressed together: no winner");
+        assert_eq!(
+            m.control(keys(Keys::LEFT | Keys::RIGHT)).x,
+            0.0,
+            "pressed together: no winner"
+        );
     }
 
     #[test]

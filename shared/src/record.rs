@@ -67,9 +67,17 @@ impl fmt::Display for RecordError {
             Self::Game(e) => e.fmt(f),
             Self::SeedTooLarge(s) => write!(f, "seed {s} is larger than the largest seed {MAX_SEED}"),
             Self::EmptyRun { index } => write!(f, "input run {index} has n = 0; every run covers at least one tick"),
-            Self::InvalidKeys { index, keys } => write!(f, "input run {index} has key bits {keys}; only bits 0-3 (left, right, up, down) exist"),
-            Self::TooLong { ticks, max } => write!(f, "input log covers {ticks} ticks, more than this game's limit of {max}"),
-            Self::CompletionTooLong { ticks, max } => write!(f, "completion_ticks {ticks} is more than this game's limit of {max}"),
+            Self::InvalidKeys { index, keys } => write!(
+                f,
+                "input run {index} has key bits {keys}; only bits 0-3 (left, right, up, down) exist"
+            ),
+            Self::TooLong { ticks, max } => write!(
+                f,
+                "input log covers {ticks} ticks, more than this game's limit of {max}"
+            ),
+            Self::CompletionTooLong { ticks, max } => {
+                write!(f, "completion_ticks {ticks} is more than this game's limit of {max}")
+            }
         }
     }
 }
@@ -103,10 +111,16 @@ impl TrialRecord {
         }
         let ticks = self.input.ticks();
         if ticks > u64::from(game.max_ticks) {
-            return Err(RecordError::TooLong { ticks, max: game.max_ticks });
+            return Err(RecordError::TooLong {
+                ticks,
+                max: game.max_ticks,
+            });
         }
         if self.completion_ticks > game.max_ticks {
-            return Err(RecordError::CompletionTooLong { ticks: self.completion_ticks, max: game.max_ticks });
+            return Err(RecordError::CompletionTooLong {
+                ticks: self.completion_ticks,
+                max: game.max_ticks,
+            });
         }
         Ok(game)
     }
@@ -197,10 +211,26 @@ mod tests {
         r.seed = MAX_SEED + 1;
         assert_eq!(r.validate().unwrap_err(), RecordError::SeedTooLarge(MAX_SEED + 1));
 
-        assert_eq!(record(vec![InputRun { n: 0, k: Keys(1) }]).validate().unwrap_err(), RecordError::EmptyRun { index: 0 });
-        assert!(matches!(record(vec![InputRun { n: 3, k: Keys(16) }]).validate(), Err(RecordError::InvalidKeys { .. })));
+        assert_eq!(
+            record(vec![InputRun { n: 0, k: Keys(1) }]).validate().unwrap_err(),
+            RecordError::EmptyRun { index: 0 }
+        );
         assert!(matches!(
-            record(vec![InputRun { n: u32::MAX, k: Keys(1) }, InputRun { n: u32::MAX, k: Keys(2) }]).validate(),
+            record(vec![InputRun { n: 3, k: Keys(16) }]).validate(),
+            Err(RecordError::InvalidKeys { .. })
+        ));
+        assert!(matches!(
+            record(vec![
+                InputRun {
+                    n: u32::MAX,
+                    k: Keys(1)
+                },
+                InputRun {
+                    n: u32::MAX,
+                    k: Keys(2)
+                }
+            ])
+            .validate(),
             Err(RecordError::TooLong { .. })
         ));
 
@@ -212,7 +242,13 @@ mod tests {
 
     #[test]
     fn replay_stops_at_the_log_end_when_not_won() {
-        let r = record(vec![InputRun { n: 30, k: Keys(Keys::RIGHT) }, InputRun { n: 20, k: Keys(0) }]);
+        let r = record(vec![
+            InputRun {
+                n: 30,
+                k: Keys(Keys::RIGHT),
+            },
+            InputRun { n: 20, k: Keys(0) },
+        ]);
         let result = replay(&r).unwrap();
         assert_eq!(result.outcome, Outcome::Abandoned);
         assert_eq!(result.ticks, 50);
@@ -221,9 +257,15 @@ mod tests {
 
     #[test]
     fn different_seeds_or_inputs_give_different_hashes() {
-        let a = record(vec![InputRun { n: 30, k: Keys(Keys::RIGHT) }]);
+        let a = record(vec![InputRun {
+            n: 30,
+            k: Keys(Keys::RIGHT),
+        }]);
         let mut b = a.clone();
-        b.input = InputLog::from_runs(vec![InputRun { n: 30, k: Keys(Keys::UP) }]);
+        b.input = InputLog::from_runs(vec![InputRun {
+            n: 30,
+            k: Keys(Keys::UP),
+        }]);
         assert_ne!(replay(&a).unwrap().final_hash, replay(&b).unwrap().final_hash);
     }
 }

@@ -70,9 +70,24 @@ mod tests {
 
     #[test]
     fn streams_of_one_seed_differ_and_repeat() {
-        let a: Vec<u32> = (0..4).map({ let mut r = SimRng::new(7, Stream::Layout); move |_| r.next_u32() }).collect();
-        let b: Vec<u32> = (0..4).map({ let mut r = SimRng::new(7, Stream::Noise); move |_| r.next_u32() }).collect();
-        let a2: Vec<u32> = (0..4).map({ let mut r = SimRng::new(7, Stream::Layout); move |_| r.next_u32() }).collect();
+        let a: Vec<u32> = (0..4)
+            .map({
+                let mut r = SimRng::new(7, Stream::Layout);
+                move |_| r.next_u32()
+            })
+            .collect();
+        let b: Vec<u32> = (0..4)
+            .map({
+                let mut r = SimRng::new(7, Stream::Noise);
+                move |_| r.next_u32()
+            })
+            .collect();
+        let a2: Vec<u32> = (0..4)
+            .map({
+                let mut r = SimRng::new(7, Stream::Layout);
+                move |_| r.next_u32()
+            })
+            .collect();
         assert_ne!(a, b);
         assert_eq!(a, a2);
     }

@@ -2,9 +2,7 @@
 //! tick, the original's materials and (calibrated) damping, the control vector applied to
 //! every robot at its centre, optional Brownian noise, and the scene's win test.
 
-use rapier2d::prelude::{
-    ColliderBuilder, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
-};
+use rapier2d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle};
 
 use crate::dynamics::{rapier_damping, FRICTION, RESTITUTION, ROBOT_DAMPING_BOX2D};
 use crate::game::{GameDefinition, GameError, InputModel, ParameterValue, Scene, Shape, WinTest};
@@ -34,9 +32,17 @@ impl Bounds {
 fn shape_bounds(shape: &Shape, position: Vec2, cos: f32, sin: f32) -> Bounds {
     let rotate = |v: Vec2| Vec2::new(cos * v.x - sin * v.y, sin * v.x + cos * v.y) + position;
     match shape {
-        Shape::Circle { radius } => Bounds { min: position - Vec2::splat(*radius), max: position + Vec2::splat(*radius) },
+        Shape::Circle { radius } => Bounds {
+            min: position - Vec2::splat(*radius),
+            max: position + Vec2::splat(*radius),
+        },
         Shape::Rect { half } => {
-            let corners = [Vec2::new(-half.x, -half.y), Vec2::new(half.x, -half.y), Vec2::new(half.x, half.y), Vec2::new(-half.x, half.y)];
+            let corners = [
+                Vec2::new(-half.x, -half.y),
+                Vec2::new(half.x, -half.y),
+                Vec2::new(half.x, half.y),
+                Vec2::new(-half.x, half.y),
+            ];
             points_bounds(corners.into_iter().map(rotate))
         }
         Shape::Polygon { vertices } => points_bounds(vertices.iter().copied().map(rotate)),
@@ -44,7 +50,10 @@ fn shape_bounds(shape: &Shape, position: Vec2, cos: f32, sin: f32) -> Bounds {
 }
 
 fn points_bounds(points: impl Iterator<Item = Vec2>) -> Bounds {
-    let mut b = Bounds { min: Vec2::splat(f32::INFINITY), max: Vec2::splat(f32::NEG_INFINITY) };
+    let mut b = Bounds {
+        min: Vec2::splat(f32::INFINITY),
+        max: Vec2::splat(f32::NEG_INFINITY),
+    };
     for p in points {
         b.min = b.min.min(p);
         b.max = b.max.max(p);
@@ -56,7 +65,9 @@ fn collider_for(shape: &Shape) -> ColliderBuilder {
     match shape {
         Shape::Circle { radius } => ColliderBuilder::ball(*radius),
         Shape::Rect { half } => ColliderBuilder::cuboid(half.x, half.y),
-        Shape::Polygon { vertices } => ColliderBuilder::convex_hull(vertices).expect("a game's polygon is convex and not degenerate"),
+        Shape::Polygon { vertices } => {
+            ColliderBuilder::convex_hull(vertices).expect("a game's polygon is convex and not degenerate")
+        }
     }
 }
 
@@ -145,7 +156,12 @@ impl Simulation {
     }
 
     /// The simulation of one trial of `game`.
-    pub fn for_trial(game: &GameDefinition, parameter: &ParameterValue, variant: Option<&str>, seed: u64) -> Result<Self, GameError> {
+    pub fn for_trial(
+        game: &GameDefinition,
+        parameter: &ParameterValue,
+        variant: Option<&str>,
+        seed: u64,
+    ) -> Result<Self, GameError> {
         Ok(Self::new(game.scene(parameter, variant, seed)?, seed))
     }
 
@@ -290,7 +306,9 @@ mod tests {
     use crate::input::Keys;
 
     fn right() -> ControlInput {
-        ControlInput { keys: Keys(Keys::RIGHT) }
+        ControlInput {
+            keys: Keys(Keys::RIGHT),
+        }
     }
 
     /// An empty field with one robot (or one workpiece pushed by nothing): a free body.
@@ -308,7 +326,11 @@ mod tests {
 
     /// Terminal speed of a lone robot of radius r under force f, after 3 s of full input.
     fn measured_terminal_speed(r: f32, f: f32) -> (f32, f32) {
-        let robot = Robot { position: Vec2::new(0.0, 0.0), radius: r, max_force: f };
+        let robot = Robot {
+            position: Vec2::new(0.0, 0.0),
+            radius: r,
+            max_force: f,
+        };
         let mut sim = Simulation::new(free_scene(vec![robot], vec![]), 1);
         for _ in 0..180 {
             sim.step(right());
@@ -328,9 +350,15 @@ mod tests {
         }
         for (r, f) in cases {
             let (v, m) = measured_terminal_speed(r, f);
-            assert!((m - std::f32::consts::PI * r * r).abs() / m < 1e-3, "mass of r = {r}: {m}");
+            assert!(
+                (m - std::f32::consts::PI * r * r).abs() / m < 1e-3,
+                "mass of r = {r}: {m}"
+            );
             let expected = box2d_terminal_speed(f, m, ROBOT_DAMPING_BOX2D);
-            assert!((v - expected).abs() / expected < 0.05, "r = {r}, F = {f}: {v} vs {expected}");
+            assert!(
+                (v - expected).abs() / expected < 0.05,
+                "r = {r}, F = {f}: {v} vs {expected}"
+            );
         }
     }
 
@@ -368,9 +396,18 @@ mod tests {
 
     #[test]
     fn bounds_containment() {
-        let outer = Bounds { min: Vec2::new(0.0, 0.0), max: Vec2::new(6.0, 6.0) };
-        assert!(outer.contains(&Bounds { min: Vec2::new(1.0, 1.0), max: Vec2::new(5.0, 5.0) }));
-        assert!(!outer.contains(&Bounds { min: Vec2::new(-0.1, 1.0), max: Vec2::new(5.0, 5.0) }));
+        let outer = Bounds {
+            min: Vec2::new(0.0, 0.0),
+            max: Vec2::new(6.0, 6.0),
+        };
+        assert!(outer.contains(&Bounds {
+            min: Vec2::new(1.0, 1.0),
+            max: Vec2::new(5.0, 5.0)
+        }));
+        assert!(!outer.contains(&Bounds {
+            min: Vec2::new(-0.1, 1.0),
+            max: Vec2::new(5.0, 5.0)
+        }));
     }
 
     #[test]
@@ -390,7 +427,11 @@ mod tests {
         let run = || {
             let mut sim = Simulation::for_trial(game, &ParameterValue::Integer(137), None, 42).unwrap();
             for i in 0..300 {
-                let k = if i % 90 < 45 { Keys::RIGHT } else { Keys::UP | Keys::RIGHT };
+                let k = if i % 90 < 45 {
+                    Keys::RIGHT
+                } else {
+                    Keys::UP | Keys::RIGHT
+                };
                 sim.step(ControlInput { keys: Keys(k) });
             }
             sim.state_hash()

@@ -9,8 +9,7 @@ use swarm_core::hash::format_hash;
 use swarm_core::input::{ControlInput, InputLog};
 use swarm_core::record::{replay, Outcome, TrialRecord};
 use swarm_core::sim::Simulation;
-use swarm_core::Vec2;
-use swarm_tests::maze_driver::MazeDriver;
+use swarm_tests::maze_driver::{swarm_mean, MazeDriver};
 use swarm_tests::ReplayFixture;
 
 /// Plays `ticks` ticks with the scripted driver (so the swarm hits walls and the hexagon).
@@ -20,12 +19,12 @@ fn scripted_record(n: u32, variant: Option<&str>, seed: u64, ticks: u32) -> Tria
     let mut sim = Simulation::for_trial(game, &parameter, variant, seed).unwrap();
     let mut driver = MazeDriver::default();
     let mut input = InputLog::new();
-    let mut buf = Vec::new();
     let mut won = false;
     while sim.tick() < ticks && !won {
-        sim.robot_positions_into(&mut buf);
-        let mean = buf.chunks(2).fold(Vec2::ZERO, |a, p| a + Vec2::new(p[0], p[1])) / sim.robot_count() as f32;
-        let tick_input = ControlInput { keys: driver.keys(sim.workpiece_pose(0).0, mean) };
+        let mean = swarm_mean(&sim);
+        let tick_input = ControlInput {
+            keys: driver.keys(sim.workpiece_pose(0).0, mean),
+        };
         input.push(tick_input);
         won = sim.step(tick_input);
     }
@@ -43,7 +42,10 @@ fn scripted_record(n: u32, variant: Option<&str>, seed: u64, ticks: u32) -> Tria
 fn main() {
     let cases = [
         ("n100-constant-force", scripted_record(100, None, 42, 1800)),
-        ("n500-diameter-force", scripted_record(500, Some(varying_number::DIAMETER_FORCE), 7, 900)),
+        (
+            "n500-diameter-force",
+            scripted_record(500, Some(varying_number::DIAMETER_FORCE), 7, 900),
+        ),
         ("n1-constant-force", scripted_record(1, None, 3, 1200)),
     ];
     let fixtures: Vec<ReplayFixture> = cases

@@ -19,7 +19,12 @@ fn fixture_replays_reproduce_the_native_hashes() {
         let result = replay(&f.record).unwrap_or_else(|e| panic!("{}: {e}", f.name));
         assert_eq!(result.ticks, f.expected_ticks, "{}: ticks", f.name);
         assert_eq!(result.outcome, f.expected_outcome, "{}: outcome", f.name);
-        assert_eq!(format_hash(result.final_hash), f.expected_hash, "{}: final-state hash differs on this target", f.name);
+        assert_eq!(
+            format_hash(result.final_hash),
+            f.expected_hash,
+            "{}: final-state hash differs on this target",
+            f.name
+        );
     }
 }
 

@@ -13,10 +13,22 @@ pub const WALL_HALF: f32 = 0.2;
 pub fn outer_frame() -> Vec<Wall> {
     let h = WALL_HALF;
     vec![
-        Wall { center: Vec2::new(10.0, 20.0 - h), half: Vec2::new(10.0, h) },
-        Wall { center: Vec2::new(10.0, h), half: Vec2::new(10.0, h) },
-        Wall { center: Vec2::new(h, 10.0), half: Vec2::new(h, 10.0) },
-        Wall { center: Vec2::new(20.0 - h, 10.0), half: Vec2::new(h, 10.0) },
+        Wall {
+            center: Vec2::new(10.0, 20.0 - h),
+            half: Vec2::new(10.0, h),
+        },
+        Wall {
+            center: Vec2::new(10.0, h),
+            half: Vec2::new(10.0, h),
+        },
+        Wall {
+            center: Vec2::new(h, 10.0),
+            half: Vec2::new(h, 10.0),
+        },
+        Wall {
+            center: Vec2::new(20.0 - h, 10.0),
+            half: Vec2::new(h, 10.0),
+        },
     ]
 }
 
@@ -24,8 +36,14 @@ pub fn outer_frame() -> Vec<Wall> {
 /// right-hand opening x ∈ [15, 19.6], middle → top through the left-hand x ∈ [0.4, 5].
 pub fn s_maze() -> Vec<Wall> {
     let mut walls = outer_frame();
-    walls.push(Wall { center: Vec2::new(25.0, 6.66), half: Vec2::new(20.0, WALL_HALF) });
-    walls.push(Wall { center: Vec2::new(-5.0, 13.33), half: Vec2::new(20.0, WALL_HALF) });
+    walls.push(Wall {
+        center: Vec2::new(25.0, 6.66),
+        half: Vec2::new(20.0, WALL_HALF),
+    });
+    walls.push(Wall {
+        center: Vec2::new(-5.0, 13.33),
+        half: Vec2::new(20.0, WALL_HALF),
+    });
     walls
 }
 
@@ -42,5 +60,8 @@ pub fn hexagon() -> Workpiece {
 
 /// The goal circle of the maze games: radius 3 at (17, 3.35), in the top corridor.
 pub fn maze_goal() -> Goal {
-    Goal { shape: Shape::Circle { radius: 3.0 }, position: Vec2::new(17.0, 3.35) }
+    Goal {
+        shape: Shape::Circle { radius: 3.0 },
+        position: Vec2::new(17.0, 3.35),
+    }
 }

@@ -67,11 +67,20 @@ fn build(value: &ParameterValue, variant: &str, _layout: &mut SimRng) -> Scene {
     let max_force = robot_force(r, variant);
     Scene {
         walls: maze::s_maze(),
-        robots: start_positions(n).into_iter().map(|position| Robot { position, radius: r, max_force }).collect(),
+        robots: start_positions(n)
+            .into_iter()
+            .map(|position| Robot {
+                position,
+                radius: r,
+                max_force,
+            })
+            .collect(),
         workpieces: vec![maze::hexagon()],
         goals: vec![maze::maze_goal()],
         // The original's 0.2 s ramp.
-        input: InputModel::Keyboard { ramp_ticks: TICK_HZ / 5 },
+        input: InputModel::Keyboard {
+            ramp_ticks: TICK_HZ / 5,
+        },
         noise_max_force: 0.0,
         win: WinTest::ObjectInGoal { object: 0, goal: 0 },
     }

@@ -1,0 +1,213 @@
+//! The two server calls of a trial: `POST /api/trials/start` and `POST /api/trials`.
+//!
+//! The fetch plumbing is thin; parsing answers (and turning failures into a sentence the
+//! player can read) is pure and tested natively.
+
+use serde::{Deserialize, Serialize};
+use swarm_core::game::ParameterValue;
+use swarm_core::record::TrialRecord;
+use wasm_bindgen::{JsCast, JsValue};
+use wasm_bindgen_futures::JsFuture;
+use web_sys::{Request, RequestCredentials, RequestInit, Response};
+
+pub const START_URL: &str = "/api/trials/start";
+pub const SUBMIT_URL: &str = "/api/trials";
+
+/// What the server assigned to a new trial. Unknown fields are ignored so the server may
+/// add some without breaking deployed clients.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct TrialStart {
+    pub trial_id: String,
+    pub game: String,
+    /// Absent or null means the game's default variant.
+    #[serde(default)]
+    pub variant: Option<String>,
+    pub parameter: ParameterValue,
+    pub seed: u64,
+}
+
+#[derive(Serialize)]
+struct StartBody<'a> {
+    game: &'a str,
+}
+
+#[derive(Serialize)]
+struct SubmitBody<'a> {
+    trial_id: &'a str,
+    record: &'a TrialRecord,
+}
+
+/// The server's receipt for a submitted record.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct Submitted {
+    pub id: String,
+    pub status: String,
+}
+
+#[derive(Deserialize)]
+struct ErrorBody {
+    error: String,
+}
+
+/// The sentence to show for a failed request: the server's `{"error": …}` text when there is
+/// one, else the status with the start of the body (an HTML error page is not shown).
+pub fn error_text(status: u16, body: &str) -> String {
+    if let Ok(ErrorBody { error }) = serde_json::from_str(body) {
+        return error;
+    }
+    let body = body.trim();
+    if body.is_empty() || body.starts_with('<') {
+        format!("the server answered HTTP {status}")
+    } else {
+        let short: String = body.chars().take(200).collect();
+        format!("the server answered HTTP {status}: {short}")
+    }
+}
+
+fn parse_success<T: for<'de> Deserialize<'de>>(status: u16, body: &str) -> Result<T, String> {
+    if !(200..300).contains(&status) {
+        return Err(error_text(status, body));
+    }
+    serde_json::from_str(body).map_err(|e| format!("the server's answer was not understood ({e})"))
+}
+
+pub fn parse_start(status: u16, body: &str) -> Result<TrialStart, String> {
+    parse_success(status, body)
+}
+
+pub fn parse_submitted(status: u16, body: &str) -> Result<Submitted, String> {
+    parse_success(status, body)
+}
+
+pub fn start_body(game: &str) -> String {
+    serde_json::to_string(&StartBody { game }).expect("a struct of strings serialises")
+}
+
+pub fn submit_body(trial_id: &str, record: &TrialRecord) -> String {
+    serde_json::to_string(&SubmitBody { trial_id, record }).expect("a trial record serialises")
+}
+
+/// Readable text of a JS exception or rejection value.
+pub fn js_error_text(e: &JsValue) -> String {
+    if let Some(err) = e.dyn_ref::<js_sys::Error>() {
+        String::from(err.message())
+    } else if let Some(s) = e.as_string() {
+        s
+    } else {
+        format!("{e:?}")
+    }
+}
+
+/// POSTs a JSON body to a same-origin URL; returns the status and the body text. `Err` only
+/// when there is no answer at all (offline, server down, blocked).
+async fn post_json(url: &str, body: &str) -> Result<(u16, String), String> {
+    let window = web_sys::window().ok_or("there is no browser window")?;
+    let init = RequestInit::new();
+    init.set_method("POST");
+    // The trial is bound to the session cookie; same-origin is fetch's default, made explicit.
+    init.set_credentials(RequestCredentials::SameOrigin);
+    init.set_body(&JsValue::from_str(body));
+    let request = Request::new_with_str_and_init(url, &init).map_err(|e| js_error_text(&e))?;
+    let headers = request.headers();
+    headers
+        .set("Content-Type", "application/json")
+        .map_err(|e| js_error_text(&e))?;
+    headers
+        .set("Accept", "application/json")
+        .map_err(|e| js_error_text(&e))?;
+
+    let unreachable = |e: JsValue| format!("could not reach the server ({})", js_error_text(&e));
+    let response: Response = JsFuture::from(window.fetch_with_request(&request))
+        .await
+        .map_err(unreachable)?
+        .dyn_into()
+        .map_err(|_| "fetch did not return a Response".to_owned())?;
+    let text_promise = response.text().map_err(|e| js_error_text(&e))?;
+    let text = JsFuture::from(text_promise)
+        .await
+        .map_err(unreachable)?
+        .as_string()
+        .unwrap_or_default();
+    Ok((response.status(), text))
+}
+
+/// Asks the server for a new trial of `game`.
+pub async fn start_trial(game: &str) -> Result<TrialStart, String> {
+    let (status, body) = post_json(START_URL, &start_body(game)).await?;
+    parse_start(status, &body)
+}
+
+/// Submits the record of a finished trial.
+pub async fn submit_trial(trial_id: &str, record: &TrialRecord) -> Result<Submitted, String> {
+    let (status, body) = post_json(SUBMIT_URL, &submit_body(trial_id, record)).await?;
+    parse_submitted(status, &body)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use swarm_core::input::{InputLog, InputRun, Keys};
+    use swarm_core::record::Outcome;
+
+    #[test]
+    fn parses_the_start_answer() {
+        let body = r#"{"trial_id":"0b9c5f3e-6d0e-4c3a-9a53-0c6c6c1d2e3f","game":"varying-number","variant":"constant-total-force","parameter":137,"seed":9007199254740991}"#;
+        let start = parse_start(201, body).unwrap();
+        assert_eq!(start.game, "varying-number");
+        assert_eq!(start.variant.as_deref(), Some("constant-total-force"));
+        assert_eq!(start.parameter, ParameterValue::Integer(137));
+        assert_eq!(start.seed, (1u64 << 53) - 1);
+    }
+
+    #[test]
+    fn start_answer_may_omit_the_variant_and_carry_extra_fields() {
+        let body = r#"{"trial_id":"x","game":"varying-number","parameter":3,"seed":1,"issued_at":"now"}"#;
+        assert_eq!(parse_start(201, body).unwrap().variant, None);
+    }
+
+    #[test]
+    fn errors_show_the_servers_message() {
+        assert_eq!(
+            parse_start(400, r#"{"error":"unknown game \"chess\""}"#).unwrap_err(),
+            r#"unknown game "chess""#
+        );
+        assert_eq!(
+            error_text(502, "<html>Bad gateway</html>"),
+            "the server answered HTTP 502"
+        );
+        assert_eq!(error_text(500, "oops"), "the server answered HTTP 500: oops");
+        assert_eq!(error_text(503, ""), "the server answered HTTP 503");
+        assert!(parse_start(201, "{}")
+            .unwrap_err()
+            .starts_with("the server's answer was not understood"));
+    }
+
+    #[test]
+    fn request_bodies_have_the_documented_shape() {
+        assert_eq!(start_body("varying-number"), r#"{"game":"varying-number"}"#);
+        let record = TrialRecord {
+            game: "varying-number".into(),
+            variant: Some("constant-total-force".into()),
+            parameter: ParameterValue::Integer(137),
+            seed: 5,
+            input: InputLog::from_runs(vec![InputRun {
+                n: 3,
+                k: Keys(Keys::UP),
+            }]),
+            outcome: Outcome::Won,
+            completion_ticks: 3,
+        };
+        assert_eq!(
+            submit_body("t-1", &record),
+            r#"{"trial_id":"t-1","record":{"game":"varying-number","variant":"constant-total-force","parameter":137,"seed":5,"input":[{"n":3,"k":4}],"outcome":"won","completion_ticks":3}}"#
+        );
+        let receipt = parse_submitted(201, r#"{"id":"abc","status":"unverified"}"#).unwrap();
+        assert_eq!(
+            receipt,
+            Submitted {
+                id: "abc".into(),
+                status: "unverified".into()
+            }
+        );
+    }
+}

@@ -1,0 +1,148 @@
+//! Every string the player reads, as pure functions so they are tested natively and the
+//! canvas code only places them.
+
+use swarm_core::time::ticks_to_seconds;
+
+/// "137 robots", "1 robot".
+pub fn robots_label(n: usize) -> String {
+    if n == 1 {
+        "1 robot".to_owned()
+    } else {
+        format!("{n} robots")
+    }
+}
+
+/// The big instructions drawn over the scene before the first input, one entry per line.
+pub fn overview_lines(n: usize) -> [String; 3] {
+    let what = if n == 1 {
+        "to move the robot.".to_owned()
+    } else {
+        format!("to move all {n} robots at once.")
+    };
+    [
+        "Use the arrow keys (or WASD)".to_owned(),
+        what,
+        "Press an arrow key to start".to_owned(),
+    ]
+}
+
+/// The overview in one sentence, for #game-status.
+pub fn overview_status(n: usize) -> String {
+    let [a, b, c] = overview_lines(n);
+    format!("{a} {b} {c}.")
+}
+
+/// Simulated seconds with one decimal: "12.3".
+pub fn seconds(ticks: u32) -> String {
+    format!("{:.1}", ticks_to_seconds(ticks))
+}
+
+/// The timer in the canvas corner and in #game-status: "Time: 12.3 s".
+pub fn timer(ticks: u32) -> String {
+    format!("Time: {} s", seconds(ticks))
+}
+
+/// Headline of the win overlay.
+pub fn won_headline(ticks: u32) -> String {
+    format!("You finished in {} seconds!", seconds(ticks))
+}
+
+/// Headline when the game's length limit ended the trial.
+pub fn abandoned_headline(max_ticks: u32) -> String {
+    let secs = ticks_to_seconds(max_ticks);
+    let minutes = secs / 60.0;
+    if secs >= 60.0 && minutes.fract() == 0.0 {
+        format!("Time is up: the limit is {minutes} minutes.")
+    } else {
+        format!("Time is up: the limit is {secs} seconds.")
+    }
+}
+
+pub const SAVING: &str = "Saving…";
+pub const SAVED: &str = "Saved.";
+pub const PLAY_AGAIN: &str = "Press Enter or click the game to play again.";
+
+/// The save failure as shown to the player; `message` is the server's own error text.
+pub fn save_failed(message: &str) -> String {
+    let message = message.trim_end();
+    let stop = if message.ends_with(['.', '!', '?']) { "" } else { "." };
+    format!("Could not save: {message}{stop}")
+}
+
+/// Greedy word wrap of `text` into lines no wider than `max` as measured by `width`
+/// (the canvas's `measureText`). A single word wider than `max` gets a line of its own.
+pub fn wrap(text: &str, max: f64, mut width: impl FnMut(&str) -> f64) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        if line.is_empty() {
+            line.push_str(word);
+            continue;
+        }
+        let candidate = format!("{line} {word}");
+        if width(&candidate) <= max {
+            line = candidate;
+        } else {
+            lines.push(std::mem::replace(&mut line, word.to_owned()));
+        }
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn overview_names_the_swarm_size_and_the_keys() {
+        let lines = overview_lines(137);
+        assert_eq!(lines[0], "Use the arrow keys (or WASD)");
+        assert_eq!(lines[1], "to move all 137 robots at once.");
+        assert_eq!(lines[2], "Press an arrow key to start");
+        assert_eq!(
+            overview_status(137),
+            "Use the arrow keys (or WASD) to move all 137 robots at once. Press an arrow key to start."
+        );
+    }
+
+    #[test]
+    fn one_robot_is_singular() {
+        assert_eq!(robots_label(1), "1 robot");
+        assert_eq!(robots_label(500), "500 robots");
+        assert_eq!(overview_lines(1)[1], "to move the robot.");
+    }
+
+    #[test]
+    fn timer_shows_simulated_tenths() {
+        assert_eq!(timer(0), "Time: 0.0 s");
+        assert_eq!(timer(738), "Time: 12.3 s");
+        assert_eq!(timer(59), "Time: 1.0 s");
+        assert_eq!(won_headline(2541), "You finished in 42.4 seconds!");
+    }
+
+    #[test]
+    fn abandoned_names_the_limit() {
+        assert_eq!(abandoned_headline(15 * 60 * 60), "Time is up: the limit is 15 minutes.");
+        assert_eq!(abandoned_headline(30 * 60), "Time is up: the limit is 30 seconds.");
+    }
+
+    #[test]
+    fn save_failure_is_a_sentence() {
+        assert_eq!(
+            save_failed("trial already submitted"),
+            "Could not save: trial already submitted."
+        );
+        assert_eq!(save_failed("Bad record."), "Could not save: Bad record.");
+    }
+
+    #[test]
+    fn wrap_breaks_between_words() {
+        let w = |s: &str| s.chars().count() as f64;
+        assert_eq!(wrap("aa bb cc dd", 5.0, w), ["aa bb", "cc dd"]);
+        assert_eq!(wrap("averylongword x", 5.0, w), ["averylongword", "x"]);
+        assert!(wrap("   ", 5.0, w).is_empty());
+    }
+}

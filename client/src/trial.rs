@@ -1,0 +1,369 @@
+//! The state machine of one trial, free of the browser so it is tested natively:
+//! overview (nothing simulated) → running (one logged input per tick) → finished (won, or
+//! abandoned at the game's length limit) → saved or failed to save.
+
+use serde_json::{json, Value};
+use swarm_core::game::GameDefinition;
+use swarm_core::games;
+use swarm_core::input::{ControlInput, InputLog, Keys};
+use swarm_core::record::{Outcome, TrialRecord};
+use swarm_core::sim::Simulation;
+
+use crate::api::TrialStart;
+use crate::clock::FixedStep;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// The scene and the instructions are shown; the simulation does not step.
+    Overview,
+    Running,
+    Finished(Outcome),
+}
+
+/// Where the record of a finished trial is.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Save {
+    NotYet,
+    Saving,
+    /// Saved under this id.
+    Saved(String),
+    /// The reason, readable.
+    Failed(String),
+}
+
+pub struct Trial {
+    start: TrialStart,
+    /// The resolved variant (the server's, or the game's default if it sent none).
+    variant: &'static str,
+    sim: Simulation,
+    log: InputLog,
+    phase: Phase,
+    clock: FixedStep,
+    max_ticks: u32,
+    save: Save,
+}
+
+impl Trial {
+    /// The trial the server started: looks the game up and builds its simulation.
+    pub fn new(start: TrialStart) -> Result<Self, String> {
+        let game =
+            games::find(&start.game).ok_or_else(|| format!("this page does not know the game {:?}", start.game))?;
+        let variant = game.variant(start.variant.as_deref()).map_err(|e| e.to_string())?;
+        let sim =
+            Simulation::for_trial(game, &start.parameter, Some(variant), start.seed).map_err(|e| e.to_string())?;
+        Ok(Self::from_parts(start, game, variant, sim))
+    }
+
+    fn from_parts(start: TrialStart, game: &GameDefinition, variant: &'static str, sim: Simulation) -> Self {
+        Self {
+            start,
+            variant,
+            sim,
+            log: InputLog::new(),
+            phase: Phase::Overview,
+            clock: FixedStep::new(),
+            max_ticks: game.max_ticks,
+            save: Save::NotYet,
+        }
+    }
+
+    pub fn sim(&self) -> &Simulation {
+        &self.sim
+    }
+
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    pub fn save(&self) -> &Save {
+        &self.save
+    }
+
+    pub fn max_ticks(&self) -> u32 {
+        self.max_ticks
+    }
+
+    pub fn trial_id(&self) -> &str {
+        &self.start.trial_id
+    }
+
+    /// The first direction key: leaves the overview and starts the clock. Returns whether
+    /// this call started the trial.
+    pub fn begin(&mut self) -> bool {
+        if self.phase != Phase::Overview {
+            return false;
+        }
+        self.phase = Phase::Running;
+        // A fresh clock: its first frame runs one tick, then frames pay for ticks.
+        self.clock = FixedStep::new();
+        true
+    }
+
+    /// One animation frame at `now_ms`: runs the ticks the clock grants, each with one
+    /// `keys()` sample. Returns the ticks run (0 outside the running phase).
+    pub fn frame(&mut self, now_ms: f64, keys: impl FnMut() -> Keys) -> u32 {
+        if self.phase != Phase::Running {
+            return 0;
+        }
+        let n = self.clock.advance(now_ms);
+        self.run_ticks(n, keys)
+    }
+
+    /// Runs up to `n` ticks, stopping early at the end of the trial. Returns the ticks run.
+    pub fn run_ticks(&mut self, n: u32, mut keys: impl FnMut() -> Keys) -> u32 {
+        let mut ran = 0;
+        while ran < n && self.phase == Phase::Running {
+            let input = ControlInput { keys: keys() };
+            // Logged before stepping: the log is exactly the inputs the simulation consumed,
+            // which is what the server replays.
+            self.log.push(input);
+            let won = self.sim.step(input);
+            ran += 1;
+            if won {
+                self.phase = Phase::Finished(Outcome::Won);
+            } else if self.log.ticks() >= u64::from(self.max_ticks) {
+                self.phase = Phase::Finished(Outcome::Abandoned);
+            }
+        }
+        ran
+    }
+
+    /// The record of the trial, once it is finished.
+    pub fn record(&self) -> Option<TrialRecord> {
+        let Phase::Finished(outcome) = self.phase else {
+            return None;
+        };
+        Some(TrialRecord {
+            game: self.start.game.clone(),
+            variant: Some(self.variant.to_owned()),
+            parameter: self.start.parameter.clone(),
+            seed: self.start.seed,
+            input: self.log.clone(),
+            outcome,
+            completion_ticks: self.sim.tick(),
+        })
+    }
+
+    /// Marks the record as being sent and returns it; `None` if the trial is not finished
+    /// or a save has already been started (so it is sent once).
+    pub fn start_saving(&mut self) -> Option<TrialRecord> {
+        if self.save != Save::NotYet {
+            return None;
+        }
+        let record = self.record()?;
+        self.save = Save::Saving;
+        Some(record)
+    }
+
+    /// The answer to the submission: the saved id, or the reason it failed.
+    pub fn save_done(&mut self, result: Result<String, String>) {
+        self.save = match result {
+            Ok(id) => Save::Saved(id),
+            Err(message) => Save::Failed(message),
+        };
+    }
+
+    /// The phase as the test hook names it.
+    pub fn phase_name(&self) -> &'static str {
+        match (&self.phase, &self.save) {
+            (Phase::Overview, _) => "overview",
+            (Phase::Running, _) => "running",
+            (Phase::Finished(_), Save::Saved(_)) => "saved",
+            (Phase::Finished(_), Save::Failed(_)) => "error",
+            (Phase::Finished(outcome), _) => outcome.as_str(),
+        }
+    }
+
+    /// Mean robot centre in world units.
+    pub fn swarm_mean(&self) -> Option<(f32, f32)> {
+        let n = self.sim.robot_count();
+        if n == 0 {
+            return None;
+        }
+        let sum = (0..n)
+            .map(|i| self.sim.robot_position(i))
+            .fold((0.0f64, 0.0f64), |(x, y), p| (x + f64::from(p.x), y + f64::from(p.y)));
+        Some(((sum.0 / n as f64) as f32, (sum.1 / n as f64) as f32))
+    }
+
+    /// Everything an automated test needs to steer and check, in world units (+y down).
+    pub fn state_json(&self) -> Value {
+        let object = (!self.sim.scene().workpieces.is_empty()).then(|| {
+            let (p, angle) = self.sim.workpiece_pose(0);
+            json!([p.x, p.y, angle])
+        });
+        let goal = self
+            .sim
+            .scene()
+            .goals
+            .first()
+            .map(|g| json!([g.position.x, g.position.y]));
+        let (saved_id, error) = match &self.save {
+            Save::Saved(id) => (Some(id.as_str()), None),
+            Save::Failed(message) => (None, Some(message.as_str())),
+            _ => (None, None),
+        };
+        let outcome = match self.phase {
+            Phase::Finished(o) => Some(o.as_str()),
+            _ => None,
+        };
+        json!({
+            "phase": self.phase_name(),
+            "tick": self.sim.tick(),
+            "robots": self.sim.robot_count(),
+            "swarm_mean": self.swarm_mean().map(|(x, y)| json!([x, y])),
+            "object": object,
+            "goal": goal,
+            "trial_id": self.start.trial_id,
+            "saved_id": saved_id,
+            "outcome": outcome,
+            "error": error,
+            "game": self.start.game,
+            "variant": self.variant,
+            "parameter": self.start.parameter,
+            "seed": self.start.seed,
+            "max_ticks": self.max_ticks,
+        })
+    }
+
+    #[cfg(test)]
+    fn set_max_ticks(&mut self, max: u32) {
+        self.max_ticks = max;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::clock::TICK_MS;
+    use swarm_core::game::ParameterValue;
+    use swarm_core::games::varying_number;
+    use swarm_core::record::replay;
+
+    fn start(n: u32) -> TrialStart {
+        TrialStart {
+            trial_id: "trial-1".into(),
+            game: "varying-number".into(),
+            variant: Some("constant-total-force".into()),
+            parameter: ParameterValue::Integer(n),
+            seed: 123_456_789,
+        }
+    }
+
+    fn right() -> Keys {
+        Keys(Keys::RIGHT)
+    }
+
+    #[test]
+    fn the_overview_does_not_simulate() {
+        let mut t = Trial::new(start(20)).unwrap();
+        for i in 0..100 {
+            assert_eq!(t.frame(i as f64 * TICK_MS, right), 0);
+        }
+        assert_eq!(t.sim().tick(), 0);
+        assert_eq!(t.phase_name(), "overview");
+        assert!(t.record().is_none());
+    }
+
+    #[test]
+    fn the_first_key_starts_and_frames_run_logged_ticks() {
+        let mut t = Trial::new(start(20)).unwrap();
+        assert!(t.begin());
+        assert!(!t.begin(), "only once");
+        assert_eq!(t.frame(5000.0, right), 1, "first frame after the key runs a tick");
+        assert_eq!(t.frame(5000.0 + 3.0 * TICK_MS, right), 3);
+        assert_eq!(t.sim().tick(), 4);
+        assert_eq!(t.phase_name(), "running");
+        let s = t.state_json();
+        assert_eq!(s["tick"], 4);
+        assert_eq!(s["robots"], 20);
+        assert_eq!(s["trial_id"], "trial-1");
+        assert!(s["saved_id"].is_null());
+        assert!(s["swarm_mean"][0].as_f64().unwrap() > 0.0);
+        let goal = &s["goal"];
+        assert!((goal[0].as_f64().unwrap() - 17.0).abs() < 1e-6);
+        assert!((s["object"][0].as_f64().unwrap() - 10.0).abs() < 0.1);
+    }
+
+    #[test]
+    fn the_length_limit_abandons_and_the_record_replays_to_the_same_state() {
+        let mut t = Trial::new(start(50)).unwrap();
+        t.set_max_ticks(90);
+        t.begin();
+        let mut i = 0u32;
+        let mut keys = || {
+            i += 1;
+            Keys(if i < 40 { Keys::RIGHT } else { Keys::UP | Keys::RIGHT })
+        };
+        t.frame(0.0, &mut keys);
+        let mut now = 0.0;
+        while t.phase() == Phase::Running {
+            now += 4.0 * TICK_MS;
+            t.frame(now, &mut keys);
+        }
+        assert_eq!(t.phase(), Phase::Finished(Outcome::Abandoned));
+        assert_eq!(t.phase_name(), "abandoned");
+        assert_eq!(t.sim().tick(), 90, "stops exactly at the limit");
+        let record = t.record().unwrap();
+        assert_eq!(record.completion_ticks, 90);
+        assert_eq!(record.input.ticks(), 90);
+        assert_eq!(record.variant.as_deref(), Some("constant-total-force"));
+        let replayed = replay(&record).unwrap();
+        assert_eq!(replayed.outcome, Outcome::Abandoned);
+        assert_eq!(replayed.ticks, 90);
+        assert_eq!(
+            replayed.final_hash,
+            t.sim().state_hash(),
+            "the log is exactly what was simulated"
+        );
+    }
+
+    #[test]
+    fn a_win_stops_the_trial_and_is_saved_once() {
+        // The varying-number scene with the hexagon already in the goal: won on tick 1.
+        let game = &varying_number::GAME;
+        let mut scene = game.scene(&ParameterValue::Integer(5), None, 1).unwrap();
+        scene.workpieces[0].position = scene.goals[0].position;
+        let sim = Simulation::new(scene, 1);
+        let mut t = Trial::from_parts(start(5), game, game.default_variant(), sim);
+        t.begin();
+        assert_eq!(t.run_ticks(10, right), 1, "no ticks after the win");
+        assert_eq!(t.phase_name(), "won");
+        assert_eq!(t.frame(1e6, right), 0);
+
+        let record = t.start_saving().unwrap();
+        assert_eq!(record.outcome, Outcome::Won);
+        assert_eq!(record.completion_ticks, 1);
+        assert!(t.start_saving().is_none(), "sent once");
+        assert_eq!(t.phase_name(), "won", "still won while saving");
+        t.save_done(Ok("rec-9".into()));
+        assert_eq!(t.phase_name(), "saved");
+        assert_eq!(t.state_json()["saved_id"], "rec-9");
+        assert_eq!(t.state_json()["outcome"], "won");
+    }
+
+    #[test]
+    fn a_failed_save_is_the_error_phase_with_the_message() {
+        let mut t = Trial::new(start(3)).unwrap();
+        t.set_max_ticks(2);
+        t.begin();
+        t.run_ticks(5, Keys::none);
+        assert!(t.start_saving().is_some());
+        t.save_done(Err("trial already submitted".into()));
+        assert_eq!(t.phase_name(), "error");
+        assert_eq!(t.state_json()["error"], "trial already submitted");
+    }
+
+    #[test]
+    fn unknown_games_and_variants_are_refused() {
+        let mut s = start(3);
+        s.game = "chess".into();
+        assert!(Trial::new(s).err().unwrap().contains("chess"));
+        let mut s = start(3);
+        s.variant = Some("turbo".into());
+        assert!(Trial::new(s).err().unwrap().contains("turbo"));
+        let mut s = start(3);
+        s.variant = None;
+        assert_eq!(Trial::new(s).unwrap().state_json()["variant"], "constant-total-force");
+    }
+}

@@ -1,0 +1,56 @@
+//! The router: which paths exist and which layers wrap them.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use axum::extract::DefaultBodyLimit;
+use axum::middleware;
+use axum::Router;
+use sqlx::SqlitePool;
+use tower_http::services::ServeDir;
+use tower_http::trace::TraceLayer;
+
+use crate::config::ServeConfig;
+use crate::error::{self, BODY_LIMIT};
+use crate::participant;
+use crate::routes;
+
+#[derive(Clone)]
+pub struct AppState {
+    pub pool: SqlitePool,
+    /// Contact for questions about the study, shown on the consent page.
+    pub contact: Option<Arc<str>>,
+}
+
+impl AppState {
+    pub fn new(pool: SqlitePool, config: &ServeConfig) -> Self {
+        Self {
+            pool,
+            contact: config.contact.as_deref().map(Arc::from),
+        }
+    }
+}
+
+pub fn router(state: AppState, static_dir: &Path) -> Router {
+    let api = routes::api::router()
+        .fallback(error::api_not_found)
+        .method_not_allowed_fallback(error::api_method_not_allowed);
+
+    // Pages and API get a participant; health checks and static files do not, so probes and
+    // asset fetches never create participants.
+    let with_participant = routes::pages::router()
+        .nest("/api", api)
+        .fallback(error::page_not_found)
+        .layer(middleware::from_fn_with_state(
+            state.clone(),
+            participant::ensure_participant,
+        ));
+
+    Router::new()
+        .merge(with_participant)
+        .route("/healthz", axum::routing::get(routes::health::healthz))
+        .nest_service("/static", ServeDir::new(static_dir))
+        .layer(DefaultBodyLimit::max(BODY_LIMIT))
+        .layer(TraceLayer::new_for_http())
+        .with_state(state)
+}

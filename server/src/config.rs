@@ -1,0 +1,25 @@
+//! Settings of `swarmcontrol serve`, each a flag with an environment variable behind it.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+#[derive(Args, Debug, Clone)]
+pub struct ServeConfig {
+    /// Address to listen on; port 0 picks a free port (the real one is printed).
+    #[arg(long, env = "SWARMCONTROL_ADDR", default_value = "127.0.0.1:8080")]
+    pub addr: String,
+
+    /// SQLite database URL; the file and its directory are created if missing.
+    #[arg(long, env = "DATABASE_URL", default_value = "sqlite://data/swarmcontrol.db")]
+    pub database_url: String,
+
+    /// Directory served under /static/ (css/, js/, the wasm client).
+    #[arg(long, env = "SWARMCONTROL_STATIC_DIR", default_value = "static")]
+    pub static_dir: PathBuf,
+
+    /// Whom participants may contact about the study (shown on the consent page), e.g. an
+    /// e-mail address. Without it the page names "the research team running this site".
+    #[arg(long, env = "SWARMCONTROL_CONTACT")]
+    pub contact: Option<String>,
+}

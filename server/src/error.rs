@@ -1,0 +1,155 @@
+//! Errors of the JSON API and of the HTML pages, and the JSON body extractor.
+//!
+//! axum's own rejections answer in plain text; an API client should get the same
+//! `{"error": "..."}` shape for every failure, so they are all mapped to [`ApiError`].
+
+use axum::extract::rejection::JsonRejection;
+use axum::extract::{FromRequest, Request};
+use axum::http::StatusCode;
+use axum::response::{IntoResponse, Response};
+use axum::Json;
+use serde::de::DeserializeOwned;
+
+use crate::html;
+
+/// Largest accepted request body. A 15-minute trial's input log is at most a few hundred
+/// KiB even with a key change on every tick.
+pub const BODY_LIMIT: usize = 2 * 1024 * 1024;
+
+/// A failed API request: a status and a message saying what is wrong.
+#[derive(Debug)]
+pub struct ApiError {
+    pub status: StatusCode,
+    pub message: String,
+}
+
+impl ApiError {
+    pub fn new(status: StatusCode, message: impl Into<String>) -> Self {
+        Self {
+            status,
+            message: message.into(),
+        }
+    }
+
+    pub fn bad_request(message: impl Into<String>) -> Self {
+        Self::new(StatusCode::BAD_REQUEST, message)
+    }
+
+    pub fn not_found(message: impl Into<String>) -> Self {
+        Self::new(StatusCode::NOT_FOUND, message)
+    }
+
+    pub fn conflict(message: impl Into<String>) -> Self {
+        Self::new(StatusCode::CONFLICT, message)
+    }
+
+    pub fn unprocessable(message: impl Into<String>) -> Self {
+        Self::new(StatusCode::UNPROCESSABLE_ENTITY, message)
+    }
+
+    /// A server-side failure. The cause is logged, not shown: it may name files or SQL.
+    pub fn internal(cause: impl std::fmt::Display) -> Self {
+        tracing::error!("internal error: {cause}");
+        Self::new(StatusCode::INTERNAL_SERVER_ERROR, "internal server error")
+    }
+}
+
+impl From<sqlx::Error> for ApiError {
+    fn from(e: sqlx::Error) -> Self {
+        Self::internal(e)
+    }
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        (self.status, Json(serde_json::json!({ "error": self.message }))).into_response()
+    }
+}
+
+impl From<JsonRejection> for ApiError {
+    fn from(rejection: JsonRejection) -> Self {
+        let status = rejection.status();
+        let message = match &rejection {
+            JsonRejection::MissingJsonContentType(_) => {
+                "expected a request with Content-Type: application/json".to_owned()
+            }
+            _ if status == StatusCode::PAYLOAD_TOO_LARGE => {
+                format!("request body is larger than the limit of {} bytes", BODY_LIMIT)
+            }
+            _ => rejection.body_text(),
+        };
+        Self::new(status, message)
+    }
+}
+
+/// `Json<T>` whose rejections are [`ApiError`]s.
+pub struct ApiJson<T>(pub T);
+
+impl<T, S> FromRequest<S> for ApiJson<T>
+where
+    T: DeserializeOwned,
+    S: Send + Sync,
+{
+    type Rejection = ApiError;
+
+    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
+        let Json(value) = Json::<T>::from_request(req, state).await?;
+        Ok(Self(value))
+    }
+}
+
+/// Answer for API paths and methods that do not exist.
+pub async fn api_not_found() -> ApiError {
+    ApiError::not_found("no such API endpoint")
+}
+
+pub async fn api_method_not_allowed() -> ApiError {
+    ApiError::new(
+        StatusCode::METHOD_NOT_ALLOWED,
+        "method not allowed on this API endpoint",
+    )
+}
+
+/// A failed page request, rendered as an HTML page.
+#[derive(Debug)]
+pub enum PageError {
+    NotFound,
+    Internal,
+}
+
+impl PageError {
+    pub fn internal(cause: impl std::fmt::Display) -> Self {
+        tracing::error!("internal error: {cause}");
+        Self::Internal
+    }
+}
+
+impl From<sqlx::Error> for PageError {
+    fn from(e: sqlx::Error) -> Self {
+        Self::internal(e)
+    }
+}
+
+impl IntoResponse for PageError {
+    fn into_response(self) -> Response {
+        let (status, title, text) = match self {
+            Self::NotFound => (StatusCode::NOT_FOUND, "Not found", "There is no page at this address."),
+            Self::Internal => (
+                StatusCode::INTERNAL_SERVER_ERROR,
+                "Server error",
+                "Something went wrong on our side. Please try again later.",
+            ),
+        };
+        let body = format!(
+            "<h1>{}</h1>\n<p>{}</p>\n<p><a href=\"/\">Back to the games</a></p>",
+            html::escape(title),
+            html::escape(text)
+        );
+        (status, html::page(title, &body)).into_response()
+    }
+}
+
+/// Answer for page paths that do not exist.
+pub async fn page_not_found() -> PageError {
+    PageError::NotFound
+}

@@ -1,0 +1,170 @@
+//! The anonymous participant: a random UUID in the `participant` cookie, with a row in
+//! `participants`. The middleware gives every page and API request one (issuing a new cookie
+//! when it is missing or malformed), so handlers only ever see a participant that exists in
+//! the database. The id comes from the cookie alone, never from a request body.
+
+use axum::extract::{FromRequestParts, Request, State};
+use axum::http::header::{COOKIE, SET_COOKIE};
+use axum::http::request::Parts;
+use axum::http::{HeaderMap, HeaderValue};
+use axum::middleware::Next;
+use axum::response::{IntoResponse, Response};
+use sqlx::SqlitePool;
+use uuid::Uuid;
+
+use crate::app::AppState;
+use crate::error::{ApiError, PageError};
+use crate::timestamp;
+
+pub const PARTICIPANT_COOKIE: &str = "participant";
+pub const CONSENT_COOKIE: &str = "consent";
+/// Version of the consent text a `consent` cookie refers to; a new text means a new version,
+/// and old cookies then no longer count.
+pub const CONSENT_VERSION: &str = "v1";
+
+/// About 20 years: the id should outlive any study, so a returning player is recognised.
+const COOKIE_MAX_AGE_SECONDS: u64 = 20 * 365 * 24 * 60 * 60;
+
+/// The participant of the current request.
+#[derive(Clone, Debug)]
+pub struct Participant {
+    pub id: Uuid,
+    /// Accepted the consent form (recorded in the database or in the `consent` cookie).
+    pub consented: bool,
+}
+
+/// A `Set-Cookie` value with the attributes all our cookies share. HttpOnly: scripts never
+/// need them; SameSite=Lax: other sites cannot post trials or consent in a player's name.
+pub fn cookie_header(name: &str, value: &str) -> HeaderValue {
+    HeaderValue::try_from(format!(
+        "{name}={value}; Path=/; Max-Age={COOKIE_MAX_AGE_SECONDS}; HttpOnly; SameSite=Lax"
+    ))
+    .expect("cookie names and values are ASCII tokens")
+}
+
+/// The value of cookie `name` in the request's `Cookie` headers, if any.
+pub fn cookie<'h>(headers: &'h HeaderMap, name: &str) -> Option<&'h str> {
+    headers
+        .get_all(COOKIE)
+        .iter()
+        .filter_map(|v| v.to_str().ok())
+        .flat_map(|v| v.split(';'))
+        .filter_map(|pair| pair.trim().split_once('='))
+        .find(|(n, _)| *n == name)
+        .map(|(_, v)| v.trim())
+}
+
+/// Only the canonical lower-case hyphenated form counts, the one we issue, so one person
+/// cannot appear under several spellings of one id.
+fn parse_id(value: &str) -> Option<Uuid> {
+    Uuid::try_parse(value)
+        .ok()
+        .filter(|id| id.hyphenated().to_string() == value)
+}
+
+/// Middleware: attaches a [`Participant`] to the request, creating one if needed.
+pub async fn ensure_participant(State(state): State<AppState>, mut req: Request, next: Next) -> Response {
+    let is_api = req.uri().path().starts_with("/api/");
+    let from_cookie = cookie(req.headers(), PARTICIPANT_COOKIE).and_then(parse_id);
+    let consent_cookie = cookie(req.headers(), CONSENT_COOKIE) == Some(CONSENT_VERSION);
+    let result = load_or_create(&state.pool, from_cookie).await;
+    let (mut participant, is_new) = match result {
+        Ok(found) => found,
+        Err(e) if is_api => return ApiError::from(e).into_response(),
+        Err(e) => return PageError::from(e).into_response(),
+    };
+    participant.consented |= consent_cookie;
+    let id = participant.id;
+    req.extensions_mut().insert(participant);
+    let mut response = next.run(req).await;
+    if is_new {
+        response.headers_mut().append(
+            SET_COOKIE,
+            cookie_header(PARTICIPANT_COOKIE, &id.hyphenated().to_string()),
+        );
+    }
+    response
+}
+
+/// Finds the participant of a cookie id, or makes a new one. Returns whether a new cookie
+/// must be sent. A well-formed id unknown to the database (say, after a database reset) is
+/// adopted rather than replaced, so the browser keeps one id.
+async fn load_or_create(pool: &SqlitePool, id: Option<Uuid>) -> Result<(Participant, bool), sqlx::Error> {
+    if let Some(id) = id {
+        let row: Option<(Option<String>,)> = sqlx::query_as("SELECT consented_at FROM participants WHERE id = ?")
+            .bind(id.hyphenated().to_string())
+            .fetch_optional(pool)
+            .await?;
+        if let Some((consented_at,)) = row {
+            return Ok((
+                Participant {
+                    id,
+                    consented: consented_at.is_some(),
+                },
+                false,
+            ));
+        }
+        insert(pool, id).await?;
+        return Ok((Participant { id, consented: false }, false));
+    }
+    let id = Uuid::new_v4();
+    insert(pool, id).await?;
+    Ok((Participant { id, consented: false }, true))
+}
+
+async fn insert(pool: &SqlitePool, id: Uuid) -> Result<(), sqlx::Error> {
+    // ON CONFLICT: two first requests of one browser can race with the same adopted id.
+    sqlx::query("INSERT INTO participants (id, created_at) VALUES (?, ?) ON CONFLICT (id) DO NOTHING")
+        .bind(id.hyphenated().to_string())
+        .bind(timestamp::now())
+        .execute(pool)
+        .await?;
+    Ok(())
+}
+
+/// Records consent in the database (the caller sets the cookie).
+pub async fn record_consent(pool: &SqlitePool, id: Uuid) -> Result<(), sqlx::Error> {
+    // COALESCE keeps the first acceptance time when the form is accepted again.
+    sqlx::query("UPDATE participants SET consented_at = COALESCE(consented_at, ?) WHERE id = ?")
+        .bind(timestamp::now())
+        .bind(id.hyphenated().to_string())
+        .execute(pool)
+        .await?;
+    Ok(())
+}
+
+impl<S: Send + Sync> FromRequestParts<S> for Participant {
+    type Rejection = ApiError;
+
+    async fn from_request_parts(parts: &mut Parts, _state: &S) -> Result<Self, Self::Rejection> {
+        parts
+            .extensions
+            .get::<Participant>()
+            .cloned()
+            .ok_or_else(|| ApiError::internal("route is missing the participant middleware"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_a_cookie_among_several_headers_and_pairs() {
+        let mut h = HeaderMap::new();
+        h.append(COOKIE, HeaderValue::from_static("a=1; participant=xyz"));
+        h.append(COOKIE, HeaderValue::from_static("consent=v1"));
+        assert_eq!(cookie(&h, "participant"), Some("xyz"));
+        assert_eq!(cookie(&h, "consent"), Some("v1"));
+        assert_eq!(cookie(&h, "b"), None);
+    }
+
+    #[test]
+    fn only_canonical_uuids_are_ids() {
+        let id = Uuid::new_v4();
+        assert_eq!(parse_id(&id.to_string()), Some(id));
+        assert_eq!(parse_id(&id.to_string().to_uppercase()), None);
+        assert_eq!(parse_id(&id.simple().to_string()), None);
+        assert_eq!(parse_id("not-a-uuid"), None);
+    }
+}

@@ -1,0 +1,264 @@
+//! The JSON API: handing out trials and storing completed ones.
+//!
+//! The server picks every trial's parameter and seed (`POST /api/trials/start`) and accepts
+//! a record only for a trial it handed out to the same participant, so the stored data have
+//! the server's uniform parameter distribution, not whatever clients send.
+
+use axum::extract::{Path, State};
+use axum::http::header::USER_AGENT;
+use axum::http::{HeaderMap, StatusCode};
+use axum::routing::{get, post};
+use axum::{Json, Router};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use sqlx::Row;
+use swarm_core::game::ParameterValue;
+use swarm_core::games;
+use swarm_core::record::TrialRecord;
+use swarm_core::rng::{SimRng, Stream, MAX_SEED};
+use swarm_core::time::ticks_to_seconds;
+use uuid::Uuid;
+
+use crate::app::AppState;
+use crate::error::{ApiError, ApiJson};
+use crate::participant::Participant;
+use crate::timestamp;
+
+/// Longest user-agent string stored, in characters; real ones are far shorter.
+const USER_AGENT_MAX_CHARS: usize = 512;
+
+pub fn router() -> Router<AppState> {
+    Router::new()
+        .route("/trials/start", post(start_trial))
+        .route("/trials", post(submit_trial))
+        .route("/trials/{id}", get(get_trial))
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StartRequest {
+    game: String,
+    #[serde(default)]
+    variant: Option<String>,
+}
+
+#[derive(Serialize)]
+struct Assignment {
+    trial_id: Uuid,
+    game: &'static str,
+    variant: &'static str,
+    parameter: ParameterValue,
+    seed: u64,
+}
+
+async fn start_trial(
+    State(state): State<AppState>,
+    participant: Participant,
+    ApiJson(request): ApiJson<StartRequest>,
+) -> Result<(StatusCode, Json<Assignment>), ApiError> {
+    let game = games::find(&request.game)
+        .ok_or_else(|| ApiError::unprocessable(format!("unknown game {:?}", request.game)))?;
+    let variant = game
+        .variant(request.variant.as_deref())
+        .map_err(|e| ApiError::unprocessable(e.to_string()))?;
+    // The seed comes from the OS generator: players must not be able to predict (and pick)
+    // their layouts. MAX_SEED + 1 is a power of two, so masking keeps the draw uniform.
+    let seed = getrandom::u64().map_err(ApiError::internal)? & MAX_SEED;
+    let parameter = game.domain.draw_uniform(&mut SimRng::new(seed, Stream::Parameter));
+    let assignment = Assignment {
+        trial_id: Uuid::new_v4(),
+        game: game.name,
+        variant,
+        parameter,
+        seed,
+    };
+
+    sqlx::query(
+        "INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, created_at) \
+         VALUES (?, ?, ?, ?, ?, ?, ?)",
+    )
+    .bind(assignment.trial_id.hyphenated().to_string())
+    .bind(participant.id.hyphenated().to_string())
+    .bind(assignment.game)
+    .bind(assignment.variant)
+    .bind(parameter_json(&assignment.parameter))
+    .bind(seed_i64(seed))
+    .bind(timestamp::now())
+    .execute(&state.pool)
+    .await?;
+    Ok((StatusCode::CREATED, Json(assignment)))
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SubmitRequest {
+    trial_id: Uuid,
+    record: TrialRecord,
+}
+
+#[derive(Serialize)]
+struct Submitted {
+    id: Uuid,
+    status: &'static str,
+}
+
+async fn submit_trial(
+    State(state): State<AppState>,
+    participant: Participant,
+    headers: HeaderMap,
+    ApiJson(request): ApiJson<SubmitRequest>,
+) -> Result<(StatusCode, Json<Submitted>), ApiError> {
+    let record = &request.record;
+    let game = record.validate().map_err(|e| ApiError::unprocessable(e.to_string()))?;
+    let variant = game
+        .variant(record.variant.as_deref())
+        .map_err(|e| ApiError::unprocessable(e.to_string()))?;
+    let trial_id = request.trial_id.hyphenated().to_string();
+
+    let assigned = sqlx::query(
+        "SELECT game, variant, parameter, seed FROM trial_assignments WHERE trial_id = ? AND participant_id = ?",
+    )
+    .bind(&trial_id)
+    .bind(participant.id.hyphenated().to_string())
+    .fetch_optional(&state.pool)
+    .await?
+    // Someone else's trial gets the same answer as a made-up id: existence is not revealed.
+    .ok_or_else(|| ApiError::not_found(format!("no trial {trial_id} was started by this participant")))?;
+
+    let assigned_game: String = assigned.try_get("game")?;
+    let assigned_variant: String = assigned.try_get("variant")?;
+    let assigned_parameter: ParameterValue =
+        serde_json::from_str(&assigned.try_get::<String, _>("parameter")?).map_err(ApiError::internal)?;
+    let assigned_seed = u64::try_from(assigned.try_get::<i64, _>("seed")?).map_err(ApiError::internal)?;
+    if record.game != assigned_game {
+        return Err(mismatch("game", &record.game, &assigned_game));
+    }
+    if variant != assigned_variant {
+        return Err(mismatch("variant", variant, &assigned_variant));
+    }
+    if record.parameter != assigned_parameter {
+        return Err(mismatch("parameter", &record.parameter, &assigned_parameter));
+    }
+    if record.seed != assigned_seed {
+        return Err(mismatch("seed", record.seed, assigned_seed));
+    }
+
+    let user_agent = headers.get(USER_AGENT).map(|v| {
+        String::from_utf8_lossy(v.as_bytes())
+            .chars()
+            .take(USER_AGENT_MAX_CHARS)
+            .collect::<String>()
+    });
+    let input_log = serde_json::to_string(&record.input).map_err(ApiError::internal)?;
+
+    let mut tx = state.pool.begin().await?;
+    let inserted = sqlx::query(
+        "INSERT INTO trials (id, participant_id, game, variant, parameter, seed, outcome, completion_ticks, \
+         input_log, user_agent, source, status, created_at) \
+         VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'live', 'unverified', ?)",
+    )
+    .bind(&trial_id)
+    .bind(participant.id.hyphenated().to_string())
+    .bind(game.name)
+    .bind(variant)
+    .bind(parameter_json(&record.parameter))
+    .bind(seed_i64(record.seed))
+    .bind(record.outcome.as_str())
+    .bind(i64::from(record.completion_ticks))
+    .bind(input_log)
+    .bind(user_agent)
+    .bind(timestamp::now())
+    .execute(&mut *tx)
+    .await;
+    match inserted {
+        Ok(_) => {}
+        // The primary key is the trial id: the database, not a prior SELECT, decides, so two
+        // racing submissions cannot both be stored.
+        Err(sqlx::Error::Database(e)) if e.is_unique_violation() => {
+            return Err(ApiError::conflict(format!("trial {trial_id} was already submitted")));
+        }
+        Err(e) => return Err(e.into()),
+    }
+    tx.commit().await?;
+    Ok((
+        StatusCode::CREATED,
+        Json(Submitted {
+            id: request.trial_id,
+            status: "unverified",
+        }),
+    ))
+}
+
+fn mismatch(field: &str, got: impl std::fmt::Display, assigned: impl std::fmt::Display) -> ApiError {
+    ApiError::unprocessable(format!(
+        "record.{field} is {got} but trial was assigned {field} {assigned}"
+    ))
+}
+
+#[derive(Serialize)]
+struct TrialView {
+    id: String,
+    participant_id: String,
+    game: String,
+    variant: String,
+    parameter: Value,
+    seed: u64,
+    outcome: String,
+    completion_ticks: u32,
+    completion_seconds: f64,
+    input: Value,
+    user_agent: Option<String>,
+    source: String,
+    status: String,
+    created_at: String,
+}
+
+async fn get_trial(
+    State(state): State<AppState>,
+    participant: Participant,
+    Path(id): Path<String>,
+) -> Result<Json<TrialView>, ApiError> {
+    let id = Uuid::try_parse(&id).map_err(|_| ApiError::bad_request(format!("trial id {id:?} is not a UUID")))?;
+    let id = id.hyphenated().to_string();
+    // A trial is shown to its own participant only: the view contains the participant id,
+    // which is all it takes to act as that participant.
+    let row = sqlx::query(
+        "SELECT id, participant_id, game, variant, parameter, seed, outcome, completion_ticks, input_log, \
+         user_agent, source, status, created_at FROM trials WHERE id = ? AND participant_id = ?",
+    )
+    .bind(&id)
+    .bind(participant.id.hyphenated().to_string())
+    .fetch_optional(&state.pool)
+    .await?
+    .ok_or_else(|| ApiError::not_found(format!("no trial {id} of this participant")))?;
+
+    let completion_ticks = u32::try_from(row.try_get::<i64, _>("completion_ticks")?).map_err(ApiError::internal)?;
+    let json = |column: &str| -> Result<Value, ApiError> {
+        serde_json::from_str(&row.try_get::<String, _>(column)?).map_err(ApiError::internal)
+    };
+    Ok(Json(TrialView {
+        id: row.try_get("id")?,
+        participant_id: row.try_get("participant_id")?,
+        game: row.try_get("game")?,
+        variant: row.try_get("variant")?,
+        parameter: json("parameter")?,
+        seed: u64::try_from(row.try_get::<i64, _>("seed")?).map_err(ApiError::internal)?,
+        outcome: row.try_get("outcome")?,
+        completion_ticks,
+        completion_seconds: ticks_to_seconds(completion_ticks),
+        input: json("input_log")?,
+        user_agent: row.try_get("user_agent")?,
+        source: row.try_get("source")?,
+        status: row.try_get("status")?,
+        created_at: row.try_get("created_at")?,
+    }))
+}
+
+fn parameter_json(value: &ParameterValue) -> String {
+    serde_json::to_string(value).expect("a parameter value always serializes")
+}
+
+/// Seeds are at most MAX_SEED (2^53 - 1), so they fit SQLite's signed 64-bit integers.
+fn seed_i64(seed: u64) -> i64 {
+    i64::try_from(seed).expect("seeds are at most MAX_SEED")
+}

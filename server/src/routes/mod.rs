@@ -1,0 +1,5 @@
+//! Request handlers, by kind of response.
+
+pub mod api;
+pub mod health;
+pub mod pages;

@@ -1,0 +1,180 @@
+//! Starts the real `swarmcontrol` binary on a free port with a fresh database, and stops it
+//! when the test ends, even when the test panics.
+
+#![allow(dead_code)] // each test binary uses a different part of this module
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdout, Command, Stdio};
+use std::str::FromStr;
+use std::sync::mpsc;
+use std::sync::Arc;
+use std::time::Duration;
+
+use reqwest::cookie::{CookieStore, Jar};
+use reqwest::redirect::Policy;
+use sqlx::sqlite::{SqliteConnectOptions, SqlitePool, SqlitePoolOptions};
+
+pub fn repo_static_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../static")
+}
+
+pub struct Server {
+    child: Child,
+    /// `http://127.0.0.1:PORT` (no trailing slash).
+    pub base: String,
+    pub database_url: String,
+    // Kept so the directory outlives the server and the pipe stays open.
+    _dir: tempfile::TempDir,
+    _stdout: BufReader<ChildStdout>,
+}
+
+impl Server {
+    pub fn start() -> Self {
+        Self::start_with_static(&repo_static_dir())
+    }
+
+    pub fn start_with_static(static_dir: &Path) -> Self {
+        let dir = tempfile::tempdir().expect("temp dir");
+        // A subdirectory that does not exist yet: the server must create it.
+        let database_url = format!("sqlite://{}/data/t.db", dir.path().display());
+        let mut child = Command::new(env!("CARGO_BIN_EXE_swarmcontrol"))
+            .args([
+                "serve",
+                "--addr",
+                "127.0.0.1:0",
+                "--database-url",
+                &database_url,
+                "--static-dir",
+            ])
+            .arg(static_dir)
+            .env("RUST_LOG", "warn")
+            .env_remove("SWARMCONTROL_ADDR")
+            .env_remove("DATABASE_URL")
+            .env_remove("SWARMCONTROL_STATIC_DIR")
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("start swarmcontrol");
+        let stdout = child.stdout.take().expect("stdout is piped");
+
+        // Read the first line on a thread, so a server that never prints fails the test
+        // instead of hanging it.
+        let (tx, rx) = mpsc::channel();
+        std::thread::spawn(move || {
+            let mut reader = BufReader::new(stdout);
+            let mut line = String::new();
+            let n = reader.read_line(&mut line).unwrap_or(0);
+            let _ = tx.send((n, line, reader));
+        });
+        let received = rx.recv_timeout(Duration::from_secs(60));
+        let Ok((n, line, reader)) = received else {
+            let _ = child.kill();
+            panic!("swarmcontrol printed no line within 60 s");
+        };
+        if n == 0 {
+            let status = child.wait().expect("wait");
+            panic!("swarmcontrol exited ({status}) before printing its address");
+        }
+        let addr = line
+            .trim_end()
+            .strip_prefix("SwarmControl listening on http://")
+            .and_then(|rest| rest.strip_suffix('/'))
+            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+            .to_owned();
+        assert!(
+            !addr.ends_with(":0"),
+            "the printed address must be the bound one: {addr}"
+        );
+        Server {
+            child,
+            base: format!("http://{addr}"),
+            database_url,
+            _dir: dir,
+            _stdout: reader,
+        }
+    }
+
+    pub fn url(&self, path: &str) -> String {
+        format!("{}{path}", self.base)
+    }
+
+    /// A read-only connection to the server's database, to check what was really stored.
+    pub async fn db(&self) -> SqlitePool {
+        let options = SqliteConnectOptions::from_str(&self.database_url)
+            .unwrap()
+            .read_only(true);
+        SqlitePoolOptions::new()
+            .max_connections(1)
+            .connect_with(options)
+            .await
+            .expect("open the test database")
+    }
+
+    pub async fn count(&self, table: &str) -> i64 {
+        let pool = self.db().await;
+        let sql = match table {
+            "participants" => "SELECT COUNT(*) FROM participants",
+            "trial_assignments" => "SELECT COUNT(*) FROM trial_assignments",
+            "trials" => "SELECT COUNT(*) FROM trials",
+            other => panic!("unknown table {other}"),
+        };
+        let (n,): (i64,) = sqlx::query_as(sql).fetch_one(&pool).await.unwrap();
+        pool.close().await;
+        n
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// A browser-like client: keeps cookies, does not follow redirects (tests look at them).
+pub struct Browser {
+    pub http: reqwest::Client,
+    jar: Arc<Jar>,
+    base: reqwest::Url,
+}
+
+impl Browser {
+    pub fn new(server: &Server) -> Self {
+        let jar = Arc::new(Jar::default());
+        let http = reqwest::Client::builder()
+            .cookie_provider(jar.clone())
+            .redirect(Policy::none())
+            .user_agent("swarm-server-tests/1.0")
+            .build()
+            .unwrap();
+        Browser {
+            http,
+            jar,
+            base: server.base.parse().unwrap(),
+        }
+    }
+
+    /// The value of a cookie this client holds for the server.
+    pub fn cookie(&self, name: &str) -> Option<String> {
+        let header = self.jar.cookies(&self.base)?;
+        header
+            .to_str()
+            .unwrap()
+            .split(';')
+            .filter_map(|pair| pair.trim().split_once('='))
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| v.to_owned())
+    }
+}
+
+/// The Set-Cookie header of `response` for cookie `name`, whole (with attributes).
+pub fn set_cookie(response: &reqwest::Response, name: &str) -> Option<String> {
+    response
+        .headers()
+        .get_all(reqwest::header::SET_COOKIE)
+        .iter()
+        .map(|v| v.to_str().unwrap().to_owned())
+        .find(|v| v.starts_with(&format!("{name}=")))
+}

@@ -1,0 +1,421 @@
+//! The trial API against the real binary: assignments, submissions, reading them back, and
+//! every kind of bad submission being refused without storing anything.
+
+mod common;
+
+use common::{Browser, Server};
+use reqwest::header::CONTENT_TYPE;
+use reqwest::StatusCode;
+use serde_json::{json, Value};
+use swarm_core::game::ParameterValue;
+use swarm_core::input::{InputLog, InputRun, Keys};
+use swarm_core::record::{Outcome, TrialRecord};
+use swarm_core::rng::MAX_SEED;
+use uuid::Uuid;
+
+async fn start(browser: &Browser, server: &Server, body: Value) -> reqwest::Response {
+    browser
+        .http
+        .post(server.url("/api/trials/start"))
+        .json(&body)
+        .send()
+        .await
+        .unwrap()
+}
+
+/// Starts a varying-number trial and returns the assignment JSON.
+async fn assignment(browser: &Browser, server: &Server) -> Value {
+    let response = start(browser, server, json!({ "game": "varying-number" })).await;
+    assert_eq!(response.status(), StatusCode::CREATED);
+    response.json().await.unwrap()
+}
+
+fn record_for(assignment: &Value) -> TrialRecord {
+    TrialRecord {
+        game: assignment["game"].as_str().unwrap().to_owned(),
+        variant: None,
+        parameter: serde_json::from_value(assignment["parameter"].clone()).unwrap(),
+        seed: assignment["seed"].as_u64().unwrap(),
+        input: InputLog::from_runs(vec![
+            InputRun {
+                n: 30,
+                k: Keys(Keys::RIGHT),
+            },
+            InputRun {
+                n: 12,
+                k: Keys(Keys::RIGHT | Keys::UP),
+            },
+            InputRun { n: 18, k: Keys(0) },
+        ]),
+        outcome: Outcome::Abandoned,
+        completion_ticks: 60,
+    }
+}
+
+async fn submit(browser: &Browser, server: &Server, body: &Value) -> reqwest::Response {
+    browser
+        .http
+        .post(server.url("/api/trials"))
+        .json(body)
+        .send()
+        .await
+        .unwrap()
+}
+
+/// Asserts a 4xx JSON error whose message contains `needle`, and returns the message.
+async fn expect_error(response: reqwest::Response, status: StatusCode, needle: &str) -> String {
+    assert_eq!(response.status(), status);
+    assert!(response.headers()[CONTENT_TYPE]
+        .to_str()
+        .unwrap()
+        .starts_with("application/json"));
+    let body: Value = response.json().await.unwrap();
+    let object = body.as_object().expect("an error is a JSON object");
+    assert_eq!(object.len(), 1, "only an error field: {body}");
+    let message = body["error"].as_str().expect("error is a string").to_owned();
+    assert!(message.contains(needle), "{message:?} should mention {needle:?}");
+    message
+}
+
+#[tokio::test]
+async fn start_hands_out_a_uniform_parameter_and_a_fresh_seed() {
+    let server = Server::start();
+    let browser = Browser::new(&server);
+    let a = assignment(&browser, &server).await;
+    assert_eq!(a["game"], "varying-number");
+    assert_eq!(a["variant"], "constant-total-force");
+    let n = a["parameter"].as_u64().unwrap();
+    assert!((1..=500).contains(&n));
+    assert!(a["seed"].as_u64().unwrap() <= MAX_SEED);
+    Uuid::parse_str(a["trial_id"].as_str().unwrap()).unwrap();
+    let b = assignment(&browser, &server).await;
+    assert_ne!(a["trial_id"], b["trial_id"]);
+    assert_ne!(a["seed"], b["seed"]);
+
+    let variant = start(
+        &browser,
+        &server,
+        json!({ "game": "varying-number", "variant": "diameter-force" }),
+    )
+    .await;
+    assert_eq!(variant.status(), StatusCode::CREATED);
+    assert_eq!(variant.json::<Value>().await.unwrap()["variant"], "diameter-force");
+
+    let before = server.count("trial_assignments").await;
+    expect_error(
+        start(&browser, &server, json!({ "game": "chess" })).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "chess",
+    )
+    .await;
+    expect_error(
+        start(
+            &browser,
+            &server,
+            json!({ "game": "varying-number", "variant": "turbo" }),
+        )
+        .await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "turbo",
+    )
+    .await;
+    expect_error(
+        start(&browser, &server, json!({ "game": "varying-number", "seed": 1 })).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "unknown field `seed`",
+    )
+    .await;
+    assert_eq!(server.count("trial_assignments").await, before);
+}
+
+#[tokio::test]
+async fn a_submitted_trial_is_stored_and_read_back() {
+    let server = Server::start();
+    let browser = Browser::new(&server);
+    let a = assignment(&browser, &server).await;
+    let trial_id = a["trial_id"].as_str().unwrap().to_owned();
+    let record = record_for(&a);
+
+    let response = submit(&browser, &server, &json!({ "trial_id": trial_id, "record": record })).await;
+    assert_eq!(response.status(), StatusCode::CREATED);
+    assert_eq!(
+        response.json::<Value>().await.unwrap(),
+        json!({ "id": trial_id, "status": "unverified" })
+    );
+
+    let participant = browser.cookie("participant").expect("the API set a participant cookie");
+    let got: Value = browser
+        .http
+        .get(server.url(&format!("/api/trials/{trial_id}")))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(got["id"], trial_id.as_str());
+    assert_eq!(got["participant_id"], participant.as_str());
+    assert_eq!(got["game"], "varying-number");
+    assert_eq!(got["variant"], "constant-total-force");
+    assert_eq!(got["parameter"], a["parameter"]);
+    assert_eq!(got["seed"], a["seed"]);
+    assert_eq!(got["outcome"], "abandoned");
+    assert_eq!(got["completion_ticks"], 60);
+    assert_eq!(got["completion_seconds"], 1.0);
+    assert_eq!(got["input"], serde_json::to_value(&record.input).unwrap());
+    assert_eq!(got["user_agent"], "swarm-server-tests/1.0");
+    assert_eq!(got["source"], "live");
+    assert_eq!(got["status"], "unverified");
+    let created_at = got["created_at"].as_str().unwrap();
+    assert!(
+        created_at.len() == 24 && created_at.ends_with('Z') && created_at.as_bytes()[10] == b'T',
+        "{created_at}"
+    );
+    assert_eq!(got.as_object().unwrap().len(), 14, "no unexpected fields: {got}");
+
+    // What the database holds, read independently of the server.
+    let pool = server.db().await;
+    let row: (String, String, String, String, i64, String, i64, String, String, String) = sqlx::query_as(
+        "SELECT participant_id, game, variant, parameter, seed, outcome, completion_ticks, input_log, source, status \
+         FROM trials WHERE id = ?",
+    )
+    .bind(&trial_id)
+    .fetch_one(&pool)
+    .await
+    .unwrap();
+    assert_eq!(row.0, participant);
+    assert_eq!(row.1, "varying-number");
+    assert_eq!(row.2, "constant-total-force");
+    assert_eq!(
+        serde_json::from_str::<ParameterValue>(&row.3).unwrap(),
+        record.parameter
+    );
+    assert_eq!(row.4 as u64, record.seed);
+    assert_eq!(row.5, "abandoned");
+    assert_eq!(row.6, 60);
+    assert_eq!(serde_json::from_str::<InputLog>(&row.7).unwrap(), record.input);
+    assert_eq!((row.8.as_str(), row.9.as_str()), ("live", "unverified"));
+}
+
+#[tokio::test]
+async fn reading_trials_needs_a_uuid_of_ones_own_trial() {
+    let server = Server::start();
+    let owner = Browser::new(&server);
+    let a = assignment(&owner, &server).await;
+    let trial_id = a["trial_id"].as_str().unwrap();
+    let stored = submit(
+        &owner,
+        &server,
+        &json!({ "trial_id": trial_id, "record": record_for(&a) }),
+    )
+    .await;
+    assert_eq!(stored.status(), StatusCode::CREATED);
+
+    let get = |b: &Browser, id: String| b.http.get(server.url(&format!("/api/trials/{id}"))).send();
+    expect_error(
+        get(&owner, "not-a-uuid".into()).await.unwrap(),
+        StatusCode::BAD_REQUEST,
+        "not a UUID",
+    )
+    .await;
+    expect_error(
+        get(&owner, Uuid::new_v4().to_string()).await.unwrap(),
+        StatusCode::NOT_FOUND,
+        "no trial",
+    )
+    .await;
+    let other = Browser::new(&server);
+    expect_error(
+        get(&other, trial_id.to_owned()).await.unwrap(),
+        StatusCode::NOT_FOUND,
+        "no trial",
+    )
+    .await;
+    assert_eq!(get(&owner, trial_id.to_owned()).await.unwrap().status(), StatusCode::OK);
+}
+
+#[tokio::test]
+async fn bad_submissions_are_refused_and_change_nothing() {
+    let server = Server::start();
+    let browser = Browser::new(&server);
+    let a = assignment(&browser, &server).await;
+    let trial_id = a["trial_id"].as_str().unwrap().to_owned();
+    let good = json!({ "trial_id": trial_id, "record": record_for(&a) });
+    let assignments = server.count("trial_assignments").await;
+
+    let raw = |body: String, content_type: &'static str| {
+        browser
+            .http
+            .post(server.url("/api/trials"))
+            .header(CONTENT_TYPE, content_type)
+            .body(body)
+            .send()
+    };
+
+    // Not JSON at all, and JSON under the wrong content type.
+    expect_error(
+        raw("{not json".into(), "application/json").await.unwrap(),
+        StatusCode::BAD_REQUEST,
+        "as JSON",
+    )
+    .await;
+    expect_error(
+        raw(good.to_string(), "text/plain").await.unwrap(),
+        StatusCode::UNSUPPORTED_MEDIA_TYPE,
+        "application/json",
+    )
+    .await;
+
+    // Unknown fields, at the top and inside the record.
+    let mut extra = good.clone();
+    extra["participant_id"] = json!(Uuid::new_v4());
+    expect_error(
+        submit(&browser, &server, &extra).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "unknown field `participant_id`",
+    )
+    .await;
+    let mut extra = good.clone();
+    extra["record"]["time"] = json!(12.5);
+    expect_error(
+        submit(&browser, &server, &extra).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "unknown field `time`",
+    )
+    .await;
+
+    // Missing record and malformed trial id.
+    expect_error(
+        submit(&browser, &server, &json!({ "trial_id": trial_id })).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "missing field `record`",
+    )
+    .await;
+    let mut bad_id = good.clone();
+    bad_id["trial_id"] = json!("1234");
+    expect_error(
+        submit(&browser, &server, &bad_id).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "trial_id",
+    )
+    .await;
+
+    // Records that swarm-core rejects.
+    let mut unknown_game = good.clone();
+    unknown_game["record"]["game"] = json!("chess");
+    expect_error(
+        submit(&browser, &server, &unknown_game).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "unknown game \"chess\"",
+    )
+    .await;
+    let mut outside = good.clone();
+    outside["record"]["parameter"] = json!(501);
+    expect_error(
+        submit(&browser, &server, &outside).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "outside the domain",
+    )
+    .await;
+    let mut empty_run = good.clone();
+    empty_run["record"]["input"] = json!([{ "n": 0, "k": 1 }]);
+    expect_error(
+        submit(&browser, &server, &empty_run).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "n = 0",
+    )
+    .await;
+
+    // Valid records that do not match the assignment.
+    let n = a["parameter"].as_u64().unwrap();
+    let mut other_parameter = good.clone();
+    other_parameter["record"]["parameter"] = json!(if n == 500 { 1 } else { n + 1 });
+    expect_error(
+        submit(&browser, &server, &other_parameter).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "record.parameter",
+    )
+    .await;
+    let mut other_seed = good.clone();
+    other_seed["record"]["seed"] = json!(a["seed"].as_u64().unwrap() ^ 1);
+    expect_error(
+        submit(&browser, &server, &other_seed).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "record.seed",
+    )
+    .await;
+    let mut other_variant = good.clone();
+    other_variant["record"]["variant"] = json!("diameter-force");
+    expect_error(
+        submit(&browser, &server, &other_variant).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "record.variant",
+    )
+    .await;
+
+    // A trial id never handed out, and one handed out to someone else.
+    let mut made_up = good.clone();
+    made_up["trial_id"] = json!(Uuid::new_v4());
+    expect_error(
+        submit(&browser, &server, &made_up).await,
+        StatusCode::NOT_FOUND,
+        "no trial",
+    )
+    .await;
+    let other = Browser::new(&server);
+    let theirs = assignment(&other, &server).await;
+    let stolen = json!({ "trial_id": theirs["trial_id"], "record": record_for(&theirs) });
+    expect_error(
+        submit(&browser, &server, &stolen).await,
+        StatusCode::NOT_FOUND,
+        "no trial",
+    )
+    .await;
+
+    // A body over the 2 MiB limit.
+    let oversized = format!(
+        r#"{{"trial_id":"{trial_id}","record":{{"game":"{}"}}}}"#,
+        "x".repeat(2 * 1024 * 1024 + 100)
+    );
+    expect_error(
+        raw(oversized, "application/json").await.unwrap(),
+        StatusCode::PAYLOAD_TOO_LARGE,
+        "limit",
+    )
+    .await;
+
+    assert_eq!(server.count("trials").await, 0, "no refused submission was stored");
+    assert_eq!(
+        server.count("trial_assignments").await,
+        assignments + 1,
+        "only the other participant's start"
+    );
+
+    // The good submission still goes through once, and only once.
+    assert_eq!(submit(&browser, &server, &good).await.status(), StatusCode::CREATED);
+    expect_error(
+        submit(&browser, &server, &good).await,
+        StatusCode::CONFLICT,
+        "already submitted",
+    )
+    .await;
+    assert_eq!(server.count("trials").await, 1);
+}
+
+#[tokio::test]
+async fn unknown_api_routes_answer_json() {
+    let server = Server::start();
+    let browser = Browser::new(&server);
+    expect_error(
+        browser.http.get(server.url("/api/nothing")).send().await.unwrap(),
+        StatusCode::NOT_FOUND,
+        "no such",
+    )
+    .await;
+    expect_error(
+        browser.http.get(server.url("/api/trials/start")).send().await.unwrap(),
+        StatusCode::METHOD_NOT_ALLOWED,
+        "method",
+    )
+    .await;
+}
