@@ -25,6 +25,10 @@ struct App {
     /// Something changed since the last drawing.
     dirty: bool,
     keys: Rc<KeyState>,
+    /// Test mode (`?clock=manual`): ticks run only when a test calls
+    /// `window.swarmControl.advance(n)`, never from frame timestamps, so a browser test can
+    /// replay a key sequence tick-exactly through real keyboard events.
+    manual_clock: bool,
 }
 
 impl App {
@@ -32,7 +36,7 @@ impl App {
     /// caller to submit (it needs the `Rc` to update the app when the answer comes).
     fn frame(&mut self, now_ms: f64) -> Option<TrialRecord> {
         let keys = Rc::clone(&self.keys);
-        if self.trial.frame(now_ms, || keys.sample()) > 0 {
+        if !self.manual_clock && self.trial.frame(now_ms, || keys.sample()) > 0 {
             self.dirty = true;
         }
         let record = self.trial.start_saving();
@@ -124,6 +128,17 @@ impl App {
         matches!(self.trial.save(), Save::Saved(_) | Save::Failed(_))
     }
 
+    /// Runs `n` ticks now with the keys currently held (manual-clock test mode only).
+    fn advance(&mut self, n: u32) -> u32 {
+        if !self.manual_clock {
+            return 0;
+        }
+        let keys = Rc::clone(&self.keys);
+        let ran = self.trial.run_ticks(n, || keys.sample());
+        self.dirty |= ran > 0;
+        ran
+    }
+
     fn state(&self) -> serde_json::Value {
         let mut state = self.trial.state_json();
         state["keys_held"] = self.keys.held().0.into();
@@ -156,13 +171,32 @@ fn reload(window: &Window) {
 }
 
 /// Sets `window.swarmControl = { state }`, `state()` returning a plain object.
-fn install_test_hook(window: &Window, state: impl Fn() -> serde_json::Value + 'static) -> Result<(), JsValue> {
+fn install_test_hook(
+    window: &Window,
+    state: impl Fn() -> serde_json::Value + 'static,
+) -> Result<js_sys::Object, JsValue> {
     let state =
         Closure::<dyn Fn() -> JsValue>::new(move || js_sys::JSON::parse(&state().to_string()).unwrap_or(JsValue::NULL));
     let hook = js_sys::Object::new();
     js_sys::Reflect::set(&hook, &"state".into(), &state.into_js_value())?;
     js_sys::Reflect::set(window, &"swarmControl".into(), &hook)?;
+    Ok(hook)
+}
+
+/// Adds `advance(n)` to the test hook: runs n ticks with the keys held, returns the ticks run.
+fn install_advance(hook: &js_sys::Object, app: Rc<RefCell<App>>) -> Result<(), JsValue> {
+    let advance =
+        Closure::<dyn Fn(u32) -> u32>::new(move |n: u32| app.try_borrow_mut().map_or(0, |mut a| a.advance(n)));
+    js_sys::Reflect::set(hook, &"advance".into(), &advance.into_js_value())?;
     Ok(())
+}
+
+/// Whether the page was opened with `?clock=manual`.
+fn manual_clock_requested(window: &Window) -> bool {
+    window
+        .location()
+        .search()
+        .is_ok_and(|q| q.trim_start_matches('?').split('&').any(|kv| kv == "clock=manual"))
 }
 
 /// Shows why no trial could be started, on the canvas and in #game-status, and exposes it to
@@ -221,13 +255,15 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
         last_status: String::new(),
         dirty: true,
         keys: Rc::clone(&keys),
+        manual_clock: manual_clock_requested(&window),
     }));
     // Draw the overview now rather than on the first frame.
     app.borrow_mut().frame(0.0);
 
     listen(&window, &canvas, &app, &keys).map_err(|e| api::js_error_text(&e))?;
     let hook_app = Rc::clone(&app);
-    install_test_hook(&window, move || hook_app.borrow().state()).map_err(|e| api::js_error_text(&e))?;
+    let hook = install_test_hook(&window, move || hook_app.borrow().state()).map_err(|e| api::js_error_text(&e))?;
+    install_advance(&hook, Rc::clone(&app)).map_err(|e| api::js_error_text(&e))?;
     run_frames(&window, app).map_err(|e| api::js_error_text(&e))?;
     Ok(())
 }

@@ -31,6 +31,7 @@ pub fn page(title: &str, body: &str) -> Html<String> {
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>{title} – SwarmControl</title>
 <link rel="stylesheet" href="/static/css/site.css">
+<link rel="icon" href="/static/favicon.svg" type="image/svg+xml">
 </head>
 <body>
 <header class="site-header"><a class="site-name" href="/">SwarmControl</a></header>

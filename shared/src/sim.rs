@@ -71,7 +71,8 @@ fn collider_for(shape: &Shape) -> ColliderBuilder {
     }
 }
 
-/// One running trial.
+/// One running trial. Cloning gives an independent copy that continues bit-identically
+/// (for look-ahead search and controllers that try inputs before committing to one).
 pub struct Simulation {
     world: PhysicsWorld,
     scene: Scene,
@@ -82,6 +83,40 @@ pub struct Simulation {
     tick: u32,
     won: bool,
     control: Vec2,
+}
+
+impl Clone for Simulation {
+    fn clone(&self) -> Self {
+        let w = &self.world;
+        // The pipelines are scratch buffers ("can be dropped and replaced by a fresh copy at
+        // any time"); all state that affects the next step lives in the cloned sets.
+        let world = PhysicsWorld {
+            gravity: w.gravity,
+            integration_parameters: w.integration_parameters,
+            physics_pipeline: Default::default(),
+            collision_pipeline: Default::default(),
+            islands: w.islands.clone(),
+            broad_phase: w.broad_phase.clone(),
+            narrow_phase: w.narrow_phase.clone(),
+            bodies: w.bodies.clone(),
+            colliders: w.colliders.clone(),
+            impulse_joints: w.impulse_joints.clone(),
+            multibody_joints: w.multibody_joints.clone(),
+            soft_bodies: w.soft_bodies.clone(),
+            ccd_solver: w.ccd_solver.clone(),
+        };
+        Self {
+            world,
+            scene: self.scene.clone(),
+            robots: self.robots.clone(),
+            workpieces: self.workpieces.clone(),
+            keyboard: self.keyboard.clone(),
+            noise: self.noise.clone(),
+            tick: self.tick,
+            won: self.won,
+            control: self.control,
+        }
+    }
 }
 
 impl Simulation {
@@ -419,6 +454,24 @@ mod tests {
         let (s, c) = libm::sincosf(std::f32::consts::PI / 6.0);
         let b = shape_bounds(&hex, Vec2::new(10.0, 10.0), c, s);
         assert!((b.max.y - 12.0).abs() < 1e-5 && (b.max.x - (10.0 + 3f32.sqrt())).abs() < 1e-5);
+    }
+
+    #[test]
+    fn a_clone_continues_bit_identically() {
+        let game = &varying_number::GAME;
+        let mut a = Simulation::for_trial(game, &ParameterValue::Integer(150), None, 5).unwrap();
+        let input = |i: u32| ControlInput {
+            keys: Keys(if i % 100 < 60 { Keys::RIGHT } else { Keys::UP }),
+        };
+        for i in 0..200 {
+            a.step(input(i));
+        }
+        let mut b = a.clone();
+        for i in 200..500 {
+            a.step(input(i));
+            b.step(input(i));
+        }
+        assert_eq!(a.state_hash(), b.state_hash());
     }
 
     #[test]

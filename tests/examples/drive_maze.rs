@@ -17,23 +17,23 @@ fn main() {
     let game = &varying_number::GAME;
     let mut sim = Simulation::for_trial(game, &ParameterValue::Integer(n), variant, 1).unwrap();
     let mut driver = MazeDriver::default();
-    let mut last = driver.leg;
+    let mut last = driver.phase();
     while sim.tick() < game.max_ticks {
         let mean = swarm_mean(&sim);
         let (object, _) = sim.workpiece_pose(0);
         let keys = driver.keys(object, mean);
-        if driver.leg != last || sim.tick() % 600 == 0 {
+        if driver.phase() != last || sim.tick().is_multiple_of(600) {
             println!(
-                "tick {:6} leg {} object ({:.2},{:.2}) mean ({:.2},{:.2}) keys {}",
+                "tick {:6} {:<18} object ({:.2},{:.2}) mean ({:.2},{:.2}) keys {}",
                 sim.tick(),
-                driver.leg,
+                driver.phase(),
                 object.x,
                 object.y,
                 mean.x,
                 mean.y,
                 keys.0
             );
-            last = driver.leg;
+            last = driver.phase();
         }
         if snaps.contains(&sim.tick()) {
             snapshot(&sim);

@@ -1,128 +1,168 @@
 //! A scripted player for the S-maze games. It reads what a person sees (where the hexagon
-//! and the swarm are) and holds arrow keys. The hexagon's way through the maze is a list of
-//! legs; on each leg the swarm gathers on the far side of the hexagon from the push
-//! direction and then pushes. Where the hexagon must turn a corner against a wall the push is
-//! diagonal (the swarm lifts it along the wall from below, as people do). It is not the
-//! paper's controller (that is the automatic controller); it exists so tests can win the maze
-//! through the real input path.
+//! and the swarm are) and holds arrow keys, a phase at a time. The trick, which people find
+//! too: keep the hexagon sliding along a ceiling or a wall, so robots cannot slip past it on
+//! that side, and lift it through each opening from below.
+//!
+//! It is not the paper's controller (that is the automatic controller). Status: it carries
+//! the hexagon along the bottom corridor and into the right-hand opening for most N, but does
+//! not yet win; the replay fixtures use it because its logs make the swarm hit walls and the
+//! hexagon. `cargo run --release -p swarm-tests --example drive_maze -- N` shows where it
+//! gets, with SVG snapshots (`SNAP=600,1200`).
 
 use swarm_core::input::Keys;
 use swarm_core::sim::Simulation;
 use swarm_core::Vec2;
 
-/// One leg: the hexagon's centre should reach `target`; the swarm pushes along `push`
-/// (`None`: straight toward the target).
-struct Leg {
-    target: Vec2,
-    push: Option<Vec2>,
+/// What the hexagon and the swarm look like this tick, and how long the phase has lasted.
+#[derive(Clone, Copy, Debug)]
+pub struct View {
+    pub object: Vec2,
+    pub swarm_mean: Vec2,
+    pub ticks_in_phase: u32,
 }
 
-const UP_RIGHT: Vec2 = Vec2::new(core::f32::consts::FRAC_1_SQRT_2, -core::f32::consts::FRAC_1_SQRT_2);
-const UP_LEFT: Vec2 = Vec2::new(-core::f32::consts::FRAC_1_SQRT_2, -core::f32::consts::FRAC_1_SQRT_2);
+/// One phase: hold `keys` until `done`. If `lost` holds (the swarm has slipped past the
+/// hexagon), hold `regroup` instead until `lost` no longer holds and the swarm is back
+/// behind (`regrouped`).
+struct Phase {
+    name: &'static str,
+    keys: u8,
+    done: fn(&View) -> bool,
+    lost: fn(&View) -> bool,
+    regroup: u8,
+    regrouped: fn(&View) -> bool,
+}
 
-const LEGS: [Leg; 7] = [
-    // Bottom corridor, to the right-hand opening.
-    Leg {
-        target: Vec2::new(16.8, 16.5),
-        push: None,
+fn never(_: &View) -> bool {
+    false
+}
+
+/// The swarm has gone ahead of the hexagon to its right / left.
+fn ahead_right(v: &View) -> bool {
+    v.swarm_mean.x > v.object.x + 1.0
+}
+fn ahead_left(v: &View) -> bool {
+    v.swarm_mean.x < v.object.x - 1.0
+}
+fn behind_left(v: &View) -> bool {
+    v.swarm_mean.x < v.object.x - 1.0 || v.ticks_in_phase > 300
+}
+fn behind_right(v: &View) -> bool {
+    v.swarm_mean.x > v.object.x + 1.0 || v.ticks_in_phase > 300
+}
+
+/// A phase that never needs regrouping.
+const fn plain(name: &'static str, keys: u8, done: fn(&View) -> bool) -> Phase {
+    Phase {
+        name,
+        keys,
+        done,
+        lost: never,
+        regroup: 0,
+        regrouped: never,
+    }
+}
+
+const L: u8 = Keys::LEFT;
+const R: u8 = Keys::RIGHT;
+const U: u8 = Keys::UP;
+const D: u8 = Keys::DOWN;
+
+/// The way through the maze. Bottom corridor y ∈ [13.53, 19.6], opening on the right
+/// (x > 15); middle y ∈ [6.86, 13.13], opening on the left (x < 5); top y ∈ [0.4, 6.46].
+const PHASES: [Phase; 9] = [
+    // The swarm starts level with the hexagon's top; take it down to the floor first.
+    plain("gather low", D, |v| {
+        v.swarm_mean.y > v.object.y + 1.0 || v.ticks_in_phase > 240
+    }),
+    // Along the floor into the hexagon's lower-left face, which lifts it to the ceiling.
+    plain("lift to ceiling", R, |v| v.object.y < 15.6 || v.ticks_in_phase > 900),
+    // Along the bottom corridor's ceiling to the right wall.
+    Phase {
+        name: "slide right",
+        keys: U | R,
+        done: |v| v.object.x > 16.9,
+        lost: ahead_right,
+        regroup: D | L,
+        regrouped: behind_left,
     },
-    // Up the opening: lifted along the right wall from the lower left.
-    Leg {
-        target: Vec2::new(17.3, 11.0),
-        push: Some(UP_RIGHT),
+    // Under the hexagon.
+    plain("under right", D | R, |v| {
+        v.swarm_mean.y > v.object.y + 1.0 || v.ticks_in_phase > 240
+    }),
+    // Up the right-hand opening into the middle corridor.
+    plain("up right opening", U, |v| v.object.y < 11.0),
+    // Along the middle corridor's ceiling to the left wall.
+    Phase {
+        name: "slide left",
+        keys: U | L,
+        done: |v| v.object.x < 2.9,
+        lost: ahead_left,
+        regroup: D | R,
+        regrouped: behind_right,
     },
-    // Into the middle corridor, pushed from the lower right (out of the opening).
-    Leg {
-        target: Vec2::new(14.5, 9.0),
-        push: Some(UP_LEFT),
-    },
-    // Middle corridor, to the left-hand opening.
-    Leg {
-        target: Vec2::new(2.8, 9.6),
-        push: None,
-    },
-    // Up the left opening, along the left wall.
-    Leg {
-        target: Vec2::new(2.7, 4.2),
-        push: Some(UP_LEFT),
-    },
-    // Out of the opening into the top corridor, pushed from the lower left.
-    Leg {
-        target: Vec2::new(6.5, 3.2),
-        push: Some(UP_RIGHT),
-    },
-    // Top corridor into the goal.
-    Leg {
-        target: Vec2::new(17.6, 3.4),
-        push: None,
+    plain("under left", D | L, |v| {
+        v.swarm_mean.y > v.object.y + 1.0 || v.ticks_in_phase > 240
+    }),
+    // Up the left-hand opening into the top corridor.
+    plain("up left opening", U, |v| v.object.y < 4.2),
+    // Along the top corridor's ceiling into the goal.
+    Phase {
+        name: "slide home",
+        keys: U | R,
+        done: never,
+        lost: ahead_right,
+        regroup: D | L,
+        regrouped: behind_left,
     },
 ];
 
-/// The hexagon's start.
-const START: Vec2 = Vec2::new(10.0, 16.5);
-/// A target counts as reached within this distance.
-const REACHED: f32 = 0.8;
-/// How far behind the hexagon's centre the swarm gathers before it pushes.
-const BEHIND: f32 = 2.6;
-/// The swarm pushes when its mean is at least this far behind the hexagon's centre…
-const MIN_BEHIND: f32 = 0.8;
-/// …and at most this far off the line of the push.
-const SIDEWAYS: f32 = 1.4;
-
 #[derive(Clone, Debug, Default)]
 pub struct MazeDriver {
-    pub leg: usize,
+    phase: usize,
+    ticks_in_phase: u32,
+    regrouping: bool,
 }
 
 impl MazeDriver {
-    /// Keys to hold this tick, given the hexagon centre and the swarm's mean.
+    /// Keys to hold this tick.
     pub fn keys(&mut self, object: Vec2, swarm_mean: Vec2) -> Keys {
-        while self.leg + 1 < LEGS.len() && self.reached(object) {
-            self.leg += 1;
+        self.ticks_in_phase += 1;
+        let view = |ticks_in_phase| View {
+            object,
+            swarm_mean,
+            ticks_in_phase,
+        };
+        if self.regrouping {
+            let phase = &PHASES[self.phase];
+            if (phase.regrouped)(&view(self.ticks_in_phase)) {
+                self.regrouping = false;
+                self.ticks_in_phase = 0;
+            } else {
+                return Keys(phase.regroup);
+            }
         }
-        let leg = &LEGS[self.leg];
-        let push = leg.push.unwrap_or_else(|| (leg.target - object).normalize_or_zero());
-        // Clamped into the field: "behind" a hexagon at a wall is as close to the wall as a
-        // robot gets.
-        let gather = (object - push * BEHIND).clamp(Vec2::splat(0.9), Vec2::splat(19.1));
-        let offset = swarm_mean - object;
-        let behind_by = -offset.dot(push);
-        let sideways = offset.perp_dot(push).abs();
-        let u = if behind_by > MIN_BEHIND && sideways < SIDEWAYS {
-            push
-        } else {
-            gather - swarm_mean
-        };
-        to_keys(u)
+        while (PHASES[self.phase].done)(&view(self.ticks_in_phase)) {
+            self.phase += 1;
+            self.ticks_in_phase = 0;
+        }
+        let phase = &PHASES[self.phase];
+        if (phase.lost)(&view(self.ticks_in_phase)) {
+            self.regrouping = true;
+            self.ticks_in_phase = 0;
+            return Keys(phase.regroup);
+        }
+        Keys(phase.keys)
     }
 
-    /// Within reach of the current target, or already past it along the leg.
-    fn reached(&self, object: Vec2) -> bool {
-        let target = LEGS[self.leg].target;
-        let from = if self.leg == 0 {
-            START
+    /// Name of the current phase, for logs.
+    pub fn phase(&self) -> &'static str {
+        if self.regrouping {
+            "regroup"
         } else {
-            LEGS[self.leg - 1].target
-        };
-        (target - object).length() < REACHED || (object - target).dot(target - from) > 0.0
+            PHASES[self.phase].name
+        }
     }
-}
-
-/// The 8-way key combination closest in direction to `u`.
-pub fn to_keys(u: Vec2) -> Keys {
-    let mut k = 0;
-    let threshold = 0.38 * u.length(); // ~sin(22.5°): an axis counts when it is within 67.5°
-    if u.x > threshold {
-        k |= Keys::RIGHT;
-    } else if u.x < -threshold {
-        k |= Keys::LEFT;
-    }
-    if u.y > threshold {
-        k |= Keys::DOWN;
-    } else if u.y < -threshold {
-        k |= Keys::UP;
-    }
-    Keys(k)
 }
 
 /// The mean of the robots' centres.
