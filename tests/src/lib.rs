@@ -19,3 +19,8 @@ pub struct ReplayFixture {
 pub fn replay_fixtures() -> Vec<ReplayFixture> {
     serde_json::from_str(include_str!("../fixtures/replays.json")).expect("tests/fixtures/replays.json parses")
 }
+
+/// A won trial of "Varying number" (N = 30), found by `examples/plan_maze.rs`.
+pub fn won_record() -> TrialRecord {
+    serde_json::from_str(include_str!("../fixtures/won-varying-number-n30.json")).expect("the won fixture parses")
+}
