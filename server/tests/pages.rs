@@ -190,6 +190,48 @@ async fn playing_needs_consent_which_is_remembered() {
 }
 
 #[tokio::test]
+async fn the_query_of_a_game_link_survives_the_consent_page() {
+    let server = Server::start();
+    let browser = Browser::new(&server);
+    let before = browser
+        .http
+        .get(server.url("/play/varying-number?PROLIFIC_PID=abc&clock=manual"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(before.status(), StatusCode::SEE_OTHER);
+    assert_eq!(
+        before.headers()[LOCATION],
+        "/consent?next=/play/varying-number%3FPROLIFIC_PID%3Dabc%26clock%3Dmanual"
+    );
+    let consent = browser
+        .http
+        .get(server.url(before.headers()[LOCATION].to_str().unwrap()))
+        .send()
+        .await
+        .unwrap();
+    let html = consent.text().await.unwrap();
+    assert!(
+        html.contains(
+            r#"<input type="hidden" name="next" value="/play/varying-number?PROLIFIC_PID=abc&amp;clock=manual">"#
+        ),
+        "{html}"
+    );
+    let accepted = browser
+        .http
+        .post(server.url("/consent"))
+        .header(CONTENT_TYPE, "application/x-www-form-urlencoded")
+        .body("next=%2Fplay%2Fvarying-number%3FPROLIFIC_PID%3Dabc%26clock%3Dmanual")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(
+        accepted.headers()[LOCATION],
+        "/play/varying-number?PROLIFIC_PID=abc&clock=manual"
+    );
+}
+
+#[tokio::test]
 async fn consent_only_redirects_to_local_paths() {
     let server = Server::start();
     let browser = Browser::new(&server);

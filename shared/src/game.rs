@@ -250,3 +250,58 @@ impl GameDefinition {
         Ok((self.build)(value, variant, &mut layout))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Stream;
+
+    #[test]
+    fn integer_draws_stay_in_the_domain_and_reach_both_ends() {
+        let domain = ParameterDomain::Integer { min: 1, max: 500 };
+        let (mut lowest, mut highest) = (u32::MAX, 0);
+        for seed in 0..20_000 {
+            let v = domain.draw_uniform(&mut SimRng::new(seed, Stream::Parameter));
+            assert!(domain.contains(&v), "seed {seed} drew {v}");
+            let ParameterValue::Integer(n) = v else {
+                panic!("not an integer: {v:?}")
+            };
+            lowest = lowest.min(n);
+            highest = highest.max(n);
+        }
+        assert_eq!((lowest, highest), (1, 500));
+    }
+
+    #[test]
+    fn choice_draws_stay_in_the_domain_and_cover_it() {
+        const MODES: &[&str] = &["full-state", "convex-hull", "mean", "mean-variance"];
+        let domain = ParameterDomain::Choice(MODES);
+        let mut seen = std::collections::HashSet::new();
+        for seed in 0..1_000 {
+            let v = domain.draw_uniform(&mut SimRng::new(seed, Stream::Parameter));
+            assert!(domain.contains(&v));
+            seen.insert(v.to_string());
+        }
+        assert_eq!(seen.len(), MODES.len());
+    }
+
+    #[test]
+    fn contains_rejects_the_wrong_kind_and_out_of_range_values() {
+        let domain = ParameterDomain::Integer { min: 1, max: 500 };
+        assert!(!domain.contains(&ParameterValue::Integer(0)));
+        assert!(!domain.contains(&ParameterValue::Integer(501)));
+        assert!(!domain.contains(&ParameterValue::Choice("1".into())));
+        assert!(!ParameterDomain::Choice(&["mean"]).contains(&ParameterValue::Choice("median".into())));
+    }
+
+    #[test]
+    fn regular_hexagon_is_pointy_left_and_right() {
+        let Shape::Polygon { vertices } = Shape::regular_polygon(6, 2.0) else {
+            unreachable!()
+        };
+        assert_eq!(vertices.len(), 6);
+        assert!((vertices[0] - Vec2::new(2.0, 0.0)).length() < 1e-6);
+        assert!((vertices[3] - Vec2::new(-2.0, 0.0)).length() < 1e-5);
+        assert!((vertices[1].y - 3f32.sqrt()).abs() < 1e-5);
+    }
+}

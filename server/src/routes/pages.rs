@@ -1,7 +1,7 @@
 //! The server-rendered pages: landing page, consent, game pages.
 
 use axum::extract::rejection::FormRejection;
-use axum::extract::{Path, Query, State};
+use axum::extract::{Path, Query, RawQuery, State};
 use axum::http::header::SET_COOKIE;
 use axum::response::{Html, IntoResponse, Redirect, Response};
 use axum::routing::get;
@@ -136,11 +136,20 @@ async fn accept_consent(
     Ok(response)
 }
 
-async fn play(participant: Participant, Path(name): Path<String>) -> Result<Response, PageError> {
+async fn play(
+    participant: Participant,
+    Path(name): Path<String>,
+    RawQuery(query): RawQuery,
+) -> Result<Response, PageError> {
     let game = games::find(&name).ok_or(PageError::NotFound)?;
     if !participant.consented {
-        // Game names are URL-safe ([a-z-]), so the path needs no encoding in the query.
-        return Ok(Redirect::to(&format!("/consent?next=/play/{}", game.name)).into_response());
+        // The query comes back after consent: recruiting services pass their participant
+        // ids in it, and tests their switches.
+        let next = match query {
+            Some(q) if !q.is_empty() => format!("/play/{}?{q}", game.name),
+            _ => format!("/play/{}", game.name),
+        };
+        return Ok(Redirect::to(&format!("/consent?next={}", encode_query_value(&next))).into_response());
     }
     let body = format!(
         r#"<h1>{title}</h1>
@@ -163,9 +172,28 @@ async fn play(participant: Participant, Path(name): Path<String>) -> Result<Resp
     Ok(page(game.title, &body).into_response())
 }
 
+/// Percent-encodes a query-string value: everything but unreserved characters and `/`.
+fn encode_query_value(value: &str) -> String {
+    let mut out = String::with_capacity(value.len());
+    for b in value.bytes() {
+        if b.is_ascii_alphanumeric() || b"-._~/".contains(&b) {
+            out.push(b as char);
+        } else {
+            out.push_str(&format!("%{b:02X}"));
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
-    use super::safe_next;
+    use super::{encode_query_value, safe_next};
+
+    #[test]
+    fn query_values_are_percent_encoded() {
+        assert_eq!(encode_query_value("/play/varying-number"), "/play/varying-number");
+        assert_eq!(encode_query_value("/play/x?a=1&b=é"), "/play/x%3Fa%3D1%26b%3D%C3%A9");
+    }
 
     #[test]
     fn next_must_be_a_local_path() {
