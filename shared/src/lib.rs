@@ -7,6 +7,7 @@
 //! * [`game`]: the game-definition model; [`games`]: the registry of concrete games.
 //! * [`sim`]: the rapier2d simulation of a scene.
 //! * [`record`]: trial records and their replay.
+//! * [`swarm_stats`]: mean, covariance ellipse and convex hull of a swarm.
 
 pub mod dynamics;
 pub mod game;
@@ -16,6 +17,7 @@ pub mod input;
 pub mod record;
 pub mod rng;
 pub mod sim;
+pub mod swarm_stats;
 pub mod time;
 
 /// 2-D vector type of the simulation (rapier's `Vector`, a glam `Vec2`), in world units.
