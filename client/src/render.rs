@@ -3,8 +3,10 @@
 
 use std::f64::consts::TAU;
 
-use swarm_core::game::Shape;
+use swarm_core::game::{Scene, Shape};
 use swarm_core::sim::Simulation;
+use swarm_core::swarm_stats::{convex_hull, Moments, ELLIPSE_SIGMA_SCALE};
+use swarm_core::visualization::Visualization;
 use swarm_core::Vec2;
 use wasm_bindgen::JsValue;
 use web_sys::CanvasRenderingContext2d;
@@ -21,6 +23,9 @@ const OBJECT_FILL: &str = "green";
 const OBJECT_EDGE: &str = "darkgreen";
 const ROBOT_FILL: &str = "blue";
 const ROBOT_EDGE: &str = "rgb(50,50,255)";
+/// Hull, mean marker and ellipse of the summary modes.
+const SWARM_SUMMARY: &str = "lightblue";
+const MEAN_RADIUS_PX: f64 = 15.0;
 const OVERLAY: &str = "rgba(200,200,200,0.5)";
 const INK: &str = "#222222";
 const CALL_TO_ACTION: &str = "#B00000";
@@ -96,9 +101,22 @@ impl Renderer {
             ctx.stroke();
         }
 
-        // The whole swarm as one path: one fill and one stroke however many robots there
-        // are (per-robot fill calls cost more than the physics at N = 500).
         sim.robot_positions_into(&mut self.positions);
+        match scene.visualization {
+            Visualization::FullState => self.draw_robots(scene),
+            Visualization::ConvexHull => self.draw_hull(),
+            Visualization::Mean => self.draw_mean(),
+            Visualization::MeanVariance => {
+                self.draw_ellipse()?;
+                self.draw_mean()
+            }
+        }
+    }
+
+    /// The whole swarm as one path: one fill and one stroke however many robots there are
+    /// (per-robot fill calls cost more than the physics at N = 500).
+    fn draw_robots(&self, scene: &Scene) -> Draw {
+        let ctx = &self.ctx;
         ctx.set_fill_style_str(ROBOT_FILL);
         ctx.set_stroke_style_str(ROBOT_EDGE);
         ctx.set_line_width(2.0);
@@ -110,6 +128,71 @@ impl Renderer {
             ctx.arc(x, y, r, 0.0, TAU)?;
         }
         ctx.fill();
+        ctx.stroke();
+        Ok(())
+    }
+
+    fn points(&self) -> Vec<Vec2> {
+        self.positions
+            .chunks_exact(2)
+            .map(|xy| Vec2::new(xy[0], xy[1]))
+            .collect()
+    }
+
+    /// Convex-hull mode: the closed hull of the robot centres, no robots (spec §3).
+    fn draw_hull(&self) -> Draw {
+        let ctx = &self.ctx;
+        let hull = convex_hull(&self.points());
+        ctx.set_stroke_style_str(SWARM_SUMMARY);
+        ctx.set_line_width(4.0);
+        ctx.begin_path();
+        for (i, p) in hull.iter().enumerate() {
+            if i == 0 {
+                ctx.move_to(px(p.x), px(p.y));
+            } else {
+                ctx.line_to(px(p.x), px(p.y));
+            }
+        }
+        ctx.close_path();
+        ctx.stroke();
+        Ok(())
+    }
+
+    /// Mean mode: a 15 px disc at the swarm's mean.
+    fn draw_mean(&self) -> Draw {
+        let Some(m) = Moments::of(&self.points()) else {
+            return Ok(());
+        };
+        let ctx = &self.ctx;
+        ctx.set_fill_style_str(SWARM_SUMMARY);
+        ctx.set_stroke_style_str(ROBOT_FILL);
+        ctx.set_line_width(2.0);
+        ctx.begin_path();
+        ctx.arc(px(m.mean.x), px(m.mean.y), MEAN_RADIUS_PX, 0.0, TAU)?;
+        ctx.fill();
+        ctx.stroke();
+        Ok(())
+    }
+
+    /// Mean + variance mode: the covariance ellipse, semi-axes ELLIPSE_SIGMA_SCALE·σ.
+    fn draw_ellipse(&self) -> Draw {
+        let Some(m) = Moments::of(&self.points()) else {
+            return Ok(());
+        };
+        let e = m.ellipse(ELLIPSE_SIGMA_SCALE);
+        let ctx = &self.ctx;
+        ctx.set_stroke_style_str(SWARM_SUMMARY);
+        ctx.set_line_width(4.0);
+        ctx.begin_path();
+        ctx.ellipse(
+            px(e.center.x),
+            px(e.center.y),
+            px(e.semi_major),
+            px(e.semi_minor),
+            f64::from(e.angle),
+            0.0,
+            TAU,
+        )?;
         ctx.stroke();
         Ok(())
     }

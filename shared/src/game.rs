@@ -8,6 +8,7 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::rng::SimRng;
+use crate::visualization::Visualization;
 use crate::Vec2;
 
 /// The value of the one parameter a trial varies (number of robots, visualisation mode, …).
@@ -159,6 +160,8 @@ pub struct Scene {
     /// direction. 0 means no noise.
     pub noise_max_force: f32,
     pub win: WinTest,
+    /// What the player sees of the swarm (the parameter of "Varying visualization").
+    pub visualization: Visualization,
 }
 
 /// What can be wrong with a request to build a game.

@@ -19,6 +19,7 @@ pub mod rng;
 pub mod sim;
 pub mod swarm_stats;
 pub mod time;
+pub mod visualization;
 
 /// 2-D vector type of the simulation (rapier's `Vector`, a glam `Vec2`), in world units.
 pub use rapier2d::math::Vector as Vec2;

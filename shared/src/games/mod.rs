@@ -2,12 +2,13 @@
 
 pub mod maze;
 pub mod varying_number;
+pub mod varying_visualization;
 
 use crate::game::GameDefinition;
 
 /// Every game, in the order the landing page lists them.
 pub fn all() -> &'static [&'static GameDefinition] {
-    static ALL: [&GameDefinition; 1] = [&varying_number::GAME];
+    static ALL: [&GameDefinition; 2] = [&varying_number::GAME, &varying_visualization::GAME];
     &ALL
 }
 

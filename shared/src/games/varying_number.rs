@@ -13,6 +13,7 @@ use crate::game::{GameDefinition, InputModel, ParameterDomain, ParameterValue, R
 use crate::games::maze;
 use crate::rng::SimRng;
 use crate::time::TICK_HZ;
+use crate::visualization::Visualization;
 use crate::Vec2;
 
 pub const CONSTANT_TOTAL_FORCE: &str = "constant-total-force";
@@ -83,6 +84,7 @@ fn build(value: &ParameterValue, variant: &str, _layout: &mut SimRng) -> Scene {
         },
         noise_max_force: 0.0,
         win: WinTest::ObjectInGoal { object: 0, goal: 0 },
+        visualization: Visualization::FullState,
     }
 }
 
