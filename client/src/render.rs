@@ -3,7 +3,7 @@
 
 use std::f64::consts::TAU;
 
-use swarm_core::game::{Scene, Shape};
+use swarm_core::game::{Scene, Shape, WinTest};
 use swarm_core::sim::Simulation;
 use swarm_core::swarm_stats::{convex_hull, Moments, ELLIPSE_SIGMA_SCALE};
 use swarm_core::visualization::Visualization;
@@ -19,6 +19,10 @@ pub const PX_PER_UNIT: f64 = 30.0;
 const BACKGROUND: &str = "#EEEEEE";
 const WALL: &str = "rgb(95,96,98)";
 const GOAL: &str = "green";
+/// A goal with a robot on it (robot positioning).
+const GOAL_TAKEN: &str = "lightgreen";
+/// A robot on a goal.
+const ROBOT_AT_GOAL: &str = "lightblue";
 const OBJECT_FILL: &str = "green";
 const OBJECT_EDGE: &str = "darkgreen";
 const ROBOT_FILL: &str = "blue";
@@ -70,8 +74,13 @@ impl Renderer {
 
         ctx.set_line_join("round");
         ctx.set_line_width(2.0);
-        ctx.set_stroke_style_str(GOAL);
-        for goal in &scene.goals {
+        let occupancy = match scene.win {
+            WinTest::RobotsOnGoals { capture_radius } => Some(sim.goal_occupancy(capture_radius)),
+            _ => None,
+        };
+        for (i, goal) in scene.goals.iter().enumerate() {
+            let taken = occupancy.as_ref().is_some_and(|o| o.goals[i]);
+            ctx.set_stroke_style_str(if taken { GOAL_TAKEN } else { GOAL });
             ctx.begin_path();
             self.shape_path(&goal.shape, goal.position, 0.0)?;
             ctx.stroke();
@@ -80,7 +89,8 @@ impl Renderer {
         ctx.set_font("bold 20px sans-serif");
         ctx.set_text_align("center");
         ctx.set_text_baseline("middle");
-        for goal in &scene.goals {
+        // Only goals big enough to hold the word are labelled (not robot positioning's dots).
+        for goal in scene.goals.iter().filter(|g| shape_reach(&g.shape) >= 1.5) {
             ctx.fill_text("Goal", px(goal.position.x), px(goal.position.y))?;
         }
 
@@ -103,7 +113,7 @@ impl Renderer {
 
         sim.robot_positions_into(&mut self.positions);
         match scene.visualization {
-            Visualization::FullState => self.draw_robots(scene),
+            Visualization::FullState => self.draw_robots(scene, occupancy.as_ref().map(|o| o.robots.as_slice())),
             Visualization::ConvexHull => self.draw_hull(),
             Visualization::Mean => self.draw_mean(),
             Visualization::MeanVariance => {
@@ -115,20 +125,26 @@ impl Renderer {
 
     /// The whole swarm as one path: one fill and one stroke however many robots there are
     /// (per-robot fill calls cost more than the physics at N = 500).
-    fn draw_robots(&self, scene: &Scene) -> Draw {
+    fn draw_robots(&self, scene: &Scene, on_goal: Option<&[bool]>) -> Draw {
         let ctx = &self.ctx;
-        ctx.set_fill_style_str(ROBOT_FILL);
         ctx.set_stroke_style_str(ROBOT_EDGE);
         ctx.set_line_width(2.0);
-        ctx.begin_path();
-        for (xy, robot) in self.positions.chunks_exact(2).zip(&scene.robots) {
-            let (x, y, r) = (px(xy[0]), px(xy[1]), px(robot.radius));
-            // moveTo the arc's start so the path has no connecting line between robots.
-            ctx.move_to(x + r, y);
-            ctx.arc(x, y, r, 0.0, TAU)?;
+        // Robots on a goal (robot positioning) are drawn in their own colour, in their own path.
+        for (fill, wanted) in [(ROBOT_FILL, false), (ROBOT_AT_GOAL, true)] {
+            ctx.set_fill_style_str(fill);
+            ctx.begin_path();
+            for (i, (xy, robot)) in self.positions.chunks_exact(2).zip(&scene.robots).enumerate() {
+                if on_goal.is_some_and(|g| g[i]) != wanted {
+                    continue;
+                }
+                let (x, y, r) = (px(xy[0]), px(xy[1]), px(robot.radius));
+                // moveTo the arc's start so the path has no connecting line between robots.
+                ctx.move_to(x + r, y);
+                ctx.arc(x, y, r, 0.0, TAU)?;
+            }
+            ctx.fill();
+            ctx.stroke();
         }
-        ctx.fill();
-        ctx.stroke();
         Ok(())
     }
 

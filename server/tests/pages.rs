@@ -163,6 +163,9 @@ async fn playing_needs_consent_which_is_remembered() {
     assert!(html.contains(r#"<div id="game-status" role="status"></div>"#));
     assert!(html.contains(r#"<script type="module" src="/static/js/play.js"></script>"#));
     assert!(html.contains("How to play"));
+    for line in swarm_core::games::find("varying-number").unwrap().how_to_play {
+        assert!(html.contains(&format!("<li>{line}</li>")), "{line}");
+    }
 
     // The database remembers consent too: the participant cookie alone is enough.
     let participant = browser.cookie("participant").unwrap();

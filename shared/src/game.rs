@@ -139,13 +139,16 @@ pub enum InputModel {
 }
 
 /// When a trial is won.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum WinTest {
     /// Never won (sandboxes, benchmarks, calibration scenes).
     Never,
     /// The goal's bounding box contains the object's bounding box (the original compared
     /// Box2D fixture AABBs).
     ObjectInGoal { object: usize, goal: usize },
+    /// Every goal has a robot whose centre is closer than `capture_radius` to the goal's
+    /// centre, a different robot for each goal.
+    RobotsOnGoals { capture_radius: f32 },
 }
 
 /// Everything the simulation needs to run one trial.
@@ -199,6 +202,8 @@ pub struct GameDefinition {
     pub title: &'static str,
     /// What the parameter is, for plots and tables ("Number of robots").
     pub parameter_label: &'static str,
+    /// "How to play", one sentence a line, for the game page.
+    pub how_to_play: &'static [&'static str],
     pub domain: ParameterDomain,
     /// Named variants of the game's physics or rules; the first is the default and the one
     /// experiments use.

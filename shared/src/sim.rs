@@ -71,6 +71,13 @@ fn collider_for(shape: &Shape) -> ColliderBuilder {
     }
 }
 
+/// Which robots sit on a goal and which goals are taken (robot positioning).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Occupancy {
+    pub robots: Vec<bool>,
+    pub goals: Vec<bool>,
+}
+
 /// One running trial. Cloning gives an independent copy that continues bit-identically
 /// (for look-ahead search and controllers that try inputs before committing to one).
 pub struct Simulation {
@@ -235,7 +242,33 @@ impl Simulation {
                 let goal_bounds = shape_bounds(&goal.shape, goal.position, 1.0, 0.0);
                 goal_bounds.contains(&self.workpiece_bounds(object))
             }
+            WinTest::RobotsOnGoals { capture_radius } => self.robots_on_goals(capture_radius) == self.scene.goals.len(),
         }
+    }
+
+    /// How many goals have a robot on them (see [`Self::goal_occupancy`]).
+    pub fn robots_on_goals(&self, capture_radius: f32) -> usize {
+        self.goal_occupancy(capture_radius).goals.iter().filter(|g| **g).count()
+    }
+
+    /// Which goals have a robot on them (centre closer than `capture_radius`) and which
+    /// robots are on a goal, each robot counted for one goal at most. Goals of one game are
+    /// at least 2·capture_radius apart, so a robot can be on one goal only and a greedy
+    /// match is exact.
+    pub fn goal_occupancy(&self, capture_radius: f32) -> Occupancy {
+        let r2 = capture_radius * capture_radius;
+        let mut robots = vec![false; self.robots.len()];
+        let goals = self
+            .scene
+            .goals
+            .iter()
+            .map(|goal| {
+                let hit = (0..self.robots.len())
+                    .find(|&i| !robots[i] && (self.robot_position(i) - goal.position).length_squared() < r2);
+                hit.map(|i| robots[i] = true).is_some()
+            })
+            .collect();
+        Occupancy { robots, goals }
     }
 
     /// Current bounding box of workpiece `i`.

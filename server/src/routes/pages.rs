@@ -156,10 +156,7 @@ async fn play(
 <section class="how-to-play">
 <h2>How to play</h2>
 <ul>
-<li>The arrow keys or W, A, S, D move <em>every</em> robot at once, in the same direction.</li>
-<li>Push the green hexagon through the maze into the goal circle.</li>
-<li>The timer starts at your first key press.</li>
-</ul>
+{how_to_play}</ul>
 </section>
 <div class="game">
 <canvas id="game-canvas" width="600" height="600" data-game="{name}" tabindex="0"></canvas>
@@ -168,6 +165,11 @@ async fn play(
 <script type="module" src="/static/js/play.js"></script>"#,
         title = escape(game.title),
         name = escape(game.name),
+        how_to_play = game
+            .how_to_play
+            .iter()
+            .map(|line| format!("<li>{}</li>\n", escape(line)))
+            .collect::<String>(),
     );
     Ok(page(game.title, &body).into_response())
 }

@@ -1,6 +1,7 @@
 //! The registry of games. Every game the platform knows is listed here, by its URL name.
 
 pub mod maze;
+pub mod robot_positioning;
 pub mod varying_number;
 pub mod varying_visualization;
 
@@ -8,7 +9,11 @@ use crate::game::GameDefinition;
 
 /// Every game, in the order the landing page lists them.
 pub fn all() -> &'static [&'static GameDefinition] {
-    static ALL: [&GameDefinition; 2] = [&varying_number::GAME, &varying_visualization::GAME];
+    static ALL: [&GameDefinition; 3] = [
+        &varying_number::GAME,
+        &varying_visualization::GAME,
+        &robot_positioning::GAME,
+    ];
     &ALL
 }
 

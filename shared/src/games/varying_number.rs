@@ -26,6 +26,11 @@ pub static GAME: GameDefinition = GameDefinition {
     name: "varying-number",
     title: "Varying number",
     parameter_label: "Number of robots",
+    how_to_play: &[
+        "The arrow keys or W, A, S, D move every robot at once, in the same direction.",
+        "Push the green hexagon through the maze into the goal circle.",
+        "The timer starts at your first key press.",
+    ],
     domain: ParameterDomain::Integer { min: 1, max: 500 },
     variants: &[CONSTANT_TOTAL_FORCE, DIAMETER_FORCE],
     max_ticks: 15 * 60 * TICK_HZ,

@@ -23,6 +23,12 @@ pub static GAME: GameDefinition = GameDefinition {
     name: "varying-visualization",
     title: "Varying visualization",
     parameter_label: "Visualization",
+    how_to_play: &[
+        "The arrow keys or W, A, S, D move every robot at once, in the same direction.",
+        "Push the green hexagon through the maze into the goal circle.",
+        "You may not see every robot: this game shows the swarm in one of four ways.",
+        "The robots jiggle on their own (Brownian noise). The timer starts at your first key press.",
+    ],
     domain: ParameterDomain::Choice(&Visualization::NAMES),
     variants: &["original"],
     max_ticks: 15 * 60 * TICK_HZ,
