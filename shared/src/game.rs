@@ -113,6 +113,18 @@ pub struct Robot {
     pub max_force: f32,
 }
 
+/// Identical robots at the given start positions.
+pub fn robots_at(positions: impl IntoIterator<Item = Vec2>, radius: f32, max_force: f32) -> Vec<Robot> {
+    positions
+        .into_iter()
+        .map(|position| Robot {
+            position,
+            radius,
+            max_force,
+        })
+        .collect()
+}
+
 /// A pushable workpiece (the hexagon, blocks, food).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Workpiece {

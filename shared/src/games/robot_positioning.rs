@@ -7,7 +7,7 @@
 //! columns, from the same first row y = 6.95.
 
 use crate::game::{
-    GameDefinition, Goal, InputModel, ParameterDomain, ParameterValue, Robot, Scene, Shape, Wall, WinTest,
+    robots_at, GameDefinition, Goal, InputModel, ParameterDomain, ParameterValue, Scene, Shape, Wall, WinTest,
 };
 use crate::games::maze;
 use crate::rng::SimRng;
@@ -69,14 +69,7 @@ fn build(value: &ParameterValue, _variant: &str, _layout: &mut SimRng) -> Scene 
     });
     Scene {
         walls,
-        robots: start_positions(n)
-            .into_iter()
-            .map(|position| Robot {
-                position,
-                radius: RADIUS,
-                max_force: ROBOT_FORCE,
-            })
-            .collect(),
+        robots: robots_at(start_positions(n), RADIUS, ROBOT_FORCE),
         workpieces: vec![],
         goals: GOALS[..n as usize]
             .iter()

@@ -9,7 +9,7 @@
 //! * `diameter-force`: per-robot force 40·r (the site after commit e669c7c): total force
 //!   80·√N, top speed ≈ 0.53·√N units/s.
 
-use crate::game::{GameDefinition, InputModel, ParameterDomain, ParameterValue, Robot, Scene, WinTest};
+use crate::game::{robots_at, GameDefinition, InputModel, ParameterDomain, ParameterValue, Scene, WinTest};
 use crate::games::maze;
 use crate::rng::SimRng;
 use crate::time::TICK_HZ;
@@ -73,14 +73,7 @@ fn build(value: &ParameterValue, variant: &str, _layout: &mut SimRng) -> Scene {
     let max_force = robot_force(r, variant);
     Scene {
         walls: maze::s_maze(),
-        robots: start_positions(n)
-            .into_iter()
-            .map(|position| Robot {
-                position,
-                radius: r,
-                max_force,
-            })
-            .collect(),
+        robots: robots_at(start_positions(n), r, max_force),
         workpieces: vec![maze::hexagon()],
         goals: vec![maze::maze_goal()],
         // The original's 0.2 s ramp.

@@ -6,7 +6,7 @@
 //! a 2 s ramp, and per robot per tick a noise force of magnitude U[0, 5] (up to 78 % of the
 //! control force) in a uniform direction.
 
-use crate::game::{GameDefinition, InputModel, ParameterDomain, ParameterValue, Robot, Scene, WinTest};
+use crate::game::{robots_at, GameDefinition, InputModel, ParameterDomain, ParameterValue, Scene, WinTest};
 use crate::games::maze;
 use crate::rng::SimRng;
 use crate::time::TICK_HZ;
@@ -50,14 +50,7 @@ fn build(value: &ParameterValue, _variant: &str, layout: &mut SimRng) -> Scene {
     let visualization = Visualization::from_name(mode).expect("the domain holds only known modes");
     Scene {
         walls: maze::s_maze(),
-        robots: start_positions(layout)
-            .into_iter()
-            .map(|position| Robot {
-                position,
-                radius: RADIUS,
-                max_force: ROBOT_FORCE,
-            })
-            .collect(),
+        robots: robots_at(start_positions(layout), RADIUS, ROBOT_FORCE),
         workpieces: vec![maze::hexagon()],
         goals: vec![maze::maze_goal()],
         input: InputModel::Keyboard {
