@@ -288,9 +288,9 @@ impl Renderer {
             widest = widest.max(ctx.measure_text(t)?.width());
         }
         let line_height = 38.0;
-        let (cx, cy) = (self.width / 2.0, self.height / 2.0);
         let box_w = widest + 48.0;
         let box_h = line_height * lines.len() as f64 + 24.0;
+        let (cx, cy) = self.free_spot(sim, box_w, box_h);
         ctx.set_fill_style_str(LABEL_BACKGROUND);
         ctx.fill_rect(cx - box_w / 2.0, cy - box_h / 2.0, box_w, box_h);
         ctx.set_stroke_style_str(INK);
@@ -305,6 +305,39 @@ impl Renderer {
             ctx.fill_text(t, cx, top + i as f64 * line_height)?;
         }
         Ok(())
+    }
+
+    /// Where the overview's instruction box hides nothing of the scene: the centre if it is
+    /// clear of walls, goals, workpieces and robots (the maze games' middle corridor), else
+    /// the lower or the upper middle, else the centre anyway.
+    fn free_spot(&self, sim: &Simulation, w: f64, h: f64) -> (f64, f64) {
+        let scene = sim.scene();
+        let mut occupied: Vec<(Vec2, Vec2)> = Vec::new();
+        occupied.extend(
+            scene
+                .walls
+                .iter()
+                .map(|wall| (wall.center - wall.half, wall.center + wall.half)),
+        );
+        occupied.extend(scene.goals.iter().map(|g| reach_box(g.position, shape_reach(&g.shape))));
+        for (i, piece) in scene.workpieces.iter().enumerate() {
+            occupied.push(reach_box(sim.workpiece_pose(i).0, shape_reach(&piece.shape)));
+        }
+        for (xy, robot) in self.positions.chunks_exact(2).zip(&scene.robots) {
+            occupied.push(reach_box(Vec2::new(xy[0], xy[1]), robot.radius));
+        }
+        let candidates = [self.height / 2.0, self.height * 0.75, self.height * 0.25];
+        let cx = self.width / 2.0;
+        let clear = |cy: f64| {
+            occupied.iter().all(|(min, max)| {
+                px(max.x) < cx - w / 2.0
+                    || px(min.x) > cx + w / 2.0
+                    || px(max.y) < cy - h / 2.0
+                    || px(min.y) > cy + h / 2.0
+            })
+        };
+        let cy = candidates.into_iter().find(|cy| clear(*cy)).unwrap_or(candidates[0]);
+        (cx, cy)
     }
 
     /// The end overlay: the canvas greyed out and centred lines of text.
@@ -370,6 +403,11 @@ impl Renderer {
             .map(|(p, r)| (p - Vec2::splat(r), p + Vec2::splat(r)))
             .reduce(|(a0, a1), (b0, b1)| (a0.min(b0), a1.max(b1)))
     }
+}
+
+/// The square of half-side `reach` around `center`.
+fn reach_box(center: Vec2, reach: f32) -> (Vec2, Vec2) {
+    (center - Vec2::splat(reach), center + Vec2::splat(reach))
 }
 
 fn font(size_px: u32) -> String {
