@@ -14,7 +14,7 @@ use crate::api;
 use crate::keyboard::{direction_bit, is_plain, KeyState};
 use crate::render::{Line, Renderer, PX_PER_UNIT};
 use crate::text;
-use crate::trial::{Phase, Save, Trial};
+use crate::trial::{AbandonReason, Phase, Save, Trial};
 
 struct App {
     trial: Trial,
@@ -29,6 +29,8 @@ struct App {
     /// `window.swarmControl.advance(n)`, never from frame timestamps, so a browser test can
     /// replay a key sequence tick-exactly through real keyboard events.
     manual_clock: bool,
+    /// Time of the latest frame, for the pause countdown.
+    now_ms: f64,
 }
 
 impl App {
@@ -36,9 +38,16 @@ impl App {
     /// caller to submit (it needs the `Rc` to update the app when the answer comes).
     fn frame(&mut self, now_ms: f64) -> Option<TrialRecord> {
         let keys = Rc::clone(&self.keys);
-        if !self.manual_clock && self.trial.frame(now_ms, || keys.sample()) > 0 {
+        self.now_ms = now_ms;
+        let was = self.trial.phase();
+        if self.manual_clock {
+            // Ticks come from advance(); the pause still times out in real time.
+            self.trial.check_pause(now_ms);
+        } else if self.trial.frame(now_ms, || keys.sample()) > 0 {
             self.dirty = true;
         }
+        // The pause shows a countdown; a phase change always needs a new picture.
+        self.dirty |= was != self.trial.phase() || self.trial.phase() == Phase::Paused;
         let record = self.trial.start_saving();
         if record.is_some() {
             self.keys.clear();
@@ -60,6 +69,7 @@ impl App {
         match self.trial.phase() {
             Phase::Overview => self.renderer.draw_overview(sim)?,
             Phase::Running => {}
+            Phase::Paused => self.renderer.draw_end_overlay(&self.pause_lines())?,
             Phase::Finished(_) => self.renderer.draw_end_overlay(&self.end_lines())?,
         }
         let status = self.status_text();
@@ -74,6 +84,9 @@ impl App {
 
     fn headline(&self) -> String {
         match self.trial.phase() {
+            Phase::Finished(Outcome::Abandoned) if self.trial.abandon_reason() == Some(AbandonReason::Inactivity) => {
+                text::INACTIVE_HEADLINE.to_owned()
+            }
             Phase::Finished(Outcome::Abandoned) => text::abandoned_headline(self.trial.max_ticks()),
             _ => text::won_headline(self.trial.sim().tick()),
         }
@@ -85,6 +98,19 @@ impl App {
             Save::Saved(_) => text::SAVED.to_owned(),
             Save::Failed(message) => text::save_failed(message),
         }
+    }
+
+    fn pause_seconds_left(&self) -> u32 {
+        (self.trial.pause_left_ms(self.now_ms) / 1000.0).ceil() as u32
+    }
+
+    fn pause_lines(&self) -> Vec<Line> {
+        let [a, b, c] = text::pause_lines(self.pause_seconds_left());
+        vec![
+            Line { text: a, size_px: 32 },
+            Line { text: b, size_px: 22 },
+            Line { text: c, size_px: 20 },
+        ]
     }
 
     fn end_lines(&self) -> Vec<Line> {
@@ -111,6 +137,7 @@ impl App {
         match self.trial.phase() {
             Phase::Overview => text::overview_status(self.trial.sim().robot_count()),
             Phase::Running => text::timer(self.trial.sim().tick()),
+            Phase::Paused => text::pause_lines(self.pause_seconds_left()).join(" "),
             Phase::Finished(_) => {
                 let mut s = format!("{} {}", self.headline(), self.save_line());
                 if self.can_restart() {
@@ -256,6 +283,7 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
         dirty: true,
         keys: Rc::clone(&keys),
         manual_clock: manual_clock_requested(&window),
+        now_ms: 0.0,
     }));
     // Draw the overview now rather than on the first frame.
     app.borrow_mut().frame(0.0);

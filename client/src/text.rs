@@ -47,6 +47,18 @@ pub fn won_headline(ticks: u32) -> String {
     format!("You finished in {} seconds!", seconds(ticks))
 }
 
+/// Headline when the player left the game paused too long.
+pub const INACTIVE_HEADLINE: &str = "The trial ended: no input for 40 seconds.";
+
+/// The pause overlay: "Are you still there?" and the countdown.
+pub fn pause_lines(seconds_left: u32) -> [String; 3] {
+    [
+        "Are you still there?".to_owned(),
+        "Press an arrow key to continue.".to_owned(),
+        format!("The trial ends in {seconds_left} s."),
+    ]
+}
+
 /// Headline when the game's length limit ended the trial.
 pub fn abandoned_headline(max_ticks: u32) -> String {
     let secs = ticks_to_seconds(max_ticks);

@@ -1,6 +1,7 @@
 //! The state machine of one trial, free of the browser so it is tested natively:
-//! overview (nothing simulated) → running (one logged input per tick) → finished (won, or
-//! abandoned at the game's length limit) → saved or failed to save.
+//! overview (nothing simulated) → running (one logged input per tick) ⇄ paused (after 10
+//! simulated seconds without input; nothing simulated) → finished (won, or abandoned: at the
+//! game's length limit or after 30 s in the pause) → saved or failed to save.
 
 use serde_json::{json, Value};
 use swarm_core::game::GameDefinition;
@@ -17,7 +18,23 @@ pub enum Phase {
     /// The scene and the instructions are shown; the simulation does not step.
     Overview,
     Running,
+    /// "Are you still there?": no input for IDLE_TICKS_BEFORE_PAUSE ticks. The simulation
+    /// and the timer stop; a direction key resumes, PAUSE_MS_BEFORE_ABANDON ends the trial.
+    Paused,
     Finished(Outcome),
+}
+
+/// Ticks without any key held before the game pauses (10 simulated seconds, as RX).
+pub const IDLE_TICKS_BEFORE_PAUSE: u32 = 10 * swarm_core::time::TICK_HZ;
+/// Time in the pause before the trial is abandoned (30 s, as RX). Wall-clock time on purpose:
+/// nothing is simulated while paused, and the player's absence is a real-world matter.
+pub const PAUSE_MS_BEFORE_ABANDON: f64 = 30_000.0;
+
+/// Why an abandoned trial ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AbandonReason {
+    TimeLimit,
+    Inactivity,
 }
 
 /// Where the record of a finished trial is.
@@ -41,6 +58,11 @@ pub struct Trial {
     clock: FixedStep,
     max_ticks: u32,
     save: Save,
+    /// Consecutive ticks with no key held.
+    idle_ticks: u32,
+    /// When the pause began (frame time), once a frame has seen it.
+    paused_since_ms: Option<f64>,
+    abandon_reason: Option<AbandonReason>,
 }
 
 impl Trial {
@@ -64,6 +86,9 @@ impl Trial {
             clock: FixedStep::new(),
             max_ticks: game.max_ticks,
             save: Save::NotYet,
+            idle_ticks: 0,
+            paused_since_ms: None,
+            abandon_reason: None,
         }
     }
 
@@ -90,10 +115,13 @@ impl Trial {
     /// The first direction key: leaves the overview and starts the clock. Returns whether
     /// this call started the trial.
     pub fn begin(&mut self) -> bool {
-        if self.phase != Phase::Overview {
+        if !matches!(self.phase, Phase::Overview | Phase::Paused) {
             return false;
         }
+        // Also the way out of the pause.
         self.phase = Phase::Running;
+        self.idle_ticks = 0;
+        self.paused_since_ms = None;
         // A fresh clock: its first frame runs one tick, then frames pay for ticks.
         self.clock = FixedStep::new();
         true
@@ -102,11 +130,38 @@ impl Trial {
     /// One animation frame at `now_ms`: runs the ticks the clock grants, each with one
     /// `keys()` sample. Returns the ticks run (0 outside the running phase).
     pub fn frame(&mut self, now_ms: f64, keys: impl FnMut() -> Keys) -> u32 {
+        self.check_pause(now_ms);
         if self.phase != Phase::Running {
             return 0;
         }
         let n = self.clock.advance(now_ms);
         self.run_ticks(n, keys)
+    }
+
+    /// Ends a pause that has lasted PAUSE_MS_BEFORE_ABANDON (called every frame, whatever
+    /// drives the ticks).
+    pub fn check_pause(&mut self, now_ms: f64) {
+        if self.phase != Phase::Paused {
+            return;
+        }
+        let since = *self.paused_since_ms.get_or_insert(now_ms);
+        if now_ms - since >= PAUSE_MS_BEFORE_ABANDON {
+            self.phase = Phase::Finished(Outcome::Abandoned);
+            self.abandon_reason = Some(AbandonReason::Inactivity);
+        }
+    }
+
+    /// Milliseconds left before a pause ends the trial (0 outside a pause).
+    pub fn pause_left_ms(&self, now_ms: f64) -> f64 {
+        match (self.phase, self.paused_since_ms) {
+            (Phase::Paused, Some(since)) => (PAUSE_MS_BEFORE_ABANDON - (now_ms - since)).max(0.0),
+            (Phase::Paused, None) => PAUSE_MS_BEFORE_ABANDON,
+            _ => 0.0,
+        }
+    }
+
+    pub fn abandon_reason(&self) -> Option<AbandonReason> {
+        self.abandon_reason
     }
 
     /// Runs up to `n` ticks, stopping early at the end of the trial. Returns the ticks run.
@@ -119,10 +174,18 @@ impl Trial {
             self.log.push(input);
             let won = self.sim.step(input);
             ran += 1;
+            self.idle_ticks = if input.keys == Keys::none() {
+                self.idle_ticks + 1
+            } else {
+                0
+            };
             if won {
                 self.phase = Phase::Finished(Outcome::Won);
             } else if self.log.ticks() >= u64::from(self.max_ticks) {
                 self.phase = Phase::Finished(Outcome::Abandoned);
+                self.abandon_reason = Some(AbandonReason::TimeLimit);
+            } else if self.idle_ticks >= IDLE_TICKS_BEFORE_PAUSE {
+                self.phase = Phase::Paused;
             }
         }
         ran
@@ -168,6 +231,7 @@ impl Trial {
         match (&self.phase, &self.save) {
             (Phase::Overview, _) => "overview",
             (Phase::Running, _) => "running",
+            (Phase::Paused, _) => "paused",
             (Phase::Finished(_), Save::Saved(_)) => "saved",
             (Phase::Finished(_), Save::Failed(_)) => "error",
             (Phase::Finished(outcome), _) => outcome.as_str(),
@@ -252,6 +316,61 @@ mod tests {
 
     fn right() -> Keys {
         Keys(Keys::RIGHT)
+    }
+
+    fn idle() -> Keys {
+        Keys::none()
+    }
+
+    #[test]
+    fn ten_idle_seconds_pause_and_a_key_resumes() {
+        let mut t = Trial::new(start(20)).unwrap();
+        t.begin();
+        t.run_ticks(30, right);
+        // One key tick resets the count: pausing needs 600 idle ticks in a row.
+        t.run_ticks(IDLE_TICKS_BEFORE_PAUSE - 1, idle);
+        t.run_ticks(1, right);
+        t.run_ticks(IDLE_TICKS_BEFORE_PAUSE - 1, idle);
+        assert_eq!(t.phase(), Phase::Running);
+        assert_eq!(
+            t.run_ticks(5, idle),
+            1,
+            "the 600th idle tick pauses, the rest do not run"
+        );
+        assert_eq!(t.phase_name(), "paused");
+        let paused_at = t.sim().tick();
+        assert_eq!(t.frame(1000.0, right), 0, "nothing is simulated while paused");
+        assert_eq!(t.frame(20_000.0, right), 0);
+        assert_eq!(t.sim().tick(), paused_at);
+        assert_eq!(t.pause_left_ms(20_000.0), PAUSE_MS_BEFORE_ABANDON - 19_000.0);
+        assert!(t.begin(), "a direction key resumes");
+        assert_eq!(t.phase(), Phase::Running);
+        assert_eq!(t.frame(20_100.0, right), 1);
+        assert_eq!(t.sim().tick(), paused_at + 1);
+    }
+
+    #[test]
+    fn thirty_seconds_in_the_pause_abandon_the_trial() {
+        let mut t = Trial::new(start(20)).unwrap();
+        t.begin();
+        t.run_ticks(10, right);
+        t.run_ticks(IDLE_TICKS_BEFORE_PAUSE, idle);
+        assert_eq!(t.phase(), Phase::Paused);
+        t.frame(50_000.0, idle);
+        t.frame(50_000.0 + PAUSE_MS_BEFORE_ABANDON - 1.0, idle);
+        assert_eq!(t.phase(), Phase::Paused);
+        t.frame(50_000.0 + PAUSE_MS_BEFORE_ABANDON, idle);
+        assert_eq!(t.phase(), Phase::Finished(Outcome::Abandoned));
+        assert_eq!(t.abandon_reason(), Some(AbandonReason::Inactivity));
+        let record = t.record().expect("an abandoned trial is recorded too");
+        assert_eq!(record.outcome, Outcome::Abandoned);
+        assert_eq!(record.completion_ticks, 10 + IDLE_TICKS_BEFORE_PAUSE);
+        assert_eq!(
+            replay(&record).unwrap().ticks,
+            record.completion_ticks,
+            "the pause is not in the log"
+        );
+        assert!(!t.begin(), "no resuming after the end");
     }
 
     #[test]
