@@ -20,14 +20,28 @@ pub struct AppState {
     pub pool: SqlitePool,
     /// Contact for questions about the study, shown on the consent page.
     pub contact: Option<Arc<str>>,
+    /// Games assigned balanced rather than uniformly (`--balanced`).
+    pub balanced: Arc<[&'static str]>,
 }
 
 impl AppState {
-    pub fn new(pool: SqlitePool, config: &ServeConfig) -> Self {
-        Self {
+    /// Fails on a `--balanced` name that is no game, so a typo cannot silently leave an
+    /// experiment on uniform assignment.
+    pub fn new(pool: SqlitePool, config: &ServeConfig) -> Result<Self, String> {
+        let balanced = config
+            .balanced
+            .iter()
+            .map(|name| {
+                swarm_core::games::find(name)
+                    .map(|g| g.name)
+                    .ok_or_else(|| format!("--balanced: unknown game {name:?}"))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self {
             pool,
             contact: config.contact.as_deref().map(Arc::from),
-        }
+            balanced: balanced.into(),
+        })
     }
 }
 

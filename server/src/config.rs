@@ -22,4 +22,9 @@ pub struct ServeConfig {
     /// e-mail address. Without it the page names "the research team running this site".
     #[arg(long, env = "SWARMCONTROL_CONTACT")]
     pub contact: Option<String>,
+
+    /// Games whose parameter is assigned balanced (the least-played level first, ties at
+    /// random) instead of uniformly at random, e.g. `--balanced varying-visualization`.
+    #[arg(long, env = "SWARMCONTROL_BALANCED", value_delimiter = ',')]
+    pub balanced: Vec<String>,
 }

@@ -48,7 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
 async fn serve(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> {
     let pool = db::connect(&config.database_url).await?;
-    let app = app::router(app::AppState::new(pool.clone(), &config), &config.static_dir);
+    let app = app::router(app::AppState::new(pool.clone(), &config)?, &config.static_dir);
     let listener = tokio::net::TcpListener::bind(&config.addr).await?;
     let addr = listener.local_addr()?;
     let mut stdout = std::io::stdout().lock();

@@ -403,6 +403,63 @@ async fn bad_submissions_are_refused_and_change_nothing() {
 }
 
 #[tokio::test]
+async fn balanced_assignment_fills_the_levels_evenly() {
+    let server = Server::start_with_args(&["--balanced", "varying-visualization"]);
+    let browser = Browser::new(&server);
+    let mut counts = std::collections::HashMap::new();
+    for round in 0..12 {
+        let response = start(&browser, &server, json!({ "game": "varying-visualization" })).await;
+        assert_eq!(response.status(), StatusCode::CREATED);
+        let assigned: Value = response.json().await.unwrap();
+        let mode = assigned["parameter"].as_str().unwrap().to_owned();
+        // Before this trial every mode had been played round / 4 times or one more: the
+        // assigned mode must be one of the least played.
+        let least = counts
+            .values()
+            .copied()
+            .min()
+            .filter(|_| counts.len() == 4)
+            .unwrap_or(0);
+        assert_eq!(
+            *counts.get(&mode).unwrap_or(&0),
+            least,
+            "round {round}: {mode} in {counts:?}"
+        );
+        let mut record = record_for(&assigned);
+        record.input = InputLog::from_runs(vec![InputRun {
+            n: 5,
+            k: Keys(Keys::RIGHT),
+        }]);
+        record.completion_ticks = 5;
+        let body = json!({ "trial_id": assigned["trial_id"], "record": record });
+        assert_eq!(submit(&browser, &server, &body).await.status(), StatusCode::CREATED);
+        *counts.entry(mode).or_insert(0) += 1;
+    }
+    assert_eq!(counts.len(), 4);
+    assert!(counts.values().all(|c| *c == 3), "{counts:?}");
+
+    // The flag refuses names that are no game.
+    let unknown = std::process::Command::new(env!("CARGO_BIN_EXE_swarmcontrol"))
+        .args([
+            "serve",
+            "--addr",
+            "127.0.0.1:0",
+            "--database-url",
+            "sqlite::memory:",
+            "--balanced",
+            "chess",
+        ])
+        .output()
+        .unwrap();
+    assert!(!unknown.status.success());
+    let stderr = String::from_utf8_lossy(&unknown.stderr);
+    assert!(
+        stderr.contains("--balanced: unknown game") && stderr.contains("chess"),
+        "{stderr}"
+    );
+}
+
+#[tokio::test]
 async fn unknown_api_routes_answer_json() {
     let server = Server::start();
     let browser = Browser::new(&server);

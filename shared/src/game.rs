@@ -58,6 +58,30 @@ impl ParameterDomain {
         }
     }
 
+    /// Every value of the domain, in order.
+    pub fn levels(&self) -> Vec<ParameterValue> {
+        match *self {
+            Self::Integer { min, max } => (min..=max).map(ParameterValue::Integer).collect(),
+            Self::Choice(names) => names.iter().map(|n| ParameterValue::Choice((*n).to_owned())).collect(),
+        }
+    }
+
+    /// Balanced assignment: a uniform draw among the levels played least so far (`played`
+    /// gives a level's count; levels it does not mention count 0).
+    pub fn draw_balanced(&self, played: impl Fn(&ParameterValue) -> u64, rng: &mut SimRng) -> ParameterValue {
+        let levels = self.levels();
+        let counts: Vec<u64> = levels.iter().map(&played).collect();
+        let least = *counts.iter().min().expect("a domain has at least one level");
+        let candidates: Vec<&ParameterValue> = levels
+            .iter()
+            .zip(&counts)
+            .filter(|(_, c)| **c == least)
+            .map(|(l, _)| l)
+            .collect();
+        let i = rng.range_inclusive_u32(0, candidates.len() as u32 - 1) as usize;
+        candidates[i].clone()
+    }
+
     /// Human-readable description for error messages ("an integer in 1..=500").
     pub fn describe(&self) -> String {
         match self {
@@ -303,6 +327,37 @@ mod tests {
             seen.insert(v.to_string());
         }
         assert_eq!(seen.len(), MODES.len());
+    }
+
+    #[test]
+    fn balanced_draws_pick_only_among_the_least_played_levels() {
+        const MODES: &[&str] = &["a", "b", "c", "d"];
+        let domain = ParameterDomain::Choice(MODES);
+        let played = |v: &ParameterValue| match v.to_string().as_str() {
+            "a" => 3,
+            "b" => 1,
+            "c" => 1,
+            _ => 2,
+        };
+        let mut seen = std::collections::HashSet::new();
+        for seed in 0..200 {
+            let v = domain.draw_balanced(played, &mut SimRng::new(seed, Stream::Parameter));
+            seen.insert(v.to_string());
+        }
+        assert_eq!(seen, ["b", "c"].iter().map(|s| s.to_string()).collect());
+        // Filling levels one at a time keeps them within one of each other.
+        let domain = ParameterDomain::Integer { min: 1, max: 5 };
+        let mut counts = std::collections::HashMap::new();
+        for seed in 0..23 {
+            let v = domain.draw_balanced(
+                |l| *counts.get(l).unwrap_or(&0),
+                &mut SimRng::new(seed, Stream::Parameter),
+            );
+            *counts.entry(v).or_insert(0u64) += 1;
+        }
+        assert_eq!(domain.levels().len(), 5);
+        let (lo, hi) = (counts.values().min().unwrap(), counts.values().max().unwrap());
+        assert!(hi - lo <= 1 && counts.len() == 5, "{counts:?}");
     }
 
     #[test]

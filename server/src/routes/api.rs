@@ -9,6 +9,8 @@ use axum::http::header::USER_AGENT;
 use axum::http::{HeaderMap, StatusCode};
 use axum::routing::{get, post};
 use axum::{Json, Router};
+use std::collections::HashMap;
+
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use sqlx::Row;
@@ -64,7 +66,14 @@ async fn start_trial(
     // The seed comes from the OS generator: players must not be able to predict (and pick)
     // their layouts. MAX_SEED + 1 is a power of two, so masking keeps the draw uniform.
     let seed = getrandom::u64().map_err(ApiError::internal)? & MAX_SEED;
-    let parameter = game.domain.draw_uniform(&mut SimRng::new(seed, Stream::Parameter));
+    let mut rng = SimRng::new(seed, Stream::Parameter);
+    let parameter = if state.balanced.contains(&game.name) {
+        let played = played_per_level(&state, game.name).await?;
+        game.domain
+            .draw_balanced(|level| played.get(level).copied().unwrap_or(0), &mut rng)
+    } else {
+        game.domain.draw_uniform(&mut rng)
+    };
     let assignment = Assignment {
         trial_id: Uuid::new_v4(),
         game: game.name,
@@ -252,6 +261,19 @@ async fn get_trial(
         status: row.try_get("status")?,
         created_at: row.try_get("created_at")?,
     }))
+}
+
+/// How many trials of `game` were played (submitted, won or abandoned) at each level.
+async fn played_per_level(state: &AppState, game: &str) -> Result<HashMap<ParameterValue, u64>, ApiError> {
+    let rows: Vec<(String, i64)> =
+        sqlx::query_as("SELECT parameter, COUNT(*) FROM trials WHERE game = ? GROUP BY parameter")
+            .bind(game)
+            .fetch_all(&state.pool)
+            .await?;
+    Ok(rows
+        .into_iter()
+        .filter_map(|(parameter, n)| Some((serde_json::from_str(&parameter).ok()?, n as u64)))
+        .collect())
 }
 
 fn parameter_json(value: &ParameterValue) -> String {

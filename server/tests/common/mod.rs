@@ -34,7 +34,16 @@ impl Server {
         Self::start_with_static(&repo_static_dir())
     }
 
+    /// The server with extra `serve` flags.
+    pub fn start_with_args(extra: &[&str]) -> Self {
+        Self::start_full(&repo_static_dir(), extra)
+    }
+
     pub fn start_with_static(static_dir: &Path) -> Self {
+        Self::start_full(static_dir, &[])
+    }
+
+    fn start_full(static_dir: &Path, extra: &[&str]) -> Self {
         let dir = tempfile::tempdir().expect("temp dir");
         // A subdirectory that does not exist yet: the server must create it.
         let database_url = format!("sqlite://{}/data/t.db", dir.path().display());
@@ -48,10 +57,12 @@ impl Server {
                 "--static-dir",
             ])
             .arg(static_dir)
+            .args(extra)
             .env("RUST_LOG", "warn")
             .env_remove("SWARMCONTROL_ADDR")
             .env_remove("DATABASE_URL")
             .env_remove("SWARMCONTROL_STATIC_DIR")
+            .env_remove("SWARMCONTROL_BALANCED")
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
