@@ -52,6 +52,11 @@ fn main() {
             "n30-won",
             serde_json::from_str(include_str!("../fixtures/won-varying-number-n30.json")).unwrap(),
         ),
+        // Brownian noise on: the noise draws (libm sincos) must agree across targets too.
+        (
+            "visualization-mean-won",
+            serde_json::from_str(include_str!("../fixtures/won-varying-visualization-mean.json")).unwrap(),
+        ),
     ];
     let fixtures: Vec<ReplayFixture> = cases
         .into_iter()

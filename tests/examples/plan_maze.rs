@@ -2,10 +2,11 @@
 //! the BEAM best candidates (clones of the simulation) tries every key combination, and the
 //! best children by progress along the maze, one per (progress, swarm position) bucket, go on. It proves that a game is winnable through the keyboard input path and
 //! produces won records for the replay fixtures. Prints the record as JSON on stdout.
-//! `cargo run --release -p swarm-tests --example plan_maze -- 30 [variant]`
+//! `cargo run --release -p swarm-tests --example plan_maze -- 30` (varying number, N = 30),
+//! `… -- mean varying-visualization 7` (a game of the maze with its parameter and seed).
 
 use swarm_core::game::ParameterValue;
-use swarm_core::games::varying_number;
+use swarm_core::games;
 use swarm_core::input::{ControlInput, InputLog, Keys};
 use swarm_core::record::{Outcome, TrialRecord};
 use swarm_core::sim::Simulation;
@@ -84,12 +85,16 @@ struct Candidate {
 }
 
 fn main() {
+    // Arguments: PARAMETER [GAME [SEED [VARIANT]]]; the game defaults to varying-number.
     let args: Vec<String> = std::env::args().collect();
-    let n: u32 = args.get(1).map_or(30, |a| a.parse().unwrap());
-    let variant = args.get(2).cloned();
-    let game = &varying_number::GAME;
-    let parameter = ParameterValue::Integer(n);
-    let start = Simulation::for_trial(game, &parameter, variant.as_deref(), 1).unwrap();
+    let game = games::find(args.get(2).map_or("varying-number", String::as_str)).expect("a maze game");
+    let raw = args.get(1).map_or("30", String::as_str);
+    let parameter = raw
+        .parse()
+        .map_or_else(|_| ParameterValue::Choice(raw.to_owned()), ParameterValue::Integer);
+    let seed: u64 = args.get(3).map_or(1, |s| s.parse().unwrap());
+    let variant = args.get(4).cloned();
+    let start = Simulation::for_trial(game, &parameter, variant.as_deref(), seed).unwrap();
     let mut beam = vec![Candidate {
         sim: start,
         keys: vec![],
@@ -139,7 +144,7 @@ fn main() {
     };
     eprintln!("{} at tick {}", if won { "WON" } else { "not won" }, c.sim.tick());
     let mut log = InputLog::new();
-    let mut sim = Simulation::for_trial(game, &parameter, variant.as_deref(), 1).unwrap();
+    let mut sim = Simulation::for_trial(game, &parameter, variant.as_deref(), seed).unwrap();
     'replay: for k in c.keys {
         for _ in 0..DECIDE {
             let input = ControlInput { keys: Keys(k) };
@@ -154,7 +159,7 @@ fn main() {
         game: game.name.into(),
         variant,
         parameter,
-        seed: 1,
+        seed,
         outcome: if won { Outcome::Won } else { Outcome::Abandoned },
         completion_ticks: sim.tick(),
         input: log,

@@ -20,7 +20,14 @@ pub fn replay_fixtures() -> Vec<ReplayFixture> {
     serde_json::from_str(include_str!("../fixtures/replays.json")).expect("tests/fixtures/replays.json parses")
 }
 
-/// A won trial of "Varying number" (N = 30), found by `examples/plan_maze.rs`.
-pub fn won_record() -> TrialRecord {
-    serde_json::from_str(include_str!("../fixtures/won-varying-number-n30.json")).expect("the won fixture parses")
+/// Won trials, found by `examples/plan_maze.rs`: "Varying number" with N = 30, and "Varying
+/// visualization" in mean mode with seed 7 (Brownian noise on).
+pub fn won_records() -> Vec<TrialRecord> {
+    [
+        include_str!("../fixtures/won-varying-number-n30.json"),
+        include_str!("../fixtures/won-varying-visualization-mean.json"),
+    ]
+    .into_iter()
+    .map(|json| serde_json::from_str(json).expect("a won fixture parses"))
+    .collect()
 }
