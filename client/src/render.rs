@@ -112,14 +112,22 @@ impl Renderer {
         }
 
         sim.robot_positions_into(&mut self.positions);
+        if scene.visualization == Visualization::FullState {
+            return self.draw_robots(scene, occupancy.as_ref().map(|o| o.robots.as_slice()));
+        }
+        // The summary modes: positions and moments once per frame, shared by what is drawn.
+        let points = self.points();
+        let Some(moments) = Moments::of(&points) else {
+            return Ok(());
+        };
         match scene.visualization {
-            Visualization::FullState => self.draw_robots(scene, occupancy.as_ref().map(|o| o.robots.as_slice())),
-            Visualization::ConvexHull => self.draw_hull(),
-            Visualization::Mean => self.draw_mean(),
+            Visualization::ConvexHull => self.draw_hull(&points),
+            Visualization::Mean => self.draw_mean(&moments),
             Visualization::MeanVariance => {
-                self.draw_ellipse()?;
-                self.draw_mean()
+                self.draw_ellipse(&moments)?;
+                self.draw_mean(&moments)
             }
+            Visualization::FullState => unreachable!("drawn above"),
         }
     }
 
@@ -156,9 +164,9 @@ impl Renderer {
     }
 
     /// Convex-hull mode: the closed hull of the robot centres, no robots (spec §3).
-    fn draw_hull(&self) -> Draw {
+    fn draw_hull(&self, points: &[Vec2]) -> Draw {
         let ctx = &self.ctx;
-        let hull = convex_hull(&self.points());
+        let hull = convex_hull(points);
         ctx.set_stroke_style_str(SWARM_SUMMARY);
         ctx.set_line_width(4.0);
         ctx.begin_path();
@@ -175,10 +183,7 @@ impl Renderer {
     }
 
     /// Mean mode: a 15 px disc at the swarm's mean.
-    fn draw_mean(&self) -> Draw {
-        let Some(m) = Moments::of(&self.points()) else {
-            return Ok(());
-        };
+    fn draw_mean(&self, m: &Moments) -> Draw {
         let ctx = &self.ctx;
         ctx.set_fill_style_str(SWARM_SUMMARY);
         ctx.set_stroke_style_str(ROBOT_FILL);
@@ -191,10 +196,7 @@ impl Renderer {
     }
 
     /// Mean + variance mode: the covariance ellipse, semi-axes ELLIPSE_SIGMA_SCALE·σ.
-    fn draw_ellipse(&self) -> Draw {
-        let Some(m) = Moments::of(&self.points()) else {
-            return Ok(());
-        };
+    fn draw_ellipse(&self, m: &Moments) -> Draw {
         let e = m.ellipse(ELLIPSE_SIGMA_SCALE);
         let ctx = &self.ctx;
         ctx.set_stroke_style_str(SWARM_SUMMARY);
@@ -399,8 +401,7 @@ impl Renderer {
     fn swarm_bounds(&self, sim: &Simulation) -> Option<(Vec2, Vec2)> {
         let robots = &sim.scene().robots;
         (0..sim.robot_count())
-            .map(|i| (sim.robot_position(i), robots[i].radius))
-            .map(|(p, r)| (p - Vec2::splat(r), p + Vec2::splat(r)))
+            .map(|i| reach_box(sim.robot_position(i), robots[i].radius))
             .reduce(|(a0, a1), (b0, b1)| (a0.min(b0), a1.max(b1)))
     }
 }

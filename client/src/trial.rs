@@ -240,14 +240,7 @@ impl Trial {
 
     /// Mean robot centre in world units.
     pub fn swarm_mean(&self) -> Option<(f32, f32)> {
-        let n = self.sim.robot_count();
-        if n == 0 {
-            return None;
-        }
-        let sum = (0..n)
-            .map(|i| self.sim.robot_position(i))
-            .fold((0.0f64, 0.0f64), |(x, y), p| (x + f64::from(p.x), y + f64::from(p.y)));
-        Some(((sum.0 / n as f64) as f32, (sum.1 / n as f64) as f32))
+        self.sim.swarm_moments().map(|m| (m.mean.x, m.mean.y))
     }
 
     /// Everything an automated test needs to steer and check, in world units (+y down).

@@ -9,6 +9,7 @@ use crate::game::{GameDefinition, GameError, InputModel, ParameterValue, Scene, 
 use crate::hash::StateHasher;
 use crate::input::{ControlInput, KeyboardModel};
 use crate::rng::{SimRng, Stream};
+use crate::swarm_stats::Moments;
 use crate::time::DT;
 use crate::Vec2;
 
@@ -312,6 +313,16 @@ impl Simulation {
     /// Mass of workpiece `i` as the physics engine computed it.
     pub fn workpiece_mass(&self, i: usize) -> f32 {
         self.world.bodies[self.workpieces[i]].mass()
+    }
+
+    /// Every robot's centre.
+    pub fn robot_positions(&self) -> Vec<Vec2> {
+        (0..self.robots.len()).map(|i| self.robot_position(i)).collect()
+    }
+
+    /// Mean and covariance of the robot centres (`None` without robots).
+    pub fn swarm_moments(&self) -> Option<Moments> {
+        Moments::of(&self.robot_positions())
     }
 
     pub fn robot_count(&self) -> usize {

@@ -167,6 +167,5 @@ impl MazeDriver {
 
 /// The mean of the robots' centres.
 pub fn swarm_mean(sim: &Simulation) -> Vec2 {
-    let n = sim.robot_count();
-    (0..n).fold(Vec2::ZERO, |sum, i| sum + sim.robot_position(i)) / n as f32
+    sim.swarm_moments().expect("a maze game has robots").mean
 }

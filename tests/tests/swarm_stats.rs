@@ -5,7 +5,7 @@
 use swarm_core::hash::{format_hash, StateHasher};
 use swarm_core::sim::Simulation;
 use swarm_core::swarm_stats::{convex_hull, Moments, ELLIPSE_SIGMA_SCALE};
-use swarm_core::{games, Vec2};
+use swarm_core::games;
 use swarm_tests::replay_fixtures;
 
 #[cfg(target_arch = "wasm32")]
@@ -33,7 +33,7 @@ fn statistics_of_a_replayed_swarm_match_the_native_values() {
     for input in r.input.iter() {
         sim.step(input);
     }
-    let points: Vec<Vec2> = (0..sim.robot_count()).map(|i| sim.robot_position(i)).collect();
+    let points = sim.robot_positions();
     let m = Moments::of(&points).unwrap();
     let e = m.ellipse(ELLIPSE_SIGMA_SCALE);
     let hull = convex_hull(&points);

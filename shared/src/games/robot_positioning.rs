@@ -116,8 +116,7 @@ mod tests {
         let goals: Vec<Vec2> = sim.scene().goals.iter().map(|g| g.position).collect();
         let target = Moments::of(&goals).unwrap().mean;
         for _ in 0..ticks {
-            let points: Vec<Vec2> = (0..sim.robot_count()).map(|i| sim.robot_position(i)).collect();
-            let d = target - Moments::of(&points).unwrap().mean;
+            let d = target - sim.swarm_moments().unwrap().mean;
             let mut k = 0;
             if d.x > 0.05 {
                 k |= Keys::RIGHT;
