@@ -190,10 +190,7 @@ mod tests {
             variant: Some("constant-total-force".into()),
             parameter: ParameterValue::Integer(137),
             seed: 5,
-            input: InputLog::from_runs(vec![InputRun {
-                n: 3,
-                k: Keys(Keys::UP),
-            }]),
+            input: InputLog::from_runs(vec![InputRun::keys(3, Keys::UP)]),
             outcome: Outcome::Won,
             completion_ticks: 3,
         };

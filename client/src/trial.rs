@@ -168,7 +168,7 @@ impl Trial {
     pub fn run_ticks(&mut self, n: u32, mut keys: impl FnMut() -> Keys) -> u32 {
         let mut ran = 0;
         while ran < n && self.phase == Phase::Running {
-            let input = ControlInput { keys: keys() };
+            let input = ControlInput { keys: keys(), pointer: None };
             // Logged before stepping: the log is exactly the inputs the simulation consumed,
             // which is what the server replays.
             self.log.push(input);

@@ -37,15 +37,9 @@ fn record_for(assignment: &Value) -> TrialRecord {
         parameter: serde_json::from_value(assignment["parameter"].clone()).unwrap(),
         seed: assignment["seed"].as_u64().unwrap(),
         input: InputLog::from_runs(vec![
-            InputRun {
-                n: 30,
-                k: Keys(Keys::RIGHT),
-            },
-            InputRun {
-                n: 12,
-                k: Keys(Keys::RIGHT | Keys::UP),
-            },
-            InputRun { n: 18, k: Keys(0) },
+            InputRun::keys(30, Keys::RIGHT),
+            InputRun::keys(12, Keys::RIGHT | Keys::UP),
+            InputRun::keys(18, 0),
         ]),
         outcome: Outcome::Abandoned,
         completion_ticks: 60,
@@ -426,10 +420,7 @@ async fn balanced_assignment_fills_the_levels_evenly() {
             "round {round}: {mode} in {counts:?}"
         );
         let mut record = record_for(&assigned);
-        record.input = InputLog::from_runs(vec![InputRun {
-            n: 5,
-            k: Keys(Keys::RIGHT),
-        }]);
+        record.input = InputLog::from_runs(vec![InputRun::keys(5, Keys::RIGHT)]);
         record.completion_ticks = 5;
         let body = json!({ "trial_id": assigned["trial_id"], "record": record });
         assert_eq!(submit(&browser, &server, &body).await.status(), StatusCode::CREATED);

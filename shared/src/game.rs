@@ -7,6 +7,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use crate::mouse::MouseController;
 use crate::rng::SimRng;
 use crate::visualization::Visualization;
 use crate::Vec2;
@@ -32,8 +33,8 @@ impl fmt::Display for ParameterValue {
 /// The set of values a game's parameter may take.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ParameterDomain {
-    /// Whole numbers in `min..=max`.
-    Integer { min: u32, max: u32 },
+    /// Whole numbers in `min..=max` that are `min` plus a multiple of `step` (step ≥ 1).
+    Integer { min: u32, max: u32, step: u32 },
     /// One of a fixed list of names.
     Choice(&'static [&'static str]),
 }
@@ -41,7 +42,9 @@ pub enum ParameterDomain {
 impl ParameterDomain {
     pub fn contains(&self, value: &ParameterValue) -> bool {
         match (self, value) {
-            (Self::Integer { min, max }, ParameterValue::Integer(v)) => (min..=max).contains(&v),
+            (Self::Integer { min, max, step }, ParameterValue::Integer(v)) => {
+                (min..=max).contains(&v) && (v - min) % step == 0
+            }
             (Self::Choice(names), ParameterValue::Choice(s)) => names.contains(&s.as_str()),
             _ => false,
         }
@@ -50,7 +53,9 @@ impl ParameterDomain {
     /// A uniform draw over the domain, as the original drew on every page load.
     pub fn draw_uniform(&self, rng: &mut SimRng) -> ParameterValue {
         match *self {
-            Self::Integer { min, max } => ParameterValue::Integer(rng.range_inclusive_u32(min, max)),
+            Self::Integer { min, max, step } => {
+                ParameterValue::Integer(min + step * rng.range_inclusive_u32(0, (max - min) / step))
+            }
             Self::Choice(names) => {
                 let i = rng.range_inclusive_u32(0, names.len() as u32 - 1) as usize;
                 ParameterValue::Choice(names[i].to_owned())
@@ -61,7 +66,10 @@ impl ParameterDomain {
     /// Every value of the domain, in order.
     pub fn levels(&self) -> Vec<ParameterValue> {
         match *self {
-            Self::Integer { min, max } => (min..=max).map(ParameterValue::Integer).collect(),
+            Self::Integer { min, max, step } => (min..=max)
+                .step_by(step as usize)
+                .map(ParameterValue::Integer)
+                .collect(),
             Self::Choice(names) => names.iter().map(|n| ParameterValue::Choice((*n).to_owned())).collect(),
         }
     }
@@ -85,7 +93,8 @@ impl ParameterDomain {
     /// Human-readable description for error messages ("an integer in 1..=500").
     pub fn describe(&self) -> String {
         match self {
-            Self::Integer { min, max } => format!("an integer in {min}..={max}"),
+            Self::Integer { min, max, step: 1 } => format!("an integer in {min}..={max}"),
+            Self::Integer { min, max, step } => format!("an integer in {min}..={max} in steps of {step}"),
             Self::Choice(names) => format!("one of {}", names.join(", ")),
         }
     }
@@ -167,11 +176,26 @@ pub struct Goal {
     pub position: Vec2,
 }
 
-/// How input becomes the control vector.
+/// How input becomes the force on each robot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum InputModel {
-    /// Arrows/WASD with a linear ramp of `ramp_ticks` (0: none).
+    /// Arrows/WASD with a linear ramp of `ramp_ticks` (0: none): one control vector,
+    /// times each robot's `max_force`, for every robot.
     Keyboard { ramp_ticks: u32 },
+    /// Mouse or touch, held: each robot's force from the controller's law (`max_force` is
+    /// not used; the laws carry their own magnitudes).
+    Mouse { controller: MouseController },
+}
+
+/// The foraging mechanics (spec §2.6): a robot that touches food picks it up, which makes it
+/// a carrier, `growth` times its radius, moved to the midpoint between it and the food; a
+/// carrier whose centre enters the home circle drops the food there. Every workpiece of
+/// the scene is food.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Carriers {
+    pub home_center: Vec2,
+    pub home_radius: f32,
+    pub growth: f32,
 }
 
 /// When a trial is won.
@@ -185,6 +209,11 @@ pub enum WinTest {
     /// Every goal has a robot whose centre is closer than `capture_radius` to the goal's
     /// centre, a different robot for each goal.
     RobotsOnGoals { capture_radius: f32 },
+    /// Every goal's bounding box lies inside the bounding box of a block, a different block
+    /// for each goal (the pyramid games; every workpiece is a block).
+    BlocksCoverGoals,
+    /// At least `needed` food items have been brought home (foraging).
+    FoodHome { needed: u32 },
 }
 
 /// Everything the simulation needs to run one trial.
@@ -199,6 +228,8 @@ pub struct Scene {
     /// direction. 0 means no noise.
     pub noise_max_force: f32,
     pub win: WinTest,
+    /// Foraging's pick-up and drop-off rules, for the games that have them.
+    pub carriers: Option<Carriers>,
     /// What the player sees of the swarm (the parameter of "Varying visualization").
     pub visualization: Visualization,
 }
@@ -240,6 +271,9 @@ pub struct GameDefinition {
     pub parameter_label: &'static str,
     /// "How to play", one sentence a line, for the game page.
     pub how_to_play: &'static [&'static str],
+    /// "The science": why the experiment exists and what the original found, a paragraph
+    /// an entry.
+    pub science: &'static [&'static str],
     pub domain: ParameterDomain,
     /// Named variants of the game's physics or rules; the first is the default and the one
     /// experiments use.
@@ -302,7 +336,7 @@ mod tests {
 
     #[test]
     fn integer_draws_stay_in_the_domain_and_reach_both_ends() {
-        let domain = ParameterDomain::Integer { min: 1, max: 500 };
+        let domain = ParameterDomain::Integer { min: 1, max: 500, step: 1 };
         let (mut lowest, mut highest) = (u32::MAX, 0);
         for seed in 0..20_000 {
             let v = domain.draw_uniform(&mut SimRng::new(seed, Stream::Parameter));
@@ -346,7 +380,7 @@ mod tests {
         }
         assert_eq!(seen, ["b", "c"].iter().map(|s| s.to_string()).collect());
         // Filling levels one at a time keeps them within one of each other.
-        let domain = ParameterDomain::Integer { min: 1, max: 5 };
+        let domain = ParameterDomain::Integer { min: 1, max: 5, step: 1 };
         let mut counts = std::collections::HashMap::new();
         for seed in 0..23 {
             let v = domain.draw_balanced(
@@ -362,11 +396,35 @@ mod tests {
 
     #[test]
     fn contains_rejects_the_wrong_kind_and_out_of_range_values() {
-        let domain = ParameterDomain::Integer { min: 1, max: 500 };
+        let domain = ParameterDomain::Integer { min: 1, max: 500, step: 1 };
         assert!(!domain.contains(&ParameterValue::Integer(0)));
         assert!(!domain.contains(&ParameterValue::Integer(501)));
         assert!(!domain.contains(&ParameterValue::Choice("1".into())));
         assert!(!ParameterDomain::Choice(&["mean"]).contains(&ParameterValue::Choice("median".into())));
+    }
+
+    #[test]
+    fn stepped_domains_hold_only_their_steps() {
+        let domain = ParameterDomain::Integer { min: 0, max: 200, step: 2 };
+        assert!(domain.contains(&ParameterValue::Integer(0)));
+        assert!(domain.contains(&ParameterValue::Integer(200)));
+        assert!(!domain.contains(&ParameterValue::Integer(3)));
+        assert!(!domain.contains(&ParameterValue::Integer(202)));
+        assert_eq!(domain.levels().len(), 101);
+        assert_eq!(domain.describe(), "an integer in 0..=200 in steps of 2");
+        let mut ends = std::collections::HashMap::new();
+        for seed in 0..50_000 {
+            let v = domain.draw_uniform(&mut SimRng::new(seed, Stream::Parameter));
+            assert!(domain.contains(&v), "{v}");
+            *ends.entry(v).or_insert(0u32) += 1;
+        }
+        // Uniform over the 101 levels, the end levels included at full weight (the
+        // original's toFixed(1) rounding gave them half).
+        let expected = 50_000.0 / 101.0;
+        for end in [0, 200] {
+            let n = ends[&ParameterValue::Integer(end)] as f64;
+            assert!((n - expected).abs() < 0.25 * expected, "level {end}: {n}");
+        }
     }
 
     #[test]

@@ -31,11 +31,53 @@ impl Keys {
     }
 }
 
+/// Where the mouse button or finger is held, in hundredths of a world unit (0..=2000 on the
+/// 20 × 20 field). Quantised so the log is compact, exact in JSON and the same on every
+/// target: 0.01 units is a third of a pixel on the 600 px canvas.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Pointer(pub u16, pub u16);
+
+impl Pointer {
+    /// Largest coordinate: the far edge of the field.
+    pub const MAX: u16 = 2000;
+
+    /// The pointer at a world position, clamped to the field.
+    pub fn at(world: Vec2) -> Self {
+        let q = |v: f32| (v * 100.0).round().clamp(0.0, Self::MAX as f32) as u16;
+        Self(q(world.x), q(world.y))
+    }
+
+    pub fn world(self) -> Vec2 {
+        Vec2::new(self.0 as f32 / 100.0, self.1 as f32 / 100.0)
+    }
+
+    pub fn is_valid(self) -> bool {
+        self.0 <= Self::MAX && self.1 <= Self::MAX
+    }
+}
+
 /// Everything a player can do in one tick. Keyboard games use only `keys`; the pointer
 /// (mouse or touch, for the mouse games) is `None` unless pressed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct ControlInput {
     pub keys: Keys,
+    pub pointer: Option<Pointer>,
+}
+
+impl ControlInput {
+    pub fn keys(bits: u8) -> Self {
+        Self {
+            keys: Keys(bits),
+            pointer: None,
+        }
+    }
+
+    pub fn pointer(at: Vec2) -> Self {
+        Self {
+            keys: Keys::none(),
+            pointer: Some(Pointer::at(at)),
+        }
+    }
 }
 
 /// The keyboard model of the original (spec §1.2): every held direction ramps linearly from
@@ -107,17 +149,34 @@ impl KeyboardModel {
     }
 }
 
-/// One run of identical inputs: `n` consecutive ticks with keys `k`.
+/// One run of identical inputs: `n` consecutive ticks with keys `k` and, in the mouse
+/// games, the pointer held at `p` (absent while the button is up).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InputRun {
     pub n: u32,
     pub k: Keys,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p: Option<Pointer>,
+}
+
+impl InputRun {
+    /// A run of keys only.
+    pub fn keys(n: u32, k: u8) -> Self {
+        Self { n, k: Keys(k), p: None }
+    }
+
+    pub fn input(&self) -> ControlInput {
+        ControlInput {
+            keys: self.k,
+            pointer: self.p,
+        }
+    }
 }
 
 /// The input of a whole trial, one entry per simulated tick from the first input on,
 /// run-length encoded: `[{"n":30,"k":4},{"n":12,"k":6}]` is 30 ticks of up, then 12 of
-/// up+right.
+/// up+right; `{"n":5,"k":0,"p":[1000,930]}` is 5 ticks with the pointer held at (10, 9.3).
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(transparent)]
 pub struct InputLog {
@@ -132,8 +191,12 @@ impl InputLog {
     /// Appends one tick of input, extending the last run when it is the same.
     pub fn push(&mut self, input: ControlInput) {
         match self.runs.last_mut() {
-            Some(run) if run.k == input.keys => run.n += 1,
-            _ => self.runs.push(InputRun { n: 1, k: input.keys }),
+            Some(run) if run.input() == input => run.n += 1,
+            _ => self.runs.push(InputRun {
+                n: 1,
+                k: input.keys,
+                p: input.pointer,
+            }),
         }
     }
 
@@ -155,7 +218,7 @@ impl InputLog {
     pub fn iter(&self) -> impl Iterator<Item = ControlInput> + '_ {
         self.runs
             .iter()
-            .flat_map(|r| std::iter::repeat_n(ControlInput { keys: r.k }, r.n as usize))
+            .flat_map(|r| std::iter::repeat_n(r.input(), r.n as usize))
     }
 }
 
@@ -234,7 +297,7 @@ mod tests {
         let mut log = InputLog::new();
         let seq = [0u8, 0, 4, 4, 4, 6, 0];
         for k in seq {
-            log.push(ControlInput { keys: keys(k) });
+            log.push(ControlInput::keys(k));
         }
         assert_eq!(log.runs().len(), 4);
         assert_eq!(log.ticks(), 7);
@@ -244,9 +307,33 @@ mod tests {
 
     #[test]
     fn log_json_shape_is_compact_and_strict() {
-        let log = InputLog::from_runs(vec![InputRun { n: 30, k: keys(4) }]);
+        let log = InputLog::from_runs(vec![InputRun::keys(30, 4)]);
         assert_eq!(serde_json::to_string(&log).unwrap(), r#"[{"n":30,"k":4}]"#);
         assert!(serde_json::from_str::<InputLog>(r#"[{"n":1,"k":4,"x":1}]"#).is_err());
         assert!(serde_json::from_str::<InputLog>(r#"[{"n":-1,"k":4}]"#).is_err());
+        assert!(serde_json::from_str::<InputLog>(r#"[{"n":1,"k":0,"p":[1,2,3]}]"#).is_err());
+    }
+
+    #[test]
+    fn pointer_runs_carry_the_held_position_and_break_on_a_move() {
+        let mut log = InputLog::new();
+        let at = |x, y| ControlInput::pointer(Vec2::new(x, y));
+        for input in [at(10.0, 9.3), at(10.0, 9.3), at(10.004, 9.3), at(10.5, 9.3), ControlInput::default()] {
+            log.push(input);
+        }
+        // 10.004 rounds to the same hundredth as 10.0: one run of three.
+        assert_eq!(
+            serde_json::to_string(&log).unwrap(),
+            r#"[{"n":3,"k":0,"p":[1000,930]},{"n":1,"k":0,"p":[1050,930]},{"n":1,"k":0}]"#
+        );
+        let back: InputLog = serde_json::from_str(&serde_json::to_string(&log).unwrap()).unwrap();
+        assert_eq!(back, log);
+        assert_eq!(back.iter().nth(3).unwrap().pointer.unwrap().world(), Vec2::new(10.5, 9.3));
+    }
+
+    #[test]
+    fn pointer_clamps_to_the_field() {
+        assert_eq!(Pointer::at(Vec2::new(-3.0, 25.0)), Pointer(0, 2000));
+        assert!(!Pointer(2001, 0).is_valid());
     }
 }

@@ -4,6 +4,7 @@
 //! * [`time`]: simulated time (ticks at 60 Hz).
 //! * [`rng`]: the seeded random generator behind every random draw.
 //! * [`input`]: the control input of one tick, the keyboard model with its ramp, the input log.
+//! * [`mouse`]: the force laws of the mouse controllers (attractive, repulsive, global).
 //! * [`game`]: the game-definition model; [`games`]: the registry of concrete games.
 //! * [`sim`]: the rapier2d simulation of a scene.
 //! * [`record`]: trial records and their replay.
@@ -14,6 +15,8 @@ pub mod game;
 pub mod games;
 pub mod hash;
 pub mod input;
+pub mod matching;
+pub mod mouse;
 pub mod record;
 pub mod rng;
 pub mod sim;

@@ -56,6 +56,7 @@ pub enum RecordError {
     SeedTooLarge(u64),
     EmptyRun { index: usize },
     InvalidKeys { index: usize, keys: u8 },
+    PointerOutsideField { index: usize, x: u16, y: u16 },
     TooLong { ticks: u64, max: u32 },
     CompletionTooLong { ticks: u32, max: u32 },
 }
@@ -70,6 +71,10 @@ impl fmt::Display for RecordError {
             Self::InvalidKeys { index, keys } => write!(
                 f,
                 "input run {index} has key bits {keys}; only bits 0-3 (left, right, up, down) exist"
+            ),
+            Self::PointerOutsideField { index, x, y } => write!(
+                f,
+                "input run {index} holds the pointer at [{x}, {y}]; coordinates are hundredths of a world unit in 0..=2000"
             ),
             Self::TooLong { ticks, max } => write!(
                 f,
@@ -107,6 +112,9 @@ impl TrialRecord {
             }
             if !run.k.is_valid() {
                 return Err(RecordError::InvalidKeys { index, keys: run.k.0 });
+            }
+            if let Some(p) = run.p.filter(|p| !p.is_valid()) {
+                return Err(RecordError::PointerOutsideField { index, x: p.0, y: p.1 });
             }
         }
         let ticks = self.input.ticks();
@@ -174,7 +182,7 @@ mod tests {
 
     #[test]
     fn json_round_trip_and_shape() {
-        let r = record(vec![InputRun { n: 10, k: Keys(2) }]);
+        let r = record(vec![InputRun::keys(10, 2)]);
         let json = serde_json::to_string(&r).unwrap();
         assert_eq!(
             json,
@@ -212,23 +220,26 @@ mod tests {
         assert_eq!(r.validate().unwrap_err(), RecordError::SeedTooLarge(MAX_SEED + 1));
 
         assert_eq!(
-            record(vec![InputRun { n: 0, k: Keys(1) }]).validate().unwrap_err(),
+            record(vec![InputRun::keys(0, 1)]).validate().unwrap_err(),
             RecordError::EmptyRun { index: 0 }
         );
         assert!(matches!(
-            record(vec![InputRun { n: 3, k: Keys(16) }]).validate(),
+            record(vec![InputRun::keys(3, 16)]).validate(),
             Err(RecordError::InvalidKeys { .. })
         ));
+        let held_off_field = InputRun {
+            n: 3,
+            k: Keys::none(),
+            p: Some(crate::input::Pointer(2000, 2001)),
+        };
+        assert_eq!(
+            record(vec![InputRun::keys(1, 0), held_off_field]).validate().unwrap_err(),
+            RecordError::PointerOutsideField { index: 1, x: 2000, y: 2001 }
+        );
         assert!(matches!(
             record(vec![
-                InputRun {
-                    n: u32::MAX,
-                    k: Keys(1)
-                },
-                InputRun {
-                    n: u32::MAX,
-                    k: Keys(2)
-                }
+                InputRun::keys(u32::MAX, 1),
+                InputRun::keys(u32::MAX, 2)
             ])
             .validate(),
             Err(RecordError::TooLong { .. })
@@ -237,17 +248,14 @@ mod tests {
         let mut r = record(vec![]);
         r.completion_ticks = u32::MAX;
         assert!(matches!(r.validate(), Err(RecordError::CompletionTooLong { .. })));
-        assert!(record(vec![InputRun { n: 5, k: Keys(1) }]).validate().is_ok());
+        assert!(record(vec![InputRun::keys(5, 1)]).validate().is_ok());
     }
 
     #[test]
     fn replay_stops_at_the_log_end_when_not_won() {
         let r = record(vec![
-            InputRun {
-                n: 30,
-                k: Keys(Keys::RIGHT),
-            },
-            InputRun { n: 20, k: Keys(0) },
+            InputRun::keys(30, Keys::RIGHT),
+            InputRun::keys(20, 0),
         ]);
         let result = replay(&r).unwrap();
         assert_eq!(result.outcome, Outcome::Abandoned);
@@ -257,15 +265,9 @@ mod tests {
 
     #[test]
     fn different_seeds_or_inputs_give_different_hashes() {
-        let a = record(vec![InputRun {
-            n: 30,
-            k: Keys(Keys::RIGHT),
-        }]);
+        let a = record(vec![InputRun::keys(30, Keys::RIGHT)]);
         let mut b = a.clone();
-        b.input = InputLog::from_runs(vec![InputRun {
-            n: 30,
-            k: Keys(Keys::UP),
-        }]);
+        b.input = InputLog::from_runs(vec![InputRun::keys(30, Keys::UP)]);
         assert_ne!(replay(&a).unwrap().final_hash, replay(&b).unwrap().final_hash);
     }
 }

@@ -2,10 +2,10 @@
 //! tick, the original's materials and (calibrated) damping, the control vector applied to
 //! every robot at its centre, optional Brownian noise, and the scene's win test.
 
-use rapier2d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle};
+use rapier2d::prelude::{ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, SharedShape};
 
 use crate::dynamics::{rapier_damping, FRICTION, RESTITUTION, ROBOT_DAMPING_BOX2D};
-use crate::game::{GameDefinition, GameError, InputModel, ParameterValue, Scene, Shape, WinTest};
+use crate::game::{Carriers, GameDefinition, GameError, InputModel, ParameterValue, Scene, Shape, WinTest};
 use crate::hash::StateHasher;
 use crate::input::{ControlInput, KeyboardModel};
 use crate::rng::{SimRng, Stream};
@@ -72,6 +72,10 @@ fn collider_for(shape: &Shape) -> ColliderBuilder {
     }
 }
 
+/// Tag in a workpiece collider's `user_data` (the low bits hold its index), so a robot's
+/// contact list tells food from walls and other robots.
+const WORKPIECE_TAG: u128 = 1 << 64;
+
 /// Which robots sit on a goal and which goals are taken (robot positioning).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Occupancy {
@@ -85,12 +89,25 @@ pub struct Simulation {
     world: PhysicsWorld,
     scene: Scene,
     robots: Vec<RigidBodyHandle>,
+    robot_colliders: Vec<ColliderHandle>,
     workpieces: Vec<RigidBodyHandle>,
     keyboard: KeyboardModel,
     noise: SimRng,
     tick: u32,
     won: bool,
     control: Vec2,
+    /// Where the pointer was held during the last tick (mouse games).
+    pointer: Option<Vec2>,
+    forage: ForageState,
+}
+
+/// The state of the foraging mechanics (empty vectors in games without them).
+#[derive(Clone, Debug, Default)]
+struct ForageState {
+    carrying: Vec<bool>,
+    /// Food still in the field (taken food is disabled, not removed, so indices stay put).
+    present: Vec<bool>,
+    collected: u32,
 }
 
 impl Clone for Simulation {
@@ -117,12 +134,15 @@ impl Clone for Simulation {
             world,
             scene: self.scene.clone(),
             robots: self.robots.clone(),
+            robot_colliders: self.robot_colliders.clone(),
             workpieces: self.workpieces.clone(),
             keyboard: self.keyboard.clone(),
             noise: self.noise.clone(),
             tick: self.tick,
             won: self.won,
             control: self.control,
+            pointer: self.pointer,
+            forage: self.forage.clone(),
         }
     }
 }
@@ -144,7 +164,7 @@ impl Simulation {
         }
 
         let robot_damping = rapier_damping(ROBOT_DAMPING_BOX2D);
-        let robots = scene
+        let (robots, robot_colliders) = scene
             .robots
             .iter()
             .map(|robot| {
@@ -159,14 +179,15 @@ impl Simulation {
                     .density(ROBOT_DENSITY)
                     .friction(FRICTION)
                     .restitution(RESTITUTION);
-                world.insert(body, collider).0
+                world.insert(body, collider)
             })
-            .collect();
+            .unzip();
 
         let workpieces = scene
             .workpieces
             .iter()
-            .map(|piece| {
+            .enumerate()
+            .map(|(i, piece)| {
                 let damping = rapier_damping(piece.damping_box2d);
                 let body = RigidBodyBuilder::dynamic()
                     .translation(piece.position)
@@ -177,24 +198,37 @@ impl Simulation {
                 let collider = collider_for(&piece.shape)
                     .density(piece.density)
                     .friction(FRICTION)
-                    .restitution(RESTITUTION);
+                    .restitution(RESTITUTION)
+                    .user_data(WORKPIECE_TAG | i as u128);
                 world.insert(body, collider).0
             })
             .collect();
 
         let keyboard = match scene.input {
             InputModel::Keyboard { ramp_ticks } => KeyboardModel::new(ramp_ticks),
+            InputModel::Mouse { .. } => KeyboardModel::new(0),
+        };
+        let forage = match scene.carriers {
+            Some(_) => ForageState {
+                carrying: vec![false; scene.robots.len()],
+                present: vec![true; scene.workpieces.len()],
+                collected: 0,
+            },
+            None => ForageState::default(),
         };
         Self {
             world,
             scene,
             robots,
+            robot_colliders,
             workpieces,
             keyboard,
             noise: SimRng::new(seed, Stream::Noise),
             tick: 0,
             won: false,
             control: Vec2::ZERO,
+            pointer: None,
+            forage,
         }
     }
 
@@ -212,13 +246,21 @@ impl Simulation {
     /// noise) to every robot, steps the physics once and evaluates the win test. Returns
     /// whether the trial is won after this tick.
     pub fn step(&mut self, input: ControlInput) -> bool {
-        let u = match self.scene.input {
-            InputModel::Keyboard { .. } => self.keyboard.control(input.keys),
+        let (u, mouse) = match self.scene.input {
+            InputModel::Keyboard { .. } => (self.keyboard.control(input.keys), None),
+            InputModel::Mouse { controller } => (Vec2::ZERO, Some(controller)),
         };
         self.control = u;
+        self.pointer = input.pointer.map(|p| p.world());
         let noise_max = self.scene.noise_max_force;
         for (handle, robot) in self.robots.iter().zip(&self.scene.robots) {
-            let mut force = u * robot.max_force;
+            let mut force = match (mouse, self.pointer) {
+                (None, _) => u * robot.max_force,
+                (Some(controller), Some(pointer)) => {
+                    controller.force(pointer, self.world.bodies[*handle].translation())
+                }
+                (Some(_), None) => Vec2::ZERO,
+            };
             if noise_max > 0.0 {
                 let magnitude = self.noise.range_f32(0.0, noise_max);
                 let angle = self.noise.range_f32(0.0, 2.0 * std::f32::consts::PI);
@@ -230,9 +272,70 @@ impl Simulation {
             body.add_force(force, false);
         }
         self.world.step();
+        if let Some(carriers) = self.scene.carriers {
+            self.pick_up_food(carriers);
+            self.drop_food_at_home(carriers);
+        }
         self.tick += 1;
         self.won = self.won || self.win_test();
         self.won
+    }
+
+    /// Every robot that is not carrying and touched food in this step takes the food of
+    /// lowest index it touches (robots in index order, so two robots touching one item
+    /// resolve the same way everywhere): the food leaves the field, the robot grows and
+    /// moves to the midpoint between the two.
+    fn pick_up_food(&mut self, carriers: Carriers) {
+        for i in 0..self.robots.len() {
+            if self.forage.carrying[i] {
+                continue;
+            }
+            let robot_collider = self.robot_colliders[i];
+            let touched = self
+                .world
+                .contact_pairs_with(robot_collider)
+                .filter(|pair| pair.has_any_active_contact())
+                .filter_map(|pair| {
+                    let other = if pair.collider1 == robot_collider {
+                        pair.collider2
+                    } else {
+                        pair.collider1
+                    };
+                    let data = self.world.colliders[other].user_data;
+                    (data & WORKPIECE_TAG != 0).then_some((data & !WORKPIECE_TAG) as usize)
+                })
+                .filter(|&food| self.forage.present[food])
+                .min();
+            let Some(food) = touched else { continue };
+            self.forage.present[food] = false;
+            self.forage.carrying[i] = true;
+            let food_position = self.world.bodies[self.workpieces[food]].translation();
+            self.world.bodies[self.workpieces[food]].set_enabled(false);
+            let robot_position = self.robot_position(i);
+            self.world.bodies[self.robots[i]].set_translation((robot_position + food_position) * 0.5, true);
+            self.set_robot_radius(i, self.scene.robots[i].radius * carriers.growth);
+        }
+    }
+
+    /// Carriers whose centre is inside the home circle drop their food: collected + 1.
+    fn drop_food_at_home(&mut self, carriers: Carriers) {
+        let r2 = carriers.home_radius * carriers.home_radius;
+        for i in 0..self.robots.len() {
+            if self.forage.carrying[i] && (self.robot_position(i) - carriers.home_center).length_squared() < r2 {
+                self.forage.carrying[i] = false;
+                self.forage.collected += 1;
+                self.set_robot_radius(i, self.scene.robots[i].radius);
+            }
+        }
+    }
+
+    /// Resizes a robot's collider keeping its mass: carrying food makes a robot bigger,
+    /// not slower (the force laws do not depend on size, so neither does its speed).
+    fn set_robot_radius(&mut self, i: usize, radius: f32) {
+        let base = self.scene.robots[i].radius;
+        let collider = &mut self.world.colliders[self.robot_colliders[i]];
+        collider.set_shape(SharedShape::ball(radius));
+        collider.set_density(ROBOT_DENSITY * (base * base) / (radius * radius));
     }
 
     fn win_test(&self) -> bool {
@@ -244,7 +347,61 @@ impl Simulation {
                 goal_bounds.contains(&self.workpiece_bounds(object))
             }
             WinTest::RobotsOnGoals { capture_radius } => self.robots_on_goals(capture_radius) == self.scene.goals.len(),
+            WinTest::BlocksCoverGoals => self.block_cover().goals.iter().all(|g| *g),
+            WinTest::FoodHome { needed } => self.forage.collected >= needed,
         }
+    }
+
+    /// Which goals are covered by a block and which blocks cover a goal: a maximum matching
+    /// of goals to blocks whose bounding box contains the goal's (a block turned 45° can
+    /// span two goals but counts for one).
+    pub fn block_cover(&self) -> Occupancy {
+        let goals: Vec<Bounds> = self
+            .scene
+            .goals
+            .iter()
+            .map(|g| shape_bounds(&g.shape, g.position, 1.0, 0.0))
+            .collect();
+        let blocks: Vec<Bounds> = (0..self.workpieces.len()).map(|i| self.workpiece_bounds(i)).collect();
+        let covers = |g: usize, b: usize| blocks[b].contains(&goals[g]);
+        let matched = crate::matching::maximum_matching(goals.len(), blocks.len(), covers);
+        let mut block_used = vec![false; blocks.len()];
+        for b in matched.iter().flatten() {
+            block_used[*b] = true;
+        }
+        Occupancy {
+            robots: block_used,
+            goals: matched.iter().map(Option::is_some).collect(),
+        }
+    }
+
+    /// Food brought home so far (foraging).
+    pub fn food_collected(&self) -> u32 {
+        self.forage.collected
+    }
+
+    /// Whether robot `i` is carrying food (foraging).
+    pub fn is_carrying(&self, i: usize) -> bool {
+        self.forage.carrying.get(i).copied().unwrap_or(false)
+    }
+
+    /// Whether workpiece `i` is still in the field (food disappears when picked up).
+    pub fn workpiece_present(&self, i: usize) -> bool {
+        self.forage.present.get(i).copied().unwrap_or(true)
+    }
+
+    /// Radius robot `i` has now (carriers are bigger).
+    pub fn robot_radius(&self, i: usize) -> f32 {
+        let r = self.scene.robots[i].radius;
+        match self.scene.carriers {
+            Some(c) if self.is_carrying(i) => r * c.growth,
+            _ => r,
+        }
+    }
+
+    /// Where the pointer was held during the last tick, if it was (mouse games).
+    pub fn pointer(&self) -> Option<Vec2> {
+        self.pointer
     }
 
     /// How many goals have a robot on them (see [`Self::goal_occupancy`]).
@@ -363,6 +520,12 @@ impl Simulation {
     pub fn state_hash(&self) -> u64 {
         let mut h = StateHasher::default();
         h.u32(self.tick);
+        if self.scene.carriers.is_some() {
+            h.u32(self.forage.collected);
+            for carrying in &self.forage.carrying {
+                h.u32(u32::from(*carrying));
+            }
+        }
         for handle in self.robots.iter().chain(&self.workpieces) {
             let body = &self.world.bodies[*handle];
             let p = body.translation();
@@ -385,9 +548,7 @@ mod tests {
     use crate::input::Keys;
 
     fn right() -> ControlInput {
-        ControlInput {
-            keys: Keys(Keys::RIGHT),
-        }
+        ControlInput::keys(Keys::RIGHT)
     }
 
     /// An empty field with one robot (or one workpiece pushed by nothing): a free body.
@@ -399,6 +560,7 @@ mod tests {
             goals: vec![],
             input: InputModel::Keyboard { ramp_ticks: 0 },
             noise_max_force: 0.0,
+            carriers: None,
             win: WinTest::Never,
             visualization: Default::default(),
         }
@@ -506,9 +668,7 @@ mod tests {
     fn a_clone_continues_bit_identically() {
         let game = &varying_number::GAME;
         let mut a = Simulation::for_trial(game, &ParameterValue::Integer(150), None, 5).unwrap();
-        let input = |i: u32| ControlInput {
-            keys: Keys(if i % 100 < 60 { Keys::RIGHT } else { Keys::UP }),
-        };
+        let input = |i: u32| ControlInput::keys(if i % 100 < 60 { Keys::RIGHT } else { Keys::UP });
         for i in 0..200 {
             a.step(input(i));
         }
@@ -531,7 +691,7 @@ mod tests {
                 } else {
                     Keys::UP | Keys::RIGHT
                 };
-                sim.step(ControlInput { keys: Keys(k) });
+                sim.step(ControlInput::keys(k));
             }
             sim.state_hash()
         };

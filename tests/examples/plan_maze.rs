@@ -7,7 +7,7 @@
 
 use swarm_core::game::ParameterValue;
 use swarm_core::games;
-use swarm_core::input::{ControlInput, InputLog, Keys};
+use swarm_core::input::{ControlInput, InputLog};
 use swarm_core::record::{Outcome, TrialRecord};
 use swarm_core::sim::Simulation;
 use swarm_core::Vec2;
@@ -46,7 +46,7 @@ fn progress(p: Vec2) -> f32 {
 }
 
 fn run(sim: &mut Simulation, keys: u8, ticks: u32) -> bool {
-    (0..ticks).any(|_| sim.step(ControlInput { keys: Keys(keys) }))
+    (0..ticks).any(|_| sim.step(ControlInput::keys(keys)))
 }
 
 fn score(sim: &Simulation) -> f32 {
@@ -147,7 +147,7 @@ fn main() {
     let mut sim = Simulation::for_trial(game, &parameter, variant.as_deref(), seed).unwrap();
     'replay: for k in c.keys {
         for _ in 0..DECIDE {
-            let input = ControlInput { keys: Keys(k) };
+            let input = ControlInput::keys(k);
             log.push(input);
             if sim.step(input) {
                 break 'replay;

@@ -1,4 +1,4 @@
-//! The win tests of the maze games are real: a known winning input log wins, on exactly its
+//! The win tests of every game are real: a known winning input log wins, on exactly its
 //! last tick, and nothing short of it does. Runs natively and as wasm under Node.
 
 use swarm_core::input::{InputLog, InputRun, Keys};
@@ -28,11 +28,12 @@ fn the_winning_logs_win_on_their_last_tick() {
 #[test]
 fn the_same_logs_cut_short_do_not_win() {
     for mut record in won_records() {
-        let mut runs = record.input.runs().to_vec();
-        let last = runs.last_mut().unwrap();
-        assert!(last.n > 30, "{}: the last run is long enough to cut", record.game);
-        last.n -= 30;
-        record.input = InputLog::from_runs(runs);
+        let cut = record.input.ticks() as usize - 30;
+        let mut shorter = InputLog::new();
+        for input in record.input.iter().take(cut) {
+            shorter.push(input);
+        }
+        record.input = shorter;
         assert_eq!(replay(&record).unwrap().outcome, Outcome::Abandoned, "{}", record.game);
     }
 }
@@ -43,6 +44,7 @@ fn doing_nothing_for_as_long_does_not_win() {
         record.input = InputLog::from_runs(vec![InputRun {
             n: record.completion_ticks,
             k: Keys::none(),
+            p: None,
         }]);
         let result = replay(&record).unwrap();
         assert_eq!(result.outcome, Outcome::Abandoned, "{}", record.game);

@@ -1,7 +1,11 @@
 //! The registry of games. Every game the platform knows is listed here, by its URL name.
 
+pub mod foraging;
 pub mod maze;
+pub mod pyramid;
 pub mod robot_positioning;
+pub mod varying_control;
+pub mod varying_noise;
 pub mod varying_number;
 pub mod varying_visualization;
 
@@ -9,10 +13,13 @@ use crate::game::GameDefinition;
 
 /// Every game, in the order the landing page lists them.
 pub fn all() -> &'static [&'static GameDefinition] {
-    static ALL: [&GameDefinition; 3] = [
+    static ALL: [&GameDefinition; 6] = [
         &varying_number::GAME,
         &varying_visualization::GAME,
+        &varying_noise::GAME,
+        &varying_control::GAME,
         &robot_positioning::GAME,
+        &foraging::GAME,
     ];
     &ALL
 }

@@ -44,7 +44,12 @@ pub static GAME: GameDefinition = GameDefinition {
         "Use the obstacle in the middle to hold some robots back while others move.",
         "The timer starts at your first key press.",
     ],
-    domain: ParameterDomain::Integer { min: 1, max: 10 },
+    science: &[
+        "Can identical robots that all receive the same command be put into any pattern? With one obstacle to push against, yes: the obstacle breaks the symmetry, holding some robots back while others move.",
+        "Each trial here asks for a different number of robots. The number of moves needed grows with the number of robots, and some patterns (hollow ones) are much harder than others.",
+        "The original players discovered that identical input sequences solve one and two robots, and three and four robots.",
+    ],
+    domain: ParameterDomain::Integer { min: 1, max: 10, step: 1 },
     variants: &["original"],
     max_ticks: 15 * 60 * TICK_HZ,
     build,
@@ -80,6 +85,7 @@ fn build(value: &ParameterValue, _variant: &str, _layout: &mut SimRng) -> Scene 
             .collect(),
         input: InputModel::Keyboard { ramp_ticks: TICK_HZ },
         noise_max_force: 0.0,
+        carriers: None,
         win: WinTest::RobotsOnGoals {
             capture_radius: CAPTURE_RADIUS,
         },
@@ -128,7 +134,7 @@ mod tests {
             } else if d.y < -0.05 {
                 k |= Keys::UP;
             }
-            if sim.step(ControlInput { keys: Keys(k) }) {
+            if sim.step(ControlInput::keys(k)) {
                 return true;
             }
         }

@@ -31,7 +31,12 @@ pub static GAME: GameDefinition = GameDefinition {
         "Push the green hexagon through the maze into the goal circle.",
         "The timer starts at your first key press.",
     ],
-    domain: ParameterDomain::Integer { min: 1, max: 500 },
+    science: &[
+        "Many robots too small to carry their own computer, such as magnetically steered micro-robots or living cells, can only be steered all at once: every robot receives the same command.",
+        "Each trial here has a different number of robots, from one to five hundred. Does a bigger swarm help, because it pushes more widely, or hurt, because it is harder to keep together?",
+        "In the original experiment, with the total force kept constant, completion times barely changed with the number of robots: a large swarm was no harder to steer than a few.",
+    ],
+    domain: ParameterDomain::Integer { min: 1, max: 500, step: 1 },
     variants: &[CONSTANT_TOTAL_FORCE, DIAMETER_FORCE],
     max_ticks: 15 * 60 * TICK_HZ,
     build,
@@ -81,6 +86,7 @@ fn build(value: &ParameterValue, variant: &str, _layout: &mut SimRng) -> Scene {
             ramp_ticks: TICK_HZ / 5,
         },
         noise_max_force: 0.0,
+        carriers: None,
         win: WinTest::ObjectInGoal { object: 0, goal: 0 },
         visualization: Visualization::FullState,
     }

@@ -29,6 +29,11 @@ pub static GAME: GameDefinition = GameDefinition {
         "You may not see every robot: this game shows the swarm in one of four ways.",
         "The robots jiggle on their own (Brownian noise). The timer starts at your first key press.",
     ],
+    science: &[
+        "Watching every particle of a microscopic swarm can be impossible: a microscope may see only a blur, and photobleaching fades fluorescent markers.",
+        "Each trial here shows the swarm in one of four ways: every robot, only the outline (convex hull), only the average position (mean), or the mean with an ellipse for the spread (variance).",
+        "The original experiment found that players did better seeing only the mean and variance than seeing every robot, a lesson its authors used to build automatic controllers.",
+    ],
     domain: ParameterDomain::Choice(&Visualization::NAMES),
     variants: &["original"],
     max_ticks: 15 * 60 * TICK_HZ,
@@ -57,6 +62,7 @@ fn build(value: &ParameterValue, _variant: &str, layout: &mut SimRng) -> Scene {
             ramp_ticks: 2 * TICK_HZ,
         },
         noise_max_force: NOISE_MAX_FORCE,
+        carriers: None,
         win: WinTest::ObjectInGoal { object: 0, goal: 0 },
         visualization,
     }
