@@ -101,20 +101,31 @@ pub fn js_error_text(e: &JsValue) -> String {
 /// POSTs a JSON body to a same-origin URL; returns the status and the body text. `Err` only
 /// when there is no answer at all (offline, server down, blocked).
 async fn post_json(url: &str, body: &str) -> Result<(u16, String), String> {
+    fetch_text("POST", url, Some(body), "application/json").await
+}
+
+/// GETs a same-origin URL (an HTML fragment of the server's); the status and the body.
+pub async fn get_text(url: &str, accept: &str) -> Result<(u16, String), String> {
+    fetch_text("GET", url, None, accept).await
+}
+
+async fn fetch_text(method: &str, url: &str, json_body: Option<&str>, accept: &str) -> Result<(u16, String), String> {
     let window = web_sys::window().ok_or("there is no browser window")?;
     let init = RequestInit::new();
-    init.set_method("POST");
+    init.set_method(method);
     // The trial is bound to the session cookie; same-origin is fetch's default, made explicit.
     init.set_credentials(RequestCredentials::SameOrigin);
-    init.set_body(&JsValue::from_str(body));
+    if let Some(body) = json_body {
+        init.set_body(&JsValue::from_str(body));
+    }
     let request = Request::new_with_str_and_init(url, &init).map_err(|e| js_error_text(&e))?;
     let headers = request.headers();
-    headers
-        .set("Content-Type", "application/json")
-        .map_err(|e| js_error_text(&e))?;
-    headers
-        .set("Accept", "application/json")
-        .map_err(|e| js_error_text(&e))?;
+    if json_body.is_some() {
+        headers
+            .set("Content-Type", "application/json")
+            .map_err(|e| js_error_text(&e))?;
+    }
+    headers.set("Accept", accept).map_err(|e| js_error_text(&e))?;
 
     let unreachable = |e: JsValue| format!("could not reach the server ({})", js_error_text(&e));
     let response: Response = JsFuture::from(window.fetch_with_request(&request))

@@ -1,6 +1,7 @@
-//! The browser side of a trial: asks the server for a trial, wires keyboard and mouse
-//! listeners on `window`, runs the requestAnimationFrame loop over the [`Trial`] state
-//! machine, submits the record at the end, and installs the `window.swarmControl` test hook.
+//! The browser side of a trial: asks the server for a trial (or builds a sandbox one),
+//! wires the listeners ([`crate::listeners`]), runs the requestAnimationFrame loop over the
+//! [`Trial`] state machine, submits the record at the end and then shows the end screen,
+//! and installs the `window.swarmControl` test hook.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -8,23 +9,26 @@ use std::rc::Rc;
 use swarm_core::record::{Outcome, TrialRecord};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
-use web_sys::{CanvasRenderingContext2d, Element, HtmlCanvasElement, KeyboardEvent, MouseEvent, Window};
+use web_sys::{CanvasRenderingContext2d, Element, HtmlCanvasElement, Window};
 
 use crate::api;
-use crate::keyboard::{direction_bit, is_plain, KeyState};
+use crate::controls::Controls;
+use crate::end_screen;
+use crate::listeners;
+use crate::page_config::{self, Mode};
 use crate::render::{Line, Renderer, PX_PER_UNIT};
 use crate::text;
 use crate::trial::{AbandonReason, Phase, Save, Trial};
 
-struct App {
-    trial: Trial,
+pub(crate) struct App {
+    pub(crate) trial: Trial,
     renderer: Renderer,
     status: Option<Element>,
     /// What #game-status shows, to touch the DOM (and screen readers) only on change.
     last_status: String,
     /// Something changed since the last drawing.
-    dirty: bool,
-    keys: Rc<KeyState>,
+    pub(crate) dirty: bool,
+    pub(crate) controls: Rc<Controls>,
     /// Test mode (`?clock=manual`): ticks run only when a test calls
     /// `window.swarmControl.advance(n)`, never from frame timestamps, so a browser test can
     /// replay a key sequence tick-exactly through real keyboard events.
@@ -37,21 +41,21 @@ impl App {
     /// One animation frame. Returns the record when the trial has just finished, for the
     /// caller to submit (it needs the `Rc` to update the app when the answer comes).
     fn frame(&mut self, now_ms: f64) -> Option<TrialRecord> {
-        let keys = Rc::clone(&self.keys);
+        let controls = Rc::clone(&self.controls);
         self.now_ms = now_ms;
         let was = self.trial.phase();
         if self.manual_clock {
             // Ticks come from advance(); the pause still times out in real time.
             self.trial.check_pause(now_ms);
-        } else if self.trial.frame(now_ms, || keys.sample()) > 0 {
+        } else if self.trial.frame(now_ms, || controls.sample()) > 0 {
             self.dirty = true;
         }
         // The pause shows a countdown; a phase change always needs a new picture.
         self.dirty |= was != self.trial.phase() || self.trial.phase() == Phase::Paused;
         let record = self.trial.start_saving();
-        if record.is_some() {
-            self.keys.clear();
-            self.dirty = true;
+        if record.is_some() || (self.trial.is_sandbox() && matches!(self.trial.phase(), Phase::Finished(_))) {
+            self.controls.clear();
+            self.dirty |= record.is_some();
         }
         if self.dirty {
             self.dirty = false;
@@ -97,6 +101,7 @@ impl App {
             Save::NotYet | Save::Saving => text::SAVING.to_owned(),
             Save::Saved(_) => text::SAVED.to_owned(),
             Save::Failed(message) => text::save_failed(message),
+            Save::NotRecorded => text::SANDBOX_NOTE.to_owned(),
         }
     }
 
@@ -105,7 +110,7 @@ impl App {
     }
 
     fn pause_lines(&self) -> Vec<Line> {
-        let [a, b, c] = text::pause_lines(self.pause_seconds_left());
+        let [a, b, c] = text::pause_lines(self.pause_seconds_left(), self.input_model());
         vec![
             Line { text: a, size_px: 32 },
             Line { text: b, size_px: 22 },
@@ -135,9 +140,9 @@ impl App {
 
     fn status_text(&self) -> String {
         match self.trial.phase() {
-            Phase::Overview => text::overview_status(self.trial.sim().robot_count()),
+            Phase::Overview => text::overview_status(self.trial.sim().robot_count(), self.input_model()),
             Phase::Running => text::timer(self.trial.sim().tick()),
-            Phase::Paused => text::pause_lines(self.pause_seconds_left()).join(" "),
+            Phase::Paused => text::pause_lines(self.pause_seconds_left(), self.input_model()).join(" "),
             Phase::Finished(_) => {
                 let mut s = format!("{} {}", self.headline(), self.save_line());
                 if self.can_restart() {
@@ -149,26 +154,36 @@ impl App {
         }
     }
 
-    /// Play again only once the record is saved (or failed to be): reloading while the
-    /// submission is in flight could lose it.
-    fn can_restart(&self) -> bool {
-        matches!(self.trial.save(), Save::Saved(_) | Save::Failed(_))
+    fn input_model(&self) -> swarm_core::game::InputModel {
+        self.trial.sim().scene().input
     }
 
-    /// Runs `n` ticks now with the keys currently held (manual-clock test mode only).
+    /// Play again only once the record is saved (or failed to be): reloading while the
+    /// submission is in flight could lose it. A sandbox game restarts once it is over.
+    pub(crate) fn can_restart(&self) -> bool {
+        match self.trial.save() {
+            Save::Saved(_) | Save::Failed(_) => true,
+            Save::NotRecorded => matches!(self.trial.phase(), Phase::Finished(_)),
+            Save::NotYet | Save::Saving => false,
+        }
+    }
+
+    /// Runs `n` ticks now with the keys and pointer currently held (manual-clock test mode
+    /// only).
     fn advance(&mut self, n: u32) -> u32 {
         if !self.manual_clock {
             return 0;
         }
-        let keys = Rc::clone(&self.keys);
-        let ran = self.trial.run_ticks(n, || keys.sample());
+        let controls = Rc::clone(&self.controls);
+        let ran = self.trial.run_ticks(n, || controls.sample());
         self.dirty |= ran > 0;
         ran
     }
 
     fn state(&self) -> serde_json::Value {
         let mut state = self.trial.state_json();
-        state["keys_held"] = self.keys.held().0.into();
+        state["keys_held"] = self.controls.keys.held().0.into();
+        state["pointer_held"] = serde_json::to_value(self.controls.pointer.held()).unwrap_or_default();
         state["px_per_unit"] = PX_PER_UNIT.into();
         state
     }
@@ -189,12 +204,6 @@ fn context_2d(canvas: &HtmlCanvasElement) -> Result<CanvasRenderingContext2d, St
 
 fn status_element(window: &Window) -> Option<Element> {
     window.document()?.get_element_by_id("game-status")
-}
-
-fn reload(window: &Window) {
-    if let Err(e) = window.location().reload() {
-        web_sys::console::error_2(&"SwarmControl: reload failed:".into(), &e);
-    }
 }
 
 /// Sets `window.swarmControl = { state }`, `state()` returning a plain object.
@@ -274,21 +283,21 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
     // Focus before the app exists: focus() can dispatch events synchronously.
     let _ = canvas.focus();
 
-    let keys = Rc::new(KeyState::default());
+    let controls = Rc::new(Controls::default());
     let app = Rc::new(RefCell::new(App {
         trial,
         renderer: Renderer::new(ctx, canvas.width(), canvas.height()),
         status: status_element(&window),
         last_status: String::new(),
         dirty: true,
-        keys: Rc::clone(&keys),
+        controls,
         manual_clock: manual_clock_requested(&window),
         now_ms: 0.0,
     }));
     // Draw the overview now rather than on the first frame.
     app.borrow_mut().frame(0.0);
 
-    listen(&window, &canvas, &app, &keys).map_err(|e| api::js_error_text(&e))?;
+    listeners::listen(&window, &canvas, &app).map_err(|e| api::js_error_text(&e))?;
     let hook_app = Rc::clone(&app);
     let hook = install_test_hook(&window, move || hook_app.borrow().state()).map_err(|e| api::js_error_text(&e))?;
     install_advance(&hook, Rc::clone(&app)).map_err(|e| api::js_error_text(&e))?;
@@ -296,76 +305,21 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
     Ok(())
 }
 
-/// Everything that can fail before the overview: the game name, the server's trial, the
-/// simulation, the canvas context.
+/// Everything that can fail before the overview: the page's mode, the server's trial (or
+/// the sandbox's), the simulation, the canvas context.
 async fn prepare(window: &Window, canvas: &HtmlCanvasElement) -> Result<(Trial, CanvasRenderingContext2d), String> {
-    let game = canvas
-        .get_attribute("data-game")
-        .filter(|g| !g.is_empty())
-        .ok_or("the game canvas has no data-game attribute")?;
+    let mode = page_config::mode(|name| canvas.get_attribute(name))?;
     let ctx = context_2d(canvas)?;
-    if let Some(el) = status_element(window) {
-        el.set_text_content(Some("Starting a trial…"));
-    }
-    let trial = Trial::new(api::start_trial(&game).await?)?;
-    Ok((trial, ctx))
-}
-
-/// Keyboard on `window` (the player need not click the canvas first), blur, and click.
-/// The listeners live as long as the page, so their closures are leaked on purpose.
-fn listen(
-    window: &Window,
-    canvas: &HtmlCanvasElement,
-    app: &Rc<RefCell<App>>,
-    keys: &Rc<KeyState>,
-) -> Result<(), JsValue> {
-    let (down_app, down_keys, down_window) = (Rc::clone(app), Rc::clone(keys), window.clone());
-    let keydown = Closure::<dyn FnMut(KeyboardEvent)>::new(move |e: KeyboardEvent| {
-        if !is_plain(e.ctrl_key(), e.meta_key(), e.alt_key()) {
-            return;
-        }
-        if let Some(bit) = direction_bit(&e.code(), &e.key()) {
-            // Arrows would scroll the page.
-            e.prevent_default();
-            down_keys.press(bit);
-            if let Ok(mut app) = down_app.try_borrow_mut() {
-                if app.trial.begin() {
-                    app.dirty = true;
-                }
+    let trial = match mode {
+        Mode::Experiment { game } => {
+            if let Some(el) = status_element(window) {
+                el.set_text_content(Some("Starting a trial…"));
             }
-        } else if e.key() == "Enter" && down_app.try_borrow().is_ok_and(|a| a.can_restart()) {
-            e.prevent_default();
-            reload(&down_window);
+            Trial::new(api::start_trial(&game).await?)?
         }
-    });
-    window.add_event_listener_with_callback("keydown", keydown.as_ref().unchecked_ref())?;
-    keydown.forget();
-
-    let up_keys = Rc::clone(keys);
-    let keyup = Closure::<dyn FnMut(KeyboardEvent)>::new(move |e: KeyboardEvent| {
-        // Released whatever the modifiers: a key must never stay stuck down.
-        if let Some(bit) = direction_bit(&e.code(), &e.key()) {
-            e.prevent_default();
-            up_keys.release(bit);
-        }
-    });
-    window.add_event_listener_with_callback("keyup", keyup.as_ref().unchecked_ref())?;
-    keyup.forget();
-
-    let blur_keys = Rc::clone(keys);
-    let blur = Closure::<dyn FnMut()>::new(move || blur_keys.clear());
-    window.add_event_listener_with_callback("blur", blur.as_ref().unchecked_ref())?;
-    blur.forget();
-
-    let (click_app, click_window) = (Rc::clone(app), window.clone());
-    let click = Closure::<dyn FnMut(MouseEvent)>::new(move |_: MouseEvent| {
-        if click_app.try_borrow().is_ok_and(|a| a.can_restart()) {
-            reload(&click_window);
-        }
-    });
-    canvas.add_event_listener_with_callback("click", click.as_ref().unchecked_ref())?;
-    click.forget();
-    Ok(())
+        Mode::Sandbox { start, view } => Trial::sandbox(start, view)?,
+    };
+    Ok((trial, ctx))
 }
 
 /// The requestAnimationFrame loop. It runs for the page's lifetime (cheap when idle: nothing
@@ -397,7 +351,13 @@ async fn save(app: Rc<RefCell<App>>, record: TrialRecord) {
     if let Err(message) = &result {
         web_sys::console::error_1(&format!("SwarmControl: saving the trial failed: {message}").into());
     }
-    let mut app = app.borrow_mut();
-    app.trial.save_done(result);
-    app.dirty = true;
+    let saved = result.is_ok();
+    {
+        let mut app = app.borrow_mut();
+        app.trial.save_done(result);
+        app.dirty = true;
+    }
+    if saved {
+        end_screen::show(&trial_id).await;
+    }
 }

@@ -10,10 +10,17 @@
 
 pub mod api;
 pub mod clock;
+pub mod controls;
+pub mod end_screen;
 pub mod game_loop;
 pub mod keyboard;
+pub mod listeners;
+pub mod page_config;
+pub mod pointer;
+pub mod preview;
 pub mod render;
 pub mod text;
+pub mod tilt;
 pub mod trial;
 
 use wasm_bindgen::prelude::*;
@@ -28,6 +35,14 @@ pub async fn start_play(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValu
     game_loop::start(canvas)
         .await
         .map_err(|message| js_sys::Error::new(&message).into())
+}
+
+/// Draws every `<canvas data-preview="GAME">` of the page: the game's opening scene, drawn
+/// by the same renderer as the game (so a preview can never go stale).
+#[wasm_bindgen]
+pub fn draw_previews() -> Result<(), JsValue> {
+    install_panic_hook();
+    preview::draw_all().map_err(|message| js_sys::Error::new(&message).into())
 }
 
 /// Makes a panic readable: to the console and to #game-status, instead of a bare

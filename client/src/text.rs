@@ -1,6 +1,8 @@
 //! Every string the player reads, as pure functions so they are tested natively and the
 //! canvas code only places them.
 
+use swarm_core::game::InputModel;
+use swarm_core::mouse::MouseController;
 use swarm_core::time::ticks_to_seconds;
 
 /// "137 robots", "1 robot".
@@ -13,24 +15,47 @@ pub fn robots_label(n: usize) -> String {
 }
 
 /// The big instructions drawn over the scene before the first input, one entry per line.
-pub fn overview_lines(n: usize) -> [String; 3] {
-    let what = if n == 1 {
-        "to move the robot.".to_owned()
+pub fn overview_lines(n: usize, input: InputModel) -> [String; 3] {
+    let all = if n == 1 {
+        "the robot".to_owned()
     } else {
-        format!("to move all {n} robots at once.")
+        format!("all {n} robots")
     };
-    [
-        "Use the arrow keys (or WASD)".to_owned(),
-        what,
-        "Press an arrow key to start".to_owned(),
-    ]
+    match input {
+        InputModel::Keyboard { .. } => [
+            "Use the arrow keys (or WASD)".to_owned(),
+            if n == 1 {
+                "to move the robot.".to_owned()
+            } else {
+                format!("to move {all} at once.")
+            },
+            "Press an arrow key to start".to_owned(),
+        ],
+        InputModel::Mouse { controller } => [
+            "Hold the mouse button (or touch)".to_owned(),
+            format!("to {} {all}.", controller_verb(controller)),
+            "Press on the field to start".to_owned(),
+        ],
+    }
+}
+
+/// What holding the pointer does to the robots, for the overview.
+fn controller_verb(controller: MouseController) -> &'static str {
+    match controller {
+        MouseController::Attractive => "pull",
+        MouseController::Repulsive => "push away",
+        MouseController::Global => "steer",
+    }
 }
 
 /// The overview in one sentence, for #game-status.
-pub fn overview_status(n: usize) -> String {
-    let [a, b, c] = overview_lines(n);
+pub fn overview_status(n: usize, input: InputModel) -> String {
+    let [a, b, c] = overview_lines(n, input);
     format!("{a} {b} {c}.")
 }
+
+/// The sandbox's reminder that nothing is recorded.
+pub const SANDBOX_NOTE: &str = "Sandbox: this game is not recorded.";
 
 /// Simulated seconds with one decimal: "12.3".
 pub fn seconds(ticks: u32) -> String {
@@ -51,10 +76,14 @@ pub fn won_headline(ticks: u32) -> String {
 pub const INACTIVE_HEADLINE: &str = "The trial ended: no input for 40 seconds.";
 
 /// The pause overlay: "Are you still there?" and the countdown.
-pub fn pause_lines(seconds_left: u32) -> [String; 3] {
+pub fn pause_lines(seconds_left: u32, input: InputModel) -> [String; 3] {
+    let resume = match input {
+        InputModel::Keyboard { .. } => "Press an arrow key to continue.",
+        InputModel::Mouse { .. } => "Press on the field to continue.",
+    };
     [
         "Are you still there?".to_owned(),
-        "Press an arrow key to continue.".to_owned(),
+        resume.to_owned(),
         format!("The trial ends in {seconds_left} s."),
     ]
 }
@@ -108,23 +137,37 @@ pub fn wrap(text: &str, max: f64, mut width: impl FnMut(&str) -> f64) -> Vec<Str
 mod tests {
     use super::*;
 
+    const KEYS: InputModel = InputModel::Keyboard { ramp_ticks: 12 };
+
     #[test]
     fn overview_names_the_swarm_size_and_the_keys() {
-        let lines = overview_lines(137);
+        let lines = overview_lines(137, KEYS);
         assert_eq!(lines[0], "Use the arrow keys (or WASD)");
         assert_eq!(lines[1], "to move all 137 robots at once.");
         assert_eq!(lines[2], "Press an arrow key to start");
         assert_eq!(
-            overview_status(137),
+            overview_status(137, KEYS),
             "Use the arrow keys (or WASD) to move all 137 robots at once. Press an arrow key to start."
         );
+    }
+
+    #[test]
+    fn mouse_games_say_what_the_pointer_does() {
+        let repulsive = InputModel::Mouse {
+            controller: MouseController::Repulsive,
+        };
+        let lines = overview_lines(16, repulsive);
+        assert_eq!(lines[0], "Hold the mouse button (or touch)");
+        assert_eq!(lines[1], "to push away all 16 robots.");
+        assert_eq!(pause_lines(9, repulsive)[1], "Press on the field to continue.");
+        assert_eq!(pause_lines(9, KEYS)[1], "Press an arrow key to continue.");
     }
 
     #[test]
     fn one_robot_is_singular() {
         assert_eq!(robots_label(1), "1 robot");
         assert_eq!(robots_label(500), "500 robots");
-        assert_eq!(overview_lines(1)[1], "to move the robot.");
+        assert_eq!(overview_lines(1, KEYS)[1], "to move the robot.");
     }
 
     #[test]

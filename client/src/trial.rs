@@ -6,9 +6,10 @@
 use serde_json::{json, Value};
 use swarm_core::game::GameDefinition;
 use swarm_core::games;
-use swarm_core::input::{ControlInput, InputLog, Keys};
+use swarm_core::input::{ControlInput, InputLog};
 use swarm_core::record::{Outcome, TrialRecord};
 use swarm_core::sim::Simulation;
+use swarm_core::visualization::Visualization;
 
 use crate::api::TrialStart;
 use crate::clock::FixedStep;
@@ -46,6 +47,8 @@ pub enum Save {
     Saved(String),
     /// The reason, readable.
     Failed(String),
+    /// A sandbox trial: played, never recorded.
+    NotRecorded,
 }
 
 pub struct Trial {
@@ -58,7 +61,7 @@ pub struct Trial {
     clock: FixedStep,
     max_ticks: u32,
     save: Save,
-    /// Consecutive ticks with no key held.
+    /// Consecutive ticks with no key held and no pointer pressed.
     idle_ticks: u32,
     /// When the pause began (frame time), once a frame has seen it.
     paused_since_ms: Option<f64>,
@@ -74,6 +77,27 @@ impl Trial {
         let sim =
             Simulation::for_trial(game, &start.parameter, Some(variant), start.seed).map_err(|e| e.to_string())?;
         Ok(Self::from_parts(start, game, variant, sim))
+    }
+
+    /// A sandbox trial: built here (no server), shown in `view` if given, never recorded.
+    pub fn sandbox(start: TrialStart, view: Option<Visualization>) -> Result<Self, String> {
+        let game =
+            games::find(&start.game).ok_or_else(|| format!("this page does not know the game {:?}", start.game))?;
+        let variant = game.variant(start.variant.as_deref()).map_err(|e| e.to_string())?;
+        let mut scene = game
+            .scene(&start.parameter, Some(variant), start.seed)
+            .map_err(|e| e.to_string())?;
+        if let Some(view) = view {
+            scene.visualization = view;
+        }
+        let sim = Simulation::new(scene, start.seed);
+        let mut trial = Self::from_parts(start, game, variant, sim);
+        trial.save = Save::NotRecorded;
+        Ok(trial)
+    }
+
+    pub fn is_sandbox(&self) -> bool {
+        self.save == Save::NotRecorded
     }
 
     fn from_parts(start: TrialStart, game: &GameDefinition, variant: &'static str, sim: Simulation) -> Self {
@@ -128,14 +152,14 @@ impl Trial {
     }
 
     /// One animation frame at `now_ms`: runs the ticks the clock grants, each with one
-    /// `keys()` sample. Returns the ticks run (0 outside the running phase).
-    pub fn frame(&mut self, now_ms: f64, keys: impl FnMut() -> Keys) -> u32 {
+    /// `input()` sample. Returns the ticks run (0 outside the running phase).
+    pub fn frame(&mut self, now_ms: f64, input: impl FnMut() -> ControlInput) -> u32 {
         self.check_pause(now_ms);
         if self.phase != Phase::Running {
             return 0;
         }
         let n = self.clock.advance(now_ms);
-        self.run_ticks(n, keys)
+        self.run_ticks(n, input)
     }
 
     /// Ends a pause that has lasted PAUSE_MS_BEFORE_ABANDON (called every frame, whatever
@@ -165,16 +189,16 @@ impl Trial {
     }
 
     /// Runs up to `n` ticks, stopping early at the end of the trial. Returns the ticks run.
-    pub fn run_ticks(&mut self, n: u32, mut keys: impl FnMut() -> Keys) -> u32 {
+    pub fn run_ticks(&mut self, n: u32, mut input: impl FnMut() -> ControlInput) -> u32 {
         let mut ran = 0;
         while ran < n && self.phase == Phase::Running {
-            let input = ControlInput { keys: keys(), pointer: None };
+            let input = input();
             // Logged before stepping: the log is exactly the inputs the simulation consumed,
             // which is what the server replays.
             self.log.push(input);
             let won = self.sim.step(input);
             ran += 1;
-            self.idle_ticks = if input.keys == Keys::none() {
+            self.idle_ticks = if input == ControlInput::default() {
                 self.idle_ticks + 1
             } else {
                 0
@@ -234,6 +258,7 @@ impl Trial {
             (Phase::Paused, _) => "paused",
             (Phase::Finished(_), Save::Saved(_)) => "saved",
             (Phase::Finished(_), Save::Failed(_)) => "error",
+            (Phase::Finished(_), Save::NotRecorded) => "finished",
             (Phase::Finished(outcome), _) => outcome.as_str(),
         }
     }
@@ -287,6 +312,20 @@ impl Trial {
     fn set_max_ticks(&mut self, max: u32) {
         self.max_ticks = max;
     }
+
+    /// The record as if the trial were abandoned now (to replay a running trial in tests).
+    #[cfg(test)]
+    fn record_now(&self) -> TrialRecord {
+        TrialRecord {
+            game: self.start.game.clone(),
+            variant: Some(self.variant.to_owned()),
+            parameter: self.start.parameter.clone(),
+            seed: self.start.seed,
+            input: self.log.clone(),
+            outcome: Outcome::Abandoned,
+            completion_ticks: self.sim.tick(),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -295,6 +334,7 @@ mod tests {
     use crate::clock::TICK_MS;
     use swarm_core::game::ParameterValue;
     use swarm_core::games::varying_number;
+    use swarm_core::input::Keys;
     use swarm_core::record::replay;
 
     fn start(n: u32) -> TrialStart {
@@ -307,12 +347,12 @@ mod tests {
         }
     }
 
-    fn right() -> Keys {
-        Keys(Keys::RIGHT)
+    fn right() -> ControlInput {
+        ControlInput::keys(Keys::RIGHT)
     }
 
-    fn idle() -> Keys {
-        Keys::none()
+    fn idle() -> ControlInput {
+        ControlInput::default()
     }
 
     #[test]
@@ -405,7 +445,7 @@ mod tests {
         let mut i = 0u32;
         let mut keys = || {
             i += 1;
-            Keys(if i < 40 { Keys::RIGHT } else { Keys::UP | Keys::RIGHT })
+            ControlInput::keys(if i < 40 { Keys::RIGHT } else { Keys::UP | Keys::RIGHT })
         };
         t.frame(0.0, &mut keys);
         let mut now = 0.0;
@@ -459,11 +499,43 @@ mod tests {
         let mut t = Trial::new(start(3)).unwrap();
         t.set_max_ticks(2);
         t.begin();
-        t.run_ticks(5, Keys::none);
+        t.run_ticks(5, ControlInput::default);
         assert!(t.start_saving().is_some());
         t.save_done(Err("trial already submitted".into()));
         assert_eq!(t.phase_name(), "error");
         assert_eq!(t.state_json()["error"], "trial already submitted");
+    }
+
+    #[test]
+    fn a_sandbox_trial_takes_any_view_and_is_never_sent() {
+        let mut t = Trial::sandbox(start(30), Some(Visualization::ConvexHull)).unwrap();
+        assert!(t.is_sandbox());
+        assert_eq!(t.sim().scene().visualization, Visualization::ConvexHull);
+        t.set_max_ticks(3);
+        t.begin();
+        t.run_ticks(5, right);
+        assert_eq!(t.phase(), Phase::Finished(Outcome::Abandoned));
+        assert!(t.start_saving().is_none(), "nothing is submitted");
+        assert_eq!(t.phase_name(), "finished");
+    }
+
+    #[test]
+    fn a_held_pointer_is_input_and_keeps_the_game_from_pausing() {
+        let mouse = TrialStart {
+            trial_id: "t".into(),
+            game: "varying-control".into(),
+            variant: None,
+            parameter: ParameterValue::Choice("attractive".into()),
+            seed: 1,
+        };
+        let mut t = Trial::new(mouse).unwrap();
+        t.begin();
+        let held = || ControlInput::pointer(swarm_core::Vec2::new(10.0, 2.0));
+        t.run_ticks(IDLE_TICKS_BEFORE_PAUSE + 10, held);
+        assert_eq!(t.phase(), Phase::Running);
+        assert_eq!(t.sim().pointer(), Some(swarm_core::Vec2::new(10.0, 2.0)));
+        let record = t.record_now();
+        assert_eq!(replay(&record).unwrap().final_hash, t.sim().state_hash());
     }
 
     #[test]

@@ -1,0 +1,216 @@
+//! Drawing a simulation onto the canvas with the original's look: 600 × 600 px, 30 px per
+//! world unit, origin top-left, +y down (world and canvas axes agree, so no flips).
+//!
+//! This file draws the world (goals, walls, workpieces); [`swarm`] the robots in the four
+//! visualisation modes; [`pointer`] the mouse games' cursor and glyphs; [`hud`] foraging's
+//! progress bar; [`overlay`] the timer, the overview and the messages over the scene.
+
+mod hud;
+mod overlay;
+mod pointer;
+mod swarm;
+
+use std::f64::consts::TAU;
+
+use swarm_core::game::{Shape, WinTest};
+use swarm_core::games::pyramid::GOAL_DRAW_SCALE;
+use swarm_core::sim::{Occupancy, Simulation};
+use swarm_core::Vec2;
+use wasm_bindgen::JsValue;
+use web_sys::CanvasRenderingContext2d;
+
+/// Canvas pixels per world unit.
+pub const PX_PER_UNIT: f64 = 30.0;
+
+const BACKGROUND: &str = "#EEEEEE";
+const WALL: &str = "rgb(95,96,98)";
+const GOAL: &str = "green";
+/// A goal with a robot on it (robot positioning), a block covering a goal (pyramids).
+const GOAL_TAKEN: &str = "lightgreen";
+const OBJECT_FILL: &str = "green";
+const OBJECT_EDGE: &str = "darkgreen";
+const INK: &str = "#222222";
+
+type Draw = Result<(), JsValue>;
+
+fn px(v: f32) -> f64 {
+    f64::from(v) * PX_PER_UNIT
+}
+
+/// A line of overlay text and its size.
+pub struct Line {
+    pub text: String,
+    pub size_px: u32,
+}
+
+pub struct Renderer {
+    ctx: CanvasRenderingContext2d,
+    width: f64,
+    height: f64,
+    /// Robot centres, reused every frame so drawing allocates nothing.
+    positions: Vec<f32>,
+}
+
+impl Renderer {
+    pub fn new(ctx: CanvasRenderingContext2d, width: u32, height: u32) -> Self {
+        Self {
+            ctx,
+            width: f64::from(width),
+            height: f64::from(height),
+            positions: Vec::new(),
+        }
+    }
+
+    /// Background, goals, walls, workpieces, robots and the mouse games' cursor, in that
+    /// order (later on top), and foraging's progress bar.
+    pub fn draw_scene(&mut self, sim: &Simulation) -> Draw {
+        let ctx = &self.ctx;
+        let scene = sim.scene();
+        ctx.set_fill_style_str(BACKGROUND);
+        ctx.fill_rect(0.0, 0.0, self.width, self.height);
+
+        ctx.set_line_join("round");
+        let occupancy = match scene.win {
+            WinTest::RobotsOnGoals { capture_radius } => Some(sim.goal_occupancy(capture_radius)),
+            _ => None,
+        };
+        let cover = (scene.win == WinTest::BlocksCoverGoals).then(|| sim.block_cover());
+        self.draw_goals(sim, occupancy.as_ref().or(cover.as_ref()))?;
+
+        ctx.set_fill_style_str(WALL);
+        for wall in &scene.walls {
+            let min = wall.center - wall.half;
+            ctx.fill_rect(px(min.x), px(min.y), px(2.0 * wall.half.x), px(2.0 * wall.half.y));
+        }
+        self.draw_workpieces(sim, cover.as_ref())?;
+
+        sim.robot_positions_into(&mut self.positions);
+        self.draw_swarm(sim, occupancy.as_ref().map(|o| o.robots.as_slice()))?;
+        self.draw_pointer(sim)?;
+        if scene.carriers.is_some() {
+            self.draw_food_progress(sim)?;
+        }
+        Ok(())
+    }
+
+    /// Goal outlines, light green once taken. The pyramids' small goal squares are drawn
+    /// 2.2× their size as the original did, so they show around a block; big goals get a
+    /// label ("Goal", or "Home" where food is brought).
+    fn draw_goals(&self, sim: &Simulation, taken: Option<&Occupancy>) -> Draw {
+        let ctx = &self.ctx;
+        let scene = sim.scene();
+        let scale = if scene.win == WinTest::BlocksCoverGoals {
+            GOAL_DRAW_SCALE
+        } else {
+            1.0
+        };
+        ctx.set_line_width(2.0);
+        for (i, goal) in scene.goals.iter().enumerate() {
+            let is_taken = taken.is_some_and(|o| o.goals[i]);
+            ctx.set_stroke_style_str(if is_taken { GOAL_TAKEN } else { GOAL });
+            ctx.begin_path();
+            self.shape_path(&scaled(&goal.shape, scale), goal.position, 0.0)?;
+            ctx.stroke();
+        }
+        ctx.set_fill_style_str(GOAL);
+        ctx.set_font("bold 20px sans-serif");
+        ctx.set_text_align("center");
+        ctx.set_text_baseline("middle");
+        let word = if scene.carriers.is_some() { "Home" } else { "Goal" };
+        // Only goals big enough to hold the word are labelled (not robot positioning's dots).
+        for goal in scene.goals.iter().filter(|g| shape_reach(&g.shape) >= 1.5) {
+            ctx.fill_text(word, px(goal.position.x), px(goal.position.y))?;
+        }
+        Ok(())
+    }
+
+    /// The hexagon, the blocks (light green while covering a goal) or the food still in
+    /// the field.
+    fn draw_workpieces(&self, sim: &Simulation, cover: Option<&Occupancy>) -> Draw {
+        let ctx = &self.ctx;
+        ctx.set_stroke_style_str(OBJECT_EDGE);
+        ctx.set_line_width(2.0);
+        for (i, piece) in sim.scene().workpieces.iter().enumerate() {
+            if !sim.workpiece_present(i) {
+                continue;
+            }
+            let covering = cover.is_some_and(|c| c.robots[i]);
+            ctx.set_fill_style_str(if covering { GOAL_TAKEN } else { OBJECT_FILL });
+            let (position, angle) = sim.workpiece_pose(i);
+            ctx.begin_path();
+            self.shape_path(&piece.shape, position, angle)?;
+            ctx.fill();
+            ctx.stroke();
+        }
+        Ok(())
+    }
+
+    /// Adds a shape at a pose to the current path.
+    fn shape_path(&self, shape: &Shape, position: Vec2, angle: f32) -> Draw {
+        let ctx = &self.ctx;
+        let (sin, cos) = angle.sin_cos();
+        let place = |v: Vec2| {
+            (
+                px(cos * v.x - sin * v.y + position.x),
+                px(sin * v.x + cos * v.y + position.y),
+            )
+        };
+        let polygon = |points: &[Vec2]| {
+            for (i, v) in points.iter().enumerate() {
+                let (x, y) = place(*v);
+                if i == 0 {
+                    ctx.move_to(x, y);
+                } else {
+                    ctx.line_to(x, y);
+                }
+            }
+            ctx.close_path();
+        };
+        match shape {
+            Shape::Circle { radius } => {
+                let (x, y, r) = (px(position.x), px(position.y), px(*radius));
+                ctx.move_to(x + r, y);
+                ctx.arc(x, y, r, 0.0, TAU)?;
+            }
+            Shape::Rect { half } => polygon(&[
+                Vec2::new(-half.x, -half.y),
+                Vec2::new(half.x, -half.y),
+                Vec2::new(half.x, half.y),
+                Vec2::new(-half.x, half.y),
+            ]),
+            Shape::Polygon { vertices } => polygon(vertices),
+        }
+        Ok(())
+    }
+}
+
+/// A shape grown by `factor` about its origin (for drawing only).
+fn scaled(shape: &Shape, factor: f32) -> Shape {
+    match shape {
+        Shape::Circle { radius } => Shape::Circle {
+            radius: radius * factor,
+        },
+        Shape::Rect { half } => Shape::Rect { half: *half * factor },
+        Shape::Polygon { vertices } => Shape::Polygon {
+            vertices: vertices.iter().map(|v| *v * factor).collect(),
+        },
+    }
+}
+
+/// The square of half-side `reach` around `center`.
+fn reach_box(center: Vec2, reach: f32) -> (Vec2, Vec2) {
+    (center - Vec2::splat(reach), center + Vec2::splat(reach))
+}
+
+fn font(size_px: u32) -> String {
+    format!("bold {size_px}px sans-serif")
+}
+
+/// Farthest extent of a shape from its origin, to place a label beside it.
+fn shape_reach(shape: &Shape) -> f32 {
+    match shape {
+        Shape::Circle { radius } => *radius,
+        Shape::Rect { half } => half.length(),
+        Shape::Polygon { vertices } => vertices.iter().map(|v| v.length()).fold(0.0, f32::max),
+    }
+}
