@@ -123,7 +123,9 @@ fn pointer(canvas: &HtmlCanvasElement, app: &Rc<RefCell<App>>, controls: &Rc<Con
         begin(&down_app);
     })?;
     let (move_controls, move_world) = (Rc::clone(controls), world_of);
-    on(canvas, "pointermove", move |e| move_controls.pointer.moved(move_world(&e)))?;
+    on(canvas, "pointermove", move |e| {
+        move_controls.pointer.moved(move_world(&e))
+    })?;
     for kind in ["pointerup", "pointercancel", "lostpointercapture"] {
         let up_controls = Rc::clone(controls);
         on(canvas, kind, move |_| up_controls.pointer.release())?;
@@ -167,7 +169,9 @@ fn arrow_buttons(window: &Window, app: &Rc<RefCell<App>>, controls: &Rc<Controls
     let buttons = document.query_selector_all("[data-arrow]")?;
     for i in 0..buttons.length() {
         let Some(button) = buttons.item(i) else { continue };
-        let Some(element) = button.dyn_ref::<Element>() else { continue };
+        let Some(element) = button.dyn_ref::<Element>() else {
+            continue;
+        };
         let bit = match element.get_attribute("data-arrow").as_deref() {
             Some(name) => direction_bit("", arrow_key(name)),
             None => None,

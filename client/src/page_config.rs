@@ -96,6 +96,11 @@ mod tests {
         ]))
         .unwrap();
         assert!(matches!(m, Mode::Sandbox { view: None, .. }));
-        assert!(mode(attrs(&[("data-game", "x"), ("data-sandbox", ""), ("data-parameter", "nope")])).is_err());
+        assert!(mode(attrs(&[
+            ("data-game", "x"),
+            ("data-sandbox", ""),
+            ("data-parameter", "nope")
+        ]))
+        .is_err());
     }
 }

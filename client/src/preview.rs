@@ -46,7 +46,9 @@ pub fn draw_all() -> Result<(), String> {
         ctx.scale(scale, scale).map_err(|e| js_error_text(&e))?;
         let mut renderer = Renderer::new(ctx, full as u32, full as u32);
         renderer.draw_scene(&sim).map_err(|e| js_error_text(&e))?;
-        canvas.set_attribute("data-drawn", "true").map_err(|e| js_error_text(&e))?;
+        canvas
+            .set_attribute("data-drawn", "true")
+            .map_err(|e| js_error_text(&e))?;
     }
     Ok(())
 }

@@ -53,6 +53,7 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
     // Pages and API get a participant; health checks and static files do not, so probes and
     // asset fetches never create participants.
     let with_participant = routes::pages::router()
+        .merge(routes::play::router())
         .nest("/api", api)
         .fallback(error::page_not_found)
         .layer(middleware::from_fn_with_state(

@@ -114,6 +114,8 @@ pub async fn api_method_not_allowed() -> ApiError {
 #[derive(Debug)]
 pub enum PageError {
     NotFound,
+    /// A page asked for with values it cannot show (the sentence says which).
+    BadRequest(String),
     Internal,
 }
 
@@ -132,8 +134,9 @@ impl From<sqlx::Error> for PageError {
 
 impl IntoResponse for PageError {
     fn into_response(self) -> Response {
-        let (status, title, text) = match self {
+        let (status, title, text) = match &self {
             Self::NotFound => (StatusCode::NOT_FOUND, "Not found", "There is no page at this address."),
+            Self::BadRequest(why) => (StatusCode::BAD_REQUEST, "Bad request", why.as_str()),
             Self::Internal => (
                 StatusCode::INTERNAL_SERVER_ERROR,
                 "Server error",

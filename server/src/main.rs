@@ -6,7 +6,10 @@ mod db;
 mod error;
 mod html;
 mod participant;
+mod plot;
+mod results;
 mod routes;
+mod stars;
 mod timestamp;
 
 use std::io::Write;

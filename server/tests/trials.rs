@@ -123,6 +123,30 @@ async fn start_hands_out_a_uniform_parameter_and_a_fresh_seed() {
 }
 
 #[tokio::test]
+async fn assignment_stays_inside_each_games_domain_and_reaches_every_choice() {
+    let server = Server::start();
+    let browser = Browser::new(&server);
+    for game in swarm_core::games::all() {
+        let mut seen = std::collections::HashSet::new();
+        for _ in 0..60 {
+            let response = start(&browser, &server, json!({ "game": game.name })).await;
+            assert_eq!(response.status(), StatusCode::CREATED, "{}", game.name);
+            let a: Value = response.json().await.unwrap();
+            let value: ParameterValue = serde_json::from_value(a["parameter"].clone()).unwrap();
+            assert!(
+                game.domain.contains(&value),
+                "{}: {value} is outside the domain",
+                game.name
+            );
+            seen.insert(value);
+        }
+        if let swarm_core::game::ParameterDomain::Choice(names) = game.domain {
+            assert_eq!(seen.len(), names.len(), "{}: every choice is assigned", game.name);
+        }
+    }
+}
+
+#[tokio::test]
 async fn a_submitted_trial_is_stored_and_read_back() {
     let server = Server::start();
     let browser = Browser::new(&server);

@@ -336,7 +336,11 @@ mod tests {
 
     #[test]
     fn integer_draws_stay_in_the_domain_and_reach_both_ends() {
-        let domain = ParameterDomain::Integer { min: 1, max: 500, step: 1 };
+        let domain = ParameterDomain::Integer {
+            min: 1,
+            max: 500,
+            step: 1,
+        };
         let (mut lowest, mut highest) = (u32::MAX, 0);
         for seed in 0..20_000 {
             let v = domain.draw_uniform(&mut SimRng::new(seed, Stream::Parameter));
@@ -380,7 +384,11 @@ mod tests {
         }
         assert_eq!(seen, ["b", "c"].iter().map(|s| s.to_string()).collect());
         // Filling levels one at a time keeps them within one of each other.
-        let domain = ParameterDomain::Integer { min: 1, max: 5, step: 1 };
+        let domain = ParameterDomain::Integer {
+            min: 1,
+            max: 5,
+            step: 1,
+        };
         let mut counts = std::collections::HashMap::new();
         for seed in 0..23 {
             let v = domain.draw_balanced(
@@ -396,7 +404,11 @@ mod tests {
 
     #[test]
     fn contains_rejects_the_wrong_kind_and_out_of_range_values() {
-        let domain = ParameterDomain::Integer { min: 1, max: 500, step: 1 };
+        let domain = ParameterDomain::Integer {
+            min: 1,
+            max: 500,
+            step: 1,
+        };
         assert!(!domain.contains(&ParameterValue::Integer(0)));
         assert!(!domain.contains(&ParameterValue::Integer(501)));
         assert!(!domain.contains(&ParameterValue::Choice("1".into())));
@@ -405,7 +417,11 @@ mod tests {
 
     #[test]
     fn stepped_domains_hold_only_their_steps() {
-        let domain = ParameterDomain::Integer { min: 0, max: 200, step: 2 };
+        let domain = ParameterDomain::Integer {
+            min: 0,
+            max: 200,
+            step: 2,
+        };
         assert!(domain.contains(&ParameterValue::Integer(0)));
         assert!(domain.contains(&ParameterValue::Integer(200)));
         assert!(!domain.contains(&ParameterValue::Integer(3)));

@@ -318,7 +318,13 @@ mod tests {
     fn pointer_runs_carry_the_held_position_and_break_on_a_move() {
         let mut log = InputLog::new();
         let at = |x, y| ControlInput::pointer(Vec2::new(x, y));
-        for input in [at(10.0, 9.3), at(10.0, 9.3), at(10.004, 9.3), at(10.5, 9.3), ControlInput::default()] {
+        for input in [
+            at(10.0, 9.3),
+            at(10.0, 9.3),
+            at(10.004, 9.3),
+            at(10.5, 9.3),
+            ControlInput::default(),
+        ] {
             log.push(input);
         }
         // 10.004 rounds to the same hundredth as 10.0: one run of three.
@@ -328,7 +334,10 @@ mod tests {
         );
         let back: InputLog = serde_json::from_str(&serde_json::to_string(&log).unwrap()).unwrap();
         assert_eq!(back, log);
-        assert_eq!(back.iter().nth(3).unwrap().pointer.unwrap().world(), Vec2::new(10.5, 9.3));
+        assert_eq!(
+            back.iter().nth(3).unwrap().pointer.unwrap().world(),
+            Vec2::new(10.5, 9.3)
+        );
     }
 
     #[test]

@@ -19,7 +19,12 @@ pub fn maximum_matching(left: usize, right: usize, allowed: impl Fn(usize, usize
 }
 
 /// Tries to give `l` a right item, re-seating earlier owners along an augmenting path.
-fn augment(l: usize, allowed: &impl Fn(usize, usize) -> bool, owner: &mut [Option<usize>], visited: &mut [bool]) -> bool {
+fn augment(
+    l: usize,
+    allowed: &impl Fn(usize, usize) -> bool,
+    owner: &mut [Option<usize>],
+    visited: &mut [bool],
+) -> bool {
     for r in 0..owner.len() {
         if visited[r] || !allowed(l, r) {
             continue;

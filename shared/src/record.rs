@@ -233,15 +233,17 @@ mod tests {
             p: Some(crate::input::Pointer(2000, 2001)),
         };
         assert_eq!(
-            record(vec![InputRun::keys(1, 0), held_off_field]).validate().unwrap_err(),
-            RecordError::PointerOutsideField { index: 1, x: 2000, y: 2001 }
+            record(vec![InputRun::keys(1, 0), held_off_field])
+                .validate()
+                .unwrap_err(),
+            RecordError::PointerOutsideField {
+                index: 1,
+                x: 2000,
+                y: 2001
+            }
         );
         assert!(matches!(
-            record(vec![
-                InputRun::keys(u32::MAX, 1),
-                InputRun::keys(u32::MAX, 2)
-            ])
-            .validate(),
+            record(vec![InputRun::keys(u32::MAX, 1), InputRun::keys(u32::MAX, 2)]).validate(),
             Err(RecordError::TooLong { .. })
         ));
 
@@ -253,10 +255,7 @@ mod tests {
 
     #[test]
     fn replay_stops_at_the_log_end_when_not_won() {
-        let r = record(vec![
-            InputRun::keys(30, Keys::RIGHT),
-            InputRun::keys(20, 0),
-        ]);
+        let r = record(vec![InputRun::keys(30, Keys::RIGHT), InputRun::keys(20, 0)]);
         let result = replay(&r).unwrap();
         assert_eq!(result.outcome, Outcome::Abandoned);
         assert_eq!(result.ticks, 50);

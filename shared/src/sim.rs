@@ -2,7 +2,9 @@
 //! tick, the original's materials and (calibrated) damping, the control vector applied to
 //! every robot at its centre, optional Brownian noise, and the scene's win test.
 
-use rapier2d::prelude::{ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, SharedShape};
+use rapier2d::prelude::{
+    ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, SharedShape,
+};
 
 use crate::dynamics::{rapier_damping, FRICTION, RESTITUTION, ROBOT_DAMPING_BOX2D};
 use crate::game::{Carriers, GameDefinition, GameError, InputModel, ParameterValue, Scene, Shape, WinTest};

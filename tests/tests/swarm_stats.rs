@@ -2,10 +2,10 @@
 //! wasm: computed on the swarm of a replayed fixture, their hash must equal the one recorded
 //! natively (EXPECTED). Runs natively and as wasm under Node.
 
+use swarm_core::games;
 use swarm_core::hash::{format_hash, StateHasher};
 use swarm_core::sim::Simulation;
 use swarm_core::swarm_stats::{convex_hull, Moments, ELLIPSE_SIGMA_SCALE};
-use swarm_core::games;
 use swarm_tests::replay_fixtures;
 
 #[cfg(target_arch = "wasm32")]

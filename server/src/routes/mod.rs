@@ -3,3 +3,4 @@
 pub mod api;
 pub mod health;
 pub mod pages;
+pub mod play;

@@ -1,7 +1,7 @@
 //! The server-rendered pages: landing page, consent, game pages.
 
 use axum::extract::rejection::FormRejection;
-use axum::extract::{Path, Query, RawQuery, State};
+use axum::extract::{Query, State};
 use axum::http::header::SET_COOKIE;
 use axum::response::{Html, IntoResponse, Redirect, Response};
 use axum::routing::get;
@@ -18,17 +18,28 @@ pub fn router() -> Router<AppState> {
     Router::new()
         .route("/", get(index))
         .route("/consent", get(consent_page).post(accept_consent))
-        .route("/play/{name}", get(play))
 }
 
-async fn index() -> Html<String> {
+async fn index(State(state): State<AppState>, participant: Participant) -> Result<Html<String>, PageError> {
+    let wins = crate::results::wins_per_game(&state.pool, &participant.id.hyphenated().to_string()).await?;
     let mut games_list = String::new();
     for game in games::all() {
+        let won = wins.get(game.name).copied().unwrap_or(0);
         games_list.push_str(&format!(
-            "<li><a href=\"/play/{name}\">{title}</a> <span class=\"parameter\">varies: {label}</span></li>\n",
+            r#"<li class="game-card">
+<a class="preview-link" href="/play/{name}" tabindex="-1" aria-hidden="true"><canvas class="preview" data-preview="{name}" width="180" height="180"></canvas></a>
+<div class="game-card-text">
+<h3><a href="/play/{name}">{title}</a></h3>
+<p class="parameter">Varies: {label}</p>
+<p class="game-stars">{stars}</p>
+<p class="game-card-links"><a href="/sandbox/{name}">Sandbox</a></p>
+</div>
+</li>
+"#,
             name = escape(game.name),
             title = escape(game.title),
             label = escape(game.parameter_label),
+            stars = crate::stars::landing_html(won, game.name),
         ));
     }
     let body = format!(
@@ -44,11 +55,12 @@ games. In its maze task, completion times did not fall as the swarm grew from 1 
 robots (holding the total force constant): they were lowest near 130 robots and rose only
 gradually beyond. And people finished faster when they saw only the swarm's mean (or mean and
 variance) than when they saw every robot, the lesson behind its automatic controllers. This site is a remake of it.</p>
-<h2>Games</h2>
+<h2>Experiments</h2>
 <ul class="game-list">
-{games_list}</ul>"#
+{games_list}</ul>
+<script type="module" src="/static/js/previews.js"></script>"#
     );
-    page("Home", &body)
+    Ok(page("Home", &body))
 }
 
 #[derive(Deserialize)]
@@ -136,46 +148,8 @@ async fn accept_consent(
     Ok(response)
 }
 
-async fn play(
-    participant: Participant,
-    Path(name): Path<String>,
-    RawQuery(query): RawQuery,
-) -> Result<Response, PageError> {
-    let game = games::find(&name).ok_or(PageError::NotFound)?;
-    if !participant.consented {
-        // The query comes back after consent: recruiting services pass their participant
-        // ids in it, and tests their switches.
-        let next = match query {
-            Some(q) if !q.is_empty() => format!("/play/{}?{q}", game.name),
-            _ => format!("/play/{}", game.name),
-        };
-        return Ok(Redirect::to(&format!("/consent?next={}", encode_query_value(&next))).into_response());
-    }
-    let body = format!(
-        r#"<h1>{title}</h1>
-<section class="how-to-play">
-<h2>How to play</h2>
-<ul>
-{how_to_play}</ul>
-</section>
-<div class="game">
-<canvas id="game-canvas" width="600" height="600" data-game="{name}" tabindex="0"></canvas>
-<div id="game-status" role="status"></div>
-</div>
-<script type="module" src="/static/js/play.js"></script>"#,
-        title = escape(game.title),
-        name = escape(game.name),
-        how_to_play = game
-            .how_to_play
-            .iter()
-            .map(|line| format!("<li>{}</li>\n", escape(line)))
-            .collect::<String>(),
-    );
-    Ok(page(game.title, &body).into_response())
-}
-
 /// Percent-encodes a query-string value: everything but unreserved characters and `/`.
-fn encode_query_value(value: &str) -> String {
+pub(super) fn encode_query_value(value: &str) -> String {
     let mut out = String::with_capacity(value.len());
     for b in value.bytes() {
         if b.is_ascii_alphanumeric() || b"-._~/".contains(&b) {

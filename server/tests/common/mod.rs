@@ -167,6 +167,27 @@ impl Browser {
         }
     }
 
+    /// A browser whose participant has accepted the consent form.
+    pub async fn consented(server: &Server) -> Self {
+        let browser = Self::new(server);
+        let accepted = browser
+            .http
+            .post(server.url("/consent"))
+            .header(reqwest::header::CONTENT_TYPE, "application/x-www-form-urlencoded")
+            .body("next=%2F")
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(accepted.status(), reqwest::StatusCode::SEE_OTHER);
+        browser
+    }
+
+    /// GETs a path; the status and the body.
+    pub async fn get(&self, server: &Server, path: &str) -> (reqwest::StatusCode, String) {
+        let response = self.http.get(server.url(path)).send().await.unwrap();
+        (response.status(), response.text().await.unwrap())
+    }
+
     /// The value of a cookie this client holds for the server.
     pub fn cookie(&self, name: &str) -> Option<String> {
         let header = self.jar.cookies(&self.base)?;

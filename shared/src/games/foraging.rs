@@ -66,9 +66,9 @@ fn in_home_quadrant(p: Vec2) -> bool {
 }
 
 fn overlaps_a_wall(p: Vec2, walls: &[Wall]) -> bool {
-    walls.iter().any(|w| {
-        (p.x - w.center.x).abs() < w.half.x + FOOD_HALF && (p.y - w.center.y).abs() < w.half.y + FOOD_HALF
-    })
+    walls
+        .iter()
+        .any(|w| (p.x - w.center.x).abs() < w.half.x + FOOD_HALF && (p.y - w.center.y).abs() < w.half.y + FOOD_HALF)
 }
 
 /// Food positions: uniform on [0.5, 19.5]², outside the home quadrant and clear of walls.
@@ -131,7 +131,9 @@ mod tests {
     #[test]
     fn food_lies_outside_home_and_clear_of_walls() {
         for seed in 0..50 {
-            let scene = GAME.scene(&ParameterValue::Choice("global".into()), None, seed).unwrap();
+            let scene = GAME
+                .scene(&ParameterValue::Choice("global".into()), None, seed)
+                .unwrap();
             assert_eq!(scene.workpieces.len(), 50);
             for f in &scene.workpieces {
                 assert!(!in_home_quadrant(f.position) && !overlaps_a_wall(f.position, &scene.walls));
@@ -163,6 +165,10 @@ mod tests {
         assert!(sim.food_collected() > 0, "carriers back home drop their food");
         let still = (0..100).filter(|&i| sim.is_carrying(i)).count() as u32;
         let gone = (0..50).filter(|&i| !sim.workpiece_present(i)).count() as u32;
-        assert_eq!(still + sim.food_collected(), gone, "every item taken is carried or home");
+        assert_eq!(
+            still + sim.food_collected(),
+            gone,
+            "every item taken is carried or home"
+        );
     }
 }

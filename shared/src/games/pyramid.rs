@@ -16,7 +16,14 @@ pub const GOAL_HALF: f32 = 0.2;
 pub const GOAL_DRAW_SCALE: f32 = 2.2;
 
 /// The six goals of the full pyramid, apex first: three rows resting on the short wall.
-pub const SIX_GOALS: [(f32, f32); 6] = [(10.0, 7.2), (9.5, 8.2), (10.5, 8.2), (9.0, 9.2), (10.0, 9.2), (11.0, 9.2)];
+pub const SIX_GOALS: [(f32, f32); 6] = [
+    (10.0, 7.2),
+    (9.5, 8.2),
+    (10.5, 8.2),
+    (9.0, 9.2),
+    (10.0, 9.2),
+    (11.0, 9.2),
+];
 /// The three goals of "Varying control" (the original found six "frustrating").
 pub const THREE_GOALS: [(f32, f32); 3] = [(10.0, 8.2), (9.5, 9.2), (10.5, 9.2)];
 

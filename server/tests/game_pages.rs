@@ -1,0 +1,172 @@
+//! The game pages against the real binary: every game's play page, the sandbox with its
+//! settings and their validation, the end screen after a saved trial (plot, stars, next
+//! experiment) and the landing page's previews and stars.
+
+mod common;
+
+use common::{Browser, Server};
+use reqwest::StatusCode;
+use serde_json::{json, Value};
+use swarm_core::game::InputModel;
+use swarm_core::games;
+
+fn input_of(game: &swarm_core::game::GameDefinition) -> InputModel {
+    game.scene(&game.domain.levels()[0], None, 1).unwrap().input
+}
+
+#[tokio::test]
+async fn every_game_has_a_play_page_with_its_instructions_and_science() {
+    let server = Server::start();
+    let browser = Browser::consented(&server).await;
+    for game in games::all() {
+        let (status, html) = browser.get(&server, &format!("/play/{}", game.name)).await;
+        assert_eq!(status, StatusCode::OK, "{}", game.name);
+        assert!(html.contains(&format!(r#"data-game="{}""#, game.name)), "{}", game.name);
+        assert!(html.contains("<h2>How to play</h2>") && html.contains("<h2>The science</h2>"));
+        assert!(!game.science.is_empty(), "{} has science text", game.name);
+        // Text is HTML-escaped, so compare the first words only.
+        let first_words: String = game.science[0].chars().take(20).collect();
+        assert!(html.contains(&first_words), "{}: {first_words}", game.name);
+        assert!(html.contains(r#"id="end-screen""#));
+        assert!(html.contains(&format!(r#"href="/sandbox/{}""#, game.name)));
+        match input_of(game) {
+            InputModel::Keyboard { .. } => {
+                assert!(html.contains(r#"data-arrow="left""#), "{}: on-screen arrows", game.name);
+                assert!(!html.contains("mouse-game"));
+            }
+            InputModel::Mouse { .. } => {
+                assert!(!html.contains("data-arrow"), "{}: no arrows for mouse games", game.name);
+                assert!(html.contains("game mouse-game"));
+            }
+        }
+    }
+}
+
+#[tokio::test]
+async fn the_sandbox_takes_any_level_and_view_and_refuses_nonsense() {
+    let server = Server::start();
+    let browser = Browser::new(&server);
+    // No consent needed: nothing is recorded.
+    let (status, html) = browser.get(&server, "/sandbox/varying-number").await;
+    assert_eq!(status, StatusCode::OK);
+    assert!(html.contains(r#"data-sandbox data-parameter="1" data-view="" data-seed="1""#));
+    let (status, html) = browser
+        .get(&server, "/sandbox/foraging?parameter=global&view=mean-variance&seed=77")
+        .await;
+    assert_eq!(status, StatusCode::OK);
+    assert!(html.contains(r#"data-parameter="&quot;global&quot;" data-view="mean-variance" data-seed="77""#));
+    assert!(html.contains(r#"<option value="global" selected>"#));
+    assert!(html.contains(r#"<option value="mean-variance" selected>"#));
+
+    for (query, needle) in [
+        ("/sandbox/varying-number?parameter=0", "outside the domain"),
+        ("/sandbox/varying-number?parameter=lots", "not a whole number"),
+        ("/sandbox/varying-noise?parameter=3", "steps of 2"),
+        ("/sandbox/varying-control?parameter=magnetic", "outside the domain"),
+        ("/sandbox/varying-number?view=blurry", "there is no view"),
+        ("/sandbox/varying-number?seed=-1", "the seed must be"),
+        ("/sandbox/varying-number?seed=9007199254740992", "the seed must be"),
+    ] {
+        let (status, html) = browser.get(&server, query).await;
+        assert_eq!(status, StatusCode::BAD_REQUEST, "{query}");
+        assert!(html.contains(needle), "{query}: {html}");
+    }
+    let (status, _) = browser.get(&server, "/sandbox/chess").await;
+    assert_eq!(status, StatusCode::NOT_FOUND);
+}
+
+/// Starts and submits a trial of `game` with the given outcome; returns its id.
+async fn play_one(browser: &Browser, server: &Server, game: &str, outcome: &str, ticks: u32) -> String {
+    let started: Value = browser
+        .http
+        .post(server.url("/api/trials/start"))
+        .json(&json!({ "game": game }))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let id = started["trial_id"].as_str().unwrap().to_owned();
+    let record = json!({
+        "game": game,
+        "parameter": started["parameter"],
+        "seed": started["seed"],
+        "input": [{ "n": ticks, "k": 2 }],
+        "outcome": outcome,
+        "completion_ticks": ticks,
+    });
+    let saved = browser
+        .http
+        .post(server.url("/api/trials"))
+        .json(&json!({ "trial_id": id, "record": record }))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(saved.status(), StatusCode::CREATED);
+    id
+}
+
+#[tokio::test]
+async fn the_end_screen_shows_the_time_everyones_results_the_stars_and_the_next_experiment() {
+    let server = Server::start();
+    let me = Browser::consented(&server).await;
+    let other = Browser::consented(&server).await;
+    play_one(&other, &server, "robot-positioning", "won", 600).await;
+    play_one(&other, &server, "robot-positioning", "won", 900).await;
+    play_one(&me, &server, "robot-positioning", "abandoned", 300).await;
+    let id = play_one(&me, &server, "robot-positioning", "won", 1234).await;
+
+    let (status, html) = me.get(&server, &format!("/trials/{id}/end")).await;
+    assert_eq!(status, StatusCode::OK);
+    assert!(html.contains("You finished in 20.6 seconds!"), "{html}");
+    assert_eq!(
+        html.matches(r#"class="other""#).count(),
+        2,
+        "the other player's two wins"
+    );
+    assert_eq!(
+        html.matches(r#"class="mine""#).count(),
+        1,
+        "abandoned games are not plotted"
+    );
+    assert_eq!(html.matches(r#"class="this-game""#).count(), 1);
+    assert_eq!(html.matches("star filled").count(), 1, "one win, one star");
+    assert!(html.contains(r#"href="/play/robot-positioning">Play again</a>"#));
+    assert!(html.contains(r#"href="/play/foraging">Next experiment: Foraging</a>"#));
+
+    // Someone else's trial, or none at all: not found, no details.
+    let (status, _) = other.get(&server, &format!("/trials/{id}/end")).await;
+    assert_eq!(status, StatusCode::NOT_FOUND);
+    let (status, _) = me.get(&server, "/trials/not-a-uuid/end").await;
+    assert_eq!(status, StatusCode::NOT_FOUND);
+
+    // The last experiment's next one wraps around to the first.
+    let id = play_one(&me, &server, "foraging", "won", 100).await;
+    let (_, html) = me.get(&server, &format!("/trials/{id}/end")).await;
+    assert!(html.contains(r#"href="/play/varying-number">Next experiment: Varying number</a>"#));
+}
+
+#[tokio::test]
+async fn the_landing_page_has_a_preview_per_game_and_the_players_stars() {
+    let server = Server::start();
+    let me = Browser::consented(&server).await;
+    for _ in 0..4 {
+        play_one(&me, &server, "varying-noise", "won", 60).await;
+    }
+    let (status, html) = me.get(&server, "/").await;
+    assert_eq!(status, StatusCode::OK);
+    for game in games::all() {
+        assert!(
+            html.contains(&format!(r#"<canvas class="preview" data-preview="{}""#, game.name)),
+            "{}",
+            game.name
+        );
+    }
+    assert!(html.contains(r#"src="/static/js/previews.js""#));
+    // Four wins of varying noise: the row grows to four, all filled; the others show three
+    // (four for varying visualization) empty stars.
+    assert!(html.contains(r#"aria-label="4 games won""#));
+    assert_eq!(html.matches("star filled").count(), 4);
+    assert_eq!(html.matches(r#"class="star""#).count(), 3 * 4 + 4);
+}
