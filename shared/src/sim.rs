@@ -586,8 +586,9 @@ mod tests {
     fn robot_terminal_speed_within_5_percent_of_box2dweb_for_every_game_force() {
         // (radius, per-robot force): varying number at N = 1, 100, 500 in both force
         // scalings, and the spec's r = 0.5, F = 50 example.
-        // Plus varying visualization's r = 0.2, F = 6.4.
-        let mut cases = vec![(0.5, 50.0), (0.2, 6.4)];
+        // Plus varying visualization's r = 0.2, F = 6.4, and the global mouse controller's 40
+        // on varying control's r = 0.5 and foraging's r = 0.3.
+        let mut cases = vec![(0.5, 50.0), (0.2, 6.4), (0.5, 40.0), (0.3, 40.0)];
         for n in [1, 100, 500] {
             let r = varying_number::radius(n);
             cases.push((r, varying_number::robot_force(r, CONSTANT_TOTAL_FORCE)));
