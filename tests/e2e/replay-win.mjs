@@ -68,11 +68,18 @@ for (const run of record.input) {
   const ran = await page.evaluate((n) => window.swarmControl.advance(n), run.n);
   if (ran < run.n) break;
 }
+const finished = recorded ? ['saved', 'error'] : ['finished'];
+try {
+  await page.waitForFunction((phases) => phases.includes(window.swarmControl.state().phase), finished, { timeout: 20000 });
+} catch (e) {
+  await page.screenshot({ path: `/tmp/swarmcontrol-won-${record.game}.png` });
+  console.log('the trial did not finish; the page is at', JSON.stringify(await state()));
+  throw e;
+}
+const s = await state();
+// Released only now: on a finished trial a click on the field plays again.
 for (const bit of [1, 2, 4, 8]) if (held & bit) await page.keyboard.up(keyName[bit]);
 if (pressed) await page.mouse.up();
-const finished = recorded ? ['saved', 'error'] : ['finished'];
-await page.waitForFunction((phases) => phases.includes(window.swarmControl.state().phase), finished, { timeout: 20000 });
-const s = await state();
 console.log(JSON.stringify({ game: record.game, phase: s.phase, outcome: s.outcome, tick: s.tick, expected_ticks: record.completion_ticks, saved_id: s.saved_id }));
 await page.screenshot({ path: `/tmp/swarmcontrol-won-${record.game}.png` });
 await browser.close();

@@ -1,6 +1,7 @@
 //! Shared pieces of the cross-crate tests: the scripted maze player and the replay fixtures.
 
 pub mod maze_driver;
+pub mod planning;
 
 use serde::{Deserialize, Serialize};
 use swarm_core::record::{Outcome, TrialRecord};
@@ -20,12 +21,19 @@ pub fn replay_fixtures() -> Vec<ReplayFixture> {
     serde_json::from_str(include_str!("../fixtures/replays.json")).expect("tests/fixtures/replays.json parses")
 }
 
-/// Won trials, found by `examples/plan_maze.rs`: "Varying number" with N = 30, and "Varying
-/// visualization" in mean mode with seed 7 (Brownian noise on).
+/// Won trials of every game, each found by a planner in `examples/`: "Varying number" with
+/// N = 30 and "Varying visualization" in mean mode with seed 7 (`plan_maze.rs`), "Varying
+/// noise" at 0 % (`plan_varying_noise.rs`), "Varying control" with the attractive controller
+/// (`plan_varying_control.rs`) and "Foraging" with the attractive controller
+/// (`plan_foraging.rs`), and "Robot positioning" with one robot (`plan_robot_positioning.rs`).
 pub fn won_records() -> Vec<TrialRecord> {
     [
         include_str!("../fixtures/won-varying-number-n30.json"),
         include_str!("../fixtures/won-varying-visualization-mean.json"),
+        include_str!("../fixtures/won-varying-noise-0.json"),
+        include_str!("../fixtures/won-varying-control-attractive.json"),
+        include_str!("../fixtures/won-foraging-attractive.json"),
+        include_str!("../fixtures/won-robot-positioning-n1.json"),
     ]
     .into_iter()
     .map(|json| serde_json::from_str(json).expect("a won fixture parses"))

@@ -11,7 +11,15 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[test]
 fn the_winning_logs_win_on_their_last_tick() {
     let records = won_records();
-    assert!(records.len() >= 2);
+    assert_eq!(
+        records
+            .iter()
+            .map(|r| r.game.as_str())
+            .collect::<std::collections::BTreeSet<_>>()
+            .len(),
+        swarm_core::games::all().len(),
+        "a won record for every game"
+    );
     for record in records {
         let result = replay(&record).unwrap();
         assert_eq!(result.outcome, Outcome::Won, "{}", record.game);
