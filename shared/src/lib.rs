@@ -20,6 +20,7 @@ pub mod mouse;
 pub mod record;
 pub mod rng;
 pub mod sim;
+pub mod stats;
 pub mod swarm_stats;
 pub mod time;
 pub mod visualization;
