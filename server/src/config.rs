@@ -27,4 +27,10 @@ pub struct ServeConfig {
     /// random) instead of uniformly at random, e.g. `--balanced varying-visualization`.
     #[arg(long, env = "SWARMCONTROL_BALANCED", value_delimiter = ',')]
     pub balanced: Vec<String>,
+
+    /// Imports the original site's CSV export (e.g. show_results1014.csv) into
+    /// `imported_trials` before serving, as `swarmcontrol import-legacy FILE` does; rows
+    /// already imported are skipped, so it is safe on every start. The report goes to stderr.
+    #[arg(long, env = "SWARMCONTROL_IMPORT_LEGACY")]
+    pub import_legacy: Option<PathBuf>,
 }

@@ -5,6 +5,7 @@ mod config;
 mod db;
 mod error;
 mod html;
+mod legacy;
 mod participant;
 mod plot;
 mod results;
@@ -34,6 +35,9 @@ struct Cli {
 enum Command {
     /// Runs the web server.
     Serve(ServeConfig),
+    /// Imports the original SwarmControl.net's CSV export (show_results1014.csv) into the
+    /// database, skipping rows already imported, and prints a report.
+    ImportLegacy(legacy::ImportArgs),
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -46,11 +50,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let runtime = tokio::runtime::Runtime::new()?;
     match cli.command {
         Command::Serve(config) => runtime.block_on(serve(config)),
+        Command::ImportLegacy(args) => {
+            if let Err(e) = runtime.block_on(legacy::run(&args)) {
+                eprintln!("swarmcontrol import-legacy: {e}");
+                std::process::exit(1);
+            }
+            Ok(())
+        }
     }
 }
 
 async fn serve(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> {
     let pool = db::connect(&config.database_url).await?;
+    if let Some(file) = &config.import_legacy {
+        let report = legacy::import_file(&pool, file)
+            .await
+            .map_err(|e| format!("--import-legacy: {e}"))?;
+        eprint!("{report}");
+    }
     let app = app::router(app::AppState::new(pool.clone(), &config)?, &config.static_dir);
     let listener = tokio::net::TcpListener::bind(&config.addr).await?;
     let addr = listener.local_addr()?;
