@@ -22,6 +22,8 @@ pub struct AppState {
     pub contact: Option<Arc<str>>,
     /// Games assigned balanced rather than uniformly (`--balanced`).
     pub balanced: Arc<[&'static str]>,
+    /// Each game's completion-time counts for the results pages (derived, rebuilt at will).
+    pub results_cache: Arc<crate::analysis::cache::ResultsCache>,
 }
 
 impl AppState {
@@ -41,12 +43,14 @@ impl AppState {
             pool,
             contact: config.contact.as_deref().map(Arc::from),
             balanced: balanced.into(),
+            results_cache: Arc::default(),
         })
     }
 }
 
 pub fn router(state: AppState, static_dir: &Path) -> Router {
     let api = routes::api::router()
+        .merge(routes::results::api_router())
         .fallback(error::api_not_found)
         .method_not_allowed_fallback(error::api_method_not_allowed);
 
@@ -54,6 +58,7 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
     // asset fetches never create participants.
     let with_participant = routes::pages::router()
         .merge(routes::play::router())
+        .merge(routes::results::router())
         .nest("/api", api)
         .fallback(error::page_not_found)
         .layer(middleware::from_fn_with_state(

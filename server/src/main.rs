@@ -1,5 +1,6 @@
 //! `swarmcontrol`: the SwarmControl web server.
 
+mod analysis;
 mod app;
 mod config;
 mod db;

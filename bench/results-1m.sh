@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# Benchmark: the results page and its JSON over 1,000,000 trials of one experiment in SQLite.
+#   bench/results-1m.sh [TRIALS]        (default 1000000; needs the sqlite3 CLI)
+# Builds the release server, lets it create a fresh database, fills it with TRIALS won
+# "Varying number" trials (N uniform on 1..500, times uniform on 20..353 s, so about 16 %
+# fall above the 300 s cutoff) through plain SQL, restarts the server on it, times the first
+# view (which builds the server's in-memory counts from the database), then 20 requests of
+# each URL with curl after 3 warm-ups: the median and the slowest. The date-filtered URL is
+# answered by SQL on every request (the in-memory counts keep no dates).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+TRIALS="${1:-1000000}"
+TARGET="${CARGO_TARGET_DIR:-$PWD/target}"
+cargo build -q -p swarm-server --release
+BIN="$TARGET/release/swarmcontrol"
+DIR="$(mktemp -d)"
+trap 'kill "${PID:-0}" 2>/dev/null || true; rm -rf "$DIR"' EXIT
+DB="$DIR/bench.db"
+
+start() {
+  "$BIN" serve --addr 127.0.0.1:0 --database-url "sqlite://$DB" >"$DIR/out" 2>"$DIR/err" &
+  PID=$!
+  for _ in $(seq 100); do
+    URL="$(grep -o 'http://[0-9.:]*' "$DIR/out" || true)"
+    [[ -n "$URL" ]] && return
+    sleep 0.1
+  done
+  echo "the server did not start" >&2
+  cat "$DIR/err" >&2
+  exit 1
+}
+
+start # creates the schema
+kill "$PID"
+wait "$PID" 2>/dev/null || true
+
+echo "filling $TRIALS trials..."
+SECONDS=0
+sqlite3 "$DB" <<SQL
+PRAGMA journal_mode = WAL;
+PRAGMA synchronous = OFF;
+BEGIN;
+INSERT INTO participants (id, created_at, consented_at)
+  VALUES ('00000000-0000-4000-8000-000000000000', '2026-12-13T00:00:00.000Z', '2026-12-13T00:00:00.000Z');
+WITH RECURSIVE i(n) AS (SELECT 1 UNION ALL SELECT n + 1 FROM i WHERE n < $TRIALS)
+INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, created_at)
+  SELECT printf('bench-%08d', n), '00000000-0000-4000-8000-000000000000', 'varying-number',
+         'constant-total-force', CAST(1 + abs(random()) % 500 AS TEXT), n,
+         strftime('%Y-%m-%dT%H:%M:%S.000Z', 1765000000 + n * 10, 'unixepoch')
+  FROM i;
+INSERT INTO trials (id, participant_id, game, variant, parameter, seed, outcome, completion_ticks,
+                    input_log, user_agent, source, status, created_at)
+  SELECT trial_id, participant_id, game, variant, parameter, seed, 'won', 1200 + abs(random()) % 20000,
+         '[]', NULL, 'live', 'unverified', created_at
+  FROM trial_assignments;
+COMMIT;
+SQL
+echo "filled in ${SECONDS} s ($(du -h "$DB" | cut -f1))"
+
+start
+# One participant for every request (a first visit would add a participant insert).
+curl -s -o /dev/null -c "$DIR/jar" "$URL/results"
+curl -s -o /dev/null -b "$DIR/jar" -w 'first view (builds the in-memory counts): %{time_total} s\n' "$URL/results/varying-number"
+time_url() {
+  local path="$1"
+  for _ in 1 2 3; do curl -s -o /dev/null -b "$DIR/jar" "$URL$path"; done
+  for _ in $(seq 20); do curl -s -o /dev/null -b "$DIR/jar" -w '%{time_total}\n' "$URL$path"; done |
+    sort -n | awk -v p="$path" '{t[NR] = $1} END {printf "%-45s median %6.1f ms, slowest %6.1f ms\n", p, 1000 * (t[10] + t[11]) / 2, 1000 * t[NR]}'
+}
+time_url /results/varying-number
+time_url /api/results/varying-number
+time_url "/api/results/varying-number?cutoff=350"
+time_url "/results/varying-number?bins=1,10,100,500"
+time_url "/results/varying-number?mine=true"
+time_url "/results/varying-number?from=2025-01-01"
+time_url "/results/varying-number?from=2025-01-01&to=2025-12-05"
+echo "download of all $TRIALS trials as CSV:"
+curl -s -b "$DIR/jar" -o "$DIR/all.csv" -w '  %{time_total} s, %{size_download} bytes\n' "$URL/results/varying-number/trials.csv"

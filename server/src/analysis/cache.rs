@@ -1,0 +1,169 @@
+//! Each game's frequency table of completion times, kept in memory so a results page over a
+//! million trials does not re-read a million rows. It is derived data, never the only copy:
+//! every request first asks the database what changed (one cheap query), reads only the rows
+//! inserted since (by rowid), and rebuilds from scratch when anything was updated or deleted
+//! (the `results_epoch` counter, bumped by triggers). So several servers on one database
+//! each stay exact.
+//!
+//! Requests with a date range or "only mine" select subsets the table does not keep; they
+//! are answered by SQL directly (see [`super::query`]).
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use sqlx::SqlitePool;
+use swarm_core::game::ParameterValue;
+use tokio::sync::Mutex;
+
+use super::filters::{Origin, ResultsFilter};
+use super::query::Counts;
+
+/// Trials of one parameter value: completion ticks → how many, by origin and outcome.
+#[derive(Debug, Default)]
+pub struct ParameterCounts {
+    pub live_won: HashMap<i64, u64>,
+    pub imported_won: HashMap<i64, u64>,
+    pub live_abandoned: u64,
+    pub imported_abandoned: u64,
+}
+
+/// One game's table, as of `epoch` and the two largest rowids it has read.
+#[derive(Debug, Default)]
+pub struct GameCounts {
+    epoch: i64,
+    live_rowid: i64,
+    imported_rowid: i64,
+    /// Keyed by the parameter as stored (JSON text); values that do not parse are left out.
+    pub by_parameter: HashMap<String, (ParameterValue, ParameterCounts)>,
+}
+
+impl GameCounts {
+    fn add(&mut self, parameter: String, live: bool, won: bool, ticks: i64, n: u64) {
+        let entry = match self.by_parameter.get_mut(&parameter) {
+            Some(e) => e,
+            None => {
+                let Ok(value) = serde_json::from_str::<ParameterValue>(&parameter) else {
+                    return;
+                };
+                self.by_parameter
+                    .entry(parameter)
+                    .or_insert((value, ParameterCounts::default()))
+            }
+        };
+        let counts = &mut entry.1;
+        match (live, won) {
+            (true, true) => *counts.live_won.entry(ticks).or_default() += n,
+            (false, true) => *counts.imported_won.entry(ticks).or_default() += n,
+            (true, false) => counts.live_abandoned += n,
+            (false, false) => counts.imported_abandoned += n,
+        }
+    }
+}
+
+/// The tables of every game, shared by the requests of one server.
+#[derive(Default)]
+pub struct ResultsCache {
+    games: Mutex<HashMap<&'static str, Arc<Mutex<GameCounts>>>>,
+}
+
+/// A game's table brought up to date, locked for the caller while it computes its report
+/// (requests for one game wait for each other rather than read the database twice).
+pub type Locked = tokio::sync::OwnedMutexGuard<GameCounts>;
+
+type Row = (String, String, i64, i64);
+
+impl ResultsCache {
+    pub async fn game(&self, pool: &SqlitePool, game: &'static str) -> sqlx::Result<Locked> {
+        let slot = Arc::clone(self.games.lock().await.entry(game).or_default());
+        let mut counts = slot.lock_owned().await;
+        let (epoch, live_rowid, imported_rowid): (i64, i64, i64) = sqlx::query_as(
+            "SELECT (SELECT epoch FROM results_epoch WHERE id = 1), \
+             (SELECT COALESCE(MAX(rowid), 0) FROM trials), (SELECT COALESCE(MAX(rowid), 0) FROM imported_trials)",
+        )
+        .fetch_one(pool)
+        .await?;
+        let fresh = counts.epoch != epoch || counts.live_rowid > live_rowid || counts.imported_rowid > imported_rowid;
+        if fresh {
+            *counts = GameCounts {
+                epoch,
+                ..GameCounts::default()
+            };
+        }
+        if counts.live_rowid < live_rowid {
+            let rows: Vec<Row> = sqlx::query_as(
+                "SELECT parameter, outcome, completion_ticks, COUNT(*) FROM trials \
+                 WHERE game = ? AND status NOT IN ('rejected') AND rowid > ? AND rowid <= ? \
+                 GROUP BY parameter, outcome, completion_ticks",
+            )
+            .bind(game)
+            .bind(counts.live_rowid)
+            .bind(live_rowid)
+            .fetch_all(pool)
+            .await?;
+            for (parameter, outcome, ticks, n) in rows {
+                counts.add(parameter, true, outcome == "won", ticks, n.max(0) as u64);
+            }
+            counts.live_rowid = live_rowid;
+        }
+        if counts.imported_rowid < imported_rowid {
+            let rows: Vec<(String, i64, i64)> = sqlx::query_as(
+                "SELECT parameter, completion_ticks, COUNT(*) FROM imported_trials \
+                 WHERE game = ? AND rowid > ? AND rowid <= ? GROUP BY parameter, completion_ticks",
+            )
+            .bind(game)
+            .bind(counts.imported_rowid)
+            .bind(imported_rowid)
+            .fetch_all(pool)
+            .await?;
+            for (parameter, ticks, n) in rows {
+                counts.add(parameter, false, true, ticks, n.max(0) as u64);
+            }
+            counts.imported_rowid = imported_rowid;
+        }
+        Ok(counts)
+    }
+}
+
+/// The counts of `filter` (its origin and cutoff; no dates, not "mine") and its won trials
+/// within the cutoff as (value, ticks, how many).
+pub fn select<'a>(
+    table: &'a GameCounts,
+    filter: &ResultsFilter,
+) -> (Counts, impl Iterator<Item = (&'a ParameterValue, i64, u64)> + 'a) {
+    let (live, imported) = match filter.origin {
+        Origin::All => (true, true),
+        Origin::Live => (true, false),
+        Origin::Imported => (false, true),
+    };
+    let cutoff = filter.cutoff_ticks();
+    let mut counts = Counts::default();
+    for (_, c) in table.by_parameter.values() {
+        for (wanted, won, abandoned, total) in [
+            (live, &c.live_won, c.live_abandoned, &mut counts.live),
+            (imported, &c.imported_won, c.imported_abandoned, &mut counts.imported),
+        ] {
+            if !wanted {
+                continue;
+            }
+            for (ticks, n) in won {
+                if *ticks <= cutoff {
+                    counts.analysed += n;
+                } else {
+                    counts.excluded += n;
+                }
+                *total += n;
+            }
+            counts.abandoned += abandoned;
+            *total += abandoned;
+        }
+    }
+    let won = table.by_parameter.values().flat_map(move |(value, c)| {
+        let live_won = c.live_won.iter().filter(move |_| live);
+        let imported_won = c.imported_won.iter().filter(move |_| imported);
+        live_won
+            .chain(imported_won)
+            .filter(move |(ticks, _)| **ticks <= cutoff)
+            .map(move |(ticks, n)| (value, *ticks, *n))
+    });
+    (counts, won)
+}

@@ -1,0 +1,308 @@
+//! Every trial, as CSV (RFC 4180) or JSON Lines, streamed from the database a row at a time
+//! through a bounded channel, so a million trials never sit in memory. The columns and
+//! their meaning are [`COLUMNS`]: the CSV header, the JSON keys, the data dictionary page and
+//! docs/data-dictionary.md all come from it.
+
+use axum::body::Body;
+use axum::http::header;
+use axum::response::Response;
+use futures_util::TryStreamExt;
+use serde_json::{json, Value};
+use sqlx::{Row, SqlitePool};
+use swarm_core::time::TICK_HZ;
+use tokio::sync::mpsc;
+use tokio_stream::wrappers::ReceiverStream;
+
+use super::filters::ResultsFilter;
+use super::query::{download_sql, Bind};
+
+/// The columns of a download, in order, with what they mean.
+pub const COLUMNS: [(&str, &str); 13] = [
+    ("trial_id", "The trial's id: a UUID (live trials, issued by the server at start; imported trials, derived from the original row)."),
+    ("origin", "live: played on this site; imported: from another platform's export."),
+    ("source", "Where the row comes from: live, or the import's name (swarmcontrol-2013 for the original site's export of 2013-10-14)."),
+    ("status", "Replay verification: unverified, verified (the server re-simulated the input log and got the same outcome and time) or rejected (never in results); imported for imported rows, which cannot be replayed."),
+    ("participant", "Who played, as origin:value so no spreadsheet reads it as a number, date or formula, and ids of the two origins never meet: live:<our anonymous UUID>, imported:<the original site's value, verbatim, e.g. an MD5 of the IP, a cookie, #NAME? or empty>."),
+    ("game", "The experiment: varying-number, varying-visualization, varying-noise, varying-control, robot-positioning or foraging."),
+    ("variant", "The game's variant (varying-number: the force scaling, constant-total-force or diameter-force)."),
+    ("parameter", "The value of the varied parameter assigned to the trial: robots, view, noise percent, controller."),
+    ("outcome", "won: the task was completed; abandoned: the player stopped or stayed inactive."),
+    ("completion_ticks", "Simulated ticks at 60 Hz from the first input to the win (or to the abandonment); imported: the original run time × 60, rounded."),
+    ("completion_seconds", "completion_ticks / 60, in seconds."),
+    ("created_at", "When the trial was stored (imported: when the original site stored it), ISO 8601 UTC."),
+    ("input_log", "Only with input_logs=true: the run-length input log as JSON ([{\"n\":ticks,\"k\":keys,\"p\":[x,y]}]), empty for imported trials."),
+];
+
+/// CSV or JSON Lines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    Csv,
+    JsonLines,
+}
+
+impl Format {
+    pub fn from_extension(ext: &str) -> Option<Self> {
+        match ext {
+            "csv" => Some(Self::Csv),
+            "jsonl" => Some(Self::JsonLines),
+            _ => None,
+        }
+    }
+
+    fn content_type(self) -> &'static str {
+        match self {
+            Self::Csv => "text/csv; charset=utf-8; header=present",
+            Self::JsonLines => "application/jsonl; charset=utf-8",
+        }
+    }
+
+    fn extension(self) -> &'static str {
+        match self {
+            Self::Csv => "csv",
+            Self::JsonLines => "jsonl",
+        }
+    }
+}
+
+/// One field of a CSV record, quoted when it must be (RFC 4180: fields holding a comma, a
+/// quote, CR or LF are quoted, quotes doubled).
+fn csv_field(out: &mut String, value: &str) {
+    if value.contains([',', '"', '\r', '\n']) || value.starts_with(' ') || value.ends_with(' ') {
+        out.push('"');
+        out.push_str(&value.replace('"', "\"\""));
+        out.push('"');
+    } else {
+        out.push_str(value);
+    }
+}
+
+fn csv_record(fields: &[String]) -> String {
+    let mut line = String::new();
+    for (i, f) in fields.iter().enumerate() {
+        if i > 0 {
+            line.push(',');
+        }
+        csv_field(&mut line, f);
+    }
+    line.push_str("\r\n");
+    line
+}
+
+/// The header line of a CSV download.
+fn csv_header(with_logs: bool) -> String {
+    let names: Vec<String> = COLUMNS
+        .iter()
+        .filter(|(name, _)| with_logs || *name != "input_log")
+        .map(|(name, _)| (*name).to_owned())
+        .collect();
+    csv_record(&names)
+}
+
+/// One database row of the download query as its fields, in [`COLUMNS`] order.
+struct Trial {
+    id: String,
+    origin: String,
+    source: String,
+    status: String,
+    participant: String,
+    game: String,
+    variant: String,
+    parameter: String,
+    outcome: String,
+    completion_ticks: i64,
+    created_at: String,
+    input_log: Option<String>,
+}
+
+impl Trial {
+    fn from_row(row: &sqlx::sqlite::SqliteRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            id: row.try_get("id")?,
+            origin: row.try_get("origin")?,
+            source: row.try_get("source")?,
+            status: row.try_get("status")?,
+            participant: row.try_get::<Option<String>, _>("participant")?.unwrap_or_default(),
+            game: row.try_get("game")?,
+            variant: row.try_get("variant")?,
+            parameter: row.try_get("parameter")?,
+            outcome: row.try_get("outcome")?,
+            completion_ticks: row.try_get("completion_ticks")?,
+            created_at: row.try_get("created_at")?,
+            input_log: row.try_get("input_log")?,
+        })
+    }
+
+    /// The parameter as it reads: a number, or a name without JSON quotes.
+    fn parameter_text(&self) -> String {
+        match serde_json::from_str::<Value>(&self.parameter) {
+            Ok(Value::String(s)) => s,
+            _ => self.parameter.clone(),
+        }
+    }
+
+    fn seconds(&self) -> f64 {
+        self.completion_ticks as f64 / f64::from(TICK_HZ)
+    }
+
+    fn csv(&self, with_logs: bool) -> String {
+        let mut fields = vec![
+            self.id.clone(),
+            self.origin.clone(),
+            self.source.clone(),
+            self.status.clone(),
+            format!("{}:{}", self.origin, self.participant),
+            self.game.clone(),
+            self.variant.clone(),
+            self.parameter_text(),
+            self.outcome.clone(),
+            self.completion_ticks.to_string(),
+            format!("{:.3}", self.seconds()),
+            self.created_at.clone(),
+        ];
+        if with_logs {
+            fields.push(self.input_log.clone().unwrap_or_default());
+        }
+        csv_record(&fields)
+    }
+
+    fn json_line(&self, with_logs: bool) -> String {
+        let parameter: Value = serde_json::from_str(&self.parameter).unwrap_or(Value::Null);
+        let mut object = json!({
+            "trial_id": self.id,
+            "origin": self.origin,
+            "source": self.source,
+            "status": self.status,
+            "participant": format!("{}:{}", self.origin, self.participant),
+            "game": self.game,
+            "variant": self.variant,
+            "parameter": parameter,
+            "outcome": self.outcome,
+            "completion_ticks": self.completion_ticks,
+            "completion_seconds": self.seconds(),
+            "created_at": self.created_at,
+        });
+        if with_logs {
+            let log = self
+                .input_log
+                .as_deref()
+                .and_then(|l| serde_json::from_str::<Value>(l).ok())
+                .unwrap_or(Value::Null);
+            object["input_log"] = log;
+        }
+        let mut line = object.to_string();
+        line.push('\n');
+        line
+    }
+}
+
+/// Rows sent to the response per channel message, and messages buffered: memory stays at a
+/// few hundred rows however large the download.
+const ROWS_PER_CHUNK: usize = 256;
+const CHUNKS_BUFFERED: usize = 4;
+
+/// The streamed response of a download of `game` (all games when `None`).
+pub fn response(
+    pool: SqlitePool,
+    game: Option<&str>,
+    filter: &ResultsFilter,
+    participant: &str,
+    format: Format,
+) -> Response {
+    let (sql, binds) = download_sql(game, filter, participant);
+    let with_logs = filter.input_logs;
+    let (tx, rx) = mpsc::channel::<Result<String, std::io::Error>>(CHUNKS_BUFFERED);
+    tokio::spawn(async move {
+        // Constant fragments and bound values only (see analysis::query).
+        let mut query = sqlx::query(sqlx::AssertSqlSafe(sql));
+        for b in binds {
+            query = match b {
+                Bind::Text(t) => query.bind(t),
+                Bind::Int(i) => query.bind(i),
+            };
+        }
+        let mut rows = query.fetch(&pool);
+        let mut chunk = match format {
+            Format::Csv => csv_header(with_logs),
+            Format::JsonLines => String::new(),
+        };
+        let mut in_chunk = 0;
+        loop {
+            match rows.try_next().await {
+                Ok(Some(row)) => {
+                    let line = match Trial::from_row(&row) {
+                        Ok(t) => match format {
+                            Format::Csv => t.csv(with_logs),
+                            Format::JsonLines => t.json_line(with_logs),
+                        },
+                        Err(e) => {
+                            tracing::error!("download: unreadable row: {e}");
+                            let _ = tx.send(Err(std::io::Error::other("unreadable row"))).await;
+                            return;
+                        }
+                    };
+                    chunk.push_str(&line);
+                    in_chunk += 1;
+                    if in_chunk == ROWS_PER_CHUNK {
+                        in_chunk = 0;
+                        if tx.send(Ok(std::mem::take(&mut chunk))).await.is_err() {
+                            return; // the client went away
+                        }
+                    }
+                }
+                Ok(None) => break,
+                Err(e) => {
+                    // The status line is already sent: end the body early, so the client
+                    // sees a broken transfer rather than a silently short file.
+                    tracing::error!("download failed: {e}");
+                    let _ = tx.send(Err(std::io::Error::other("download failed"))).await;
+                    return;
+                }
+            }
+        }
+        if !chunk.is_empty() {
+            let _ = tx.send(Ok(chunk)).await;
+        }
+    });
+    let name = format!("swarmcontrol-{}-trials.{}", game.unwrap_or("all"), format.extension());
+    Response::builder()
+        .header(header::CONTENT_TYPE, format.content_type())
+        .header(header::CONTENT_DISPOSITION, format!("attachment; filename=\"{name}\""))
+        .body(Body::from_stream(ReceiverStream::new(rx)))
+        .expect("static headers are valid")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fields_are_quoted_only_when_they_must_be() {
+        let line = csv_record(&[
+            "plain".into(),
+            "a,b".into(),
+            "say \"hi\"".into(),
+            "two\nlines".into(),
+            String::new(),
+        ]);
+        assert_eq!(line, "plain,\"a,b\",\"say \"\"hi\"\"\",\"two\nlines\",\r\n");
+    }
+
+    #[test]
+    fn the_data_dictionary_documents_every_column_in_order() {
+        let doc = include_str!("../../../docs/data-dictionary.md");
+        let mut at = 0;
+        for (name, _) in COLUMNS {
+            let row = format!("| `{name}` |");
+            let found = doc[at..]
+                .find(&row)
+                .unwrap_or_else(|| panic!("docs/data-dictionary.md lacks {name} (in order)"));
+            at += found + row.len();
+        }
+    }
+
+    #[test]
+    fn the_header_names_every_column() {
+        assert_eq!(csv_header(true).trim_end().split(',').count(), COLUMNS.len());
+        assert!(!csv_header(false).contains("input_log"));
+    }
+}

@@ -1,0 +1,262 @@
+//! What a results page, its JSON and its downloads are about: the query parameters, checked
+//! strictly (an unknown or repeated parameter, or a bad value, is an error that says so,
+//! never silently ignored: a researcher must not read numbers for a filter they did not get).
+
+use swarm_core::game::{GameDefinition, ParameterDomain};
+
+/// Completion times above this many seconds are excluded unless the query says otherwise
+/// (the paper's rule).
+pub const DEFAULT_CUTOFF_SECONDS: f64 = 300.0;
+
+/// Which trials: played here, imported from the original site, or both.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Origin {
+    All,
+    Live,
+    Imported,
+}
+
+impl Origin {
+    pub const NAMES: [&'static str; 3] = ["all", "live", "imported"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::All => "all",
+            Self::Live => "live",
+            Self::Imported => "imported",
+        }
+    }
+
+    fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "all" => Some(Self::All),
+            "live" => Some(Self::Live),
+            "imported" => Some(Self::Imported),
+            _ => None,
+        }
+    }
+}
+
+/// The filters of one results request, valid for its game.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResultsFilter {
+    /// Won trials slower than this are excluded from the statistics (and counted).
+    pub cutoff_seconds: f64,
+    /// First day included, `YYYY-MM-DD` (UTC).
+    pub from: Option<String>,
+    /// Last day included, `YYYY-MM-DD` (UTC).
+    pub to: Option<String>,
+    pub origin: Origin,
+    /// Only the asking participant's own trials.
+    pub mine: bool,
+    /// Bin edges for a numeric parameter (each bin is `[edge, next edge)`, the last one
+    /// closed); `None`: the game's default bins.
+    pub bins: Option<Vec<u32>>,
+    /// Downloads: include each trial's input log.
+    pub input_logs: bool,
+}
+
+impl Default for ResultsFilter {
+    fn default() -> Self {
+        Self {
+            cutoff_seconds: DEFAULT_CUTOFF_SECONDS,
+            from: None,
+            to: None,
+            origin: Origin::All,
+            mine: false,
+            bins: None,
+            input_logs: false,
+        }
+    }
+}
+
+const KNOWN: [&str; 7] = ["cutoff", "from", "to", "source", "mine", "bins", "input_logs"];
+
+impl ResultsFilter {
+    /// Reads the query pairs of a request for `game`.
+    pub fn parse(pairs: &[(String, String)], game: &GameDefinition) -> Result<Self, String> {
+        let mut filter = Self::default();
+        let mut seen: Vec<&str> = Vec::new();
+        for (key, value) in pairs {
+            let Some(known) = KNOWN.iter().find(|k| **k == key.as_str()) else {
+                return Err(format!(
+                    "unknown query parameter {key:?}; the parameters are {}",
+                    KNOWN.join(", ")
+                ));
+            };
+            if seen.contains(known) {
+                return Err(format!("query parameter {key:?} is given twice"));
+            }
+            seen.push(known);
+            let value = value.trim();
+            if value.is_empty() {
+                continue; // An empty form field means "not set".
+            }
+            match *known {
+                "cutoff" => filter.cutoff_seconds = parse_cutoff(value)?,
+                "from" => filter.from = Some(parse_day(value, "from")?),
+                "to" => filter.to = Some(parse_day(value, "to")?),
+                "source" => {
+                    filter.origin = Origin::from_name(value)
+                        .ok_or_else(|| format!("source must be one of {}, not {value:?}", Origin::NAMES.join(", ")))?
+                }
+                "mine" => filter.mine = parse_flag(value, "mine")?,
+                "input_logs" => filter.input_logs = parse_flag(value, "input_logs")?,
+                "bins" => filter.bins = Some(parse_bins(value, game)?),
+                _ => unreachable!("every known parameter is handled"),
+            }
+        }
+        if let (Some(from), Some(to)) = (&filter.from, &filter.to) {
+            if from > to {
+                return Err(format!("from ({from}) is after to ({to})"));
+            }
+        }
+        Ok(filter)
+    }
+
+    /// The cutoff in ticks: a won trial is kept when its completion ticks are at most this.
+    pub fn cutoff_ticks(&self) -> i64 {
+        (self.cutoff_seconds * f64::from(swarm_core::time::TICK_HZ)).floor() as i64
+    }
+
+    /// The query string that gives this filter back (for links to downloads and the JSON).
+    pub fn query_string(&self) -> String {
+        let mut parts = vec![format!("cutoff={}", self.cutoff_seconds)];
+        if let Some(from) = &self.from {
+            parts.push(format!("from={from}"));
+        }
+        if let Some(to) = &self.to {
+            parts.push(format!("to={to}"));
+        }
+        if self.origin != Origin::All {
+            parts.push(format!("source={}", self.origin.name()));
+        }
+        if self.mine {
+            parts.push("mine=true".into());
+        }
+        if let Some(bins) = &self.bins {
+            let edges: Vec<String> = bins.iter().map(u32::to_string).collect();
+            parts.push(format!("bins={}", edges.join("%2C")));
+        }
+        parts.join("&")
+    }
+}
+
+fn parse_cutoff(value: &str) -> Result<f64, String> {
+    match value.parse::<f64>() {
+        Ok(s) if s.is_finite() && s > 0.0 && s <= 86_400.0 => Ok(s),
+        _ => Err(format!(
+            "cutoff must be a number of seconds above 0 and at most 86400, not {value:?}"
+        )),
+    }
+}
+
+/// A calendar day `YYYY-MM-DD`, checked to exist.
+fn parse_day(value: &str, name: &str) -> Result<String, String> {
+    let format = time::macros::format_description!("[year]-[month]-[day]");
+    time::Date::parse(value, &format)
+        .map(|_| value.to_owned())
+        .map_err(|_| format!("{name} must be a date like 2013-08-23, not {value:?}"))
+}
+
+fn parse_flag(value: &str, name: &str) -> Result<bool, String> {
+    match value {
+        "true" | "1" | "on" | "yes" => Ok(true),
+        "false" | "0" | "off" | "no" => Ok(false),
+        _ => Err(format!("{name} must be true or false, not {value:?}")),
+    }
+}
+
+/// Bin edges: ascending whole numbers inside the game's numeric domain, at least two.
+fn parse_bins(value: &str, game: &GameDefinition) -> Result<Vec<u32>, String> {
+    let ParameterDomain::Integer { min, max, .. } = game.domain else {
+        return Err(format!(
+            "{} has named levels; bins apply only to numeric parameters",
+            game.title
+        ));
+    };
+    let edges = value
+        .split(',')
+        .map(|e| e.trim().parse::<u32>())
+        .collect::<Result<Vec<u32>, _>>()
+        .map_err(|_| format!("bins must be whole numbers separated by commas, like 1,10,100,{max}; not {value:?}"))?;
+    if edges.len() < 2 {
+        return Err("bins needs at least two edges (one bin)".into());
+    }
+    if edges.windows(2).any(|w| w[0] >= w[1]) {
+        return Err("bin edges must be strictly ascending".into());
+    }
+    if edges[0] > min || *edges.last().expect("two edges") < max {
+        return Err(format!(
+            "bin edges must cover the whole domain {min}..{max}: start at {min} or below and end at {max} or above"
+        ));
+    }
+    if edges.len() > 51 {
+        return Err("at most 50 bins".into());
+    }
+    Ok(edges)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use swarm_core::games::{varying_number, varying_visualization};
+
+    fn pairs(q: &[(&str, &str)]) -> Vec<(String, String)> {
+        q.iter().map(|(k, v)| ((*k).to_owned(), (*v).to_owned())).collect()
+    }
+
+    #[test]
+    fn defaults_are_the_papers_cutoff_and_everything() {
+        let f = ResultsFilter::parse(&[], &varying_number::GAME).unwrap();
+        assert_eq!(f, ResultsFilter::default());
+        assert_eq!(f.cutoff_ticks(), 18_000);
+    }
+
+    #[test]
+    fn every_value_is_read_and_given_back() {
+        let q = pairs(&[
+            ("cutoff", "350"),
+            ("from", "2013-08-01"),
+            ("to", "2013-10-14"),
+            ("source", "imported"),
+            ("mine", "true"),
+            ("bins", "1,10,100,500"),
+        ]);
+        let f = ResultsFilter::parse(&q, &varying_number::GAME).unwrap();
+        assert_eq!(f.cutoff_seconds, 350.0);
+        assert_eq!(f.bins, Some(vec![1, 10, 100, 500]));
+        let again: Vec<(String, String)> = f
+            .query_string()
+            .split('&')
+            .map(|kv| {
+                let (k, v) = kv.split_once('=').unwrap();
+                (k.to_owned(), v.replace("%2C", ","))
+            })
+            .collect();
+        assert_eq!(ResultsFilter::parse(&again, &varying_number::GAME).unwrap(), f);
+    }
+
+    #[test]
+    fn bad_values_say_what_is_wrong() {
+        let game = &varying_number::GAME;
+        let err = |q: &[(&str, &str)]| ResultsFilter::parse(&pairs(q), game).unwrap_err();
+        assert!(err(&[("cutof", "1")]).contains("unknown query parameter"));
+        assert!(err(&[("cutoff", "1"), ("cutoff", "2")]).contains("twice"));
+        assert!(err(&[("cutoff", "-5")]).contains("cutoff"));
+        assert!(err(&[("cutoff", "NaN")]).contains("cutoff"));
+        assert!(err(&[("from", "2013-02-30")]).contains("date"));
+        assert!(err(&[("from", "2013-09-01"), ("to", "2013-08-01")]).contains("after"));
+        assert!(err(&[("source", "mars")]).contains("source"));
+        assert!(err(&[("bins", "10,5,500")]).contains("ascending"));
+        assert!(err(&[("bins", "5,500")]).contains("cover"));
+        let choice = ResultsFilter::parse(&pairs(&[("bins", "1,2")]), &varying_visualization::GAME);
+        assert!(choice.unwrap_err().contains("named levels"));
+    }
+
+    #[test]
+    fn empty_fields_mean_not_set() {
+        let f = ResultsFilter::parse(&pairs(&[("from", ""), ("cutoff", " ")]), &varying_number::GAME).unwrap();
+        assert_eq!(f, ResultsFilter::default());
+    }
+}

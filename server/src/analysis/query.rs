@@ -1,0 +1,221 @@
+//! The SQL behind the results: everything is aggregated in the database (counts per
+//! outcome, and per parameter value the number of trials at each completion time), so a
+//! million trials come back as at most a few thousand rows and never as a million values.
+
+// Queries are assembled at run time from constant fragments only (the filters choose which
+// fragments); every value is a bound parameter, so `AssertSqlSafe` holds.
+use sqlx::{AssertSqlSafe, Row, SqlitePool};
+
+use super::filters::{Origin, ResultsFilter};
+
+/// A value bound into a query built at run time.
+pub enum Bind {
+    Text(String),
+    Int(i64),
+}
+
+/// The `WHERE` clause of a filter (over the `analysis_trials` view) and its values.
+struct Where {
+    sql: String,
+    binds: Vec<Bind>,
+}
+
+/// What the statistics read: every trial (`analysis_trials`), or for "only mine" the
+/// participant's own live trials, through the participant index (a participant has few).
+fn source(filter: &ResultsFilter, participant: &str) -> (&'static str, Vec<Bind>) {
+    if filter.mine {
+        (
+            "(SELECT 'live' AS origin, status, participant_id AS participant, game, parameter, outcome, \
+             completion_ticks, created_at FROM trials WHERE participant_id = ?)",
+            vec![Bind::Text(participant.to_owned())],
+        )
+    } else {
+        ("analysis_trials", Vec::new())
+    }
+}
+
+/// Trials rejected by verification are never analysed or downloaded as results.
+fn where_clause(game: Option<&str>, filter: &ResultsFilter, participant: &str) -> Where {
+    let mut sql = String::from("status NOT IN ('rejected')");
+    let mut binds = vec![];
+    if let Some(game) = game {
+        sql.push_str(" AND game = ?");
+        binds.push(Bind::Text(game.to_owned()));
+    }
+    if let Some(from) = &filter.from {
+        sql.push_str(" AND created_at >= ?");
+        binds.push(Bind::Text(from.clone()));
+    }
+    if let Some(to) = &filter.to {
+        // Timestamps are ISO 8601 text: every instant of day `to` sorts below `to` + "U"
+        // ("2013-10-14T..." < "2013-10-14U"), the next day above it.
+        sql.push_str(" AND created_at < ?");
+        binds.push(Bind::Text(format!("{to}U")));
+    }
+    match filter.origin {
+        Origin::All => {}
+        Origin::Live => sql.push_str(" AND origin = 'live'"),
+        Origin::Imported => sql.push_str(" AND origin = 'imported'"),
+    }
+    if filter.mine {
+        // Imported participant values are the original site's, never one of ours.
+        sql.push_str(" AND origin = 'live' AND participant = ?");
+        binds.push(Bind::Text(participant.to_owned()));
+    }
+    Where { sql, binds }
+}
+
+macro_rules! bind_all {
+    ($query:expr, $binds:expr) => {{
+        let mut q = $query;
+        for b in $binds {
+            q = match b {
+                Bind::Text(t) => q.bind(t),
+                Bind::Int(i) => q.bind(i),
+            };
+        }
+        q
+    }};
+}
+
+/// How many trials the filter selects, by kind.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Counts {
+    /// Won trials within the cutoff: the ones analysed.
+    pub analysed: u64,
+    /// Won trials slower than the cutoff.
+    pub excluded: u64,
+    /// Trials given up (paused too long, or left).
+    pub abandoned: u64,
+    /// Of all of the above: played on this site, and imported.
+    pub live: u64,
+    pub imported: u64,
+}
+
+impl Counts {
+    /// Won trials, analysed or not.
+    pub fn completed(&self) -> u64 {
+        self.analysed + self.excluded
+    }
+}
+
+pub async fn counts(pool: &SqlitePool, game: &str, filter: &ResultsFilter, participant: &str) -> sqlx::Result<Counts> {
+    let w = where_clause(Some(game), filter, participant);
+    let (from, from_binds) = source(filter, participant);
+    let sql = format!(
+        "SELECT origin, outcome, completion_ticks > ? AS slow, COUNT(*) AS n FROM {from} \
+         WHERE {} GROUP BY origin, outcome, slow",
+        w.sql
+    );
+    let mut binds = vec![Bind::Int(filter.cutoff_ticks())];
+    binds.extend(from_binds);
+    binds.extend(w.binds);
+    let rows = bind_all!(sqlx::query(AssertSqlSafe(sql)), binds)
+        .fetch_all(pool)
+        .await?;
+    let mut counts = Counts::default();
+    for row in rows {
+        let origin: String = row.try_get("origin")?;
+        let outcome: String = row.try_get("outcome")?;
+        let slow: bool = row.try_get("slow")?;
+        let n = row.try_get::<i64, _>("n")?.max(0) as u64;
+        match (outcome.as_str(), slow) {
+            ("won", false) => counts.analysed += n,
+            ("won", true) => counts.excluded += n,
+            _ => counts.abandoned += n,
+        }
+        if origin == "live" {
+            counts.live += n;
+        } else {
+            counts.imported += n;
+        }
+    }
+    Ok(counts)
+}
+
+/// Won trials within the cutoff as (parameter JSON, completion ticks, how many).
+pub async fn won_tallies(
+    pool: &SqlitePool,
+    game: &str,
+    filter: &ResultsFilter,
+    participant: &str,
+) -> sqlx::Result<Vec<(String, i64, u64)>> {
+    let w = where_clause(Some(game), filter, participant);
+    let (from, mut binds) = source(filter, participant);
+    let sql = format!(
+        "SELECT parameter, completion_ticks, COUNT(*) FROM {from} \
+         WHERE {} AND outcome = 'won' AND completion_ticks <= ? GROUP BY parameter, completion_ticks",
+        w.sql
+    );
+    binds.extend(w.binds);
+    binds.push(Bind::Int(filter.cutoff_ticks()));
+    let rows: Vec<(String, i64, i64)> = bind_all!(sqlx::query_as(AssertSqlSafe(sql)), binds)
+        .fetch_all(pool)
+        .await?;
+    Ok(rows.into_iter().map(|(p, t, n)| (p, t, n.max(0) as u64)).collect())
+}
+
+/// The asking participant's own won trials within the filter and cutoff (parameter JSON,
+/// completion ticks), newest first, at most `limit`: they are marked on the plots. Read from
+/// `trials` by participant (its index), since only live trials are anyone's own here.
+pub async fn own_won(
+    pool: &SqlitePool,
+    game: &str,
+    filter: &ResultsFilter,
+    participant: &str,
+    limit: i64,
+) -> sqlx::Result<Vec<(String, i64)>> {
+    if filter.origin == Origin::Imported {
+        return Ok(Vec::new());
+    }
+    let mut sql = String::from(
+        "SELECT parameter, completion_ticks FROM trials WHERE participant_id = ? AND game = ? \
+         AND outcome = 'won' AND status NOT IN ('rejected') AND completion_ticks <= ?",
+    );
+    let mut binds = vec![
+        Bind::Text(participant.to_owned()),
+        Bind::Text(game.to_owned()),
+        Bind::Int(filter.cutoff_ticks()),
+    ];
+    if let Some(from) = &filter.from {
+        sql.push_str(" AND created_at >= ?");
+        binds.push(Bind::Text(from.clone()));
+    }
+    if let Some(to) = &filter.to {
+        sql.push_str(" AND created_at < ?");
+        binds.push(Bind::Text(format!("{to}U")));
+    }
+    sql.push_str(" ORDER BY created_at DESC LIMIT ?");
+    binds.push(Bind::Int(limit));
+    bind_all!(sqlx::query_as(AssertSqlSafe(sql)), binds)
+        .fetch_all(pool)
+        .await
+}
+
+/// How many trials each game has, live and imported (the results index).
+pub async fn trials_per_game(pool: &SqlitePool) -> sqlx::Result<Vec<(String, String, u64)>> {
+    let rows: Vec<(String, String, i64)> = sqlx::query_as(
+        "SELECT game, origin, COUNT(*) FROM analysis_trials WHERE status NOT IN ('rejected') GROUP BY game, origin",
+    )
+    .fetch_all(pool)
+    .await?;
+    Ok(rows.into_iter().map(|(g, o, n)| (g, o, n.max(0) as u64)).collect())
+}
+
+/// The query of a download (run as a stream by the caller, never all in memory): the
+/// columns of `analysis_trials`, oldest first, and the input log of live trials when asked.
+pub fn download_sql(game: Option<&str>, filter: &ResultsFilter, participant: &str) -> (String, Vec<Bind>) {
+    let w = where_clause(game, filter, participant);
+    let logs = if filter.input_logs {
+        "(SELECT input_log FROM trials t WHERE t.id = a.id AND a.origin = 'live')"
+    } else {
+        "NULL"
+    };
+    let sql = format!(
+        "SELECT a.id, a.origin, a.source, a.status, a.participant, a.game, a.variant, a.parameter, a.outcome, \
+         a.completion_ticks, a.created_at, {logs} AS input_log FROM analysis_trials a WHERE {} \
+         ORDER BY a.created_at, a.id",
+        w.sql
+    );
+    (sql, w.binds)
+}

@@ -1,0 +1,318 @@
+//! The numbers of a results page, computed from the database's tallies with the statistics
+//! of `swarm_core::stats`. Serialised as is for `/api/results/<game>` (documented in
+//! docs/results.md), so the page and the JSON cannot disagree.
+
+use std::collections::{BTreeMap, HashMap};
+
+use serde::Serialize;
+use swarm_core::game::{GameDefinition, ParameterValue};
+use swarm_core::stats::{self, Tally};
+use swarm_core::time::TICK_HZ;
+
+use super::filters::ResultsFilter;
+use super::levels::Levels;
+use super::query::Counts;
+
+#[derive(Debug, Serialize)]
+pub struct ResultsReport {
+    pub game: &'static str,
+    pub title: &'static str,
+    pub parameter_label: &'static str,
+    pub filter: FilterEcho,
+    pub counts: CountsReport,
+    /// One entry per group, in the game's order; groups without trials have n = 0.
+    pub levels: Vec<LevelReport>,
+    pub anova: Option<AnovaReport>,
+    pub welch: Option<WelchReport>,
+    pub kruskal_wallis: Option<KruskalReport>,
+    /// Numeric parameters: completion time against the parameter value.
+    pub trend: Option<TrendReport>,
+    /// Won trials within the cutoff: (parameter value, seconds, how many) for numeric
+    /// parameters, for the scatter plot. Not serialised (the downloads have every trial).
+    #[serde(skip)]
+    pub points: Vec<(f64, f64, u64)>,
+}
+
+/// The filter the numbers are for, as the API echoes it.
+#[derive(Debug, Serialize)]
+pub struct FilterEcho {
+    pub cutoff_seconds: f64,
+    pub from: Option<String>,
+    pub to: Option<String>,
+    pub source: &'static str,
+    pub mine: bool,
+    pub bins: Option<Vec<u32>>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct CountsReport {
+    /// Won trials (analysed + excluded).
+    pub completed: u64,
+    pub abandoned: u64,
+    /// Won trials slower than the cutoff, left out of every statistic.
+    pub excluded: u64,
+    pub analysed: u64,
+    pub live: u64,
+    pub imported: u64,
+}
+
+#[derive(Debug, Serialize)]
+pub struct LevelReport {
+    pub label: String,
+    pub n: u64,
+    pub mean: Option<f64>,
+    pub sd: Option<f64>,
+    pub median: Option<f64>,
+    pub q1: Option<f64>,
+    pub q3: Option<f64>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    /// 95 % confidence interval of the mean (Student's t), when n ≥ 2.
+    pub ci95: Option<[f64; 2]>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct AnovaRowReport {
+    pub ss: f64,
+    pub df: u64,
+    pub ms: Option<f64>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct AnovaReport {
+    pub between: AnovaRowReport,
+    pub within: AnovaRowReport,
+    pub total: AnovaRowReport,
+    pub f: f64,
+    pub p: f64,
+    pub eta_squared: f64,
+}
+
+#[derive(Debug, Serialize)]
+pub struct WelchReport {
+    pub f: f64,
+    pub df1: f64,
+    pub df2: f64,
+    pub p: f64,
+    /// Groups with n ≥ 2 and some spread (the others cannot be weighted).
+    pub groups_used: usize,
+}
+
+#[derive(Debug, Serialize)]
+pub struct KruskalReport {
+    pub h: f64,
+    pub df: u64,
+    pub p: f64,
+}
+
+#[derive(Debug, Serialize)]
+pub struct FitReport {
+    /// Seconds = c0 + c1·x (+ c2·x²): constant term first.
+    pub coefficients: Vec<f64>,
+    pub r_squared: f64,
+}
+
+#[derive(Debug, Serialize)]
+pub struct TrendReport {
+    pub linear: Option<FitReport>,
+    pub quadratic: Option<FitReport>,
+}
+
+fn seconds(ticks: i64) -> f64 {
+    ticks as f64 / f64::from(TICK_HZ)
+}
+
+/// Builds the report from the counts and the won trials within the cutoff, given as
+/// (parameter value, completion ticks, how many).
+pub fn build<'a>(
+    game: &'static GameDefinition,
+    filter: &ResultsFilter,
+    counts: Counts,
+    won: impl IntoIterator<Item = (&'a ParameterValue, i64, u64)>,
+) -> ResultsReport {
+    let levels = Levels::of(game, filter.bins.as_deref());
+    let mut per_level: Vec<HashMap<i64, u64>> = vec![HashMap::new(); levels.len()];
+    let mut points = Vec::new();
+    let mut per_x: BTreeMap<u32, TickSums> = BTreeMap::new();
+    for (value, ticks, n) in won {
+        let Some(index) = levels.index_of(value) else {
+            continue;
+        };
+        *per_level[index].entry(ticks).or_default() += n;
+        if let ParameterValue::Integer(x) = value {
+            points.push((f64::from(*x), seconds(ticks), n));
+            per_x.entry(*x).or_default().add(ticks, n);
+        }
+    }
+    let tallies: Vec<Tally> = per_level
+        .into_iter()
+        .map(|counts| Tally::from_counts(counts.into_iter().map(|(ticks, n)| (seconds(ticks), n))))
+        .collect();
+    let level_reports = tallies
+        .iter()
+        .enumerate()
+        .map(|(i, t)| level_report(levels.label(i), t))
+        .collect();
+    let trend = levels.is_numeric().then(|| TrendReport {
+        linear: fit(&per_x, 1),
+        quadratic: fit(&per_x, 2),
+    });
+    ResultsReport {
+        game: game.name,
+        title: game.title,
+        parameter_label: game.parameter_label,
+        filter: FilterEcho {
+            cutoff_seconds: filter.cutoff_seconds,
+            from: filter.from.clone(),
+            to: filter.to.clone(),
+            source: filter.origin.name(),
+            mine: filter.mine,
+            bins: match &levels {
+                Levels::Bins(edges) => Some(edges.clone()),
+                _ => None,
+            },
+        },
+        counts: CountsReport {
+            completed: counts.completed(),
+            abandoned: counts.abandoned,
+            excluded: counts.excluded,
+            analysed: counts.analysed,
+            live: counts.live,
+            imported: counts.imported,
+        },
+        levels: level_reports,
+        anova: stats::one_way_anova(&tallies).map(|a| AnovaReport {
+            between: AnovaRowReport {
+                ss: a.between.ss,
+                df: a.between.df,
+                ms: Some(a.between.ms),
+            },
+            within: AnovaRowReport {
+                ss: a.within.ss,
+                df: a.within.df,
+                ms: Some(a.within.ms),
+            },
+            total: AnovaRowReport {
+                ss: a.total_ss,
+                df: a.total_df,
+                ms: None,
+            },
+            f: a.f,
+            p: a.p,
+            eta_squared: a.eta_squared,
+        }),
+        welch: stats::welch_anova(&tallies).map(|w| WelchReport {
+            f: w.f,
+            df1: w.df1,
+            df2: w.df2,
+            p: w.p,
+            groups_used: w.groups_used,
+        }),
+        kruskal_wallis: stats::kruskal_wallis(&tallies).map(|k| KruskalReport {
+            h: k.h,
+            df: k.df,
+            p: k.p,
+        }),
+        trend,
+        points,
+    }
+}
+
+fn level_report(label: String, tally: &Tally) -> LevelReport {
+    let s = stats::summarize(tally);
+    LevelReport {
+        label,
+        n: tally.n(),
+        mean: s.as_ref().map(|s| s.mean),
+        sd: s.as_ref().and_then(|s| s.sd),
+        median: s.as_ref().map(|s| s.median),
+        q1: s.as_ref().map(|s| s.q1),
+        q3: s.as_ref().map(|s| s.q3),
+        min: s.as_ref().map(|s| s.min),
+        max: s.as_ref().map(|s| s.max),
+        ci95: s.as_ref().and_then(|s| s.ci95).map(|(lo, hi)| [lo, hi]),
+    }
+}
+
+/// Exact sums of the completion ticks of the won trials at one parameter value: the trend
+/// needs only these, and integer sums do not depend on the order trials come in (so the
+/// numbers are the same whichever path, cache or SQL, produced them).
+#[derive(Clone, Copy, Debug, Default)]
+struct TickSums {
+    n: u64,
+    sum: i128,
+    sum_squares: i128,
+}
+
+impl TickSums {
+    fn add(&mut self, ticks: i64, n: u64) {
+        let (t, k) = (i128::from(ticks), i128::from(n));
+        self.n += n;
+        self.sum += k * t;
+        self.sum_squares += k * t * t;
+    }
+
+    /// Σ (t − mean)² over these trials, in ticks², exactly up to the final division.
+    fn within(&self) -> f64 {
+        let n = self.n as i128;
+        ((self.sum_squares * n - self.sum * self.sum) as f64) / (n as f64)
+    }
+}
+
+/// The least-squares polynomial of completion time (s) against the parameter. The fit of
+/// the per-value means weighted by their counts has the same minimiser as the fit of every
+/// trial (the within-value scatter adds a constant to the residual sum), so it is fitted on
+/// those; R² is that of every trial: 1 − (within + Σ nₓ (ȳₓ − f(x))²) / total.
+fn fit(per_x: &BTreeMap<u32, TickSums>, degree: usize) -> Option<FitReport> {
+    let hz = f64::from(TICK_HZ);
+    let means: Vec<(f64, f64, u64)> = per_x
+        .iter()
+        .map(|(x, s)| (f64::from(*x), s.sum as f64 / s.n as f64 / hz, s.n))
+        .collect();
+    let f = stats::fit_polynomial(&means, degree)?;
+    let all = per_x.values().fold(TickSums::default(), |mut a, s| {
+        a.n += s.n;
+        a.sum += s.sum;
+        a.sum_squares += s.sum_squares;
+        a
+    });
+    let total = all.within() / (hz * hz);
+    let within: f64 = per_x.values().map(|s| s.within()).sum::<f64>() / (hz * hz);
+    let between_residual: f64 = means.iter().map(|(x, y, n)| *n as f64 * (y - f.eval(*x)).powi(2)).sum();
+    let r_squared = if total > 0.0 {
+        1.0 - (within + between_residual) / total
+    } else {
+        1.0
+    };
+    Some(FitReport {
+        coefficients: f.coefficients.clone(),
+        r_squared,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_trend_from_per_value_sums_is_the_trend_of_every_trial() {
+        // Trials at x = 1..=9, several per value with different times (ticks).
+        let mut per_x: BTreeMap<u32, TickSums> = BTreeMap::new();
+        let mut every = Vec::new();
+        for x in 1..=9u32 {
+            for k in 0..(x % 4 + 1) {
+                let ticks = i64::from(600 + 97 * x * x + 311 * k + (x * 7919 + k * 104_729) % 500);
+                per_x.entry(x).or_default().add(ticks, 1);
+                every.push((f64::from(x), ticks as f64 / 60.0, 1));
+            }
+        }
+        for degree in [1, 2] {
+            let ours = fit(&per_x, degree).unwrap();
+            let reference = stats::fit_polynomial(&every, degree).unwrap();
+            for (a, b) in ours.coefficients.iter().zip(&reference.coefficients) {
+                assert!((a - b).abs() <= 1e-9 * b.abs().max(1.0), "{a} vs {b}");
+            }
+            assert!((ours.r_squared - reference.r_squared).abs() < 1e-9);
+        }
+    }
+}

@@ -1,0 +1,421 @@
+//! The results pages, their JSON and the downloads, against the real server with the
+//! original 2013 data imported at start (`serve --import-legacy`) and a live won trial of our
+//! own: the numbers, the filters and their errors, and CSV / JSON Lines round trips that give
+//! back every stored trial exactly.
+
+mod common;
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use common::{Browser, Server};
+use reqwest::StatusCode;
+use serde_json::{json, Value};
+use swarm_core::input::InputLog;
+use swarm_core::record::TrialRecord;
+
+fn legacy_file() -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../datasets/swarmcontrol-2013/show_results1014.csv")
+        .display()
+        .to_string()
+}
+
+fn server_with_2013_data() -> Server {
+    Server::start_with_args(&["--import-legacy", &legacy_file()])
+}
+
+async fn json_of(browser: &Browser, server: &Server, path: &str) -> (StatusCode, Value) {
+    let response = browser.http.get(server.url(path)).send().await.unwrap();
+    let status = response.status();
+    (status, response.json().await.unwrap())
+}
+
+/// Plays the won "Varying number" fixture (N = 30) as a real trial: starts trials until the
+/// server assigns N = 30 (the maze's layout does not depend on the seed), then submits it.
+async fn submit_won_trial(browser: &Browser, server: &Server) -> String {
+    let fixture: TrialRecord =
+        serde_json::from_str(include_str!("../../tests/fixtures/won-varying-number-n30.json")).unwrap();
+    for _ in 0..20_000 {
+        let response = browser
+            .http
+            .post(server.url("/api/trials/start"))
+            .json(&json!({ "game": "varying-number" }))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(response.status(), StatusCode::CREATED);
+        let a: Value = response.json().await.unwrap();
+        if a["parameter"] != json!(30) {
+            continue;
+        }
+        let mut record = fixture.clone();
+        record.seed = a["seed"].as_u64().unwrap();
+        record.variant = a["variant"].as_str().map(str::to_owned);
+        let trial_id = a["trial_id"].as_str().unwrap().to_owned();
+        let response = browser
+            .http
+            .post(server.url("/api/trials"))
+            .json(&json!({ "trial_id": trial_id, "record": record }))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(
+            response.status(),
+            StatusCode::CREATED,
+            "{}",
+            response.text().await.unwrap()
+        );
+        return trial_id;
+    }
+    panic!("the server never assigned N = 30");
+}
+
+#[tokio::test]
+async fn the_visualization_experiment_shows_its_four_views_the_anova_and_the_plots() {
+    let server = server_with_2013_data();
+    let browser = Browser::consented(&server).await;
+    let (status, page) = browser.get(&server, "/results/varying-visualization").await;
+    assert_eq!(status, StatusCode::OK);
+    for view in ["full-state", "convex-hull", "mean-variance", "mean"] {
+        assert!(
+            page.contains(&format!("<th scope=\"row\">{view}</th>")),
+            "a row for {view}"
+        );
+    }
+    assert!(
+        page.contains("1624</strong> completed"),
+        "the imported trials are counted"
+    );
+    assert!(page.contains("<strong>107</strong> excluded as slower than 300 s"));
+    assert!(page.contains("One-way ANOVA") && page.contains("Between groups") && page.contains("Within groups"));
+    assert!(page.contains("Welch") && page.contains("Kruskal"));
+    assert!(page.contains("<svg class=\"results-plot\""), "a server-drawn plot");
+    assert!(!page.contains("<script"), "the page needs no JavaScript");
+
+    let (status, report) = json_of(&browser, &server, "/api/results/varying-visualization").await;
+    assert_eq!(status, StatusCode::OK);
+    assert_eq!(report["counts"]["analysed"], 1517);
+    let levels = report["levels"].as_array().unwrap();
+    assert_eq!(levels.len(), 4);
+    let n: u64 = levels.iter().map(|l| l["n"].as_u64().unwrap()).sum();
+    assert_eq!(n, 1517, "the groups hold every analysed trial");
+    // The page prints the JSON's numbers.
+    let mean = levels[3]["mean"].as_f64().unwrap();
+    assert!(
+        page.contains(&format!("{mean:.3}")),
+        "the mean of 'mean' ({mean:.3}) is on the page"
+    );
+    let anova = &report["anova"];
+    assert_eq!(anova["between"]["df"], 3);
+    assert_eq!(anova["within"]["df"], 1513);
+    let (ssb, ssw) = (
+        anova["between"]["ss"].as_f64().unwrap(),
+        anova["within"]["ss"].as_f64().unwrap(),
+    );
+    assert!((anova["eta_squared"].as_f64().unwrap() - ssb / (ssb + ssw)).abs() < 1e-12);
+    assert!(
+        anova["p"].as_f64().unwrap() < 1e-6,
+        "the views differ (the paper's finding)"
+    );
+}
+
+#[tokio::test]
+async fn the_cutoff_date_and_source_filters_change_what_is_counted() {
+    let server = server_with_2013_data();
+    let browser = Browser::consented(&server).await;
+    let get = |q: &'static str| {
+        let (browser, server) = (&browser, &server);
+        async move {
+            json_of(browser, server, &format!("/api/results/varying-visualization{q}"))
+                .await
+                .1
+        }
+    };
+    let at_300 = get("").await;
+    let at_350 = get("?cutoff=350").await;
+    let counts = |r: &Value, k: &str| r["counts"][k].as_u64().unwrap();
+    assert!(counts(&at_350, "excluded") < counts(&at_300, "excluded"));
+    assert_eq!(counts(&at_350, "completed"), counts(&at_300, "completed"));
+    assert_eq!(counts(&at_350, "analysed") + counts(&at_350, "excluded"), 1624);
+    assert_eq!(at_350["filter"]["cutoff_seconds"], 350.0);
+
+    let live = get("?source=live").await;
+    assert_eq!(counts(&live, "completed"), 0, "nothing was played here yet");
+    assert!(live["anova"].is_null());
+    let imported = get("?source=imported").await;
+    assert_eq!(counts(&imported, "imported"), 1624);
+
+    let august = get("?from=2013-08-01&to=2013-08-31").await;
+    let autumn = get("?from=2013-09-01&to=2013-12-31").await;
+    let before = get("?to=2013-07-31").await;
+    assert_eq!(
+        counts(&august, "completed") + counts(&autumn, "completed") + counts(&before, "completed"),
+        1624,
+        "the days partition the trials"
+    );
+    assert!(counts(&august, "completed") > 0 && counts(&autumn, "completed") > 0);
+
+    let binned = json_of(&browser, &server, "/api/results/varying-number?bins=1,100,500")
+        .await
+        .1;
+    assert_eq!(binned["levels"].as_array().unwrap().len(), 2);
+    assert_eq!(binned["filter"]["bins"], json!([1, 100, 500]));
+    assert!(binned["trend"]["quadratic"]["coefficients"].as_array().unwrap().len() == 3);
+}
+
+#[tokio::test]
+async fn bad_filters_are_4xx_that_say_what_is_wrong() {
+    let server = Server::start();
+    let browser = Browser::consented(&server).await;
+    for (query, needle) in [
+        ("?cutoff=-1", "cutoff"),
+        ("?cutoff=abc", "cutoff"),
+        ("?from=2013-13-01", "from must be a date"),
+        ("?from=2013-09-01&to=2013-08-01", "after"),
+        ("?source=everything", "source must be one of"),
+        ("?mine=maybe", "mine must be true or false"),
+        ("?bins=1,2", "cover the whole domain"),
+        ("?cutof=300", "unknown query parameter"),
+        ("?cutoff=1&cutoff=2", "twice"),
+    ] {
+        let (status, body) = json_of(&browser, &server, &format!("/api/results/varying-number{query}")).await;
+        assert_eq!(status, StatusCode::BAD_REQUEST, "{query}");
+        let message = body["error"].as_str().unwrap_or_default();
+        assert!(message.contains(needle), "{query}: {body}");
+        let (status, page) = browser.get(&server, &format!("/results/varying-number{query}")).await;
+        assert_eq!(status, StatusCode::BAD_REQUEST, "{query}");
+        assert!(page.contains("Bad request"));
+    }
+    let (status, body) = json_of(&browser, &server, "/api/results/no-such-game").await;
+    assert_eq!(status, StatusCode::NOT_FOUND);
+    assert!(body["error"].as_str().unwrap().contains("no-such-game"));
+    let (status, _) = browser.get(&server, "/results/no-such-game").await;
+    assert_eq!(status, StatusCode::NOT_FOUND);
+    let (status, _) = browser.get(&server, "/results/varying-number/trials.xlsx").await;
+    assert_eq!(status, StatusCode::NOT_FOUND);
+}
+
+/// A row of `analysis_trials`: id, origin, source, status, participant, game, variant,
+/// parameter, outcome, completion ticks, created at.
+type StoredRow = (
+    String,
+    String,
+    String,
+    String,
+    String,
+    String,
+    String,
+    String,
+    String,
+    i64,
+    String,
+);
+
+/// Every trial the database holds, as the download should show it: trial id → fields.
+async fn stored_trials(server: &Server) -> HashMap<String, Vec<String>> {
+    let pool = server.db().await;
+    let rows: Vec<StoredRow> = sqlx::query_as(
+        "SELECT id, origin, source, status, COALESCE(participant, ''), game, variant, parameter, outcome, \
+             completion_ticks, created_at FROM analysis_trials",
+    )
+    .fetch_all(&pool)
+    .await
+    .unwrap();
+    pool.close().await;
+    rows.into_iter()
+        .map(
+            |(id, origin, source, status, participant, game, variant, parameter, outcome, ticks, created)| {
+                let parameter = match serde_json::from_str::<Value>(&parameter).unwrap() {
+                    Value::String(s) => s,
+                    other => other.to_string(),
+                };
+                let fields = vec![
+                    id.clone(),
+                    origin.clone(),
+                    source,
+                    status,
+                    format!("{origin}:{participant}"),
+                    game,
+                    variant,
+                    parameter,
+                    outcome,
+                    ticks.to_string(),
+                    format!("{:.3}", ticks as f64 / 60.0),
+                    created,
+                ];
+                (id, fields)
+            },
+        )
+        .collect()
+}
+
+#[tokio::test]
+async fn the_csv_download_gives_back_every_trial_exactly() {
+    let server = server_with_2013_data();
+    let browser = Browser::consented(&server).await;
+    let live_id = submit_won_trial(&browser, &server).await;
+    let stored = stored_trials(&server).await;
+    assert_eq!(stored.len(), 11_937, "11,936 imported and one live");
+
+    let response = browser
+        .http
+        .get(server.url("/results/trials.csv?input_logs=true"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(response.status(), StatusCode::OK);
+    assert!(response.headers()["content-type"]
+        .to_str()
+        .unwrap()
+        .starts_with("text/csv"));
+    assert!(response.headers()["content-disposition"]
+        .to_str()
+        .unwrap()
+        .contains("attachment"));
+    let body = response.bytes().await.unwrap();
+    let mut reader = csv::ReaderBuilder::new().from_reader(body.as_ref());
+    let header: Vec<String> = reader.headers().unwrap().iter().map(str::to_owned).collect();
+    assert_eq!(
+        header,
+        [
+            "trial_id",
+            "origin",
+            "source",
+            "status",
+            "participant",
+            "game",
+            "variant",
+            "parameter",
+            "outcome",
+            "completion_ticks",
+            "completion_seconds",
+            "created_at",
+            "input_log"
+        ]
+    );
+    let mut seen = 0;
+    for record in reader.records() {
+        let record = record.unwrap();
+        let fields: Vec<String> = record.iter().map(str::to_owned).collect();
+        let expected = &stored[&fields[0]];
+        assert_eq!(&fields[..12], &expected[..], "trial {}", fields[0]);
+        if fields[0] == live_id {
+            let log: InputLog = serde_json::from_str(&fields[12]).unwrap();
+            let fixture: TrialRecord =
+                serde_json::from_str(include_str!("../../tests/fixtures/won-varying-number-n30.json")).unwrap();
+            assert_eq!(log, fixture.input, "the input log comes back exactly");
+        } else {
+            assert_eq!(fields[12], "", "imported trials have no input log");
+        }
+        // Identifiers no spreadsheet can take for a number, a date or a formula.
+        assert!(fields[4].starts_with("live:") || fields[4].starts_with("imported:"));
+        seen += 1;
+    }
+    assert_eq!(seen, stored.len(), "every trial, once");
+    let name_mangled = stored.values().filter(|f| f[4] == "imported:#NAME?").count();
+    assert_eq!(
+        name_mangled, 167,
+        "the spreadsheet-mangled values of 2013 are kept verbatim"
+    );
+}
+
+#[tokio::test]
+async fn the_json_lines_download_and_only_mine_agree_with_the_database() {
+    let server = server_with_2013_data();
+    let browser = Browser::consented(&server).await;
+    let live_id = submit_won_trial(&browser, &server).await;
+
+    let body = browser
+        .http
+        .get(server.url("/results/varying-number/trials.jsonl"))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    let lines: Vec<Value> = body.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 3417 + 1);
+    assert!(lines.iter().all(|l| l["game"] == "varying-number"));
+    let live: Vec<&Value> = lines.iter().filter(|l| l["origin"] == "live").collect();
+    assert_eq!(live.len(), 1);
+    assert_eq!(live[0]["trial_id"], live_id.as_str());
+    assert_eq!(live[0]["parameter"], 30);
+    assert_eq!(live[0]["completion_ticks"], 3103);
+    assert!(live[0].get("input_log").is_none(), "no logs unless asked");
+
+    let mine = json_of(&browser, &server, "/api/results/varying-number?mine=true")
+        .await
+        .1;
+    assert_eq!(mine["counts"]["completed"], 1);
+    let bin = mine["levels"].as_array().unwrap().iter().find(|l| l["n"] == 1).unwrap();
+    assert_eq!(bin["label"], "20–49");
+    assert!((bin["mean"].as_f64().unwrap() - 3103.0 / 60.0).abs() < 1e-9);
+    let (_, page) = browser.get(&server, "/results/varying-number").await;
+    assert!(page.contains("class=\"mine\""), "my trial is marked on the plots");
+    let other = Browser::consented(&server).await;
+    let theirs = json_of(&other, &server, "/api/results/varying-number?mine=true")
+        .await
+        .1;
+    assert_eq!(theirs["counts"]["completed"], 0, "someone else's 'mine' is empty");
+}
+
+#[tokio::test]
+async fn the_index_and_the_data_dictionary_list_everything() {
+    let server = server_with_2013_data();
+    let browser = Browser::consented(&server).await;
+    let (status, page) = browser.get(&server, "/results").await;
+    assert_eq!(status, StatusCode::OK);
+    for game in swarm_core::games::all() {
+        assert!(page.contains(&format!("href=\"/results/{}\"", game.name)));
+    }
+    assert!(
+        page.contains("<td class=\"num\">3644</td>"),
+        "robot positioning's imported trials"
+    );
+    let (status, page) = browser.get(&server, "/results/columns").await;
+    assert_eq!(status, StatusCode::OK);
+    for column in ["trial_id", "participant", "completion_seconds", "input_log"] {
+        assert!(page.contains(&format!("<code>{column}</code>")));
+    }
+}
+
+#[tokio::test]
+async fn the_in_memory_counts_agree_with_sql_and_follow_new_trials() {
+    let server = server_with_2013_data();
+    let browser = Browser::consented(&server).await;
+    // Without dates the numbers come from each server's in-memory counts; any date range
+    // makes them come from SQL. Over all days the two must agree exactly.
+    let numbers = |r: &Value| {
+        json!([
+            r["counts"],
+            r["levels"],
+            r["anova"],
+            r["welch"],
+            r["kruskal_wallis"],
+            r["trend"]
+        ])
+    };
+    for game in ["varying-number", "varying-visualization", "robot-positioning"] {
+        for q in ["", "cutoff=350", "source=imported"] {
+            let cached = json_of(&browser, &server, &format!("/api/results/{game}?{q}")).await.1;
+            let sql = json_of(&browser, &server, &format!("/api/results/{game}?{q}&from=2000-01-01"))
+                .await
+                .1;
+            assert_eq!(numbers(&cached), numbers(&sql), "{game}?{q}");
+        }
+    }
+    // A new trial shows at once (read by rowid), as does an update (the epoch).
+    let before = json_of(&browser, &server, "/api/results/varying-number").await.1;
+    assert_eq!(before["counts"]["live"], 0);
+    submit_won_trial(&browser, &server).await;
+    let after = json_of(&browser, &server, "/api/results/varying-number").await.1;
+    assert_eq!(after["counts"]["live"], 1);
+    assert_eq!(
+        after["counts"]["analysed"],
+        before["counts"]["analysed"].as_u64().unwrap() + 1
+    );
+    let (status, _) = browser.get(&server, "/healthz").await;
+    assert_eq!(status, StatusCode::OK);
+}
