@@ -103,8 +103,8 @@ async fn the_visualization_experiment_shows_its_four_views_the_anova_and_the_plo
     // The page prints the JSON's numbers.
     let mean = levels[3]["mean"].as_f64().unwrap();
     assert!(
-        page.contains(&format!("{mean:.3}")),
-        "the mean of 'mean' ({mean:.3}) is on the page"
+        page.contains(&format!("<td class=\"num\">{mean:.1}</td>")),
+        "the mean of 'mean' ({mean:.1}) is on the page"
     );
     let anova = &report["anova"];
     assert_eq!(anova["between"]["df"], 3);

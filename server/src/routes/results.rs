@@ -214,6 +214,12 @@ fn fmt_opt(v: Option<f64>) -> String {
     v.map_or_else(|| "–".into(), fmt_num)
 }
 
+/// Seconds in the per-level table: a tenth of a second is the precision that matters to a
+/// reader (the JSON has every digit).
+fn fmt_secs(v: Option<f64>) -> String {
+    v.map_or_else(|| "–".into(), |s| format!("{s:.1}"))
+}
+
 /// p-values as a statistics package prints them, with the relation: "= 0.0123", or
 /// "< 0.0001 (4.2e-11)" for small ones (the value itself kept for the curious).
 fn fmt_p(p: f64) -> String {
@@ -270,23 +276,23 @@ fn levels_table(report: &ResultsReport) -> String {
     for l in &report.levels {
         let ci = l
             .ci95
-            .map_or_else(|| "–".into(), |[lo, hi]| format!("{} – {}", fmt_num(lo), fmt_num(hi)));
+            .map_or_else(|| "–".into(), |[lo, hi]| format!("{lo:.1} – {hi:.1}"));
         rows.push_str(&format!(
             "<tr><th scope=\"row\">{}</th><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
             escape(&l.label),
             l.n,
-            fmt_opt(l.mean),
-            fmt_opt(l.sd),
-            fmt_opt(l.median),
+            fmt_secs(l.mean),
+            fmt_secs(l.sd),
+            fmt_secs(l.median),
             ci
         ));
     }
     format!(
-        r#"<table class="levels">
+        r#"<div class="table-scroll"><table class="levels">
 <caption>Completion time (s) of won trials within the cutoff, per {label}</caption>
 <thead><tr><th scope="col">{label_cap}</th><th scope="col">n</th><th scope="col">mean</th><th scope="col">SD</th><th scope="col">median</th><th scope="col">95% CI of the mean</th></tr></thead>
 <tbody>
-{rows}</tbody></table>"#,
+{rows}</tbody></table></div>"#,
         label = escape(&report.parameter_label.to_lowercase()),
         label_cap = escape(report.parameter_label),
     )
@@ -296,14 +302,14 @@ fn tests_section(report: &ResultsReport) -> String {
     let mut out = String::from("<h2>Does the parameter change completion time?</h2>\n");
     match &report.anova {
         Some(a) => out.push_str(&format!(
-            r#"<table class="anova">
+            r#"<div class="table-scroll"><table class="anova">
 <caption>One-way ANOVA</caption>
 <thead><tr><th scope="col">Source</th><th scope="col">Sum of squares</th><th scope="col">df</th><th scope="col">Mean square</th><th scope="col">F</th><th scope="col">p</th></tr></thead>
 <tbody>
 <tr><th scope="row">Between groups</th><td class="num">{}</td><td class="num">{}</td><td class="num">{}</td><td class="num">{}</td><td class="num">{}</td></tr>
 <tr><th scope="row">Within groups</th><td class="num">{}</td><td class="num">{}</td><td class="num">{}</td><td></td><td></td></tr>
 <tr><th scope="row">Total</th><td class="num">{}</td><td class="num">{}</td><td></td><td></td><td></td></tr>
-</tbody></table>
+</tbody></table></div>
 <p class="effect">Effect size: η² = {}</p>
 "#,
             fmt_num(a.between.ss),
