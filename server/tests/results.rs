@@ -374,6 +374,17 @@ async fn the_index_and_the_data_dictionary_list_everything() {
         page.contains("<td class=\"num\">3644</td>"),
         "robot positioning's imported trials"
     );
+    let (_, landing) = browser.get(&server, "/").await;
+    assert!(
+        landing.contains("<a href=\"/results\">Results</a>"),
+        "every page's header leads to the results"
+    );
+    for game in swarm_core::games::all() {
+        assert!(
+            landing.contains(&format!("href=\"/results/{}\"", game.name)),
+            "a card links its results"
+        );
+    }
     let (status, page) = browser.get(&server, "/results/columns").await;
     assert_eq!(status, StatusCode::OK);
     for column in ["trial_id", "participant", "completion_seconds", "input_log"] {

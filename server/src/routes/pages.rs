@@ -32,7 +32,7 @@ async fn index(State(state): State<AppState>, participant: Participant) -> Resul
 <h3><a href="/play/{name}">{title}</a></h3>
 <p class="parameter">Varies: {label}</p>
 <p class="game-stars">{stars}</p>
-<p class="game-card-links"><a href="/sandbox/{name}">Sandbox</a></p>
+<p class="game-card-links"><a href="/sandbox/{name}">Sandbox</a> · <a href="/results/{name}">Results</a></p>
 </div>
 </li>
 "#,
