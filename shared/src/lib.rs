@@ -10,6 +10,7 @@
 //! * [`record`]: trial records and their replay.
 //! * [`swarm_stats`]: mean, covariance ellipse and convex hull of a swarm.
 
+pub mod controller;
 pub mod dynamics;
 pub mod game;
 pub mod games;

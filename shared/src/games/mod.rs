@@ -1,6 +1,7 @@
 //! The registry of games. Every game the platform knows is listed here, by its URL name.
 
 pub mod foraging;
+pub mod journal_maze;
 pub mod maze;
 pub mod pyramid;
 pub mod robot_positioning;

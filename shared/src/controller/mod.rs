@@ -1,0 +1,11 @@
+//! The automatic controller of the journal paper (spec `automatic-controller.md` §3): the
+//! occupancy grid it plans on and the two planners that give the object's desired direction
+//! D(b) per cell, MDP value iteration and the BFS distance gradient.
+
+pub mod bfs;
+pub mod config;
+pub mod grid;
+pub mod hysteresis;
+pub mod pd;
+pub mod stats;
+pub mod value_iteration;
