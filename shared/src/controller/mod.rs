@@ -7,5 +7,8 @@ pub mod config;
 pub mod grid;
 pub mod hysteresis;
 pub mod pd;
+pub mod potential_field;
+pub mod regions;
 pub mod stats;
+pub mod stuck;
 pub mod value_iteration;
