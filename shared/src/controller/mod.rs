@@ -5,6 +5,7 @@
 pub mod bfs;
 pub mod config;
 pub mod grid;
+pub mod hybrid;
 pub mod hysteresis;
 pub mod pd;
 pub mod potential_field;
