@@ -8,7 +8,8 @@ pub fn now() -> String {
     format(OffsetDateTime::now_utc())
 }
 
-fn format(t: OffsetDateTime) -> String {
+/// A time as stored: ISO 8601 in UTC with milliseconds (also for imported timestamps).
+pub fn format(t: OffsetDateTime) -> String {
     let f = format_description!("[year]-[month]-[day]T[hour]:[minute]:[second].[subsecond digits:3]Z");
     t.to_offset(time::UtcOffset::UTC)
         .format(&f)

@@ -5,20 +5,13 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 use std::str::FromStr;
 use std::time::{Duration, Instant};
 
 use sqlx::sqlite::{SqliteConnectOptions, SqlitePool, SqlitePoolOptions};
 use sqlx::Row;
-
-/// The real export (a copy kept in the repository, datasets/swarmcontrol-2013/).
-fn legacy_file() -> PathBuf {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../datasets/swarmcontrol-2013/show_results1014.csv");
-    assert!(path.is_file(), "the legacy export is missing: {}", path.display());
-    path
-}
 
 /// Runs `swarmcontrol import-legacy FILE --database-url URL`.
 fn import(file: &Path, database_url: &str) -> Output {
@@ -97,7 +90,7 @@ const GAMES: [(&str, &str, i64); 6] = [
 
 #[tokio::test]
 async fn imports_the_real_export_exactly_once() {
-    let file = legacy_file();
+    let file = common::legacy_file();
     let dir = tempfile::tempdir().unwrap();
     // A directory that does not exist yet: db::connect creates it, as for `serve`.
     let database_url = format!("sqlite://{}/data/legacy.db", dir.path().display());
@@ -493,7 +486,7 @@ async fn unreadable_or_foreign_files_fail_with_a_clear_message() {
 
 #[tokio::test]
 async fn serve_imports_at_start_up() {
-    let file = legacy_file();
+    let file = common::legacy_file();
     let file = file.to_str().unwrap();
     let server = common::Server::start_with_args(&["--import-legacy", file]);
     let pool = server.db().await;

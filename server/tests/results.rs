@@ -6,7 +6,6 @@
 mod common;
 
 use std::collections::HashMap;
-use std::path::Path;
 
 use common::{Browser, Server};
 use reqwest::StatusCode;
@@ -14,15 +13,8 @@ use serde_json::{json, Value};
 use swarm_core::input::InputLog;
 use swarm_core::record::TrialRecord;
 
-fn legacy_file() -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../datasets/swarmcontrol-2013/show_results1014.csv")
-        .display()
-        .to_string()
-}
-
 fn server_with_2013_data() -> Server {
-    Server::start_with_args(&["--import-legacy", &legacy_file()])
+    Server::start_with_args(&["--import-legacy", &common::legacy_file().display().to_string()])
 }
 
 async fn json_of(browser: &Browser, server: &Server, path: &str) -> (StatusCode, Value) {

@@ -14,7 +14,7 @@ use tokio::sync::mpsc;
 use tokio_stream::wrappers::ReceiverStream;
 
 use super::filters::ResultsFilter;
-use super::query::{download_sql, Bind};
+use super::query::{bind_all, download_sql, Bind};
 
 /// The columns of a download, in order, with what they mean.
 pub const COLUMNS: [(&str, &str); 13] = [
@@ -213,13 +213,7 @@ pub fn response(
     let (tx, rx) = mpsc::channel::<Result<String, std::io::Error>>(CHUNKS_BUFFERED);
     tokio::spawn(async move {
         // Constant fragments and bound values only (see analysis::query).
-        let mut query = sqlx::query(sqlx::AssertSqlSafe(sql));
-        for b in binds {
-            query = match b {
-                Bind::Text(t) => query.bind(t),
-                Bind::Int(i) => query.bind(i),
-            };
-        }
+        let query = bind_all!(sqlx::query(sqlx::AssertSqlSafe(sql)), binds);
         let mut rows = query.fetch(&pool);
         let mut chunk = match format {
             Format::Csv => csv_header(with_logs),

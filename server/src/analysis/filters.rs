@@ -73,8 +73,9 @@ impl Default for ResultsFilter {
 const KNOWN: [&str; 7] = ["cutoff", "from", "to", "source", "mine", "bins", "input_logs"];
 
 impl ResultsFilter {
-    /// Reads the query pairs of a request for `game`.
-    pub fn parse(pairs: &[(String, String)], game: &GameDefinition) -> Result<Self, String> {
+    /// Reads the query pairs of a request for `game` (`None`: every game, as the download of
+    /// all trials, where bins mean nothing).
+    pub fn parse(pairs: &[(String, String)], game: Option<&GameDefinition>) -> Result<Self, String> {
         let mut filter = Self::default();
         let mut seen: Vec<&str> = Vec::new();
         for (key, value) in pairs {
@@ -168,7 +169,10 @@ fn parse_flag(value: &str, name: &str) -> Result<bool, String> {
 }
 
 /// Bin edges: ascending whole numbers inside the game's numeric domain, at least two.
-fn parse_bins(value: &str, game: &GameDefinition) -> Result<Vec<u32>, String> {
+fn parse_bins(value: &str, game: Option<&GameDefinition>) -> Result<Vec<u32>, String> {
+    let Some(game) = game else {
+        return Err("bins apply to the results of one experiment, not to all of them".into());
+    };
     let ParameterDomain::Integer { min, max, .. } = game.domain else {
         return Err(format!(
             "{} has named levels; bins apply only to numeric parameters",
@@ -208,7 +212,7 @@ mod tests {
 
     #[test]
     fn defaults_are_the_papers_cutoff_and_everything() {
-        let f = ResultsFilter::parse(&[], &varying_number::GAME).unwrap();
+        let f = ResultsFilter::parse(&[], Some(&varying_number::GAME)).unwrap();
         assert_eq!(f, ResultsFilter::default());
         assert_eq!(f.cutoff_ticks(), 18_000);
     }
@@ -223,7 +227,7 @@ mod tests {
             ("mine", "true"),
             ("bins", "1,10,100,500"),
         ]);
-        let f = ResultsFilter::parse(&q, &varying_number::GAME).unwrap();
+        let f = ResultsFilter::parse(&q, Some(&varying_number::GAME)).unwrap();
         assert_eq!(f.cutoff_seconds, 350.0);
         assert_eq!(f.bins, Some(vec![1, 10, 100, 500]));
         let again: Vec<(String, String)> = f
@@ -234,13 +238,13 @@ mod tests {
                 (k.to_owned(), v.replace("%2C", ","))
             })
             .collect();
-        assert_eq!(ResultsFilter::parse(&again, &varying_number::GAME).unwrap(), f);
+        assert_eq!(ResultsFilter::parse(&again, Some(&varying_number::GAME)).unwrap(), f);
     }
 
     #[test]
     fn bad_values_say_what_is_wrong() {
         let game = &varying_number::GAME;
-        let err = |q: &[(&str, &str)]| ResultsFilter::parse(&pairs(q), game).unwrap_err();
+        let err = |q: &[(&str, &str)]| ResultsFilter::parse(&pairs(q), Some(game)).unwrap_err();
         assert!(err(&[("cutof", "1")]).contains("unknown query parameter"));
         assert!(err(&[("cutoff", "1"), ("cutoff", "2")]).contains("twice"));
         assert!(err(&[("cutoff", "-5")]).contains("cutoff"));
@@ -250,13 +254,15 @@ mod tests {
         assert!(err(&[("source", "mars")]).contains("source"));
         assert!(err(&[("bins", "10,5,500")]).contains("ascending"));
         assert!(err(&[("bins", "5,500")]).contains("cover"));
-        let choice = ResultsFilter::parse(&pairs(&[("bins", "1,2")]), &varying_visualization::GAME);
+        let choice = ResultsFilter::parse(&pairs(&[("bins", "1,2")]), Some(&varying_visualization::GAME));
         assert!(choice.unwrap_err().contains("named levels"));
+        let all = ResultsFilter::parse(&pairs(&[("bins", "1,2")]), None);
+        assert!(all.unwrap_err().contains("one experiment"));
     }
 
     #[test]
     fn empty_fields_mean_not_set() {
-        let f = ResultsFilter::parse(&pairs(&[("from", ""), ("cutoff", " ")]), &varying_number::GAME).unwrap();
+        let f = ResultsFilter::parse(&pairs(&[("from", ""), ("cutoff", " ")]), Some(&varying_number::GAME)).unwrap();
         assert_eq!(f, ResultsFilter::default());
     }
 }

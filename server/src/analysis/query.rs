@@ -34,14 +34,8 @@ fn source(filter: &ResultsFilter, participant: &str) -> (&'static str, Vec<Bind>
     }
 }
 
-/// Trials rejected by verification are never analysed or downloaded as results.
-fn where_clause(game: Option<&str>, filter: &ResultsFilter, participant: &str) -> Where {
-    let mut sql = String::from("status NOT IN ('rejected')");
-    let mut binds = vec![];
-    if let Some(game) = game {
-        sql.push_str(" AND game = ?");
-        binds.push(Bind::Text(game.to_owned()));
-    }
+/// The filter's days, on `created_at` (the same column in `trials` and `analysis_trials`).
+fn push_days(sql: &mut String, binds: &mut Vec<Bind>, filter: &ResultsFilter) {
     if let Some(from) = &filter.from {
         sql.push_str(" AND created_at >= ?");
         binds.push(Bind::Text(from.clone()));
@@ -52,6 +46,17 @@ fn where_clause(game: Option<&str>, filter: &ResultsFilter, participant: &str) -
         sql.push_str(" AND created_at < ?");
         binds.push(Bind::Text(format!("{to}U")));
     }
+}
+
+/// Trials rejected by verification are never analysed or downloaded as results.
+fn where_clause(game: Option<&str>, filter: &ResultsFilter, participant: &str) -> Where {
+    let mut sql = String::from("status NOT IN ('rejected')");
+    let mut binds = vec![];
+    if let Some(game) = game {
+        sql.push_str(" AND game = ?");
+        binds.push(Bind::Text(game.to_owned()));
+    }
+    push_days(&mut sql, &mut binds, filter);
     match filter.origin {
         Origin::All => {}
         Origin::Live => sql.push_str(" AND origin = 'live'"),
@@ -65,6 +70,7 @@ fn where_clause(game: Option<&str>, filter: &ResultsFilter, participant: &str) -
     Where { sql, binds }
 }
 
+/// Binds every value of a run-time query, in order.
 macro_rules! bind_all {
     ($query:expr, $binds:expr) => {{
         let mut q = $query;
@@ -77,6 +83,7 @@ macro_rules! bind_all {
         q
     }};
 }
+pub(crate) use bind_all;
 
 /// How many trials the filter selects, by kind.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
@@ -177,14 +184,7 @@ pub async fn own_won(
         Bind::Text(game.to_owned()),
         Bind::Int(filter.cutoff_ticks()),
     ];
-    if let Some(from) = &filter.from {
-        sql.push_str(" AND created_at >= ?");
-        binds.push(Bind::Text(from.clone()));
-    }
-    if let Some(to) = &filter.to {
-        sql.push_str(" AND created_at < ?");
-        binds.push(Bind::Text(format!("{to}U")));
-    }
+    push_days(&mut sql, &mut binds, filter);
     sql.push_str(" ORDER BY created_at DESC LIMIT ?");
     binds.push(Bind::Int(limit));
     bind_all!(sqlx::query_as(AssertSqlSafe(sql)), binds)

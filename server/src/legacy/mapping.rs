@@ -147,7 +147,7 @@ pub fn map_row(row: &LegacyRow) -> Result<MappedTrial, Rejection> {
         variant,
         parameter,
         completion_ticks,
-        created_at: parse::iso_utc(created),
+        created_at: crate::timestamp::format(created),
     })
 }
 

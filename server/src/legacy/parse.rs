@@ -237,14 +237,6 @@ pub fn created_at(s: &str) -> Option<OffsetDateTime> {
     PrimitiveDateTime::parse(s, &f).ok().map(PrimitiveDateTime::assume_utc)
 }
 
-/// A time as stored (server/src/timestamp.rs): ISO 8601 UTC with milliseconds.
-pub fn iso_utc(t: OffsetDateTime) -> String {
-    let f = format_description!("[year]-[month]-[day]T[hour]:[minute]:[second].[subsecond digits:3]Z");
-    t.to_offset(time::UtcOffset::UTC)
-        .format(&f)
-        .expect("a UTC date always formats")
-}
-
 /// A whole number written as plain digits (`Robot count`).
 pub fn count(s: &str) -> Option<u32> {
     if s.is_empty() || !s.bytes().all(|b| b.is_ascii_digit()) {
@@ -371,7 +363,7 @@ mod tests {
     #[test]
     fn created_at_is_utc_and_stored_as_iso_8601() {
         let t = created_at("2013-08-07 19:21:22 UTC").unwrap();
-        assert_eq!(iso_utc(t), "2013-08-07T19:21:22.000Z");
+        assert_eq!(crate::timestamp::format(t), "2013-08-07T19:21:22.000Z");
         for bad in [
             "",
             "2013-08-07 19:21:22",

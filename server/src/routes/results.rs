@@ -79,8 +79,8 @@ async fn results_json(
     query: Pairs,
 ) -> Result<Json<ResultsReport>, ApiError> {
     let game = games::find(&name).ok_or_else(|| ApiError::not_found(format!("there is no game {name:?}")))?;
-    let filter =
-        ResultsFilter::parse(&pairs(query).map_err(ApiError::bad_request)?, game).map_err(ApiError::bad_request)?;
+    let filter = ResultsFilter::parse(&pairs(query).map_err(ApiError::bad_request)?, Some(game))
+        .map_err(ApiError::bad_request)?;
     let id = participant.id.hyphenated().to_string();
     Ok(Json(report_for(&state, game, &filter, &id).await?))
 }
@@ -95,13 +95,11 @@ async fn results_page(
     let id = participant.id.hyphenated().to_string();
     let pairs = pairs(query).map_err(PageError::BadRequest)?;
     if let Some(format) = name.strip_prefix("trials.").and_then(Format::from_extension) {
-        // All games: no game-specific filter (bins) applies.
-        let filter =
-            ResultsFilter::parse(&pairs, &games::varying_visualization::GAME).map_err(PageError::BadRequest)?;
+        let filter = ResultsFilter::parse(&pairs, None).map_err(PageError::BadRequest)?;
         return Ok(download::response(state.pool.clone(), None, &filter, &id, format));
     }
     let game = games::find(&name).ok_or(PageError::NotFound)?;
-    let filter = ResultsFilter::parse(&pairs, game).map_err(PageError::BadRequest)?;
+    let filter = ResultsFilter::parse(&pairs, Some(game)).map_err(PageError::BadRequest)?;
     let report = report_for(&state, game, &filter, &id).await?;
     let own = query::own_won(&state.pool, game.name, &filter, &id, OWN_MARKED).await?;
     Ok(page(
@@ -123,8 +121,8 @@ async fn game_download(
         .strip_prefix("trials.")
         .and_then(Format::from_extension)
         .ok_or(PageError::NotFound)?;
-    let filter =
-        ResultsFilter::parse(&pairs(query).map_err(PageError::BadRequest)?, game).map_err(PageError::BadRequest)?;
+    let filter = ResultsFilter::parse(&pairs(query).map_err(PageError::BadRequest)?, Some(game))
+        .map_err(PageError::BadRequest)?;
     let id = participant.id.hyphenated().to_string();
     Ok(download::response(
         state.pool.clone(),

@@ -15,6 +15,13 @@ use reqwest::cookie::{CookieStore, Jar};
 use reqwest::redirect::Policy;
 use sqlx::sqlite::{SqliteConnectOptions, SqlitePool, SqlitePoolOptions};
 
+/// The original site's 2013 export, kept in the repository (datasets/swarmcontrol-2013/).
+pub fn legacy_file() -> PathBuf {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../datasets/swarmcontrol-2013/show_results1014.csv");
+    assert!(path.is_file(), "the legacy export is missing: {}", path.display());
+    path
+}
+
 pub fn repo_static_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../static")
 }
