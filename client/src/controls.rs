@@ -20,6 +20,7 @@ impl Controls {
         ControlInput {
             keys: Keys(self.keys.sample().0 | self.tilt.keys()),
             pointer: self.pointer.sample(),
+            force: None,
         }
     }
 

@@ -169,6 +169,48 @@ pub struct Workpiece {
     pub damping_box2d: f32,
 }
 
+/// Friction and restitution of one kind of body.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    pub friction: f32,
+    pub restitution: f32,
+}
+
+/// What the bodies are made of. Every SwarmControl.net game used one material for all
+/// bodies and robots of density 1 with damping 10 ([`Materials::SWARMCONTROL`]); the journal
+/// controller's world had its own (spec `automatic-controller.md` §2.2–2.4), mixed as
+/// Box2D mixes them: friction √(f1·f2), restitution max(e1, e2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Materials {
+    pub robot_density: f32,
+    /// Robot linear and angular damping in Box2DWeb units (converted by the sim).
+    pub robot_damping_box2d: f32,
+    pub robot: Material,
+    pub wall: Material,
+    pub workpiece: Material,
+    /// Box2D's mixing rules; off, rapier's defaults (average), which for one material are
+    /// the same coefficients and keep the games' replays bit-identical to before.
+    pub box2d_mixing: bool,
+}
+
+impl Materials {
+    /// The games of SwarmControl.net: friction 0.5, restitution 0.2 everywhere.
+    pub const SWARMCONTROL: Self = {
+        let m = Material {
+            friction: crate::dynamics::FRICTION,
+            restitution: crate::dynamics::RESTITUTION,
+        };
+        Self {
+            robot_density: 1.0,
+            robot_damping_box2d: crate::dynamics::ROBOT_DAMPING_BOX2D,
+            robot: m,
+            wall: m,
+            workpiece: m,
+            box2d_mixing: false,
+        }
+    };
+}
+
 /// A goal region. Goals are geometry for the win test and the drawing, not bodies.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Goal {
@@ -206,6 +248,9 @@ pub enum WinTest {
     /// The goal's bounding box contains the object's bounding box (the original compared
     /// Box2D fixture AABBs).
     ObjectInGoal { object: usize, goal: usize },
+    /// The object's centre of mass is strictly inside the goal's bounding box (the journal
+    /// controller's test, `|bx − 16| < 2 && |by − 3| < 2`, spec `automatic-controller.md` §2.5).
+    ObjectCentreInGoal { object: usize, goal: usize },
     /// Every goal has a robot whose centre is closer than `capture_radius` to the goal's
     /// centre, a different robot for each goal.
     RobotsOnGoals { capture_radius: f32 },
@@ -232,6 +277,7 @@ pub struct Scene {
     pub carriers: Option<Carriers>,
     /// What the player sees of the swarm (the parameter of "Varying visualization").
     pub visualization: Visualization,
+    pub materials: Materials,
 }
 
 /// What can be wrong with a request to build a game.

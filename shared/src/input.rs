@@ -56,26 +56,75 @@ impl Pointer {
     }
 }
 
+/// A control vector given directly, as the automatic controller gives it, in ten-thousandths
+/// of the robots' full force (10000 is what a held key gives at the end of its ramp).
+/// Quantised for the same reasons as [`Pointer`]: exact in JSON, the same on every target.
+/// The original applied the controller's force unclamped (|u| up to ≈ 1.4 of the push
+/// force, spec `automatic-controller.md` §2.6), so it may exceed 1, up to [`Force::MAX`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Force(pub i32, pub i32);
+
+impl Force {
+    /// Units per full force.
+    pub const UNIT: f32 = 10_000.0;
+    /// Largest magnitude of a component: four times the full force.
+    pub const MAX: i32 = 40_000;
+
+    /// The quantised control vector nearest `u` (in full-force units), clamped per
+    /// component to ±[`Force::MAX`]; NaN gives 0.
+    pub fn of(u: Vec2) -> Self {
+        let q = |v: f32| {
+            let limit = Self::MAX as f32;
+            if v.is_nan() {
+                0
+            } else {
+                (v * Self::UNIT).round().clamp(-limit, limit) as i32
+            }
+        };
+        Self(q(u.x), q(u.y))
+    }
+
+    pub fn vector(self) -> Vec2 {
+        Vec2::new(self.0 as f32 / Self::UNIT, self.1 as f32 / Self::UNIT)
+    }
+
+    pub fn is_valid(self) -> bool {
+        self.0.abs() <= Self::MAX && self.1.abs() <= Self::MAX
+    }
+}
+
 /// Everything a player can do in one tick. Keyboard games use only `keys`; the pointer
-/// (mouse or touch, for the mouse games) is `None` unless pressed.
+/// (mouse or touch, for the mouse games) is `None` unless pressed; `force`, when present,
+/// is the control vector itself and replaces what the keys or the pointer would give (the
+/// automatic controller; the keys still advance the keyboard model's ramps, so a human who
+/// takes over mid-trial ramps up from the tick their key went down).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct ControlInput {
     pub keys: Keys,
     pub pointer: Option<Pointer>,
+    pub force: Option<Force>,
 }
 
 impl ControlInput {
     pub fn keys(bits: u8) -> Self {
         Self {
             keys: Keys(bits),
-            pointer: None,
+            ..Self::default()
         }
     }
 
     pub fn pointer(at: Vec2) -> Self {
         Self {
-            keys: Keys::none(),
             pointer: Some(Pointer::at(at)),
+            ..Self::default()
+        }
+    }
+
+    /// The control vector `u` (full-force units), quantised.
+    pub fn force(u: Vec2) -> Self {
+        Self {
+            force: Some(Force::of(u)),
+            ..Self::default()
         }
     }
 }
@@ -150,7 +199,8 @@ impl KeyboardModel {
 }
 
 /// One run of identical inputs: `n` consecutive ticks with keys `k` and, in the mouse
-/// games, the pointer held at `p` (absent while the button is up).
+/// games, the pointer held at `p` (absent while the button is up); `u` is a control vector
+/// given directly (the automatic controller's trials).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InputRun {
@@ -158,25 +208,34 @@ pub struct InputRun {
     pub k: Keys,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub p: Option<Pointer>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub u: Option<Force>,
 }
 
 impl InputRun {
     /// A run of keys only.
     pub fn keys(n: u32, k: u8) -> Self {
-        Self { n, k: Keys(k), p: None }
+        Self {
+            n,
+            k: Keys(k),
+            p: None,
+            u: None,
+        }
     }
 
     pub fn input(&self) -> ControlInput {
         ControlInput {
             keys: self.k,
             pointer: self.p,
+            force: self.u,
         }
     }
 }
 
 /// The input of a whole trial, one entry per simulated tick from the first input on,
 /// run-length encoded: `[{"n":30,"k":4},{"n":12,"k":6}]` is 30 ticks of up, then 12 of
-/// up+right; `{"n":5,"k":0,"p":[1000,930]}` is 5 ticks with the pointer held at (10, 9.3).
+/// up+right; `{"n":5,"k":0,"p":[1000,930]}` is 5 ticks with the pointer held at (10, 9.3);
+/// `{"n":1,"k":0,"u":[8000,-6000]}` is one tick of the control vector (0.8, −0.6).
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(transparent)]
 pub struct InputLog {
@@ -196,6 +255,7 @@ impl InputLog {
                 n: 1,
                 k: input.keys,
                 p: input.pointer,
+                u: input.force,
             }),
         }
     }
@@ -338,6 +398,27 @@ mod tests {
             back.iter().nth(3).unwrap().pointer.unwrap().world(),
             Vec2::new(10.5, 9.3)
         );
+    }
+
+    #[test]
+    fn force_runs_round_trip_and_quantise_exactly() {
+        let mut log = InputLog::new();
+        log.push(ControlInput::force(Vec2::new(0.8, -0.6)));
+        log.push(ControlInput::force(Vec2::new(0.800_01, -0.6)));
+        log.push(ControlInput::keys(Keys::UP));
+        let json = serde_json::to_string(&log).unwrap();
+        assert_eq!(json, r#"[{"n":2,"k":0,"u":[8000,-6000]},{"n":1,"k":4}]"#);
+        let back: InputLog = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, log);
+        assert_eq!(back.iter().next().unwrap().force.unwrap().vector(), Vec2::new(0.8, -0.6));
+    }
+
+    #[test]
+    fn force_clamps_and_nan_is_zero() {
+        assert_eq!(Force::of(Vec2::new(9.0, -9.0)), Force(Force::MAX, -Force::MAX));
+        assert_eq!(Force::of(Vec2::new(f32::NAN, 1.0)), Force(0, 10_000));
+        assert!(!Force(Force::MAX + 1, 0).is_valid());
+        assert!(Force(-Force::MAX, Force::MAX).is_valid());
     }
 
     #[test]

@@ -57,6 +57,7 @@ pub enum RecordError {
     EmptyRun { index: usize },
     InvalidKeys { index: usize, keys: u8 },
     PointerOutsideField { index: usize, x: u16, y: u16 },
+    ForceTooLarge { index: usize, x: i32, y: i32 },
     TooLong { ticks: u64, max: u32 },
     CompletionTooLong { ticks: u32, max: u32 },
 }
@@ -75,6 +76,11 @@ impl fmt::Display for RecordError {
             Self::PointerOutsideField { index, x, y } => write!(
                 f,
                 "input run {index} holds the pointer at [{x}, {y}]; coordinates are hundredths of a world unit in 0..=2000"
+            ),
+            Self::ForceTooLarge { index, x, y } => write!(
+                f,
+                "input run {index} gives the control vector [{x}, {y}]; components are ten-thousandths of full force in -{max}..={max}",
+                max = crate::input::Force::MAX
             ),
             Self::TooLong { ticks, max } => write!(
                 f,
@@ -115,6 +121,9 @@ impl TrialRecord {
             }
             if let Some(p) = run.p.filter(|p| !p.is_valid()) {
                 return Err(RecordError::PointerOutsideField { index, x: p.0, y: p.1 });
+            }
+            if let Some(u) = run.u.filter(|u| !u.is_valid()) {
+                return Err(RecordError::ForceTooLarge { index, x: u.0, y: u.1 });
             }
         }
         let ticks = self.input.ticks();
@@ -231,6 +240,7 @@ mod tests {
             n: 3,
             k: Keys::none(),
             p: Some(crate::input::Pointer(2000, 2001)),
+            u: None,
         };
         assert_eq!(
             record(vec![InputRun::keys(1, 0), held_off_field])

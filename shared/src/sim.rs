@@ -3,11 +3,12 @@
 //! every robot at its centre, optional Brownian noise, and the scene's win test.
 
 use rapier2d::prelude::{
-    ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, SharedShape,
+    CoefficientCombineRule, ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
+    SharedShape,
 };
 
-use crate::dynamics::{rapier_damping, FRICTION, RESTITUTION, ROBOT_DAMPING_BOX2D};
-use crate::game::{Carriers, GameDefinition, GameError, InputModel, ParameterValue, Scene, Shape, WinTest};
+use crate::dynamics::rapier_damping;
+use crate::game::{Carriers, GameDefinition, GameError, InputModel, Material, ParameterValue, Scene, Shape, WinTest};
 use crate::hash::StateHasher;
 use crate::input::{ControlInput, KeyboardModel};
 use crate::rng::{SimRng, Stream};
@@ -15,8 +16,19 @@ use crate::swarm_stats::Moments;
 use crate::time::DT;
 use crate::Vec2;
 
-/// Density of every robot (the original's 1.0).
-const ROBOT_DENSITY: f32 = 1.0;
+/// A collider of `material`: with Box2D mixing (√(f1·f2), max(e1, e2)) the friction is
+/// stored as √f and combined by product, which gives the geometric mean exactly.
+fn with_material(collider: ColliderBuilder, material: Material, box2d_mixing: bool) -> ColliderBuilder {
+    if box2d_mixing {
+        collider
+            .friction(libm::sqrtf(material.friction))
+            .friction_combine_rule(CoefficientCombineRule::Multiply)
+            .restitution(material.restitution)
+            .restitution_combine_rule(CoefficientCombineRule::Max)
+    } else {
+        collider.friction(material.friction).restitution(material.restitution)
+    }
+}
 
 /// Axis-aligned box, for the win tests.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -156,16 +168,14 @@ impl Simulation {
         world.gravity = Vec2::ZERO;
         world.integration_parameters.dt = DT;
 
+        let m = scene.materials;
         let walls = world.insert_body(RigidBodyBuilder::fixed());
         for wall in &scene.walls {
-            let collider = ColliderBuilder::cuboid(wall.half.x, wall.half.y)
-                .translation(wall.center)
-                .friction(FRICTION)
-                .restitution(RESTITUTION);
-            world.insert_collider(collider, Some(walls));
+            let collider = ColliderBuilder::cuboid(wall.half.x, wall.half.y).translation(wall.center);
+            world.insert_collider(with_material(collider, m.wall, m.box2d_mixing), Some(walls));
         }
 
-        let robot_damping = rapier_damping(ROBOT_DAMPING_BOX2D);
+        let robot_damping = rapier_damping(m.robot_damping_box2d);
         let (robots, robot_colliders) = scene
             .robots
             .iter()
@@ -177,10 +187,8 @@ impl Simulation {
                     // No sleeping: a resting swarm must answer the next input on the same tick
                     // on every target, and the benchmark scenes must not idle.
                     .can_sleep(false);
-                let collider = ColliderBuilder::ball(robot.radius)
-                    .density(ROBOT_DENSITY)
-                    .friction(FRICTION)
-                    .restitution(RESTITUTION);
+                let collider = ColliderBuilder::ball(robot.radius).density(m.robot_density);
+                let collider = with_material(collider, m.robot, m.box2d_mixing);
                 world.insert(body, collider)
             })
             .unzip();
@@ -199,9 +207,8 @@ impl Simulation {
                     .can_sleep(false);
                 let collider = collider_for(&piece.shape)
                     .density(piece.density)
-                    .friction(FRICTION)
-                    .restitution(RESTITUTION)
                     .user_data(WORKPIECE_TAG | i as u128);
+                let collider = with_material(collider, m.workpiece, m.box2d_mixing);
                 world.insert(body, collider).0
             })
             .collect();
@@ -248,10 +255,16 @@ impl Simulation {
     /// noise) to every robot, steps the physics once and evaluates the win test. Returns
     /// whether the trial is won after this tick.
     pub fn step(&mut self, input: ControlInput) -> bool {
-        let (u, mouse) = match self.scene.input {
+        let (mut u, mut mouse) = match self.scene.input {
             InputModel::Keyboard { .. } => (self.keyboard.control(input.keys), None),
             InputModel::Mouse { controller } => (Vec2::ZERO, Some(controller)),
         };
+        // A control vector given directly (the automatic controller) replaces what the keys
+        // or the pointer give, in every game: each robot gets u times its full force.
+        if let Some(force) = input.force {
+            u = force.vector();
+            mouse = None;
+        }
         self.control = u;
         self.pointer = input.pointer.map(|p| p.world());
         let noise_max = self.scene.noise_max_force;
@@ -337,7 +350,7 @@ impl Simulation {
         let base = self.scene.robots[i].radius;
         let collider = &mut self.world.colliders[self.robot_colliders[i]];
         collider.set_shape(SharedShape::ball(radius));
-        collider.set_density(ROBOT_DENSITY * (base * base) / (radius * radius));
+        collider.set_density(self.scene.materials.robot_density * (base * base) / (radius * radius));
     }
 
     fn win_test(&self) -> bool {
@@ -347,6 +360,12 @@ impl Simulation {
                 let goal = &self.scene.goals[goal];
                 let goal_bounds = shape_bounds(&goal.shape, goal.position, 1.0, 0.0);
                 goal_bounds.contains(&self.workpiece_bounds(object))
+            }
+            WinTest::ObjectCentreInGoal { object, goal } => {
+                let goal = &self.scene.goals[goal];
+                let b = shape_bounds(&goal.shape, goal.position, 1.0, 0.0);
+                let (c, _) = self.workpiece_pose(object);
+                b.min.x < c.x && c.x < b.max.x && b.min.y < c.y && c.y < b.max.y
             }
             WinTest::RobotsOnGoals { capture_radius } => self.robots_on_goals(capture_radius) == self.scene.goals.len(),
             WinTest::BlocksCoverGoals => self.block_cover().goals.iter().all(|g| *g),
@@ -544,8 +563,8 @@ impl Simulation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::{box2d_terminal_speed, OBJECT_DAMPING_BOX2D};
-    use crate::game::{Robot, Workpiece};
+    use crate::dynamics::{box2d_terminal_speed, OBJECT_DAMPING_BOX2D, ROBOT_DAMPING_BOX2D};
+    use crate::game::{Materials, Robot, Workpiece};
     use crate::games::varying_number::{self, CONSTANT_TOTAL_FORCE, DIAMETER_FORCE};
     use crate::input::Keys;
 
@@ -565,6 +584,7 @@ mod tests {
             carriers: None,
             win: WinTest::Never,
             visualization: Default::default(),
+            materials: Materials::SWARMCONTROL,
         }
     }
 

@@ -24,7 +24,7 @@ fn scripted_record(n: u32, variant: Option<&str>, seed: u64, ticks: u32) -> Tria
         let mean = swarm_mean(&sim);
         let tick_input = ControlInput {
             keys: driver.keys(sim.workpiece_pose(0).0, mean),
-            pointer: None,
+            ..Default::default()
         };
         input.push(tick_input);
         won = sim.step(tick_input);

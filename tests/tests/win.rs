@@ -53,6 +53,7 @@ fn doing_nothing_for_as_long_does_not_win() {
             n: record.completion_ticks,
             k: Keys::none(),
             p: None,
+            u: None,
         }]);
         let result = replay(&record).unwrap();
         assert_eq!(result.outcome, Outcome::Abandoned, "{}", record.game);

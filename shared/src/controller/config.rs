@@ -97,6 +97,14 @@ pub struct ControllerConfig {
     pub regather: Option<Regather>,
     /// Ends a trial as failed when the statistics are NaN (§2.7; OR variants only).
     pub nan_guard: bool,
+    /// Fixes the undefined re-gather corner (§3.8), which the code turned into a NaN goal and
+    /// a failed trial: see [`super::regions::fixed_corner`]. On in every preset (the
+    /// original's data show the failure rarely, our engine's swarm reaches it often; the
+    /// docs say why), off for the code as it was.
+    pub fix_undefined_corner: bool,
+    /// Fixes the `robotCornerCount` latch (§3.8) that lets re-gather run once per trial: a
+    /// new episode starts its count at zero. See [`super::regions::RegatherState::update`].
+    pub fix_regather_latch: bool,
     /// The statistics' loops (§3.3): as coded in every preset; no effect without OR.
     pub index_loop: IndexLoop,
 
@@ -261,6 +269,8 @@ impl ControllerConfig {
             stuck_corner: CornerStep::Previous,
             regather: Some(Regather::Complete),
             nan_guard: true,
+            fix_undefined_corner: true,
+            fix_regather_latch: true,
             index_loop: IndexLoop::AsCoded,
             gains: PdGains::BLOCK_PUSHING,
             thresholds: ThresholdRule::LinearInN { c_max: 0.9, c_min: 0.5 },

@@ -2,6 +2,8 @@
 //! occupancy grid it plans on and the two planners that give the object's desired direction
 //! D(b) per cell, MDP value iteration and the BFS distance gradient.
 
+pub mod ai_trial;
+pub mod autopilot;
 pub mod bfs;
 pub mod config;
 pub mod grid;

@@ -192,6 +192,10 @@ impl RegatherState {
             return RegatherStep::Off;
         };
         if (n_reg as f32) < cfg.regather_fraction * positions.len() as f32 {
+            if cfg.fix_regather_latch && !self.active {
+                // A new episode counts afresh (the code's count survived from the last).
+                self.corner_count = 0;
+            }
             self.active = true;
         }
         if self.corner_count >= cfg.regather_exit_count as usize || stuck {
@@ -202,7 +206,13 @@ impl RegatherState {
         }
         let main = containing(true, cell_of(object)).map(index);
         let counts = [0, 1, 2].map(|k| count_in(Region::Main(k), positions));
-        match regather_corner(variant, main, counts) {
+        let as_coded = regather_corner(variant, main, counts);
+        let corner = if cfg.fix_undefined_corner {
+            as_coded.or_else(|| fixed_corner(main, counts, object))
+        } else {
+            as_coded
+        };
+        match corner {
             Some(k) => {
                 let near = |p: &&Vec2| euclidean(**p, CORNERS[k]) < cfg.regather_exit_radius;
                 self.corner_count = positions.iter().filter(near).count();
@@ -239,6 +249,14 @@ pub fn regather_corner(variant: Regather, object_main: Option<u8>, counts: [usiz
         2 => Some(4),
         _ => None,
     }
+}
+
+/// Our fix of the undefined corner ([`ControllerConfig::fix_undefined_corner`]): ties in the
+/// ranking favour {0, 1} (BFSGradient's ≥, so a swarm wholly in main 1 gathers at corner 2,
+/// behind an object that travels left there), and what is still undefined (main 0 and
+/// main 2 both outnumber main 1) takes the pre-step corner the code had just aimed at.
+pub fn fixed_corner(object_main: Option<u8>, counts: [usize; 3], object: Vec2) -> Option<usize> {
+    regather_corner(Regather::BfsGradient, object_main, counts).or_else(|| prestep_corner(Regather::Complete, object))
 }
 
 /// The pre-step of §3.8/§3.10: the corner nearest to the object, k − 1 (0 → 1) in Complete,
@@ -346,7 +364,10 @@ mod tests {
 
     #[test]
     fn regather_picks_the_corner_and_latches_its_count() {
-        let c = Preset::ViPfOr.config();
+        let c = ControllerConfig {
+            fix_regather_latch: false,
+            ..Preset::ViPfOr.config()
+        };
         let mut r = RegatherState::default();
         let object = v(8.0, 16.0); // main 0 → corner 1 (19, 19)
         let far = vec![v(5.0, 16.0); 100];
@@ -372,6 +393,13 @@ mod tests {
         assert_eq!(r.update(10, true, object, &far, &c), RegatherStep::Off);
         assert_eq!(r.update(10, false, object, &far, &c), RegatherStep::Toward(1));
 
+        // Fixed, a later trigger starts a new episode with its count at zero.
+        let fixed = Preset::ViPfOr.config();
+        let mut r = RegatherState::default();
+        assert_eq!(r.update(49, false, object, &gathered, &fixed), RegatherStep::Toward(1));
+        assert_eq!(r.update(80, false, object, &far, &fixed), RegatherStep::Off, "count ≥ 60");
+        assert_eq!(r.update(10, false, object, &far, &fixed), RegatherStep::Toward(1));
+
         // Without outlier rejection there is no re-gather.
         let no_or = Preset::ViPf.config();
         assert_eq!(
@@ -393,11 +421,27 @@ mod tests {
         assert_eq!(regather_corner(RegionsOnly, Some(1), [9, 30, 10]), Some(2));
         assert_eq!(regather_corner(Complete, None, [0, 0, 0]), None);
         // The object in main 1 with most robots in main 0 and main 2: NaN in the code.
-        let c = Preset::ViPfOr.config();
+        let c = ControllerConfig {
+            fix_undefined_corner: false,
+            ..Preset::ViPfOr.config()
+        };
         let pos = [vec![v(5.0, 16.0); 30], vec![v(10.0, 3.0); 15], vec![v(10.0, 9.0); 5]].concat();
         let step = RegatherState::default().update(5, false, v(12.0, 9.5), &pos, &c);
         // The object (12, 9.5) is nearest to corner 2 (19, 7): the pre-step is corner 1.
         assert_eq!(step, RegatherStep::Undefined { prestep: Some(1) });
+        // Fixed, that case takes the pre-step corner, and a swarm wholly in main 1 (a tie
+        // of 0 and 0) gathers at corner 2.
+        let fixed = Preset::ViPfOr.config();
+        assert_eq!(RegatherState::default().update(5, false, v(12.0, 9.5), &pos, &fixed), RegatherStep::Toward(1));
+        let middle = vec![v(10.0, 9.0); 50];
+        assert_eq!(
+            RegatherState::default().update(5, false, v(12.0, 9.5), &middle, &fixed),
+            RegatherStep::Toward(2)
+        );
+        assert_eq!(
+            RegatherState::default().update(5, false, v(12.0, 9.5), &middle, &c),
+            RegatherStep::Undefined { prestep: Some(1) }
+        );
         assert_eq!(prestep_corner(RegionsOnly, v(12.0, 9.5)), None);
         assert_eq!(prestep_corner(BfsGradient, v(12.0, 9.5)), Some(2));
     }

@@ -10,7 +10,7 @@
 //! it (one item per trip).
 
 use crate::dynamics::OBJECT_DAMPING_BOX2D;
-use crate::game::{
+use crate::game::{Materials, 
     robots_at, Carriers, GameDefinition, Goal, InputModel, ParameterDomain, ParameterValue, Scene, Shape, Wall,
     WinTest, Workpiece,
 };
@@ -119,6 +119,7 @@ fn build(value: &ParameterValue, _variant: &str, layout: &mut SimRng) -> Scene {
         }),
         win: WinTest::FoodHome { needed: NEEDED },
         visualization: Visualization::FullState,
+        materials: Materials::SWARMCONTROL,
     }
 }
 

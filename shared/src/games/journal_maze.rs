@@ -9,35 +9,24 @@
 //! and angular damping 1) at (7, 15.5); Brownian noise W (the parameter, default 5), a force
 //! of magnitude U[0, W) in a uniform direction per robot per tick.
 //!
-//! Where the engine cannot say what the original did (each is a fixed property of
-//! [`crate::sim`] or [`crate::dynamics`], shared by every game):
-//! * **Robot density and damping.** The engine gives every robot density 1 and Box2D damping
-//!   10; the original had density 10 (mass 0.707) and damping 1. What the swarm's motion
-//!   depends on in this overdamped regime is the drag per unit velocity (m·c): it sets both
-//!   the terminal speed under the control force and the long-run spread under the noise. So
-//!   every force of the original, control and noise alike, is multiplied by
-//!   [`FORCE_SCALE`] (≈ 1.18), which gives the original's terminal speed; the velocity time
-//!   constant stays the engine's (≈ 0.1 s instead of ≈ 1 s), and collisions see a robot ten
-//!   times lighter, so robots push the hexagon with their force, not their momentum.
-//! * **Materials.** The engine has one material (friction 0.5, restitution 0.2, rapier's
-//!   averaging rules); the original had robots 2 / 0.5, walls 0.5 / 0.25, hexagon 0.8 / 0.2,
-//!   mixed as √(f1·f2) and max(e1, e2) (robot–robot friction 2, robot–hexagon 1.265).
-//! * **Win test.** The original won when the hexagon's *centre* entered the 4 × 4 square
-//!   centred (16, 3) ([`reached_goal`]). The engine's [`WinTest::ObjectInGoal`] asks for the
-//!   object's bounding box inside the goal's, so the scene's goal is that square grown by
-//!   the hexagon's half-extents at angle 0 ([`win_box_half`]): the same test at angles
-//!   k·60°, off by at most 0.2 units in between (the box is 3.0 × 2.6 at 0°, 2.6 × 3.0 at
-//!   30°). The controller and the sweeps should test [`reached_goal`] on the centre.
-//! * **Integration.** Rapier, not Box2DWeb 2.1a: damping is translated (see
-//!   [`crate::dynamics`]), but solver iterations, sleeping and restitution thresholds differ.
-//! * **Input.** The keyboard model is a placeholder until the controller drives the swarm; a
-//!   unit input is the controller's push force (Kp = 10 on a unit error) times
-//!   [`FORCE_SCALE`].
+//! Where the engine differs from Box2DWeb 2.1a:
+//! * **Materials.** The scene carries the original's (robots density 10, friction 2,
+//!   restitution 0.5; walls 0.5 / 0.25; the object's per configuration) with Box2D's mixing
+//!   (√(f1·f2), max(e1, e2)), and the robots' damping 1 (2 in two rows) translated to
+//!   rapier's law ([`crate::dynamics`]); so masses, drag and terminal speeds are the
+//!   original's and no force needs rescaling.
+//! * **Win test.** As the original: the object's *centre* strictly inside the 4 × 4 square
+//!   centred (16, 3) ([`reached_goal`], [`WinTest::ObjectCentreInGoal`]).
+//! * **Integration.** Rapier, not Box2DWeb: solver iterations, the restitution threshold
+//!   (Box2D's 1 m/s) and the contact model differ; sleeping is off.
+//! * **Input.** A unit control input is the controller's push force [`PUSH_FORCE`] (Kp = 10
+//!   on a unit error); the controller's u is given as u / [`PUSH_FORCE`]
+//!   ([`crate::input::Force`]), unclamped as in the original.
 
-use crate::dynamics::{box2d_terminal_speed, ROBOT_DAMPING_BOX2D};
+use crate::controller::config::{ControllerConfig, Preset};
 use crate::game::{
-    robots_at, GameDefinition, Goal, InputModel, ParameterDomain, ParameterValue, Scene, Shape, Wall, WinTest,
-    Workpiece,
+    robots_at, GameDefinition, Goal, InputModel, Material, Materials, ParameterDomain, ParameterValue, Scene, Shape,
+    Wall, WinTest, Workpiece,
 };
 use crate::rng::SimRng;
 use crate::time::TICK_HZ;
@@ -48,11 +37,17 @@ use crate::Vec2;
 pub const ROBOTS: u32 = 100;
 /// Robot radius (`robotrad`).
 pub const ROBOT_RADIUS: f32 = 0.15;
-/// The original's robot density and damping, for the force scale.
-pub const ORIGINAL_ROBOT_DENSITY: f32 = 10.0;
-pub const ORIGINAL_ROBOT_DAMPING: f32 = 1.0;
-/// The engine's robot density (`sim::ROBOT_DENSITY`, private there; a test checks it).
-const ENGINE_ROBOT_DENSITY: f32 = 1.0;
+/// The robots' material (§2.3).
+pub const ROBOT_DENSITY: f32 = 10.0;
+pub const ROBOT_MATERIAL: Material = Material {
+    friction: 2.0,
+    restitution: 0.5,
+};
+/// The walls' material (§2.2).
+pub const WALL_MATERIAL: Material = Material {
+    friction: 0.5,
+    restitution: 0.25,
+};
 /// Hexagon: circumradius, start, density, damping (`objLinearConst` = `objAngularConst`).
 pub const HEXAGON_RADIUS: f32 = 1.5;
 pub const HEXAGON_START: Vec2 = Vec2::new(7.0, 15.5);
@@ -63,7 +58,8 @@ pub const GOAL_CENTER: Vec2 = Vec2::new(16.0, 3.0);
 pub const GOAL_HALF: f32 = 2.0;
 /// Brownian noise W of the VI+PF+OR configuration.
 pub const DEFAULT_NOISE: u32 = 5;
-/// Control force of push mode in the original's units: Kp = 10 on a unit error.
+/// Control force of push mode in the original's units: Kp = 10 on a unit error. A unit
+/// control input gives each robot this force.
 pub const PUSH_FORCE: f32 = 10.0;
 
 pub static GAME: GameDefinition = GameDefinition {
@@ -83,18 +79,6 @@ pub static GAME: GameDefinition = GameDefinition {
     max_ticks: 1000 * TICK_HZ,
     build,
 };
-
-/// Factor on every force of the original so the engine's robot (mass π·r², damping 10)
-/// reaches the original's terminal speed (mass 10·π·r², damping 1): ≈ 1.18.
-pub fn force_scale() -> f32 {
-    let area = std::f32::consts::PI * ROBOT_RADIUS * ROBOT_RADIUS;
-    let original = box2d_terminal_speed(1.0, ORIGINAL_ROBOT_DENSITY * area, ORIGINAL_ROBOT_DAMPING);
-    let engine = box2d_terminal_speed(1.0, ENGINE_ROBOT_DENSITY * area, ROBOT_DAMPING_BOX2D);
-    original / engine
-}
-
-/// [`force_scale`] as a constant: (59/60)/(10·A) ÷ (50/60)/(10·A) = 59/50 = 1.18 exactly.
-pub const FORCE_SCALE: f32 = 1.18;
 
 /// The static bodies of §2.2: four frames and the two maze bars, as `SetAsBox(hx, hy)`.
 pub fn walls() -> Vec<Wall> {
@@ -116,8 +100,13 @@ pub fn walls() -> Vec<Wall> {
 
 /// The start grid of §2.3: rows of floor(5/(2r)) = 16 from (1.5, 18.5), spaced 2r, upward.
 pub fn start_positions(n: u32) -> Vec<Vec2> {
-    let row = (5.0 / (2.0 * ROBOT_RADIUS)) as u32;
-    let step = 2.0 * ROBOT_RADIUS;
+    start_grid(n, ROBOT_RADIUS)
+}
+
+/// The start grid for robots of radius `r` (the sweeps keep r = 0.15).
+pub fn start_grid(n: u32, r: f32) -> Vec<Vec2> {
+    let row = ((5.0 / (2.0 * r)) as u32).max(1);
+    let step = 2.0 * r;
     (0..n)
         .map(|i| Vec2::new(1.5 + (i % row) as f32 * step, 18.5 - (i / row) as f32 * step))
         .collect()
@@ -140,31 +129,52 @@ pub fn reached_goal(center: Vec2) -> bool {
     d.x.abs() < GOAL_HALF && d.y.abs() < GOAL_HALF
 }
 
-/// Half-extents of the scene's goal box: the goal square grown by the hexagon's bounding
-/// half-extents at angle 0 (1.5 and 1.5·sin 60°).
-pub fn win_box_half() -> Vec2 {
-    let Shape::Polygon { vertices } = Shape::regular_polygon(6, HEXAGON_RADIUS) else {
-        unreachable!("a regular polygon is a polygon")
-    };
-    let extent = vertices.iter().fold(Vec2::ZERO, |m, v| m.max(v.abs()));
-    Vec2::splat(GOAL_HALF) + extent
+/// The scene at noise W, otherwise the VI+PF+OR configuration.
+pub fn scene(noise: u32) -> Scene {
+    scene_for(&ControllerConfig {
+        noise_w: noise as f32,
+        ..Preset::ViPfOr.config()
+    })
 }
 
-/// The scene at noise W.
-pub fn scene(noise: u32) -> Scene {
+/// The world a controller configuration ran in (§2, §3.10): its number and size of robots,
+/// noise, robot damping, object shape, material, density and damping, start and goal.
+pub fn scene_for(cfg: &ControllerConfig) -> Scene {
     Scene {
         walls: walls(),
-        robots: robots_at(start_positions(ROBOTS), ROBOT_RADIUS, PUSH_FORCE * FORCE_SCALE),
-        workpieces: vec![hexagon()],
+        robots: robots_at(start_grid(cfg.robot_count, cfg.robot_radius), cfg.robot_radius, PUSH_FORCE),
+        workpieces: vec![Workpiece {
+            shape: cfg.object.shape(),
+            position: cfg.object_start,
+            angle: 0.0,
+            density: cfg.object_density,
+            damping_box2d: cfg.object_damping,
+        }],
         goals: vec![Goal {
-            shape: Shape::Rect { half: win_box_half() },
-            position: GOAL_CENTER,
+            shape: Shape::Rect {
+                half: Vec2::splat(cfg.goal_half),
+            },
+            position: cfg.goal_center,
         }],
         input: InputModel::Keyboard { ramp_ticks: 0 },
-        noise_max_force: noise as f32 * FORCE_SCALE,
-        win: WinTest::ObjectInGoal { object: 0, goal: 0 },
+        noise_max_force: cfg.noise_w,
+        win: WinTest::ObjectCentreInGoal { object: 0, goal: 0 },
         carriers: None,
         visualization: Visualization::FullState,
+        materials: Materials {
+            robot_density: cfg.robot_density,
+            robot_damping_box2d: cfg.robot_damping,
+            robot: Material {
+                friction: cfg.robot_friction,
+                restitution: cfg.robot_restitution,
+            },
+            wall: WALL_MATERIAL,
+            workpiece: Material {
+                friction: cfg.object_friction,
+                restitution: cfg.object_restitution,
+            },
+            box2d_mixing: true,
+        },
     }
 }
 
@@ -212,7 +222,7 @@ mod tests {
         assert!((p[99] - Vec2::new(2.4, 16.7)).length() < 1e-5);
         let mean = p.iter().copied().sum::<Vec2>() / p.len() as f32;
         assert!((mean - Vec2::new(3.678, 17.708)).length() < 1e-3, "{mean}");
-        assert!((scene.noise_max_force - 5.0 * FORCE_SCALE).abs() < 1e-6);
+        assert_eq!(scene.noise_max_force, 5.0);
     }
 
     #[test]
@@ -243,31 +253,57 @@ mod tests {
         assert!(reached_goal(Vec2::new(16.0, 3.0)));
         assert!(reached_goal(Vec2::new(14.1, 4.9)));
         assert!(!reached_goal(Vec2::new(13.9, 3.0)));
-        let half = win_box_half();
-        assert!((half - Vec2::new(3.5, 2.0 + 1.5 * 3f32.sqrt() / 2.0)).length() < 1e-5);
+        assert!(!reached_goal(Vec2::new(14.0, 3.0)), "strict, as coded");
     }
 
     #[test]
-    fn force_scale_gives_the_original_terminal_speed() {
-        assert!((force_scale() - FORCE_SCALE).abs() < 1e-5, "{}", force_scale());
-        // A lone robot under the scaled unit force reaches the original's terminal speed,
-        // which also checks the engine's robot density assumed here.
+    fn the_scene_is_won_exactly_when_the_centre_is_in_the_square() {
+        // Put the hexagon just inside, then just outside, the tested square's left edge.
+        for (x, won) in [(14.05, true), (13.95, false)] {
+            let mut scene = scene(0);
+            scene.workpieces[0].position = Vec2::new(x, 3.0);
+            scene.robots.clear();
+            let mut sim = Simulation::new(scene, 1);
+            assert_eq!(sim.step(ControlInput::default()), won, "centre at x = {x}");
+        }
+    }
+
+    #[test]
+    fn configurations_change_the_world() {
+        let vi = scene_for(&Preset::Vi.config());
+        assert_eq!(vi.materials.robot_damping_box2d, 2.0);
+        assert_eq!(vi.noise_max_force, 25.0);
+        assert_eq!(vi.workpieces[0].density, 10.0);
+        let bfs = scene_for(&Preset::BfsPfOr.config());
+        assert_eq!((bfs.workpieces[0].density, bfs.materials.workpiece.friction), (8.0, 2.0));
+        let square = scene_for(&ControllerConfig {
+            object: crate::controller::config::ObjectShape::Square,
+            robot_count: 20,
+            ..Preset::ViPfOr.config()
+        });
+        assert_eq!(square.robots.len(), 20);
+        assert_eq!(square.workpieces[0].shape, Shape::Rect { half: Vec2::splat(1.3) });
+    }
+
+    #[test]
+    fn a_robot_has_the_original_mass_and_terminal_speed() {
+        use crate::dynamics::box2d_terminal_speed;
         let mut scene = scene(0);
         scene.walls.clear();
         scene.workpieces.clear();
         scene.goals.clear();
         scene.win = WinTest::Never;
         scene.robots.truncate(1);
-        scene.robots[0].max_force = FORCE_SCALE;
         let mut sim = Simulation::new(scene, 1);
-        let area = std::f32::consts::PI * ROBOT_RADIUS * ROBOT_RADIUS;
-        assert!((sim.robot_mass(0) - ENGINE_ROBOT_DENSITY * area).abs() < 1e-5);
-        for _ in 0..120 {
+        let mass = ROBOT_DENSITY * std::f32::consts::PI * ROBOT_RADIUS * ROBOT_RADIUS;
+        assert!((sim.robot_mass(0) - 0.7069).abs() < 1e-4, "{}", sim.robot_mass(0));
+        // Damping 1: a 1 s time constant, so 15 s to settle.
+        for _ in 0..900 {
             sim.step(ControlInput::keys(Keys::RIGHT));
         }
-        let original = box2d_terminal_speed(1.0, ORIGINAL_ROBOT_DENSITY * area, ORIGINAL_ROBOT_DAMPING);
+        let original = box2d_terminal_speed(PUSH_FORCE, mass, 1.0);
         let v = sim.robot_velocity(0).x;
-        assert!((v - original).abs() / original < 0.02, "{v} vs {original}");
+        assert!((v - original).abs() / original < 0.01, "{v} vs {original}");
     }
 
     #[test]

@@ -6,7 +6,7 @@
 //! which put its rows 1.0 apart, exactly touching; we space the rows 1.05 apart like the
 //! columns, from the same first row y = 6.95.
 
-use crate::game::{
+use crate::game::{Materials, 
     robots_at, GameDefinition, Goal, InputModel, ParameterDomain, ParameterValue, Scene, Shape, Wall, WinTest,
 };
 use crate::games::maze;
@@ -90,6 +90,7 @@ fn build(value: &ParameterValue, _variant: &str, _layout: &mut SimRng) -> Scene 
             capture_radius: CAPTURE_RADIUS,
         },
         visualization: Visualization::FullState,
+        materials: Materials::SWARMCONTROL,
     }
 }
 

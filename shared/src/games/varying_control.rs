@@ -4,7 +4,7 @@
 //! pushed the same way, toward the pointer as seen from the centre). See [`crate::mouse`]
 //! for the force laws.
 
-use crate::game::{robots_at, GameDefinition, InputModel, ParameterDomain, ParameterValue, Scene, WinTest};
+use crate::game::{Materials, robots_at, GameDefinition, InputModel, ParameterDomain, ParameterValue, Scene, WinTest};
 use crate::games::pyramid;
 use crate::mouse::MouseController;
 use crate::rng::SimRng;
@@ -51,5 +51,6 @@ fn build(value: &ParameterValue, _variant: &str, _layout: &mut SimRng) -> Scene 
         carriers: None,
         win: WinTest::BlocksCoverGoals,
         visualization: Visualization::FullState,
+        materials: Materials::SWARMCONTROL,
     }
 }

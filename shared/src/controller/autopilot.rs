@@ -1,0 +1,90 @@
+//! The automatic controller at the wheel of a [`Simulation`]: it reads the swarm and the
+//! object after each tick, decides, and gives its control vector as the next tick's input,
+//! so the controller sees the world with the original's one tick of latency (spec
+//! `automatic-controller.md` §2.6: u is built from the previous frame's decision).
+
+use crate::game::Scene;
+use crate::games::journal_maze::PUSH_FORCE;
+use crate::input::ControlInput;
+use crate::sim::Simulation;
+use crate::Vec2;
+
+use super::config::ControllerConfig;
+use super::hybrid::{Decision, HybridController, Observation, SolvedPlanner};
+
+/// The controller plus the buffers it reads the simulation into (no allocation per tick).
+#[derive(Clone, Debug)]
+pub struct Autopilot {
+    controller: HybridController,
+    /// The last decision; its u is the next tick's input. `None` before the first tick,
+    /// when the original's control input was still zero.
+    last: Option<Decision>,
+    positions: Vec<Vec2>,
+    velocities: Vec<Vec2>,
+}
+
+impl Autopilot {
+    /// An autopilot for `scene` (its grid and goal; its robots' number and radius replace
+    /// the configuration's, which the hysteresis thresholds depend on). `None` if the scene
+    /// has no goal or no object to push.
+    pub fn for_scene(scene: &Scene, config: ControllerConfig) -> Option<Self> {
+        if scene.workpieces.is_empty() || scene.robots.is_empty() {
+            return None;
+        }
+        let config = ControllerConfig {
+            robot_count: scene.robots.len() as u32,
+            robot_radius: scene.robots[0].radius,
+            ..config
+        };
+        let planner = SolvedPlanner::for_scene(scene, &config)?;
+        Some(Self::with_planner(config, planner))
+    }
+
+    /// An autopilot on an already solved planner (the sweeps solve it once per world).
+    pub fn with_planner(config: ControllerConfig, planner: SolvedPlanner) -> Self {
+        let n = config.robot_count as usize;
+        Self {
+            controller: HybridController::with_planner(config, planner),
+            last: None,
+            positions: Vec::with_capacity(n),
+            velocities: Vec::with_capacity(n),
+        }
+    }
+
+    /// This tick's input: the last decision's u in units of the robots' full force (the
+    /// push force Kp·1 is full force), or nothing before the first decision.
+    pub fn input(&self) -> ControlInput {
+        let u = self.last.map_or(Vec2::ZERO, |d| d.u);
+        ControlInput::force(u / PUSH_FORCE)
+    }
+
+    /// Reads the simulation after a tick and decides the next input.
+    pub fn observe(&mut self, sim: &Simulation) -> &Decision {
+        self.positions.clear();
+        self.velocities.clear();
+        for i in 0..sim.robot_count() {
+            self.positions.push(sim.robot_position(i));
+            self.velocities.push(sim.robot_velocity(i));
+        }
+        let obs = Observation {
+            tick: sim.tick(),
+            positions: &self.positions,
+            velocities: &self.velocities,
+            object: sim.workpiece_pose(0).0,
+        };
+        self.last.insert(self.controller.step(&obs))
+    }
+
+    /// The decision behind the current input.
+    pub fn decision(&self) -> Option<&Decision> {
+        self.last.as_ref()
+    }
+
+    pub fn config(&self) -> &ControllerConfig {
+        self.controller.config()
+    }
+
+    pub fn planner(&self) -> &SolvedPlanner {
+        self.controller.planner()
+    }
+}
