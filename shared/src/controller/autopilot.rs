@@ -11,6 +11,7 @@ use crate::Vec2;
 
 use super::config::ControllerConfig;
 use super::hybrid::{Decision, HybridController, Observation, SolvedPlanner};
+use super::layout::MazeLayout;
 
 /// The controller plus the buffers it reads the simulation into (no allocation per tick).
 #[derive(Clone, Debug)]
@@ -24,9 +25,9 @@ pub struct Autopilot {
 }
 
 impl Autopilot {
-    /// An autopilot for `scene` (its grid and goal; its robots' number and radius replace
-    /// the configuration's, which the hysteresis thresholds depend on). `None` if the scene
-    /// has no goal or no object to push.
+    /// An autopilot for `scene`: its grid and goal, its maze layout, and its robots' number
+    /// and radius (the hysteresis thresholds depend on them) replace the configuration's.
+    /// `None` unless the scene is an S-maze with a goal, an object and robots.
     pub fn for_scene(scene: &Scene, config: ControllerConfig) -> Option<Self> {
         if scene.workpieces.is_empty() || scene.robots.is_empty() {
             return None;
@@ -34,6 +35,7 @@ impl Autopilot {
         let config = ControllerConfig {
             robot_count: scene.robots.len() as u32,
             robot_radius: scene.robots[0].radius,
+            layout: MazeLayout::for_scene(scene)?,
             ..config
         };
         let planner = SolvedPlanner::for_scene(scene, &config)?;

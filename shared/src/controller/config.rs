@@ -12,6 +12,7 @@ use crate::time::TICK_HZ;
 use crate::Vec2;
 
 use super::hysteresis::{CornerStep, ThresholdRule};
+use super::layout::MazeLayout;
 use super::pd::PdGains;
 use super::stats::IndexLoop;
 
@@ -105,6 +106,9 @@ pub struct ControllerConfig {
     /// Fixes the `robotCornerCount` latch (§3.8) that lets re-gather run once per trial: a
     /// new episode starts its count at zero. See [`super::regions::RegatherState::update`].
     pub fix_regather_latch: bool,
+    /// Where the maze's corners and regions are: the journal's as coded, or derived from
+    /// the scene the controller runs on ([`MazeLayout::for_scene`]).
+    pub layout: MazeLayout,
     /// The statistics' loops (§3.3): as coded in every preset; no effect without OR.
     pub index_loop: IndexLoop,
 
@@ -271,6 +275,7 @@ impl ControllerConfig {
             nan_guard: true,
             fix_undefined_corner: true,
             fix_regather_latch: true,
+            layout: MazeLayout::JOURNAL,
             index_loop: IndexLoop::AsCoded,
             gains: PdGains::BLOCK_PUSHING,
             thresholds: ThresholdRule::LinearInN { c_max: 0.9, c_min: 0.5 },

@@ -28,11 +28,11 @@ use super::bfs::DistanceMap;
 use super::config::{ControllerConfig, CornerRule, Planner};
 use super::grid::Grid;
 use super::hysteresis::{
-    euclidean, nearest_corner, region_table_corner, Band, CornerStep, Hysteresis, Mode, Region, CORNERS,
+    euclidean, nearest_corner, region_table_corner, Band, CornerStep, Hysteresis, Mode, Region,
 };
 use super::pd::{goal_along, pd_control};
 use super::potential_field::{attractive_point, push_goal, repulsion_active, PfLatch};
-use super::regions::{contains, RegatherState, RegatherStep, RegionTracker};
+use super::regions::{RegatherState, RegatherStep, RegionTracker};
 use super::stats::{swarm_stats, SwarmStats};
 use super::stuck::{override_band, stuck_corner, StuckWindow};
 use super::value_iteration::ValueIteration;
@@ -153,11 +153,11 @@ impl HybridController {
     /// A controller on an already solved planner (solving is the costly part).
     pub fn with_planner(config: ControllerConfig, planner: SolvedPlanner) -> Self {
         Self {
+            tracker: RegionTracker::new(config.layout),
             config,
             planner,
             hysteresis: Hysteresis::default(),
             latch: PfLatch::default(),
-            tracker: RegionTracker::default(),
             regather: RegatherState::default(),
             window: StuckWindow::default(),
             table_corner: None,
@@ -186,7 +186,8 @@ impl HybridController {
         } else {
             (None, None)
         };
-        let filter = region.map(|r| move |cell: (i32, i32)| contains(r, cell));
+        let layout = cfg.layout;
+        let filter = region.map(|r| move |cell: (i32, i32)| layout.contains(r, cell));
         let stats = swarm_stats(
             obs.positions,
             obs.velocities,
@@ -249,7 +250,7 @@ impl HybridController {
                 (d.count, d.mean, d.var_x, d.var_y) = (count, mean, moments.var_x, moments.var_y);
                 return d;
             }
-            RegatherStep::Toward(k) => (DecisionMode::Regather, goal_along(mean, CORNERS[k] - mean), Some(k)),
+            RegatherStep::Toward(k) => (DecisionMode::Regather, goal_along(mean, layout.corners[k] - mean), Some(k)),
             RegatherStep::Off => match mode {
                 Mode::Variance => {
                     let k = self.variance_corner(object, region, most, stuck);
@@ -258,7 +259,7 @@ impl HybridController {
                     } else {
                         DecisionMode::Variance
                     };
-                    (m, goal_along(mean, CORNERS[k] - mean), Some(k))
+                    (m, goal_along(mean, layout.corners[k] - mean), Some(k))
                 }
                 Mode::Push => {
                     if cfg.potential_field {
@@ -307,7 +308,7 @@ impl HybridController {
             return stuck_corner(object, cfg);
         }
         let nearest = || {
-            let k = nearest_corner(&CORNERS, object, euclidean).expect("the corner list is not empty");
+            let k = nearest_corner(&cfg.layout.corners, object, euclidean).expect("the corner list is not empty");
             CornerStep::Nearest.apply(k)
         };
         match (cfg.corner_rule, region, most) {
@@ -403,7 +404,7 @@ mod tests {
         assert_eq!(d.mode, DecisionMode::Variance);
         // Object in main 0: the region table's corner 0 (§3.5).
         assert_eq!(d.corner, Some(0));
-        let to_corner = (CORNERS[0] - d.mean).normalize();
+        let to_corner = (crate::controller::layout::MazeLayout::JOURNAL.corners[0] - d.mean).normalize();
         assert!((d.goal - d.mean - to_corner).length() < 1e-5);
     }
 

@@ -146,17 +146,6 @@ impl PerAxis {
     }
 }
 
-/// The corners of the S maze (§3.5), in the code's order: k = 0 is the start corner, each
-/// next one further along the S toward the goal; k = 5 is the code's dummy.
-pub const CORNERS: [Vec2; 6] = [
-    Vec2::new(1.0, 19.0),
-    Vec2::new(19.0, 19.0),
-    Vec2::new(19.0, 7.0),
-    Vec2::new(1.0, 13.0),
-    Vec2::new(1.0, 1.0),
-    Vec2::new(100.0, 100.0),
-];
-
 /// Index of the corner nearest to `from` by `distance`; the first on ties, as the code's
 /// strict `<` scan. `None` only for an empty list.
 pub fn nearest_corner(corners: &[Vec2], from: Vec2, distance: impl Fn(Vec2, Vec2) -> f32) -> Option<usize> {
@@ -305,7 +294,7 @@ mod tests {
 
     #[test]
     fn corners_from_the_object_position() {
-        let at = |x, y| nearest_corner(&CORNERS, Vec2::new(x, y), euclidean).unwrap();
+        let at = |x, y| nearest_corner(&crate::controller::layout::MazeLayout::JOURNAL.corners, Vec2::new(x, y), euclidean).unwrap();
         // The object's start (7, 15.5) is nearer to (1, 13) (6.50) than to (1, 19) (6.95):
         // derived, the nearest-corner rule starts with k = 3, across the lower wall.
         assert_eq!(at(7.0, 15.5), 3);
@@ -323,7 +312,7 @@ mod tests {
         assert_eq!(CornerStep::PreviousAfterZeroToOne.apply(4), 3);
         // A custom distance, |Δx| only: corners 0, 3 and 4 tie at 1 from (2, 1); 0 wins.
         let by_x = |a: Vec2, b: Vec2| (a.x - b.x).abs();
-        assert_eq!(nearest_corner(&CORNERS, Vec2::new(2.0, 1.0), by_x), Some(0));
+        assert_eq!(nearest_corner(&crate::controller::layout::MazeLayout::JOURNAL.corners, Vec2::new(2.0, 1.0), by_x), Some(0));
         assert_eq!(nearest_corner(&[], Vec2::ZERO, euclidean), None);
     }
 

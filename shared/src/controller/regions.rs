@@ -1,5 +1,5 @@
-//! Outlier rejection on the journal maze (spec §3.8): the main and transfer region masks, the
-//! state machine that picks the active region from the object's cell, which region holds
+//! Outlier rejection on the S-maze (spec §3.8): over the main and transfer regions of a
+//! [`MazeLayout`], the state machine that picks the active region from the object's cell, which region holds
 //! "most robots", and the re-gather mode.
 //!
 //! Masks are over cells (floor x, floor y) with the code's inclusive index ranges 0..=20; the
@@ -13,35 +13,10 @@
 //!   ([`RegatherState::update`]).
 
 use super::config::{ControllerConfig, Regather};
-use super::hysteresis::{euclidean, nearest_corner, CornerStep, Region, CORNERS};
+use super::hysteresis::{euclidean, nearest_corner, CornerStep, Region};
+use super::layout::MazeLayout;
 use super::stats::cell_of;
 use crate::Vec2;
-
-/// An inclusive cell rectangle: (x cells, y cells).
-type Mask = ((i32, i32), (i32, i32));
-
-/// Main 0..2: the bottom, middle and top corridors (§3.8 table).
-const MAIN: [Mask; 3] = [((1, 20), (13, 20)), ((1, 20), (7, 12)), ((1, 20), (1, 6))];
-/// Transfer 0: the right column joining bottom and middle; 1: the left one joining middle
-/// and top.
-const TRANSFER: [Mask; 2] = [((15, 20), (7, 20)), ((1, 4), (1, 12))];
-
-/// Whether `region`'s mask holds `cell`. A stale out-of-range index (see
-/// [`RegionTracker::update_region`]) holds no cell.
-pub fn contains(region: Region, (i, j): (i32, i32)) -> bool {
-    let mask = match region {
-        Region::Main(k) => MAIN.get(k as usize),
-        Region::Transfer(k) => TRANSFER.get(k as usize),
-    };
-    mask.is_some_and(|&((x0, x1), (y0, y1))| (x0..=x1).contains(&i) && (y0..=y1).contains(&j))
-}
-
-/// The first region of one kind (main or transfer) that holds `cell`.
-pub fn containing(main: bool, cell: (i32, i32)) -> Option<Region> {
-    let make = if main { Region::Main } else { Region::Transfer };
-    let count = if main { MAIN.len() } else { TRANSFER.len() };
-    (0..count as u8).map(make).find(|r| contains(*r, cell))
-}
 
 /// `findAdjRegion` (§3.8): M0 → {T0}, M1 → {T0, T1}, M2 → {T1}, T0 → {M0, M1},
 /// T1 → {M1, M2}; none for a stale index.
@@ -57,11 +32,6 @@ pub fn adjacent(region: Region) -> &'static [Region] {
     }
 }
 
-/// How many of `positions` lie in `region`.
-pub fn count_in(region: Region, positions: &[Vec2]) -> usize {
-    positions.iter().filter(|p| contains(region, cell_of(**p))).count()
-}
-
 fn index(region: Region) -> u8 {
     match region {
         Region::Main(k) | Region::Transfer(k) => k,
@@ -70,22 +40,29 @@ fn index(region: Region) -> u8 {
 
 /// The active region (`regionMain`, `regionNum`) and the region with most robots
 /// (`robotMain`, `mostRobotRegion`). Both start at main 0.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RegionTracker {
+    layout: MazeLayout,
     region: Region,
     most: Region,
 }
 
 impl Default for RegionTracker {
     fn default() -> Self {
-        Self {
-            region: Region::Main(0),
-            most: Region::Main(0),
-        }
+        Self::new(MazeLayout::JOURNAL)
     }
 }
 
 impl RegionTracker {
+    /// A tracker over `layout`'s regions, starting at main 0.
+    pub fn new(layout: MazeLayout) -> Self {
+        Self {
+            layout,
+            region: Region::Main(0),
+            most: Region::Main(0),
+        }
+    }
+
     /// The active region: only robots in its mask enter the statistics (§3.3).
     pub fn region(&self) -> Region {
         self.region
@@ -107,9 +84,9 @@ impl RegionTracker {
     /// and each main corridor is left only through a transfer column.
     pub fn update_region(&mut self, object: Vec2) -> Region {
         let cell = cell_of(object);
-        if !contains(self.region, cell) {
+        if !self.layout.contains(self.region, cell) {
             let to_main = matches!(self.region, Region::Transfer(_));
-            let k = containing(to_main, cell).map_or(index(self.region), index);
+            let k = self.layout.containing(to_main, cell).map_or(index(self.region), index);
             self.region = if to_main { Region::Main(k) } else { Region::Transfer(k) };
         }
         self.region
@@ -123,13 +100,14 @@ impl RegionTracker {
     ///   neighbour's *index* (`regionRobotCount > adj1`), so the active region wins unless it
     ///   holds no robot (M0 vs T0) or at most one (M2 vs T1).
     pub fn update_most(&mut self, positions: &[Vec2]) -> Region {
-        let own = count_in(self.region, positions);
+        let count_in = |r| self.layout.count_in(r, positions);
+        let own = count_in(self.region);
         match *adjacent(self.region) {
             [adj] => {
                 self.most = if own > index(adj) as usize { self.region } else { adj };
             }
             [a, b] => {
-                let (ca, cb) = (count_in(a, positions), count_in(b, positions));
+                let (ca, cb) = (count_in(a), count_in(b));
                 if own > ca && own > cb {
                     self.most = self.region;
                 } else if ca > own && ca > cb {
@@ -149,7 +127,7 @@ impl RegionTracker {
 pub enum RegatherStep {
     /// Not re-gathering: the hysteresis decides.
     Off,
-    /// Goal = region mean + unit vector toward `CORNERS[k]` (§3.8).
+    /// Goal = region mean + unit vector toward corner k of the layout (§3.8).
     Toward(usize),
     /// Object in main 1 while the two most populated main regions are not {0, 1} or {1, 2}:
     /// the code's corner is undefined and its goal NaN, which the NaN guard ends as a failed
@@ -204,17 +182,18 @@ impl RegatherState {
         if !self.active {
             return RegatherStep::Off;
         }
-        let main = containing(true, cell_of(object)).map(index);
-        let counts = [0, 1, 2].map(|k| count_in(Region::Main(k), positions));
+        let layout = &cfg.layout;
+        let main = layout.containing(true, cell_of(object)).map(index);
+        let counts = [0, 1, 2].map(|k| layout.count_in(Region::Main(k), positions));
         let as_coded = regather_corner(variant, main, counts);
         let corner = if cfg.fix_undefined_corner {
-            as_coded.or_else(|| fixed_corner(main, counts, object))
+            as_coded.or_else(|| fixed_corner(main, counts, object, &layout.corners))
         } else {
             as_coded
         };
         match corner {
             Some(k) => {
-                let near = |p: &&Vec2| euclidean(**p, CORNERS[k]) < cfg.regather_exit_radius;
+                let near = |p: &&Vec2| euclidean(**p, layout.corners[k]) < cfg.regather_exit_radius;
                 self.corner_count = positions.iter().filter(near).count();
                 RegatherStep::Toward(k)
             }
@@ -222,7 +201,7 @@ impl RegatherState {
                 // NaN distances count no robot.
                 self.corner_count = 0;
                 RegatherStep::Undefined {
-                    prestep: prestep_corner(variant, object),
+                    prestep: prestep_corner(variant, object, &layout.corners),
                 }
             }
         }
@@ -255,14 +234,15 @@ pub fn regather_corner(variant: Regather, object_main: Option<u8>, counts: [usiz
 /// ranking favour {0, 1} (BFSGradient's ≥, so a swarm wholly in main 1 gathers at corner 2,
 /// behind an object that travels left there), and what is still undefined (main 0 and
 /// main 2 both outnumber main 1) takes the pre-step corner the code had just aimed at.
-pub fn fixed_corner(object_main: Option<u8>, counts: [usize; 3], object: Vec2) -> Option<usize> {
-    regather_corner(Regather::BfsGradient, object_main, counts).or_else(|| prestep_corner(Regather::Complete, object))
+pub fn fixed_corner(object_main: Option<u8>, counts: [usize; 3], object: Vec2, corners: &[Vec2]) -> Option<usize> {
+    regather_corner(Regather::BfsGradient, object_main, counts)
+        .or_else(|| prestep_corner(Regather::Complete, object, corners))
 }
 
 /// The pre-step of §3.8/§3.10: the corner nearest to the object, k − 1 (0 → 1) in Complete,
 /// without the − 1 in BFSGradient; RegionsOnly has none.
-pub fn prestep_corner(variant: Regather, object: Vec2) -> Option<usize> {
-    let k = nearest_corner(&CORNERS, object, euclidean)?;
+pub fn prestep_corner(variant: Regather, object: Vec2, corners: &[Vec2]) -> Option<usize> {
+    let k = nearest_corner(corners, object, euclidean)?;
     match variant {
         Regather::Complete => Some(CornerStep::Previous.apply(k)),
         Regather::BfsGradient => Some(CornerStep::Nearest.apply(k)),
@@ -327,16 +307,14 @@ mod tests {
         assert_eq!(t.update_region(v(5.0, 3.0)), Main(2), "column 5 leaves T1");
         // Stale index: from main 2 to a cell of no transfer region.
         assert_eq!(t.update_region(v(10.0, 0.5)), Transfer(2));
-        assert!(!contains(Transfer(2), (10, 0)));
+        assert!(!MazeLayout::JOURNAL.contains(Transfer(2), (10, 0)));
         assert_eq!(t.update_region(v(10.0, 3.0)), Main(2));
     }
 
     #[test]
     fn masks_and_adjacency() {
-        assert!(contains(Main(0), (20, 20)) && !contains(Main(0), (0, 15)));
-        assert!(contains(Main(1), (17, 9)) && contains(Transfer(0), (17, 9)), "overlap");
-        assert_eq!(containing(true, (17, 9)), Some(Main(1)));
-        assert_eq!(containing(false, (10, 9)), None);
+        let j = MazeLayout::JOURNAL;
+        assert!(j.contains(Main(1), (17, 9)) && j.contains(Transfer(0), (17, 9)), "overlap");
         assert_eq!(adjacent(Main(1)), [Transfer(0), Transfer(1)]);
         assert_eq!(adjacent(Transfer(1)), [Main(1), Main(2)]);
         assert_eq!(adjacent(Transfer(2)), []);
@@ -442,7 +420,8 @@ mod tests {
             RegatherState::default().update(5, false, v(12.0, 9.5), &middle, &c),
             RegatherStep::Undefined { prestep: Some(1) }
         );
-        assert_eq!(prestep_corner(RegionsOnly, v(12.0, 9.5)), None);
-        assert_eq!(prestep_corner(BfsGradient, v(12.0, 9.5)), Some(2));
+        let corners = &MazeLayout::JOURNAL.corners;
+        assert_eq!(prestep_corner(RegionsOnly, v(12.0, 9.5), corners), None);
+        assert_eq!(prestep_corner(BfsGradient, v(12.0, 9.5), corners), Some(2));
     }
 }

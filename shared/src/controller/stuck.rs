@@ -13,7 +13,7 @@
 //! strict `>`; here a window is exactly `stuck_window_ticks` (300) ticks (§5.2.4).
 
 use super::config::ControllerConfig;
-use super::hysteresis::{euclidean, nearest_corner, Band, Hysteresis, Mode, CORNERS};
+use super::hysteresis::{euclidean, nearest_corner, Band, Hysteresis, Mode};
 use crate::Vec2;
 
 /// The outcome of a finished window.
@@ -75,7 +75,7 @@ impl StuckWindow {
 /// stepped back by the configuration's `stuck_corner` (k − 1, 0 → 1; FlowAroundOnly can end
 /// at 0).
 pub fn stuck_corner(object: Vec2, cfg: &ControllerConfig) -> usize {
-    let k = nearest_corner(&CORNERS, object, euclidean).expect("the corner list is not empty");
+    let k = nearest_corner(&cfg.layout.corners, object, euclidean).expect("the corner list is not empty");
     cfg.stuck_corner.apply(k)
 }
 
