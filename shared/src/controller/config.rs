@@ -63,6 +63,25 @@ pub enum ObjectShape {
 }
 
 impl ObjectShape {
+    /// URL and command-line names, in the order of the spec's table (§2.4).
+    pub const NAMES: &'static [&'static str] = &["hexagon", "square", "short-rect", "long-rect", "circle", "triangle"];
+    pub const ALL: [Self; 6] = [
+        Self::Hexagon,
+        Self::Square,
+        Self::ShortRect,
+        Self::LongRect,
+        Self::Circle,
+        Self::Triangle,
+    ];
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::NAMES.iter().position(|n| *n == name).map(|i| Self::ALL[i])
+    }
+
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+
     /// The collision shape, centred on the object's centre of mass.
     pub fn shape(self) -> Shape {
         let rect = |x, y| Shape::Rect { half: Vec2::new(x, y) };

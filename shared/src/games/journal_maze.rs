@@ -1,7 +1,10 @@
 //! The journal maze (spec `automatic-controller.md` §2): the world in which the automatic
 //! controller of "Steering a Particle Swarm Using Global Inputs and Swarm Statistics" pushed
 //! a hexagon through an S-maze, built as a scene so the controller and the sweeps can run
-//! it. It is not a player experiment and is not listed in [`crate::games::all`].
+//! it. It is not a player experiment: [`crate::games::all`] does not list it, but
+//! [`crate::games::find`] knows it, so the automatic controller's trials in it are stored
+//! and replayed like any other. Its parameter is the noise W, its variants the object's
+//! shapes.
 //!
 //! As in the original (`RegionBasedBlockPushing_Complete.html`, blob `69113b9`): the walls of
 //! §2.2 with their half-extents, frames included; 100 robots of radius 0.15 on the start grid
@@ -23,7 +26,7 @@
 //!   on a unit error); the controller's u is given as u / [`PUSH_FORCE`]
 //!   ([`crate::input::Force`]), unclamped as in the original.
 
-use crate::controller::config::{ControllerConfig, Preset};
+use crate::controller::config::{ControllerConfig, ObjectShape, Preset};
 use crate::game::{
     robots_at, GameDefinition, Goal, InputModel, Material, Materials, ParameterDomain, ParameterValue, Scene, Shape,
     Wall, WinTest, Workpiece,
@@ -73,8 +76,10 @@ pub static GAME: GameDefinition = GameDefinition {
     science: &[
         "The world of the journal paper's simulations: 100 small robots, one hexagon, an S-shaped maze, random kicks of strength W.",
     ],
-    domain: ParameterDomain::Integer { min: 0, max: 25, step: 1 },
-    variants: &["original"],
+    // The sweeps' noise levels reach 200; the table's rows ran 5 to 25.
+    domain: ParameterDomain::Integer { min: 0, max: 200, step: 1 },
+    // The object's shape (§2.4), the hexagon of every table row first.
+    variants: ObjectShape::NAMES,
     // The original's timeout: 1000 s.
     max_ticks: 1000 * TICK_HZ,
     build,
@@ -178,11 +183,15 @@ pub fn scene_for(cfg: &ControllerConfig) -> Scene {
     }
 }
 
-fn build(value: &ParameterValue, _variant: &str, _layout: &mut SimRng) -> Scene {
+fn build(value: &ParameterValue, variant: &str, _layout: &mut SimRng) -> Scene {
     let ParameterValue::Integer(noise) = *value else {
         unreachable!("the domain check admits only integers")
     };
-    scene(noise)
+    scene_for(&ControllerConfig {
+        noise_w: noise as f32,
+        object: ObjectShape::from_name(variant).expect("the variant check admits only known shapes"),
+        ..Preset::ViPfOr.config()
+    })
 }
 
 #[cfg(test)]

@@ -25,7 +25,14 @@ pub fn all() -> &'static [&'static GameDefinition] {
     &ALL
 }
 
-/// The game with this URL name.
+/// Worlds that are not player experiments but whose trials are stored and replayed: the
+/// journal paper's maze, where the automatic controller runs.
+pub fn controller_worlds() -> &'static [&'static GameDefinition] {
+    static WORLDS: [&GameDefinition; 1] = [&journal_maze::GAME];
+    &WORLDS
+}
+
+/// The game (or controller world) with this URL name.
 pub fn find(name: &str) -> Option<&'static GameDefinition> {
-    all().iter().copied().find(|g| g.name == name)
+    all().iter().chain(controller_worlds()).copied().find(|g| g.name == name)
 }
