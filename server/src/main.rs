@@ -12,6 +12,7 @@ mod plot;
 mod results;
 mod routes;
 mod stars;
+mod sweep;
 mod timestamp;
 
 use std::io::Write;
@@ -39,6 +40,10 @@ enum Command {
     /// Imports the original SwarmControl.net's CSV export (show_results1014.csv) into the
     /// database, skipping rows already imported, and prints a report.
     ImportLegacy(legacy::ImportArgs),
+    /// Runs the automatic controller headless in the journal maze, many trials on every
+    /// core: the paper's table (--preset all) and its parameter sweeps (comma-separated
+    /// --robots, --noise, --damping, --shape). Writes a CSV per trial and prints a summary.
+    Sweep(sweep::SweepArgs),
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -51,6 +56,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let runtime = tokio::runtime::Runtime::new()?;
     match cli.command {
         Command::Serve(config) => runtime.block_on(serve(config)),
+        Command::Sweep(args) => {
+            if let Err(e) = sweep::run(&args) {
+                eprintln!("swarmcontrol sweep: {e}");
+                std::process::exit(2);
+            }
+            Ok(())
+        }
         Command::ImportLegacy(args) => {
             if let Err(e) = runtime.block_on(legacy::run(&args)) {
                 eprintln!("swarmcontrol import-legacy: {e}");

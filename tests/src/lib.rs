@@ -1,5 +1,6 @@
 //! Shared pieces of the cross-crate tests: the scripted maze player and the replay fixtures.
 
+pub mod ai_fixtures;
 pub mod maze_driver;
 pub mod planning;
 

@@ -3,7 +3,8 @@
 //! or the timeout (spec `automatic-controller.md` §2.7, §5.2). Everything is simulated
 //! ticks, so a trial's outcome depends on its configuration and seed only.
 
-use crate::game::Scene;
+use crate::game::{GameDefinition, ParameterValue, Scene};
+use crate::record::{Outcome, TrialRecord};
 use crate::games::journal_maze;
 use crate::input::InputLog;
 use crate::sim::Simulation;
@@ -47,12 +48,32 @@ pub struct AiTrial {
     pub regather_ticks: u32,
     pub stuck_ticks: u32,
     pub input: InputLog,
+    /// [`Simulation::state_hash`] after the last tick, for comparing targets.
+    pub final_hash: u64,
 }
 
 impl AiTrial {
     /// Completion in simulated seconds.
     pub fn seconds(&self) -> f64 {
         f64::from(self.ticks) / f64::from(TICK_HZ)
+    }
+
+    /// The trial as a human trial's record of `game` (whose scene it ran in): won when
+    /// delivered, else abandoned at its last tick, with the controller's input log.
+    pub fn to_record(&self, game: &GameDefinition, variant: Option<&str>, parameter: ParameterValue, seed: u64) -> TrialRecord {
+        TrialRecord {
+            game: game.name.to_owned(),
+            variant: variant.map(str::to_owned),
+            parameter,
+            seed,
+            input: self.input.clone(),
+            outcome: if self.outcome == AiOutcome::Delivered {
+                Outcome::Won
+            } else {
+                Outcome::Abandoned
+            },
+            completion_ticks: self.ticks,
+        }
     }
 }
 
@@ -75,6 +96,7 @@ pub fn run(scene: Scene, mut pilot: Autopilot, seed: u64, timeout_ticks: u32) ->
         regather_ticks: 0,
         stuck_ticks: 0,
         input: InputLog::new(),
+        final_hash: 0,
     };
     while sim.tick() < timeout_ticks {
         let input = pilot.input();
@@ -97,5 +119,6 @@ pub fn run(scene: Scene, mut pilot: Autopilot, seed: u64, timeout_ticks: u32) ->
             }
         }
     }
+    trial.final_hash = sim.state_hash();
     trial
 }

@@ -1,0 +1,57 @@
+//! The automatic controller end to end: VI+PF+OR delivers the hexagon on at least 9 of 10
+//! fixed seeds within the timeout, with exactly the outcomes, ticks and final states the
+//! native build recorded (tests/fixtures/ai-vi-pf-or.json). Runs natively and as wasm32
+//! under Node, so the two targets are proven to play the same trials; and a trial's input
+//! log, stored as a record, replays to the same end.
+
+use swarm_core::controller::ai_trial::{run_journal, AiOutcome};
+use swarm_core::controller::config::Preset;
+use swarm_core::controller::hybrid::SolvedPlanner;
+use swarm_core::game::ParameterValue;
+use swarm_core::games::journal_maze;
+use swarm_core::hash::format_hash;
+use swarm_core::record::{replay, Outcome};
+use swarm_tests::ai_fixtures::{ai_fixtures, SEEDS};
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+#[test]
+fn vi_pf_or_delivers_on_nine_of_ten_seeds_as_recorded() {
+    let config = Preset::ViPfOr.config();
+    let planner = SolvedPlanner::for_scene(&journal_maze::scene_for(&config), &config).expect("the maze has a goal");
+    let fixtures = ai_fixtures();
+    assert_eq!(fixtures.iter().map(|f| f.seed).collect::<Vec<_>>(), SEEDS.collect::<Vec<_>>());
+    let mut delivered = 0;
+    for f in &fixtures {
+        let t = run_journal(&config, &planner, f.seed);
+        assert_eq!(t.outcome.as_str(), f.outcome, "seed {}: outcome", f.seed);
+        assert_eq!(t.ticks, f.ticks, "seed {}: ticks", f.seed);
+        assert_eq!(format_hash(t.final_hash), f.final_hash, "seed {}: final state differs on this target", f.seed);
+        if t.outcome == AiOutcome::Delivered {
+            delivered += 1;
+            assert!(t.ticks < config.timeout_ticks);
+        }
+    }
+    assert!(delivered >= 9, "delivered on {delivered} of 10 seeds");
+}
+
+#[test]
+fn an_ai_trial_is_a_record_that_replays_to_the_same_win() {
+    let config = Preset::ViPfOr.config();
+    let planner = SolvedPlanner::for_scene(&journal_maze::scene_for(&config), &config).expect("the maze has a goal");
+    let seed = 3;
+    let t = run_journal(&config, &planner, seed);
+    assert_eq!(t.outcome, AiOutcome::Delivered);
+    let record = t.to_record(
+        &journal_maze::GAME,
+        Some("hexagon"),
+        ParameterValue::Integer(journal_maze::DEFAULT_NOISE),
+        seed,
+    );
+    let json = serde_json::to_string(&record).unwrap();
+    assert!(json.contains(r#""u":["#), "the log holds control vectors: {}", &json[..200.min(json.len())]);
+    let result = replay(&serde_json::from_str(&json).unwrap()).expect("the record is valid");
+    assert_eq!((result.outcome, result.ticks), (Outcome::Won, t.ticks));
+    assert_eq!(result.final_hash, t.final_hash);
+}
