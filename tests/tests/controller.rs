@@ -55,3 +55,19 @@ fn an_ai_trial_is_a_record_that_replays_to_the_same_win() {
     assert_eq!((result.outcome, result.ticks), (Outcome::Won, t.ticks));
     assert_eq!(result.final_hash, t.final_hash);
 }
+
+#[test]
+fn the_controller_delivers_in_our_varying_number_maze_too() {
+    use swarm_core::controller::ai_trial::run;
+    use swarm_core::controller::autopilot::Autopilot;
+    use swarm_core::games::varying_number;
+    // The maze's corners and regions come from its walls; 100 robots of radius 0.2.
+    let game = &varying_number::GAME;
+    let scene = game.scene(&ParameterValue::Integer(100), None, 1).unwrap();
+    let pilot = Autopilot::for_scene(&scene, Preset::ViPfOr.config()).expect("the maze is an S-maze");
+    let t = run(scene, pilot, 1, game.max_ticks);
+    assert_eq!(t.outcome, AiOutcome::Delivered, "after {} ticks", t.ticks);
+    let record = t.to_record(game, None, ParameterValue::Integer(100), 1);
+    let result = replay(&record).expect("the record is valid");
+    assert_eq!((result.outcome, result.ticks), (Outcome::Won, t.ticks));
+}
