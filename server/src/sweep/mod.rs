@@ -40,7 +40,8 @@ pub struct SweepArgs {
     #[arg(long)]
     pub damping: Option<String>,
     /// Object shapes, comma-separated: hexagon, square, short-rect, long-rect, circle,
-    /// triangle (default hexagon).
+    /// triangle (default hexagon). Each brings the density and friction the authors' shape
+    /// sweep gave it (8 / 0.3; the triangle 6 / 0.8; the hexagon its preset's).
     #[arg(long)]
     pub shape: Option<String>,
     /// Run the original code's bugs unfixed: the undefined re-gather corner (a NaN

@@ -9,20 +9,30 @@ use super::plan::{Dimension, Group};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Recorded {
     pub mean: f64,
-    pub sd: f64,
+    /// `None` where the spec gives only an approximate mean.
+    pub sd: Option<f64>,
     pub n: u32,
 }
 
 impl Recorded {
-    /// "90.8 ± 35.7 (n = 10)"; n is left out where the spec does not give it (0).
+    /// "90.8 ± 35.7 (n = 10)"; n is left out where the spec does not give it (0), and an
+    /// approximate mean without its SD reads "about 162".
     pub fn describe(self) -> String {
         let n = if self.n > 0 { format!(" (n = {})", self.n) } else { String::new() };
-        format!("{:.1} ± {:.1}{n}", self.mean, self.sd)
+        match self.sd {
+            Some(sd) => format!("{:.1} ± {sd:.1}{n}", self.mean),
+            None => format!("about {:.0}", self.mean),
+        }
     }
 }
 
 const fn rec(mean: f64, sd: f64, n: u32) -> Option<Recorded> {
-    Some(Recorded { mean, sd, n })
+    Some(Recorded { mean, sd: Some(sd), n })
+}
+
+/// A mean the spec gives only roughly (its group labels uncertain).
+const fn about(mean: f64) -> Option<Recorded> {
+    Some(Recorded { mean, sd: None, n: 0 })
 }
 
 /// The recorded result for `group` when the sweep varies `shown` (one dimension; the
@@ -58,6 +68,9 @@ pub fn recorded(group: &Group, shown: &[Dimension]) -> Option<Recorded> {
         Dimension::Damping => match (c.object_damping * 10.0).round() as u32 {
             5 => rec(94.0, 38.0, 0),
             10 => rec(118.0, 40.0, 0),
+            15 => about(162.0),
+            20 => about(173.0),
+            30 => about(279.0),
             _ => None,
         },
         Dimension::Shape => match c.object {

@@ -115,11 +115,16 @@ impl Plan {
                 for &w in noise.as_deref().unwrap_or(&[base.noise_w]) {
                     for &d in damping.as_deref().unwrap_or(&[base.object_damping]) {
                         for &shape in shapes.as_deref().unwrap_or(&[base.object]) {
+                            // A shape brings the material the authors' shape sweep gave it.
+                            let (density, friction) =
+                                shape.sweep_material().unwrap_or((base.object_density, base.object_friction));
                             let config = ControllerConfig {
                                 robot_count: n,
                                 noise_w: w,
                                 object_damping: d,
                                 object: shape,
+                                object_density: density,
+                                object_friction: friction,
                                 ..base.clone()
                             };
                             let planner = SolvedPlanner::for_scene(&journal_maze::scene_for(&config), &config)

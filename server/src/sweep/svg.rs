@@ -29,7 +29,7 @@ pub fn plot(plan: &Plan, summaries: &[GroupSummary]) -> String {
     let top = summaries
         .iter()
         .filter_map(|s| s.seconds.as_ref().map(|x| (x.mean + x.sd.unwrap_or(0.0)).max(x.q3)))
-        .chain(recorded.iter().flatten().map(|r| r.mean + r.sd))
+        .chain(recorded.iter().flatten().map(|r| r.mean + r.sd.unwrap_or(0.0)))
         .fold(1.0, f64::max);
     let step = nice_step(top, 6.0);
     let hi = (top / step).ceil() * step;
@@ -109,8 +109,8 @@ pub fn plot(plan: &Plan, summaries: &[GroupSummary]) -> String {
                 out,
                 "<line x1=\"{tx:.1}\" x2=\"{tx:.1}\" y1=\"{lo:.1}\" y2=\"{hi:.1}\" stroke=\"{THEIRS}\"/>\
                  <path d=\"M{tx:.1} {top:.1} l5 5 -5 5 -5 -5z\" fill=\"{THEIRS}\"/>",
-                lo = y((r.mean - r.sd).max(0.0)),
-                hi = y(r.mean + r.sd),
+                lo = y((r.mean - r.sd.unwrap_or(0.0)).max(0.0)),
+                hi = y(r.mean + r.sd.unwrap_or(0.0)),
                 top = y(r.mean) - 5.0,
             );
         }

@@ -82,6 +82,17 @@ impl ObjectShape {
         Self::NAMES[self as usize]
     }
 
+    /// Density and friction the shape sweep gave this shape (§2.4): 8 / 0.3 for the boxes
+    /// and the circle, the hexagon's 6 / 0.8 for the triangle; `None` for the hexagon, which
+    /// keeps its preset's.
+    pub fn sweep_material(self) -> Option<(f32, f32)> {
+        match self {
+            Self::Hexagon => None,
+            Self::Triangle => Some((6.0, 0.8)),
+            Self::Square | Self::ShortRect | Self::LongRect | Self::Circle => Some((8.0, 0.3)),
+        }
+    }
+
     /// The collision shape, centred on the object's centre of mass.
     pub fn shape(self) -> Shape {
         let rect = |x, y| Shape::Rect { half: Vec2::new(x, y) };
