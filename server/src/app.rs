@@ -59,6 +59,7 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
     let with_participant = routes::pages::router()
         .merge(routes::play::router())
         .merge(routes::results::router())
+        .merge(routes::watch::router())
         .nest("/api", api)
         .fallback(error::page_not_found)
         .layer(middleware::from_fn_with_state(

@@ -283,6 +283,7 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
             "completion_ticks",
             "completion_seconds",
             "created_at",
+            "controller",
             "input_log"
         ]
     );
@@ -292,13 +293,14 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
         let fields: Vec<String> = record.iter().map(str::to_owned).collect();
         let expected = &stored[&fields[0]];
         assert_eq!(&fields[..12], &expected[..], "trial {}", fields[0]);
+        assert_eq!(fields[12], "", "no controller: people's trials");
         if fields[0] == live_id {
-            let log: InputLog = serde_json::from_str(&fields[12]).unwrap();
+            let log: InputLog = serde_json::from_str(&fields[13]).unwrap();
             let fixture: TrialRecord =
                 serde_json::from_str(include_str!("../../tests/fixtures/won-varying-number-n30.json")).unwrap();
             assert_eq!(log, fixture.input, "the input log comes back exactly");
         } else {
-            assert_eq!(fields[12], "", "imported trials have no input log");
+            assert_eq!(fields[13], "", "imported trials have no input log");
         }
         // Identifiers no spreadsheet can take for a number, a date or a formula.
         assert!(fields[4].starts_with("live:") || fields[4].starts_with("imported:"));

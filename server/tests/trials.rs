@@ -116,7 +116,8 @@ async fn start_hands_out_a_uniform_parameter_and_a_fresh_seed() {
     expect_error(
         start(&browser, &server, json!({ "game": "varying-number", "seed": 1 })).await,
         StatusCode::UNPROCESSABLE_ENTITY,
-        "unknown field `seed`",
+        // Only the automatic controller's trials (with "controller") may choose a seed.
+        "seed are assigned by the server",
     )
     .await;
     assert_eq!(server.count("trial_assignments").await, before);

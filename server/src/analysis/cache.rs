@@ -15,7 +15,7 @@ use sqlx::SqlitePool;
 use swarm_core::game::ParameterValue;
 use tokio::sync::Mutex;
 
-use super::filters::{Origin, ResultsFilter};
+use super::filters::ResultsFilter;
 use super::query::Counts;
 
 /// Trials of one parameter value: completion ticks → how many, by origin and outcome.
@@ -23,8 +23,18 @@ use super::query::Counts;
 pub struct ParameterCounts {
     pub live_won: HashMap<i64, u64>,
     pub imported_won: HashMap<i64, u64>,
+    pub ai_won: HashMap<i64, u64>,
     pub live_abandoned: u64,
     pub imported_abandoned: u64,
+    pub ai_abandoned: u64,
+}
+
+/// Where a trial of the table came from (`analysis_trials.origin`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum RowOrigin {
+    Live,
+    Imported,
+    Ai,
 }
 
 /// One game's table, as of `epoch` and the two largest rowids it has read.
@@ -38,7 +48,7 @@ pub struct GameCounts {
 }
 
 impl GameCounts {
-    fn add(&mut self, parameter: String, live: bool, won: bool, ticks: i64, n: u64) {
+    fn add(&mut self, parameter: String, from: RowOrigin, won: bool, ticks: i64, n: u64) {
         let entry = match self.by_parameter.get_mut(&parameter) {
             Some(e) => e,
             None => {
@@ -51,11 +61,15 @@ impl GameCounts {
             }
         };
         let counts = &mut entry.1;
-        match (live, won) {
-            (true, true) => *counts.live_won.entry(ticks).or_default() += n,
-            (false, true) => *counts.imported_won.entry(ticks).or_default() += n,
-            (true, false) => counts.live_abandoned += n,
-            (false, false) => counts.imported_abandoned += n,
+        let (won_counts, abandoned) = match from {
+            RowOrigin::Live => (&mut counts.live_won, &mut counts.live_abandoned),
+            RowOrigin::Imported => (&mut counts.imported_won, &mut counts.imported_abandoned),
+            RowOrigin::Ai => (&mut counts.ai_won, &mut counts.ai_abandoned),
+        };
+        if won {
+            *won_counts.entry(ticks).or_default() += n;
+        } else {
+            *abandoned += n;
         }
     }
 }
@@ -70,7 +84,7 @@ pub struct ResultsCache {
 /// (requests for one game wait for each other rather than read the database twice).
 pub type Locked = tokio::sync::OwnedMutexGuard<GameCounts>;
 
-type Row = (String, String, i64, i64);
+type Row = (String, String, i64, bool, i64);
 
 impl ResultsCache {
     pub async fn game(&self, pool: &SqlitePool, game: &'static str) -> sqlx::Result<Locked> {
@@ -91,17 +105,18 @@ impl ResultsCache {
         }
         if counts.live_rowid < live_rowid {
             let rows: Vec<Row> = sqlx::query_as(
-                "SELECT parameter, outcome, completion_ticks, COUNT(*) FROM trials \
+                "SELECT parameter, outcome, completion_ticks, source = 'ai' AS ai, COUNT(*) FROM trials \
                  WHERE game = ? AND status NOT IN ('rejected') AND rowid > ? AND rowid <= ? \
-                 GROUP BY parameter, outcome, completion_ticks",
+                 GROUP BY parameter, outcome, completion_ticks, ai",
             )
             .bind(game)
             .bind(counts.live_rowid)
             .bind(live_rowid)
             .fetch_all(pool)
             .await?;
-            for (parameter, outcome, ticks, n) in rows {
-                counts.add(parameter, true, outcome == "won", ticks, n.max(0) as u64);
+            for (parameter, outcome, ticks, ai, n) in rows {
+                let from = if ai { RowOrigin::Ai } else { RowOrigin::Live };
+                counts.add(parameter, from, outcome == "won", ticks, n.max(0) as u64);
             }
             counts.live_rowid = live_rowid;
         }
@@ -116,7 +131,7 @@ impl ResultsCache {
             .fetch_all(pool)
             .await?;
             for (parameter, ticks, n) in rows {
-                counts.add(parameter, false, true, ticks, n.max(0) as u64);
+                counts.add(parameter, RowOrigin::Imported, true, ticks, n.max(0) as u64);
             }
             counts.imported_rowid = imported_rowid;
         }
@@ -130,17 +145,15 @@ pub fn select<'a>(
     table: &'a GameCounts,
     filter: &ResultsFilter,
 ) -> (Counts, impl Iterator<Item = (&'a ParameterValue, i64, u64)> + 'a) {
-    let (live, imported) = match filter.origin {
-        Origin::All => (true, true),
-        Origin::Live => (true, false),
-        Origin::Imported => (false, true),
-    };
+    let wanted = |origin: &str| filter.origin.selects(origin);
+    let (live, imported, ai) = (wanted("live"), wanted("imported"), wanted("ai"));
     let cutoff = filter.cutoff_ticks();
     let mut counts = Counts::default();
     for (_, c) in table.by_parameter.values() {
         for (wanted, won, abandoned, total) in [
             (live, &c.live_won, c.live_abandoned, &mut counts.live),
             (imported, &c.imported_won, c.imported_abandoned, &mut counts.imported),
+            (ai, &c.ai_won, c.ai_abandoned, &mut counts.ai),
         ] {
             if !wanted {
                 continue;
@@ -160,8 +173,10 @@ pub fn select<'a>(
     let won = table.by_parameter.values().flat_map(move |(value, c)| {
         let live_won = c.live_won.iter().filter(move |_| live);
         let imported_won = c.imported_won.iter().filter(move |_| imported);
+        let ai_won = c.ai_won.iter().filter(move |_| ai);
         live_won
             .chain(imported_won)
+            .chain(ai_won)
             .filter(move |(ticks, _)| **ticks <= cutoff)
             .map(move |(ticks, n)| (value, *ticks, *n))
     });

@@ -17,20 +17,21 @@ use super::filters::ResultsFilter;
 use super::query::{bind_all, download_sql, Bind};
 
 /// The columns of a download, in order, with what they mean.
-pub const COLUMNS: [(&str, &str); 13] = [
+pub const COLUMNS: [(&str, &str); 14] = [
     ("trial_id", "The trial's id: a UUID (live trials, issued by the server at start; imported trials, derived from the original row)."),
-    ("origin", "live: played on this site; imported: from another platform's export."),
-    ("source", "Where the row comes from: live, or the import's name (swarmcontrol-2013 for the original site's export of 2013-10-14)."),
+    ("origin", "live: played on this site by a person; ai: played on this site by the automatic controller (/watch); imported: from another platform's export. source=all selects live and imported, never ai."),
+    ("source", "Where the row comes from: live, ai, or the import's name (swarmcontrol-2013 for the original site's export of 2013-10-14)."),
     ("status", "Replay verification: unverified, verified (the server re-simulated the input log and got the same outcome and time) or rejected (never in results); imported for imported rows, which cannot be replayed."),
-    ("participant", "Who played, as origin:value so no spreadsheet reads it as a number, date or formula, and ids of the two origins never meet: live:<our anonymous UUID>, imported:<the original site's value, verbatim, e.g. an MD5 of the IP, a cookie, #NAME? or empty>."),
-    ("game", "The experiment: varying-number, varying-visualization, varying-noise, varying-control, robot-positioning or foraging."),
-    ("variant", "The game's variant (varying-number: the force scaling, constant-total-force or diameter-force)."),
-    ("parameter", "The value of the varied parameter assigned to the trial: robots, view, noise percent, controller."),
+    ("participant", "Who played, as origin:value so no spreadsheet reads it as a number, date or formula, and ids of different origins never meet: live:<our anonymous UUID>, ai:<the UUID of the participant who watched the run>, imported:<the original site's value, verbatim, e.g. an MD5 of the IP, a cookie, #NAME? or empty>."),
+    ("game", "The experiment: varying-number, varying-visualization, varying-noise, varying-control, robot-positioning or foraging; journal-maze for the automatic controller's world."),
+    ("variant", "The game's variant (varying-number: the force scaling, constant-total-force or diameter-force; journal-maze: the object's shape)."),
+    ("parameter", "The value of the varied parameter assigned to the trial: robots, view, noise percent, controller (journal-maze: the noise W). AI trials: the value the viewer chose."),
     ("outcome", "won: the task was completed; abandoned: the player stopped or stayed inactive."),
     ("completion_ticks", "Simulated ticks at 60 Hz from the first input to the win (or to the abandonment); imported: the original run time × 60, rounded."),
     ("completion_seconds", "completion_ticks / 60, in seconds."),
     ("created_at", "When the trial was stored (imported: when the original site stored it), ISO 8601 UTC."),
-    ("input_log", "Only with input_logs=true: the run-length input log as JSON ([{\"n\":ticks,\"k\":keys,\"p\":[x,y]}]), empty for imported trials."),
+    ("controller", "ai trials: the automatic controller's preset (vi, vi-pf, vi-or, bfs-pf-or, vi-pf-or); empty for human trials."),
+    ("input_log", "Only with input_logs=true: the run-length input log as JSON ([{\"n\":ticks,\"k\":keys,\"p\":[x,y]}]; the controller's force as \"u\":[x,y] in ten-thousandths of full force), empty for imported trials."),
 ];
 
 /// CSV or JSON Lines.
@@ -111,6 +112,7 @@ struct Trial {
     outcome: String,
     completion_ticks: i64,
     created_at: String,
+    controller: Option<String>,
     input_log: Option<String>,
 }
 
@@ -128,6 +130,7 @@ impl Trial {
             outcome: row.try_get("outcome")?,
             completion_ticks: row.try_get("completion_ticks")?,
             created_at: row.try_get("created_at")?,
+            controller: row.try_get("controller")?,
             input_log: row.try_get("input_log")?,
         })
     }
@@ -158,6 +161,7 @@ impl Trial {
             self.completion_ticks.to_string(),
             format!("{:.3}", self.seconds()),
             self.created_at.clone(),
+            self.controller.clone().unwrap_or_default(),
         ];
         if with_logs {
             fields.push(self.input_log.clone().unwrap_or_default());
@@ -180,6 +184,7 @@ impl Trial {
             "completion_ticks": self.completion_ticks,
             "completion_seconds": self.seconds(),
             "created_at": self.created_at,
+            "controller": self.controller,
         });
         if with_logs {
             let log = self

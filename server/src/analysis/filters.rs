@@ -8,22 +8,27 @@ use swarm_core::game::{GameDefinition, ParameterDomain};
 /// (the paper's rule).
 pub const DEFAULT_CUTOFF_SECONDS: f64 = 300.0;
 
-/// Which trials: played here, imported from the original site, or both.
+/// Which trials: played here by people, imported from the original site, both (the
+/// default: every human trial), or the automatic controller's (`/watch`), which are never
+/// mixed into the human analysis unless asked for by name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Origin {
+    /// Live and imported: the human trials.
     All,
     Live,
     Imported,
+    Ai,
 }
 
 impl Origin {
-    pub const NAMES: [&'static str; 3] = ["all", "live", "imported"];
+    pub const NAMES: [&'static str; 4] = ["all", "live", "imported", "ai"];
 
     pub fn name(self) -> &'static str {
         match self {
             Self::All => "all",
             Self::Live => "live",
             Self::Imported => "imported",
+            Self::Ai => "ai",
         }
     }
 
@@ -32,7 +37,27 @@ impl Origin {
             "all" => Some(Self::All),
             "live" => Some(Self::Live),
             "imported" => Some(Self::Imported),
+            "ai" => Some(Self::Ai),
             _ => None,
+        }
+    }
+
+    /// Whether trials of `origin` (as `analysis_trials` names it: live, imported, ai) are
+    /// selected.
+    pub fn selects(self, origin: &str) -> bool {
+        match self {
+            Self::All => origin == "live" || origin == "imported",
+            _ => origin == self.name(),
+        }
+    }
+
+    /// The SQL condition on `analysis_trials.origin`.
+    pub fn sql(self) -> &'static str {
+        match self {
+            Self::All => "origin IN ('live', 'imported')",
+            Self::Live => "origin = 'live'",
+            Self::Imported => "origin = 'imported'",
+            Self::Ai => "origin = 'ai'",
         }
     }
 }
@@ -252,12 +277,23 @@ mod tests {
         assert!(err(&[("from", "2013-02-30")]).contains("date"));
         assert!(err(&[("from", "2013-09-01"), ("to", "2013-08-01")]).contains("after"));
         assert!(err(&[("source", "mars")]).contains("source"));
+        assert!(err(&[("source", "human")]).contains("all, live, imported, ai"));
         assert!(err(&[("bins", "10,5,500")]).contains("ascending"));
         assert!(err(&[("bins", "5,500")]).contains("cover"));
         let choice = ResultsFilter::parse(&pairs(&[("bins", "1,2")]), Some(&varying_visualization::GAME));
         assert!(choice.unwrap_err().contains("named levels"));
         let all = ResultsFilter::parse(&pairs(&[("bins", "1,2")]), None);
         assert!(all.unwrap_err().contains("one experiment"));
+    }
+
+    #[test]
+    fn all_means_the_human_trials_and_ai_only_by_name() {
+        assert!(Origin::All.selects("live") && Origin::All.selects("imported"));
+        assert!(!Origin::All.selects("ai") && !Origin::Live.selects("ai"));
+        assert!(Origin::Ai.selects("ai") && !Origin::Ai.selects("live"));
+        let f = ResultsFilter::parse(&pairs(&[("source", "ai")]), Some(&varying_number::GAME)).unwrap();
+        assert_eq!(f.origin, Origin::Ai);
+        assert!(f.query_string().contains("source=ai"));
     }
 
     #[test]

@@ -25,8 +25,9 @@ struct Where {
 fn source(filter: &ResultsFilter, participant: &str) -> (&'static str, Vec<Bind>) {
     if filter.mine {
         (
-            "(SELECT 'live' AS origin, status, participant_id AS participant, game, parameter, outcome, \
-             completion_ticks, created_at FROM trials WHERE participant_id = ?)",
+            "(SELECT CASE WHEN source = 'ai' THEN 'ai' ELSE 'live' END AS origin, status, \
+             participant_id AS participant, game, parameter, outcome, completion_ticks, created_at \
+             FROM trials WHERE participant_id = ?)",
             vec![Bind::Text(participant.to_owned())],
         )
     } else {
@@ -57,14 +58,11 @@ fn where_clause(game: Option<&str>, filter: &ResultsFilter, participant: &str) -
         binds.push(Bind::Text(game.to_owned()));
     }
     push_days(&mut sql, &mut binds, filter);
-    match filter.origin {
-        Origin::All => {}
-        Origin::Live => sql.push_str(" AND origin = 'live'"),
-        Origin::Imported => sql.push_str(" AND origin = 'imported'"),
-    }
+    sql.push_str(" AND ");
+    sql.push_str(filter.origin.sql());
     if filter.mine {
         // Imported participant values are the original site's, never one of ours.
-        sql.push_str(" AND origin = 'live' AND participant = ?");
+        sql.push_str(" AND origin <> 'imported' AND participant = ?");
         binds.push(Bind::Text(participant.to_owned()));
     }
     Where { sql, binds }
@@ -94,9 +92,10 @@ pub struct Counts {
     pub excluded: u64,
     /// Trials given up (paused too long, or left).
     pub abandoned: u64,
-    /// Of all of the above: played on this site, and imported.
+    /// Of all of the above: played on this site, imported, and the automatic controller's.
     pub live: u64,
     pub imported: u64,
+    pub ai: u64,
 }
 
 impl Counts {
@@ -131,10 +130,10 @@ pub async fn counts(pool: &SqlitePool, game: &str, filter: &ResultsFilter, parti
             ("won", true) => counts.excluded += n,
             _ => counts.abandoned += n,
         }
-        if origin == "live" {
-            counts.live += n;
-        } else {
-            counts.imported += n;
+        match origin.as_str() {
+            "live" => counts.live += n,
+            "ai" => counts.ai += n,
+            _ => counts.imported += n,
         }
     }
     Ok(counts)
@@ -172,12 +171,14 @@ pub async fn own_won(
     participant: &str,
     limit: i64,
 ) -> sqlx::Result<Vec<(String, i64)>> {
-    if filter.origin == Origin::Imported {
-        return Ok(Vec::new());
-    }
-    let mut sql = String::from(
+    let source = match filter.origin {
+        Origin::Imported => return Ok(Vec::new()),
+        Origin::Ai => "source = 'ai'",
+        Origin::All | Origin::Live => "source <> 'ai'",
+    };
+    let mut sql = format!(
         "SELECT parameter, completion_ticks FROM trials WHERE participant_id = ? AND game = ? \
-         AND outcome = 'won' AND status NOT IN ('rejected') AND completion_ticks <= ?",
+         AND outcome = 'won' AND status NOT IN ('rejected') AND completion_ticks <= ? AND {source}"
     );
     let mut binds = vec![
         Bind::Text(participant.to_owned()),
@@ -192,7 +193,7 @@ pub async fn own_won(
         .await
 }
 
-/// How many trials each game has, live and imported (the results index).
+/// How many trials each game has, live, imported and ai (the results index).
 pub async fn trials_per_game(pool: &SqlitePool) -> sqlx::Result<Vec<(String, String, u64)>> {
     let rows: Vec<(String, String, i64)> = sqlx::query_as(
         "SELECT game, origin, COUNT(*) FROM analysis_trials WHERE status NOT IN ('rejected') GROUP BY game, origin",
@@ -207,13 +208,13 @@ pub async fn trials_per_game(pool: &SqlitePool) -> sqlx::Result<Vec<(String, Str
 pub fn download_sql(game: Option<&str>, filter: &ResultsFilter, participant: &str) -> (String, Vec<Bind>) {
     let w = where_clause(game, filter, participant);
     let logs = if filter.input_logs {
-        "(SELECT input_log FROM trials t WHERE t.id = a.id AND a.origin = 'live')"
+        "(SELECT input_log FROM trials t WHERE t.id = a.id AND a.origin <> 'imported')"
     } else {
         "NULL"
     };
     let sql = format!(
         "SELECT a.id, a.origin, a.source, a.status, a.participant, a.game, a.variant, a.parameter, a.outcome, \
-         a.completion_ticks, a.created_at, {logs} AS input_log FROM analysis_trials a WHERE {} \
+         a.completion_ticks, a.created_at, a.controller, {logs} AS input_log FROM analysis_trials a WHERE {} \
          ORDER BY a.created_at, a.id",
         w.sql
     );

@@ -54,6 +54,8 @@ pub struct CountsReport {
     pub analysed: u64,
     pub live: u64,
     pub imported: u64,
+    /// The automatic controller's trials (only with `source=ai`).
+    pub ai: u64,
 }
 
 #[derive(Debug, Serialize)]
@@ -179,6 +181,7 @@ pub fn build<'a>(
             analysed: counts.analysed,
             live: counts.live,
             imported: counts.imported,
+            ai: counts.ai,
         },
         levels: level_reports,
         anova: stats::one_way_anova(&tallies).map(|a| AnovaReport {

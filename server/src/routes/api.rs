@@ -3,6 +3,12 @@
 //! The server picks every trial's parameter and seed (`POST /api/trials/start`) and accepts
 //! a record only for a trial it handed out to the same participant, so the stored data have
 //! the server's uniform parameter distribution, not whatever clients send.
+//!
+//! Trials of the automatic controller (`/watch`) start with a `"controller"` (a preset name)
+//! and may choose their `parameter` and `seed`: there is no random assignment to protect, and
+//! the viewer's world is the point. They are stored with `source = 'ai'` and the preset, and
+//! the results leave them out unless asked (`source=ai`). A human trial cannot name a
+//! parameter or seed, so the human assignment is exactly as before.
 
 use axum::extract::{Path, State};
 use axum::http::header::USER_AGENT;
@@ -14,7 +20,9 @@ use std::collections::HashMap;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use sqlx::Row;
-use swarm_core::game::ParameterValue;
+use swarm_core::controller::config::Preset;
+use swarm_core::controller::layout::MazeLayout;
+use swarm_core::game::{GameDefinition, ParameterValue};
 use swarm_core::games;
 use swarm_core::record::TrialRecord;
 use swarm_core::rng::{SimRng, Stream, MAX_SEED};
@@ -42,6 +50,14 @@ struct StartRequest {
     game: String,
     #[serde(default)]
     variant: Option<String>,
+    /// An automatic controller's trial: its preset.
+    #[serde(default)]
+    controller: Option<String>,
+    /// AI trials only: the world's parameter and seed (drawn when absent).
+    #[serde(default)]
+    parameter: Option<ParameterValue>,
+    #[serde(default)]
+    seed: Option<u64>,
 }
 
 #[derive(Serialize)]
@@ -51,6 +67,33 @@ struct Assignment {
     variant: &'static str,
     parameter: ParameterValue,
     seed: u64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    controller: Option<&'static str>,
+}
+
+/// Whether the automatic controller can drive `game`: an S-maze with one object, as the
+/// autopilot requires (`MazeLayout::for_scene`).
+pub fn drivable(game: &GameDefinition) -> bool {
+    game.scene(&game.domain.levels()[0], None, 1)
+        .is_ok_and(|scene| scene.workpieces.len() == 1 && MazeLayout::for_scene(&scene).is_some())
+}
+
+/// The preset of an AI trial's start, checked: a known preset, on a game the controller can
+/// drive ([`drivable`]).
+fn ai_controller(game: &GameDefinition, name: &str) -> Result<&'static str, ApiError> {
+    let preset = Preset::from_name(name).ok_or_else(|| {
+        ApiError::unprocessable(format!(
+            "unknown controller {name:?}; the controllers are {}",
+            Preset::NAMES.join(", ")
+        ))
+    })?;
+    if !drivable(game) {
+        return Err(ApiError::unprocessable(format!(
+            "the automatic controller cannot play {}: it drives the S-maze games only",
+            game.name
+        )));
+    }
+    Ok(preset.name())
 }
 
 async fn start_trial(
@@ -63,11 +106,32 @@ async fn start_trial(
     let variant = game
         .variant(request.variant.as_deref())
         .map_err(|e| ApiError::unprocessable(e.to_string()))?;
+    let controller = match &request.controller {
+        Some(name) => Some(ai_controller(game, name)?),
+        None if request.parameter.is_some() || request.seed.is_some() => {
+            return Err(ApiError::unprocessable(
+                "parameter and seed are assigned by the server; only an AI trial (with \"controller\") may choose them",
+            ));
+        }
+        None => None,
+    };
+    if let Some(seed) = request.seed.filter(|s| *s > MAX_SEED) {
+        return Err(ApiError::unprocessable(format!("seed {seed} is above {MAX_SEED}")));
+    }
+    if let Some(parameter) = &request.parameter {
+        game.check_parameter(parameter)
+            .map_err(|e| ApiError::unprocessable(e.to_string()))?;
+    }
     // The seed comes from the OS generator: players must not be able to predict (and pick)
     // their layouts. MAX_SEED + 1 is a power of two, so masking keeps the draw uniform.
-    let seed = getrandom::u64().map_err(ApiError::internal)? & MAX_SEED;
+    let seed = match request.seed {
+        Some(seed) => seed,
+        None => getrandom::u64().map_err(ApiError::internal)? & MAX_SEED,
+    };
     let mut rng = SimRng::new(seed, Stream::Parameter);
-    let parameter = if state.balanced.contains(&game.name) {
+    let parameter = if let Some(parameter) = request.parameter {
+        parameter
+    } else if state.balanced.contains(&game.name) {
         let played = played_per_level(&state, game.name).await?;
         game.domain
             .draw_balanced(|level| played.get(level).copied().unwrap_or(0), &mut rng)
@@ -80,11 +144,12 @@ async fn start_trial(
         variant,
         parameter,
         seed,
+        controller,
     };
 
     sqlx::query(
-        "INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, created_at) \
-         VALUES (?, ?, ?, ?, ?, ?, ?)",
+        "INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, controller, created_at) \
+         VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
     )
     .bind(assignment.trial_id.hyphenated().to_string())
     .bind(participant.id.hyphenated().to_string())
@@ -92,6 +157,7 @@ async fn start_trial(
     .bind(assignment.variant)
     .bind(parameter_json(&assignment.parameter))
     .bind(seed_i64(seed))
+    .bind(controller)
     .bind(timestamp::now())
     .execute(&state.pool)
     .await?;
@@ -125,7 +191,7 @@ async fn submit_trial(
     let trial_id = request.trial_id.hyphenated().to_string();
 
     let assigned = sqlx::query(
-        "SELECT game, variant, parameter, seed FROM trial_assignments WHERE trial_id = ? AND participant_id = ?",
+        "SELECT game, variant, parameter, seed, controller FROM trial_assignments WHERE trial_id = ? AND participant_id = ?",
     )
     .bind(&trial_id)
     .bind(participant.id.hyphenated().to_string())
@@ -139,6 +205,8 @@ async fn submit_trial(
     let assigned_parameter: ParameterValue =
         serde_json::from_str(&assigned.try_get::<String, _>("parameter")?).map_err(ApiError::internal)?;
     let assigned_seed = u64::try_from(assigned.try_get::<i64, _>("seed")?).map_err(ApiError::internal)?;
+    let controller: Option<String> = assigned.try_get("controller")?;
+    let source = if controller.is_some() { "ai" } else { "live" };
     if record.game != assigned_game {
         return Err(mismatch("game", &record.game, &assigned_game));
     }
@@ -163,8 +231,8 @@ async fn submit_trial(
     let mut tx = state.pool.begin().await?;
     let inserted = sqlx::query(
         "INSERT INTO trials (id, participant_id, game, variant, parameter, seed, outcome, completion_ticks, \
-         input_log, user_agent, source, status, created_at) \
-         VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'live', 'unverified', ?)",
+         input_log, user_agent, source, controller, status, created_at) \
+         VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'unverified', ?)",
     )
     .bind(&trial_id)
     .bind(participant.id.hyphenated().to_string())
@@ -176,6 +244,8 @@ async fn submit_trial(
     .bind(i64::from(record.completion_ticks))
     .bind(input_log)
     .bind(user_agent)
+    .bind(source)
+    .bind(&controller)
     .bind(timestamp::now())
     .execute(&mut *tx)
     .await;
@@ -218,6 +288,10 @@ struct TrialView {
     input: Value,
     user_agent: Option<String>,
     source: String,
+    /// The automatic controller's preset (source "ai"); absent for human trials, whose view
+    /// is as it always was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    controller: Option<String>,
     status: String,
     created_at: String,
 }
@@ -233,7 +307,7 @@ async fn get_trial(
     // which is all it takes to act as that participant.
     let row = sqlx::query(
         "SELECT id, participant_id, game, variant, parameter, seed, outcome, completion_ticks, input_log, \
-         user_agent, source, status, created_at FROM trials WHERE id = ? AND participant_id = ?",
+         user_agent, source, controller, status, created_at FROM trials WHERE id = ? AND participant_id = ?",
     )
     .bind(&id)
     .bind(participant.id.hyphenated().to_string())
@@ -258,15 +332,17 @@ async fn get_trial(
         input: json("input_log")?,
         user_agent: row.try_get("user_agent")?,
         source: row.try_get("source")?,
+        controller: row.try_get("controller")?,
         status: row.try_get("status")?,
         created_at: row.try_get("created_at")?,
     }))
 }
 
-/// How many trials of `game` were played (submitted, won or abandoned) at each level.
+/// How many trials of `game` were played (submitted, won or abandoned) by people at each
+/// level: the controller's trials do not steer the human assignment.
 async fn played_per_level(state: &AppState, game: &str) -> Result<HashMap<ParameterValue, u64>, ApiError> {
     let rows: Vec<(String, i64)> =
-        sqlx::query_as("SELECT parameter, COUNT(*) FROM trials WHERE game = ? GROUP BY parameter")
+        sqlx::query_as("SELECT parameter, COUNT(*) FROM trials WHERE game = ? AND source <> 'ai' GROUP BY parameter")
             .bind(game)
             .fetch_all(&state.pool)
             .await?;

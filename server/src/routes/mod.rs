@@ -5,3 +5,4 @@ pub mod health;
 pub mod pages;
 pub mod play;
 pub mod results;
+pub mod watch;

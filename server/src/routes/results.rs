@@ -228,6 +228,16 @@ fn fmt_p(p: f64) -> String {
     }
 }
 
+/// Where the counted trials came from: people (here and imported) by default, the
+/// automatic controller only when asked for.
+fn origins_sentence(origin: Origin, live: u64, imported: u64, ai: u64) -> String {
+    if origin == Origin::Ai {
+        format!("{ai} played by the automatic controller (/watch), not by people")
+    } else {
+        format!("{live} played here, {imported} imported from the original site (unverified); the automatic controller's trials are shown with source ai")
+    }
+}
+
 fn filter_form(game: &GameDefinition, filter: &ResultsFilter) -> String {
     let sources: String = Origin::NAMES
         .iter()
@@ -408,7 +418,7 @@ fn results_body(
         r#"<h1>Results: {title}</h1>
 <p class="results-nav"><a href="/results">All experiments</a> · <a href="/play/{name}">Play it</a></p>
 {form}
-<p class="counts">Trials: <strong>{completed}</strong> completed ({analysed} analysed, <strong>{excluded}</strong> excluded as slower than {cutoff} s), {abandoned} abandoned; {live} played here, {imported} imported from the original site (unverified).</p>
+<p class="counts">Trials: <strong>{completed}</strong> completed ({analysed} analysed, <strong>{excluded}</strong> excluded as slower than {cutoff} s), {abandoned} abandoned; {origins}.</p>
 {levels}
 <div class="plots">{plots}</div>
 {tests}
@@ -422,8 +432,7 @@ fn results_body(
         excluded = c.excluded,
         cutoff = filter.cutoff_seconds,
         abandoned = c.abandoned,
-        live = c.live,
-        imported = c.imported,
+        origins = origins_sentence(filter.origin, c.live, c.imported, c.ai),
         levels = levels_table(report),
         tests = tests_section(report),
     )
