@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Reproduces the automatic controller's figures in docs/controller.md: the paper's table
-# (all five presets, 30 trials each) and the four parameter sweeps of VI+PF+OR (20 trials
+# (all five presets, 30 trials each; again with the original's bugs unfixed) and the four
+# parameter sweeps of VI+PF+OR (20 trials
 # per level, as the authors' robot sweep), each a CSV, an SVG and a summary in
 # docs/controller/. Every trial is simulated ticks from a fixed seed, so a rerun on any
 # machine writes the same numbers; only the wall times differ.
-#   bench/controller-sweeps.sh            # everything (about 40 minutes on 2 cores)
-#   bench/controller-sweeps.sh table      # one of: table robots noise damping shape
+#   bench/controller-sweeps.sh            # everything (about 15 minutes on 2 cores)
+#   bench/controller-sweeps.sh table      # any of: table as-coded robots noise damping shape
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN="${SWARMCONTROL:-target/release/swarmcontrol}"
@@ -22,16 +23,17 @@ sweep() {
 run() {
   case "$1" in
     table)   sweep table   --preset all --trials 30 --seed 1 ;;
+    as-coded) sweep table-as-coded --preset all --trials 30 --seed 1 --as-coded ;;
     robots)  sweep robots  --preset vi-pf-or --trials 20 --seed 1 --robots 20,35,50,75,100,125,150 ;;
     noise)   sweep noise   --preset vi-pf-or --trials 20 --seed 1 --noise 5,25,50,100,200 ;;
     damping) sweep damping --preset vi-pf-or --trials 20 --seed 1 --damping 0.5,1,1.5,2,3 ;;
     shape)   sweep shape   --preset vi-pf-or --trials 20 --seed 1 --shape hexagon,square,short-rect,long-rect,circle,triangle ;;
-    *) echo "unknown sweep $1 (table, robots, noise, damping, shape)" >&2; exit 2 ;;
+    *) echo "unknown sweep $1 (table, as-coded, robots, noise, damping, shape)" >&2; exit 2 ;;
   esac
 }
 
 if [ $# -eq 0 ]; then
-  for s in table robots noise damping shape; do run "$s"; done
+  for s in table as-coded robots noise damping shape; do run "$s"; done
 else
   for s in "$@"; do run "$s"; done
 fi
