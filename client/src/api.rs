@@ -31,6 +31,17 @@ struct StartBody<'a> {
     game: &'a str,
 }
 
+/// An automatic controller's trial: the controller's preset and the world the viewer chose
+/// (the server stores it as `source = 'ai'`, apart from the human trials).
+#[derive(Serialize)]
+struct AiStartBody<'a> {
+    game: &'a str,
+    controller: &'a str,
+    variant: &'a str,
+    parameter: &'a ParameterValue,
+    seed: u64,
+}
+
 #[derive(Serialize)]
 struct SubmitBody<'a> {
     trial_id: &'a str,
@@ -81,6 +92,17 @@ pub fn parse_submitted(status: u16, body: &str) -> Result<Submitted, String> {
 
 pub fn start_body(game: &str) -> String {
     serde_json::to_string(&StartBody { game }).expect("a struct of strings serialises")
+}
+
+pub fn ai_start_body(game: &str, controller: &str, variant: &str, parameter: &ParameterValue, seed: u64) -> String {
+    let body = AiStartBody {
+        game,
+        controller,
+        variant,
+        parameter,
+        seed,
+    };
+    serde_json::to_string(&body).expect("a struct of strings and numbers serialises")
 }
 
 pub fn submit_body(trial_id: &str, record: &TrialRecord) -> String {
@@ -148,6 +170,12 @@ pub async fn start_trial(game: &str) -> Result<TrialStart, String> {
     parse_start(status, &body)
 }
 
+/// Registers an automatic controller's trial with the world it ran (see [`ai_start_body`]).
+pub async fn start_ai_trial(body: &str) -> Result<TrialStart, String> {
+    let (status, body) = post_json(START_URL, body).await?;
+    parse_start(status, &body)
+}
+
 /// Submits the record of a finished trial.
 pub async fn submit_trial(trial_id: &str, record: &TrialRecord) -> Result<Submitted, String> {
     let (status, body) = post_json(SUBMIT_URL, &submit_body(trial_id, record)).await?;
@@ -196,6 +224,10 @@ mod tests {
     #[test]
     fn request_bodies_have_the_documented_shape() {
         assert_eq!(start_body("varying-number"), r#"{"game":"varying-number"}"#);
+        assert_eq!(
+            ai_start_body("journal-maze", "vi-pf-or", "hexagon", &ParameterValue::Integer(5), 3),
+            r#"{"game":"journal-maze","controller":"vi-pf-or","variant":"hexagon","parameter":5,"seed":3}"#
+        );
         let record = TrialRecord {
             game: "varying-number".into(),
             variant: Some("constant-total-force".into()),

@@ -37,7 +37,7 @@ pub(crate) struct App {
     now_ms: f64,
 }
 
-impl App {
+impl PageApp for App {
     /// One animation frame. Returns the record when the trial has just finished, for the
     /// caller to submit (it needs the `Rc` to update the app when the answer comes).
     fn frame(&mut self, now_ms: f64) -> Option<TrialRecord> {
@@ -66,6 +66,28 @@ impl App {
         record
     }
 
+    /// Runs `n` ticks now with the keys and pointer currently held (manual-clock test mode
+    /// only).
+    fn advance(&mut self, n: u32) -> u32 {
+        if !self.manual_clock {
+            return 0;
+        }
+        let controls = Rc::clone(&self.controls);
+        let ran = self.trial.run_ticks(n, || controls.sample());
+        self.dirty |= ran > 0;
+        ran
+    }
+
+    fn state(&self) -> serde_json::Value {
+        let mut state = self.trial.state_json();
+        state["keys_held"] = self.controls.keys.held().0.into();
+        state["pointer_held"] = serde_json::to_value(self.controls.pointer.held()).unwrap_or_default();
+        state["px_per_unit"] = PX_PER_UNIT.into();
+        state
+    }
+}
+
+impl App {
     fn render(&mut self) -> Result<(), JsValue> {
         let sim = self.trial.sim();
         self.renderer.draw_scene(sim)?;
@@ -167,33 +189,13 @@ impl App {
             Save::NotYet | Save::Saving => false,
         }
     }
-
-    /// Runs `n` ticks now with the keys and pointer currently held (manual-clock test mode
-    /// only).
-    fn advance(&mut self, n: u32) -> u32 {
-        if !self.manual_clock {
-            return 0;
-        }
-        let controls = Rc::clone(&self.controls);
-        let ran = self.trial.run_ticks(n, || controls.sample());
-        self.dirty |= ran > 0;
-        ran
-    }
-
-    fn state(&self) -> serde_json::Value {
-        let mut state = self.trial.state_json();
-        state["keys_held"] = self.controls.keys.held().0.into();
-        state["pointer_held"] = serde_json::to_value(self.controls.pointer.held()).unwrap_or_default();
-        state["px_per_unit"] = PX_PER_UNIT.into();
-        state
-    }
 }
 
-fn window() -> Result<Window, String> {
+pub(crate) fn window() -> Result<Window, String> {
     web_sys::window().ok_or_else(|| "there is no browser window".to_owned())
 }
 
-fn context_2d(canvas: &HtmlCanvasElement) -> Result<CanvasRenderingContext2d, String> {
+pub(crate) fn context_2d(canvas: &HtmlCanvasElement) -> Result<CanvasRenderingContext2d, String> {
     canvas
         .get_context("2d")
         .ok()
@@ -202,12 +204,12 @@ fn context_2d(canvas: &HtmlCanvasElement) -> Result<CanvasRenderingContext2d, St
         .ok_or_else(|| "this browser cannot draw on a canvas".to_owned())
 }
 
-fn status_element(window: &Window) -> Option<Element> {
+pub(crate) fn status_element(window: &Window) -> Option<Element> {
     window.document()?.get_element_by_id("game-status")
 }
 
 /// Sets `window.swarmControl = { state }`, `state()` returning a plain object.
-fn install_test_hook(
+pub(crate) fn install_test_hook(
     window: &Window,
     state: impl Fn() -> serde_json::Value + 'static,
 ) -> Result<js_sys::Object, JsValue> {
@@ -220,15 +222,14 @@ fn install_test_hook(
 }
 
 /// Adds `advance(n)` to the test hook: runs n ticks with the keys held, returns the ticks run.
-fn install_advance(hook: &js_sys::Object, app: Rc<RefCell<App>>) -> Result<(), JsValue> {
-    let advance =
-        Closure::<dyn Fn(u32) -> u32>::new(move |n: u32| app.try_borrow_mut().map_or(0, |mut a| a.advance(n)));
+pub(crate) fn install_advance(hook: &js_sys::Object, advance: impl Fn(u32) -> u32 + 'static) -> Result<(), JsValue> {
+    let advance = Closure::<dyn Fn(u32) -> u32>::new(advance);
     js_sys::Reflect::set(hook, &"advance".into(), &advance.into_js_value())?;
     Ok(())
 }
 
 /// Whether the page was opened with `?clock=manual`.
-fn manual_clock_requested(window: &Window) -> bool {
+pub(crate) fn manual_clock_requested(window: &Window) -> bool {
     window
         .location()
         .search()
@@ -298,11 +299,42 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
     app.borrow_mut().frame(0.0);
 
     listeners::listen(&window, &canvas, &app).map_err(|e| api::js_error_text(&e))?;
+    drive(&window, app, save)
+}
+
+/// What [`drive`] needs of a page's app (the trial's here, `/watch`'s in
+/// [`crate::watch::app`]).
+pub(crate) trait PageApp: 'static {
+    /// One animation frame; the record when the page's trial has just ended and is to be
+    /// stored.
+    fn frame(&mut self, now_ms: f64) -> Option<TrialRecord>;
+    /// The test hook's `state()`.
+    fn state(&self) -> serde_json::Value;
+    /// The test hook's `advance(n)` (manual-clock test mode only).
+    fn advance(&mut self, n: u32) -> u32;
+}
+
+/// Installs the `window.swarmControl` test hook on `app` and runs its frames for the page's
+/// lifetime; a finished record goes to `save`.
+pub(crate) fn drive<A: PageApp, F: std::future::Future<Output = ()> + 'static>(
+    window: &Window,
+    app: Rc<RefCell<A>>,
+    save: fn(Rc<RefCell<A>>, TrialRecord) -> F,
+) -> Result<(), String> {
     let hook_app = Rc::clone(&app);
-    let hook = install_test_hook(&window, move || hook_app.borrow().state()).map_err(|e| api::js_error_text(&e))?;
-    install_advance(&hook, Rc::clone(&app)).map_err(|e| api::js_error_text(&e))?;
-    run_frames(&window, app).map_err(|e| api::js_error_text(&e))?;
-    Ok(())
+    let hook = install_test_hook(window, move || hook_app.borrow().state()).map_err(|e| api::js_error_text(&e))?;
+    let advance_app = Rc::clone(&app);
+    install_advance(&hook, move |n| {
+        advance_app.try_borrow_mut().map_or(0, |mut a| a.advance(n))
+    })
+    .map_err(|e| api::js_error_text(&e))?;
+    run_frames(window, move |now_ms| {
+        let record = app.borrow_mut().frame(now_ms);
+        if let Some(record) = record {
+            wasm_bindgen_futures::spawn_local(save(Rc::clone(&app), record));
+        }
+    })
+    .map_err(|e| api::js_error_text(&e))
 }
 
 /// Everything that can fail before the overview: the page's mode, the server's trial (or
@@ -322,18 +354,16 @@ async fn prepare(window: &Window, canvas: &HtmlCanvasElement) -> Result<(Trial, 
     Ok((trial, ctx))
 }
 
-/// The requestAnimationFrame loop. It runs for the page's lifetime (cheap when idle: nothing
-/// is drawn unless something changed), so a save answer arriving later is drawn by it too.
-fn run_frames(window: &Window, app: Rc<RefCell<App>>) -> Result<(), JsValue> {
+/// The requestAnimationFrame loop, calling `on_frame` with each frame's timestamp. It runs
+/// for the page's lifetime (cheap when idle: nothing is drawn unless something changed), so
+/// a save answer arriving later is drawn by it too.
+pub(crate) fn run_frames(window: &Window, mut on_frame: impl FnMut(f64) + 'static) -> Result<(), JsValue> {
     type Frame = Closure<dyn FnMut(f64)>;
     let slot: Rc<RefCell<Option<Frame>>> = Rc::new(RefCell::new(None));
     let again = Rc::clone(&slot);
     let frame_window = window.clone();
     *slot.borrow_mut() = Some(Frame::new(move |now_ms: f64| {
-        let record = app.borrow_mut().frame(now_ms);
-        if let Some(record) = record {
-            wasm_bindgen_futures::spawn_local(save(Rc::clone(&app), record));
-        }
+        on_frame(now_ms);
         if let Some(next) = again.borrow().as_ref() {
             if let Err(e) = frame_window.request_animation_frame(next.as_ref().unchecked_ref()) {
                 web_sys::console::error_2(&"SwarmControl: requestAnimationFrame failed:".into(), &e);
@@ -358,6 +388,7 @@ async fn save(app: Rc<RefCell<App>>, record: TrialRecord) {
         app.dirty = true;
     }
     if saved {
-        end_screen::show(&trial_id).await;
+        let start = app.borrow().trial.start().clone();
+        end_screen::show(&trial_id, &start.game, &start.parameter).await;
     }
 }

@@ -1,7 +1,8 @@
 //! The SwarmControl browser client: runs one trial of a swarm-core game on a canvas and
 //! submits its record.
 //!
-//! * [`start_play`]: the one export `static/js/play.js` calls.
+//! * [`start_play`]: the export `static/js/play.js` calls; [`start_watch`]: `/watch`'s
+//!   (`static/js/watch.js`), the automatic controller steering live ([`watch`]).
 //! * [`api`]: the server calls; [`trial`]: the trial state machine; [`clock`]: frames →
 //!   ticks; [`keyboard`]: key events → key bits; [`render`]: the canvas drawing;
 //!   [`text`]: every string the player reads; [`game_loop`]: the browser wiring.
@@ -22,6 +23,7 @@ pub mod render;
 pub mod text;
 pub mod tilt;
 pub mod trial;
+pub mod watch;
 
 use wasm_bindgen::prelude::*;
 
@@ -33,6 +35,17 @@ use wasm_bindgen::prelude::*;
 pub async fn start_play(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
     install_panic_hook();
     game_loop::start(canvas)
+        .await
+        .map_err(|message| js_sys::Error::new(&message).into())
+}
+
+/// Runs "Watch the AI play" on `canvas` (the `<canvas data-world="…">` of `/watch`): the
+/// automatic controller steers the chosen world live. Rejects with a readable `Error` if the
+/// settings make no world (the reason is also in #game-status).
+#[wasm_bindgen]
+pub async fn start_watch(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+    install_panic_hook();
+    watch::app::start(canvas)
         .await
         .map_err(|message| js_sys::Error::new(&message).into())
 }

@@ -24,14 +24,14 @@ fn number(target: &JsValue, field: &str) -> Option<f64> {
     js_sys::Reflect::get(target, &field.into()).ok()?.as_f64()
 }
 
-fn on(target: &EventTarget, kind: &str, f: impl FnMut(Event) + 'static) -> Result<(), JsValue> {
+pub(crate) fn on(target: &EventTarget, kind: &str, f: impl FnMut(Event) + 'static) -> Result<(), JsValue> {
     let closure = Closure::<dyn FnMut(Event)>::new(f);
     target.add_event_listener_with_callback(kind, closure.as_ref().unchecked_ref())?;
     closure.forget();
     Ok(())
 }
 
-fn reload(window: &Window) {
+pub(crate) fn reload(window: &Window) {
     if let Err(e) = window.location().reload() {
         web_sys::console::error_2(&"SwarmControl: reload failed:".into(), &e);
     }

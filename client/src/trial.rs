@@ -132,6 +132,11 @@ impl Trial {
         self.max_ticks
     }
 
+    /// What the server (or the sandbox) started: game, parameter, seed.
+    pub fn start(&self) -> &TrialStart {
+        &self.start
+    }
+
     pub fn trial_id(&self) -> &str {
         &self.start.trial_id
     }

@@ -180,6 +180,7 @@ async fn ai_trials_are_stored_as_ai_and_kept_out_of_the_human_results() {
     }
     let (_, page) = browser.get(&server, "/results/varying-number?source=ai").await;
     assert!(page.contains("1 played by the automatic controller"));
+    assert!(page.contains("<a href=\"/watch?world=varying-number\">Watch the AI play it</a>"));
     assert!(page.contains("<option value=\"ai\" selected>ai</option>"));
 
     // Downloads: the same split, with the origin and the controller in the columns.

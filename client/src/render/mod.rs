@@ -3,8 +3,10 @@
 //!
 //! This file draws the world (goals, walls, workpieces); [`swarm`] the robots in the four
 //! visualisation modes; [`pointer`] the mouse games' cursor and glyphs; [`hud`] foraging's
-//! progress bar; [`overlay`] the timer, the overview and the messages over the scene.
+//! progress bar; [`overlay`] the timer, the overview and the messages over the scene;
+//! [`controller`] the automatic controller's overlays of `/watch`.
 
+mod controller;
 mod hud;
 mod overlay;
 mod pointer;

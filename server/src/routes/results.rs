@@ -228,6 +228,22 @@ fn fmt_p(p: f64) -> String {
     }
 }
 
+/// "Play it" for the experiments, with the AI's page and runs on the mazes it drives; the
+/// journal maze is the controller's world, watched only.
+fn play_link(game: &GameDefinition) -> String {
+    let name = escape(game.name);
+    let watch = format!("<a href=\"/watch?world={name}\">Watch the AI play it</a>");
+    if !games::all().iter().any(|g| g.name == game.name) {
+        return watch;
+    }
+    let play = format!("<a href=\"/play/{name}\">Play it</a>");
+    if super::api::drivable(game) {
+        format!("{play} · {watch} · <a href=\"/results/{name}?source=ai\">the AI's runs</a>")
+    } else {
+        play
+    }
+}
+
 /// Where the counted trials came from: people (here and imported) by default, the
 /// automatic controller only when asked for.
 fn origins_sentence(origin: Origin, live: u64, imported: u64, ai: u64) -> String {
@@ -416,7 +432,7 @@ fn results_body(
     let q = escape(&filter.query_string());
     format!(
         r#"<h1>Results: {title}</h1>
-<p class="results-nav"><a href="/results">All experiments</a> · <a href="/play/{name}">Play it</a></p>
+<p class="results-nav"><a href="/results">All experiments</a> · {play}</p>
 {form}
 <p class="counts">Trials: <strong>{completed}</strong> completed ({analysed} analysed, <strong>{excluded}</strong> excluded as slower than {cutoff} s), {abandoned} abandoned; {origins}.</p>
 {levels}
@@ -433,6 +449,7 @@ fn results_body(
         cutoff = filter.cutoff_seconds,
         abandoned = c.abandoned,
         origins = origins_sentence(filter.origin, c.live, c.imported, c.ai),
+        play = play_link(game),
         levels = levels_table(report),
         tests = tests_section(report),
     )

@@ -213,8 +213,8 @@ fn form(s: &Settings) -> String {
         r#"<form class="sandbox-form watch-form" method="get" action="/watch">
 <label for="watch-world">World</label> <select id="watch-world" name="world">{worlds}</select>
 <label for="watch-preset">Controller</label> <select id="watch-preset" name="preset">{presets}</select>
-<label for="watch-robots">Robots</label> <input id="watch-robots" name="robots" type="number" min="1" max="{MAX_ROBOTS}" value="{robots}" placeholder="the world's">
-<label for="watch-noise">Noise W</label> <input id="watch-noise" name="noise" type="number" min="0" max="{MAX_NOISE}" value="{noise}" placeholder="the world's">
+<label for="watch-robots">Robots</label> <input id="watch-robots" name="robots" type="number" min="1" max="{MAX_ROBOTS}" value="{robots}" placeholder="100">
+<label for="watch-noise">Noise W</label> <input id="watch-noise" name="noise" type="number" min="0" max="{MAX_NOISE}" value="{noise}" placeholder="own">
 <label for="watch-shape">Object</label> <select id="watch-shape" name="shape">{shapes}</select>
 <label for="watch-view">View</label> <select id="watch-view" name="view">{views}</select>
 <label for="watch-seed">Seed</label> <input id="watch-seed" name="seed" type="number" min="0" max="{MAX_SEED}" value="{seed}">

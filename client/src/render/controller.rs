@@ -1,0 +1,150 @@
+//! The overlays of `/watch` (geometry from [`crate::watch::overlay`]): the policy arrows,
+//! the region, the swarm's statistics and thresholds, the potential field, the corner and
+//! the control vector, and the mode in the top-right corner. Translucent, so the swarm and
+//! the object stay readable under them.
+
+use std::f64::consts::TAU;
+
+use swarm_core::Vec2;
+
+use super::{px, Draw, Renderer, INK};
+use crate::watch::overlay::{Arrow, Ellipse, Marks};
+
+const POLICY: &str = "rgba(120,120,120,0.55)";
+const REGION: &str = "rgba(255,200,0,0.13)";
+const REGION_EDGE: &str = "rgba(200,150,0,0.7)";
+const VARIANCE: &str = "rgba(0,90,255,0.9)";
+const BAND_MAX: &str = "rgba(220,0,0,0.75)";
+const BAND_MIN: &str = "rgba(0,160,0,0.75)";
+const FIELD: &str = "rgba(200,0,200,0.9)";
+const CORNER: &str = "rgba(255,120,0,0.95)";
+const CONTROL: &str = "rgba(0,0,0,0.85)";
+const LABEL_BACKGROUND: &str = "rgba(255,255,255,0.85)";
+
+impl Renderer {
+    /// The grid's policy, under everything else of the overlay.
+    pub fn draw_policy(&self, arrows: &[Arrow]) -> Draw {
+        let ctx = &self.ctx;
+        ctx.set_stroke_style_str(POLICY);
+        ctx.set_line_width(1.5);
+        ctx.begin_path();
+        for a in arrows {
+            self.arrow_path(a, 0.18);
+        }
+        ctx.stroke();
+        Ok(())
+    }
+
+    /// One tick's marks.
+    pub fn draw_marks(&self, m: &Marks) -> Draw {
+        let ctx = &self.ctx;
+        if let Some((min, max)) = m.region {
+            ctx.set_fill_style_str(REGION);
+            ctx.fill_rect(px(min.x), px(min.y), px(max.x - min.x), px(max.y - min.y));
+            ctx.set_stroke_style_str(REGION_EDGE);
+            ctx.set_line_width(2.0);
+            ctx.set_line_dash(&dash(&[8.0, 6.0]))?;
+            ctx.stroke_rect(px(min.x), px(min.y), px(max.x - min.x), px(max.y - min.y));
+            ctx.set_line_dash(&dash(&[]))?;
+        }
+        for (e, colour, dashed) in [
+            (m.band_max, BAND_MAX, true),
+            (m.band_min, BAND_MIN, true),
+            (m.variance, VARIANCE, false),
+            (m.repulsion, FIELD, true),
+        ] {
+            if let Some(e) = e {
+                self.stroke_ellipse(&e, colour, dashed)?;
+            }
+        }
+        if let Some(p) = m.mean {
+            self.dot(p, 4.0, VARIANCE)?;
+        }
+        if let Some(p) = m.attractive {
+            self.cross(p, FIELD);
+        }
+        if let Some(p) = m.corner {
+            self.dot(p, 7.0, CORNER)?;
+        }
+        if let Some(a) = &m.control {
+            ctx.set_stroke_style_str(CONTROL);
+            ctx.set_line_width(3.0);
+            ctx.begin_path();
+            self.arrow_path(a, 0.4);
+            ctx.stroke();
+        }
+        Ok(())
+    }
+
+    /// The mode and speed, top right.
+    pub fn draw_mode(&self, text: &str) -> Draw {
+        let ctx = &self.ctx;
+        ctx.set_font("bold 18px sans-serif");
+        let w = ctx.measure_text(text)?.width();
+        let (x, y) = (self.width - 20.0, 30.0);
+        ctx.set_fill_style_str(LABEL_BACKGROUND);
+        ctx.fill_rect(x - w - 8.0, y - 13.0, w + 16.0, 26.0);
+        ctx.set_fill_style_str(INK);
+        ctx.set_text_align("right");
+        ctx.set_text_baseline("middle");
+        ctx.fill_text(text, x, y)
+    }
+
+    /// A shaft and a two-stroke head of `head` world units, added to the current path.
+    fn arrow_path(&self, a: &Arrow, head: f32) {
+        let ctx = &self.ctx;
+        let d = a.to - a.from;
+        let len = d.length();
+        if len <= 0.0 {
+            return;
+        }
+        ctx.move_to(px(a.from.x), px(a.from.y));
+        ctx.line_to(px(a.to.x), px(a.to.y));
+        let back = d / len * head.min(len);
+        let side = Vec2::new(-back.y, back.x) * 0.6;
+        for wing in [a.to - back + side, a.to - back - side] {
+            ctx.move_to(px(a.to.x), px(a.to.y));
+            ctx.line_to(px(wing.x), px(wing.y));
+        }
+    }
+
+    fn stroke_ellipse(&self, e: &Ellipse, colour: &str, dashed: bool) -> Draw {
+        let ctx = &self.ctx;
+        ctx.set_stroke_style_str(colour);
+        ctx.set_line_width(2.0);
+        if dashed {
+            ctx.set_line_dash(&dash(&[6.0, 4.0]))?;
+        }
+        ctx.begin_path();
+        ctx.ellipse(px(e.center.x), px(e.center.y), px(e.rx), px(e.ry), 0.0, 0.0, TAU)?;
+        ctx.stroke();
+        ctx.set_line_dash(&dash(&[]))
+    }
+
+    fn dot(&self, p: Vec2, radius_px: f64, colour: &str) -> Draw {
+        let ctx = &self.ctx;
+        ctx.set_fill_style_str(colour);
+        ctx.begin_path();
+        ctx.arc(px(p.x), px(p.y), radius_px, 0.0, TAU)?;
+        ctx.fill();
+        Ok(())
+    }
+
+    fn cross(&self, p: Vec2, colour: &str) {
+        let ctx = &self.ctx;
+        let (x, y, r) = (px(p.x), px(p.y), 7.0);
+        ctx.set_stroke_style_str(colour);
+        ctx.set_line_width(3.0);
+        ctx.begin_path();
+        ctx.move_to(x - r, y - r);
+        ctx.line_to(x + r, y + r);
+        ctx.move_to(x - r, y + r);
+        ctx.line_to(x + r, y - r);
+        ctx.stroke();
+    }
+}
+
+/// A canvas dash pattern.
+fn dash(segments: &[f64]) -> js_sys::Array {
+    segments.iter().map(|s| wasm_bindgen::JsValue::from_f64(*s)).collect()
+}

@@ -1,0 +1,431 @@
+//! The state machine of one watched run, free of the browser so it is tested natively: the
+//! autopilot at the wheel from tick 0, each tick exactly as the headless
+//! `controller::ai_trial::run` does it (input → log → step → won? → observe → mode count;
+//! the NaN guard ends the run), so a watched run and a headless one of the same world and
+//! seed are the same trial. On top: pause, single steps, speeds (simulated ticks per
+//! 60 Hz clock tick, so time is always simulated) and a human taking over the keys.
+
+use swarm_core::controller::ai_trial::{AiOutcome, AiTrial};
+use swarm_core::controller::autopilot::Autopilot;
+use swarm_core::controller::hybrid::{Decision, DecisionMode};
+use swarm_core::games;
+use swarm_core::input::{ControlInput, InputLog};
+use swarm_core::record::TrialRecord;
+use swarm_core::sim::Simulation;
+
+use super::world::{Prepared, RecordKey};
+use crate::clock::FixedStep;
+
+/// The speeds offered: simulated ticks per clock tick.
+pub const SPEEDS: [u32; 3] = [1, 4, 16];
+
+/// Who gives the input.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Driver {
+    Ai,
+    /// The keys; the autopilot still observes every tick, so its timers (stuck window, PF
+    /// latch, regions) continue and it can take the swarm back at any moment.
+    Human,
+}
+
+pub struct Watch {
+    sim: Simulation,
+    pilot: Autopilot,
+    log: InputLog,
+    key: RecordKey,
+    preset: &'static str,
+    custom: bool,
+    timeout_ticks: u32,
+    outcome: Option<AiOutcome>,
+    paused: bool,
+    speed: u32,
+    /// The speed to go back to when the human hands back (they steer at 1x).
+    speed_before_takeover: Option<u32>,
+    driver: Driver,
+    took_over: bool,
+    clock: FixedStep,
+    /// Ticks in push, variance, re-gather and stuck mode, as `AiTrial` counts them.
+    mode_ticks: [u32; 4],
+}
+
+impl Watch {
+    /// A run of a prepared world; `None` if the autopilot cannot drive its scene.
+    pub fn new(prepared: Prepared) -> Result<Self, String> {
+        let Prepared {
+            preset,
+            scene,
+            config,
+            key,
+            custom,
+            timeout_ticks,
+        } = prepared;
+        let pilot = Autopilot::for_scene(&scene, config)
+            .ok_or_else(|| format!("the automatic controller cannot drive {}", key.game))?;
+        Ok(Self {
+            sim: Simulation::new(scene, key.seed),
+            pilot,
+            log: InputLog::new(),
+            key,
+            preset,
+            custom,
+            timeout_ticks,
+            outcome: None,
+            paused: false,
+            speed: 1,
+            speed_before_takeover: None,
+            driver: Driver::Ai,
+            took_over: false,
+            clock: FixedStep::new(),
+            mode_ticks: [0; 4],
+        })
+    }
+
+    pub fn sim(&self) -> &Simulation {
+        &self.sim
+    }
+
+    pub fn pilot(&self) -> &Autopilot {
+        &self.pilot
+    }
+
+    pub fn decision(&self) -> Option<&Decision> {
+        self.pilot.decision()
+    }
+
+    pub fn key(&self) -> &RecordKey {
+        &self.key
+    }
+
+    /// The controller preset's name.
+    pub fn preset(&self) -> &'static str {
+        self.preset
+    }
+
+    pub fn outcome(&self) -> Option<AiOutcome> {
+        self.outcome
+    }
+
+    pub fn is_finished(&self) -> bool {
+        self.outcome.is_some()
+    }
+
+    pub fn is_paused(&self) -> bool {
+        self.paused
+    }
+
+    pub fn speed(&self) -> u32 {
+        self.speed
+    }
+
+    pub fn driver(&self) -> Driver {
+        self.driver
+    }
+
+    pub fn took_over(&self) -> bool {
+        self.took_over
+    }
+
+    pub fn is_custom(&self) -> bool {
+        self.custom
+    }
+
+    pub fn timeout_ticks(&self) -> u32 {
+        self.timeout_ticks
+    }
+
+    /// One animation frame: the clock's ticks times the speed, with `keys()` sampled once
+    /// per tick (used only while the human drives). Returns the ticks run.
+    pub fn frame(&mut self, now_ms: f64, keys: impl FnMut() -> ControlInput) -> u32 {
+        if self.paused || self.is_finished() {
+            return 0;
+        }
+        let n = self.clock.advance(now_ms) * self.speed;
+        self.run_ticks(n, keys)
+    }
+
+    /// Runs up to `n` ticks, stopping at the end. Returns the ticks run.
+    pub fn run_ticks(&mut self, n: u32, mut keys: impl FnMut() -> ControlInput) -> u32 {
+        let mut ran = 0;
+        while ran < n && !self.is_finished() {
+            let human = keys();
+            self.tick(human);
+            ran += 1;
+        }
+        ran
+    }
+
+    /// One tick while paused (or running); false at the end.
+    pub fn step(&mut self, keys: impl FnMut() -> ControlInput) -> bool {
+        self.run_ticks(1, keys) == 1
+    }
+
+    fn tick(&mut self, human: ControlInput) {
+        if self.sim.tick() >= self.timeout_ticks {
+            self.outcome = Some(AiOutcome::Timeout);
+            return;
+        }
+        let input = match self.driver {
+            Driver::Ai => self.pilot.input(),
+            Driver::Human => human,
+        };
+        // Logged before stepping, as the headless run and the player's trial do.
+        self.log.push(input);
+        if self.sim.step(input) {
+            self.outcome = Some(AiOutcome::Delivered);
+            return;
+        }
+        let mode = self.pilot.observe(&self.sim).mode;
+        match mode {
+            DecisionMode::Push => self.mode_ticks[0] += 1,
+            DecisionMode::Variance => self.mode_ticks[1] += 1,
+            DecisionMode::Regather => self.mode_ticks[2] += 1,
+            DecisionMode::Stuck => self.mode_ticks[3] += 1,
+            // The NaN guard ends the controller's run; a human at the keys plays on (the
+            // autopilot may find its swarm again before they hand back).
+            DecisionMode::Failed if self.driver == Driver::Ai => self.outcome = Some(AiOutcome::Failed),
+            DecisionMode::Failed => {}
+        }
+        if self.outcome.is_none() && self.sim.tick() >= self.timeout_ticks {
+            self.outcome = Some(AiOutcome::Timeout);
+        }
+    }
+
+    pub fn toggle_pause(&mut self) {
+        if self.paused {
+            self.resume();
+        } else {
+            self.paused = true;
+        }
+    }
+
+    pub fn resume(&mut self) {
+        self.paused = false;
+        // A fresh clock: the pause is not owed to the simulation.
+        self.clock = FixedStep::new();
+    }
+
+    /// Sets one of [`SPEEDS`]; false for any other value.
+    pub fn set_speed(&mut self, speed: u32) -> bool {
+        if !SPEEDS.contains(&speed) {
+            return false;
+        }
+        if self.driver == Driver::Human {
+            // Remembered for the hand-back; the human keeps steering at the new speed.
+            self.speed_before_takeover = Some(speed);
+        }
+        self.speed = speed;
+        true
+    }
+
+    /// A direction key: the human drives from the next tick on, at 1x (nobody steers at
+    /// 16x), and the run is marked as taken over. Resumes a paused run. Returns whether this
+    /// call took over.
+    pub fn take_over(&mut self) -> bool {
+        if self.is_finished() || self.driver == Driver::Human {
+            return false;
+        }
+        self.driver = Driver::Human;
+        self.took_over = true;
+        self.speed_before_takeover = Some(self.speed);
+        self.speed = 1;
+        if self.paused {
+            self.resume();
+        }
+        true
+    }
+
+    /// Gives the swarm back to the autopilot at the speed it had.
+    pub fn hand_back(&mut self) -> bool {
+        if self.driver != Driver::Human {
+            return false;
+        }
+        self.driver = Driver::Ai;
+        self.speed = self.speed_before_takeover.take().unwrap_or(1);
+        true
+    }
+
+    /// The run as the headless runner reports it, once finished.
+    pub fn ai_trial(&self) -> Option<AiTrial> {
+        let [push_ticks, variance_ticks, regather_ticks, stuck_ticks] = self.mode_ticks;
+        Some(AiTrial {
+            outcome: self.outcome?,
+            ticks: self.sim.tick(),
+            push_ticks,
+            variance_ticks,
+            regather_ticks,
+            stuck_ticks,
+            input: self.log.clone(),
+            final_hash: self.sim.state_hash(),
+        })
+    }
+
+    /// The game record of the finished run (delivered is won, else abandoned).
+    pub fn record(&self) -> Option<TrialRecord> {
+        let game = games::find(self.key.game)?;
+        let key = &self.key;
+        Some(
+            self.ai_trial()?
+                .to_record(game, Some(key.variant), key.parameter.clone(), key.seed),
+        )
+    }
+
+    /// Why the finished run is not stored, or `None` if it is to be.
+    pub fn not_stored_reason(&self) -> Option<&'static str> {
+        if self.custom {
+            Some("custom world")
+        } else if self.took_over {
+            Some("a human took over")
+        } else {
+            None
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::clock::TICK_MS;
+    use crate::watch::world::{WatchSettings, World};
+    use swarm_core::controller::ai_trial;
+    use swarm_core::input::Keys;
+    use swarm_core::record::{replay, Outcome};
+
+    fn watch(settings: WatchSettings) -> Watch {
+        Watch::new(settings.prepare().unwrap()).unwrap()
+    }
+
+    fn idle() -> ControlInput {
+        ControlInput::default()
+    }
+
+    #[test]
+    fn a_watched_run_is_the_headless_trial() {
+        let settings = WatchSettings {
+            seed: 3,
+            ..WatchSettings::default()
+        };
+        let prepared = settings.prepare().unwrap();
+        let pilot = Autopilot::for_scene(&prepared.scene, prepared.config.clone()).unwrap();
+        let headless = ai_trial::run(prepared.scene.clone(), pilot, 3, prepared.timeout_ticks);
+
+        let mut w = Watch::new(prepared).unwrap();
+        // Frames at 16x with a jittery clock, a pause and single steps in between.
+        w.set_speed(16);
+        let mut now = 0.0;
+        let mut frames = 0;
+        while !w.is_finished() {
+            now += TICK_MS * if frames % 3 == 0 { 2.0 } else { 1.0 };
+            w.frame(now, idle);
+            frames += 1;
+            if frames == 50 {
+                w.toggle_pause();
+                assert_eq!(w.frame(now + 100.0, idle), 0, "nothing runs while paused");
+                assert!(w.step(idle));
+                assert!(w.step(idle));
+                w.toggle_pause();
+            }
+        }
+        assert_eq!(
+            w.ai_trial(),
+            Some(headless.clone()),
+            "same ticks, modes, input, outcome and final state"
+        );
+        assert_eq!(headless.outcome, AiOutcome::Delivered, "seed 3 is delivered");
+        let record = w.record().unwrap();
+        assert_eq!(record.outcome, Outcome::Won);
+        record.validate().expect("the record is a valid journal-maze trial");
+        let replayed = replay(&record).unwrap();
+        assert_eq!((replayed.outcome, replayed.ticks), (Outcome::Won, headless.ticks));
+        assert_eq!(replayed.final_hash, w.sim().state_hash());
+        assert_eq!(w.not_stored_reason(), None);
+        assert!(!w.step(idle), "no step after the end");
+    }
+
+    #[test]
+    fn speeds_multiply_the_clock_and_only_the_three_exist() {
+        let mut w = watch(WatchSettings::default());
+        assert_eq!(w.frame(0.0, idle), 1, "the first frame runs one clock tick");
+        assert_eq!(w.frame(TICK_MS, idle), 1);
+        assert!(w.set_speed(4));
+        assert_eq!(w.frame(2.0 * TICK_MS, idle), 4);
+        assert!(w.set_speed(16));
+        assert_eq!(w.frame(4.0 * TICK_MS, idle), 32, "two clock ticks at 16x");
+        assert!(!w.set_speed(8));
+        assert_eq!(w.speed(), 16);
+        assert_eq!(w.sim().tick(), 38);
+    }
+
+    #[test]
+    fn a_pause_stops_time_and_resuming_does_not_catch_up() {
+        let mut w = watch(WatchSettings::default());
+        w.frame(0.0, idle);
+        w.toggle_pause();
+        assert!(w.is_paused());
+        assert_eq!(w.frame(5_000.0, idle), 0);
+        assert!(w.step(idle));
+        assert_eq!(w.sim().tick(), 2);
+        w.toggle_pause();
+        assert_eq!(w.frame(10_000.0, idle), 1, "a fresh clock after the pause");
+        assert_eq!(w.frame(10_000.0 + TICK_MS, idle), 1);
+    }
+
+    #[test]
+    fn a_human_takes_over_at_1x_the_keys_steer_and_the_autopilot_keeps_observing() {
+        let mut w = watch(WatchSettings::default());
+        w.set_speed(16);
+        w.run_ticks(30, idle);
+        w.toggle_pause();
+        assert!(w.take_over());
+        assert!(!w.take_over(), "once");
+        assert_eq!((w.driver(), w.speed(), w.is_paused()), (Driver::Human, 1, false));
+        let before = w.decision().copied().unwrap();
+        w.run_ticks(20, || ControlInput::keys(Keys::UP));
+        assert_eq!(
+            w.log.iter().last(),
+            Some(ControlInput::keys(Keys::UP)),
+            "the keys are the input"
+        );
+        assert_ne!(
+            w.decision().copied().unwrap(),
+            before,
+            "the autopilot observed every tick"
+        );
+        assert!(w.hand_back());
+        assert_eq!((w.driver(), w.speed()), (Driver::Ai, 16));
+        w.run_ticks(1, || ControlInput::keys(Keys::UP));
+        assert!(
+            w.log.iter().last().unwrap().force.is_some(),
+            "the autopilot steers again"
+        );
+        assert!(w.took_over());
+        assert_eq!(w.not_stored_reason(), Some("a human took over"));
+        assert!(!w.hand_back());
+    }
+
+    #[test]
+    fn the_timeout_ends_the_run_as_abandoned() {
+        let mut prepared = WatchSettings {
+            world: World::VaryingNumber,
+            robots: Some(20),
+            ..WatchSettings::default()
+        }
+        .prepare()
+        .unwrap();
+        prepared.timeout_ticks = 40;
+        let mut w = Watch::new(prepared).unwrap();
+        assert_eq!(w.run_ticks(100, idle), 40);
+        assert_eq!(w.outcome(), Some(AiOutcome::Timeout));
+        assert_eq!(w.record().unwrap().outcome, Outcome::Abandoned);
+        assert_eq!(w.record().unwrap().completion_ticks, 40);
+    }
+
+    #[test]
+    fn a_custom_world_is_not_stored() {
+        let w = watch(WatchSettings {
+            robots: Some(50),
+            ..WatchSettings::default()
+        });
+        assert_eq!(w.not_stored_reason(), Some("custom world"));
+        assert!(w.record().is_none(), "no record before the end");
+    }
+}
