@@ -7,8 +7,10 @@
 //! * [`mouse`]: the force laws of the mouse controllers (attractive, repulsive, global).
 //! * [`game`]: the game-definition model; [`games`]: the registry of concrete games.
 //! * [`sim`]: the rapier2d simulation of a scene.
-//! * [`record`]: trial records and their replay.
+//! * [`record`]: trial records and their replay; [`verify`]: a replay against its claims.
 //! * [`swarm_stats`]: mean, covariance ellipse and convex hull of a swarm.
+//! * [`stats`]: the analysis statistics (summaries, ANOVA, Welch, Kruskal–Wallis, trends).
+//! * [`controller`]: the journal paper's automatic controller and its headless trials.
 
 pub mod controller;
 pub mod dynamics;
@@ -24,6 +26,7 @@ pub mod sim;
 pub mod stats;
 pub mod swarm_stats;
 pub mod time;
+pub mod verify;
 pub mod visualization;
 
 /// 2-D vector type of the simulation (rapier's `Vector`, a glam `Vec2`), in world units.
