@@ -239,7 +239,7 @@ impl WatchApp {
     }
 
     /// The buttons show the state: the speed pressed, Pause or Resume, Hand back only while
-    /// a human steers, nothing once the run is over.
+    /// a human steers, only Restart once the run is over.
     fn sync_buttons(&self) {
         let Some(document) = &self.document else { return };
         let Ok(buttons) = document.query_selector_all("[data-watch]") else {
@@ -261,7 +261,9 @@ impl WatchApp {
             if action == "pause" {
                 el.set_text_content(Some(if self.watch.is_paused() { "Resume" } else { "Pause" }));
             }
-            let disabled = over || (action == "hand-back" && self.watch.driver() != Driver::Human);
+            // Restart stays: it is how to watch again.
+            let disabled =
+                action != "restart" && (over || (action == "hand-back" && self.watch.driver() != Driver::Human));
             let _ = if disabled {
                 el.set_attribute("disabled", "")
             } else {
