@@ -57,11 +57,8 @@ impl PageApp for App {
             self.controls.clear();
             self.dirty |= record.is_some();
         }
-        if self.dirty {
-            self.dirty = false;
-            if let Err(e) = self.render() {
-                web_sys::console::error_2(&"SwarmControl: drawing failed:".into(), &e);
-            }
+        if std::mem::take(&mut self.dirty) {
+            log_draw_error(self.render());
         }
         record
     }
@@ -188,6 +185,13 @@ impl App {
             Save::NotRecorded => matches!(self.trial.phase(), Phase::Finished(_)),
             Save::NotYet | Save::Saving => false,
         }
+    }
+}
+
+/// A failed drawing goes to the console; the next frame tries again.
+pub(crate) fn log_draw_error(result: Result<(), JsValue>) {
+    if let Err(e) = result {
+        web_sys::console::error_2(&"SwarmControl: drawing failed:".into(), &e);
     }
 }
 

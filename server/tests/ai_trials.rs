@@ -318,7 +318,7 @@ async fn the_watch_page_carries_its_settings_and_refuses_bad_ones() {
 
     for (query, needle) in [
         ("preset=vi-xx", "there is no preset"),
-        ("world=foraging", "no world &quot;foraging&quot;"),
+        ("world=foraging", "no world &quot;foraging&quot;; the worlds are journal-maze, varying-number"),
         ("robots=0", "at least 1"),
         ("robots=501", "up to 500"),
         ("noise=-1", "noise"),

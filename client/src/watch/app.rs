@@ -19,7 +19,7 @@ use super::text;
 use super::world::WatchSettings;
 use crate::api;
 use crate::controls::Controls;
-use crate::game_loop::{context_2d, drive, manual_clock_requested, status_element, window, PageApp};
+use crate::game_loop::{context_2d, drive, log_draw_error, manual_clock_requested, status_element, window, PageApp};
 use crate::keyboard::{direction_bit, is_plain};
 use crate::listeners::{on, reload};
 use crate::render::{Line, Renderer};
@@ -49,11 +49,8 @@ impl PageApp for WatchApp {
             self.dirty |= self.watch.frame(now_ms, || controls.sample()) > 0;
         }
         let record = self.end_if_finished();
-        if self.dirty {
-            self.dirty = false;
-            if let Err(e) = self.render() {
-                web_sys::console::error_2(&"SwarmControl: drawing failed:".into(), &e);
-            }
+        if std::mem::take(&mut self.dirty) {
+            log_draw_error(self.render());
         }
         record
     }

@@ -76,45 +76,30 @@ fn number(v: &Option<String>, what: &str, max: u64) -> Result<Option<u64>, PageE
         .transpose()
 }
 
+/// One of `names` (the one given, or `default` when empty), or a 400 listing them.
+fn named(
+    value: &Option<String>,
+    default: &'static str,
+    what: &str,
+    names: &[&'static str],
+) -> Result<&'static str, PageError> {
+    let Some(given) = non_empty(value) else {
+        return Ok(default);
+    };
+    names.iter().copied().find(|n| *n == given).ok_or_else(|| {
+        PageError::BadRequest(format!(
+            "there is no {what} {given:?}; the {what}s are {}",
+            names.join(", ")
+        ))
+    })
+}
+
 fn check(query: &WatchQuery) -> Result<Settings, PageError> {
-    let worlds = worlds();
-    let world = match non_empty(&query.world) {
-        None => journal_maze::GAME.name,
-        Some(w) => worlds.iter().find(|g| g.name == w).map(|g| g.name).ok_or_else(|| {
-            let names: Vec<&str> = worlds.iter().map(|g| g.name).collect();
-            PageError::BadRequest(format!(
-                "there is no world {w:?} to watch; the worlds are {}",
-                names.join(", ")
-            ))
-        })?,
-    };
-    let preset = match non_empty(&query.preset) {
-        None => Preset::ViPfOr.name(),
-        Some(p) => Preset::from_name(p).map(Preset::name).ok_or_else(|| {
-            PageError::BadRequest(format!(
-                "there is no preset {p:?}; the presets are {}",
-                Preset::NAMES.join(", ")
-            ))
-        })?,
-    };
-    let shape = match non_empty(&query.shape) {
-        None => ObjectShape::Hexagon.name(),
-        Some(s) => ObjectShape::from_name(s).map(ObjectShape::name).ok_or_else(|| {
-            PageError::BadRequest(format!(
-                "there is no shape {s:?}; the shapes are {}",
-                ObjectShape::NAMES.join(", ")
-            ))
-        })?,
-    };
-    let view = match non_empty(&query.view) {
-        None => "",
-        Some(v) => Visualization::from_name(v).map(Visualization::name).ok_or_else(|| {
-            PageError::BadRequest(format!(
-                "there is no view {v:?}; the views are {}",
-                Visualization::NAMES.join(", ")
-            ))
-        })?,
-    };
+    let worlds: Vec<&'static str> = worlds().iter().map(|g| g.name).collect();
+    let world = named(&query.world, journal_maze::GAME.name, "world", &worlds)?;
+    let preset = named(&query.preset, Preset::ViPfOr.name(), "preset", Preset::NAMES)?;
+    let shape = named(&query.shape, ObjectShape::Hexagon.name(), "shape", ObjectShape::NAMES)?;
+    let view = named(&query.view, "", "view", &Visualization::NAMES)?;
     let robots = number(&query.robots, "number of robots", u64::from(MAX_ROBOTS))?;
     if robots == Some(0) {
         return Err(PageError::BadRequest("the number of robots must be at least 1".into()));
