@@ -34,7 +34,7 @@ pub fn page(title: &str, body: &str) -> Html<String> {
 <link rel="icon" href="/static/favicon.svg" type="image/svg+xml">
 </head>
 <body>
-<header class="site-header"><a class="site-name" href="/">SwarmControl</a><nav class="site-nav"><a href="/">Games</a> <a href="/results">Results</a></nav></header>
+<header class="site-header"><a class="site-name" href="/">SwarmControl</a><nav class="site-nav"><a href="/">Games</a> <a href="/watch">Watch the AI</a> <a href="/results">Results</a></nav></header>
 <main>
 {body}
 </main>

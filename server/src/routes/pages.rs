@@ -58,6 +58,11 @@ variance) than when they saw every robot, the lesson behind its automatic contro
 <h2>Experiments</h2>
 <ul class="game-list">
 {games_list}</ul>
+<h2>Watch the AI play</h2>
+<p>The researchers then built an automatic controller that steers the swarm from its mean and
+variance alone. <a href="/watch">Watch it push the hexagon through the maze</a>, with the
+plan and the statistics it uses drawn on the field, and take over with the arrow keys
+whenever you like.</p>
 <script type="module" src="/static/js/previews.js"></script>"#
     );
     Ok(page("Home", &body))
