@@ -1,15 +1,15 @@
 //! The state machine of one watched run, free of the browser so it is tested natively: the
-//! autopilot at the wheel from tick 0, each tick exactly as the headless
-//! `controller::ai_trial::run` does it (input → log → step → won? → observe → mode count;
+//! autopilot at the wheel from tick 0, each tick stepped by the same `ai_trial::AiRun` as
+//! the headless `controller::ai_trial::run` (input → log → step → won? → observe → mode count;
 //! the NaN guard ends the run), so a watched run and a headless one of the same world and
 //! seed are the same trial. On top: pause, single steps, speeds (simulated ticks per
 //! 60 Hz clock tick, so time is always simulated) and a human taking over the keys.
 
-use swarm_core::controller::ai_trial::{AiOutcome, AiTrial};
+use swarm_core::controller::ai_trial::{AiOutcome, AiRun, AiTrial};
 use swarm_core::controller::autopilot::Autopilot;
-use swarm_core::controller::hybrid::{Decision, DecisionMode};
+use swarm_core::controller::hybrid::Decision;
 use swarm_core::games;
-use swarm_core::input::{ControlInput, InputLog};
+use swarm_core::input::ControlInput;
 use swarm_core::record::TrialRecord;
 use swarm_core::sim::Simulation;
 
@@ -29,14 +29,10 @@ pub enum Driver {
 }
 
 pub struct Watch {
-    sim: Simulation,
-    pilot: Autopilot,
-    log: InputLog,
+    run: AiRun,
     key: RecordKey,
     preset: &'static str,
     custom: bool,
-    timeout_ticks: u32,
-    outcome: Option<AiOutcome>,
     paused: bool,
     speed: u32,
     /// The speed to go back to when the human hands back (they steer at 1x).
@@ -44,8 +40,6 @@ pub struct Watch {
     driver: Driver,
     took_over: bool,
     clock: FixedStep,
-    /// Ticks in push, variance, re-gather and stuck mode, as `AiTrial` counts them.
-    mode_ticks: [u32; 4],
 }
 
 impl Watch {
@@ -62,34 +56,29 @@ impl Watch {
         let pilot = Autopilot::for_scene(&scene, config)
             .ok_or_else(|| format!("the automatic controller cannot drive {}", key.game))?;
         Ok(Self {
-            sim: Simulation::new(scene, key.seed),
-            pilot,
-            log: InputLog::new(),
+            run: AiRun::new(scene, pilot, key.seed, timeout_ticks),
             key,
             preset,
             custom,
-            timeout_ticks,
-            outcome: None,
             paused: false,
             speed: 1,
             speed_before_takeover: None,
             driver: Driver::Ai,
             took_over: false,
             clock: FixedStep::new(),
-            mode_ticks: [0; 4],
         })
     }
 
     pub fn sim(&self) -> &Simulation {
-        &self.sim
+        self.run.sim()
     }
 
     pub fn pilot(&self) -> &Autopilot {
-        &self.pilot
+        self.run.pilot()
     }
 
     pub fn decision(&self) -> Option<&Decision> {
-        self.pilot.decision()
+        self.run.pilot().decision()
     }
 
     pub fn key(&self) -> &RecordKey {
@@ -102,11 +91,11 @@ impl Watch {
     }
 
     pub fn outcome(&self) -> Option<AiOutcome> {
-        self.outcome
+        self.run.outcome()
     }
 
     pub fn is_finished(&self) -> bool {
-        self.outcome.is_some()
+        self.run.outcome().is_some()
     }
 
     pub fn is_paused(&self) -> bool {
@@ -130,7 +119,7 @@ impl Watch {
     }
 
     pub fn timeout_ticks(&self) -> u32 {
-        self.timeout_ticks
+        self.run.timeout_ticks()
     }
 
     /// One animation frame: the clock's ticks times the speed, with `keys()` sampled once
@@ -159,35 +148,9 @@ impl Watch {
         self.run_ticks(1, keys) == 1
     }
 
+    /// One tick of the shared stepper, with the keys when the human drives.
     fn tick(&mut self, human: ControlInput) {
-        if self.sim.tick() >= self.timeout_ticks {
-            self.outcome = Some(AiOutcome::Timeout);
-            return;
-        }
-        let input = match self.driver {
-            Driver::Ai => self.pilot.input(),
-            Driver::Human => human,
-        };
-        // Logged before stepping, as the headless run and the player's trial do.
-        self.log.push(input);
-        if self.sim.step(input) {
-            self.outcome = Some(AiOutcome::Delivered);
-            return;
-        }
-        let mode = self.pilot.observe(&self.sim).mode;
-        match mode {
-            DecisionMode::Push => self.mode_ticks[0] += 1,
-            DecisionMode::Variance => self.mode_ticks[1] += 1,
-            DecisionMode::Regather => self.mode_ticks[2] += 1,
-            DecisionMode::Stuck => self.mode_ticks[3] += 1,
-            // The NaN guard ends the controller's run; a human at the keys plays on (the
-            // autopilot may find its swarm again before they hand back).
-            DecisionMode::Failed if self.driver == Driver::Ai => self.outcome = Some(AiOutcome::Failed),
-            DecisionMode::Failed => {}
-        }
-        if self.outcome.is_none() && self.sim.tick() >= self.timeout_ticks {
-            self.outcome = Some(AiOutcome::Timeout);
-        }
+        self.run.step((self.driver == Driver::Human).then_some(human));
     }
 
     pub fn toggle_pause(&mut self) {
@@ -246,17 +209,7 @@ impl Watch {
 
     /// The run as the headless runner reports it, once finished.
     pub fn ai_trial(&self) -> Option<AiTrial> {
-        let [push_ticks, variance_ticks, regather_ticks, stuck_ticks] = self.mode_ticks;
-        Some(AiTrial {
-            outcome: self.outcome?,
-            ticks: self.sim.tick(),
-            push_ticks,
-            variance_ticks,
-            regather_ticks,
-            stuck_ticks,
-            input: self.log.clone(),
-            final_hash: self.sim.state_hash(),
-        })
+        self.run.trial()
     }
 
     /// The game record of the finished run (delivered is won, else abandoned).
@@ -381,7 +334,7 @@ mod tests {
         let before = w.decision().copied().unwrap();
         w.run_ticks(20, || ControlInput::keys(Keys::UP));
         assert_eq!(
-            w.log.iter().last(),
+            w.run.input().iter().last(),
             Some(ControlInput::keys(Keys::UP)),
             "the keys are the input"
         );
@@ -394,7 +347,7 @@ mod tests {
         assert_eq!((w.driver(), w.speed()), (Driver::Ai, 16));
         w.run_ticks(1, || ControlInput::keys(Keys::UP));
         assert!(
-            w.log.iter().last().unwrap().force.is_some(),
+            w.run.input().iter().last().unwrap().force.is_some(),
             "the autopilot steers again"
         );
         assert!(w.took_over());

@@ -6,7 +6,7 @@
 use crate::game::{GameDefinition, ParameterValue, Scene};
 use crate::record::{Outcome, TrialRecord};
 use crate::games::journal_maze;
-use crate::input::InputLog;
+use crate::input::{ControlInput, InputLog};
 use crate::sim::Simulation;
 use crate::time::TICK_HZ;
 
@@ -86,39 +86,103 @@ pub fn run_journal(config: &ControllerConfig, planner: &SolvedPlanner, seed: u64
 }
 
 /// Runs `pilot` on `scene` until delivery, failure or `timeout_ticks`.
-pub fn run(scene: Scene, mut pilot: Autopilot, seed: u64, timeout_ticks: u32) -> AiTrial {
-    let mut sim = Simulation::new(scene, seed);
-    let mut trial = AiTrial {
-        outcome: AiOutcome::Timeout,
-        ticks: 0,
-        push_ticks: 0,
-        variance_ticks: 0,
-        regather_ticks: 0,
-        stuck_ticks: 0,
-        input: InputLog::new(),
-        final_hash: 0,
-    };
-    while sim.tick() < timeout_ticks {
-        let input = pilot.input();
-        trial.input.push(input);
-        let won = sim.step(input);
-        trial.ticks = sim.tick();
-        if won {
-            trial.outcome = AiOutcome::Delivered;
-            break;
-        }
-        let decision = pilot.observe(&sim);
-        match decision.mode {
-            DecisionMode::Push => trial.push_ticks += 1,
-            DecisionMode::Variance => trial.variance_ticks += 1,
-            DecisionMode::Regather => trial.regather_ticks += 1,
-            DecisionMode::Stuck => trial.stuck_ticks += 1,
-            DecisionMode::Failed => {
-                trial.outcome = AiOutcome::Failed;
-                break;
-            }
+pub fn run(scene: Scene, pilot: Autopilot, seed: u64, timeout_ticks: u32) -> AiTrial {
+    let mut run = AiRun::new(scene, pilot, seed, timeout_ticks);
+    while run.step(None).is_none() {}
+    run.trial().expect("a finished run has a trial")
+}
+
+/// A trial of the autopilot one tick at a time: [`run`] and the browser's watch mode step
+/// it the same way, so a watched trial and a headless one of the same world and seed are
+/// the same trial. Each tick: the input (the autopilot's, or a human's who took over) is
+/// logged, the world steps, a win ends it, else the autopilot observes and decides.
+pub struct AiRun {
+    sim: Simulation,
+    pilot: Autopilot,
+    input: InputLog,
+    /// Ticks in push, variance, re-gather and stuck mode.
+    mode_ticks: [u32; 4],
+    timeout_ticks: u32,
+    outcome: Option<AiOutcome>,
+}
+
+impl AiRun {
+    pub fn new(scene: Scene, pilot: Autopilot, seed: u64, timeout_ticks: u32) -> Self {
+        Self {
+            sim: Simulation::new(scene, seed),
+            pilot,
+            input: InputLog::new(),
+            mode_ticks: [0; 4],
+            timeout_ticks,
+            outcome: None,
         }
     }
-    trial.final_hash = sim.state_hash();
-    trial
+
+    /// One tick with the autopilot's input, or `human`'s when given: the autopilot still
+    /// observes every tick (its timers run on, so it can take the swarm back), and its NaN
+    /// guard ends only its own run, not a human's. Returns the outcome once finished (and
+    /// does nothing more after that).
+    pub fn step(&mut self, human: Option<ControlInput>) -> Option<AiOutcome> {
+        if self.outcome.is_some() {
+            return self.outcome;
+        }
+        if self.sim.tick() >= self.timeout_ticks {
+            self.outcome = Some(AiOutcome::Timeout);
+            return self.outcome;
+        }
+        let input = human.unwrap_or_else(|| self.pilot.input());
+        self.input.push(input);
+        if self.sim.step(input) {
+            self.outcome = Some(AiOutcome::Delivered);
+            return self.outcome;
+        }
+        match self.pilot.observe(&self.sim).mode {
+            DecisionMode::Push => self.mode_ticks[0] += 1,
+            DecisionMode::Variance => self.mode_ticks[1] += 1,
+            DecisionMode::Regather => self.mode_ticks[2] += 1,
+            DecisionMode::Stuck => self.mode_ticks[3] += 1,
+            DecisionMode::Failed if human.is_none() => self.outcome = Some(AiOutcome::Failed),
+            DecisionMode::Failed => {}
+        }
+        if self.outcome.is_none() && self.sim.tick() >= self.timeout_ticks {
+            self.outcome = Some(AiOutcome::Timeout);
+        }
+        self.outcome
+    }
+
+    pub fn sim(&self) -> &Simulation {
+        &self.sim
+    }
+
+    pub fn pilot(&self) -> &Autopilot {
+        &self.pilot
+    }
+
+    /// The input so far, one entry per tick.
+    pub fn input(&self) -> &InputLog {
+        &self.input
+    }
+
+    pub fn outcome(&self) -> Option<AiOutcome> {
+        self.outcome
+    }
+
+    pub fn timeout_ticks(&self) -> u32 {
+        self.timeout_ticks
+    }
+
+    /// The finished trial; `None` while it runs.
+    pub fn trial(&self) -> Option<AiTrial> {
+        let [push_ticks, variance_ticks, regather_ticks, stuck_ticks] = self.mode_ticks;
+        Some(AiTrial {
+            outcome: self.outcome?,
+            ticks: self.sim.tick(),
+            push_ticks,
+            variance_ticks,
+            regather_ticks,
+            stuck_ticks,
+            input: self.input.clone(),
+            final_hash: self.sim.state_hash(),
+        })
+    }
 }
