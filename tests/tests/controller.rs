@@ -71,3 +71,18 @@ fn the_controller_delivers_in_our_varying_number_maze_too() {
     let result = replay(&record).expect("the record is valid");
     assert_eq!((result.outcome, result.ticks), (Outcome::Won, t.ticks));
 }
+
+#[test]
+fn the_journal_game_driven_by_for_scene_is_the_headless_trial() {
+    use swarm_core::controller::ai_trial::run;
+    use swarm_core::controller::autopilot::Autopilot;
+    // /watch drives the game's scene through `Autopilot::for_scene`; it must be the trial
+    // the sweeps and the fixtures run (seed 1: delivered after 3111 ticks).
+    let game = &journal_maze::GAME;
+    let scene = game.scene(&ParameterValue::Integer(5), Some("hexagon"), 1).unwrap();
+    let pilot = Autopilot::for_scene(&scene, Preset::ViPfOr.config()).unwrap();
+    let watched = run(scene, pilot, 1, game.max_ticks);
+    let fixture = &ai_fixtures()[0];
+    assert_eq!((watched.outcome.as_str(), watched.ticks), (fixture.outcome.as_str(), fixture.ticks));
+    assert_eq!(format_hash(watched.final_hash), fixture.final_hash);
+}

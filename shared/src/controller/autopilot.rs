@@ -25,8 +25,10 @@ pub struct Autopilot {
 }
 
 impl Autopilot {
-    /// An autopilot for `scene`: its grid and goal, its maze layout, and its robots' number
-    /// and radius (the hysteresis thresholds depend on them) replace the configuration's.
+    /// An autopilot for `scene`: its grid and goal, its maze layout (the configuration's
+    /// where the walls give it, so the journal maze keeps the coded corners), and its
+    /// robots' number and radius (the hysteresis thresholds depend on them) replace the
+    /// configuration's.
     /// `None` unless the scene is an S-maze with a goal, an object and robots.
     pub fn for_scene(scene: &Scene, config: ControllerConfig) -> Option<Self> {
         if scene.workpieces.is_empty() || scene.robots.is_empty() {
@@ -35,7 +37,7 @@ impl Autopilot {
         let config = ControllerConfig {
             robot_count: scene.robots.len() as u32,
             robot_radius: scene.robots[0].radius,
-            layout: MazeLayout::for_scene(scene)?,
+            layout: MazeLayout::for_scene_as_coded(scene, &config.layout)?,
             ..config
         };
         let planner = SolvedPlanner::for_scene(scene, &config)?;

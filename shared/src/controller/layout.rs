@@ -57,6 +57,19 @@ impl MazeLayout {
         Self::for_walls(&scene.walls)
     }
 
+    /// The layout of `scene` for a controller configured with `coded`: the coded layout
+    /// itself when the scene's walls derive to it (the same masks, corners within the
+    /// code's rounding: the journal maze keeps the code's (1, 13)), else the derived one.
+    pub fn for_scene_as_coded(scene: &Scene, coded: &MazeLayout) -> Option<Self> {
+        let derived = Self::for_scene(scene)?;
+        let same_corners = derived.corners.iter().zip(&coded.corners).all(|(a, b)| (*a - *b).length() < 0.05);
+        Some(if derived.main == coded.main && derived.transfer == coded.transfer && same_corners {
+            *coded
+        } else {
+            derived
+        })
+    }
+
     /// The layout of walls that form an S-maze: a rectangular frame and two horizontal
     /// bars, the upper one open on the left, the lower one open on the right.
     pub fn for_walls(walls: &[Wall]) -> Option<Self> {
@@ -177,6 +190,18 @@ mod tests {
         assert!(near(l.corners[4], Vec2::new(0.4, 0.4)));
         assert_eq!(l.main, [((0, 20), (13, 20)), ((0, 20), (7, 12)), ((0, 20), (0, 6))]);
         assert_eq!(l.transfer, [((15, 20), (7, 20)), ((0, 4), (0, 12))]);
+    }
+
+    #[test]
+    fn a_coded_layout_is_kept_where_the_walls_give_it() {
+        let journal = journal_maze::scene(journal_maze::DEFAULT_NOISE);
+        let kept = MazeLayout::for_scene_as_coded(&journal, &MazeLayout::JOURNAL).unwrap();
+        assert_eq!(kept, MazeLayout::JOURNAL, "corner 3 stays the code's (1, 13)");
+        let ours = crate::games::varying_number::GAME
+            .scene(&crate::game::ParameterValue::Integer(100), None, 1)
+            .unwrap();
+        let derived = MazeLayout::for_scene_as_coded(&ours, &MazeLayout::JOURNAL).unwrap();
+        assert_eq!(Some(derived), MazeLayout::for_scene(&ours), "another maze gets its own");
     }
 
     #[test]
