@@ -72,6 +72,7 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
         .route("/healthz", axum::routing::get(routes::health::healthz))
         .nest_service("/static", ServeDir::new(static_dir))
         .layer(DefaultBodyLimit::max(BODY_LIMIT))
+        .layer(middleware::from_fn(crate::security::headers))
         .layer(TraceLayer::new_for_http())
         .with_state(state)
 }

@@ -11,6 +11,7 @@ mod participant;
 mod plot;
 mod results;
 mod routes;
+mod security;
 mod stars;
 mod sweep;
 mod timestamp;

@@ -1,0 +1,26 @@
+//! Every response carries the security headers (issue 6): pages, the API (errors included),
+//! static files and the health check; the policy admits our wasm and our own scripts only.
+
+mod common;
+
+use common::Server;
+
+#[tokio::test]
+async fn every_kind_of_response_has_the_security_headers() {
+    let server = Server::start();
+    let client = reqwest::Client::new();
+    for path in ["/", "/watch", "/results", "/api/trials/nope", "/no-such-page", "/static/js/play.js", "/healthz"] {
+        let response = client.get(server.url(path)).send().await.unwrap();
+        let h = response.headers();
+        let csp = h
+            .get("content-security-policy")
+            .unwrap_or_else(|| panic!("{path}: no Content-Security-Policy"))
+            .to_str()
+            .unwrap();
+        assert!(csp.contains("script-src 'self' 'wasm-unsafe-eval'"), "{path}: {csp}");
+        assert!(csp.contains("default-src 'none'") && !csp.contains("unsafe-inline"), "{path}: {csp}");
+        assert_eq!(h["x-content-type-options"], "nosniff", "{path}");
+        assert_eq!(h["referrer-policy"], "same-origin", "{path}");
+        assert_eq!(h["x-frame-options"], "DENY", "{path}");
+    }
+}
