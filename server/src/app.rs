@@ -24,6 +24,8 @@ pub struct AppState {
     pub balanced: Arc<[&'static str]>,
     /// Each game's completion-time counts for the results pages (derived, rebuilt at will).
     pub results_cache: Arc<crate::analysis::cache::ResultsCache>,
+    /// Cookies carry `Secure` (the site is served over TLS, behind a proxy or not).
+    pub secure_cookies: bool,
 }
 
 impl AppState {
@@ -44,6 +46,7 @@ impl AppState {
             contact: config.contact.as_deref().map(Arc::from),
             balanced: balanced.into(),
             results_cache: Arc::default(),
+            secure_cookies: config.secure_cookies,
         })
     }
 }

@@ -33,4 +33,10 @@ pub struct ServeConfig {
     /// already imported are skipped, so it is safe on every start. The report goes to stderr.
     #[arg(long, env = "SWARMCONTROL_IMPORT_LEGACY")]
     pub import_legacy: Option<PathBuf>,
+
+    /// Marks the cookies `Secure`, so browsers send them over HTTPS only: set it when the
+    /// site is served over TLS (directly or behind a reverse proxy). Off by default, since
+    /// a plain-HTTP site (127.0.0.1 in development) would lose its cookies.
+    #[arg(long, env = "SWARMCONTROL_SECURE_COOKIES")]
+    pub secure_cookies: bool,
 }

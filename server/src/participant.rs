@@ -34,10 +34,12 @@ pub struct Participant {
 }
 
 /// A `Set-Cookie` value with the attributes all our cookies share. HttpOnly: scripts never
-/// need them; SameSite=Lax: other sites cannot post trials or consent in a player's name.
-pub fn cookie_header(name: &str, value: &str) -> HeaderValue {
+/// need them; SameSite=Lax: other sites cannot post trials or consent in a player's name;
+/// Secure (`--secure-cookies`, for a site served over TLS): never sent over plain HTTP.
+pub fn cookie_header(name: &str, value: &str, secure: bool) -> HeaderValue {
+    let secure = if secure { "; Secure" } else { "" };
     HeaderValue::try_from(format!(
-        "{name}={value}; Path=/; Max-Age={COOKIE_MAX_AGE_SECONDS}; HttpOnly; SameSite=Lax"
+        "{name}={value}; Path=/; Max-Age={COOKIE_MAX_AGE_SECONDS}; HttpOnly; SameSite=Lax{secure}"
     ))
     .expect("cookie names and values are ASCII tokens")
 }
@@ -80,7 +82,7 @@ pub async fn ensure_participant(State(state): State<AppState>, mut req: Request,
     if is_new {
         response.headers_mut().append(
             SET_COOKIE,
-            cookie_header(PARTICIPANT_COOKIE, &id.hyphenated().to_string()),
+            cookie_header(PARTICIPANT_COOKIE, &id.hyphenated().to_string(), state.secure_cookies),
         );
     }
     response

@@ -24,3 +24,14 @@ async fn every_kind_of_response_has_the_security_headers() {
         assert_eq!(h["x-frame-options"], "DENY", "{path}");
     }
 }
+
+#[tokio::test]
+async fn cookies_are_http_only_lax_and_secure_only_when_asked() {
+    for (args, secure) in [(&[][..], false), (&["--secure-cookies"][..], true)] {
+        let server = Server::start_with_args(args);
+        let response = reqwest::Client::new().get(server.url("/")).send().await.unwrap();
+        let cookie = common::set_cookie(&response, "participant").expect("a new visitor gets a participant cookie");
+        assert!(cookie.contains("; HttpOnly") && cookie.contains("; SameSite=Lax"), "{cookie}");
+        assert_eq!(cookie.contains("; Secure"), secure, "{args:?}: {cookie}");
+    }
+}

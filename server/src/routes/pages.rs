@@ -147,9 +147,8 @@ async fn accept_consent(
     // to go next is lost.
     let next = form.ok().and_then(|Form(f)| f.next);
     let mut response = Redirect::to(safe_next(next.as_deref())).into_response();
-    response
-        .headers_mut()
-        .append(SET_COOKIE, participant::cookie_header(CONSENT_COOKIE, CONSENT_VERSION));
+    let cookie = participant::cookie_header(CONSENT_COOKIE, CONSENT_VERSION, state.secure_cookies);
+    response.headers_mut().append(SET_COOKIE, cookie);
     Ok(response)
 }
 
