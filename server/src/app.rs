@@ -26,6 +26,8 @@ pub struct AppState {
     pub results_cache: Arc<crate::analysis::cache::ResultsCache>,
     /// Cookies carry `Secure` (the site is served over TLS, behind a proxy or not).
     pub secure_cookies: bool,
+    /// Wakes the replay verification of submitted trials.
+    pub verifier: Arc<crate::verification::Verifier>,
 }
 
 impl AppState {
@@ -47,6 +49,7 @@ impl AppState {
             balanced: balanced.into(),
             results_cache: Arc::default(),
             secure_cookies: config.secure_cookies,
+            verifier: Arc::default(),
         })
     }
 }

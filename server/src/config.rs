@@ -39,4 +39,9 @@ pub struct ServeConfig {
     /// a plain-HTTP site (127.0.0.1 in development) would lose its cookies.
     #[arg(long, env = "SWARMCONTROL_SECURE_COOKIES")]
     pub secure_cookies: bool,
+
+    /// Replay verifications run at once (default: the number of cores). 0 verifies nothing:
+    /// trials stay pending, durably, until a server with workers starts.
+    #[arg(long, env = "SWARMCONTROL_VERIFY_WORKERS")]
+    pub verify_workers: Option<usize>,
 }

@@ -15,6 +15,7 @@ mod security;
 mod stars;
 mod sweep;
 mod timestamp;
+mod verification;
 
 use std::io::Write;
 
@@ -82,7 +83,12 @@ async fn serve(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> {
             .map_err(|e| format!("--import-legacy: {e}"))?;
         eprint!("{report}");
     }
-    let app = app::router(app::AppState::new(pool.clone(), &config)?, &config.static_dir);
+    let state = app::AppState::new(pool.clone(), &config)?;
+    let workers = config
+        .verify_workers
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    verification::spawn(pool.clone(), state.verifier.clone(), workers);
+    let app = app::router(state, &config.static_dir);
     let listener = tokio::net::TcpListener::bind(&config.addr).await?;
     let addr = listener.local_addr()?;
     let mut stdout = std::io::stdout().lock();

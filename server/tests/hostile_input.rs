@@ -150,16 +150,7 @@ async fn oversized(server: &Server, path: &str) -> u16 {
 async fn hostile_bodies_get_json_4xx_and_store_nothing() {
     let server = Server::start();
     let browser = Browser::consented(&server).await;
-    let started: Value = browser
-        .http
-        .post(server.url("/api/trials/start"))
-        .json(&json!({"game": "varying-number"}))
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+    let started = browser.post_json(&server, "/api/trials/start", &json!({"game": "varying-number"})).await;
     let valid = json!({
         "trial_id": started["trial_id"],
         "record": {

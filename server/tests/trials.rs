@@ -159,7 +159,7 @@ async fn a_submitted_trial_is_stored_and_read_back() {
     assert_eq!(response.status(), StatusCode::CREATED);
     assert_eq!(
         response.json::<Value>().await.unwrap(),
-        json!({ "id": trial_id, "status": "unverified" })
+        json!({ "id": trial_id, "status": "pending" })
     );
 
     let participant = browser.cookie("participant").expect("the API set a participant cookie");
@@ -184,7 +184,8 @@ async fn a_submitted_trial_is_stored_and_read_back() {
     assert_eq!(got["input"], serde_json::to_value(&record.input).unwrap());
     assert_eq!(got["user_agent"], "swarm-server-tests/1.0");
     assert_eq!(got["source"], "live");
-    assert_eq!(got["status"], "unverified");
+    // Verification runs off the request path: pending, or already verified (the log is honest).
+    assert!(matches!(got["status"].as_str(), Some("pending" | "verified")), "{}", got["status"]);
     let created_at = got["created_at"].as_str().unwrap();
     assert!(
         created_at.len() == 24 && created_at.ends_with('Z') && created_at.as_bytes()[10] == b'T',
@@ -213,7 +214,8 @@ async fn a_submitted_trial_is_stored_and_read_back() {
     assert_eq!(row.5, "abandoned");
     assert_eq!(row.6, 60);
     assert_eq!(serde_json::from_str::<InputLog>(&row.7).unwrap(), record.input);
-    assert_eq!((row.8.as_str(), row.9.as_str()), ("live", "unverified"));
+    assert_eq!(row.8, "live");
+    assert!(matches!(row.9.as_str(), "pending" | "verified"), "{}", row.9);
 }
 
 #[tokio::test]

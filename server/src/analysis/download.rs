@@ -21,7 +21,7 @@ pub const COLUMNS: [(&str, &str); 14] = [
     ("trial_id", "The trial's id: a UUID (live trials, issued by the server at start; imported trials, derived from the original row)."),
     ("origin", "live: played on this site by a person; ai: played on this site by the automatic controller (/watch); imported: from another platform's export. source=all selects live and imported, never ai."),
     ("source", "Where the row comes from: live, ai, or the import's name (swarmcontrol-2013 for the original site's export of 2013-10-14)."),
-    ("status", "Replay verification: unverified, verified (the server re-simulated the input log and got the same outcome and time) or rejected (never in results); imported for imported rows, which cannot be replayed."),
+    ("status", "Replay verification: pending (acknowledged, not yet re-simulated), verified (the server re-simulated the input log and got the same outcome and time) or rejected (never in results); imported for imported rows, which cannot be replayed."),
     ("participant", "Who played, as origin:value so no spreadsheet reads it as a number, date or formula, and ids of different origins never meet: live:<our anonymous UUID>, ai:<the UUID of the participant who watched the run>, imported:<the original site's value, verbatim, e.g. an MD5 of the IP, a cookie, #NAME? or empty>."),
     ("game", "The experiment: varying-number, varying-visualization, varying-noise, varying-control, robot-positioning or foraging; journal-maze for the automatic controller's world."),
     ("variant", "The game's variant (varying-number: the force scaling, constant-total-force or diameter-force; journal-maze: the object's shape)."),

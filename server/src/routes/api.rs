@@ -232,7 +232,7 @@ async fn submit_trial(
     let inserted = sqlx::query(
         "INSERT INTO trials (id, participant_id, game, variant, parameter, seed, outcome, completion_ticks, \
          input_log, user_agent, source, controller, status, created_at) \
-         VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'unverified', ?)",
+         VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'pending', ?)",
     )
     .bind(&trial_id)
     .bind(participant.id.hyphenated().to_string())
@@ -259,11 +259,14 @@ async fn submit_trial(
         Err(e) => return Err(e.into()),
     }
     tx.commit().await?;
+    // Committed before the answer: an acknowledged trial is on disk. Its verification runs
+    // off the request path; `GET /api/trials/{id}` shows the verdict.
+    state.verifier.wake();
     Ok((
         StatusCode::CREATED,
         Json(Submitted {
             id: request.trial_id,
-            status: "unverified",
+            status: "pending",
         }),
     ))
 }
@@ -292,7 +295,11 @@ struct TrialView {
     /// is as it always was.
     #[serde(skip_serializing_if = "Option::is_none")]
     controller: Option<String>,
+    /// `pending`, `verified` or `rejected` (replay verification).
     status: String,
+    /// Why a rejected trial was rejected; absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rejection_reason: Option<String>,
     created_at: String,
 }
 
@@ -307,7 +314,8 @@ async fn get_trial(
     // which is all it takes to act as that participant.
     let row = sqlx::query(
         "SELECT id, participant_id, game, variant, parameter, seed, outcome, completion_ticks, input_log, \
-         user_agent, source, controller, status, created_at FROM trials WHERE id = ? AND participant_id = ?",
+         user_agent, source, controller, status, rejection_reason, created_at FROM trials \
+         WHERE id = ? AND participant_id = ?",
     )
     .bind(&id)
     .bind(participant.id.hyphenated().to_string())
@@ -334,6 +342,7 @@ async fn get_trial(
         source: row.try_get("source")?,
         controller: row.try_get("controller")?,
         status: row.try_get("status")?,
+        rejection_reason: row.try_get("rejection_reason")?,
         created_at: row.try_get("created_at")?,
     }))
 }

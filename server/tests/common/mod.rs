@@ -31,8 +31,9 @@ pub struct Server {
     /// `http://127.0.0.1:PORT` (no trailing slash).
     pub base: String,
     pub database_url: String,
-    // Kept so the directory outlives the server and the pipe stays open.
-    _dir: tempfile::TempDir,
+    // Kept so the directory outlives the server (and a restart) and the pipe stays open.
+    dir: Option<tempfile::TempDir>,
+    static_dir: PathBuf,
     _stdout: BufReader<ChildStdout>,
 }
 
@@ -51,7 +52,20 @@ impl Server {
     }
 
     fn start_full(static_dir: &Path, extra: &[&str]) -> Self {
-        let dir = tempfile::tempdir().expect("temp dir");
+        Self::start_in(tempfile::tempdir().expect("temp dir"), static_dir, extra)
+    }
+
+    /// Kills this server (SIGKILL: no graceful anything) and starts a new one on the same
+    /// database with `extra` flags.
+    pub fn restart_with_args(mut self, extra: &[&str]) -> Self {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        let dir = self.dir.take().expect("a running server owns its directory");
+        let static_dir = std::mem::take(&mut self.static_dir);
+        Self::start_in(dir, &static_dir, extra)
+    }
+
+    fn start_in(dir: tempfile::TempDir, static_dir: &Path, extra: &[&str]) -> Self {
         // A subdirectory that does not exist yet: the server must create it.
         let database_url = format!("sqlite://{}/data/t.db", dir.path().display());
         let mut child = Command::new(env!("CARGO_BIN_EXE_swarmcontrol"))
@@ -109,7 +123,8 @@ impl Server {
             child,
             base: format!("http://{addr}"),
             database_url,
-            _dir: dir,
+            dir: Some(dir),
+            static_dir: static_dir.to_owned(),
             _stdout: reader,
         }
     }
@@ -187,6 +202,17 @@ impl Browser {
             .unwrap();
         assert_eq!(accepted.status(), reqwest::StatusCode::SEE_OTHER);
         browser
+    }
+
+    /// POSTs JSON to a path and reads the answer as JSON, whatever its status.
+    pub async fn post_json(&self, server: &Server, path: &str, body: &serde_json::Value) -> serde_json::Value {
+        let response = self.http.post(server.url(path)).json(body).send().await.unwrap();
+        response.json().await.unwrap()
+    }
+
+    /// GETs a path and reads the answer as JSON, whatever its status.
+    pub async fn get_json(&self, server: &Server, path: &str) -> serde_json::Value {
+        self.http.get(server.url(path)).send().await.unwrap().json().await.unwrap()
     }
 
     /// GETs a path; the status and the body.

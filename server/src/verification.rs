@@ -1,0 +1,146 @@
+//! Replay verification off the request path: a task takes pending trials from the
+//! database in submission order, re-simulates each with `swarm_core::verify` on the
+//! blocking pool (at most `workers` at once, the cores by default), and stores the verdict.
+//! The database is the queue, so nothing is lost on a crash or restart: whatever is still
+//! pending at start is verified then. Submissions wake the task; a periodic look covers a
+//! wake-up that raced with an empty queue.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use sqlx::{Row, SqlitePool};
+use swarm_core::record::TrialRecord;
+use swarm_core::verify::{verify, Verdict};
+use tokio::sync::{Notify, Semaphore};
+
+/// Trials read per round.
+const BATCH: i64 = 64;
+/// Longest sleep with an empty queue before looking again.
+const IDLE_LOOK: Duration = Duration::from_secs(2);
+
+/// The handle the request handlers hold: they only wake the worker.
+#[derive(Default)]
+pub struct Verifier {
+    wake: Notify,
+}
+
+impl Verifier {
+    /// A trial was submitted: verify it soon.
+    pub fn wake(&self) {
+        self.wake.notify_one();
+    }
+}
+
+/// Starts the worker with `workers` concurrent verifications (0: none, trials stay pending,
+/// for a server that leaves verification to others or for tests).
+pub fn spawn(pool: SqlitePool, verifier: Arc<Verifier>, workers: usize) {
+    if workers == 0 {
+        return;
+    }
+    tokio::spawn(async move {
+        let permits = Arc::new(Semaphore::new(workers));
+        loop {
+            match verify_batch(&pool, &permits).await {
+                Ok(0) => {
+                    let _ = tokio::time::timeout(IDLE_LOOK, verifier.wake.notified()).await;
+                }
+                Ok(_) => {}
+                Err(e) => {
+                    tracing::error!("verification: {e}");
+                    tokio::time::sleep(IDLE_LOOK).await;
+                }
+            }
+        }
+    });
+}
+
+/// The verdict on one stored row: its status and, when rejected, why.
+fn judge(row: &StoredTrial) -> (&'static str, Option<String>) {
+    let record = match row.record() {
+        Ok(r) => r,
+        Err(e) => return ("rejected", Some(format!("the stored trial does not parse: {e}"))),
+    };
+    match verify(&record) {
+        Ok(Verdict::Verified) => ("verified", None),
+        Ok(Verdict::Rejected(mismatch)) => ("rejected", Some(mismatch.to_string())),
+        Err(e) => ("rejected", Some(e.to_string())),
+    }
+}
+
+/// The columns a record is rebuilt from.
+struct StoredTrial {
+    id: String,
+    game: String,
+    variant: String,
+    parameter: String,
+    seed: i64,
+    input_log: String,
+    outcome: String,
+    completion_ticks: i64,
+}
+
+impl StoredTrial {
+    fn record(&self) -> Result<TrialRecord, String> {
+        let json = |s: &str| serde_json::from_str::<serde_json::Value>(s).map_err(|e| e.to_string());
+        let value = serde_json::json!({
+            "game": self.game,
+            "variant": self.variant,
+            "parameter": json(&self.parameter)?,
+            "seed": self.seed,
+            "input": json(&self.input_log)?,
+            "outcome": self.outcome,
+            "completion_ticks": self.completion_ticks,
+        });
+        serde_json::from_value(value).map_err(|e| e.to_string())
+    }
+}
+
+/// Verifies up to [`BATCH`] pending trials; returns how many.
+async fn verify_batch(pool: &SqlitePool, permits: &Arc<Semaphore>) -> Result<usize, sqlx::Error> {
+    let rows = sqlx::query(
+        "SELECT id, game, variant, parameter, seed, input_log, outcome, completion_ticks FROM trials \
+         WHERE status = 'pending' ORDER BY rowid LIMIT ?",
+    )
+    .bind(BATCH)
+    .fetch_all(pool)
+    .await?;
+    let trials = rows
+        .iter()
+        .map(|r| {
+            Ok(StoredTrial {
+                id: r.try_get("id")?,
+                game: r.try_get("game")?,
+                variant: r.try_get("variant")?,
+                parameter: r.try_get("parameter")?,
+                seed: r.try_get("seed")?,
+                input_log: r.try_get("input_log")?,
+                outcome: r.try_get("outcome")?,
+                completion_ticks: r.try_get("completion_ticks")?,
+            })
+        })
+        .collect::<Result<Vec<_>, sqlx::Error>>()?;
+    let n = trials.len();
+    let mut running = tokio::task::JoinSet::new();
+    for trial in trials {
+        let permit = Arc::clone(permits).acquire_owned().await.expect("the semaphore is never closed");
+        running.spawn_blocking(move || {
+            let verdict = judge(&trial);
+            drop(permit);
+            (trial.id, verdict)
+        });
+    }
+    while let Some(done) = running.join_next().await {
+        let (id, (status, reason)) = done.expect("a verification does not panic");
+        // Only a pending row changes: a verdict is given once.
+        sqlx::query("UPDATE trials SET status = ?, rejection_reason = ? WHERE id = ? AND status = 'pending'")
+            .bind(status)
+            .bind(reason)
+            .bind(&id)
+            .execute(pool)
+            .await?;
+        if status == "rejected" {
+            tracing::warn!(trial = %id, "trial rejected by replay verification");
+        }
+    }
+    Ok(n)
+}

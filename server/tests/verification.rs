@@ -1,0 +1,119 @@
+//! Replay verification through the server (issue 6): a submission is acknowledged at once as
+//! pending; the server then re-simulates it and marks it verified, or rejected with the
+//! reason when the claimed outcome or time is not what the log gives; rejected trials are
+//! not in the results. The queue is the database: trials left pending by a server that
+//! does not verify (or crashed) are verified by the next one at its start.
+
+mod common;
+
+use std::time::{Duration, Instant};
+
+use common::{Browser, Server};
+use reqwest::StatusCode;
+use serde_json::{json, Value};
+
+/// The won fixture of "Varying number" (N = 30), which the server must assign first: start
+/// trials until it hands out N = 30 (a game of 500 levels; the layout does not depend on
+/// the seed, so the log wins on any seed).
+async fn start_n30(browser: &Browser, server: &Server) -> Value {
+    for _ in 0..5000 {
+        let a = browser.post_json(server, "/api/trials/start", &json!({"game": "varying-number"})).await;
+        if a["parameter"] == 30 {
+            return a;
+        }
+    }
+    panic!("N = 30 was never assigned");
+}
+
+fn won_fixture() -> Value {
+    serde_json::from_str(include_str!("../../tests/fixtures/won-varying-number-n30.json")).unwrap()
+}
+
+/// Submits `record` (the fixture's, edited by `edit`) for assignment `a`; returns its id.
+async fn submit(browser: &Browser, server: &Server, a: &Value, edit: impl FnOnce(&mut Value)) -> String {
+    let mut record = won_fixture();
+    record["seed"] = a["seed"].clone();
+    edit(&mut record);
+    let response = browser
+        .http
+        .post(server.url("/api/trials"))
+        .json(&json!({"trial_id": a["trial_id"], "record": record}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(response.status(), StatusCode::CREATED);
+    let body: Value = response.json().await.unwrap();
+    assert_eq!(body["status"], "pending", "acknowledged before verification");
+    body["id"].as_str().unwrap().to_owned()
+}
+
+async fn view(browser: &Browser, server: &Server, id: &str) -> Value {
+    browser.get_json(server, &format!("/api/trials/{id}")).await
+}
+
+/// Polls the trial until it is no longer pending (30 s at most).
+async fn verdict(browser: &Browser, server: &Server, id: &str) -> Value {
+    let started = Instant::now();
+    loop {
+        let v = view(browser, server, id).await;
+        if v["status"] != "pending" {
+            return v;
+        }
+        assert!(started.elapsed() < Duration::from_secs(30), "still pending: {v}");
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+}
+
+#[tokio::test]
+async fn honest_trials_verify_and_forged_ones_are_rejected_with_the_reason() {
+    let server = Server::start();
+    let browser = Browser::consented(&server).await;
+    let honest = start_n30(&browser, &server).await;
+    let faster = start_n30(&browser, &server).await;
+    let won_by_idling = start_n30(&browser, &server).await;
+    let honest = submit(&browser, &server, &honest, |_| {}).await;
+    let faster = submit(&browser, &server, &faster, |r| {
+        r["completion_ticks"] = json!(r["completion_ticks"].as_u64().unwrap() - 600);
+    })
+    .await;
+    let idle = submit(&browser, &server, &won_by_idling, |r| {
+        r["input"] = json!([{"n": 3000, "k": 0}]);
+        r["completion_ticks"] = json!(3000);
+    })
+    .await;
+
+    let v = verdict(&browser, &server, &honest).await;
+    assert_eq!(v["status"], "verified", "{v}");
+    assert!(v.get("rejection_reason").is_none());
+    let v = verdict(&browser, &server, &faster).await;
+    assert_eq!(v["status"], "rejected");
+    assert!(v["rejection_reason"].as_str().unwrap().contains("replays to 3103"), "{v}");
+    let v = verdict(&browser, &server, &idle).await;
+    assert_eq!(v["status"], "rejected");
+    assert!(v["rejection_reason"].as_str().unwrap().contains("claims won"), "{v}");
+
+    // The results count the honest win only.
+    let results = browser.get_json(&server, "/api/results/varying-number?source=live").await;
+    let n: u64 = results["levels"].as_array().unwrap().iter().map(|l| l["n"].as_u64().unwrap()).sum();
+    assert_eq!(n, 1, "{}", results["levels"]);
+}
+
+#[tokio::test]
+async fn pending_trials_survive_a_kill_and_are_verified_at_the_next_start() {
+    // A server that does not verify: the trials stay pending, durably.
+    let server = Server::start_with_args(&["--verify-workers", "0"]);
+    let browser = Browser::consented(&server).await;
+    let a = start_n30(&browser, &server).await;
+    let b = start_n30(&browser, &server).await;
+    let honest = submit(&browser, &server, &a, |_| {}).await;
+    let forged = submit(&browser, &server, &b, |r| r["outcome"] = json!("abandoned")).await;
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    assert_eq!(view(&browser, &server, &honest).await["status"], "pending");
+
+    // SIGKILL, then a server with workers on the same database.
+    let server = server.restart_with_args(&[]);
+    assert_eq!(verdict(&browser, &server, &honest).await["status"], "verified");
+    let v = verdict(&browser, &server, &forged).await;
+    assert_eq!(v["status"], "rejected");
+    assert!(v["rejection_reason"].as_str().unwrap().contains("claims abandoned"), "{v}");
+}
