@@ -24,7 +24,8 @@ async fn json_of(browser: &Browser, server: &Server, path: &str) -> (StatusCode,
 }
 
 /// Plays the won "Varying number" fixture (N = 30) as a real trial: starts trials until the
-/// server assigns N = 30 (the maze's layout does not depend on the seed), then submits it.
+/// server assigns N = 30 (the maze's layout does not depend on the seed), then submits it
+/// and waits for its replay verification, so what the test reads back is final.
 async fn submit_won_trial(browser: &Browser, server: &Server) -> String {
     let fixture: TrialRecord =
         serde_json::from_str(include_str!("../../tests/fixtures/won-varying-number-n30.json")).unwrap();
@@ -58,6 +59,7 @@ async fn submit_won_trial(browser: &Browser, server: &Server) -> String {
             "{}",
             response.text().await.unwrap()
         );
+        assert_eq!(browser.await_verdict(server, &trial_id).await["status"], "verified");
         return trial_id;
     }
     panic!("the server never assigned N = 30");

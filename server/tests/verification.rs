@@ -6,7 +6,7 @@
 
 mod common;
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use common::{Browser, Server};
 use reqwest::StatusCode;
@@ -51,19 +51,6 @@ async fn view(browser: &Browser, server: &Server, id: &str) -> Value {
     browser.get_json(server, &format!("/api/trials/{id}")).await
 }
 
-/// Polls the trial until it is no longer pending (30 s at most).
-async fn verdict(browser: &Browser, server: &Server, id: &str) -> Value {
-    let started = Instant::now();
-    loop {
-        let v = view(browser, server, id).await;
-        if v["status"] != "pending" {
-            return v;
-        }
-        assert!(started.elapsed() < Duration::from_secs(30), "still pending: {v}");
-        tokio::time::sleep(Duration::from_millis(50)).await;
-    }
-}
-
 #[tokio::test]
 async fn honest_trials_verify_and_forged_ones_are_rejected_with_the_reason() {
     let server = Server::start();
@@ -82,13 +69,13 @@ async fn honest_trials_verify_and_forged_ones_are_rejected_with_the_reason() {
     })
     .await;
 
-    let v = verdict(&browser, &server, &honest).await;
+    let v = browser.await_verdict(&server, &honest).await;
     assert_eq!(v["status"], "verified", "{v}");
     assert!(v.get("rejection_reason").is_none());
-    let v = verdict(&browser, &server, &faster).await;
+    let v = browser.await_verdict(&server, &faster).await;
     assert_eq!(v["status"], "rejected");
     assert!(v["rejection_reason"].as_str().unwrap().contains("replays to 3103"), "{v}");
-    let v = verdict(&browser, &server, &idle).await;
+    let v = browser.await_verdict(&server, &idle).await;
     assert_eq!(v["status"], "rejected");
     assert!(v["rejection_reason"].as_str().unwrap().contains("claims won"), "{v}");
 
@@ -112,8 +99,8 @@ async fn pending_trials_survive_a_kill_and_are_verified_at_the_next_start() {
 
     // SIGKILL, then a server with workers on the same database.
     let server = server.restart_with_args(&[]);
-    assert_eq!(verdict(&browser, &server, &honest).await["status"], "verified");
-    let v = verdict(&browser, &server, &forged).await;
+    assert_eq!(browser.await_verdict(&server, &honest).await["status"], "verified");
+    let v = browser.await_verdict(&server, &forged).await;
     assert_eq!(v["status"], "rejected");
     assert!(v["rejection_reason"].as_str().unwrap().contains("claims abandoned"), "{v}");
 }

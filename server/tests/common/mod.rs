@@ -215,6 +215,20 @@ impl Browser {
         self.http.get(server.url(path)).send().await.unwrap().json().await.unwrap()
     }
 
+    /// Polls `GET /api/trials/{id}` until replay verification has given its verdict (30 s at
+    /// most), and returns the trial's view.
+    pub async fn await_verdict(&self, server: &Server, id: &str) -> serde_json::Value {
+        let started = std::time::Instant::now();
+        loop {
+            let v = self.get_json(server, &format!("/api/trials/{id}")).await;
+            if v["status"] != "pending" {
+                return v;
+            }
+            assert!(started.elapsed() < Duration::from_secs(30), "still pending: {v}");
+            tokio::time::sleep(Duration::from_millis(50)).await;
+        }
+    }
+
     /// GETs a path; the status and the body.
     pub async fn get(&self, server: &Server, path: &str) -> (reqwest::StatusCode, String) {
         let response = self.http.get(server.url(path)).send().await.unwrap();
