@@ -59,8 +59,9 @@ pub struct Plan {
     pub groups: Vec<Group>,
     pub trials: u32,
     pub seed: u64,
-    /// The dimensions given with more than one value, in the order of the options.
-    pub varied: Vec<Dimension>,
+    /// The dimensions that label the groups: those given with more than one value, in the
+    /// order of the options, or the preset when nothing varies.
+    pub shown: Vec<Dimension>,
 }
 
 impl Plan {
@@ -104,6 +105,7 @@ impl Plan {
                 varied.push(dimension);
             }
         }
+        let shown = if varied.is_empty() { vec![Dimension::Preset] } else { varied };
         let mut groups = Vec::new();
         for &preset in &presets {
             let base = ControllerConfig {
@@ -115,18 +117,13 @@ impl Plan {
                 for &w in noise.as_deref().unwrap_or(&[base.noise_w]) {
                     for &d in damping.as_deref().unwrap_or(&[base.object_damping]) {
                         for &shape in shapes.as_deref().unwrap_or(&[base.object]) {
-                            // A shape brings the material the authors' shape sweep gave it.
-                            let (density, friction) =
-                                shape.sweep_material().unwrap_or((base.object_density, base.object_friction));
                             let config = ControllerConfig {
                                 robot_count: n,
                                 noise_w: w,
                                 object_damping: d,
-                                object: shape,
-                                object_density: density,
-                                object_friction: friction,
                                 ..base.clone()
-                            };
+                            }
+                            .with_object(shape);
                             let planner = SolvedPlanner::for_scene(&journal_maze::scene_for(&config), &config)
                                 .expect("the journal maze has a goal");
                             groups.push(Group {
@@ -143,7 +140,7 @@ impl Plan {
             groups,
             trials: args.trials,
             seed: args.seed,
-            varied,
+            shown,
         })
     }
 

@@ -78,11 +78,7 @@ pub fn summaries(results: &[Vec<TrialResult>]) -> Vec<GroupSummary> {
 
 /// The summary as a Markdown table, with the paper's recorded numbers where there are some.
 pub fn summary_table(plan: &Plan, summaries: &[GroupSummary]) -> String {
-    let shown: Vec<Dimension> = if plan.varied.is_empty() {
-        vec![Dimension::Preset]
-    } else {
-        plan.varied.clone()
-    };
+    let shown = &plan.shown;
     let mut out = String::new();
     let heads: Vec<&str> = shown.iter().map(|d| d.label()).collect();
     let _ = writeln!(
@@ -101,7 +97,7 @@ pub fn summary_table(plan: &Plan, summaries: &[GroupSummary]) -> String {
             ),
             None => ("–".into(), "–".into(), "–".into()),
         };
-        let recorded = paper::recorded(group, &shown).map_or("".into(), |r| r.describe());
+        let recorded = paper::recorded(group, shown).map_or("".into(), |r| r.describe());
         let _ = writeln!(
             out,
             "| {} | {}/{} | {} | {} | {mean} | {median} | {quartiles} | {recorded} |",

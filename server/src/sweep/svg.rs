@@ -5,7 +5,7 @@
 use std::fmt::Write;
 
 use super::paper;
-use super::plan::{Dimension, Plan};
+use super::plan::Plan;
 use super::report::GroupSummary;
 use crate::html::escape;
 use crate::plot::nice_step;
@@ -20,12 +20,8 @@ const OURS: &str = "#1f5fa8";
 const THEIRS: &str = "#c85a00";
 
 pub fn plot(plan: &Plan, summaries: &[GroupSummary]) -> String {
-    let shown: Vec<Dimension> = if plan.varied.is_empty() {
-        vec![Dimension::Preset]
-    } else {
-        plan.varied.clone()
-    };
-    let recorded: Vec<Option<paper::Recorded>> = plan.groups.iter().map(|g| paper::recorded(g, &shown)).collect();
+    let shown = &plan.shown;
+    let recorded: Vec<Option<paper::Recorded>> = plan.groups.iter().map(|g| paper::recorded(g, shown)).collect();
     let top = summaries
         .iter()
         .filter_map(|s| s.seconds.as_ref().map(|x| (x.mean + x.sd.unwrap_or(0.0)).max(x.q3)))

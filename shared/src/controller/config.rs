@@ -293,6 +293,20 @@ impl Preset {
 }
 
 impl ControllerConfig {
+    /// The configuration with `shape` as its object, in the material the authors' shape
+    /// sweep gave that shape ([`ObjectShape::sweep_material`]; the hexagon keeps this
+    /// configuration's).
+    pub fn with_object(self, shape: ObjectShape) -> Self {
+        let (object_density, object_friction) =
+            shape.sweep_material().unwrap_or((self.object_density, self.object_friction));
+        Self {
+            object: shape,
+            object_density,
+            object_friction,
+            ..self
+        }
+    }
+
     /// VI+PF+OR (`69113b9`, n = 100): the reference the others are edits of (§2, §3.10).
     fn vi_pf_or() -> Self {
         Self {

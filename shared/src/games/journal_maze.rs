@@ -187,16 +187,14 @@ fn build(value: &ParameterValue, variant: &str, _layout: &mut SimRng) -> Scene {
     let ParameterValue::Integer(noise) = *value else {
         unreachable!("the domain check admits only integers")
     };
-    let base = Preset::ViPfOr.config();
     let object = ObjectShape::from_name(variant).expect("the variant check admits only known shapes");
-    let (object_density, object_friction) = object.sweep_material().unwrap_or((base.object_density, base.object_friction));
-    scene_for(&ControllerConfig {
-        noise_w: noise as f32,
-        object,
-        object_density,
-        object_friction,
-        ..base
-    })
+    scene_for(
+        &ControllerConfig {
+            noise_w: noise as f32,
+            ..Preset::ViPfOr.config()
+        }
+        .with_object(object),
+    )
 }
 
 #[cfg(test)]
