@@ -8,8 +8,9 @@
 use std::sync::Arc;
 use std::time::Duration;
 
+use sqlx::sqlite::SqliteRow;
 use sqlx::{Row, SqlitePool};
-use swarm_core::record::TrialRecord;
+use swarm_core::record::{Outcome, TrialRecord};
 use swarm_core::verify::{verify, Verdict};
 use tokio::sync::{Notify, Semaphore};
 
@@ -54,9 +55,9 @@ pub fn spawn(pool: SqlitePool, verifier: Arc<Verifier>, workers: usize) {
     });
 }
 
-/// The verdict on one stored row: its status and, when rejected, why.
-fn judge(row: &StoredTrial) -> (&'static str, Option<String>) {
-    let record = match row.record() {
+/// The verdict on a stored trial: its status and, when rejected, why.
+fn judge(record: Result<TrialRecord, String>) -> (&'static str, Option<String>) {
+    let record = match record {
         Ok(r) => r,
         Err(e) => return ("rejected", Some(format!("the stored trial does not parse: {e}"))),
     };
@@ -67,32 +68,21 @@ fn judge(row: &StoredTrial) -> (&'static str, Option<String>) {
     }
 }
 
-/// The columns a record is rebuilt from.
-struct StoredTrial {
-    id: String,
-    game: String,
-    variant: String,
-    parameter: String,
-    seed: i64,
-    input_log: String,
-    outcome: String,
-    completion_ticks: i64,
-}
-
-impl StoredTrial {
-    fn record(&self) -> Result<TrialRecord, String> {
-        let json = |s: &str| serde_json::from_str::<serde_json::Value>(s).map_err(|e| e.to_string());
-        let value = serde_json::json!({
-            "game": self.game,
-            "variant": self.variant,
-            "parameter": json(&self.parameter)?,
-            "seed": self.seed,
-            "input": json(&self.input_log)?,
-            "outcome": self.outcome,
-            "completion_ticks": self.completion_ticks,
-        });
-        serde_json::from_value(value).map_err(|e| e.to_string())
-    }
+/// The record a stored row holds (the server wrote it from a validated record, so an error
+/// here means the row was changed behind its back).
+fn stored_record(row: &SqliteRow) -> Result<TrialRecord, String> {
+    let text = |column: &str| row.try_get::<String, _>(column).map_err(|e| e.to_string());
+    let number = |column: &str| row.try_get::<i64, _>(column).map_err(|e| e.to_string());
+    let outcome = text("outcome")?;
+    Ok(TrialRecord {
+        game: text("game")?,
+        variant: Some(text("variant")?),
+        parameter: serde_json::from_str(&text("parameter")?).map_err(|e| format!("parameter: {e}"))?,
+        seed: u64::try_from(number("seed")?).map_err(|e| format!("seed: {e}"))?,
+        input: serde_json::from_str(&text("input_log")?).map_err(|e| format!("input log: {e}"))?,
+        outcome: Outcome::from_name(&outcome).ok_or_else(|| format!("unknown outcome {outcome:?}"))?,
+        completion_ticks: u32::try_from(number("completion_ticks")?).map_err(|e| format!("completion_ticks: {e}"))?,
+    })
 }
 
 /// Verifies up to [`BATCH`] pending trials; returns how many.
@@ -106,27 +96,16 @@ async fn verify_batch(pool: &SqlitePool, permits: &Arc<Semaphore>) -> Result<usi
     .await?;
     let trials = rows
         .iter()
-        .map(|r| {
-            Ok(StoredTrial {
-                id: r.try_get("id")?,
-                game: r.try_get("game")?,
-                variant: r.try_get("variant")?,
-                parameter: r.try_get("parameter")?,
-                seed: r.try_get("seed")?,
-                input_log: r.try_get("input_log")?,
-                outcome: r.try_get("outcome")?,
-                completion_ticks: r.try_get("completion_ticks")?,
-            })
-        })
+        .map(|r| Ok((r.try_get::<String, _>("id")?, stored_record(r))))
         .collect::<Result<Vec<_>, sqlx::Error>>()?;
     let n = trials.len();
     let mut running = tokio::task::JoinSet::new();
-    for trial in trials {
+    for (id, record) in trials {
         let permit = Arc::clone(permits).acquire_owned().await.expect("the semaphore is never closed");
         running.spawn_blocking(move || {
-            let verdict = judge(&trial);
+            let verdict = judge(record);
             drop(permit);
-            (trial.id, verdict)
+            (id, verdict)
         });
     }
     while let Some(done) = running.join_next().await {

@@ -29,6 +29,11 @@ impl Outcome {
             Self::Abandoned => "abandoned",
         }
     }
+
+    /// The outcome [`Outcome::as_str`] names.
+    pub fn from_name(name: &str) -> Option<Self> {
+        [Self::Won, Self::Abandoned].into_iter().find(|o| o.as_str() == name)
+    }
 }
 
 /// One trial as the client reports it. The input log starts at the first input (the
