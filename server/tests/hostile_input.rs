@@ -109,7 +109,10 @@ async fn send(browser: &Browser, server: &Server, path: &str, body: Vec<u8>, con
     assert!(status.is_client_error(), "{path}: {status} for a hostile body: {text}");
     assert!(is_json, "{path}: {status} is not JSON: {text}");
     let body: Value = serde_json::from_str(&text).unwrap();
-    assert!(body["error"].as_str().is_some_and(|m| !m.is_empty()), "{path}: no message: {text}");
+    assert!(
+        body["error"].as_str().is_some_and(|m| !m.is_empty()),
+        "{path}: no message: {text}"
+    );
     status.as_u16()
 }
 
@@ -118,7 +121,11 @@ async fn send(browser: &Browser, server: &Server, path: &str, body: Vec<u8>, con
 /// an HTTP client reports as a broken pipe instead of the answer). Asserts a JSON error.
 async fn oversized(server: &Server, path: &str) -> u16 {
     use tokio::io::{AsyncReadExt, AsyncWriteExt};
-    let host = server.url("").trim_start_matches("http://").trim_end_matches('/').to_owned();
+    let host = server
+        .url("")
+        .trim_start_matches("http://")
+        .trim_end_matches('/')
+        .to_owned();
     let stream = tokio::net::TcpStream::connect(&host).await.unwrap();
     let (mut reader, mut writer) = stream.into_split();
     let body = format!("{{\"game\":\"{}\"}}", "x".repeat(3 * 1024 * 1024));
@@ -135,14 +142,26 @@ async fn oversized(server: &Server, path: &str) -> u16 {
     let _ = tokio::time::timeout(std::time::Duration::from_secs(10), reader.read_to_end(&mut answer)).await;
     writing.abort();
     let text = String::from_utf8_lossy(&answer);
-    let status: u16 = text.split(' ').nth(1).and_then(|s| s.parse().ok()).unwrap_or_else(|| panic!("no answer: {text}"));
+    let status: u16 = text
+        .split(' ')
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no answer: {text}"));
     let (headers, json) = text.split_once("\r\n\r\n").expect("a head and a body");
-    assert!(headers.to_ascii_lowercase().contains("content-type: application/json"), "{text}");
+    assert!(
+        headers.to_ascii_lowercase().contains("content-type: application/json"),
+        "{text}"
+    );
     let json = json.trim();
     // The body may be chunked: take the JSON object inside.
     let json = &json[json.find('{').unwrap()..=json.rfind('}').unwrap()];
     let v: Value = serde_json::from_str(json).unwrap();
-    assert!(v["error"].as_str().is_some_and(|m| m.contains("limit") || m.contains("large")), "{text}");
+    assert!(
+        v["error"]
+            .as_str()
+            .is_some_and(|m| m.contains("limit") || m.contains("large")),
+        "{text}"
+    );
     status
 }
 
@@ -150,7 +169,9 @@ async fn oversized(server: &Server, path: &str) -> u16 {
 async fn hostile_bodies_get_json_4xx_and_store_nothing() {
     let server = Server::start();
     let browser = Browser::consented(&server).await;
-    let started = browser.post_json(&server, "/api/trials/start", &json!({"game": "varying-number"})).await;
+    let started = browser
+        .post_json(&server, "/api/trials/start", &json!({"game": "varying-number"}))
+        .await;
     let valid = json!({
         "trial_id": started["trial_id"],
         "record": {
@@ -165,7 +186,14 @@ async fn hostile_bodies_get_json_4xx_and_store_nothing() {
     let mut rng = Rng(0x5eed_1234_abcd_0001);
     let mut sent = 0;
     for body in mangled(&valid, &mut rng) {
-        send(&browser, &server, "/api/trials", serde_json::to_vec(&body).unwrap(), "application/json").await;
+        send(
+            &browser,
+            &server,
+            "/api/trials",
+            serde_json::to_vec(&body).unwrap(),
+            "application/json",
+        )
+        .await;
         sent += 1;
     }
     for path in ["/api/trials", "/api/trials/start"] {
@@ -182,8 +210,20 @@ async fn hostile_bodies_get_json_4xx_and_store_nothing() {
         assert_eq!(oversized(&server, path).await, 413);
         sent += 2;
     }
-    for start in [json!({"game": "chess"}), json!({"game": 7}), json!({"game": "varying-number", "seed": 1}), json!({"game": "varying-number", "extra": 1})] {
-        send(&browser, &server, "/api/trials/start", serde_json::to_vec(&start).unwrap(), "application/json").await;
+    for start in [
+        json!({"game": "chess"}),
+        json!({"game": 7}),
+        json!({"game": "varying-number", "seed": 1}),
+        json!({"game": "varying-number", "extra": 1}),
+    ] {
+        send(
+            &browser,
+            &server,
+            "/api/trials/start",
+            serde_json::to_vec(&start).unwrap(),
+            "application/json",
+        )
+        .await;
         sent += 1;
     }
     assert!(sent > 200, "{sent}");
@@ -191,6 +231,12 @@ async fn hostile_bodies_get_json_4xx_and_store_nothing() {
     let health = browser.http.get(server.url("/healthz")).send().await.unwrap();
     assert!(health.status().is_success(), "the server is unwell after the barrage");
     // The untouched valid body is still accepted: the rejections were for what was wrong.
-    let ok = browser.http.post(server.url("/api/trials")).json(&valid).send().await.unwrap();
+    let ok = browser
+        .http
+        .post(server.url("/api/trials"))
+        .json(&valid)
+        .send()
+        .await
+        .unwrap();
     assert_eq!(ok.status(), 201);
 }

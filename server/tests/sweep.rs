@@ -73,10 +73,19 @@ fn a_sweep_writes_a_row_per_trial_and_a_summary_per_group() {
     // Seed 3 at W = 5 is a fixture: delivered after 1726 ticks (tests/fixtures/ai-vi-pf-or.json).
     assert_eq!((rows[0][6], rows[0][8]), ("delivered", "1726"));
     let delivered_at_5 = rows[..2].iter().filter(|r| r[6] == "delivered").count();
-    let row = summary.lines().find(|l| l.starts_with("| 5 |")).expect("a summary row for W = 5");
+    let row = summary
+        .lines()
+        .find(|l| l.starts_with("| 5 |"))
+        .expect("a summary row for W = 5");
     assert!(row.starts_with(&format!("| 5 | {delivered_at_5}/2 |")), "{summary}");
-    assert!(summary.contains("| noise W | delivered | timeouts | NaN | mean ± SD (s) |"), "{summary}");
-    assert!(svg.starts_with("<svg") && svg.contains("Completion time by noise W"), "{svg}");
+    assert!(
+        summary.contains("| noise W | delivered | timeouts | NaN | mean ± SD (s) |"),
+        "{summary}"
+    );
+    assert!(
+        svg.starts_with("<svg") && svg.contains("Completion time by noise W"),
+        "{svg}"
+    );
 }
 
 #[test]
@@ -90,7 +99,10 @@ fn the_result_does_not_depend_on_the_threads() {
 #[test]
 fn bad_options_are_refused_with_a_message() {
     for (args, says) in [
-        (vec!["--preset", "vi-pf-xx"], "--preset: \"vi-pf-xx\" is not one of all, vi, vi-pf"),
+        (
+            vec!["--preset", "vi-pf-xx"],
+            "--preset: \"vi-pf-xx\" is not one of all, vi, vi-pf",
+        ),
         (vec!["--trials", "0"], "--trials must be at least 1"),
         (vec!["--robots", "100,zero"], "--robots: \"zero\" is not a whole number"),
         (vec!["--shape", "star"], "--shape: \"star\" is not one of hexagon"),

@@ -77,7 +77,8 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
     let results = runner::run(&plan, threads, progress);
     let wall = started.elapsed().as_secs_f64();
     if let Some(path) = &args.out {
-        std::fs::write(path, report::csv(&plan, &results)).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        std::fs::write(path, report::csv(&plan, &results))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         eprintln!("sweep: wrote {}", path.display());
     }
     let summaries = report::summaries(&results);
@@ -89,7 +90,8 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
         simulated / wall.max(1e-9)
     );
     if let Some(path) = &args.svg {
-        std::fs::write(path, svg::plot(&plan, &summaries)).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        std::fs::write(path, svg::plot(&plan, &summaries))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         eprintln!("sweep: wrote {}", path.display());
     }
     Ok(())

@@ -18,7 +18,11 @@ impl Recorded {
     /// "90.8 ± 35.7 (n = 10)"; n is left out where the spec does not give it (0), and an
     /// approximate mean without its SD reads "about 162".
     pub fn describe(self) -> String {
-        let n = if self.n > 0 { format!(" (n = {})", self.n) } else { String::new() };
+        let n = if self.n > 0 {
+            format!(" (n = {})", self.n)
+        } else {
+            String::new()
+        };
         match self.sd {
             Some(sd) => format!("{:.1} ± {sd:.1}{n}", self.mean),
             None => format!("about {:.0}", self.mean),

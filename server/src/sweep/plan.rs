@@ -105,7 +105,11 @@ impl Plan {
                 varied.push(dimension);
             }
         }
-        let shown = if varied.is_empty() { vec![Dimension::Preset] } else { varied };
+        let shown = if varied.is_empty() {
+            vec![Dimension::Preset]
+        } else {
+            varied
+        };
         let mut groups = Vec::new();
         for &preset in &presets {
             let base = ControllerConfig {

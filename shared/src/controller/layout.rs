@@ -11,6 +11,7 @@
 //!   ceil(u)..=floor(l) − 1, floor(y0)..=floor(upper bar's top); all from column floor(x0);
 //! * transfer 0: columns floor(xr)..=20, rows ceil(u)..=20; transfer 1: columns
 //!   floor(x0)..=ceil(xl) − 1, rows floor(y0)..=floor(l) − 1.
+//!
 //! On the journal walls these give exactly the spec's table, and its corners but for the
 //! code's rounding of (1, 13.03) to (1, 13) (a test checks); the journal presets keep
 //! [`MazeLayout::JOURNAL`].
