@@ -2,6 +2,7 @@
 
 use std::path::Path;
 use std::sync::Arc;
+use std::time::Duration;
 
 use axum::extract::DefaultBodyLimit;
 use axum::middleware;
@@ -13,6 +14,7 @@ use tower_http::trace::TraceLayer;
 use crate::config::ServeConfig;
 use crate::error::{self, BODY_LIMIT};
 use crate::participant;
+use crate::rate_limit::{self, RateLimiter, RateLimits};
 use crate::routes;
 
 #[derive(Clone)]
@@ -28,6 +30,9 @@ pub struct AppState {
     pub secure_cookies: bool,
     /// Wakes the replay verification of submitted trials.
     pub verifier: Arc<crate::verification::Verifier>,
+    pub rate_limits: Arc<RateLimits>,
+    /// How long a request may take (`--request-timeout-seconds`).
+    pub request_timeout: Duration,
 }
 
 impl AppState {
@@ -50,6 +55,12 @@ impl AppState {
             results_cache: Arc::default(),
             secure_cookies: config.secure_cookies,
             verifier: Arc::default(),
+            rate_limits: Arc::new(RateLimits {
+                per_address: RateLimiter::new(config.rate_limit_address),
+                per_participant: RateLimiter::new(config.rate_limit_participant),
+                forwarded_header: config.forwarded_header.clone(),
+            }),
+            request_timeout: Duration::from_secs(config.request_timeout_seconds.max(1)),
         })
     }
 }
@@ -58,7 +69,8 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
     let api = routes::api::router()
         .merge(routes::results::api_router())
         .fallback(error::api_not_found)
-        .method_not_allowed_fallback(error::api_method_not_allowed);
+        .method_not_allowed_fallback(error::api_method_not_allowed)
+        .layer(middleware::from_fn_with_state(state.clone(), rate_limit::limit_api));
 
     // Pages and API get a participant; health checks and static files do not, so probes and
     // asset fetches never create participants.
@@ -78,6 +90,10 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
         .route("/healthz", axum::routing::get(routes::health::healthz))
         .nest_service("/static", ServeDir::new(static_dir))
         .layer(DefaultBodyLimit::max(BODY_LIMIT))
+        .layer(middleware::from_fn_with_state(
+            state.request_timeout,
+            crate::request_timeout::deadline,
+        ))
         .layer(middleware::from_fn(crate::security::headers))
         .layer(TraceLayer::new_for_http())
         .with_state(state)

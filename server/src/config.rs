@@ -44,4 +44,26 @@ pub struct ServeConfig {
     /// trials stay pending, durably, until a server with workers starts.
     #[arg(long, env = "SWARMCONTROL_VERIFY_WORKERS")]
     pub verify_workers: Option<usize>,
+
+    /// API requests a client address may make per minute (in bursts of up to a quarter of
+    /// that), counting new participants too; 0: no limit. Generous, for classrooms and
+    /// offices behind one address.
+    #[arg(long, env = "SWARMCONTROL_RATE_LIMIT_ADDRESS", default_value_t = 600)]
+    pub rate_limit_address: u32,
+
+    /// API requests a participant may make per minute (in bursts of up to a quarter of
+    /// that); 0: no limit. A trial takes two (start and submit).
+    #[arg(long, env = "SWARMCONTROL_RATE_LIMIT_PARTICIPANT", default_value_t = 120)]
+    pub rate_limit_participant: u32,
+
+    /// Behind a reverse proxy: the header it puts the client's address in (e.g.
+    /// X-Forwarded-For; its last entry counts). Set it only when the proxy overwrites or
+    /// appends to the header, or clients could choose their own address.
+    #[arg(long, env = "SWARMCONTROL_FORWARDED_HEADER")]
+    pub forwarded_header: Option<String>,
+
+    /// Longest time a request may take before it is answered 408 (a slow upload, a stuck
+    /// query); also the longest a shutdown waits for requests in flight.
+    #[arg(long, env = "SWARMCONTROL_REQUEST_TIMEOUT_SECONDS", default_value_t = 30)]
+    pub request_timeout_seconds: u64,
 }

@@ -9,6 +9,8 @@ mod html;
 mod legacy;
 mod participant;
 mod plot;
+mod rate_limit;
+mod request_timeout;
 mod results;
 mod routes;
 mod security;
@@ -87,7 +89,8 @@ async fn serve(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> {
     let workers = config
         .verify_workers
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    verification::spawn(pool.clone(), state.verifier.clone(), workers);
+    let (stop_verifying, stop) = tokio::sync::watch::channel(false);
+    let verifying = verification::spawn(pool.clone(), state.verifier.clone(), workers, stop);
     let app = app::router(state, &config.static_dir);
     let listener = tokio::net::TcpListener::bind(&config.addr).await?;
     let addr = listener.local_addr()?;
@@ -97,9 +100,18 @@ async fn serve(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> {
     drop(stdout);
     tracing::info!(%addr, database = %config.database_url, static_dir = %config.static_dir.display(), "serving");
 
-    axum::serve(listener, app)
-        .with_graceful_shutdown(shutdown_signal())
-        .await?;
+    // On SIGTERM: stop accepting, let the requests in flight finish (each is bounded by the
+    // request timeout), then let the verifications running store their verdicts.
+    axum::serve(
+        listener,
+        app.into_make_service_with_connect_info::<std::net::SocketAddr>(),
+    )
+    .with_graceful_shutdown(shutdown_signal())
+    .await?;
+    let _ = stop_verifying.send(true);
+    if let Err(e) = verifying.await {
+        tracing::error!("verification task: {e}");
+    }
     // Closing the pool checkpoints the WAL, so the database file is complete on its own.
     pool.close().await;
     tracing::info!("stopped");

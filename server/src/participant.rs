@@ -69,6 +69,15 @@ pub async fn ensure_participant(State(state): State<AppState>, mut req: Request,
     let is_api = req.uri().path().starts_with("/api/");
     let from_cookie = cookie(req.headers(), PARTICIPANT_COOKIE).and_then(parse_id);
     let consent_cookie = cookie(req.headers(), CONSENT_COOKIE) == Some(CONSENT_VERSION);
+    if from_cookie.is_none() {
+        // A new participant is a row in the database: a client that never keeps its cookie
+        // spends its address's allowance with every request.
+        let limits = &state.rate_limits;
+        let address = limits.client_address(req.headers(), crate::rate_limit::peer(&req));
+        if let Err(too_many) = limits.check_address(address) {
+            return too_many.into_response();
+        }
+    }
     let result = load_or_create(&state.pool, from_cookie).await;
     let (mut participant, is_new) = match result {
         Ok(found) => found,

@@ -3,7 +3,8 @@
 //! blocking pool (at most `workers` at once, the cores by default), and stores the verdict.
 //! The database is the queue, so nothing is lost on a crash or restart: whatever is still
 //! pending at start is verified then. Submissions wake the task; a periodic look covers a
-//! wake-up that raced with an empty queue.
+//! wake-up that raced with an empty queue. At shutdown the task starts no new verification,
+//! stores the verdicts of those running, and stops; the rest stay pending, on disk.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -12,7 +13,8 @@ use sqlx::sqlite::SqliteRow;
 use sqlx::{Row, SqlitePool};
 use swarm_core::record::{Outcome, TrialRecord};
 use swarm_core::verify::{verify, Verdict};
-use tokio::sync::{Notify, Semaphore};
+use tokio::sync::{watch, Notify, Semaphore};
+use tokio::task::JoinHandle;
 
 /// Trials read per round.
 const BATCH: i64 = 64;
@@ -33,26 +35,39 @@ impl Verifier {
 }
 
 /// Starts the worker with `workers` concurrent verifications (0: none, trials stay pending,
-/// for a server that leaves verification to others or for tests).
-pub fn spawn(pool: SqlitePool, verifier: Arc<Verifier>, workers: usize) {
-    if workers == 0 {
-        return;
-    }
+/// for a server that leaves verification to others or for tests). It stops when `stop`
+/// turns true; await the handle to know its last verdict is stored.
+pub fn spawn(
+    pool: SqlitePool,
+    verifier: Arc<Verifier>,
+    workers: usize,
+    mut stop: watch::Receiver<bool>,
+) -> JoinHandle<()> {
     tokio::spawn(async move {
+        if workers == 0 {
+            return;
+        }
         let permits = Arc::new(Semaphore::new(workers));
-        loop {
-            match verify_batch(&pool, &permits).await {
+        while !*stop.borrow() {
+            match verify_batch(&pool, &permits, &stop).await {
                 Ok(0) => {
-                    let _ = tokio::time::timeout(IDLE_LOOK, verifier.wake.notified()).await;
+                    tokio::select! {
+                        _ = tokio::time::timeout(IDLE_LOOK, verifier.wake.notified()) => {}
+                        _ = stop.changed() => {}
+                    }
                 }
                 Ok(_) => {}
                 Err(e) => {
                     tracing::error!("verification: {e}");
-                    tokio::time::sleep(IDLE_LOOK).await;
+                    tokio::select! {
+                        () = tokio::time::sleep(IDLE_LOOK) => {}
+                        _ = stop.changed() => {}
+                    }
                 }
             }
         }
-    });
+        tracing::info!("verification stopped; trials not yet verified stay pending");
+    })
 }
 
 /// The verdict on a stored trial: its status and, when rejected, why.
@@ -85,8 +100,13 @@ fn stored_record(row: &SqliteRow) -> Result<TrialRecord, String> {
     })
 }
 
-/// Verifies up to [`BATCH`] pending trials; returns how many.
-async fn verify_batch(pool: &SqlitePool, permits: &Arc<Semaphore>) -> Result<usize, sqlx::Error> {
+/// Verifies up to [`BATCH`] pending trials, fewer when `stop` turns true; returns how many
+/// it started.
+async fn verify_batch(
+    pool: &SqlitePool,
+    permits: &Arc<Semaphore>,
+    stop: &watch::Receiver<bool>,
+) -> Result<usize, sqlx::Error> {
     let rows = sqlx::query(
         "SELECT id, game, variant, parameter, seed, input_log, outcome, completion_ticks FROM trials \
          WHERE status = 'pending' ORDER BY rowid LIMIT ?",
@@ -98,10 +118,17 @@ async fn verify_batch(pool: &SqlitePool, permits: &Arc<Semaphore>) -> Result<usi
         .iter()
         .map(|r| Ok((r.try_get::<String, _>("id")?, stored_record(r))))
         .collect::<Result<Vec<_>, sqlx::Error>>()?;
-    let n = trials.len();
+    let mut n = 0;
     let mut running = tokio::task::JoinSet::new();
     for (id, record) in trials {
-        let permit = Arc::clone(permits).acquire_owned().await.expect("the semaphore is never closed");
+        let permit = Arc::clone(permits)
+            .acquire_owned()
+            .await
+            .expect("the semaphore is never closed");
+        if *stop.borrow() {
+            break;
+        }
+        n += 1;
         running.spawn_blocking(move || {
             let verdict = judge(record);
             drop(permit);
@@ -110,13 +137,18 @@ async fn verify_batch(pool: &SqlitePool, permits: &Arc<Semaphore>) -> Result<usi
     }
     while let Some(done) = running.join_next().await {
         let (id, (status, reason)) = done.expect("a verification does not panic");
-        // Only a pending row changes: a verdict is given once.
-        sqlx::query("UPDATE trials SET status = ?, rejection_reason = ? WHERE id = ? AND status = 'pending'")
-            .bind(status)
-            .bind(reason)
-            .bind(&id)
-            .execute(pool)
-            .await?;
+        // Only a pending row changes: a verdict is given once. A verified trial takes the
+        // next `verified_seq`, by which the results pick it up (SQLite has one writer at a
+        // time, so the numbers follow the commits).
+        sqlx::query(
+            "UPDATE trials SET status = ?1, rejection_reason = ?2, verified_seq = CASE WHEN ?1 = 'verified' \
+             THEN (SELECT COALESCE(MAX(verified_seq), 0) + 1 FROM trials) END WHERE id = ?3 AND status = 'pending'",
+        )
+        .bind(status)
+        .bind(reason)
+        .bind(&id)
+        .execute(pool)
+        .await?;
         if status == "rejected" {
             tracing::warn!(trial = %id, "trial rejected by replay verification");
         }

@@ -13,9 +13,8 @@ use swarm_core::controller::autopilot::Autopilot;
 use swarm_core::controller::config::Preset;
 use swarm_core::game::ParameterValue;
 use swarm_core::games::journal_maze;
-use swarm_core::input::{ControlInput, InputLog, InputRun, Keys};
+use swarm_core::input::{InputLog, InputRun};
 use swarm_core::record::{Outcome, TrialRecord};
-use swarm_core::Vec2;
 
 async fn post(browser: &Browser, server: &Server, path: &str, body: &Value) -> reqwest::Response {
     browser.http.post(server.url(path)).json(body).send().await.unwrap()
@@ -54,26 +53,28 @@ fn journal_run() -> TrialRecord {
     trial.to_record(&journal_maze::GAME, Some("hexagon"), ParameterValue::Integer(5), 3)
 }
 
-/// A short won record of "Varying number" with `n` robots: keys (a person) or the
-/// controller's force runs (an AI).
-fn maze_record(n: u32, seed: u64, ai: bool, ticks: u32) -> TrialRecord {
-    let mut input = InputLog::new();
-    for _ in 0..ticks {
-        input.push(if ai {
-            ControlInput::force(Vec2::new(0.8, -0.6))
-        } else {
-            ControlInput::keys(Keys::RIGHT)
-        });
+/// The won "Varying number" fixture at 30 robots (its layout has no randomness, so it wins
+/// on any seed) with `seed`: the results count verified trials only, so these must be real.
+fn won_n30(seed: u64) -> TrialRecord {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/fixtures/won-varying-number-n30.json"
+    );
+    let mut record: TrialRecord = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    record.seed = seed;
+    record
+}
+
+/// A person's trial of "Varying number" at 30 robots: starts until the server assigns 30
+/// (uniform over 1..=500, a few hundred starts).
+async fn human_n30(browser: &Browser, server: &Server) -> Value {
+    for _ in 0..20_000 {
+        let human = started(browser, server, json!({ "game": "varying-number" })).await;
+        if human["parameter"] == 30 {
+            return human;
+        }
     }
-    TrialRecord {
-        game: "varying-number".into(),
-        variant: None,
-        parameter: ParameterValue::Integer(n),
-        seed,
-        input,
-        outcome: Outcome::Won,
-        completion_ticks: ticks,
-    }
+    panic!("never assigned 30 robots");
 }
 
 async fn results(browser: &Browser, server: &Server, query: &str) -> Value {
@@ -122,11 +123,10 @@ async fn ai_trials_are_stored_as_ai_and_kept_out_of_the_human_results() {
     );
 
     // Varying number: a person's trial and the controller's, at 30 robots.
-    let human = started(&browser, &server, json!({ "game": "varying-number" })).await;
+    let human = human_n30(&browser, &server).await;
     assert!(human.get("controller").is_none(), "a human assignment is as before");
-    let n = human["parameter"].as_u64().unwrap() as u32;
     let seed = human["seed"].as_u64().unwrap();
-    let human_id = submitted(&browser, &server, &human, &maze_record(n, seed, false, 600)).await;
+    let human_id = submitted(&browser, &server, &human, &won_n30(seed)).await;
     let ai = started(
         &browser,
         &server,
@@ -137,7 +137,10 @@ async fn ai_trials_are_stored_as_ai_and_kept_out_of_the_human_results() {
         (&ai["parameter"], &ai["variant"]),
         (&json!(30), &json!("constant-total-force"))
     );
-    let ai_id = submitted(&browser, &server, &ai, &maze_record(30, 7, true, 900)).await;
+    let ai_id = submitted(&browser, &server, &ai, &won_n30(7)).await;
+    for id in [&journal_id, &human_id, &ai_id] {
+        assert_eq!(browser.await_verdict(&server, id).await["status"], "verified");
+    }
 
     let pool = server.db().await;
     let rows: Vec<(String, String, Option<String>)> =
@@ -186,7 +189,7 @@ async fn ai_trials_are_stored_as_ai_and_kept_out_of_the_human_results() {
     // Downloads: the same split, with the origin and the controller in the columns.
     let (_, csv) = browser.get(&server, "/results/varying-number/trials.csv").await;
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    assert_eq!(header.last(), Some(&"controller"));
+    assert_eq!(header[header.len() - 2..], ["controller", "rejection_reason"]);
     assert_eq!(csv.lines().count(), 2, "the header and the human trial: {csv}");
     assert!(csv.contains(&human_id) && !csv.contains(&ai_id));
     let (_, jsonl) = browser.get(&server, "/results/trials.jsonl?source=ai").await;
@@ -318,7 +321,10 @@ async fn the_watch_page_carries_its_settings_and_refuses_bad_ones() {
 
     for (query, needle) in [
         ("preset=vi-xx", "there is no preset"),
-        ("world=foraging", "no world &quot;foraging&quot;; the worlds are journal-maze, varying-number"),
+        (
+            "world=foraging",
+            "no world &quot;foraging&quot;; the worlds are journal-maze, varying-number",
+        ),
         ("robots=0", "at least 1"),
         ("robots=501", "up to 500"),
         ("noise=-1", "noise"),

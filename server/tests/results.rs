@@ -286,6 +286,7 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
             "completion_seconds",
             "created_at",
             "controller",
+            "rejection_reason",
             "input_log"
         ]
     );
@@ -296,13 +297,14 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
         let expected = &stored[&fields[0]];
         assert_eq!(&fields[..12], &expected[..], "trial {}", fields[0]);
         assert_eq!(fields[12], "", "no controller: people's trials");
+        assert_eq!(fields[13], "", "nothing rejected");
         if fields[0] == live_id {
-            let log: InputLog = serde_json::from_str(&fields[13]).unwrap();
+            let log: InputLog = serde_json::from_str(&fields[14]).unwrap();
             let fixture: TrialRecord =
                 serde_json::from_str(include_str!("../../tests/fixtures/won-varying-number-n30.json")).unwrap();
             assert_eq!(log, fixture.input, "the input log comes back exactly");
         } else {
-            assert_eq!(fields[13], "", "imported trials have no input log");
+            assert_eq!(fields[14], "", "imported trials have no input log");
         }
         // Identifiers no spreadsheet can take for a number, a date or a formula.
         assert!(fields[4].starts_with("live:") || fields[4].starts_with("imported:"));

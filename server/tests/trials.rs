@@ -185,7 +185,11 @@ async fn a_submitted_trial_is_stored_and_read_back() {
     assert_eq!(got["user_agent"], "swarm-server-tests/1.0");
     assert_eq!(got["source"], "live");
     // Verification runs off the request path: pending, or already verified (the log is honest).
-    assert!(matches!(got["status"].as_str(), Some("pending" | "verified")), "{}", got["status"]);
+    assert!(
+        matches!(got["status"].as_str(), Some("pending" | "verified")),
+        "{}",
+        got["status"]
+    );
     let created_at = got["created_at"].as_str().unwrap();
     assert!(
         created_at.len() == 24 && created_at.ends_with('Z') && created_at.as_bytes()[10] == b'T',
@@ -414,10 +418,22 @@ async fn bad_submissions_are_refused_and_change_nothing() {
 
     // The good submission still goes through once, and only once.
     assert_eq!(submit(&browser, &server, &good).await.status(), StatusCode::CREATED);
+    // Sent again (a retry after a lost answer): the same receipt, nothing new stored.
+    let again = submit(&browser, &server, &good).await;
+    assert_eq!(again.status(), StatusCode::OK, "a resubmission is acknowledged");
+    let receipt: Value = again.json().await.unwrap();
+    assert_eq!(receipt["id"], good["trial_id"]);
+    assert!(
+        ["pending", "verified"].contains(&receipt["status"].as_str().unwrap()),
+        "{receipt}"
+    );
+    // The same trial id with another record is refused: the first record stays.
+    let mut changed = good.clone();
+    changed["record"]["completion_ticks"] = json!(good["record"]["completion_ticks"].as_u64().unwrap() + 1);
     expect_error(
-        submit(&browser, &server, &good).await,
+        submit(&browser, &server, &changed).await,
         StatusCode::CONFLICT,
-        "already submitted",
+        "already submitted with a different record",
     )
     .await;
     assert_eq!(server.count("trials").await, 1);

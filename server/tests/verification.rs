@@ -17,7 +17,9 @@ use serde_json::{json, Value};
 /// the seed, so the log wins on any seed).
 async fn start_n30(browser: &Browser, server: &Server) -> Value {
     for _ in 0..5000 {
-        let a = browser.post_json(server, "/api/trials/start", &json!({"game": "varying-number"})).await;
+        let a = browser
+            .post_json(server, "/api/trials/start", &json!({"game": "varying-number"}))
+            .await;
         if a["parameter"] == 30 {
             return a;
         }
@@ -74,15 +76,60 @@ async fn honest_trials_verify_and_forged_ones_are_rejected_with_the_reason() {
     assert!(v.get("rejection_reason").is_none());
     let v = browser.await_verdict(&server, &faster).await;
     assert_eq!(v["status"], "rejected");
-    assert!(v["rejection_reason"].as_str().unwrap().contains("replays to 3103"), "{v}");
+    assert!(
+        v["rejection_reason"].as_str().unwrap().contains("replays to 3103"),
+        "{v}"
+    );
     let v = browser.await_verdict(&server, &idle).await;
     assert_eq!(v["status"], "rejected");
     assert!(v["rejection_reason"].as_str().unwrap().contains("claims won"), "{v}");
 
-    // The results count the honest win only.
-    let results = browser.get_json(&server, "/api/results/varying-number?source=live").await;
-    let n: u64 = results["levels"].as_array().unwrap().iter().map(|l| l["n"].as_u64().unwrap()).sum();
+    // The results count the honest win only, and say what they leave out.
+    let results = browser
+        .get_json(&server, "/api/results/varying-number?source=live")
+        .await;
+    let n: u64 = results["levels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["n"].as_u64().unwrap())
+        .sum();
     assert_eq!(n, 1, "{}", results["levels"]);
+    assert_eq!(
+        (&results["counts"]["pending"], &results["counts"]["rejected"]),
+        (&json!(0), &json!(2))
+    );
+    let (_, page) = browser.get(&server, "/results/varying-number").await;
+    assert!(
+        page.contains("Not counted: 0 awaiting replay verification, 2 rejected by it"),
+        "{page}"
+    );
+
+    // Downloads: the verified trial; with status=all the rejected ones too, with the reason.
+    let (_, csv) = browser.get(&server, "/results/varying-number/trials.csv").await;
+    assert_eq!(csv.lines().count(), 2, "{csv}");
+    assert!(csv.contains(&honest) && !csv.contains(&faster));
+    let (status, all) = browser
+        .get(&server, "/results/varying-number/trials.jsonl?status=all")
+        .await;
+    assert_eq!(status, StatusCode::OK);
+    let lines: Vec<Value> = all.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 3);
+    let line = |id: &str| lines.iter().find(|l| l["trial_id"] == id).unwrap().clone();
+    assert_eq!(
+        (&line(&honest)["status"], &line(&honest)["rejection_reason"]),
+        (&json!("verified"), &Value::Null)
+    );
+    assert_eq!(line(&faster)["status"], "rejected");
+    assert!(line(&faster)["rejection_reason"]
+        .as_str()
+        .unwrap()
+        .contains("replays to 3103"));
+    let (status, bad) = browser
+        .get(&server, "/results/varying-number/trials.csv?status=everything")
+        .await;
+    assert_eq!(status, StatusCode::BAD_REQUEST);
+    assert!(bad.contains("status must be analysed or all"), "{bad}");
 }
 
 #[tokio::test]
@@ -96,11 +143,30 @@ async fn pending_trials_survive_a_kill_and_are_verified_at_the_next_start() {
     let forged = submit(&browser, &server, &b, |r| r["outcome"] = json!("abandoned")).await;
     tokio::time::sleep(Duration::from_millis(500)).await;
     assert_eq!(view(&browser, &server, &honest).await["status"], "pending");
+    // Pending trials are in no statistic yet; the page says they wait.
+    let results = browser.get_json(&server, "/api/results/varying-number").await;
+    assert_eq!(results["counts"]["completed"], 0, "{}", results["counts"]);
+    assert_eq!(results["counts"]["pending"], 2);
+    let (_, page) = browser.get(&server, "/results/varying-number").await;
+    assert!(page.contains("Not counted: 2 awaiting replay verification, 0 rejected by it"));
 
     // SIGKILL, then a server with workers on the same database.
     let server = server.restart_with_args(&[]);
     assert_eq!(browser.await_verdict(&server, &honest).await["status"], "verified");
     let v = browser.await_verdict(&server, &forged).await;
     assert_eq!(v["status"], "rejected");
-    assert!(v["rejection_reason"].as_str().unwrap().contains("claims abandoned"), "{v}");
+    assert!(
+        v["rejection_reason"].as_str().unwrap().contains("claims abandoned"),
+        "{v}"
+    );
+    // Verified now, so counted: the in-memory table picks a trial up at its verification.
+    let results = browser.get_json(&server, "/api/results/varying-number").await;
+    assert_eq!(
+        (
+            &results["counts"]["completed"],
+            &results["counts"]["pending"],
+            &results["counts"]["rejected"]
+        ),
+        (&json!(1), &json!(0), &json!(1))
+    );
 }

@@ -1,9 +1,10 @@
 //! Each game's frequency table of completion times, kept in memory so a results page over a
 //! million trials does not re-read a million rows. It is derived data, never the only copy:
-//! every request first asks the database what changed (one cheap query), reads only the rows
-//! inserted since (by rowid), and rebuilds from scratch when anything was updated or deleted
-//! (the `results_epoch` counter, bumped by triggers). So several servers on one database
-//! each stay exact.
+//! every request first asks the database what changed (one cheap query), reads only the
+//! trials verified since (by `verified_seq`, given out at verification) and the imported rows
+//! inserted since (by rowid), and rebuilds from scratch when anything else was updated or
+//! deleted (the `results_epoch` counter, bumped by triggers). So several servers on one
+//! database each stay exact. Trials pending or rejected by replay verification never enter.
 //!
 //! Requests with a date range or "only mine" select subsets the table does not keep; they
 //! are answered by SQL directly (see [`super::query`]).
@@ -37,11 +38,12 @@ enum RowOrigin {
     Ai,
 }
 
-/// One game's table, as of `epoch` and the two largest rowids it has read.
+/// One game's table, as of `epoch`, the last verification and the last imported rowid it has
+/// read.
 #[derive(Debug, Default)]
 pub struct GameCounts {
     epoch: i64,
-    live_rowid: i64,
+    verified_seq: i64,
     imported_rowid: i64,
     /// Keyed by the parameter as stored (JSON text); values that do not parse are left out.
     pub by_parameter: HashMap<String, (ParameterValue, ParameterCounts)>,
@@ -90,35 +92,36 @@ impl ResultsCache {
     pub async fn game(&self, pool: &SqlitePool, game: &'static str) -> sqlx::Result<Locked> {
         let slot = Arc::clone(self.games.lock().await.entry(game).or_default());
         let mut counts = slot.lock_owned().await;
-        let (epoch, live_rowid, imported_rowid): (i64, i64, i64) = sqlx::query_as(
+        let (epoch, verified_seq, imported_rowid): (i64, i64, i64) = sqlx::query_as(
             "SELECT (SELECT epoch FROM results_epoch WHERE id = 1), \
-             (SELECT COALESCE(MAX(rowid), 0) FROM trials), (SELECT COALESCE(MAX(rowid), 0) FROM imported_trials)",
+             (SELECT COALESCE(MAX(verified_seq), 0) FROM trials), (SELECT COALESCE(MAX(rowid), 0) FROM imported_trials)",
         )
         .fetch_one(pool)
         .await?;
-        let fresh = counts.epoch != epoch || counts.live_rowid > live_rowid || counts.imported_rowid > imported_rowid;
+        let fresh =
+            counts.epoch != epoch || counts.verified_seq > verified_seq || counts.imported_rowid > imported_rowid;
         if fresh {
             *counts = GameCounts {
                 epoch,
                 ..GameCounts::default()
             };
         }
-        if counts.live_rowid < live_rowid {
+        if counts.verified_seq < verified_seq {
             let rows: Vec<Row> = sqlx::query_as(
                 "SELECT parameter, outcome, completion_ticks, source = 'ai' AS ai, COUNT(*) FROM trials \
-                 WHERE game = ? AND status NOT IN ('rejected') AND rowid > ? AND rowid <= ? \
+                 WHERE game = ? AND status = 'verified' AND verified_seq > ? AND verified_seq <= ? \
                  GROUP BY parameter, outcome, completion_ticks, ai",
             )
             .bind(game)
-            .bind(counts.live_rowid)
-            .bind(live_rowid)
+            .bind(counts.verified_seq)
+            .bind(verified_seq)
             .fetch_all(pool)
             .await?;
             for (parameter, outcome, ticks, ai, n) in rows {
                 let from = if ai { RowOrigin::Ai } else { RowOrigin::Live };
                 counts.add(parameter, from, outcome == "won", ticks, n.max(0) as u64);
             }
-            counts.live_rowid = live_rowid;
+            counts.verified_seq = verified_seq;
         }
         if counts.imported_rowid < imported_rowid {
             let rows: Vec<(String, i64, i64)> = sqlx::query_as(

@@ -17,11 +17,11 @@ use super::filters::ResultsFilter;
 use super::query::{bind_all, download_sql, Bind};
 
 /// The columns of a download, in order, with what they mean.
-pub const COLUMNS: [(&str, &str); 14] = [
+pub const COLUMNS: [(&str, &str); 15] = [
     ("trial_id", "The trial's id: a UUID (live trials, issued by the server at start; imported trials, derived from the original row)."),
     ("origin", "live: played on this site by a person; ai: played on this site by the automatic controller (/watch); imported: from another platform's export. source=all selects live and imported, never ai."),
     ("source", "Where the row comes from: live, ai, or the import's name (swarmcontrol-2013 for the original site's export of 2013-10-14)."),
-    ("status", "Replay verification: pending (acknowledged, not yet re-simulated), verified (the server re-simulated the input log and got the same outcome and time) or rejected (never in results); imported for imported rows, which cannot be replayed."),
+    ("status", "Replay verification: verified (the server re-simulated the input log and got the same outcome and time); imported for imported rows, which cannot be replayed. Only these are analysed and downloaded by default; with status=all the download adds pending (acknowledged, not yet re-simulated) and rejected trials (never in results)."),
     ("participant", "Who played, as origin:value so no spreadsheet reads it as a number, date or formula, and ids of different origins never meet: live:<our anonymous UUID>, ai:<the UUID of the participant who watched the run>, imported:<the original site's value, verbatim, e.g. an MD5 of the IP, a cookie, #NAME? or empty>."),
     ("game", "The experiment: varying-number, varying-visualization, varying-noise, varying-control, robot-positioning or foraging; journal-maze for the automatic controller's world."),
     ("variant", "The game's variant (varying-number: the force scaling, constant-total-force or diameter-force; journal-maze: the object's shape)."),
@@ -31,6 +31,7 @@ pub const COLUMNS: [(&str, &str); 14] = [
     ("completion_seconds", "completion_ticks / 60, in seconds."),
     ("created_at", "When the trial was stored (imported: when the original site stored it), ISO 8601 UTC."),
     ("controller", "ai trials: the automatic controller's preset (vi, vi-pf, vi-or, bfs-pf-or, vi-pf-or); empty for human trials."),
+    ("rejection_reason", "rejected trials: why the replay disagreed with the claim (e.g. the replay is won at tick 1200, not 900 as claimed); empty otherwise."),
     ("input_log", "Only with input_logs=true: the run-length input log as JSON ([{\"n\":ticks,\"k\":keys,\"p\":[x,y]}]; the controller's force as \"u\":[x,y] in ten-thousandths of full force), empty for imported trials."),
 ];
 
@@ -113,6 +114,7 @@ struct Trial {
     completion_ticks: i64,
     created_at: String,
     controller: Option<String>,
+    rejection_reason: Option<String>,
     input_log: Option<String>,
 }
 
@@ -131,6 +133,7 @@ impl Trial {
             completion_ticks: row.try_get("completion_ticks")?,
             created_at: row.try_get("created_at")?,
             controller: row.try_get("controller")?,
+            rejection_reason: row.try_get("rejection_reason")?,
             input_log: row.try_get("input_log")?,
         })
     }
@@ -162,6 +165,7 @@ impl Trial {
             format!("{:.3}", self.seconds()),
             self.created_at.clone(),
             self.controller.clone().unwrap_or_default(),
+            self.rejection_reason.clone().unwrap_or_default(),
         ];
         if with_logs {
             fields.push(self.input_log.clone().unwrap_or_default());
@@ -185,6 +189,7 @@ impl Trial {
             "completion_seconds": self.seconds(),
             "created_at": self.created_at,
             "controller": self.controller,
+            "rejection_reason": self.rejection_reason,
         });
         if with_logs {
             let log = self

@@ -79,6 +79,9 @@ pub struct ResultsFilter {
     pub bins: Option<Vec<u32>>,
     /// Downloads: include each trial's input log.
     pub input_logs: bool,
+    /// Downloads: every stored trial whatever its verification (`status=all`), not only
+    /// the analysed ones. The statistics never read this: they analyse verified trials only.
+    pub all_statuses: bool,
 }
 
 impl Default for ResultsFilter {
@@ -91,11 +94,12 @@ impl Default for ResultsFilter {
             mine: false,
             bins: None,
             input_logs: false,
+            all_statuses: false,
         }
     }
 }
 
-const KNOWN: [&str; 7] = ["cutoff", "from", "to", "source", "mine", "bins", "input_logs"];
+const KNOWN: [&str; 8] = ["cutoff", "from", "to", "source", "mine", "bins", "input_logs", "status"];
 
 impl ResultsFilter {
     /// Reads the query pairs of a request for `game` (`None`: every game, as the download of
@@ -129,6 +133,13 @@ impl ResultsFilter {
                 "mine" => filter.mine = parse_flag(value, "mine")?,
                 "input_logs" => filter.input_logs = parse_flag(value, "input_logs")?,
                 "bins" => filter.bins = Some(parse_bins(value, game)?),
+                "status" => {
+                    filter.all_statuses = match value {
+                        "analysed" => false,
+                        "all" => true,
+                        _ => return Err(format!("status must be analysed or all, not {value:?}")),
+                    }
+                }
                 _ => unreachable!("every known parameter is handled"),
             }
         }

@@ -49,9 +49,14 @@ fn push_days(sql: &mut String, binds: &mut Vec<Bind>, filter: &ResultsFilter) {
     }
 }
 
-/// Trials rejected by verification are never analysed or downloaded as results.
-fn where_clause(game: Option<&str>, filter: &ResultsFilter, participant: &str) -> Where {
-    let mut sql = String::from("status NOT IN ('rejected')");
+/// What the analysis reads: trials the server has replayed and verified, and imported ones
+/// (their own labelled source, which cannot be replayed). Pending trials wait for their
+/// verdict; rejected ones never count.
+pub const ANALYSED_STATUS: &str = "status IN ('verified', 'imported')";
+
+/// The filter's `WHERE` clause over trials of `statuses` (an SQL condition on `status`).
+fn where_clause(statuses: &str, game: Option<&str>, filter: &ResultsFilter, participant: &str) -> Where {
+    let mut sql = String::from(statuses);
     let mut binds = vec![];
     if let Some(game) = game {
         sql.push_str(" AND game = ?");
@@ -96,6 +101,10 @@ pub struct Counts {
     pub live: u64,
     pub imported: u64,
     pub ai: u64,
+    /// Trials of the filter not (or not yet) analysed: awaiting replay verification, and
+    /// rejected by it. Not part of any of the above.
+    pub pending: u64,
+    pub rejected: u64,
 }
 
 impl Counts {
@@ -106,7 +115,7 @@ impl Counts {
 }
 
 pub async fn counts(pool: &SqlitePool, game: &str, filter: &ResultsFilter, participant: &str) -> sqlx::Result<Counts> {
-    let w = where_clause(Some(game), filter, participant);
+    let w = where_clause(ANALYSED_STATUS, Some(game), filter, participant);
     let (from, from_binds) = source(filter, participant);
     let sql = format!(
         "SELECT origin, outcome, completion_ticks > ? AS slow, COUNT(*) AS n FROM {from} \
@@ -146,7 +155,7 @@ pub async fn won_tallies(
     filter: &ResultsFilter,
     participant: &str,
 ) -> sqlx::Result<Vec<(String, i64, u64)>> {
-    let w = where_clause(Some(game), filter, participant);
+    let w = where_clause(ANALYSED_STATUS, Some(game), filter, participant);
     let (from, mut binds) = source(filter, participant);
     let sql = format!(
         "SELECT parameter, completion_ticks, COUNT(*) FROM {from} \
@@ -161,8 +170,33 @@ pub async fn won_tallies(
     Ok(rows.into_iter().map(|(p, t, n)| (p, t, n.max(0) as u64)).collect())
 }
 
+/// How many of the filter's trials await verification and how many it rejected (through
+/// the partial index of unverified trials: they are few).
+pub async fn unverified(
+    pool: &SqlitePool,
+    game: &str,
+    filter: &ResultsFilter,
+    participant: &str,
+) -> sqlx::Result<(u64, u64)> {
+    let w = where_clause("status IN ('pending', 'rejected')", Some(game), filter, participant);
+    let (from, mut binds) = source(filter, participant);
+    let sql = format!("SELECT status, COUNT(*) FROM {from} WHERE {} GROUP BY status", w.sql);
+    binds.extend(w.binds);
+    let rows: Vec<(String, i64)> = bind_all!(sqlx::query_as(AssertSqlSafe(sql)), binds)
+        .fetch_all(pool)
+        .await?;
+    let count = |status: &str| {
+        rows.iter()
+            .find(|(s, _)| s == status)
+            .map_or(0, |(_, n)| u64::try_from(*n).unwrap_or(0))
+    };
+    Ok((count("pending"), count("rejected")))
+}
+
 /// The asking participant's own won trials within the filter and cutoff (parameter JSON,
-/// completion ticks), newest first, at most `limit`: they are marked on the plots. Read from
+/// completion ticks), newest first, at most `limit`: they are marked on the plots, pending
+/// ones too (the end screen comes right after the submission, before the verdict; the player
+/// sees their own time, which the statistics do not yet count). Read from
 /// `trials` by participant (its index), since only live trials are anyone's own here.
 pub async fn own_won(
     pool: &SqlitePool,
@@ -195,9 +229,9 @@ pub async fn own_won(
 
 /// How many trials each game has, live, imported and ai (the results index).
 pub async fn trials_per_game(pool: &SqlitePool) -> sqlx::Result<Vec<(String, String, u64)>> {
-    let rows: Vec<(String, String, i64)> = sqlx::query_as(
-        "SELECT game, origin, COUNT(*) FROM analysis_trials WHERE status NOT IN ('rejected') GROUP BY game, origin",
-    )
+    let rows: Vec<(String, String, i64)> = sqlx::query_as(AssertSqlSafe(format!(
+        "SELECT game, origin, COUNT(*) FROM analysis_trials WHERE {ANALYSED_STATUS} GROUP BY game, origin"
+    )))
     .fetch_all(pool)
     .await?;
     Ok(rows.into_iter().map(|(g, o, n)| (g, o, n.max(0) as u64)).collect())
@@ -205,8 +239,10 @@ pub async fn trials_per_game(pool: &SqlitePool) -> sqlx::Result<Vec<(String, Str
 
 /// The query of a download (run as a stream by the caller, never all in memory): the
 /// columns of `analysis_trials`, oldest first, and the input log of live trials when asked.
+/// The analysed trials, or with `status=all` every stored one with its rejection reason.
 pub fn download_sql(game: Option<&str>, filter: &ResultsFilter, participant: &str) -> (String, Vec<Bind>) {
-    let w = where_clause(game, filter, participant);
+    let statuses = if filter.all_statuses { "1 = 1" } else { ANALYSED_STATUS };
+    let w = where_clause(statuses, game, filter, participant);
     let logs = if filter.input_logs {
         "(SELECT input_log FROM trials t WHERE t.id = a.id AND a.origin <> 'imported')"
     } else {
@@ -214,7 +250,9 @@ pub fn download_sql(game: Option<&str>, filter: &ResultsFilter, participant: &st
     };
     let sql = format!(
         "SELECT a.id, a.origin, a.source, a.status, a.participant, a.game, a.variant, a.parameter, a.outcome, \
-         a.completion_ticks, a.created_at, a.controller, {logs} AS input_log FROM analysis_trials a WHERE {} \
+         a.completion_ticks, a.created_at, a.controller, \
+         (SELECT rejection_reason FROM trials t WHERE t.id = a.id AND a.status = 'rejected') AS rejection_reason, \
+         {logs} AS input_log FROM analysis_trials a WHERE {} \
          ORDER BY a.created_at, a.id",
         w.sql
     );

@@ -56,6 +56,9 @@ pub struct CountsReport {
     pub imported: u64,
     /// The automatic controller's trials (only with `source=ai`).
     pub ai: u64,
+    /// Trials awaiting replay verification, and rejected by it: in no statistic.
+    pub pending: u64,
+    pub rejected: u64,
 }
 
 #[derive(Debug, Serialize)]
@@ -182,6 +185,8 @@ pub fn build<'a>(
             live: counts.live,
             imported: counts.imported,
             ai: counts.ai,
+            pending: counts.pending,
+            rejected: counts.rejected,
         },
         levels: level_reports,
         anova: stats::one_way_anova(&tallies).map(|a| AnovaReport {

@@ -174,7 +174,8 @@ struct SubmitRequest {
 #[derive(Serialize)]
 struct Submitted {
     id: Uuid,
-    status: &'static str,
+    /// `pending` for a new trial; a resubmission's status so far.
+    status: String,
 }
 
 async fn submit_trial(
@@ -242,7 +243,7 @@ async fn submit_trial(
     .bind(seed_i64(record.seed))
     .bind(record.outcome.as_str())
     .bind(i64::from(record.completion_ticks))
-    .bind(input_log)
+    .bind(&input_log)
     .bind(user_agent)
     .bind(source)
     .bind(&controller)
@@ -252,9 +253,12 @@ async fn submit_trial(
     match inserted {
         Ok(_) => {}
         // The primary key is the trial id: the database, not a prior SELECT, decides, so two
-        // racing submissions cannot both be stored.
+        // racing submissions cannot both be stored. A client that did not hear the first
+        // answer (a dropped connection, a page closed) sends the same record again; it gets
+        // the stored trial's receipt, so retrying is always safe.
         Err(sqlx::Error::Database(e)) if e.is_unique_violation() => {
-            return Err(ApiError::conflict(format!("trial {trial_id} was already submitted")));
+            drop(tx);
+            return resubmission(&state, &trial_id, request.trial_id, record, &input_log).await;
         }
         Err(e) => return Err(e.into()),
     }
@@ -266,9 +270,35 @@ async fn submit_trial(
         StatusCode::CREATED,
         Json(Submitted {
             id: request.trial_id,
-            status: "pending",
+            status: "pending".to_owned(),
         }),
     ))
+}
+
+/// The answer to a trial id submitted again: the stored receipt (200, with the verification
+/// status so far) when the record is the one stored, 409 when it differs — a trial has one
+/// record, and the first one stored stays.
+async fn resubmission(
+    state: &AppState,
+    trial_id: &str,
+    id: Uuid,
+    record: &TrialRecord,
+    input_log: &str,
+) -> Result<(StatusCode, Json<Submitted>), ApiError> {
+    let (outcome, completion_ticks, stored_log, status): (String, i64, String, String) =
+        sqlx::query_as("SELECT outcome, completion_ticks, input_log, status FROM trials WHERE id = ?")
+            .bind(trial_id)
+            .fetch_one(&state.pool)
+            .await?;
+    let same = outcome == record.outcome.as_str()
+        && completion_ticks == i64::from(record.completion_ticks)
+        && stored_log == input_log;
+    if !same {
+        return Err(ApiError::conflict(format!(
+            "trial {trial_id} was already submitted with a different record"
+        )));
+    }
+    Ok((StatusCode::OK, Json(Submitted { id, status })))
 }
 
 fn mismatch(field: &str, got: impl std::fmt::Display, assigned: impl std::fmt::Display) -> ApiError {

@@ -53,12 +53,22 @@ async fn report_for(
     filter: &ResultsFilter,
     participant: &str,
 ) -> sqlx::Result<ResultsReport> {
+    let (pending, rejected) = query::unverified(&state.pool, game.name, filter, participant).await?;
     if filter.from.is_none() && filter.to.is_none() && !filter.mine {
         let table = state.results_cache.game(&state.pool, game.name).await?;
         let (counts, won) = cache::select(&table, filter);
+        let counts = query::Counts {
+            pending,
+            rejected,
+            ..counts
+        };
         return Ok(report::build(game, filter, counts, won));
     }
-    let counts = query::counts(&state.pool, game.name, filter, participant).await?;
+    let counts = query::Counts {
+        pending,
+        rejected,
+        ..query::counts(&state.pool, game.name, filter, participant).await?
+    };
     let tallies = query::won_tallies(&state.pool, game.name, filter, participant).await?;
     let parsed: Vec<(ParameterValue, i64, u64)> = tallies
         .into_iter()
@@ -434,7 +444,7 @@ fn results_body(
         r#"<h1>Results: {title}</h1>
 <p class="results-nav"><a href="/results">All experiments</a> · {play}</p>
 {form}
-<p class="counts">Trials: <strong>{completed}</strong> completed ({analysed} analysed, <strong>{excluded}</strong> excluded as slower than {cutoff} s), {abandoned} abandoned; {origins}.</p>
+<p class="counts">Trials: <strong>{completed}</strong> completed ({analysed} analysed, <strong>{excluded}</strong> excluded as slower than {cutoff} s), {abandoned} abandoned; {origins}.{unverified}</p>
 {levels}
 <div class="plots">{plots}</div>
 {tests}
@@ -449,8 +459,21 @@ fn results_body(
         cutoff = filter.cutoff_seconds,
         abandoned = c.abandoned,
         origins = origins_sentence(filter.origin, c.live, c.imported, c.ai),
+        unverified = unverified_sentence(c.pending, c.rejected),
         play = play_link(game),
         levels = levels_table(report),
         tests = tests_section(report),
+    )
+}
+
+/// The trials not counted for want of a verdict or for failing it; nothing when there are
+/// none (the usual case: verification takes well under a second).
+fn unverified_sentence(pending: u64, rejected: u64) -> String {
+    if pending == 0 && rejected == 0 {
+        return String::new();
+    }
+    format!(
+        " Not counted: {pending} awaiting replay verification, {rejected} rejected by it \
+         (<a href=\"/results/columns\">status</a>; a download with <code>status=all</code> lists them)."
     )
 }

@@ -26,6 +26,18 @@ pub fn repo_static_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../static")
 }
 
+/// Tests fire hundreds of requests from one address and participant: the rate limits are
+/// off unless a test sets them (tests/rate_limits.rs does).
+fn unlimited_unless_asked(extra: &[&str]) -> Vec<&'static str> {
+    let mut args = Vec::new();
+    for flag in ["--rate-limit-address", "--rate-limit-participant"] {
+        if !extra.iter().any(|a| a.starts_with(flag)) {
+            args.extend([flag, "0"]);
+        }
+    }
+    args
+}
+
 pub struct Server {
     child: Child,
     /// `http://127.0.0.1:PORT` (no trailing slash).
@@ -65,6 +77,27 @@ impl Server {
         Self::start_in(dir, &static_dir, extra)
     }
 
+    /// Stops the server with SIGTERM (its graceful shutdown) and waits for it to exit, 60 s
+    /// at most; the database stays for [`Server::db`] and a restart.
+    pub fn terminate(&mut self) -> std::process::ExitStatus {
+        let sent = Command::new("kill")
+            .args(["-TERM", &self.child.id().to_string()])
+            .status()
+            .expect("run kill");
+        assert!(sent.success(), "kill -TERM failed");
+        let started = std::time::Instant::now();
+        loop {
+            if let Some(status) = self.child.try_wait().expect("wait") {
+                return status;
+            }
+            assert!(
+                started.elapsed() < Duration::from_secs(60),
+                "no exit 60 s after SIGTERM"
+            );
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+
     fn start_in(dir: tempfile::TempDir, static_dir: &Path, extra: &[&str]) -> Self {
         // A subdirectory that does not exist yet: the server must create it.
         let database_url = format!("sqlite://{}/data/t.db", dir.path().display());
@@ -78,6 +111,7 @@ impl Server {
                 "--static-dir",
             ])
             .arg(static_dir)
+            .args(unlimited_unless_asked(extra))
             .args(extra)
             .env("RUST_LOG", "warn")
             .env_remove("SWARMCONTROL_ADDR")
@@ -212,7 +246,14 @@ impl Browser {
 
     /// GETs a path and reads the answer as JSON, whatever its status.
     pub async fn get_json(&self, server: &Server, path: &str) -> serde_json::Value {
-        self.http.get(server.url(path)).send().await.unwrap().json().await.unwrap()
+        self.http
+            .get(server.url(path))
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap()
     }
 
     /// Polls `GET /api/trials/{id}` until replay verification has given its verdict (30 s at

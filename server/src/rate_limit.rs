@@ -1,0 +1,231 @@
+//! Rate limits: token buckets per client address and per participant, so one script cannot
+//! flood the store with trials or participants, while a classroom behind one address still
+//! plays. A bucket holds a quarter minute's worth of requests (bursts: a browser flushing
+//! its queue of unsent trials) and refills at the configured rate per minute.
+//!
+//! The buckets live in this process's memory: with several servers behind a load balancer,
+//! each server limits on its own (the limit is per server).
+
+use std::collections::HashMap;
+use std::hash::Hash;
+use std::net::{IpAddr, SocketAddr};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use axum::extract::{ConnectInfo, Request, State};
+use axum::http::{HeaderMap, HeaderValue, StatusCode};
+use axum::middleware::Next;
+use axum::response::{IntoResponse, Response};
+use uuid::Uuid;
+
+use crate::app::AppState;
+use crate::error::ApiError;
+use crate::participant::Participant;
+
+/// Buckets kept before full ones (idle clients) are dropped.
+const PRUNE_AT: usize = 10_000;
+
+/// One limit: `per_minute` requests of a key, in bursts of up to a quarter of that.
+pub struct RateLimiter<K> {
+    per_minute: u32,
+    capacity: f64,
+    buckets: Mutex<HashMap<K, Bucket>>,
+}
+
+#[derive(Clone, Copy)]
+struct Bucket {
+    tokens: f64,
+    at: Instant,
+}
+
+impl<K: Hash + Eq + Copy> RateLimiter<K> {
+    /// `None` for 0: no limit.
+    pub fn new(per_minute: u32) -> Option<Self> {
+        (per_minute > 0).then(|| Self {
+            per_minute,
+            capacity: (f64::from(per_minute) / 4.0).max(1.0),
+            buckets: Mutex::new(HashMap::new()),
+        })
+    }
+
+    fn refill_per_second(&self) -> f64 {
+        f64::from(self.per_minute) / 60.0
+    }
+
+    /// Takes one request of `key` at `now`; `Err` with the wait until the next one is
+    /// allowed when the bucket is empty.
+    pub fn take(&self, key: K, now: Instant) -> Result<(), Duration> {
+        let rate = self.refill_per_second();
+        let mut buckets = self.buckets.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if buckets.len() >= PRUNE_AT {
+            let capacity = self.capacity;
+            buckets.retain(|_, b| b.tokens + now.duration_since(b.at).as_secs_f64() * rate < capacity);
+        }
+        let bucket = buckets.entry(key).or_insert(Bucket {
+            tokens: self.capacity,
+            at: now,
+        });
+        let tokens = (bucket.tokens + now.duration_since(bucket.at).as_secs_f64() * rate).min(self.capacity);
+        bucket.at = now;
+        if tokens >= 1.0 {
+            bucket.tokens = tokens - 1.0;
+            Ok(())
+        } else {
+            bucket.tokens = tokens;
+            Err(Duration::from_secs_f64((1.0 - tokens) / rate))
+        }
+    }
+
+    pub fn per_minute(&self) -> u32 {
+        self.per_minute
+    }
+}
+
+/// The limits of one server.
+pub struct RateLimits {
+    pub per_address: Option<RateLimiter<IpAddr>>,
+    pub per_participant: Option<RateLimiter<Uuid>>,
+    /// The header a trusted reverse proxy puts the client's address in (its last entry
+    /// counts, the one the proxy appended); without it, the connection's peer address.
+    pub forwarded_header: Option<String>,
+}
+
+impl RateLimits {
+    /// The client's address of a request, as far as this server can know it.
+    pub fn client_address(&self, headers: &HeaderMap, peer: Option<SocketAddr>) -> Option<IpAddr> {
+        if let Some(name) = &self.forwarded_header {
+            let forwarded = headers
+                .get_all(name.as_str())
+                .iter()
+                .filter_map(|v| v.to_str().ok())
+                .flat_map(|v| v.split(','))
+                .filter_map(|part| part.trim().parse::<IpAddr>().ok())
+                .next_back();
+            if forwarded.is_some() {
+                return forwarded;
+            }
+        }
+        peer.map(|p| p.ip())
+    }
+
+    /// Counts a request from `address`; the 429 to answer when it is over the limit.
+    pub fn check_address(&self, address: Option<IpAddr>) -> Result<(), TooMany> {
+        match (&self.per_address, address) {
+            (Some(limit), Some(address)) => limit.take(address, Instant::now()).map_err(|wait| TooMany {
+                wait,
+                what: format!("from this address (at most {} a minute)", limit.per_minute()),
+            }),
+            _ => Ok(()),
+        }
+    }
+
+    pub fn check_participant(&self, participant: Uuid) -> Result<(), TooMany> {
+        match &self.per_participant {
+            Some(limit) => limit.take(participant, Instant::now()).map_err(|wait| TooMany {
+                wait,
+                what: format!("from this participant (at most {} a minute)", limit.per_minute()),
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
+/// A request over a limit: 429 with `Retry-After` and a JSON message.
+#[derive(Debug)]
+pub struct TooMany {
+    wait: Duration,
+    what: String,
+}
+
+impl TooMany {
+    fn retry_after_seconds(&self) -> u64 {
+        self.wait.as_secs() + u64::from(self.wait.subsec_nanos() > 0)
+    }
+}
+
+impl IntoResponse for TooMany {
+    fn into_response(self) -> Response {
+        let seconds = self.retry_after_seconds();
+        let message = format!("too many requests {}; try again in {seconds} s", self.what);
+        let mut response = ApiError::new(StatusCode::TOO_MANY_REQUESTS, message).into_response();
+        response.headers_mut().insert("retry-after", HeaderValue::from(seconds));
+        response
+    }
+}
+
+/// The peer address axum recorded for the connection, if it was served with connect info.
+pub fn peer(req: &Request) -> Option<SocketAddr> {
+    req.extensions().get::<ConnectInfo<SocketAddr>>().map(|c| c.0)
+}
+
+/// Middleware of the API (inside the participant middleware): every API request counts
+/// against its address and its participant.
+pub async fn limit_api(State(state): State<AppState>, req: Request, next: Next) -> Response {
+    let limits = &state.rate_limits;
+    let address = limits.client_address(req.headers(), peer(&req));
+    if let Err(too_many) = limits.check_address(address) {
+        return too_many.into_response();
+    }
+    if let Some(participant) = req.extensions().get::<Participant>() {
+        if let Err(too_many) = limits.check_participant(participant.id) {
+            return too_many.into_response();
+        }
+    }
+    next.run(req).await
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bucket_allows_its_burst_then_refills_at_the_rate() {
+        let limit = RateLimiter::new(60).unwrap(); // one a second, bursts of 15
+        let t0 = Instant::now();
+        for i in 0..15 {
+            assert!(limit.take(1u8, t0).is_ok(), "request {i} of the burst");
+        }
+        let wait = limit.take(1u8, t0).unwrap_err();
+        assert!((wait.as_secs_f64() - 1.0).abs() < 1e-9, "{wait:?}");
+        assert!(limit.take(2u8, t0).is_ok(), "another key has its own bucket");
+        assert!(limit.take(1u8, t0 + Duration::from_millis(500)).is_err());
+        assert!(limit.take(1u8, t0 + Duration::from_millis(1001)).is_ok());
+        // A long pause refills to the burst size, not beyond.
+        let later = t0 + Duration::from_secs(3600);
+        assert_eq!((0..20).filter(|_| limit.take(1u8, later).is_ok()).count(), 15);
+    }
+
+    #[test]
+    fn zero_means_no_limit() {
+        assert!(RateLimiter::<u8>::new(0).is_none());
+    }
+
+    #[test]
+    fn the_forwarded_address_counts_only_when_configured() {
+        let mut headers = HeaderMap::new();
+        headers.insert("x-forwarded-for", HeaderValue::from_static("203.0.113.9, 198.51.100.7"));
+        let peer: SocketAddr = "127.0.0.1:4000".parse().unwrap();
+        let mut limits = RateLimits {
+            per_address: None,
+            per_participant: None,
+            forwarded_header: None,
+        };
+        assert_eq!(limits.client_address(&headers, Some(peer)), Some(peer.ip()));
+        limits.forwarded_header = Some("x-forwarded-for".into());
+        assert_eq!(
+            limits.client_address(&headers, Some(peer)),
+            Some("198.51.100.7".parse().unwrap()),
+            "the entry the proxy appended"
+        );
+        assert_eq!(limits.client_address(&HeaderMap::new(), Some(peer)), Some(peer.ip()));
+    }
+
+    #[test]
+    fn retry_after_rounds_up() {
+        let t = TooMany {
+            wait: Duration::from_millis(1200),
+            what: String::new(),
+        };
+        assert_eq!(t.retry_after_seconds(), 2);
+    }
+}

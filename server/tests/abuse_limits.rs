@@ -1,0 +1,124 @@
+//! Rate limits and the request deadline against the real binary (issue 6): a participant or
+//! an address over its limit gets 429 with Retry-After and a JSON message, and nothing is
+//! stored; others are not affected; a client that never finishes its body is answered 408.
+
+mod common;
+
+use std::time::{Duration, Instant};
+
+use common::{Browser, Server};
+use reqwest::StatusCode;
+use serde_json::{json, Value};
+use tokio::io::{AsyncReadExt, AsyncWriteExt};
+
+async fn start(browser: &Browser, server: &Server) -> reqwest::Response {
+    browser
+        .http
+        .post(server.url("/api/trials/start"))
+        .json(&json!({ "game": "varying-number" }))
+        .send()
+        .await
+        .unwrap()
+}
+
+async fn expect_429(response: reqwest::Response, needle: &str) {
+    assert_eq!(response.status(), StatusCode::TOO_MANY_REQUESTS);
+    let retry: u64 = response.headers()["retry-after"].to_str().unwrap().parse().unwrap();
+    assert!((1..=60).contains(&retry), "Retry-After {retry}");
+    let body: Value = response.json().await.unwrap();
+    let message = body["error"].as_str().expect("a JSON error");
+    assert!(message.contains(needle), "{message:?} should mention {needle:?}");
+}
+
+#[tokio::test]
+async fn a_participant_over_its_limit_is_refused_and_nothing_is_stored() {
+    // 40 a minute: bursts of 10.
+    let server = Server::start_with_args(&["--rate-limit-participant", "40"]);
+    let browser = Browser::new(&server);
+    for i in 0..10 {
+        assert_eq!(
+            start(&browser, &server).await.status(),
+            StatusCode::CREATED,
+            "request {i}"
+        );
+    }
+    expect_429(
+        start(&browser, &server).await,
+        "from this participant (at most 40 a minute)",
+    )
+    .await;
+    assert_eq!(
+        server.count("trial_assignments").await,
+        10,
+        "the refused start stored nothing"
+    );
+    // Another participant has its own allowance; pages are not limited.
+    let other = Browser::new(&server);
+    assert_eq!(start(&other, &server).await.status(), StatusCode::CREATED);
+    assert_eq!(browser.get(&server, "/").await.0, StatusCode::OK);
+    // The bucket refills at 40 a minute: one more after 1.5 s.
+    tokio::time::sleep(Duration::from_millis(1600)).await;
+    assert_eq!(start(&browser, &server).await.status(), StatusCode::CREATED);
+}
+
+#[tokio::test]
+async fn an_address_over_its_limit_is_refused_new_participants_included() {
+    let server = Server::start_with_args(&["--rate-limit-address", "40"]);
+    // Clients that never keep their cookie: each request would make a participant.
+    let mut answers = Vec::new();
+    for _ in 0..12 {
+        let fresh = Browser::new(&server);
+        answers.push(
+            fresh
+                .http
+                .get(server.url("/api/results/varying-number"))
+                .send()
+                .await
+                .unwrap(),
+        );
+    }
+    let ok = answers.iter().filter(|r| r.status() == StatusCode::OK).count();
+    // A new participant's API request counts twice (its creation and the request).
+    assert_eq!(ok, 5, "{:?}", answers.iter().map(|r| r.status()).collect::<Vec<_>>());
+    let participants = server.count("participants").await;
+    expect_429(answers.pop().unwrap(), "from this address (at most 40 a minute)").await;
+    assert_eq!(participants, 5, "no participant was made for a refused request");
+    // Health checks and static files are never limited.
+    let probe = Browser::new(&server);
+    assert_eq!(probe.get(&server, "/healthz").await.0, StatusCode::OK);
+    assert_eq!(probe.get(&server, "/static/css/site.css").await.0, StatusCode::OK);
+}
+
+#[tokio::test]
+async fn a_body_that_never_arrives_is_answered_408() {
+    let server = Server::start_with_args(&["--request-timeout-seconds", "1"]);
+    let host = server.base.trim_start_matches("http://").to_owned();
+    let mut stream = tokio::net::TcpStream::connect(&host).await.unwrap();
+    let head = format!(
+        "POST /api/trials/start HTTP/1.1\r\nHost: {host}\r\nContent-Type: application/json\r\nContent-Length: 100\r\n\r\n{{\"game\":"
+    );
+    stream.write_all(head.as_bytes()).await.unwrap();
+    let sent = Instant::now();
+    let mut answer = Vec::new();
+    let mut buf = [0u8; 4096];
+    // Read until the body's JSON has arrived (the connection may stay open).
+    while !String::from_utf8_lossy(&answer).contains("\"}") {
+        let n = tokio::time::timeout(Duration::from_secs(10), stream.read(&mut buf))
+            .await
+            .expect("an answer within 10 s")
+            .unwrap();
+        if n == 0 {
+            break;
+        }
+        answer.extend_from_slice(&buf[..n]);
+    }
+    let waited = sent.elapsed();
+    let text = String::from_utf8_lossy(&answer);
+    assert!(text.starts_with("HTTP/1.1 408"), "{text}");
+    assert!(text.contains("longer than 1 s"), "{text}");
+    assert!(
+        waited >= Duration::from_millis(900) && waited < Duration::from_secs(5),
+        "{waited:?}"
+    );
+    assert_eq!(server.count("trial_assignments").await, 0);
+}
