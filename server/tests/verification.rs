@@ -1,7 +1,8 @@
 //! Replay verification through the server (issue 6): a submission is acknowledged at once as
 //! pending; the server then re-simulates it and marks it verified, or rejected with the
 //! reason when the claimed outcome or time is not what the log gives; rejected trials are
-//! not in the results. The queue is the database: trials left pending by a server that
+//! not in the results. A record cannot be reused for another trial (each seed is issued for
+//! one), and a log claimed for another seed than it was played on is rejected. The queue is the database: trials left pending by a server that
 //! does not verify (or crashed) are verified by the next one at its start.
 
 mod common;
@@ -169,4 +170,66 @@ async fn pending_trials_survive_a_kill_and_are_verified_at_the_next_start() {
         ),
         (&json!(1), &json!(0), &json!(1))
     );
+}
+
+#[tokio::test]
+async fn a_reused_seed_and_a_log_for_another_seed_are_rejected() {
+    let server = Server::start();
+    let browser = Browser::consented(&server).await;
+    let first = start_n30(&browser, &server).await;
+    let honest = submit(&browser, &server, &first, |_| {}).await;
+    assert_eq!(browser.await_verdict(&server, &honest).await["status"], "verified");
+
+    // The same winning record (its seed, the first trial's) sent as another trial: each
+    // seed is issued for one trial only, so the record is refused and nothing is stored.
+    let second = start_n30(&browser, &server).await;
+    let mut reused = won_fixture();
+    reused["seed"] = first["seed"].clone();
+    let response = browser
+        .http
+        .post(server.url("/api/trials"))
+        .json(&json!({"trial_id": second["trial_id"], "record": reused}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(response.status(), StatusCode::UNPROCESSABLE_ENTITY);
+    let body: Value = response.json().await.unwrap();
+    assert!(
+        body["error"].as_str().unwrap().contains("but trial was assigned seed"),
+        "{body}"
+    );
+    assert_eq!(server.count("trials").await, 1);
+
+    // A winning log of varying visualization, whose robots start where the seed puts them,
+    // claimed for the seed the server assigned: the replay does not win as claimed.
+    let fixture: Value =
+        serde_json::from_str(include_str!("../../tests/fixtures/won-varying-visualization-mean.json")).unwrap();
+    let assigned = loop {
+        let a = browser
+            .post_json(&server, "/api/trials/start", &json!({"game": "varying-visualization"}))
+            .await;
+        if a["parameter"] == fixture["parameter"] {
+            break a;
+        }
+    };
+    assert_ne!(assigned["seed"], fixture["seed"]);
+    let mut elsewhere = fixture.clone();
+    elsewhere["seed"] = assigned["seed"].clone();
+    let response = browser
+        .http
+        .post(server.url("/api/trials"))
+        .json(&json!({"trial_id": assigned["trial_id"], "record": elsewhere}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(
+        response.status(),
+        StatusCode::CREATED,
+        "well-formed, so stored and verified"
+    );
+    let v = browser
+        .await_verdict(&server, assigned["trial_id"].as_str().unwrap())
+        .await;
+    assert_eq!(v["status"], "rejected", "{v}");
+    eprintln!("a log for another seed: {}", v["rejection_reason"]);
 }
