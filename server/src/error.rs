@@ -56,7 +56,15 @@ impl ApiError {
 
 impl From<sqlx::Error> for ApiError {
     fn from(e: sqlx::Error) -> Self {
-        Self::internal(e)
+        match e {
+            // Overload, not a fault: every connection stayed busy for the pool's timeout. The
+            // client's queue retries a 503 later; nothing was stored.
+            sqlx::Error::PoolTimedOut => {
+                tracing::warn!("database pool exhausted: answering 503");
+                Self::new(StatusCode::SERVICE_UNAVAILABLE, "the server is busy; please try again shortly")
+            }
+            e => Self::internal(e),
+        }
     }
 }
 
