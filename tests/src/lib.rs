@@ -1,6 +1,8 @@
-//! Shared pieces of the cross-crate tests: the scripted maze player and the replay fixtures.
+//! Shared pieces of the cross-crate tests: the scripted maze player, the replay fixtures and
+//! the generator of honest trials.
 
 pub mod ai_fixtures;
+pub mod honest_trials;
 pub mod maze_driver;
 pub mod planning;
 
