@@ -1,4 +1,5 @@
-//! The two server calls of a trial: `POST /api/trials/start` and `POST /api/trials`.
+//! The two server calls of a trial: `POST /api/trials/start` and `POST /api/trials` (the
+//! latter only through [`crate::outbox`], which keeps a record until it is acknowledged).
 //!
 //! The fetch plumbing is thin; parsing answers (and turning failures into a sentence the
 //! player can read) is pure and tested natively.
@@ -8,7 +9,7 @@ use swarm_core::game::ParameterValue;
 use swarm_core::record::TrialRecord;
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_futures::JsFuture;
-use web_sys::{Request, RequestCredentials, RequestInit, Response};
+use web_sys::{AbortSignal, Request, RequestCredentials, RequestInit, Response};
 
 pub const START_URL: &str = "/api/trials/start";
 pub const SUBMIT_URL: &str = "/api/trials";
@@ -60,10 +61,15 @@ struct ErrorBody {
     error: String,
 }
 
+/// The message of the API's own error answer (`{"error": …}`), if the body is one.
+pub fn server_error(body: &str) -> Option<String> {
+    serde_json::from_str::<ErrorBody>(body).ok().map(|b| b.error)
+}
+
 /// The sentence to show for a failed request: the server's `{"error": …}` text when there is
 /// one, else the status with the start of the body (an HTML error page is not shown).
 pub fn error_text(status: u16, body: &str) -> String {
-    if let Ok(ErrorBody { error }) = serde_json::from_str(body) {
+    if let Some(error) = server_error(body) {
         return error;
     }
     let body = body.trim();
@@ -120,18 +126,60 @@ pub fn js_error_text(e: &JsValue) -> String {
     }
 }
 
+/// An HTTP answer: the status, the body and the `Retry-After` header if any.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Reply {
+    pub status: u16,
+    pub body: String,
+    pub retry_after: Option<String>,
+}
+
+/// How long a submission waits for its answer before it counts as unanswered (the server
+/// answers 408 after its own 30 s deadline, so this is for a connection that hangs).
+pub const SUBMIT_TIMEOUT_MS: f64 = 40_000.0;
+
 /// POSTs a JSON body to a same-origin URL; returns the status and the body text. `Err` only
 /// when there is no answer at all (offline, server down, blocked).
 async fn post_json(url: &str, body: &str) -> Result<(u16, String), String> {
-    fetch_text("POST", url, Some(body), "application/json").await
+    fetch_text("POST", url, Some(body), "application/json", None)
+        .await
+        .map(|r| (r.status, r.body))
 }
 
 /// GETs a same-origin URL (an HTML fragment of the server's); the status and the body.
 pub async fn get_text(url: &str, accept: &str) -> Result<(u16, String), String> {
-    fetch_text("GET", url, None, accept).await
+    fetch_text("GET", url, None, accept, None)
+        .await
+        .map(|r| (r.status, r.body))
 }
 
-async fn fetch_text(method: &str, url: &str, json_body: Option<&str>, accept: &str) -> Result<(u16, String), String> {
+/// POSTs a submission body (see [`submit_body`]) to `POST /api/trials`, giving up after
+/// [`SUBMIT_TIMEOUT_MS`]. `Err` when there was no answer.
+pub async fn post_submission(body: &str) -> Result<Reply, String> {
+    fetch_text(
+        "POST",
+        SUBMIT_URL,
+        Some(body),
+        "application/json",
+        Some(SUBMIT_TIMEOUT_MS),
+    )
+    .await
+}
+
+/// `AbortSignal.timeout(ms)` where the browser has it (older ones wait as long as fetch does).
+fn timeout_signal(ms: f64) -> Option<AbortSignal> {
+    let class = js_sys::Reflect::get(&js_sys::global(), &"AbortSignal".into()).ok()?;
+    let timeout: js_sys::Function = js_sys::Reflect::get(&class, &"timeout".into()).ok()?.dyn_into().ok()?;
+    timeout.call1(&class, &ms.into()).ok()?.dyn_into().ok()
+}
+
+async fn fetch_text(
+    method: &str,
+    url: &str,
+    json_body: Option<&str>,
+    accept: &str,
+    timeout_ms: Option<f64>,
+) -> Result<Reply, String> {
     let window = web_sys::window().ok_or("there is no browser window")?;
     let init = RequestInit::new();
     init.set_method(method);
@@ -139,6 +187,9 @@ async fn fetch_text(method: &str, url: &str, json_body: Option<&str>, accept: &s
     init.set_credentials(RequestCredentials::SameOrigin);
     if let Some(body) = json_body {
         init.set_body(&JsValue::from_str(body));
+    }
+    if let Some(signal) = timeout_ms.and_then(timeout_signal) {
+        init.set_signal(Some(&signal));
     }
     let request = Request::new_with_str_and_init(url, &init).map_err(|e| js_error_text(&e))?;
     let headers = request.headers();
@@ -161,7 +212,11 @@ async fn fetch_text(method: &str, url: &str, json_body: Option<&str>, accept: &s
         .map_err(unreachable)?
         .as_string()
         .unwrap_or_default();
-    Ok((response.status(), text))
+    Ok(Reply {
+        status: response.status(),
+        body: text,
+        retry_after: response.headers().get("Retry-After").ok().flatten(),
+    })
 }
 
 /// Asks the server for a new trial of `game`.
@@ -174,12 +229,6 @@ pub async fn start_trial(game: &str) -> Result<TrialStart, String> {
 pub async fn start_ai_trial(body: &str) -> Result<TrialStart, String> {
     let (status, body) = post_json(START_URL, body).await?;
     parse_start(status, &body)
-}
-
-/// Submits the record of a finished trial.
-pub async fn submit_trial(trial_id: &str, record: &TrialRecord) -> Result<Submitted, String> {
-    let (status, body) = post_json(SUBMIT_URL, &submit_body(trial_id, record)).await?;
-    parse_submitted(status, &body)
 }
 
 #[cfg(test)]

@@ -1,7 +1,8 @@
 //! The browser side of a trial: asks the server for a trial (or builds a sandbox one),
 //! wires the listeners ([`crate::listeners`]), runs the requestAnimationFrame loop over the
-//! [`Trial`] state machine, submits the record at the end and then shows the end screen,
-//! and installs the `window.swarmControl` test hook.
+//! [`Trial`] state machine, hands the record to the [`outbox`] at the end (which sends it
+//! until the server acknowledges it) and then shows the end screen, and installs the
+//! `window.swarmControl` test hook.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -15,6 +16,7 @@ use crate::api;
 use crate::controls::Controls;
 use crate::end_screen;
 use crate::listeners;
+use crate::outbox::{self, Delivery};
 use crate::page_config::{self, Mode};
 use crate::render::{Line, Renderer, PX_PER_UNIT};
 use crate::text;
@@ -119,6 +121,7 @@ impl App {
         match self.trial.save() {
             Save::NotYet | Save::Saving => text::SAVING.to_owned(),
             Save::Saved(_) => text::SAVED.to_owned(),
+            Save::Queued { reason, on_device } => text::save_queued(reason, *on_device),
             Save::Failed(message) => text::save_failed(message),
             Save::NotRecorded => text::SANDBOX_NOTE.to_owned(),
         }
@@ -177,11 +180,14 @@ impl App {
         self.trial.sim().scene().input
     }
 
-    /// Play again only once the record is saved (or failed to be): reloading while the
-    /// submission is in flight could lose it. A sandbox game restarts once it is over.
+    /// Play again once the record is saved, refused, or queued on this device (the next
+    /// page sends it); not while the first attempt is in flight (its answer is what the
+    /// player came for), nor when the browser keeps it in this page's memory only, where a
+    /// reload would lose it. A sandbox game restarts once it is over.
     pub(crate) fn can_restart(&self) -> bool {
         match self.trial.save() {
             Save::Saved(_) | Save::Failed(_) => true,
+            Save::Queued { on_device, .. } => *on_device,
             Save::NotRecorded => matches!(self.trial.phase(), Phase::Finished(_)),
             Save::NotYet | Save::Saving => false,
         }
@@ -379,20 +385,25 @@ pub(crate) fn run_frames(window: &Window, mut on_frame: impl FnMut(f64) + 'stati
     Ok(())
 }
 
+/// Hands the record to the outbox, which stores it and sends it until the server
+/// acknowledges it; the end overlay follows every answer, and the end screen comes with the
+/// acknowledgement (at once, or after a retry on this page).
 async fn save(app: Rc<RefCell<App>>, record: TrialRecord) {
-    let trial_id = app.borrow().trial.trial_id().to_owned();
-    let result = api::submit_trial(&trial_id, &record).await.map(|receipt| receipt.id);
-    if let Err(message) = &result {
-        web_sys::console::error_1(&format!("SwarmControl: saving the trial failed: {message}").into());
-    }
-    let saved = result.is_ok();
-    {
-        let mut app = app.borrow_mut();
-        app.trial.save_done(result);
-        app.dirty = true;
-    }
-    if saved {
-        let start = app.borrow().trial.start().clone();
-        end_screen::show(&trial_id, &start.game, &start.parameter).await;
-    }
+    let (trial_id, start) = {
+        let app = app.borrow();
+        (app.trial.trial_id().to_owned(), app.trial.start().clone())
+    };
+    let body = api::submit_body(&trial_id, &record);
+    let id = trial_id.clone();
+    outbox::submit(&trial_id, body, move |delivery| {
+        {
+            let mut app = app.borrow_mut();
+            app.trial.delivered(delivery);
+            app.dirty = true;
+        }
+        if matches!(delivery, Delivery::Stored(_)) {
+            let (id, game, parameter) = (id.clone(), start.game.clone(), start.parameter.clone());
+            wasm_bindgen_futures::spawn_local(async move { end_screen::show(&id, &game, &parameter).await });
+        }
+    });
 }

@@ -3,11 +3,14 @@
 //!
 //! * [`start_play`]: the export `static/js/play.js` calls; [`start_watch`]: `/watch`'s
 //!   (`static/js/watch.js`), the automatic controller steering live ([`watch`]).
-//! * [`api`]: the server calls; [`trial`]: the trial state machine; [`clock`]: frames →
+//! * Each entry point first sends the trials the [`outbox`] kept from earlier visits.
+//! * [`api`]: the server calls; [`outbox`]: finished trials kept until the server
+//!   acknowledges them; [`trial`]: the trial state machine; [`clock`]: frames →
 //!   ticks; [`keyboard`]: key events → key bits; [`render`]: the canvas drawing;
 //!   [`text`]: every string the player reads; [`game_loop`]: the browser wiring.
 //!
-//! Everything but `game_loop`, `render` and the fetch calls is pure and tested natively.
+//! Everything but `game_loop`, `render` and the fetch, storage and timer calls is pure and
+//! tested natively.
 
 pub mod api;
 pub mod clock;
@@ -16,6 +19,7 @@ pub mod end_screen;
 pub mod game_loop;
 pub mod keyboard;
 pub mod listeners;
+pub mod outbox;
 pub mod page_config;
 pub mod pointer;
 pub mod preview;
@@ -34,6 +38,7 @@ use wasm_bindgen::prelude::*;
 #[wasm_bindgen]
 pub async fn start_play(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
     install_panic_hook();
+    outbox::page_loaded();
     game_loop::start(canvas)
         .await
         .map_err(|message| js_sys::Error::new(&message).into())
@@ -45,6 +50,7 @@ pub async fn start_play(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValu
 #[wasm_bindgen]
 pub async fn start_watch(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
     install_panic_hook();
+    outbox::page_loaded();
     watch::app::start(canvas)
         .await
         .map_err(|message| js_sys::Error::new(&message).into())
@@ -55,6 +61,7 @@ pub async fn start_watch(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsVal
 #[wasm_bindgen]
 pub fn draw_previews() -> Result<(), JsValue> {
     install_panic_hook();
+    outbox::page_loaded();
     preview::draw_all().map_err(|message| js_sys::Error::new(&message).into())
 }
 

@@ -103,11 +103,28 @@ pub const SAVING: &str = "Saving…";
 pub const SAVED: &str = "Saved.";
 pub const PLAY_AGAIN: &str = "Press Enter or click the game to play again.";
 
-/// The save failure as shown to the player; `message` is the server's own error text.
-pub fn save_failed(message: &str) -> String {
+/// `message` ending in a full stop (unless it ends a sentence already).
+fn sentence(message: &str) -> String {
     let message = message.trim_end();
     let stop = if message.ends_with(['.', '!', '?']) { "" } else { "." };
-    format!("Could not save: {message}{stop}")
+    format!("{message}{stop}")
+}
+
+/// The save failure as shown to the player; `message` is the server's own error text.
+pub fn save_failed(message: &str) -> String {
+    format!("Could not save: {}", sentence(message))
+}
+
+/// A trial the server has not acknowledged yet (`reason`: why the last attempt did not
+/// get through), kept for later: on this device, or (`on_device` false, the browser stores
+/// nothing) only while the page is open.
+pub fn save_queued(reason: &str, on_device: bool) -> String {
+    let kept = if on_device {
+        "It is kept on this device and will be sent when the server is reachable."
+    } else {
+        "This browser cannot keep it, so leave this page open: it will be sent when the server is reachable."
+    };
+    format!("Not saved yet: {} {kept}", sentence(reason))
 }
 
 /// Greedy word wrap of `text` into lines no wider than `max` as measured by `width`
@@ -191,6 +208,15 @@ mod tests {
             "Could not save: trial already submitted."
         );
         assert_eq!(save_failed("Bad record."), "Could not save: Bad record.");
+    }
+
+    #[test]
+    fn a_queued_trial_says_where_it_is_kept() {
+        assert_eq!(
+            save_queued("could not reach the server (Failed to fetch)", true),
+            "Not saved yet: could not reach the server (Failed to fetch). It is kept on this device and will be sent when the server is reachable."
+        );
+        assert!(save_queued("the server answered HTTP 503", false).contains("leave this page open"));
     }
 
     #[test]

@@ -1,7 +1,8 @@
 //! The state machine of one trial, free of the browser so it is tested natively:
 //! overview (nothing simulated) → running (one logged input per tick) ⇄ paused (after 10
 //! simulated seconds without input; nothing simulated) → finished (won, or abandoned: at the
-//! game's length limit or after 30 s in the pause) → saved or failed to save.
+//! game's length limit or after 30 s in the pause) → saved, queued (not acknowledged yet,
+//! kept by [`crate::outbox`] and sent again) or refused.
 
 use serde_json::{json, Value};
 use swarm_core::game::GameDefinition;
@@ -13,6 +14,7 @@ use swarm_core::visualization::Visualization;
 
 use crate::api::TrialStart;
 use crate::clock::FixedStep;
+use crate::outbox::Delivery;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Phase {
@@ -45,10 +47,30 @@ pub enum Save {
     Saving,
     /// Saved under this id.
     Saved(String),
-    /// The reason, readable.
+    /// Not acknowledged yet (the reason, readable): kept and sent again until it is, on this
+    /// device (`localStorage`) or, when the browser stores nothing, in this page only.
+    Queued {
+        reason: String,
+        on_device: bool,
+    },
+    /// Refused by the server for good (the reason, readable).
     Failed(String),
     /// A sandbox trial: played, never recorded.
     NotRecorded,
+}
+
+impl From<&Delivery> for Save {
+    /// Where an attempt of the [`crate::outbox`] left the record.
+    fn from(delivery: &Delivery) -> Self {
+        match delivery {
+            Delivery::Stored(receipt) => Save::Saved(receipt.id.clone()),
+            Delivery::Queued { reason, on_device } => Save::Queued {
+                reason: reason.clone(),
+                on_device: *on_device,
+            },
+            Delivery::Refused(reason) => Save::Failed(reason.clone()),
+        }
+    }
 }
 
 pub struct Trial {
@@ -247,12 +269,9 @@ impl Trial {
         Some(record)
     }
 
-    /// The answer to the submission: the saved id, or the reason it failed.
-    pub fn save_done(&mut self, result: Result<String, String>) {
-        self.save = match result {
-            Ok(id) => Save::Saved(id),
-            Err(message) => Save::Failed(message),
-        };
+    /// The answer to an attempt of the outbox: saved, kept to be sent again, or refused.
+    pub fn delivered(&mut self, delivery: &Delivery) {
+        self.save = delivery.into();
     }
 
     /// The phase as the test hook names it.
@@ -262,6 +281,7 @@ impl Trial {
             (Phase::Running, _) => "running",
             (Phase::Paused, _) => "paused",
             (Phase::Finished(_), Save::Saved(_)) => "saved",
+            (Phase::Finished(_), Save::Queued { .. }) => "queued",
             (Phase::Finished(_), Save::Failed(_)) => "error",
             (Phase::Finished(_), Save::NotRecorded) => "finished",
             (Phase::Finished(outcome), _) => outcome.as_str(),
@@ -294,6 +314,10 @@ impl Trial {
             Phase::Finished(o) => Some(o.as_str()),
             _ => None,
         };
+        let queued = match &self.save {
+            Save::Queued { reason, on_device } => json!({"reason": reason, "on_device": on_device}),
+            _ => Value::Null,
+        };
         json!({
             "phase": self.phase_name(),
             "tick": self.sim.tick(),
@@ -305,6 +329,7 @@ impl Trial {
             "saved_id": saved_id,
             "outcome": outcome,
             "error": error,
+            "queued": queued,
             "game": self.start.game,
             "variant": self.variant,
             "parameter": self.start.parameter,
@@ -493,20 +518,51 @@ mod tests {
         assert_eq!(record.completion_ticks, 1);
         assert!(t.start_saving().is_none(), "sent once");
         assert_eq!(t.phase_name(), "won", "still won while saving");
-        t.save_done(Ok("rec-9".into()));
+        t.delivered(&Delivery::Stored(crate::api::Submitted {
+            id: "rec-9".into(),
+            status: "pending".into(),
+        }));
         assert_eq!(t.phase_name(), "saved");
         assert_eq!(t.state_json()["saved_id"], "rec-9");
         assert_eq!(t.state_json()["outcome"], "won");
     }
 
-    #[test]
-    fn a_failed_save_is_the_error_phase_with_the_message() {
+    /// A trial ended at a two-tick limit, its record handed over for saving.
+    fn saving() -> Trial {
         let mut t = Trial::new(start(3)).unwrap();
         t.set_max_ticks(2);
         t.begin();
         t.run_ticks(5, ControlInput::default);
         assert!(t.start_saving().is_some());
-        t.save_done(Err("trial already submitted".into()));
+        t
+    }
+
+    #[test]
+    fn an_unanswered_save_is_queued_until_a_retry_is_acknowledged() {
+        let mut t = saving();
+        t.delivered(&Delivery::Queued {
+            reason: "could not reach the server".into(),
+            on_device: true,
+        });
+        assert_eq!(t.phase_name(), "queued");
+        let s = t.state_json();
+        assert_eq!(s["queued"]["reason"], "could not reach the server");
+        assert_eq!(s["queued"]["on_device"], true);
+        assert!(s["error"].is_null() && s["saved_id"].is_null());
+        assert!(t.start_saving().is_none(), "queued is not sent again by the page loop");
+        t.delivered(&Delivery::Stored(crate::api::Submitted {
+            id: "trial-1".into(),
+            status: "pending".into(),
+        }));
+        assert_eq!(t.phase_name(), "saved");
+        assert_eq!(t.state_json()["saved_id"], "trial-1");
+        assert!(t.state_json()["queued"].is_null());
+    }
+
+    #[test]
+    fn a_failed_save_is_the_error_phase_with_the_message() {
+        let mut t = saving();
+        t.delivered(&Delivery::Refused("trial already submitted".into()));
         assert_eq!(t.phase_name(), "error");
         assert_eq!(t.state_json()["error"], "trial already submitted");
     }

@@ -45,3 +45,35 @@ build_wasm_bundle() {
     "$target_dir/wasm32-unknown-unknown/release/swarm_client.wasm"
   say "Bundle: $(du -h "$REPO_ROOT/static/pkg/swarm_client_bg.wasm" | cut -f1) of wasm in static/pkg"
 }
+
+# Installs Debian packages (as root, or through sudo where there is one).
+apt_install() {
+  local sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    if ! command -v sudo >/dev/null 2>&1; then
+      echo "missing: $*; install them as root (apt-get install $*)" >&2
+      exit 1
+    fi
+    sudo=(sudo)
+  fi
+  "${sudo[@]}" apt-get update -qq
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$@"
+}
+
+# Debian's Chromium, which the browser tests drive (playwright-core downloads no browser).
+ensure_chromium() {
+  if [ ! -x /usr/bin/chromium ]; then
+    say "Installing Chromium from Debian (for the browser tests)"
+    apt_install chromium
+  fi
+}
+
+# The browser tests' npm packages (tests/e2e): installed from the lock file when missing,
+# or when the lock file has changed since they were installed.
+ensure_e2e_node_modules() {
+  local dir="$REPO_ROOT/tests/e2e"
+  if [ ! -d "$dir/node_modules/playwright-core" ] || [ "$dir/package-lock.json" -nt "$dir/node_modules/.package-lock.json" ]; then
+    say "Installing the browser tests' npm packages (npm ci in tests/e2e)"
+    (cd "$dir" && npm ci --no-audit --no-fund)
+  fi
+}

@@ -22,6 +22,7 @@ use crate::controls::Controls;
 use crate::game_loop::{context_2d, drive, log_draw_error, manual_clock_requested, status_element, window, PageApp};
 use crate::keyboard::{direction_bit, is_plain};
 use crate::listeners::{on, reload};
+use crate::outbox;
 use crate::render::{Line, Renderer};
 use crate::trial::Save;
 
@@ -73,6 +74,7 @@ impl PageApp for WatchApp {
             (_, false, true) => "paused",
             (_, false, false) => "running",
             (Save::Saved(_), true, _) => "saved",
+            (Save::Queued { .. }, true, _) => "queued",
             (Save::Failed(_), true, _) => "error",
             (Save::NotRecorded, true, _) => "finished",
             _ => "saving",
@@ -98,6 +100,10 @@ impl PageApp for WatchApp {
             "not_stored_reason": self.watch.not_stored_reason(),
             "saved_id": match &self.save { Save::Saved(id) => Some(id.as_str()), _ => None },
             "error": match &self.save { Save::Failed(m) => Some(m.as_str()), _ => None },
+            "queued": match &self.save {
+                Save::Queued { reason, on_device } => json!({"reason": reason, "on_device": on_device}),
+                _ => serde_json::Value::Null,
+            },
         })
     }
 }
@@ -172,6 +178,7 @@ impl WatchApp {
         match (&self.save, self.watch.not_stored_reason()) {
             (_, Some(reason)) => text::not_stored(reason),
             (Save::Saved(_), None) => text::SAVED_AI.to_owned(),
+            (Save::Queued { reason, on_device }, None) => crate::text::save_queued(reason, *on_device),
             (Save::Failed(message), None) => crate::text::save_failed(message),
             _ => crate::text::SAVING.to_owned(),
         }
@@ -420,25 +427,31 @@ fn is_form_field(e: &KeyboardEvent) -> bool {
         .is_some_and(|el| matches!(el.tag_name().as_str(), "INPUT" | "SELECT" | "TEXTAREA"))
 }
 
-/// Registers the run as an AI trial with its world, then submits its record.
+/// Registers the run as an AI trial with its world (that call needs the server: a run
+/// that cannot be registered is not stored), then hands its record to the outbox, which
+/// sends it until the server acknowledges it.
 async fn save(app: Rc<RefCell<WatchApp>>, record: TrialRecord) {
     let body = {
         let app = app.borrow();
         let key = app.watch.key();
         api::ai_start_body(key.game, app.watch.preset(), key.variant, &key.parameter, key.seed)
     };
-    let result = match api::start_ai_trial(&body).await {
-        Ok(start) => api::submit_trial(&start.trial_id, &record).await.map(|r| r.id),
-        Err(message) => Err(message),
+    let start = match api::start_ai_trial(&body).await {
+        Ok(start) => start,
+        Err(message) => {
+            web_sys::console::error_1(&format!("SwarmControl: storing the AI trial failed: {message}").into());
+            saved(&app, Save::Failed(message));
+            return;
+        }
     };
-    if let Err(message) = &result {
-        web_sys::console::error_1(&format!("SwarmControl: storing the AI trial failed: {message}").into());
-    }
+    let body = api::submit_body(&start.trial_id, &record);
+    outbox::submit(&start.trial_id, body, move |delivery| saved(&app, delivery.into()));
+}
+
+/// Shows where the run's record is, on the field and in the links under it.
+fn saved(app: &Rc<RefCell<WatchApp>>, save: Save) {
     let mut app = app.borrow_mut();
-    app.save = match result {
-        Ok(id) => Save::Saved(id),
-        Err(message) => Save::Failed(message),
-    };
+    app.save = save;
     app.dirty = true;
     let game = app.watch.key().game;
     if let Some(section) = app.document.as_ref().and_then(|d| d.get_element_by_id("end-screen")) {
