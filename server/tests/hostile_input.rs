@@ -227,6 +227,7 @@ async fn hostile_bodies_get_json_4xx_and_store_nothing() {
         sent += 1;
     }
     assert!(sent > 200, "{sent}");
+    eprintln!("{sent} hostile requests: every answer a JSON 4xx, nothing stored");
     assert_eq!(server.count("trials").await, 0, "a hostile body was stored");
     let health = browser.http.get(server.url("/healthz")).send().await.unwrap();
     assert!(health.status().is_success(), "the server is unwell after the barrage");
