@@ -1,38 +1,9 @@
-//! The outbox: every finished trial waits here, in the browser's `localStorage`, until the
-//! server has acknowledged it, and is sent again with backoff, across page loads, until then.
-//!
-//! * A trial is stored **before** its first attempt, so closing the tab while the request
-//!   is in flight loses nothing: the next page of the site sends it.
-//! * Each queued trial has a key of its own, `swarmcontrol.outbox.v1.<trial id>`, holding
-//!   an [`Entry`]: the exact body of `POST /api/trials` (sent byte for byte on every
-//!   attempt: the server recognises a retry by the same record under the same trial id and
-//!   answers it with the stored receipt, so a retry never makes a duplicate), the failed
-//!   attempts so far and the time of the next one. A key per trial rather than one list:
-//!   browsers do not lock `localStorage` across tabs, and two tabs rewriting one shared list
-//!   could each drop the trial the other had just added; with a key each, a tab only ever
-//!   writes its own trials' keys.
-//! * The answers ([`classify`]): an acknowledgement (201 new, 200 already stored) takes the
-//!   trial off the queue; no answer, 408, 429 and 5xx keep it for a later attempt
-//!   ([`backoff_ms`], `Retry-After` honoured); the API's other refusals (404, 409, 413, 422)
-//!   take it off and say why in the console, since sending the same body again can never
-//!   succeed.
-//! * Corrupt entries are dropped with a console warning; a browser that stores nothing
-//!   (storage disabled, quota full) keeps the trials in the page's memory and says so.
-//! * Every page that runs the client sends the whole queue once at load ([`page_loaded`]),
-//!   then each trial when its backoff has run out, from a `setTimeout` (not the animation
-//!   frames: those stop in a background tab and do not run on the landing page). One flush
-//!   at a time per page.
-//!
-//! Everything but the storage, fetch and timer plumbing at the end is pure and tested
-//! natively.
+//! The outbox's pure part: a queued trial ([`Entry`]), its storage key, the backoff, what a
+//! server's answer means for it ([`classify`]) and which trial is due when ([`Pacer`]).
 
-use std::cell::RefCell;
-use std::collections::{BTreeSet, HashMap};
-use std::rc::Rc;
+use std::collections::BTreeSet;
 
 use serde::{Deserialize, Serialize};
-use wasm_bindgen::prelude::*;
-use wasm_bindgen::JsCast;
 
 use crate::api::{self, Reply, Submitted};
 
@@ -217,7 +188,7 @@ pub enum Delivery {
 }
 
 impl Delivery {
-    fn from_verdict(verdict: Verdict, on_device: bool) -> Self {
+    pub(super) fn from_verdict(verdict: Verdict, on_device: bool) -> Self {
         match verdict {
             Verdict::Acknowledged(receipt) => Self::Stored(receipt),
             Verdict::Retry { reason, .. } => Self::Queued { reason, on_device },
@@ -225,7 +196,7 @@ impl Delivery {
         }
     }
 
-    fn is_final(&self) -> bool {
+    pub(super) fn is_final(&self) -> bool {
         !matches!(self, Self::Queued { .. })
     }
 }
@@ -289,244 +260,6 @@ impl Pacer {
             .min_by(f64::total_cmp)
             .map(|t| t.max(now_ms + MIN_TIMER_MS))
     }
-}
-
-// ---- The browser plumbing: storage, fetch, timer. ----
-
-type Watcher = Rc<dyn Fn(&Delivery)>;
-
-#[derive(Default)]
-struct Page {
-    pacer: Pacer,
-    flushing: bool,
-    loaded: bool,
-    /// Whoever on this page waits for a trial's answers.
-    watchers: HashMap<String, Watcher>,
-    /// Entries the browser would not store (storage disabled or full): this page only.
-    memory: HashMap<String, Entry>,
-    warned_memory: bool,
-    timer: Option<i32>,
-    wake: Option<Closure<dyn FnMut()>>,
-}
-
-thread_local! {
-    static PAGE: RefCell<Page> = RefCell::new(Page::default());
-}
-
-fn now_ms() -> f64 {
-    js_sys::Date::now()
-}
-
-fn local_storage() -> Result<web_sys::Storage, String> {
-    let window = web_sys::window().ok_or("there is no browser window")?;
-    match window.local_storage() {
-        Ok(Some(storage)) => Ok(storage),
-        Ok(None) => Err("this browser has no localStorage".to_owned()),
-        Err(e) => Err(api::js_error_text(&e)),
-    }
-}
-
-fn warn_memory_only(why: &str) {
-    let first = PAGE.with(|p| !std::mem::replace(&mut p.borrow_mut().warned_memory, true));
-    if first {
-        web_sys::console::warn_1(
-            &format!(
-                "SwarmControl: this browser does not store data for this site ({why}); a trial the server has not acknowledged is kept only while this page is open"
-            )
-            .into(),
-        );
-    }
-}
-
-/// The queue as stored now (and whatever this page could only keep in memory).
-fn load() -> Vec<Entry> {
-    let mut entries = Vec::new();
-    if let Ok(storage) = local_storage() {
-        let count = storage.length().unwrap_or(0);
-        let keys: Vec<String> = (0..count)
-            .filter_map(|i| storage.key(i).ok().flatten())
-            .filter(|k| k.starts_with(KEY_PREFIX))
-            .collect();
-        for key in keys {
-            let Ok(Some(text)) = storage.get_item(&key) else {
-                continue;
-            };
-            match Entry::decode(&key, &text) {
-                Ok(entry) => entries.push(entry),
-                Err(why) => {
-                    web_sys::console::warn_1(&format!("SwarmControl: dropping the unreadable {key}: {why}").into());
-                    let _ = storage.remove_item(&key);
-                }
-            }
-        }
-    }
-    PAGE.with(|p| {
-        for kept in p.borrow().memory.values() {
-            entries.retain(|e| e.trial_id != kept.trial_id);
-            entries.push(kept.clone());
-        }
-    });
-    entries
-}
-
-/// Stores `entry`; returns whether it is in `localStorage` (else in this page's memory).
-fn store(entry: &Entry) -> bool {
-    let written = local_storage().and_then(|s| {
-        s.set_item(&entry.key(), &entry.encode())
-            .map_err(|e| api::js_error_text(&e))
-    });
-    PAGE.with(|p| {
-        let mut page = p.borrow_mut();
-        match &written {
-            Ok(()) => page.memory.remove(&entry.trial_id),
-            Err(_) => page.memory.insert(entry.trial_id.clone(), entry.clone()),
-        }
-    });
-    if let Err(why) = &written {
-        warn_memory_only(why);
-    }
-    written.is_ok()
-}
-
-fn forget(trial_id: &str) {
-    if let Ok(storage) = local_storage() {
-        let _ = storage.remove_item(&key_for(trial_id));
-    }
-    PAGE.with(|p| p.borrow_mut().memory.remove(trial_id));
-}
-
-/// Queues a finished trial (`body`: [`api::submit_body`]) and sends it at once; `watcher`
-/// hears the answer of every attempt until one is final (stored or refused). The entry is
-/// stored before the request leaves.
-pub fn submit(trial_id: &str, body: String, watcher: impl Fn(&Delivery) + 'static) {
-    if !load().iter().any(|e| e.trial_id == trial_id) {
-        store(&Entry::new(trial_id, body, now_ms()));
-    }
-    PAGE.with(|p| {
-        let mut page = p.borrow_mut();
-        page.watchers.insert(trial_id.to_owned(), Rc::new(watcher));
-        page.pacer.submitted(trial_id);
-    });
-    flush();
-}
-
-/// Sends the trials kept from earlier visits; once per page, from each entry point.
-pub fn page_loaded() {
-    let first = PAGE.with(|p| {
-        let mut page = p.borrow_mut();
-        let first = !std::mem::replace(&mut page.loaded, true);
-        if first {
-            page.pacer.page_loaded();
-        }
-        first
-    });
-    if first {
-        flush();
-    }
-}
-
-/// Starts a round unless one is running (a running round sees what was queued meanwhile).
-fn flush() {
-    let start = PAGE.with(|p| !std::mem::replace(&mut p.borrow_mut().flushing, true));
-    if start {
-        wasm_bindgen_futures::spawn_local(run_round());
-    }
-}
-
-async fn run_round() {
-    loop {
-        let entries = load();
-        let Some(entry) = PAGE.with(|p| p.borrow_mut().pacer.pick(&entries, now_ms())) else {
-            break;
-        };
-        let reply = api::post_submission(&entry.body).await;
-        let verdict = classify(&entry.trial_id, &reply);
-        let on_device = match &verdict {
-            Verdict::Acknowledged(_) => {
-                forget(&entry.trial_id);
-                true
-            }
-            Verdict::Refused(reason) => {
-                forget(&entry.trial_id);
-                web_sys::console::error_1(
-                    &format!(
-                        "SwarmControl: the server refused trial {}, dropped from the queue (sending it again cannot succeed): {reason}",
-                        entry.trial_id
-                    )
-                    .into(),
-                );
-                true
-            }
-            // Stored again even if another tab delivered it meanwhile: then the next attempt
-            // gets the stored receipt (200) and this page learns the trial is safe.
-            Verdict::Retry { reason, retry_after_ms } => {
-                let next = entry.failed(now_ms(), *retry_after_ms);
-                web_sys::console::warn_1(
-                    &format!(
-                        "SwarmControl: trial {} not sent yet ({reason}); attempt {} in {:.0} s",
-                        entry.trial_id,
-                        next.attempts + 1,
-                        (next.next_attempt_ms - now_ms()) / 1000.0
-                    )
-                    .into(),
-                );
-                store(&next)
-            }
-        };
-        notify(&entry, Delivery::from_verdict(verdict, on_device));
-    }
-    PAGE.with(|p| p.borrow_mut().flushing = false);
-    schedule();
-}
-
-fn notify(entry: &Entry, delivery: Delivery) {
-    let watcher = PAGE.with(|p| {
-        let mut page = p.borrow_mut();
-        if delivery.is_final() {
-            page.watchers.remove(&entry.trial_id)
-        } else {
-            page.watchers.get(&entry.trial_id).cloned()
-        }
-    });
-    match watcher {
-        Some(watcher) => watcher(&delivery),
-        None if matches!(delivery, Delivery::Stored(_)) => web_sys::console::info_1(
-            &format!(
-                "SwarmControl: trial {} (kept since {}) is stored now",
-                entry.trial_id,
-                js_sys::Date::new(&entry.queued_at_ms.into()).to_iso_string()
-            )
-            .into(),
-        ),
-        None => {}
-    }
-}
-
-/// Sets the one timer of the page to the next due trial (or none: the queue is empty).
-fn schedule() {
-    let entries = load();
-    let Some(window) = web_sys::window() else { return };
-    PAGE.with(|p| {
-        let mut page = p.borrow_mut();
-        if let Some(handle) = page.timer.take() {
-            window.clear_timeout_with_handle(handle);
-        }
-        let now = now_ms();
-        let Some(at) = page.pacer.wake_at(&entries, now) else {
-            return;
-        };
-        let wake = page.wake.get_or_insert_with(|| {
-            Closure::new(|| {
-                PAGE.with(|p| p.borrow_mut().timer = None);
-                flush();
-            })
-        });
-        let delay = (at - now).min(f64::from(i32::MAX)) as i32;
-        match window.set_timeout_with_callback_and_timeout_and_arguments_0(wake.as_ref().unchecked_ref(), delay) {
-            Ok(handle) => page.timer = Some(handle),
-            Err(e) => web_sys::console::error_2(&"SwarmControl: cannot set the outbox timer:".into(), &e),
-        }
-    });
 }
 
 #[cfg(test)]
