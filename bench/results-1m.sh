@@ -17,22 +17,11 @@ DIR="$(mktemp -d)"
 trap 'kill "${PID:-0}" 2>/dev/null || true; rm -rf "$DIR"' EXIT
 DB="$DIR/bench.db"
 
-start() {
-  "$BIN" serve --addr 127.0.0.1:0 --database-url "sqlite://$DB" >"$DIR/out" 2>"$DIR/err" &
-  PID=$!
-  for _ in $(seq 100); do
-    URL="$(grep -o 'http://[0-9.:]*' "$DIR/out" || true)"
-    [[ -n "$URL" ]] && return
-    sleep 0.1
-  done
-  echo "the server did not start" >&2
-  cat "$DIR/err" >&2
-  exit 1
-}
+source bench/lib/server.sh
+start() { start_server "$@"; }
 
 start # creates the schema
-kill "$PID"
-wait "$PID" 2>/dev/null || true
+stop_server
 
 echo "filling $TRIALS trials..."
 SECONDS=0
@@ -44,14 +33,15 @@ INSERT INTO participants (id, created_at, consented_at)
   VALUES ('00000000-0000-4000-8000-000000000000', '2026-12-13T00:00:00.000Z', '2026-12-13T00:00:00.000Z');
 WITH RECURSIVE i(n) AS (SELECT 1 UNION ALL SELECT n + 1 FROM i WHERE n < $TRIALS)
 INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, created_at)
-  SELECT printf('bench-%08d', n), '00000000-0000-4000-8000-000000000000', 'varying-number',
+  SELECT printf('00000000-0000-4000-8000-%012d', n), '00000000-0000-4000-8000-000000000000', 'varying-number',
          'constant-total-force', CAST(1 + abs(random()) % 500 AS TEXT), n,
          strftime('%Y-%m-%dT%H:%M:%S.000Z', 1765000000 + n * 10, 'unixepoch')
   FROM i;
+-- Verified, as the server's replay would leave them (the results analyse verified trials).
 INSERT INTO trials (id, participant_id, game, variant, parameter, seed, outcome, completion_ticks,
-                    input_log, user_agent, source, status, created_at)
+                    input_log, user_agent, source, status, verified_seq, created_at)
   SELECT trial_id, participant_id, game, variant, parameter, seed, 'won', 1200 + abs(random()) % 20000,
-         '[]', NULL, 'live', 'unverified', created_at
+         '[]', NULL, 'live', 'verified', seed, created_at
   FROM trial_assignments;
 COMMIT;
 SQL

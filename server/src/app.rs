@@ -31,6 +31,8 @@ pub struct AppState {
     /// Wakes the replay verification of submitted trials.
     pub verifier: Arc<crate::verification::Verifier>,
     pub rate_limits: Arc<RateLimits>,
+    /// Commits submitted trials in groups (one fsync for all waiting at once).
+    pub trial_writer: crate::trial_writer::TrialWriter,
     /// How long a request may take (`--request-timeout-seconds`).
     pub request_timeout: Duration,
 }
@@ -49,10 +51,11 @@ impl AppState {
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Self {
-            pool,
+            pool: pool.clone(),
             contact: config.contact.as_deref().map(Arc::from),
             balanced: balanced.into(),
             results_cache: Arc::default(),
+            trial_writer: crate::trial_writer::TrialWriter::spawn(pool.clone()),
             secure_cookies: config.secure_cookies,
             verifier: Arc::default(),
             rate_limits: Arc::new(RateLimits {

@@ -61,7 +61,10 @@ impl From<sqlx::Error> for ApiError {
             // client's queue retries a 503 later; nothing was stored.
             sqlx::Error::PoolTimedOut => {
                 tracing::warn!("database pool exhausted: answering 503");
-                Self::new(StatusCode::SERVICE_UNAVAILABLE, "the server is busy; please try again shortly")
+                Self::new(
+                    StatusCode::SERVICE_UNAVAILABLE,
+                    "the server is busy; please try again shortly",
+                )
             }
             e => Self::internal(e),
         }

@@ -17,6 +17,7 @@ mod security;
 mod stars;
 mod sweep;
 mod timestamp;
+mod trial_writer;
 mod verification;
 
 use std::io::Write;
@@ -90,7 +91,13 @@ async fn serve(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> {
         .verify_workers
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let (stop_verifying, stop) = tokio::sync::watch::channel(false);
-    let verifying = verification::spawn(pool.clone(), state.verifier.clone(), workers, stop);
+    let verifying = verification::spawn(
+        pool.clone(),
+        state.trial_writer.clone(),
+        state.verifier.clone(),
+        workers,
+        stop,
+    );
     let app = app::router(state, &config.static_dir);
     let listener = tokio::net::TcpListener::bind(&config.addr).await?;
     let addr = listener.local_addr()?;

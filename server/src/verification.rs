@@ -2,7 +2,8 @@
 //! database in submission order, re-simulates each with `swarm_core::verify` on the
 //! blocking pool (at most `workers` at once, the cores by default), and stores the verdict.
 //! The database is the queue, so nothing is lost on a crash or restart: whatever is still
-//! pending at start is verified then. Submissions wake the task; a periodic look covers a
+//! pending at start is verified then. Verdicts are stored through the one writer
+//! ([`TrialWriter`]), a batch at a time. Submissions wake the task; a periodic look covers a
 //! wake-up that raced with an empty queue. At shutdown the task starts no new verification,
 //! stores the verdicts of those running, and stops; the rest stay pending, on disk.
 
@@ -15,6 +16,8 @@ use swarm_core::record::{Outcome, TrialRecord};
 use swarm_core::verify::{verify, Verdict};
 use tokio::sync::{watch, Notify, Semaphore};
 use tokio::task::JoinHandle;
+
+use crate::trial_writer::{TrialVerdict, TrialWriter};
 
 /// Trials read per round.
 const BATCH: i64 = 64;
@@ -39,6 +42,7 @@ impl Verifier {
 /// turns true; await the handle to know its last verdict is stored.
 pub fn spawn(
     pool: SqlitePool,
+    writer: TrialWriter,
     verifier: Arc<Verifier>,
     workers: usize,
     mut stop: watch::Receiver<bool>,
@@ -49,7 +53,7 @@ pub fn spawn(
         }
         let permits = Arc::new(Semaphore::new(workers));
         while !*stop.borrow() {
-            match verify_batch(&pool, &permits, &stop).await {
+            match verify_batch(&pool, &writer, &permits, &stop).await {
                 Ok(0) => {
                     tokio::select! {
                         _ = tokio::time::timeout(IDLE_LOOK, verifier.wake.notified()) => {}
@@ -104,6 +108,7 @@ fn stored_record(row: &SqliteRow) -> Result<TrialRecord, String> {
 /// it started.
 async fn verify_batch(
     pool: &SqlitePool,
+    writer: &TrialWriter,
     permits: &Arc<Semaphore>,
     stop: &watch::Receiver<bool>,
 ) -> Result<usize, sqlx::Error> {
@@ -135,21 +140,22 @@ async fn verify_batch(
             (id, verdict)
         });
     }
+    let mut verdicts = Vec::with_capacity(n);
     while let Some(done) = running.join_next().await {
-        let (id, (status, reason)) = done.expect("a verification does not panic");
-        // Only a pending row changes: a verdict is given once. A verified trial takes the
-        // next `verified_seq`, by which the results pick it up (SQLite has one writer at a
-        // time, so the numbers follow the commits).
-        sqlx::query(
-            "UPDATE trials SET status = ?1, rejection_reason = ?2, verified_seq = CASE WHEN ?1 = 'verified' \
-             THEN (SELECT COALESCE(MAX(verified_seq), 0) + 1 FROM trials) END WHERE id = ?3 AND status = 'pending'",
-        )
-        .bind(status)
-        .bind(reason)
-        .bind(&id)
-        .execute(pool)
-        .await?;
-        if status == "rejected" {
+        verdicts.push(done.expect("a verification does not panic"));
+    }
+    // The batch's verdicts go to the one writer, committed with whatever else is waiting.
+    let stored = verdicts
+        .iter()
+        .map(|(id, (status, reason))| TrialVerdict {
+            id: id.clone(),
+            status,
+            reason: reason.clone(),
+        })
+        .collect();
+    writer.record_verdicts(stored).await?;
+    for (id, (status, _)) in &verdicts {
+        if *status == "rejected" {
             tracing::warn!(trial = %id, "trial rejected by replay verification");
         }
     }

@@ -33,6 +33,7 @@ use crate::app::AppState;
 use crate::error::{ApiError, ApiJson};
 use crate::participant::Participant;
 use crate::timestamp;
+use crate::trial_writer::{NewTrial, Written};
 
 /// Longest user-agent string stored, in characters; real ones are far shorter.
 const USER_AGENT_MAX_CHARS: usize = 512;
@@ -229,40 +230,30 @@ async fn submit_trial(
     });
     let input_log = serde_json::to_string(&record.input).map_err(ApiError::internal)?;
 
-    let mut tx = state.pool.begin().await?;
-    let inserted = sqlx::query(
-        "INSERT INTO trials (id, participant_id, game, variant, parameter, seed, outcome, completion_ticks, \
-         input_log, user_agent, source, controller, status, created_at) \
-         VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'pending', ?)",
-    )
-    .bind(&trial_id)
-    .bind(participant.id.hyphenated().to_string())
-    .bind(game.name)
-    .bind(variant)
-    .bind(parameter_json(&record.parameter))
-    .bind(seed_i64(record.seed))
-    .bind(record.outcome.as_str())
-    .bind(i64::from(record.completion_ticks))
-    .bind(&input_log)
-    .bind(user_agent)
-    .bind(source)
-    .bind(&controller)
-    .bind(timestamp::now())
-    .execute(&mut *tx)
-    .await;
-    match inserted {
-        Ok(_) => {}
-        // The primary key is the trial id: the database, not a prior SELECT, decides, so two
-        // racing submissions cannot both be stored. A client that did not hear the first
-        // answer (a dropped connection, a page closed) sends the same record again; it gets
-        // the stored trial's receipt, so retrying is always safe.
-        Err(sqlx::Error::Database(e)) if e.is_unique_violation() => {
-            drop(tx);
-            return resubmission(&state, &trial_id, request.trial_id, record, &input_log).await;
-        }
-        Err(e) => return Err(e.into()),
+    let written = state
+        .trial_writer
+        .insert(NewTrial {
+            id: trial_id.clone(),
+            participant_id: participant.id.hyphenated().to_string(),
+            game: game.name,
+            variant,
+            parameter: parameter_json(&record.parameter),
+            seed: seed_i64(record.seed),
+            outcome: record.outcome.as_str(),
+            completion_ticks: i64::from(record.completion_ticks),
+            input_log: input_log.clone(),
+            user_agent,
+            source,
+            controller,
+            created_at: timestamp::now(),
+        })
+        .await?;
+    if written == Written::AlreadyStored {
+        // A client that did not hear the first answer (a dropped connection, a page closed)
+        // sends the same record again; it gets the stored trial's receipt, so retrying is
+        // always safe.
+        return resubmission(&state, &trial_id, request.trial_id, record, &input_log).await;
     }
-    tx.commit().await?;
     // Committed before the answer: an acknowledged trial is on disk. Its verification runs
     // off the request path; `GET /api/trials/{id}` shows the verdict.
     state.verifier.wake();

@@ -1,0 +1,24 @@
+# Shared by the benchmark scripts that run the release server on a database of their own.
+# Sourced, not run. Needs BIN (the server binary), DIR (a scratch directory) and DB (the
+# SQLite file); `start_server [FLAGS]` starts it on a free port in the background, sets PID
+# and URL, and fails with the server's stderr if it does not come up.
+
+start_server() {
+  "$BIN" serve --addr 127.0.0.1:0 --database-url "sqlite://$DB" --static-dir static "$@" \
+    >"$DIR/out" 2>"$DIR/err" &
+  PID=$!
+  for _ in $(seq 100); do
+    URL="$(grep -o 'http://[0-9.:]*' "$DIR/out" 2>/dev/null || true)"
+    [[ -n "$URL" ]] && return
+    sleep 0.1
+  done
+  echo "the server did not start" >&2
+  cat "$DIR/err" >&2
+  exit 1
+}
+
+# Stops it (SIGTERM, its graceful shutdown) and waits.
+stop_server() {
+  kill "$PID"
+  wait "$PID" 2>/dev/null || true
+}
