@@ -31,6 +31,8 @@ pub struct AppState {
     /// Wakes the replay verification of submitted trials.
     pub verifier: Arc<crate::verification::Verifier>,
     pub rate_limits: Arc<RateLimits>,
+    /// Participants known to have consented (their requests skip the database read).
+    pub consented: Arc<crate::participant::ConsentedParticipants>,
     /// Commits submitted trials in groups (one fsync for all waiting at once).
     pub trial_writer: crate::trial_writer::TrialWriter,
     /// How long a request may take (`--request-timeout-seconds`).
@@ -55,6 +57,7 @@ impl AppState {
             contact: config.contact.as_deref().map(Arc::from),
             balanced: balanced.into(),
             results_cache: Arc::default(),
+            consented: Arc::default(),
             trial_writer: crate::trial_writer::TrialWriter::spawn(pool.clone()),
             secure_cookies: config.secure_cookies,
             verifier: Arc::default(),

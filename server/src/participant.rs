@@ -78,13 +78,19 @@ pub async fn ensure_participant(State(state): State<AppState>, mut req: Request,
             return too_many.into_response();
         }
     }
-    let result = load_or_create(&state.pool, from_cookie).await;
+    let result = match from_cookie {
+        Some(id) if state.consented.contains(&id) => Ok((Participant { id, consented: true }, false)),
+        _ => load_or_create(&state.pool, from_cookie).await,
+    };
     let (mut participant, is_new) = match result {
         Ok(found) => found,
         Err(e) if is_api => return ApiError::from(e).into_response(),
         Err(e) => return PageError::from(e).into_response(),
     };
     participant.consented |= consent_cookie;
+    if participant.consented {
+        state.consented.insert(participant.id);
+    }
     let id = participant.id;
     req.extensions_mut().insert(participant);
     let mut response = next.run(req).await;
@@ -95,6 +101,32 @@ pub async fn ensure_participant(State(state): State<AppState>, mut req: Request,
         );
     }
     response
+}
+
+/// Participants known to have consented, so their requests need no database read. Safe to
+/// keep in memory, and with several servers on one database: a participant row is never
+/// deleted and consent is never withdrawn, so "consented" stays true; everyone else is read
+/// from the database. Bounded: when full it starts again empty (a read each for a while).
+#[derive(Default)]
+pub struct ConsentedParticipants {
+    ids: std::sync::Mutex<std::collections::HashSet<Uuid>>,
+}
+
+/// About 10 MB of ids at most.
+const CONSENTED_KEPT: usize = 250_000;
+
+impl ConsentedParticipants {
+    fn contains(&self, id: &Uuid) -> bool {
+        self.ids.lock().unwrap_or_else(std::sync::PoisonError::into_inner).contains(id)
+    }
+
+    pub fn insert(&self, id: Uuid) {
+        let mut ids = self.ids.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if ids.len() >= CONSENTED_KEPT {
+            ids.clear();
+        }
+        ids.insert(id);
+    }
 }
 
 /// Finds the participant of a cookie id, or makes a new one. Returns whether a new cookie

@@ -184,10 +184,11 @@ async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::Error
     for v in verdicts {
         // Only a pending row changes: a verdict is given once. A verified trial takes the
         // next `verified_seq`, by which the results pick it up (one writer, so the numbers
-        // follow the commits).
+        // follow the commits). The `IS NOT NULL` lets SQLite read the maximum off the partial
+        // index instead of scanning every trial.
         sqlx::query(
             "UPDATE trials SET status = ?1, rejection_reason = ?2, verified_seq = CASE WHEN ?1 = 'verified' \
-             THEN (SELECT COALESCE(MAX(verified_seq), 0) + 1 FROM trials) END WHERE id = ?3 AND status = 'pending'",
+             THEN (SELECT COALESCE(MAX(verified_seq), 0) + 1 FROM trials WHERE verified_seq IS NOT NULL) END WHERE id = ?3 AND status = 'pending'",
         )
         .bind(v.status)
         .bind(&v.reason)

@@ -92,9 +92,11 @@ impl ResultsCache {
     pub async fn game(&self, pool: &SqlitePool, game: &'static str) -> sqlx::Result<Locked> {
         let slot = Arc::clone(self.games.lock().await.entry(game).or_default());
         let mut counts = slot.lock_owned().await;
+        // `verified_seq IS NOT NULL`: the maximum comes off the partial index (without it,
+        // SQLite scans every trial).
         let (epoch, verified_seq, imported_rowid): (i64, i64, i64) = sqlx::query_as(
             "SELECT (SELECT epoch FROM results_epoch WHERE id = 1), \
-             (SELECT COALESCE(MAX(verified_seq), 0) FROM trials), (SELECT COALESCE(MAX(rowid), 0) FROM imported_trials)",
+             (SELECT COALESCE(MAX(verified_seq), 0) FROM trials WHERE verified_seq IS NOT NULL), (SELECT COALESCE(MAX(rowid), 0) FROM imported_trials)",
         )
         .fetch_one(pool)
         .await?;
