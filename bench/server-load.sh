@@ -11,7 +11,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DURATION="${DURATION:-10}"
-PREPARED="${PREPARED:-400000}"
+PREPARED="${PREPARED:-450000}"
 TARGET="${CARGO_TARGET_DIR:-$PWD/target}"
 command -v wrk >/dev/null || { echo "needs wrk (apt-get install wrk)" >&2; exit 1; }
 command -v sqlite3 >/dev/null || { echo "needs sqlite3 (apt-get install sqlite3)" >&2; exit 1; }
@@ -42,17 +42,26 @@ SQL
 start
 
 pending() { sqlite3 "$DB" "SELECT COUNT(*) FROM trials WHERE status = 'pending'"; }
+# Closed loop: each client sends its next submission as soon as it has the answer (the
+# server's capacity, and the latency of a saturated server). Then paced: 200 clients that
+# each submit every ~40 ms (5,000 a second in all if the server keeps up): the latency at
+# that rate.
 FIRST=0
-for CLIENTS in 50 200; do
-  BEFORE="$(sqlite3 "$DB" 'SELECT COUNT(*) FROM trials')"
-  echo "== $CLIENTS clients, ${DURATION} s"
-  wrk -t2 -c"$CLIENTS" -d"${DURATION}s" --latency -s bench/server-load/submit.lua "$URL" \
-    -- "$FIRST" "$((PREPARED / 2))" 2 | sed -n '/Latency Distribution/,$p'
-  AFTER="$(sqlite3 "$DB" 'SELECT COUNT(*) FROM trials')"
-  echo "stored: $((AFTER - BEFORE)) new trials; pending verification at the end of the run: $(pending)"
+run() {
+  local clients="$1" pause="$2" label="$3"
+  local before after
+  before="$(sqlite3 "$DB" 'SELECT COUNT(*) FROM trials')"
+  echo "== $label: $clients clients, ${DURATION} s"
+  wrk -t2 -c"$clients" -d"${DURATION}s" --latency -s bench/server-load/submit.lua "$URL" \
+    -- "$FIRST" "$((PREPARED / 3))" 2 "$pause" | sed -n '/Latency Distribution/,$p'
+  after="$(sqlite3 "$DB" 'SELECT COUNT(*) FROM trials')"
+  echo "stored: $((after - before)) new trials; pending verification at the end of the run: $(pending)"
   SECONDS=0
   while [[ "$(pending)" != 0 ]]; do sleep 0.2; done
   echo "queue verified ${SECONDS} s after the run"
-  FIRST=$((PREPARED / 2))
-done
+  FIRST=$((FIRST + PREPARED / 3))
+}
+run 50 0 "closed loop"
+run 200 0 "closed loop"
+run 200 "${PAUSE_MS:-38}" "paced, each client every ${PAUSE_MS:-38} ms plus the answer's time"
 grep -c ' ERROR ' "$DIR/err" | sed 's/^/server errors logged: /' || true

@@ -1,6 +1,8 @@
 -- wrk script: each request submits a different prepared trial (POST /api/trials) with the
 -- cookie of the participant it was started for. Arguments after `--`: FIRST COUNT THREADS
--- (the prepared trials FIRST .. FIRST+COUNT-1, split across THREADS wrk threads).
+-- [PAUSE_MS] (the prepared trials FIRST .. FIRST+COUNT-1, split across THREADS wrk threads;
+-- each connection waits PAUSE_MS between its answer and its next submission, a client that
+-- paces itself, instead of sending as fast as the server answers).
 -- The trial ids and participants follow bench/server-load.sh's fill: trial n has the id
 -- 00000000-0000-4000-8000-<n, 12 digits> and belongs to participant n % 1000.
 
@@ -15,7 +17,12 @@ function init(args)
   first = tonumber(args[1])
   count = tonumber(args[2])
   stride = tonumber(args[3])
+  pause = tonumber(args[4] or "0")
   sent = 0
+end
+
+function delay()
+  return pause
 end
 
 local function uuid(prefix, n)
