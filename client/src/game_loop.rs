@@ -307,6 +307,7 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
     }));
     // Draw the overview now rather than on the first frame.
     app.borrow_mut().frame(0.0);
+    crate::bench_frames::mark_first_frame();
 
     listeners::listen(&window, &canvas, &app).map_err(|e| api::js_error_text(&e))?;
     drive(&window, app, save)

@@ -13,6 +13,7 @@
 //! tested natively.
 
 pub mod api;
+pub mod bench_frames;
 pub mod clock;
 pub mod controls;
 pub mod end_screen;

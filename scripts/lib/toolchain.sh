@@ -35,15 +35,62 @@ ensure_wasm_bindgen() {
   fi
 }
 
-# Builds the browser bundle into static/pkg (served at /static/pkg/).
+# Builds the browser bundle into static/pkg (served at /static/pkg/), with a .br and a .gz
+# beside each file, which the server sends to browsers that accept them (docs/performance.md,
+# "Page weight and first frame"). The name section goes: it only names functions in stack
+# traces, and is a tenth of the module.
 build_wasm_bundle() {
   say "Building the wasm bundle"
   (cd "$REPO_ROOT" && cargo build -p swarm-client --release --target wasm32-unknown-unknown)
   local target_dir="${CARGO_TARGET_DIR:-$REPO_ROOT/target}"
   rm -rf "$REPO_ROOT/static/pkg"
-  wasm-bindgen --target web --no-typescript --out-dir "$REPO_ROOT/static/pkg" \
-    "$target_dir/wasm32-unknown-unknown/release/swarm_client.wasm"
-  say "Bundle: $(du -h "$REPO_ROOT/static/pkg/swarm_client_bg.wasm" | cut -f1) of wasm in static/pkg"
+  wasm-bindgen --target web --no-typescript --remove-name-section --remove-producers-section \
+    --out-dir "$REPO_ROOT/static/pkg" "$target_dir/wasm32-unknown-unknown/release/swarm_client.wasm"
+  compress_bundle "$REPO_ROOT/static/pkg"
+  say "Bundle: $(du -h "$REPO_ROOT/static/pkg/swarm_client_bg.wasm" | cut -f1) of wasm in static/pkg$(bundle_compressed_note "$REPO_ROOT/static/pkg/swarm_client_bg.wasm")"
+}
+
+# Writes FILE.gz (gzip -9) and, where Debian's brotli is or can be installed, FILE.br
+# (brotli -q 11) beside every .wasm and .js under DIR. Without brotli the server sends gzip.
+compress_bundle() {
+  local dir="$1" have_brotli=1 file
+  ensure_brotli || have_brotli=0
+  while IFS= read -r -d '' file; do
+    gzip -9 -n -k -f "$file"
+    if [ "$have_brotli" = 1 ]; then
+      brotli -q 11 -k -f "$file"
+    fi
+  done < <(find "$dir" -type f \( -name '*.wasm' -o -name '*.js' \) -print0)
+}
+
+bundle_compressed_note() {
+  local wasm="$1" sizes=""
+  if [ -f "$wasm.br" ]; then sizes="$(( $(stat -c %s "$wasm.br") / 1000 )) KB brotli"; fi
+  if [ -f "$wasm.gz" ]; then sizes="$sizes, $(( $(stat -c %s "$wasm.gz") / 1000 )) KB gzip"; fi
+  if [ -n "$sizes" ]; then printf ' (%s)' "${sizes#, }"; fi
+}
+
+# Debian's brotli, for the bundle's .br files. Optional: returns non-zero, with a message,
+# where it cannot be installed (the bundle is then sent gzipped).
+ensure_brotli() {
+  command -v brotli >/dev/null 2>&1 && return 0
+  say "Installing brotli from Debian (to precompress the wasm bundle)"
+  if ! (apt_install brotli) || ! command -v brotli >/dev/null 2>&1; then
+    say "brotli is not available: the bundle gets .gz files only"
+    return 1
+  fi
+}
+
+# Debian's binaryen (wasm-opt), for bench/page-weight.mjs --wasm-opt. Optional like brotli.
+# The bundle itself does not go through wasm-opt: binaryen 108 makes the module 3 % smaller
+# raw but its brotli no smaller (docs/performance.md).
+ensure_binaryen() {
+  command -v wasm-opt >/dev/null 2>&1 && return 0
+  say "Installing binaryen from Debian (wasm-opt)"
+  if ! (apt_install binaryen) || ! command -v wasm-opt >/dev/null 2>&1; then
+    say "wasm-opt is not available"
+    return 1
+  fi
 }
 
 # Installs Debian packages (as root, or through sudo where there is one).

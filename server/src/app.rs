@@ -94,7 +94,12 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
     Router::new()
         .merge(with_participant)
         .route("/healthz", axum::routing::get(routes::health::healthz))
-        .nest_service("/static", ServeDir::new(static_dir))
+        // The wasm bundle's .br and .gz siblings (written by build_wasm_bundle) to browsers
+        // that accept them, with Vary: Accept-Encoding; every other file as it is.
+        .nest_service(
+            "/static",
+            ServeDir::new(static_dir).precompressed_br().precompressed_gzip(),
+        )
         .layer(DefaultBodyLimit::max(BODY_LIMIT))
         .layer(middleware::from_fn_with_state(
             state.request_timeout,

@@ -51,6 +51,10 @@ pub struct Renderer {
     height: f64,
     /// Robot centres, reused every frame so drawing allocates nothing.
     positions: Vec<f32>,
+    /// The discs of one path of robots, `[x, y, r]` in pixels, reused every frame.
+    discs: Vec<f64>,
+    /// The robot centres as points for the summary views, reused every frame.
+    points: Vec<Vec2>,
 }
 
 impl Renderer {
@@ -60,6 +64,8 @@ impl Renderer {
             width: f64::from(width),
             height: f64::from(height),
             positions: Vec::new(),
+            discs: Vec::new(),
+            points: Vec::new(),
         }
     }
 

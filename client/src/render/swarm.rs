@@ -9,6 +9,9 @@ use swarm_core::swarm_stats::{convex_hull, Moments, ELLIPSE_SIGMA_SCALE};
 use swarm_core::visualization::Visualization;
 use swarm_core::Vec2;
 
+use wasm_bindgen::prelude::*;
+use web_sys::CanvasRenderingContext2d;
+
 use super::{px, Draw, Renderer};
 
 const ROBOT_FILL: &str = "blue";
@@ -20,11 +23,13 @@ const CARRIED_FOOD: &str = "lightgreen";
 /// Hull, mean marker and ellipse of the summary modes.
 const SWARM_SUMMARY: &str = "lightblue";
 const MEAN_RADIUS_PX: f64 = 15.0;
+/// Half the width of a robot's edge (a 2 px line centred on its outline).
+const EDGE_HALF_PX: f64 = 1.0;
 
 impl Renderer {
     /// The robots as the scene's visualisation shows them; `on_goal` marks robots to draw
     /// light blue (robot positioning).
-    pub(super) fn draw_swarm(&self, sim: &Simulation, on_goal: Option<&[bool]>) -> Draw {
+    pub(super) fn draw_swarm(&mut self, sim: &Simulation, on_goal: Option<&[bool]>) -> Draw {
         let scene = sim.scene();
         if scene.visualization == Visualization::FullState {
             let marked = |i: usize| on_goal.is_some_and(|g| g[i]) || sim.is_carrying(i);
@@ -32,12 +37,15 @@ impl Renderer {
             return self.draw_carried_food(sim);
         }
         // The summary modes: positions and moments once per frame, shared by what is drawn.
-        let points = self.points();
-        let Some(moments) = Moments::of(&points) else {
+        self.points.clear();
+        let centres = self.positions.chunks_exact(2).map(|xy| Vec2::new(xy[0], xy[1]));
+        self.points.extend(centres);
+        let points = &self.points;
+        let Some(moments) = Moments::of(points) else {
             return Ok(());
         };
         match scene.visualization {
-            Visualization::ConvexHull => self.draw_hull(&points),
+            Visualization::ConvexHull => self.draw_hull(points),
             Visualization::Mean => self.draw_mean(&moments),
             Visualization::MeanVariance => {
                 self.draw_ellipse(&moments)?;
@@ -47,27 +55,34 @@ impl Renderer {
         }
     }
 
-    /// The whole swarm as two paths (plain and marked robots): one fill and one stroke
-    /// however many robots there are (per-robot fill calls cost more than the physics at
-    /// N = 500).
-    fn draw_robots(&self, sim: &Simulation, marked: impl Fn(usize) -> bool) -> Draw {
-        let ctx = &self.ctx;
-        ctx.set_stroke_style_str(ROBOT_EDGE);
-        ctx.set_line_width(2.0);
+    /// The whole swarm, plain robots first, then marked ones: each a disc of its colour
+    /// with a 2 px edge of [`ROBOT_EDGE`] centred on its outline, as the original's fill
+    /// and stroke drew it. Here two fills per colour draw it: the edge colour out to r + 1 px,
+    /// then the robot's colour inside r − 1 px. That is the same picture (pixel for pixel
+    /// where robots at most touch; only robots pressed into each other show less of their
+    /// edge), and Chromium's software rasteriser fills thousands of discs 3–5 times faster
+    /// than it strokes them (a stroke is outlined into a path first). One path per fill
+    /// however many robots there are, built in JavaScript from a buffer of wasm memory
+    /// ([`fill_discs`]), so no robot costs a call across the JS/wasm boundary.
+    fn draw_robots(&mut self, sim: &Simulation, marked: impl Fn(usize) -> bool) -> Draw {
+        let Self {
+            ctx, positions, discs, ..
+        } = self;
         for (fill, wanted) in [(ROBOT_FILL, false), (ROBOT_MARKED, true)] {
-            ctx.set_fill_style_str(fill);
-            ctx.begin_path();
-            for (i, xy) in self.positions.chunks_exact(2).enumerate() {
-                if marked(i) != wanted {
-                    continue;
+            for (colour, grow) in [(ROBOT_EDGE, EDGE_HALF_PX), (fill, -EDGE_HALF_PX)] {
+                discs.clear();
+                for (i, xy) in positions.chunks_exact(2).enumerate() {
+                    let r = px(sim.robot_radius(i)) + grow;
+                    // Robots under 1 px are all edge (the 2 px line covers them whole).
+                    if marked(i) == wanted && r > 0.0 {
+                        discs.extend_from_slice(&[px(xy[0]), px(xy[1]), r]);
+                    }
                 }
-                let (x, y, r) = (px(xy[0]), px(xy[1]), px(sim.robot_radius(i)));
-                // moveTo the arc's start so the path has no connecting line between robots.
-                ctx.move_to(x + r, y);
-                ctx.arc(x, y, r, 0.0, TAU)?;
+                if !discs.is_empty() {
+                    ctx.set_fill_style_str(colour);
+                    fill_discs(ctx, discs)?;
+                }
             }
-            ctx.fill();
-            ctx.stroke();
         }
         Ok(())
     }
@@ -87,13 +102,6 @@ impl Renderer {
             }
         }
         Ok(())
-    }
-
-    fn points(&self) -> Vec<Vec2> {
-        self.positions
-            .chunks_exact(2)
-            .map(|xy| Vec2::new(xy[0], xy[1]))
-            .collect()
     }
 
     /// Convex-hull mode: the closed hull of the robot centres, no robots (spec §3).
@@ -147,4 +155,24 @@ impl Renderer {
         ctx.stroke();
         Ok(())
     }
+}
+
+// The loop over the discs runs in JavaScript, on a view of wasm memory: one call across the
+// JS/wasm boundary per path instead of two per robot (`moveTo` and `arc`). wasm-bindgen
+// writes it to static/pkg/snippets/, a module of our origin (no eval, so the CSP admits it).
+#[wasm_bindgen(inline_js = r#"
+export function fill_discs(ctx, discs) {
+  ctx.beginPath();
+  for (let i = 0; i < discs.length; i += 3) {
+    const x = discs[i], y = discs[i + 1], r = discs[i + 2];
+    ctx.moveTo(x + r, y);
+    ctx.arc(x, y, r, 0, 2 * Math.PI);
+  }
+  ctx.fill();
+}
+"#)]
+extern "C" {
+    /// Fills one path of discs, `[x, y, r]` in canvas pixels each.
+    #[wasm_bindgen(catch)]
+    fn fill_discs(ctx: &CanvasRenderingContext2d, discs: &[f64]) -> Result<(), JsValue>;
 }

@@ -147,6 +147,7 @@ impl WatchApp {
                 .collect();
             self.renderer.draw_end_overlay(&lines)?;
         }
+        crate::bench_frames::mark_first_frame();
         let status = self.status_text();
         if status != self.last_status {
             if let Some(el) = &self.status {

@@ -1,0 +1,172 @@
+// Issue 7, benchmark 6: page weight and the first frame.
+//
+//  1. The bundle in static/pkg as built (build_wasm_bundle): each file raw and as the .gz
+//     and .br the server sends (ServeDir's precompressed files), and, with --wasm-opt, the
+//     module after `wasm-opt -O3` and `-Oz` (Debian's binaryen), compressed the same way
+//     (gzip -9 and brotli -q 11 through Node's zlib, which the files are not made with, so
+//     their sizes may differ from the .gz/.br by a few hundred bytes).
+//  2. The time from navigation start to the first drawn frame (the client's
+//     performance.mark("swarmcontrol:first-frame")) of /play/varying-number, after consent,
+//     and of /watch, on localhost with a cold cache (a fresh browser context per load, the
+//     consent given over HTTP so no page of ours is cached before), RUNS loads of each:
+//     median and slowest, and what the page fetched (bytes on the wire for the wasm).
+//
+//   source scripts/lib/toolchain.sh && build_wasm_bundle && cargo build -p swarm-server
+//   node bench/page-weight.mjs [--runs 5] [--wasm-opt] [--json out.json]
+//
+// bench/browser.sh builds what it needs and runs this and bench/browser-frames.mjs.
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import zlib from 'node:zlib';
+import { environment, launchBrowser, median, ms, repo, startServer } from './lib/harness.mjs';
+
+const args = process.argv.slice(2);
+const option = (name, fallback) => {
+  const i = args.indexOf(`--${name}`);
+  return i >= 0 && i + 1 < args.length ? args[i + 1] : fallback;
+};
+const runs = Number(option('runs', '5'));
+const withWasmOpt = args.includes('--wasm-opt');
+const jsonOut = option('json', null);
+const pkg = process.env.BENCH_STATIC_DIR ? path.join(process.env.BENCH_STATIC_DIR, 'pkg') : path.join(repo, 'static/pkg');
+const WASM = 'swarm_client_bg.wasm';
+const TARGET_COMPRESSED = 500 * 1000;
+const TARGET_FIRST_FRAME_MS = 1000;
+const kb = (bytes) => (Number.isFinite(bytes) ? `${(bytes / 1000).toFixed(1)} KB` : '–');
+
+const gzip = (bytes) => zlib.gzipSync(bytes, { level: 9 }).length;
+const brotli = (bytes) =>
+  zlib.brotliCompressSync(bytes, {
+    params: {
+      [zlib.constants.BROTLI_PARAM_QUALITY]: 11,
+      [zlib.constants.BROTLI_PARAM_LGWIN]: 24,
+      [zlib.constants.BROTLI_PARAM_SIZE_HINT]: bytes.length,
+    },
+  }).length;
+const size = (file) => (fs.existsSync(file) ? fs.statSync(file).size : NaN);
+
+// 1. The files as served.
+function bundleFiles() {
+  const files = [];
+  const walk = (dir) => {
+    for (const entry of fs.readdirSync(dir, { withFileTypes: true })) {
+      const full = path.join(dir, entry.name);
+      if (entry.isDirectory()) walk(full);
+      else if (!/\.(br|gz)$/.test(entry.name)) files.push(full);
+    }
+  };
+  walk(pkg);
+  return files.sort().map((file) => ({
+    file: path.relative(pkg, file),
+    raw: size(file),
+    gz: size(`${file}.gz`),
+    br: size(`${file}.br`),
+  }));
+}
+
+function wasmOptVariants() {
+  const wasm = fs.readFileSync(path.join(pkg, WASM));
+  const rows = [{ variant: 'as built (wasm-bindgen, no wasm-opt)', raw: wasm.length, gz: gzip(wasm), br: brotli(wasm) }];
+  // The features rustc's wasm32 target enables by default; binaryen must be told of them.
+  const features = ['bulk-memory', 'sign-ext', 'nontrapping-float-to-int', 'mutable-globals', 'reference-types', 'multivalue'];
+  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'swarmcontrol-wasm-opt-'));
+  try {
+    for (const level of ['-O3', '-Oz']) {
+      const out = path.join(tmp, `out${level}.wasm`);
+      const started = Date.now();
+      execFileSync('wasm-opt', [level, ...features.map((f) => `--enable-${f}`), path.join(pkg, WASM), '-o', out], { stdio: 'ignore' });
+      const bytes = fs.readFileSync(out);
+      rows.push({ variant: `wasm-opt ${level} (${((Date.now() - started) / 1000).toFixed(0)} s)`, raw: bytes.length, gz: gzip(bytes), br: brotli(bytes) });
+    }
+  } finally {
+    fs.rmSync(tmp, { recursive: true, force: true });
+  }
+  return rows;
+}
+
+// 2. First frames.
+async function firstFrame(browser, base, pagePath) {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  try {
+    if (pagePath.startsWith('/play/')) {
+      // Consent over HTTP (the context's cookie jar), so the page load is the first of ours.
+      await context.request.get(`${base}/consent`);
+      const answer = await context.request.post(`${base}/consent`, { form: { next: '/healthz' }, maxRedirects: 0 });
+      if (answer.status() !== 303 && answer.status() !== 302) throw new Error(`consent answered ${answer.status()}`);
+    }
+    const page = await context.newPage();
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(`${base}${pagePath}`);
+    try {
+      await page.waitForFunction(() => performance.getEntriesByName('swarmcontrol:first-frame').length > 0, null, { timeout: 20000, polling: 20 });
+    } catch {
+      throw new Error(`${pagePath}: no first frame within 20 s (${errors.join('; ') || 'no page error'})`);
+    }
+    return await page.evaluate((wasm) => {
+      const nav = performance.getEntriesByType('navigation')[0];
+      const module = performance.getEntriesByType('resource').find((r) => r.name.endsWith(`/${wasm}`));
+      return {
+        firstFrame: performance.getEntriesByName('swarmcontrol:first-frame')[0].startTime,
+        domContentLoaded: nav.domContentLoadedEventEnd,
+        wasmResponseEnd: module ? module.responseEnd : NaN,
+        wasmTransfer: module ? module.transferSize : NaN,
+        wasmEncoded: module ? module.encodedBodySize : NaN,
+        wasmDecoded: module ? module.decodedBodySize : NaN,
+        resources: performance.getEntriesByType('resource').length + 1,
+        bytes: performance.getEntriesByType('resource').reduce((sum, r) => sum + r.transferSize, nav.transferSize),
+      };
+    }, WASM);
+  } finally {
+    await context.close();
+  }
+}
+
+const files = bundleFiles();
+const variants = withWasmOpt ? wasmOptVariants() : null;
+const server = await startServer();
+const browser = await launchBrowser();
+try {
+  const env = await environment(browser);
+  const loads = {};
+  for (const pagePath of ['/play/varying-number', '/watch']) {
+    loads[pagePath] = [];
+    await firstFrame(browser, server.base, pagePath); // the server's first answer of each page is not timed
+    for (let i = 0; i < runs; i++) loads[pagePath].push(await firstFrame(browser, server.base, pagePath));
+  }
+
+  console.log(`\nPage weight, ${env.date} (static/pkg as built; the server sends the .br to browsers that accept brotli):\n`);
+  console.log('| file | raw | gzip -9 (.gz) | brotli -q 11 (.br) |');
+  console.log('|---|---:|---:|---:|');
+  for (const f of files) console.log(`| ${f.file} | ${kb(f.raw)} | ${kb(f.gz)} | ${kb(f.br)} |`);
+  const total = files.reduce((t, f) => ({ raw: t.raw + f.raw, br: t.br + (Number.isFinite(f.br) ? f.br : f.raw) }), { raw: 0, br: 0 });
+  console.log(`| all | ${kb(total.raw)} | | ${kb(total.br)} |`);
+  if (variants) {
+    console.log('\nThe module with and without wasm-opt (binaryen), compressed by Node\'s zlib:\n');
+    console.log('| module | raw | gzip -9 | brotli -q 11 |');
+    console.log('|---|---:|---:|---:|');
+    for (const v of variants) console.log(`| ${v.variant} | ${kb(v.raw)} | ${kb(v.gz)} | ${kb(v.br)} |`);
+  }
+  console.log(`\nFirst frame, localhost, cold cache (fresh context), ${runs} loads each, Chromium ${env.chromium} headless, ${env.cpu}; ms from navigation start:\n`);
+  console.log('| page | first frame median | slowest | DOMContentLoaded median | wasm fetched (median) | wasm on the wire | requests | bytes on the wire |');
+  console.log('|---|---:|---:|---:|---:|---:|---:|---:|');
+  for (const [pagePath, rows] of Object.entries(loads)) {
+    const pick = (k) => rows.map((r) => r[k]);
+    console.log(
+      `| ${pagePath} | ${ms(median(pick('firstFrame')), 0)} | ${ms(Math.max(...pick('firstFrame')), 0)} | ${ms(median(pick('domContentLoaded')), 0)} | ${ms(median(pick('wasmResponseEnd')), 0)} | ${kb(rows[0].wasmEncoded)} of ${kb(rows[0].wasmDecoded)} | ${rows[0].resources} | ${kb(rows[0].bytes)} |`,
+    );
+  }
+  const wasmBr = files.find((f) => f.file === WASM)?.br;
+  console.log('\nTargets:');
+  console.log(`- compressed wasm ${kb(wasmBr)} (brotli, as served) against ${kb(TARGET_COMPRESSED)}: ${wasmBr < TARGET_COMPRESSED ? 'met' : 'missed'}`);
+  for (const [pagePath, rows] of Object.entries(loads)) {
+    const slowest = Math.max(...rows.map((r) => r.firstFrame));
+    console.log(`- first frame of ${pagePath}: slowest of ${runs} ${ms(slowest, 0)} ms against ${TARGET_FIRST_FRAME_MS} ms: ${slowest < TARGET_FIRST_FRAME_MS ? 'met' : 'missed'}`);
+  }
+  if (jsonOut) fs.writeFileSync(jsonOut, JSON.stringify({ env, files, variants, loads }, null, 1));
+} finally {
+  await browser.close();
+  await server.stop();
+}
