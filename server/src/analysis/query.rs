@@ -170,26 +170,34 @@ pub async fn won_tallies(
     Ok(rows.into_iter().map(|(p, t, n)| (p, t, n.max(0) as u64)).collect())
 }
 
-/// How many of the filter's trials await verification and how many it rejected (through
-/// the partial index of unverified trials: they are few).
+/// How many of the filter's trials await verification and how many it rejected. Read from
+/// `trials` (imported trials are neither) through the partial index `trials_unverified`,
+/// whose condition the query repeats word for word: they are few, the verified ones many.
 pub async fn unverified(
     pool: &SqlitePool,
     game: &str,
     filter: &ResultsFilter,
     participant: &str,
 ) -> sqlx::Result<(u64, u64)> {
-    let w = where_clause("status IN ('pending', 'rejected')", Some(game), filter, participant);
-    let (from, mut binds) = source(filter, participant);
-    let sql = format!("SELECT status, COUNT(*) FROM {from} WHERE {} GROUP BY status", w.sql);
-    binds.extend(w.binds);
+    let source = match filter.origin {
+        Origin::Imported => return Ok((0, 0)),
+        Origin::Ai => "source = 'ai'",
+        Origin::All | Origin::Live => "source <> 'ai'",
+    };
+    let mut sql = format!(
+        "SELECT status, COUNT(*) FROM trials WHERE game = ? AND status IN ('pending', 'rejected') AND {source}"
+    );
+    let mut binds = vec![Bind::Text(game.to_owned())];
+    push_days(&mut sql, &mut binds, filter);
+    if filter.mine {
+        sql.push_str(" AND participant_id = ?");
+        binds.push(Bind::Text(participant.to_owned()));
+    }
+    sql.push_str(" GROUP BY status");
     let rows: Vec<(String, i64)> = bind_all!(sqlx::query_as(AssertSqlSafe(sql)), binds)
         .fetch_all(pool)
         .await?;
-    let count = |status: &str| {
-        rows.iter()
-            .find(|(s, _)| s == status)
-            .map_or(0, |(_, n)| u64::try_from(*n).unwrap_or(0))
-    };
+    let count = |status: &str| rows.iter().find(|(s, _)| s == status).map_or(0, |(_, n)| u64::try_from(*n).unwrap_or(0));
     Ok((count("pending"), count("rejected")))
 }
 
