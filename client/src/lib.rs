@@ -14,6 +14,7 @@
 
 pub mod api;
 pub mod bench_frames;
+pub mod bench_physics;
 pub mod clock;
 pub mod controls;
 pub mod end_screen;

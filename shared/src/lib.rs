@@ -12,6 +12,7 @@
 //! * [`stats`]: the analysis statistics (summaries, ANOVA, Welch, Kruskal–Wallis, trends).
 //! * [`controller`]: the journal paper's automatic controller and its headless trials.
 
+pub mod contact_margins;
 pub mod controller;
 pub mod dynamics;
 pub mod game;

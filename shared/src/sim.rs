@@ -7,6 +7,7 @@ use rapier2d::prelude::{
     SharedShape,
 };
 
+use crate::contact_margins;
 use crate::dynamics::rapier_damping;
 use crate::game::{Carriers, GameDefinition, GameError, InputModel, Material, ParameterValue, Scene, Shape, WinTest};
 use crate::hash::StateHasher;
@@ -167,6 +168,8 @@ impl Simulation {
         let mut world = PhysicsWorld::new();
         world.gravity = Vec2::ZERO;
         world.integration_parameters.dt = DT;
+        let smallest_radius = scene.robots.iter().map(|r| r.radius).fold(f32::INFINITY, f32::min);
+        world.integration_parameters.length_unit = contact_margins::length_unit(smallest_radius);
 
         let m = scene.materials;
         let walls = world.insert_body(RigidBodyBuilder::fixed());
