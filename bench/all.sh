@@ -16,6 +16,7 @@ cargo build -q --release -p swarm-server
 time target/release/swarmcontrol sweep --preset vi-pf-or --trials 10 --seed 1 --threads 1
 say "4. Replay verification"
 bench/verify-throughput.sh
-say "5. The server: submissions (SQLite), results over 1M trials"
+say "5. The server: submissions (SQLite, then PostgreSQL with one and two servers), results over 1M trials"
 bench/server-load.sh
+bench/server-load-postgres.sh
 bench/results-1m.sh

@@ -7,7 +7,6 @@ use std::time::Duration;
 use axum::extract::DefaultBodyLimit;
 use axum::middleware;
 use axum::Router;
-use sqlx::SqlitePool;
 use tower_http::services::ServeDir;
 use tower_http::trace::TraceLayer;
 
@@ -19,7 +18,8 @@ use crate::routes;
 
 #[derive(Clone)]
 pub struct AppState {
-    pub pool: SqlitePool,
+    /// The database and which kind it is.
+    pub store: crate::db::Store,
     /// Contact for questions about the study, shown on the consent page.
     pub contact: Option<Arc<str>>,
     /// Games assigned balanced rather than uniformly (`--balanced`).
@@ -42,7 +42,7 @@ pub struct AppState {
 impl AppState {
     /// Fails on a `--balanced` name that is no game, so a typo cannot silently leave an
     /// experiment on uniform assignment.
-    pub fn new(pool: SqlitePool, config: &ServeConfig) -> Result<Self, String> {
+    pub fn new(store: crate::db::Store, config: &ServeConfig) -> Result<Self, String> {
         let balanced = config
             .balanced
             .iter()
@@ -52,19 +52,25 @@ impl AppState {
                     .ok_or_else(|| format!("--balanced: unknown game {name:?}"))
             })
             .collect::<Result<Vec<_>, _>>()?;
+        // Servers sharing a PostgreSQL share their rate limits through it.
+        let shared_buckets = match store.backend {
+            crate::db::Backend::Postgres => Some(crate::shared_buckets::SharedBuckets::new(&config.database_url)?),
+            crate::db::Backend::Sqlite => None,
+        };
         Ok(Self {
-            pool: pool.clone(),
+            trial_writer: crate::trial_writer::TrialWriter::spawn(store.clone()),
+            store,
             contact: config.contact.as_deref().map(Arc::from),
             balanced: balanced.into(),
             results_cache: Arc::default(),
             consented: Arc::default(),
-            trial_writer: crate::trial_writer::TrialWriter::spawn(pool.clone()),
             secure_cookies: config.secure_cookies,
             verifier: Arc::default(),
             rate_limits: Arc::new(RateLimits {
                 per_address: RateLimiter::new(config.rate_limit_address),
                 per_participant: RateLimiter::new(config.rate_limit_participant),
                 forwarded_header: config.forwarded_header.clone(),
+                shared: shared_buckets,
             }),
             request_timeout: Duration::from_secs(config.request_timeout_seconds.max(1)),
         })

@@ -10,7 +10,8 @@ pub struct ServeConfig {
     #[arg(long, env = "SWARMCONTROL_ADDR", default_value = "127.0.0.1:8080")]
     pub addr: String,
 
-    /// SQLite database URL; the file and its directory are created if missing.
+    /// The store: `sqlite://FILE` (the file and its directory are created if missing) or
+    /// `postgres://USER@HOST:PORT/DATABASE`, shared by several servers (docs/deploy.md).
     #[arg(long, env = "DATABASE_URL", default_value = "sqlite://data/swarmcontrol.db")]
     pub database_url: String,
 
@@ -44,6 +45,12 @@ pub struct ServeConfig {
     /// trials stay pending, durably, until a server with workers starts.
     #[arg(long, env = "SWARMCONTROL_VERIFY_WORKERS")]
     pub verify_workers: Option<usize>,
+
+    /// How long a server's claim on pending trials holds (they are claimed a few per worker
+    /// at a time and verified in seconds): the claims of a server that crashed are taken
+    /// again by any server once this has passed.
+    #[arg(long, env = "SWARMCONTROL_VERIFY_LEASE_SECONDS", default_value_t = 120)]
+    pub verify_lease_seconds: u64,
 
     /// API requests a client address may make per minute (in bursts of up to a quarter of
     /// that), counting new participants too; 0: no limit. Generous, for classrooms and

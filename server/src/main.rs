@@ -14,6 +14,7 @@ mod request_timeout;
 mod results;
 mod routes;
 mod security;
+mod shared_buckets;
 mod stars;
 mod sweep;
 mod timestamp;
@@ -79,23 +80,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 }
 
 async fn serve(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> {
-    let pool = db::connect(&config.database_url).await?;
+    let store = db::connect(&config.database_url).await?;
     if let Some(file) = &config.import_legacy {
-        let report = legacy::import_file(&pool, file)
+        let report = legacy::import_file(&store.pool, file)
             .await
             .map_err(|e| format!("--import-legacy: {e}"))?;
         eprint!("{report}");
     }
-    let state = app::AppState::new(pool.clone(), &config)?;
+    let state = app::AppState::new(store.clone(), &config)?;
     let workers = config
         .verify_workers
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let (stop_verifying, stop) = tokio::sync::watch::channel(false);
     let verifying = verification::spawn(
-        pool.clone(),
         state.trial_writer.clone(),
         state.verifier.clone(),
         workers,
+        std::time::Duration::from_secs(config.verify_lease_seconds.max(1)),
         stop,
     );
     let app = app::router(state, &config.static_dir);
@@ -105,7 +106,8 @@ async fn serve(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> {
     writeln!(stdout, "SwarmControl listening on http://{addr}/")?;
     stdout.flush()?;
     drop(stdout);
-    tracing::info!(%addr, database = %config.database_url, static_dir = %config.static_dir.display(), "serving");
+    // The store's kind only: a PostgreSQL URL may carry a password.
+    tracing::info!(%addr, store = store.backend.name(), static_dir = %config.static_dir.display(), "serving");
 
     // On SIGTERM: stop accepting, let the requests in flight finish (each is bounded by the
     // request timeout), then let the verifications running store their verdicts.
@@ -119,8 +121,8 @@ async fn serve(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> {
     if let Err(e) = verifying.await {
         tracing::error!("verification task: {e}");
     }
-    // Closing the pool checkpoints the WAL, so the database file is complete on its own.
-    pool.close().await;
+    // Closing the pool checkpoints SQLite's WAL, so the database file is complete on its own.
+    store.pool.close().await;
     tracing::info!("stopped");
     Ok(())
 }

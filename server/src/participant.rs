@@ -9,7 +9,7 @@ use axum::http::request::Parts;
 use axum::http::{HeaderMap, HeaderValue};
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
-use sqlx::SqlitePool;
+use sqlx::AnyPool;
 use uuid::Uuid;
 
 use crate::app::AppState;
@@ -74,13 +74,13 @@ pub async fn ensure_participant(State(state): State<AppState>, mut req: Request,
         // spends its address's allowance with every request.
         let limits = &state.rate_limits;
         let address = limits.client_address(req.headers(), crate::rate_limit::peer(&req));
-        if let Err(too_many) = limits.check_address(address) {
+        if let Err(too_many) = limits.check_address(address).await {
             return too_many.into_response();
         }
     }
     let result = match from_cookie {
         Some(id) if state.consented.contains(&id) => Ok((Participant { id, consented: true }, false)),
-        _ => load_or_create(&state.pool, from_cookie).await,
+        _ => load_or_create(&state.store.pool, from_cookie).await,
     };
     let (mut participant, is_new) = match result {
         Ok(found) => found,
@@ -117,7 +117,10 @@ const CONSENTED_KEPT: usize = 250_000;
 
 impl ConsentedParticipants {
     fn contains(&self, id: &Uuid) -> bool {
-        self.ids.lock().unwrap_or_else(std::sync::PoisonError::into_inner).contains(id)
+        self.ids
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .contains(id)
     }
 
     pub fn insert(&self, id: Uuid) {
@@ -132,9 +135,9 @@ impl ConsentedParticipants {
 /// Finds the participant of a cookie id, or makes a new one. Returns whether a new cookie
 /// must be sent. A well-formed id unknown to the database (say, after a database reset) is
 /// adopted rather than replaced, so the browser keeps one id.
-async fn load_or_create(pool: &SqlitePool, id: Option<Uuid>) -> Result<(Participant, bool), sqlx::Error> {
+async fn load_or_create(pool: &AnyPool, id: Option<Uuid>) -> Result<(Participant, bool), sqlx::Error> {
     if let Some(id) = id {
-        let row: Option<(Option<String>,)> = sqlx::query_as("SELECT consented_at FROM participants WHERE id = ?")
+        let row: Option<(Option<String>,)> = sqlx::query_as("SELECT consented_at FROM participants WHERE id = $1")
             .bind(id.hyphenated().to_string())
             .fetch_optional(pool)
             .await?;
@@ -155,9 +158,9 @@ async fn load_or_create(pool: &SqlitePool, id: Option<Uuid>) -> Result<(Particip
     Ok((Participant { id, consented: false }, true))
 }
 
-async fn insert(pool: &SqlitePool, id: Uuid) -> Result<(), sqlx::Error> {
+async fn insert(pool: &AnyPool, id: Uuid) -> Result<(), sqlx::Error> {
     // ON CONFLICT: two first requests of one browser can race with the same adopted id.
-    sqlx::query("INSERT INTO participants (id, created_at) VALUES (?, ?) ON CONFLICT (id) DO NOTHING")
+    sqlx::query("INSERT INTO participants (id, created_at) VALUES ($1, $2) ON CONFLICT (id) DO NOTHING")
         .bind(id.hyphenated().to_string())
         .bind(timestamp::now())
         .execute(pool)
@@ -166,9 +169,9 @@ async fn insert(pool: &SqlitePool, id: Uuid) -> Result<(), sqlx::Error> {
 }
 
 /// Records consent in the database (the caller sets the cookie).
-pub async fn record_consent(pool: &SqlitePool, id: Uuid) -> Result<(), sqlx::Error> {
+pub async fn record_consent(pool: &AnyPool, id: Uuid) -> Result<(), sqlx::Error> {
     // COALESCE keeps the first acceptance time when the form is accepted again.
-    sqlx::query("UPDATE participants SET consented_at = COALESCE(consented_at, ?) WHERE id = ?")
+    sqlx::query("UPDATE participants SET consented_at = COALESCE(consented_at, $1) WHERE id = $2")
         .bind(timestamp::now())
         .bind(id.hyphenated().to_string())
         .execute(pool)

@@ -3,8 +3,9 @@
 //! plays. A bucket holds a quarter minute's worth of requests (bursts: a browser flushing
 //! its queue of unsent trials) and refills at the configured rate per minute.
 //!
-//! The buckets live in this process's memory: with several servers behind a load balancer,
-//! each server limits on its own (the limit is per server).
+//! With a SQLite store (one server) the buckets live in this process's memory; with
+//! PostgreSQL, where several servers share the store behind a load balancer, they live in
+//! the database (`shared_buckets.rs`), so the limits hold for the site, not per server.
 
 use std::collections::HashMap;
 use std::hash::Hash;
@@ -21,6 +22,7 @@ use uuid::Uuid;
 use crate::app::AppState;
 use crate::error::ApiError;
 use crate::participant::Participant;
+use crate::shared_buckets::SharedBuckets;
 
 /// Buckets kept before full ones (idle clients) are dropped.
 const PRUNE_AT: usize = 10_000;
@@ -79,6 +81,18 @@ impl<K: Hash + Eq + Copy> RateLimiter<K> {
     pub fn per_minute(&self) -> u32 {
         self.per_minute
     }
+
+    /// Takes one request of `key` from the database's bucket of the same size and rate.
+    /// The database failing lets the request through (it would fail at its own query).
+    async fn take_shared(&self, shared: &SharedBuckets, key: &str) -> Result<(), Duration> {
+        match shared.take(key, self.capacity, self.refill_per_second()).await {
+            Ok(taken) => taken,
+            Err(e) => {
+                tracing::warn!("shared rate limit unavailable, request let through: {e}");
+                Ok(())
+            }
+        }
+    }
 }
 
 /// The limits of one server.
@@ -88,6 +102,8 @@ pub struct RateLimits {
     /// The header a trusted reverse proxy puts the client's address in (its last entry
     /// counts, the one the proxy appended); without it, the connection's peer address.
     pub forwarded_header: Option<String>,
+    /// The buckets in the database when servers share it (PostgreSQL); `None`: in memory.
+    pub shared: Option<SharedBuckets>,
 }
 
 impl RateLimits {
@@ -109,24 +125,32 @@ impl RateLimits {
     }
 
     /// Counts a request from `address`; the 429 to answer when it is over the limit.
-    pub fn check_address(&self, address: Option<IpAddr>) -> Result<(), TooMany> {
-        match (&self.per_address, address) {
-            (Some(limit), Some(address)) => limit.take(address, Instant::now()).map_err(|wait| TooMany {
-                wait,
-                what: format!("from this address (at most {} a minute)", limit.per_minute()),
-            }),
-            _ => Ok(()),
-        }
+    pub async fn check_address(&self, address: Option<IpAddr>) -> Result<(), TooMany> {
+        let (Some(limit), Some(address)) = (&self.per_address, address) else {
+            return Ok(());
+        };
+        let taken = match &self.shared {
+            Some(shared) => limit.take_shared(shared, &format!("address:{address}")).await,
+            None => limit.take(address, Instant::now()),
+        };
+        taken.map_err(|wait| TooMany {
+            wait,
+            what: format!("from this address (at most {} a minute)", limit.per_minute()),
+        })
     }
 
-    pub fn check_participant(&self, participant: Uuid) -> Result<(), TooMany> {
-        match &self.per_participant {
-            Some(limit) => limit.take(participant, Instant::now()).map_err(|wait| TooMany {
-                wait,
-                what: format!("from this participant (at most {} a minute)", limit.per_minute()),
-            }),
-            None => Ok(()),
-        }
+    pub async fn check_participant(&self, participant: Uuid) -> Result<(), TooMany> {
+        let Some(limit) = &self.per_participant else {
+            return Ok(());
+        };
+        let taken = match &self.shared {
+            Some(shared) => limit.take_shared(shared, &format!("participant:{participant}")).await,
+            None => limit.take(participant, Instant::now()),
+        };
+        taken.map_err(|wait| TooMany {
+            wait,
+            what: format!("from this participant (at most {} a minute)", limit.per_minute()),
+        })
     }
 }
 
@@ -163,11 +187,11 @@ pub fn peer(req: &Request) -> Option<SocketAddr> {
 pub async fn limit_api(State(state): State<AppState>, req: Request, next: Next) -> Response {
     let limits = &state.rate_limits;
     let address = limits.client_address(req.headers(), peer(&req));
-    if let Err(too_many) = limits.check_address(address) {
+    if let Err(too_many) = limits.check_address(address).await {
         return too_many.into_response();
     }
-    if let Some(participant) = req.extensions().get::<Participant>() {
-        if let Err(too_many) = limits.check_participant(participant.id) {
+    if let Some(participant) = req.extensions().get::<Participant>().map(|p| p.id) {
+        if let Err(too_many) = limits.check_participant(participant).await {
             return too_many.into_response();
         }
     }
@@ -209,6 +233,7 @@ mod tests {
             per_address: None,
             per_participant: None,
             forwarded_header: None,
+            shared: None,
         };
         assert_eq!(limits.client_address(&headers, Some(peer)), Some(peer.ip()));
         limits.forwarded_header = Some("x-forwarded-for".into());

@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use sqlx::SqlitePool;
+use sqlx::AnyPool;
 use swarm_core::game::ParameterValue;
 use swarm_core::time::ticks_to_seconds;
 
@@ -19,10 +19,10 @@ pub struct ResultPoint {
 
 /// Every won trial people played of `game`, oldest first, `participant`'s marked (the
 /// automatic controller's trials are not "everyone's results").
-pub async fn won_results(pool: &SqlitePool, game: &str, participant: &str) -> sqlx::Result<Vec<ResultPoint>> {
+pub async fn won_results(pool: &AnyPool, game: &str, participant: &str) -> sqlx::Result<Vec<ResultPoint>> {
     let rows: Vec<(String, String, String, i64)> = sqlx::query_as(
         "SELECT id, participant_id, parameter, completion_ticks FROM trials \
-         WHERE game = ? AND outcome = 'won' AND source <> 'ai' ORDER BY created_at, id",
+         WHERE game = $1 AND outcome = 'won' AND source <> 'ai' ORDER BY created_at, id",
     )
     .bind(game)
     .fetch_all(pool)
@@ -42,9 +42,9 @@ pub async fn won_results(pool: &SqlitePool, game: &str, participant: &str) -> sq
 
 /// How many games of each kind `participant` has won (the original's stars counted
 /// finished games, its only records); watching the AI win earns no stars.
-pub async fn wins_per_game(pool: &SqlitePool, participant: &str) -> sqlx::Result<HashMap<String, u64>> {
+pub async fn wins_per_game(pool: &AnyPool, participant: &str) -> sqlx::Result<HashMap<String, u64>> {
     let rows: Vec<(String, i64)> =
-        sqlx::query_as("SELECT game, COUNT(*) FROM trials WHERE participant_id = ? AND outcome = 'won' AND source <> 'ai' GROUP BY game",
+        sqlx::query_as("SELECT game, COUNT(*) FROM trials WHERE participant_id = $1 AND outcome = 'won' AND source <> 'ai' GROUP BY game",
         )
             .bind(participant)
             .fetch_all(pool)

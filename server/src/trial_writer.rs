@@ -8,8 +8,12 @@
 //! its acknowledgement. Under light load a batch is one job (no waiting for company); under
 //! heavy load it grows while the previous commit runs.
 
-use sqlx::SqlitePool;
 use tokio::sync::{mpsc, oneshot};
+
+use sqlx::any::AnyRow;
+use sqlx::AssertSqlSafe;
+
+use crate::db::{Backend, Store};
 
 /// Jobs committed together at most (a bound on one transaction's work and latency).
 const MAX_BATCH: usize = 512;
@@ -49,11 +53,21 @@ pub struct TrialVerdict {
     pub reason: Option<String>,
 }
 
+/// A claim on pending trials for verification: who, until when (a lease), how many, and
+/// the time now (claims that expired before it are taken again).
+pub struct Claim {
+    pub by: String,
+    pub until: String,
+    pub now: String,
+    pub limit: i64,
+}
+
 type Reply = oneshot::Sender<Result<Written, sqlx::Error>>;
 
 enum Job {
     Insert(Box<NewTrial>, Reply),
     Verdicts(Vec<TrialVerdict>, oneshot::Sender<Result<(), sqlx::Error>>),
+    Claim(Claim, oneshot::Sender<Result<Vec<AnyRow>, sqlx::Error>>),
 }
 
 /// The handle the submissions and the verification hold.
@@ -63,11 +77,11 @@ pub struct TrialWriter {
 }
 
 impl TrialWriter {
-    /// Starts the writer task on `pool`. It ends when the last handle is dropped, after
+    /// Starts the writer task on `store`. It ends when the last handle is dropped, after
     /// committing what it holds.
-    pub fn spawn(pool: SqlitePool) -> Self {
+    pub fn spawn(store: Store) -> Self {
         let (queue, jobs) = mpsc::channel(QUEUE);
-        tokio::spawn(write_batches(pool, jobs));
+        tokio::spawn(write_batches(store, jobs));
         Self { queue }
     }
 
@@ -76,6 +90,18 @@ impl TrialWriter {
         let (reply, answer) = oneshot::channel();
         self.queue
             .send(Job::Insert(Box::new(trial), reply))
+            .await
+            .map_err(|_| sqlx::Error::PoolClosed)?;
+        answer.await.map_err(|_| sqlx::Error::PoolClosed)?
+    }
+
+    /// Claims up to `claim.limit` pending trials that no server holds (in submission order)
+    /// and returns them, with the columns a verification reads. Through the writer, so that
+    /// SQLite still has one writing connection.
+    pub async fn claim(&self, claim: Claim) -> Result<Vec<AnyRow>, sqlx::Error> {
+        let (reply, answer) = oneshot::channel();
+        self.queue
+            .send(Job::Claim(claim, reply))
             .await
             .map_err(|_| sqlx::Error::PoolClosed)?;
         answer.await.map_err(|_| sqlx::Error::PoolClosed)?
@@ -97,12 +123,13 @@ impl TrialWriter {
 enum Done {
     Insert(Result<Written, sqlx::Error>),
     Verdicts(Result<(), sqlx::Error>),
+    Claim(Result<Vec<AnyRow>, sqlx::Error>),
 }
 
-async fn write_batches(pool: SqlitePool, mut jobs: mpsc::Receiver<Job>) {
+async fn write_batches(store: Store, mut jobs: mpsc::Receiver<Job>) {
     let mut batch = Vec::with_capacity(MAX_BATCH);
     while jobs.recv_many(&mut batch, MAX_BATCH).await > 0 {
-        let done = write(&pool, &batch).await;
+        let done = write_group(&store, &batch).await;
         for (job, result) in batch.drain(..).zip(done) {
             // A submitter that gave up (its request timed out) no longer listens.
             match (job, result) {
@@ -112,33 +139,60 @@ async fn write_batches(pool: SqlitePool, mut jobs: mpsc::Receiver<Job>) {
                 (Job::Verdicts(_, reply), Done::Verdicts(r)) => {
                     let _ = reply.send(r);
                 }
+                (Job::Claim(_, reply), Done::Claim(r)) => {
+                    let _ = reply.send(r);
+                }
                 _ => unreachable!("results are in the order of the jobs"),
             }
         }
     }
 }
 
+/// Runs `batch` in one transaction. A statement that fails (a constraint) fails alone: SQLite
+/// rolls back that statement only, but PostgreSQL aborts the whole transaction, so there the
+/// batch is rolled back and each job runs in a transaction of its own.
+async fn write_group(store: &Store, batch: &[Job]) -> Vec<Done> {
+    let done = write(store, batch).await;
+    let failed = |d: &Done| matches!(d, Done::Insert(Err(_)) | Done::Verdicts(Err(_)) | Done::Claim(Err(_)));
+    if store.backend == Backend::Postgres && batch.len() > 1 && done.iter().any(failed) {
+        let mut alone = Vec::with_capacity(batch.len());
+        for job in batch {
+            alone.extend(write(store, std::slice::from_ref(job)).await);
+        }
+        return alone;
+    }
+    done
+}
+
 /// Runs `batch` in one transaction; the result of each job, all errors when the
 /// transaction itself fails (then nothing of it is stored).
-async fn write(pool: &SqlitePool, batch: &[Job]) -> Vec<Done> {
+async fn write(store: &Store, batch: &[Job]) -> Vec<Done> {
     let failed = |e: &sqlx::Error| -> Vec<Done> {
         batch
             .iter()
             .map(|job| match job {
                 Job::Insert(..) => Done::Insert(Err(copy_error(e))),
                 Job::Verdicts(..) => Done::Verdicts(Err(copy_error(e))),
+                Job::Claim(..) => Done::Claim(Err(copy_error(e))),
             })
             .collect()
     };
-    let mut tx = match pool.begin().await {
+    let mut tx = match store.pool.begin().await {
         Ok(tx) => tx,
         Err(e) => return failed(&e),
     };
+    let verifies = batch.iter().any(|job| matches!(job, Job::Verdicts(..)));
+    if let (true, Some(lock)) = (verifies, store.backend.verified_seq_lock()) {
+        if let Err(e) = sqlx::query(lock).execute(&mut *tx).await {
+            return failed(&e);
+        }
+    }
     let mut results = Vec::with_capacity(batch.len());
     for job in batch {
         results.push(match job {
             Job::Insert(t, _) => Done::Insert(insert(&mut tx, t).await),
             Job::Verdicts(verdicts, _) => Done::Verdicts(judge(&mut tx, verdicts).await),
+            Job::Claim(claim, _) => Done::Claim(take_claim(&mut tx, store.backend, claim).await),
         });
     }
     match tx.commit().await {
@@ -147,16 +201,15 @@ async fn write(pool: &SqlitePool, batch: &[Job]) -> Vec<Done> {
     }
 }
 
-type Tx = sqlx::Transaction<'static, sqlx::Sqlite>;
+type Tx = sqlx::Transaction<'static, sqlx::Any>;
 
 async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
     // ON CONFLICT: the primary key is the trial id, so the database decides which of two
-    // racing submissions of one trial is stored; the other learns it is a repeat. A failing
-    // row (a constraint) fails alone: SQLite rolls back that statement only.
+    // racing submissions of one trial is stored; the other learns it is a repeat.
     let done = sqlx::query(
         "INSERT INTO trials (id, participant_id, game, variant, parameter, seed, outcome, completion_ticks, \
          input_log, user_agent, source, controller, status, created_at) \
-         VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'pending', ?) ON CONFLICT (id) DO NOTHING",
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, 'pending', $13) ON CONFLICT (id) DO NOTHING",
     )
     .bind(&t.id)
     .bind(&t.participant_id)
@@ -183,12 +236,13 @@ async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
 async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::Error> {
     for v in verdicts {
         // Only a pending row changes: a verdict is given once. A verified trial takes the
-        // next `verified_seq`, by which the results pick it up (one writer, so the numbers
-        // follow the commits). The `IS NOT NULL` lets SQLite read the maximum off the partial
-        // index instead of scanning every trial.
+        // next `verified_seq`, by which the results pick it up; the numbers follow the commits
+        // (SQLite's one writer; on PostgreSQL the advisory lock taken above, held to the
+        // commit, orders the servers' verdict transactions). The `IS NOT NULL` lets the
+        // maximum come off the partial index instead of a scan of every trial.
         sqlx::query(
-            "UPDATE trials SET status = ?1, rejection_reason = ?2, verified_seq = CASE WHEN ?1 = 'verified' \
-             THEN (SELECT COALESCE(MAX(verified_seq), 0) + 1 FROM trials WHERE verified_seq IS NOT NULL) END WHERE id = ?3 AND status = 'pending'",
+            "UPDATE trials SET status = $1, rejection_reason = $2, verified_seq = CASE WHEN $1 = 'verified' \
+             THEN (SELECT COALESCE(MAX(verified_seq), 0) + 1 FROM trials WHERE verified_seq IS NOT NULL) END WHERE id = $3 AND status = 'pending'",
         )
         .bind(v.status)
         .bind(&v.reason)
@@ -197,6 +251,27 @@ async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::Error
         .await?;
     }
     Ok(())
+}
+
+/// The claim's statement: pending trials nobody holds, oldest first, marked as this
+/// server's until the lease ends. On PostgreSQL the rows another server's claim has locked
+/// in a transaction not yet committed are skipped (`FOR UPDATE SKIP LOCKED`), so two
+/// servers never claim one trial; the outer `status` test rechecks what the lock found.
+async fn take_claim(tx: &mut Tx, backend: Backend, claim: &Claim) -> Result<Vec<AnyRow>, sqlx::Error> {
+    let sql = format!(
+        "UPDATE trials SET claimed_by = $1, claim_expires_at = $2 WHERE status = 'pending' AND id IN \
+         (SELECT id FROM trials WHERE status = 'pending' AND (claim_expires_at IS NULL OR claim_expires_at < $3) \
+         ORDER BY created_at, id LIMIT $4{}) \
+         RETURNING id, game, variant, parameter, seed, input_log, outcome, completion_ticks",
+        backend.skip_locked()
+    );
+    sqlx::query(AssertSqlSafe(sql))
+        .bind(&claim.by)
+        .bind(&claim.until)
+        .bind(&claim.now)
+        .bind(claim.limit)
+        .fetch_all(&mut **tx)
+        .await
 }
 
 /// sqlx errors are not `Clone`; every row of a failed transaction gets its text.

@@ -1,33 +1,55 @@
-//! Replay verification off the request path: a task takes pending trials from the
-//! database in submission order, re-simulates each with `swarm_core::verify` on the
-//! blocking pool (at most `workers` at once, the cores by default), and stores the verdict.
-//! The database is the queue, so nothing is lost on a crash or restart: whatever is still
-//! pending at start is verified then. Verdicts are stored through the one writer
-//! ([`TrialWriter`]), a batch at a time. Submissions wake the task; a periodic look covers a
-//! wake-up that raced with an empty queue. At shutdown the task starts no new verification,
-//! stores the verdicts of those running, and stops; the rest stay pending, on disk.
+//! Replay verification off the request path: a task claims pending trials from the
+//! database in submission order, a few per worker at a time, re-simulates each with
+//! `swarm_core::verify` on the blocking pool (at most `workers` at once, the cores by
+//! default), and stores the verdict. The database is the queue, so nothing is lost on a
+//! crash or restart: whatever is still pending at start is verified then. Several servers
+//! on one store share the queue: a claim marks trials as one server's for a lease
+//! (`--verify-lease-seconds`), no other server takes them meanwhile, and the claims of a
+//! server that died are taken again when their lease has passed. Claims and verdicts are
+//! written through the one writer ([`TrialWriter`]). Submissions wake the task; a periodic
+//! look covers a wake-up that raced with an empty queue (and another server's submissions).
+//! At shutdown the task claims nothing more, verifies what it holds and stores those
+//! verdicts, and stops; the rest stay pending, on disk.
 
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
-use sqlx::sqlite::SqliteRow;
-use sqlx::{Row, SqlitePool};
+use sqlx::any::AnyRow;
+use sqlx::Row;
 use swarm_core::record::{Outcome, TrialRecord};
 use swarm_core::verify::{verify, Verdict};
 use tokio::sync::{watch, Notify, Semaphore};
 use tokio::task::JoinHandle;
 
-use crate::trial_writer::{TrialVerdict, TrialWriter};
+use crate::timestamp;
+use crate::trial_writer::{Claim, TrialVerdict, TrialWriter};
 
-/// Trials read per round.
-const BATCH: i64 = 64;
+/// Trials claimed per round, per worker: enough to keep the workers busy while a round's
+/// verdicts are committed, few enough that a stopping server finishes its claim in seconds.
+const CLAIM_PER_WORKER: usize = 4;
 /// Longest sleep with an empty queue before looking again.
 const IDLE_LOOK: Duration = Duration::from_secs(2);
 
 /// The handle the request handlers hold: they only wake the worker.
-#[derive(Default)]
 pub struct Verifier {
     wake: Notify,
+    /// Who this server is in its claims: the host, the process and a random part.
+    pub id: String,
+    /// Verifications this process has run (its verdicts stored), for /api/health.
+    pub verified: AtomicU64,
+}
+
+impl Default for Verifier {
+    fn default() -> Self {
+        let host = std::fs::read_to_string("/etc/hostname").unwrap_or_default();
+        let random = uuid::Uuid::new_v4().simple().to_string();
+        Self {
+            wake: Notify::new(),
+            id: format!("{}:{}:{}", host.trim(), std::process::id(), &random[..8]),
+            verified: AtomicU64::new(0),
+        }
+    }
 }
 
 impl Verifier {
@@ -38,13 +60,14 @@ impl Verifier {
 }
 
 /// Starts the worker with `workers` concurrent verifications (0: none, trials stay pending,
-/// for a server that leaves verification to others or for tests). It stops when `stop`
-/// turns true; await the handle to know its last verdict is stored.
+/// for a server that leaves verification to others or for tests), claiming trials for
+/// `lease`. It stops when `stop` turns true, after verifying what it has claimed; await the
+/// handle to know its last verdict is stored.
 pub fn spawn(
-    pool: SqlitePool,
     writer: TrialWriter,
     verifier: Arc<Verifier>,
     workers: usize,
+    lease: Duration,
     mut stop: watch::Receiver<bool>,
 ) -> JoinHandle<()> {
     tokio::spawn(async move {
@@ -53,7 +76,7 @@ pub fn spawn(
         }
         let permits = Arc::new(Semaphore::new(workers));
         while !*stop.borrow() {
-            match verify_batch(&pool, &writer, &permits, &stop).await {
+            match verify_batch(&writer, &verifier, &permits, workers, lease).await {
                 Ok(0) => {
                     tokio::select! {
                         _ = tokio::time::timeout(IDLE_LOOK, verifier.wake.notified()) => {}
@@ -89,7 +112,7 @@ fn judge(record: Result<TrialRecord, String>) -> (&'static str, Option<String>) 
 
 /// The record a stored row holds (the server wrote it from a validated record, so an error
 /// here means the row was changed behind its back).
-fn stored_record(row: &SqliteRow) -> Result<TrialRecord, String> {
+fn stored_record(row: &AnyRow) -> Result<TrialRecord, String> {
     let text = |column: &str| row.try_get::<String, _>(column).map_err(|e| e.to_string());
     let number = |column: &str| row.try_get::<i64, _>(column).map_err(|e| e.to_string());
     let outcome = text("outcome")?;
@@ -104,21 +127,24 @@ fn stored_record(row: &SqliteRow) -> Result<TrialRecord, String> {
     })
 }
 
-/// Verifies up to [`BATCH`] pending trials, fewer when `stop` turns true; returns how many
-/// it started.
+/// Claims up to [`CLAIM_PER_WORKER`] pending trials per worker, verifies them and stores
+/// the verdicts; returns how many it verified.
 async fn verify_batch(
-    pool: &SqlitePool,
     writer: &TrialWriter,
+    verifier: &Verifier,
     permits: &Arc<Semaphore>,
-    stop: &watch::Receiver<bool>,
+    workers: usize,
+    lease: Duration,
 ) -> Result<usize, sqlx::Error> {
-    let rows = sqlx::query(
-        "SELECT id, game, variant, parameter, seed, input_log, outcome, completion_ticks FROM trials \
-         WHERE status = 'pending' ORDER BY rowid LIMIT ?",
-    )
-    .bind(BATCH)
-    .fetch_all(pool)
-    .await?;
+    let now = time::OffsetDateTime::now_utc();
+    let rows = writer
+        .claim(Claim {
+            by: verifier.id.clone(),
+            until: timestamp::format(now + lease),
+            now: timestamp::format(now),
+            limit: i64::try_from(workers * CLAIM_PER_WORKER).unwrap_or(i64::MAX),
+        })
+        .await?;
     let trials = rows
         .iter()
         .map(|r| Ok((r.try_get::<String, _>("id")?, stored_record(r))))
@@ -130,9 +156,6 @@ async fn verify_batch(
             .acquire_owned()
             .await
             .expect("the semaphore is never closed");
-        if *stop.borrow() {
-            break;
-        }
         n += 1;
         running.spawn_blocking(move || {
             let verdict = judge(record);
@@ -154,6 +177,7 @@ async fn verify_batch(
         })
         .collect();
     writer.record_verdicts(stored).await?;
+    verifier.verified.fetch_add(verdicts.len() as u64, Ordering::Relaxed);
     for (id, (status, _)) in &verdicts {
         if *status == "rejected" {
             tracing::warn!(trial = %id, "trial rejected by replay verification");

@@ -189,9 +189,11 @@ fn report(what: &str, load: &Load, stored: usize, verified: usize) {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 4)]
 async fn acknowledged_trials_survive_a_sigkill_mid_load() {
-    let server = Server::start();
+    // The killed server's claims on trials it was verifying hold until their lease ends,
+    // then the new server takes them: a short lease keeps the test short.
+    let server = Server::start_with_args(&["--verify-lease-seconds", "3"]);
     let (load, tasks) = load_until_ready(&server).await;
-    // SIGKILL while the clients are still submitting, then a new server on the same file.
+    // SIGKILL while the clients are still submitting, then a new server on the same database.
     let server = server.restart_with_args(&[]);
     stop_clients(&load, tasks).await;
     let stored = check_all_present(&server, &load).await;

@@ -7,10 +7,9 @@ mod common;
 
 use std::path::Path;
 use std::process::{Command, Output};
-use std::str::FromStr;
 use std::time::{Duration, Instant};
 
-use sqlx::sqlite::{SqliteConnectOptions, SqlitePool, SqlitePoolOptions};
+use sqlx::AnyPool;
 use sqlx::Row;
 
 /// Runs `swarmcontrol import-legacy FILE --database-url URL`.
@@ -59,16 +58,11 @@ fn reported_game(report: &str, game_variant: &str) -> (u64, u64) {
     (numbers[0], numbers[1])
 }
 
-async fn open(database_url: &str) -> SqlitePool {
-    let options = SqliteConnectOptions::from_str(database_url).unwrap().read_only(true);
-    SqlitePoolOptions::new()
-        .max_connections(1)
-        .connect_with(options)
-        .await
-        .expect("open the test database")
+async fn open(database_url: &str) -> AnyPool {
+    common::open_database(database_url).await
 }
 
-async fn scalar(pool: &SqlitePool, sql: &'static str) -> i64 {
+async fn scalar(pool: &AnyPool, sql: &'static str) -> i64 {
     let (n,): (i64,) = sqlx::query_as(sql).fetch_one(pool).await.unwrap();
     n
 }
@@ -93,7 +87,7 @@ async fn imports_the_real_export_exactly_once() {
     let file = common::legacy_file();
     let dir = tempfile::tempdir().unwrap();
     // A directory that does not exist yet: db::connect creates it, as for `serve`.
-    let database_url = format!("sqlite://{}/data/legacy.db", dir.path().display());
+    let database_url = common::fresh_database_url(dir.path(), "data/legacy.db");
 
     let started = Instant::now();
     let first = import(&file, &database_url);
@@ -150,7 +144,7 @@ async fn imports_the_real_export_exactly_once() {
         0
     );
     for (game, variant, n) in GAMES {
-        let (count,): (i64,) = sqlx::query_as("SELECT COUNT(*) FROM imported_trials WHERE game = ? AND variant = ?")
+        let (count,): (i64,) = sqlx::query_as("SELECT COUNT(*) FROM imported_trials WHERE game = $1 AND variant = $2")
             .bind(game)
             .bind(variant)
             .fetch_one(&pool)
@@ -209,34 +203,36 @@ async fn imports_the_real_export_exactly_once() {
         1_606
     );
 
-    // Every timestamp in our format, every parameter in its game's domain shape.
-    assert_eq!(
-        scalar(
-            &pool,
-            "SELECT COUNT(*) FROM imported_trials WHERE created_at NOT GLOB \
-             '2013-[01][0-9]-[0-3][0-9]T[0-2][0-9]:[0-5][0-9]:[0-5][0-9].000Z'"
-        )
-        .await,
-        0
-    );
-    assert_eq!(
-        scalar(
-            &pool,
-            "SELECT COUNT(*) FROM imported_trials WHERE game IN ('varying-number', 'varying-noise', \
-             'robot-positioning') AND json_type(parameter) <> 'integer'"
-        )
-        .await,
-        0
-    );
-    assert_eq!(
-        scalar(
-            &pool,
-            "SELECT COUNT(*) FROM imported_trials WHERE game IN ('varying-visualization', 'varying-control') \
-             AND json_type(parameter) <> 'text'"
-        )
-        .await,
-        0
-    );
+    // Every timestamp in our format, every parameter in its game's domain shape (checked
+    // here rather than in SQL, whose pattern and JSON functions differ between the stores).
+    let rows: Vec<(String, String, String)> = sqlx::query_as("SELECT game, parameter, created_at FROM imported_trials")
+        .fetch_all(&pool)
+        .await
+        .unwrap();
+    let timestamp_shape = |t: &str| {
+        let b = t.as_bytes();
+        b.len() == 24
+            && t.starts_with("2013-")
+            && t.ends_with(".000Z")
+            && [4, 7].iter().all(|&i| b[i] == b'-')
+            && b[10] == b'T'
+            && [13, 16].iter().all(|&i| b[i] == b':')
+            && [5, 6, 8, 9, 11, 12, 14, 15, 17, 18]
+                .iter()
+                .all(|&i| b[i].is_ascii_digit())
+    };
+    for (game, parameter, created_at) in &rows {
+        assert!(timestamp_shape(created_at), "{game}: created_at {created_at:?}");
+        let value: serde_json::Value = serde_json::from_str(parameter).unwrap();
+        match game.as_str() {
+            "varying-number" | "varying-noise" | "robot-positioning" => {
+                assert!(value.is_u64(), "{game}: parameter {parameter}")
+            }
+            "varying-visualization" | "varying-control" => assert!(value.is_string(), "{game}: parameter {parameter}"),
+            other => panic!("unexpected game {other}"),
+        }
+    }
+    assert_eq!(rows.len(), 11_936);
 
     // Spot checks. The first data row, compared with the file's own line 2.
     assert_eq!(
@@ -394,7 +390,7 @@ async fn imports_the_real_export_exactly_once() {
 #[tokio::test]
 async fn repeated_and_bad_rows_in_a_file_are_counted_not_imported() {
     let dir = tempfile::tempdir().unwrap();
-    let database_url = format!("sqlite://{}/small.db", dir.path().display());
+    let database_url = common::fresh_database_url(dir.path(), "small.db");
     let file = dir.path().join("small.csv");
     let rows = [
         "Task,Mode,Participant,Run time,Created at,Robot count,",
@@ -451,7 +447,7 @@ async fn repeated_and_bad_rows_in_a_file_are_counted_not_imported() {
 #[tokio::test]
 async fn unreadable_or_foreign_files_fail_with_a_clear_message() {
     let dir = tempfile::tempdir().unwrap();
-    let database_url = format!("sqlite://{}/bad.db", dir.path().display());
+    let database_url = common::fresh_database_url(dir.path(), "bad.db");
 
     let missing = dir.path().join("no-such-file.csv");
     let output = import(&missing, &database_url);

@@ -20,7 +20,15 @@ async fn health_check_answers_ok() {
         "health probes must not create participants"
     );
     let body: serde_json::Value = response.json().await.unwrap();
-    assert_eq!(body, serde_json::json!({ "status": "ok" }));
+    assert_eq!(body["status"], "ok", "{body}");
+    assert_eq!(body["store"], common::store_name(), "{body}");
+    assert_eq!(body["verifications"], 0, "nothing submitted, nothing verified: {body}");
+    assert!(
+        body["server"]
+            .as_str()
+            .is_some_and(|id| id.contains(&format!(":{}:", server.pid()))),
+        "the server's claim id names its process: {body}"
+    );
 }
 
 #[tokio::test]
@@ -81,7 +89,7 @@ async fn first_visit_gets_a_participant_cookie_that_is_kept() {
     );
 
     let pool = server.db().await;
-    let (n,): (i64,) = sqlx::query_as("SELECT COUNT(*) FROM participants WHERE id = ? AND consented_at IS NULL")
+    let (n,): (i64,) = sqlx::query_as("SELECT COUNT(*) FROM participants WHERE id = $1 AND consented_at IS NULL")
         .bind(value)
         .fetch_one(&pool)
         .await
@@ -170,7 +178,7 @@ async fn playing_needs_consent_which_is_remembered() {
     // The database remembers consent too: the participant cookie alone is enough.
     let participant = browser.cookie("participant").unwrap();
     let pool = server.db().await;
-    let (consented_at,): (Option<String>,) = sqlx::query_as("SELECT consented_at FROM participants WHERE id = ?")
+    let (consented_at,): (Option<String>,) = sqlx::query_as("SELECT consented_at FROM participants WHERE id = $1")
         .bind(&participant)
         .fetch_one(&pool)
         .await

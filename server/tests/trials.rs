@@ -201,7 +201,7 @@ async fn a_submitted_trial_is_stored_and_read_back() {
     let pool = server.db().await;
     let row: (String, String, String, String, i64, String, i64, String, String, String) = sqlx::query_as(
         "SELECT participant_id, game, variant, parameter, seed, outcome, completion_ticks, input_log, source, status \
-         FROM trials WHERE id = ?",
+         FROM trials WHERE id = $1",
     )
     .bind(&trial_id)
     .fetch_one(&pool)

@@ -2,8 +2,9 @@
 //! million trials does not re-read a million rows. It is derived data, never the only copy:
 //! every request first asks the database what changed (one cheap query), reads only the
 //! trials verified since (by `verified_seq`, given out at verification) and the imported rows
-//! inserted since (by rowid), and rebuilds from scratch when anything else was updated or
-//! deleted (the `results_epoch` counter, bumped by triggers). So several servers on one
+//! inserted since (by their insertion number, `Backend::imported_seq`), and rebuilds from
+//! scratch when anything else was updated or deleted (the `results_epoch` counter, bumped by
+//! triggers). So several servers on one
 //! database each stay exact. Trials pending or rejected by replay verification never enter.
 //!
 //! Requests with a date range or "only mine" select subsets the table does not keep; they
@@ -12,7 +13,9 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use sqlx::SqlitePool;
+use sqlx::AssertSqlSafe;
+
+use crate::db::Store;
 use swarm_core::game::ParameterValue;
 use tokio::sync::Mutex;
 
@@ -38,13 +41,13 @@ enum RowOrigin {
     Ai,
 }
 
-/// One game's table, as of `epoch`, the last verification and the last imported rowid it has
-/// read.
+/// One game's table, as of `epoch`, the last verification and the last imported trial (by
+/// insertion number) it has read.
 #[derive(Debug, Default)]
 pub struct GameCounts {
     epoch: i64,
     verified_seq: i64,
-    imported_rowid: i64,
+    imported_seq: i64,
     /// Keyed by the parameter as stored (JSON text); values that do not parse are left out.
     pub by_parameter: HashMap<String, (ParameterValue, ParameterCounts)>,
 }
@@ -86,22 +89,25 @@ pub struct ResultsCache {
 /// (requests for one game wait for each other rather than read the database twice).
 pub type Locked = tokio::sync::OwnedMutexGuard<GameCounts>;
 
-type Row = (String, String, i64, bool, i64);
+type Row = (String, String, i64, i64, i64);
 
 impl ResultsCache {
-    pub async fn game(&self, pool: &SqlitePool, game: &'static str) -> sqlx::Result<Locked> {
+    pub async fn game(&self, store: &Store, game: &'static str) -> sqlx::Result<Locked> {
+        let pool = &store.pool;
+        // Imported trials are numbered in insertion order by a column each store has its own way.
+        let seq = store.backend.imported_seq();
         let slot = Arc::clone(self.games.lock().await.entry(game).or_default());
         let mut counts = slot.lock_owned().await;
         // `verified_seq IS NOT NULL`: the maximum comes off the partial index (without it,
         // SQLite scans every trial).
-        let (epoch, verified_seq, imported_rowid): (i64, i64, i64) = sqlx::query_as(
+        let (epoch, verified_seq, imported_seq): (i64, i64, i64) = sqlx::query_as(AssertSqlSafe(format!(
             "SELECT (SELECT epoch FROM results_epoch WHERE id = 1), \
-             (SELECT COALESCE(MAX(verified_seq), 0) FROM trials WHERE verified_seq IS NOT NULL), (SELECT COALESCE(MAX(rowid), 0) FROM imported_trials)",
-        )
+             (SELECT COALESCE(MAX(verified_seq), 0) FROM trials WHERE verified_seq IS NOT NULL), \
+             (SELECT COALESCE(MAX({seq}), 0) FROM imported_trials)",
+        )))
         .fetch_one(pool)
         .await?;
-        let fresh =
-            counts.epoch != epoch || counts.verified_seq > verified_seq || counts.imported_rowid > imported_rowid;
+        let fresh = counts.epoch != epoch || counts.verified_seq > verified_seq || counts.imported_seq > imported_seq;
         if fresh {
             *counts = GameCounts {
                 epoch,
@@ -110,8 +116,8 @@ impl ResultsCache {
         }
         if counts.verified_seq < verified_seq {
             let rows: Vec<Row> = sqlx::query_as(
-                "SELECT parameter, outcome, completion_ticks, source = 'ai' AS ai, COUNT(*) FROM trials \
-                 WHERE game = ? AND status = 'verified' AND verified_seq > ? AND verified_seq <= ? \
+                "SELECT parameter, outcome, completion_ticks, CASE WHEN source = 'ai' THEN 1 ELSE 0 END AS ai, COUNT(*) FROM trials \
+                 WHERE game = $1 AND status = 'verified' AND verified_seq > $2 AND verified_seq <= $3 \
                  GROUP BY parameter, outcome, completion_ticks, ai",
             )
             .bind(game)
@@ -120,25 +126,25 @@ impl ResultsCache {
             .fetch_all(pool)
             .await?;
             for (parameter, outcome, ticks, ai, n) in rows {
-                let from = if ai { RowOrigin::Ai } else { RowOrigin::Live };
+                let from = if ai == 1 { RowOrigin::Ai } else { RowOrigin::Live };
                 counts.add(parameter, from, outcome == "won", ticks, n.max(0) as u64);
             }
             counts.verified_seq = verified_seq;
         }
-        if counts.imported_rowid < imported_rowid {
-            let rows: Vec<(String, i64, i64)> = sqlx::query_as(
+        if counts.imported_seq < imported_seq {
+            let rows: Vec<(String, i64, i64)> = sqlx::query_as(AssertSqlSafe(format!(
                 "SELECT parameter, completion_ticks, COUNT(*) FROM imported_trials \
-                 WHERE game = ? AND rowid > ? AND rowid <= ? GROUP BY parameter, completion_ticks",
-            )
+                 WHERE game = $1 AND {seq} > $2 AND {seq} <= $3 GROUP BY parameter, completion_ticks",
+            )))
             .bind(game)
-            .bind(counts.imported_rowid)
-            .bind(imported_rowid)
+            .bind(counts.imported_seq)
+            .bind(imported_seq)
             .fetch_all(pool)
             .await?;
             for (parameter, ticks, n) in rows {
                 counts.add(parameter, RowOrigin::Imported, true, ticks, n.max(0) as u64);
             }
-            counts.imported_rowid = imported_rowid;
+            counts.imported_seq = imported_seq;
         }
         Ok(counts)
     }

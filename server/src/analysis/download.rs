@@ -8,7 +8,7 @@ use axum::http::header;
 use axum::response::Response;
 use futures_util::TryStreamExt;
 use serde_json::{json, Value};
-use sqlx::{Row, SqlitePool};
+use sqlx::{AnyPool, Row};
 use swarm_core::time::TICK_HZ;
 use tokio::sync::mpsc;
 use tokio_stream::wrappers::ReceiverStream;
@@ -119,7 +119,7 @@ struct Trial {
 }
 
 impl Trial {
-    fn from_row(row: &sqlx::sqlite::SqliteRow) -> sqlx::Result<Self> {
+    fn from_row(row: &sqlx::any::AnyRow) -> sqlx::Result<Self> {
         Ok(Self {
             id: row.try_get("id")?,
             origin: row.try_get("origin")?,
@@ -212,7 +212,7 @@ const CHUNKS_BUFFERED: usize = 4;
 
 /// The streamed response of a download of `game` (all games when `None`).
 pub fn response(
-    pool: SqlitePool,
+    pool: AnyPool,
     game: Option<&str>,
     filter: &ResultsFilter,
     participant: &str,
@@ -223,7 +223,7 @@ pub fn response(
     let (tx, rx) = mpsc::channel::<Result<String, std::io::Error>>(CHUNKS_BUFFERED);
     tokio::spawn(async move {
         // Constant fragments and bound values only (see analysis::query).
-        let query = bind_all!(sqlx::query(sqlx::AssertSqlSafe(sql)), binds);
+        let query = bind_all!(sqlx::query(sqlx::AssertSqlSafe(crate::db::numbered(&sql))), binds);
         let mut rows = query.fetch(&pool);
         let mut chunk = match format {
             Format::Csv => csv_header(with_logs),

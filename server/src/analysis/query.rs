@@ -4,7 +4,7 @@
 
 // Queries are assembled at run time from constant fragments only (the filters choose which
 // fragments); every value is a bound parameter, so `AssertSqlSafe` holds.
-use sqlx::{AssertSqlSafe, Row, SqlitePool};
+use sqlx::{AnyPool, AssertSqlSafe, Row};
 
 use super::filters::{Origin, ResultsFilter};
 
@@ -27,7 +27,7 @@ fn source(filter: &ResultsFilter, participant: &str) -> (&'static str, Vec<Bind>
         (
             "(SELECT CASE WHEN source = 'ai' THEN 'ai' ELSE 'live' END AS origin, status, \
              participant_id AS participant, game, parameter, outcome, completion_ticks, created_at \
-             FROM trials WHERE participant_id = ?)",
+             FROM trials WHERE participant_id = ?) AS mine",
             vec![Bind::Text(participant.to_owned())],
         )
     } else {
@@ -114,25 +114,25 @@ impl Counts {
     }
 }
 
-pub async fn counts(pool: &SqlitePool, game: &str, filter: &ResultsFilter, participant: &str) -> sqlx::Result<Counts> {
+pub async fn counts(pool: &AnyPool, game: &str, filter: &ResultsFilter, participant: &str) -> sqlx::Result<Counts> {
     let w = where_clause(ANALYSED_STATUS, Some(game), filter, participant);
     let (from, from_binds) = source(filter, participant);
     let sql = format!(
-        "SELECT origin, outcome, completion_ticks > ? AS slow, COUNT(*) AS n FROM {from} \
-         WHERE {} GROUP BY origin, outcome, slow",
+        "SELECT origin, outcome, CASE WHEN completion_ticks > ? THEN 1 ELSE 0 END AS slow, COUNT(*) AS n \
+         FROM {from} WHERE {} GROUP BY origin, outcome, slow",
         w.sql
     );
     let mut binds = vec![Bind::Int(filter.cutoff_ticks())];
     binds.extend(from_binds);
     binds.extend(w.binds);
-    let rows = bind_all!(sqlx::query(AssertSqlSafe(sql)), binds)
+    let rows = bind_all!(sqlx::query(AssertSqlSafe(crate::db::numbered(&sql))), binds)
         .fetch_all(pool)
         .await?;
     let mut counts = Counts::default();
     for row in rows {
         let origin: String = row.try_get("origin")?;
         let outcome: String = row.try_get("outcome")?;
-        let slow: bool = row.try_get("slow")?;
+        let slow = row.try_get::<i64, _>("slow")? == 1;
         let n = row.try_get::<i64, _>("n")?.max(0) as u64;
         match (outcome.as_str(), slow) {
             ("won", false) => counts.analysed += n,
@@ -150,7 +150,7 @@ pub async fn counts(pool: &SqlitePool, game: &str, filter: &ResultsFilter, parti
 
 /// Won trials within the cutoff as (parameter JSON, completion ticks, how many).
 pub async fn won_tallies(
-    pool: &SqlitePool,
+    pool: &AnyPool,
     game: &str,
     filter: &ResultsFilter,
     participant: &str,
@@ -164,7 +164,7 @@ pub async fn won_tallies(
     );
     binds.extend(w.binds);
     binds.push(Bind::Int(filter.cutoff_ticks()));
-    let rows: Vec<(String, i64, i64)> = bind_all!(sqlx::query_as(AssertSqlSafe(sql)), binds)
+    let rows: Vec<(String, i64, i64)> = bind_all!(sqlx::query_as(AssertSqlSafe(crate::db::numbered(&sql))), binds)
         .fetch_all(pool)
         .await?;
     Ok(rows.into_iter().map(|(p, t, n)| (p, t, n.max(0) as u64)).collect())
@@ -174,7 +174,7 @@ pub async fn won_tallies(
 /// `trials` (imported trials are neither) through the partial index `trials_unverified`,
 /// whose condition the query repeats word for word: they are few, the verified ones many.
 pub async fn unverified(
-    pool: &SqlitePool,
+    pool: &AnyPool,
     game: &str,
     filter: &ResultsFilter,
     participant: &str,
@@ -194,10 +194,14 @@ pub async fn unverified(
         binds.push(Bind::Text(participant.to_owned()));
     }
     sql.push_str(" GROUP BY status");
-    let rows: Vec<(String, i64)> = bind_all!(sqlx::query_as(AssertSqlSafe(sql)), binds)
+    let rows: Vec<(String, i64)> = bind_all!(sqlx::query_as(AssertSqlSafe(crate::db::numbered(&sql))), binds)
         .fetch_all(pool)
         .await?;
-    let count = |status: &str| rows.iter().find(|(s, _)| s == status).map_or(0, |(_, n)| u64::try_from(*n).unwrap_or(0));
+    let count = |status: &str| {
+        rows.iter()
+            .find(|(s, _)| s == status)
+            .map_or(0, |(_, n)| u64::try_from(*n).unwrap_or(0))
+    };
     Ok((count("pending"), count("rejected")))
 }
 
@@ -207,7 +211,7 @@ pub async fn unverified(
 /// sees their own time, which the statistics do not yet count). Read from
 /// `trials` by participant (its index), since only live trials are anyone's own here.
 pub async fn own_won(
-    pool: &SqlitePool,
+    pool: &AnyPool,
     game: &str,
     filter: &ResultsFilter,
     participant: &str,
@@ -230,13 +234,13 @@ pub async fn own_won(
     push_days(&mut sql, &mut binds, filter);
     sql.push_str(" ORDER BY created_at DESC LIMIT ?");
     binds.push(Bind::Int(limit));
-    bind_all!(sqlx::query_as(AssertSqlSafe(sql)), binds)
+    bind_all!(sqlx::query_as(AssertSqlSafe(crate::db::numbered(&sql))), binds)
         .fetch_all(pool)
         .await
 }
 
 /// How many trials each game has, live, imported and ai (the results index).
-pub async fn trials_per_game(pool: &SqlitePool) -> sqlx::Result<Vec<(String, String, u64)>> {
+pub async fn trials_per_game(pool: &AnyPool) -> sqlx::Result<Vec<(String, String, u64)>> {
     let rows: Vec<(String, String, i64)> = sqlx::query_as(AssertSqlSafe(format!(
         "SELECT game, origin, COUNT(*) FROM analysis_trials WHERE {ANALYSED_STATUS} GROUP BY game, origin"
     )))

@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use clap::Args;
-use sqlx::SqlitePool;
+use sqlx::AnyPool;
 
 use crate::{db, timestamp};
 
@@ -32,16 +32,17 @@ pub struct ImportArgs {
     /// The original site's CSV export, e.g. show_results1014.csv.
     pub file: PathBuf,
 
-    /// SQLite database URL (the same default as `serve`); created and migrated if missing.
+    /// The store (the same default as `serve`): sqlite://FILE, created if missing, or
+    /// postgres://…; migrated if behind.
     #[arg(long, env = "DATABASE_URL", default_value = "sqlite://data/swarmcontrol.db")]
     pub database_url: String,
 }
 
 /// `swarmcontrol import-legacy`: imports the file and prints the report on stdout.
 pub async fn run(args: &ImportArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let pool = db::connect(&args.database_url).await?;
-    let result = import_file(&pool, &args.file).await;
-    pool.close().await;
+    let store = db::connect(&args.database_url).await?;
+    let result = import_file(&store.pool, &args.file).await;
+    store.pool.close().await;
     print!("{}", result?);
     Ok(())
 }
@@ -232,7 +233,7 @@ impl fmt::Display for ImportError {
 impl std::error::Error for ImportError {}
 
 /// Imports a file: parses and maps every row, inserts those not yet stored.
-pub async fn import_file(pool: &SqlitePool, file: &Path) -> Result<Report, ImportError> {
+pub async fn import_file(pool: &AnyPool, file: &Path) -> Result<Report, ImportError> {
     let started = Instant::now();
     let bytes = std::fs::read(file).map_err(|e| ImportError::Read(file.to_owned(), e))?;
     let rows = parse::parse(&bytes).map_err(|e| ImportError::Format(file.to_owned(), e))?;

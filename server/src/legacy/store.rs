@@ -1,6 +1,6 @@
-//! Writing imported rows to `imported_trials` (migrations/20261213000001_imported_trials.sql).
+//! Writing imported rows to `imported_trials` (migrations/sqlite/20261213000001_imported_trials.sql, migrations/postgres/).
 
-use sqlx::SqlitePool;
+use sqlx::AnyPool;
 use uuid::Uuid;
 
 use super::mapping::MappedTrial;
@@ -27,7 +27,7 @@ pub struct Insert<'a> {
 /// Inserts the rows in one transaction (all or none), skipping those whose row hash is
 /// already stored. For each row, whether it was inserted.
 pub async fn insert_all(
-    pool: &SqlitePool,
+    pool: &AnyPool,
     source: &str,
     rows: &[Insert<'_>],
     imported_at: &str,
@@ -40,7 +40,7 @@ pub async fn insert_all(
             "INSERT INTO imported_trials (id, source, row_hash, source_line, game, variant, parameter, \
              original_task, original_mode, original_participant, original_run_time, original_created_at, \
              original_robot_count, user_agent, completion_ticks, created_at, imported_at) \
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) \
+             VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17) \
              ON CONFLICT (row_hash) DO NOTHING",
         )
         .bind(trial_id(row_hash).hyphenated().to_string())

@@ -123,46 +123,72 @@ async fn start_trial(
         game.check_parameter(parameter)
             .map_err(|e| ApiError::unprocessable(e.to_string()))?;
     }
-    // The seed comes from the OS generator: players must not be able to predict (and pick)
-    // their layouts. MAX_SEED + 1 is a power of two, so masking keeps the draw uniform.
+    // A drawn seed is given out once (a unique index, whichever server draws it): the
+    // rare draw of one already issued is drawn again.
+    let mut attempts = 0;
+    loop {
+        attempts += 1;
+        let assignment = assign(&state, game, variant, &request, controller).await?;
+        match store_assignment(&state, &participant, &assignment).await {
+            Ok(()) => return Ok((StatusCode::CREATED, Json(assignment))),
+            Err(sqlx::Error::Database(e)) if e.is_unique_violation() && request.seed.is_none() && attempts < 4 => {
+                tracing::warn!("drew seed {} again, already issued", assignment.seed);
+            }
+            Err(e) => return Err(e.into()),
+        }
+    }
+}
+
+/// The trial's seed and parameter: the OS generator's seed (players must not be able to
+/// predict, and pick, their layouts; MAX_SEED + 1 is a power of two, so masking keeps the
+/// draw uniform) unless an AI trial chose one, and the parameter drawn from it.
+async fn assign(
+    state: &AppState,
+    game: &'static GameDefinition,
+    variant: &'static str,
+    request: &StartRequest,
+    controller: Option<&'static str>,
+) -> Result<Assignment, ApiError> {
     let seed = match request.seed {
         Some(seed) => seed,
         None => getrandom::u64().map_err(ApiError::internal)? & MAX_SEED,
     };
     let mut rng = SimRng::new(seed, Stream::Parameter);
-    let parameter = if let Some(parameter) = request.parameter {
-        parameter
+    let parameter = if let Some(parameter) = &request.parameter {
+        parameter.clone()
     } else if state.balanced.contains(&game.name) {
-        let played = played_per_level(&state, game.name).await?;
+        let played = played_per_level(state, game.name).await?;
         game.domain
             .draw_balanced(|level| played.get(level).copied().unwrap_or(0), &mut rng)
     } else {
         game.domain.draw_uniform(&mut rng)
     };
-    let assignment = Assignment {
+    Ok(Assignment {
         trial_id: Uuid::new_v4(),
         game: game.name,
         variant,
         parameter,
         seed,
         controller,
-    };
+    })
+}
 
+async fn store_assignment(state: &AppState, participant: &Participant, assignment: &Assignment) -> sqlx::Result<()> {
     sqlx::query(
         "INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, controller, created_at) \
-         VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8)",
     )
     .bind(assignment.trial_id.hyphenated().to_string())
     .bind(participant.id.hyphenated().to_string())
     .bind(assignment.game)
     .bind(assignment.variant)
     .bind(parameter_json(&assignment.parameter))
-    .bind(seed_i64(seed))
-    .bind(controller)
+    .bind(seed_i64(assignment.seed))
+    .bind(assignment.controller)
     .bind(timestamp::now())
-    .execute(&state.pool)
+    .execute(&state.store.pool)
     .await?;
-    Ok((StatusCode::CREATED, Json(assignment)))
+    Ok(())
 }
 
 #[derive(Deserialize)]
@@ -193,11 +219,11 @@ async fn submit_trial(
     let trial_id = request.trial_id.hyphenated().to_string();
 
     let assigned = sqlx::query(
-        "SELECT game, variant, parameter, seed, controller FROM trial_assignments WHERE trial_id = ? AND participant_id = ?",
+        "SELECT game, variant, parameter, seed, controller FROM trial_assignments WHERE trial_id = $1 AND participant_id = $2",
     )
     .bind(&trial_id)
     .bind(participant.id.hyphenated().to_string())
-    .fetch_optional(&state.pool)
+    .fetch_optional(&state.store.pool)
     .await?
     // Someone else's trial gets the same answer as a made-up id: existence is not revealed.
     .ok_or_else(|| ApiError::not_found(format!("no trial {trial_id} was started by this participant")))?;
@@ -277,9 +303,9 @@ async fn resubmission(
     input_log: &str,
 ) -> Result<(StatusCode, Json<Submitted>), ApiError> {
     let (outcome, completion_ticks, stored_log, status): (String, i64, String, String) =
-        sqlx::query_as("SELECT outcome, completion_ticks, input_log, status FROM trials WHERE id = ?")
+        sqlx::query_as("SELECT outcome, completion_ticks, input_log, status FROM trials WHERE id = $1")
             .bind(trial_id)
-            .fetch_one(&state.pool)
+            .fetch_one(&state.store.pool)
             .await?;
     let same = outcome == record.outcome.as_str()
         && completion_ticks == i64::from(record.completion_ticks)
@@ -336,11 +362,11 @@ async fn get_trial(
     let row = sqlx::query(
         "SELECT id, participant_id, game, variant, parameter, seed, outcome, completion_ticks, input_log, \
          user_agent, source, controller, status, rejection_reason, created_at FROM trials \
-         WHERE id = ? AND participant_id = ?",
+         WHERE id = $1 AND participant_id = $2",
     )
     .bind(&id)
     .bind(participant.id.hyphenated().to_string())
-    .fetch_optional(&state.pool)
+    .fetch_optional(&state.store.pool)
     .await?
     .ok_or_else(|| ApiError::not_found(format!("no trial {id} of this participant")))?;
 
@@ -372,9 +398,9 @@ async fn get_trial(
 /// level: the controller's trials do not steer the human assignment.
 async fn played_per_level(state: &AppState, game: &str) -> Result<HashMap<ParameterValue, u64>, ApiError> {
     let rows: Vec<(String, i64)> =
-        sqlx::query_as("SELECT parameter, COUNT(*) FROM trials WHERE game = ? AND source <> 'ai' GROUP BY parameter")
+        sqlx::query_as("SELECT parameter, COUNT(*) FROM trials WHERE game = $1 AND source <> 'ai' GROUP BY parameter")
             .bind(game)
-            .fetch_all(&state.pool)
+            .fetch_all(&state.store.pool)
             .await?;
     Ok(rows
         .into_iter()

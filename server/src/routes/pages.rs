@@ -21,7 +21,7 @@ pub fn router() -> Router<AppState> {
 }
 
 async fn index(State(state): State<AppState>, participant: Participant) -> Result<Html<String>, PageError> {
-    let wins = crate::results::wins_per_game(&state.pool, &participant.id.hyphenated().to_string()).await?;
+    let wins = crate::results::wins_per_game(&state.store.pool, &participant.id.hyphenated().to_string()).await?;
     let mut games_list = String::new();
     for game in games::all() {
         let won = wins.get(game.name).copied().unwrap_or(0);
@@ -142,7 +142,7 @@ async fn accept_consent(
     participant: Participant,
     form: Result<Form<ConsentForm>, FormRejection>,
 ) -> Result<Response, PageError> {
-    participant::record_consent(&state.pool, participant.id).await?;
+    participant::record_consent(&state.store.pool, participant.id).await?;
     // A malformed form still carries the decision (the button was pressed); only the place
     // to go next is lost.
     let next = form.ok().and_then(|Form(f)| f.next);

@@ -243,16 +243,16 @@ async fn end_screen(
         .to_string();
     let me = participant.id.hyphenated().to_string();
     let row: Option<(String, String, i64, String)> = sqlx::query_as(
-        "SELECT game, outcome, completion_ticks, parameter FROM trials WHERE id = ? AND participant_id = ?",
+        "SELECT game, outcome, completion_ticks, parameter FROM trials WHERE id = $1 AND participant_id = $2",
     )
     .bind(&id)
     .bind(&me)
-    .fetch_optional(&state.pool)
+    .fetch_optional(&state.store.pool)
     .await?;
     let (game_name, outcome, ticks, parameter) = row.ok_or(PageError::NotFound)?;
     let game = game_or_404(&game_name)?;
-    let points = results::won_results(&state.pool, game.name, &me).await?;
-    let wins = results::wins_per_game(&state.pool, &me)
+    let points = results::won_results(&state.store.pool, game.name, &me).await?;
+    let wins = results::wins_per_game(&state.store.pool, &me)
         .await?
         .get(game.name)
         .copied()

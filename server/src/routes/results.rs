@@ -53,9 +53,9 @@ async fn report_for(
     filter: &ResultsFilter,
     participant: &str,
 ) -> sqlx::Result<ResultsReport> {
-    let (pending, rejected) = query::unverified(&state.pool, game.name, filter, participant).await?;
+    let (pending, rejected) = query::unverified(&state.store.pool, game.name, filter, participant).await?;
     if filter.from.is_none() && filter.to.is_none() && !filter.mine {
-        let table = state.results_cache.game(&state.pool, game.name).await?;
+        let table = state.results_cache.game(&state.store, game.name).await?;
         let (counts, won) = cache::select(&table, filter);
         let counts = query::Counts {
             pending,
@@ -67,9 +67,9 @@ async fn report_for(
     let counts = query::Counts {
         pending,
         rejected,
-        ..query::counts(&state.pool, game.name, filter, participant).await?
+        ..query::counts(&state.store.pool, game.name, filter, participant).await?
     };
-    let tallies = query::won_tallies(&state.pool, game.name, filter, participant).await?;
+    let tallies = query::won_tallies(&state.store.pool, game.name, filter, participant).await?;
     let parsed: Vec<(ParameterValue, i64, u64)> = tallies
         .into_iter()
         .filter_map(|(p, ticks, n)| Some((serde_json::from_str(&p).ok()?, ticks, n)))
@@ -106,12 +106,12 @@ async fn results_page(
     let pairs = pairs(query).map_err(PageError::BadRequest)?;
     if let Some(format) = name.strip_prefix("trials.").and_then(Format::from_extension) {
         let filter = ResultsFilter::parse(&pairs, None).map_err(PageError::BadRequest)?;
-        return Ok(download::response(state.pool.clone(), None, &filter, &id, format));
+        return Ok(download::response(state.store.pool.clone(), None, &filter, &id, format));
     }
     let game = games::find(&name).ok_or(PageError::NotFound)?;
     let filter = ResultsFilter::parse(&pairs, Some(game)).map_err(PageError::BadRequest)?;
     let report = report_for(&state, game, &filter, &id).await?;
-    let own = query::own_won(&state.pool, game.name, &filter, &id, OWN_MARKED).await?;
+    let own = query::own_won(&state.store.pool, game.name, &filter, &id, OWN_MARKED).await?;
     Ok(page(
         &format!("Results: {}", game.title),
         &results_body(game, &filter, &report, &own),
@@ -135,7 +135,7 @@ async fn game_download(
         .map_err(PageError::BadRequest)?;
     let id = participant.id.hyphenated().to_string();
     Ok(download::response(
-        state.pool.clone(),
+        state.store.pool.clone(),
         Some(game.name),
         &filter,
         &id,
@@ -144,7 +144,7 @@ async fn game_download(
 }
 
 async fn index(State(state): State<AppState>) -> Result<Html<String>, PageError> {
-    let counts = query::trials_per_game(&state.pool).await?;
+    let counts = query::trials_per_game(&state.store.pool).await?;
     let count = |game: &str, origin: &str| {
         counts
             .iter()

@@ -6,14 +6,87 @@
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdout, Command, Stdio};
-use std::str::FromStr;
 use std::sync::mpsc;
 use std::sync::Arc;
 use std::time::Duration;
 
 use reqwest::cookie::{CookieStore, Jar};
 use reqwest::redirect::Policy;
-use sqlx::sqlite::{SqliteConnectOptions, SqlitePool, SqlitePoolOptions};
+use sqlx::any::AnyPoolOptions;
+use sqlx::AnyPool;
+
+/// Set (by scripts/test, after starting a throwaway cluster) to run every server of the
+/// tests on PostgreSQL: `postgres://USER@127.0.0.1:PORT/postgres`, from which each test
+/// server gets a fresh database of its own. Unset: a fresh SQLite file per server.
+pub const POSTGRES_ENV: &str = "SWARM_TEST_POSTGRES_URL";
+
+/// Which store the tests run on ("sqlite" or "postgres"), for messages.
+pub fn store_name() -> &'static str {
+    if postgres_admin_url().is_some() {
+        "postgres"
+    } else {
+        "sqlite"
+    }
+}
+
+/// A database URL for a test of its own: a fresh PostgreSQL database when the tests run on
+/// PostgreSQL, else the SQLite file `file` (a path that may not exist yet) under `dir`.
+pub fn fresh_database_url(dir: &Path, file: &str) -> String {
+    match postgres_admin_url() {
+        Some(admin) => fresh_postgres_database(&admin),
+        None => format!("sqlite://{}/{file}", dir.display()),
+    }
+}
+
+/// A pool on `database_url` for checking what was stored (read-only on SQLite).
+pub async fn open_database(database_url: &str) -> AnyPool {
+    sqlx::any::install_default_drivers();
+    let url = if database_url.starts_with("sqlite:") {
+        format!("{database_url}?mode=ro")
+    } else {
+        database_url.to_owned()
+    };
+    AnyPoolOptions::new()
+        .max_connections(1)
+        .connect(&url)
+        .await
+        .expect("open the test database")
+}
+
+pub fn postgres_admin_url() -> Option<String> {
+    std::env::var(POSTGRES_ENV).ok().filter(|u| !u.is_empty())
+}
+
+/// A fresh database on the test cluster (byte-wise collation, as the deploy guide says),
+/// created on a thread of its own so that this works inside and outside a runtime.
+pub fn fresh_postgres_database(admin: &str) -> String {
+    let name = format!("swarm_test_{}", uuid::Uuid::new_v4().simple());
+    let base = admin.rsplit_once('/').map_or(admin, |(base, _)| base).to_owned();
+    let admin = admin.to_owned();
+    let create = format!("CREATE DATABASE {name} TEMPLATE template0 ENCODING 'UTF8' LC_COLLATE 'C' LC_CTYPE 'C'");
+    std::thread::spawn(move || {
+        tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+            .unwrap()
+            .block_on(async {
+                sqlx::any::install_default_drivers();
+                let pool = AnyPoolOptions::new()
+                    .max_connections(1)
+                    .connect(&admin)
+                    .await
+                    .expect("connect to the test cluster");
+                sqlx::query(sqlx::AssertSqlSafe(create))
+                    .execute(&pool)
+                    .await
+                    .expect("create a test database");
+                pool.close().await;
+            })
+    })
+    .join()
+    .expect("create the test database");
+    format!("{base}/{name}")
+}
 
 /// The original site's 2013 export, kept in the repository (datasets/swarmcontrol-2013/).
 pub fn legacy_file() -> PathBuf {
@@ -74,7 +147,8 @@ impl Server {
         let _ = self.child.wait();
         let dir = self.dir.take().expect("a running server owns its directory");
         let static_dir = std::mem::take(&mut self.static_dir);
-        Self::start_in(dir, &static_dir, extra)
+        let database_url = self.database_url.clone();
+        Self::start_on(dir, &database_url, &static_dir, extra)
     }
 
     /// Stops the server with SIGTERM (its graceful shutdown) and waits for it to exit, 60 s
@@ -99,8 +173,23 @@ impl Server {
     }
 
     fn start_in(dir: tempfile::TempDir, static_dir: &Path, extra: &[&str]) -> Self {
-        // A subdirectory that does not exist yet: the server must create it.
-        let database_url = format!("sqlite://{}/data/t.db", dir.path().display());
+        // On SQLite a subdirectory that does not exist yet: the server must create it.
+        let database_url = fresh_database_url(dir.path(), "data/t.db");
+        Self::start_on(dir, &database_url, static_dir, extra)
+    }
+
+    /// A server on an existing database (a second server on one PostgreSQL, or a restart).
+    pub fn start_on_database(database_url: &str, extra: &[&str]) -> Self {
+        Self::start_on(
+            tempfile::tempdir().expect("temp dir"),
+            database_url,
+            &repo_static_dir(),
+            extra,
+        )
+    }
+
+    fn start_on(dir: tempfile::TempDir, database_url: &str, static_dir: &Path, extra: &[&str]) -> Self {
+        let database_url = database_url.to_owned();
         let mut child = Command::new(env!("CARGO_BIN_EXE_swarmcontrol"))
             .args([
                 "serve",
@@ -163,20 +252,19 @@ impl Server {
         }
     }
 
+    /// The server's process id.
+    pub fn pid(&self) -> u32 {
+        self.child.id()
+    }
+
     pub fn url(&self, path: &str) -> String {
         format!("{}{path}", self.base)
     }
 
-    /// A read-only connection to the server's database, to check what was really stored.
-    pub async fn db(&self) -> SqlitePool {
-        let options = SqliteConnectOptions::from_str(&self.database_url)
-            .unwrap()
-            .read_only(true);
-        SqlitePoolOptions::new()
-            .max_connections(1)
-            .connect_with(options)
-            .await
-            .expect("open the test database")
+    /// A connection to the server's database, to check what was really stored (read-only
+    /// on SQLite; tests only read).
+    pub async fn db(&self) -> AnyPool {
+        open_database(&self.database_url).await
     }
 
     pub async fn count(&self, table: &str) -> i64 {

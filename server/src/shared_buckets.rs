@@ -1,0 +1,88 @@
+//! Rate-limit buckets in the database, for several servers on one PostgreSQL: the same
+//! token bucket as the in-memory one (`rate_limit.rs`), kept per key in
+//! `rate_limit_buckets` and taken from in one statement, so every server counts against
+//! one allowance. A SQLite store is one server's, whose buckets stay in its memory.
+//!
+//! The counts go through a pool of their own whose sessions commit without waiting for the
+//! WAL flush (`synchronous_commit = off`): a count lost in a database crash only lets a
+//! client a few more requests, and an API request should not wait for a disk flush to be
+//! counted. Trials are written by the other pool, synchronously.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Duration;
+
+use sqlx::any::{AnyConnectOptions, AnyPoolOptions};
+use sqlx::{AnyPool, AssertSqlSafe, Executor};
+
+/// Buckets untouched this long are deleted (a full bucket, as a new one would be).
+const FORGET_AFTER_MS: i64 = 10 * 60 * 1000;
+/// One take in this many also deletes the forgotten buckets.
+const PRUNE_EVERY: u64 = 4096;
+
+pub struct SharedBuckets {
+    pool: AnyPool,
+    takes: AtomicU64,
+}
+
+impl SharedBuckets {
+    /// A small pool to the store at `url` (connected on first use).
+    pub fn new(url: &str) -> Result<Self, String> {
+        let options: AnyConnectOptions = url.parse().map_err(|e| format!("invalid DATABASE_URL: {e}"))?;
+        let pool = AnyPoolOptions::new()
+            .max_connections(4)
+            .acquire_timeout(Duration::from_secs(2))
+            .after_connect(|conn, _meta| {
+                Box::pin(async move {
+                    conn.execute("SET synchronous_commit = off").await?;
+                    Ok(())
+                })
+            })
+            .connect_lazy_with(options);
+        Ok(Self {
+            pool,
+            takes: AtomicU64::new(0),
+        })
+    }
+
+    /// Takes one request from `key`'s bucket (capacity `capacity`, refilled at
+    /// `per_second`); `Ok(Err(wait))` when it is empty.
+    pub async fn take(&self, key: &str, capacity: f64, per_second: f64) -> sqlx::Result<Result<(), Duration>> {
+        let now_ms = i64::try_from(
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .unwrap_or_default()
+                .as_millis(),
+        )
+        .unwrap_or(i64::MAX);
+        if self.takes.fetch_add(1, Ordering::Relaxed) % PRUNE_EVERY == PRUNE_EVERY - 1 {
+            sqlx::query("DELETE FROM rate_limit_buckets WHERE at_ms < $1")
+                .bind(now_ms - FORGET_AFTER_MS)
+                .execute(&self.pool)
+                .await?;
+        }
+        // The refilled level: the stored tokens plus what the time since brings, at most the
+        // capacity (a server whose clock is behind adds nothing rather than taking away).
+        let refilled = "CASE WHEN b.tokens + (CASE WHEN $3 > b.at_ms THEN $3 - b.at_ms ELSE 0 END) * $4 < $2 \
+                        THEN b.tokens + (CASE WHEN $3 > b.at_ms THEN $3 - b.at_ms ELSE 0 END) * $4 ELSE $2 END";
+        let sql = format!(
+            "INSERT INTO rate_limit_buckets AS b (bucket, tokens, at_ms, allowed) VALUES ($1, $2 - 1, $3, 1) \
+             ON CONFLICT (bucket) DO UPDATE SET \
+             tokens = CASE WHEN {refilled} >= 1 THEN {refilled} - 1 ELSE {refilled} END, \
+             allowed = CASE WHEN {refilled} >= 1 THEN 1 ELSE 0 END, \
+             at_ms = CASE WHEN $3 > b.at_ms THEN $3 ELSE b.at_ms END \
+             RETURNING tokens, allowed"
+        );
+        let (tokens, allowed): (f64, i64) = sqlx::query_as(AssertSqlSafe(sql))
+            .bind(key)
+            .bind(capacity)
+            .bind(now_ms)
+            .bind(per_second / 1000.0)
+            .fetch_one(&self.pool)
+            .await?;
+        Ok(if allowed == 1 {
+            Ok(())
+        } else {
+            Err(Duration::from_secs_f64(((1.0 - tokens) / per_second).max(0.001)))
+        })
+    }
+}
