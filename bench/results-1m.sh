@@ -14,7 +14,7 @@ TARGET="${CARGO_TARGET_DIR:-$PWD/target}"
 cargo build -q -p swarm-server --release
 BIN="$TARGET/release/swarmcontrol"
 DIR="$(mktemp -d)"
-trap 'kill "${PID:-0}" 2>/dev/null || true; rm -rf "$DIR"' EXIT
+trap '[ -z "${PID:-}" ] || kill "$PID" 2>/dev/null || true; rm -rf "$DIR"' EXIT
 DB="$DIR/bench.db"
 
 source bench/lib/server.sh

@@ -18,7 +18,7 @@ command -v sqlite3 >/dev/null || { echo "needs sqlite3 (apt-get install sqlite3)
 cargo build -q -p swarm-server --release
 BIN="$TARGET/release/swarmcontrol"
 DIR="$(mktemp -d)"
-trap 'kill "${PID:-0}" 2>/dev/null || true; grep -m5 -i "error\|panic" "$DIR/err" >&2 || true; rm -rf "$DIR"' EXIT
+trap '[ -z "${PID:-}" ] || kill "$PID" 2>/dev/null || true; grep -m5 -i "error\|panic" "$DIR/err" >&2 || true; rm -rf "$DIR"' EXIT
 DB="$DIR/bench.db"
 
 source bench/lib/server.sh
