@@ -9,12 +9,13 @@
 //!   noise stream of [`Simulation`]).
 //! * [`keys_at`]: the input schedule, the same for every engine (the JS engines get the
 //!   control vector it gives per tick from the scene export).
-//! * [`Bench`]: a running benchmark; [`js::PhysicsBench`] is what Node calls
+//! * [`Bench`]: a running benchmark; `bench_physics_js::PhysicsBench` is what Node calls
 //!   (`bench/physics/engines/ours.mjs`): one call steps any number of ticks, so no
 //!   particle crosses the JS/wasm boundary.
 //!
-//! This file uses swarm-core only, so `tests/examples/bench_physics.rs` (the native run and
-//! the JSON export for the JS engines) includes it by path: the wasm build, the native run
+//! This file uses swarm-core only (the wasm-bindgen wrapper is `bench_physics_js.rs`), so
+//! `tests/examples/bench_physics.rs` (the native run and the JSON export for the JS
+//! engines) includes it by path, natively and when swarm-tests is built for wasm32: the wasm build, the native run
 //! and the JS engines' scene all come from this one definition.
 
 use swarm_core::game::{ParameterValue, Scene};
@@ -103,52 +104,5 @@ impl Bench {
         let sum = (0..self.sim.robot_count()).fold(swarm_core::Vec2::ZERO, |s, i| s + self.sim.robot_position(i));
         let (hex, angle) = self.sim.workpiece_pose(0);
         [sum.x / n, sum.y / n, hex.x, hex.y, angle]
-    }
-}
-
-/// The Node-facing wrapper (wasm only).
-#[cfg(target_arch = "wasm32")]
-pub mod js {
-    use wasm_bindgen::prelude::*;
-
-    #[wasm_bindgen]
-    extern "C" {
-        /// The host's high-resolution clock (Node and browsers have `performance.now`).
-        #[wasm_bindgen(js_namespace = performance, js_name = now)]
-        fn performance_now() -> f64;
-    }
-
-    /// `new PhysicsBench(n)`, then `step(ticks)` (returns the milliseconds it took, timed
-    /// inside wasm), `state_hash()` and `summary()`.
-    #[wasm_bindgen]
-    pub struct PhysicsBench(super::Bench);
-
-    #[wasm_bindgen]
-    impl PhysicsBench {
-        #[wasm_bindgen(constructor)]
-        pub fn new(n: u32) -> Self {
-            Self(super::Bench::new(n))
-        }
-
-        /// Steps `ticks` ticks inside wasm; returns the elapsed milliseconds.
-        pub fn step(&mut self, ticks: u32) -> f64 {
-            let started = performance_now();
-            self.0.step(ticks);
-            performance_now() - started
-        }
-
-        pub fn tick(&self) -> u32 {
-            self.0.tick()
-        }
-
-        /// The final-state hash as the determinism tests print it (16 hex digits).
-        pub fn state_hash(&self) -> String {
-            swarm_core::hash::format_hash(self.0.state_hash())
-        }
-
-        /// Swarm mean x, y, hexagon x, y, angle.
-        pub fn summary(&self) -> Vec<f32> {
-            self.0.summary().to_vec()
-        }
     }
 }

@@ -15,6 +15,8 @@
 pub mod api;
 pub mod bench_frames;
 pub mod bench_physics;
+#[cfg(target_arch = "wasm32")]
+pub mod bench_physics_js;
 pub mod clock;
 pub mod controls;
 pub mod end_screen;
