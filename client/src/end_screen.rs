@@ -1,8 +1,9 @@
 //! The end screen after a saved trial: the server renders it (the player's time, the plot
 //! of everyone's results with the player's own marked, the stars, "Play again" and "Next
-//! experiment") as an HTML fragment at `/trials/{id}/end`; this puts it into the page's
-//! `#end-screen` and shows it. On the maze games it adds "Watch the AI play this maze",
-//! a link to `/watch` with the same level.
+//! experiment", and for a participant sent by a recruiting service the study's progress or
+//! its completion code and link) as an HTML fragment at `/trials/{id}/end`; this puts it
+//! into the page's `#end-screen` and shows it. On the maze games it adds "Watch the AI play
+//! this maze", a link to `/watch` with the same level.
 
 use swarm_core::game::ParameterValue;
 

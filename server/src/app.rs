@@ -37,11 +37,16 @@ pub struct AppState {
     pub trial_writer: crate::trial_writer::TrialWriter,
     /// How long a request may take (`--request-timeout-seconds`).
     pub request_timeout: Duration,
+    /// The end of a crowdsourced study (`--completion-code`, `--completion-url`), if set.
+    pub completion: Option<Arc<crate::recruitment::completion::Completion>>,
+    /// Opens the recruiting services' ids in downloads (`--researcher-key`).
+    pub researcher_key: Option<Arc<str>>,
 }
 
 impl AppState {
     /// Fails on a `--balanced` name that is no game, so a typo cannot silently leave an
-    /// experiment on uniform assignment.
+    /// experiment on uniform assignment, and on completion settings or a researcher key
+    /// that cannot be right.
     pub fn new(store: crate::db::Store, config: &ServeConfig) -> Result<Self, String> {
         let balanced = config
             .balanced
@@ -52,6 +57,8 @@ impl AppState {
                     .ok_or_else(|| format!("--balanced: unknown game {name:?}"))
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let completion = crate::recruitment::completion::Completion::from_config(config)?.map(Arc::new);
+        let researcher_key = crate::researcher::check_key(config.researcher_key.as_deref())?.map(Arc::from);
         // Servers sharing a PostgreSQL share their rate limits through it.
         let shared_buckets = match store.backend {
             crate::db::Backend::Postgres => Some(crate::shared_buckets::SharedBuckets::new(&config.database_url)?),
@@ -73,6 +80,8 @@ impl AppState {
                 shared: shared_buckets,
             }),
             request_timeout: Duration::from_secs(config.request_timeout_seconds.max(1)),
+            completion,
+            researcher_key,
         })
     }
 }

@@ -73,4 +73,29 @@ pub struct ServeConfig {
     /// query); also the longest a shutdown waits for requests in flight.
     #[arg(long, env = "SWARMCONTROL_REQUEST_TIMEOUT_SECONDS", default_value_t = 30)]
     pub request_timeout_seconds: u64,
+
+    /// Crowdsourcing: the completion code the recruiting service expects (Prolific's, or one
+    /// an MTurk HIT asks for), shown on the end screen of participants who arrived with a
+    /// service's id (`?PROLIFIC_PID=`, `?workerId=`) once they have played
+    /// `--completion-trials` trials. Letters, digits, '-' and '_'.
+    #[arg(long, env = "SWARMCONTROL_COMPLETION_CODE")]
+    pub completion_code: Option<String>,
+
+    /// Crowdsourcing: where the end screen's "Return to …" button leads, e.g.
+    /// `https://app.prolific.com/submissions/complete?cc={code}`; `{code}` stands for
+    /// `--completion-code`.
+    #[arg(long, env = "SWARMCONTROL_COMPLETION_URL")]
+    pub completion_url: Option<String>,
+
+    /// Crowdsourcing: trials (won or abandoned, in any game) a recruited participant plays
+    /// before the end screen shows the completion code and button; until then it shows how
+    /// many are left.
+    #[arg(long, env = "SWARMCONTROL_COMPLETION_TRIALS", default_value_t = 1)]
+    pub completion_trials: u32,
+
+    /// A secret (16 characters or more) that opens the recruiting services' ids in the trial
+    /// downloads: a request with `Authorization: Bearer KEY` gets them, every other download
+    /// leaves those columns empty. Prefer the environment variable (flags show in `ps`).
+    #[arg(long, env = "SWARMCONTROL_RESEARCHER_KEY", hide_env_values = true)]
+    pub researcher_key: Option<String>,
 }

@@ -127,6 +127,8 @@ pub enum PageError {
     NotFound,
     /// A page asked for with values it cannot show (the sentence says which).
     BadRequest(String),
+    /// A request for something its credentials do not open (the sentence says why).
+    Forbidden(String),
     Internal,
 }
 
@@ -148,6 +150,7 @@ impl IntoResponse for PageError {
         let (status, title, text) = match &self {
             Self::NotFound => (StatusCode::NOT_FOUND, "Not found", "There is no page at this address."),
             Self::BadRequest(why) => (StatusCode::BAD_REQUEST, "Bad request", why.as_str()),
+            Self::Forbidden(why) => (StatusCode::FORBIDDEN, "Forbidden", why.as_str()),
             Self::Internal => (
                 StatusCode::INTERNAL_SERVER_ERROR,
                 "Server error",

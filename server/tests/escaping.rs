@@ -110,6 +110,14 @@ async fn participant_text_is_escaped_in_every_page() {
         paths.push(format!("/results/{game}?source=live&mine=true"));
         paths.push(format!("/results/{game}/trials.csv?status=all"));
     }
+    // The recruiting services' ids (issue 9), on every page that reads them.
+    for page in ["/", "/consent", "/play/robot-positioning"] {
+        for key in ["PROLIFIC_PID", "workerId"] {
+            paths.push(format!("{page}?{key}={p}"));
+        }
+        paths.push(format!("{page}?PROLIFIC_PID=ok&STUDY_ID={p}&SESSION_ID={p}"));
+        paths.push(format!("{page}?workerId=ok&hitId={p}&assignmentId={p}"));
+    }
     for key in ["world", "preset", "robots", "noise", "shape", "view", "seed"] {
         paths.push(format!("/watch?{key}={p}"));
         paths.push(format!("/watch?world=journal-maze&{key}={p}"));

@@ -287,6 +287,10 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
             "created_at",
             "controller",
             "rejection_reason",
+            "recruiter",
+            "recruiter_participant",
+            "recruiter_study",
+            "recruiter_session",
             "input_log"
         ]
     );
@@ -298,13 +302,14 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
         assert_eq!(&fields[..12], &expected[..], "trial {}", fields[0]);
         assert_eq!(fields[12], "", "no controller: people's trials");
         assert_eq!(fields[13], "", "nothing rejected");
+        assert_eq!(fields[14..18], ["", "", "", ""], "nobody was recruited");
         if fields[0] == live_id {
-            let log: InputLog = serde_json::from_str(&fields[14]).unwrap();
+            let log: InputLog = serde_json::from_str(&fields[18]).unwrap();
             let fixture: TrialRecord =
                 serde_json::from_str(include_str!("../../tests/fixtures/won-varying-number-n30.json")).unwrap();
             assert_eq!(log, fixture.input, "the input log comes back exactly");
         } else {
-            assert_eq!(fields[14], "", "imported trials have no input log");
+            assert_eq!(fields[18], "", "imported trials have no input log");
         }
         // Identifiers no spreadsheet can take for a number, a date or a formula.
         assert!(fields[4].starts_with("live:") || fields[4].starts_with("imported:"));

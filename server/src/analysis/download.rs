@@ -17,7 +17,7 @@ use super::filters::ResultsFilter;
 use super::query::{bind_all, download_sql, Bind};
 
 /// The columns of a download, in order, with what they mean.
-pub const COLUMNS: [(&str, &str); 15] = [
+pub const COLUMNS: [(&str, &str); 19] = [
     ("trial_id", "The trial's id: a UUID (live trials, issued by the server at start; imported trials, derived from the original row)."),
     ("origin", "live: played on this site by a person; ai: played on this site by the automatic controller (/watch); imported: from another platform's export. source=all selects live and imported, never ai."),
     ("source", "Where the row comes from: live, ai, or the import's name (swarmcontrol-2013 for the original site's export of 2013-10-14)."),
@@ -32,6 +32,10 @@ pub const COLUMNS: [(&str, &str); 15] = [
     ("created_at", "When the trial was stored (imported: when the original site stored it), ISO 8601 UTC."),
     ("controller", "ai trials: the automatic controller's preset (vi, vi-pf, vi-or, bfs-pf-or, vi-pf-or); empty for human trials."),
     ("rejection_reason", "rejected trials: why the replay disagreed with the claim (e.g. the replay is won at tick 1200, not 900 as claimed); empty otherwise."),
+    ("recruiter", "The recruiting service the participant came from, for trials started after arriving with its study link: prolific (?PROLIFIC_PID=) or mturk (?workerId=); empty otherwise (they came on their own, or an ai or imported trial)."),
+    ("recruiter_participant", "The recruiting service's id of the participant, as service:id (prolific:<PROLIFIC_PID>, mturk:<workerId>). Only in downloads made with the researcher key (Authorization: Bearer, see --researcher-key); empty in every other download, since the services' ids are not to be published."),
+    ("recruiter_study", "The study the trial was played for, as service:id (prolific:<STUDY_ID>, mturk:<hitId>); empty when the link carried none. Researcher key only, as recruiter_participant."),
+    ("recruiter_session", "The participant's submission, as service:id (prolific:<SESSION_ID>, mturk:<assignmentId>); empty when the link carried none. Researcher key only, as recruiter_participant."),
     ("input_log", "Only with input_logs=true: the run-length input log as JSON ([{\"n\":ticks,\"k\":keys,\"p\":[x,y]}]; the controller's force as \"u\":[x,y] in ten-thousandths of full force), empty for imported trials."),
 ];
 
@@ -115,6 +119,10 @@ struct Trial {
     created_at: String,
     controller: Option<String>,
     rejection_reason: Option<String>,
+    recruiter: Option<String>,
+    recruiter_participant: Option<String>,
+    recruiter_study: Option<String>,
+    recruiter_session: Option<String>,
     input_log: Option<String>,
 }
 
@@ -134,8 +142,20 @@ impl Trial {
             created_at: row.try_get("created_at")?,
             controller: row.try_get("controller")?,
             rejection_reason: row.try_get("rejection_reason")?,
+            recruiter: row.try_get("recruiter")?,
+            recruiter_participant: row.try_get("recruiter_participant")?,
+            recruiter_study: row.try_get("recruiter_study")?,
+            recruiter_session: row.try_get("recruiter_session")?,
             input_log: row.try_get("input_log")?,
         })
+    }
+
+    /// A recruiting service's id as `service:id`, like the participant column, so no
+    /// spreadsheet reads an id for a number or a formula; `None` when absent or withheld
+    /// (absent study and session ids are stored as '').
+    fn recruiting_id(&self, id: Option<&str>) -> Option<String> {
+        let service = self.recruiter.as_deref()?;
+        id.filter(|id| !id.is_empty()).map(|id| format!("{service}:{id}"))
     }
 
     /// The parameter as it reads: a number, or a name without JSON quotes.
@@ -166,6 +186,12 @@ impl Trial {
             self.created_at.clone(),
             self.controller.clone().unwrap_or_default(),
             self.rejection_reason.clone().unwrap_or_default(),
+            self.recruiter.clone().unwrap_or_default(),
+            self.recruiting_id(self.recruiter_participant.as_deref())
+                .unwrap_or_default(),
+            self.recruiting_id(self.recruiter_study.as_deref()).unwrap_or_default(),
+            self.recruiting_id(self.recruiter_session.as_deref())
+                .unwrap_or_default(),
         ];
         if with_logs {
             fields.push(self.input_log.clone().unwrap_or_default());
@@ -190,6 +216,10 @@ impl Trial {
             "created_at": self.created_at,
             "controller": self.controller,
             "rejection_reason": self.rejection_reason,
+            "recruiter": self.recruiter,
+            "recruiter_participant": self.recruiting_id(self.recruiter_participant.as_deref()),
+            "recruiter_study": self.recruiting_id(self.recruiter_study.as_deref()),
+            "recruiter_session": self.recruiting_id(self.recruiter_session.as_deref()),
         });
         if with_logs {
             let log = self
@@ -210,15 +240,17 @@ impl Trial {
 const ROWS_PER_CHUNK: usize = 256;
 const CHUNKS_BUFFERED: usize = 4;
 
-/// The streamed response of a download of `game` (all games when `None`).
+/// The streamed response of a download of `game` (all games when `None`), with the
+/// recruiting services' ids when `recruiting_ids` (the researcher key was given).
 pub fn response(
     pool: AnyPool,
     game: Option<&str>,
     filter: &ResultsFilter,
     participant: &str,
     format: Format,
+    recruiting_ids: bool,
 ) -> Response {
-    let (sql, binds) = download_sql(game, filter, participant);
+    let (sql, binds) = download_sql(game, filter, participant, recruiting_ids);
     let with_logs = filter.input_logs;
     let (tx, rx) = mpsc::channel::<Result<String, std::io::Error>>(CHUNKS_BUFFERED);
     tokio::spawn(async move {

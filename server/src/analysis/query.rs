@@ -252,7 +252,14 @@ pub async fn trials_per_game(pool: &AnyPool) -> sqlx::Result<Vec<(String, String
 /// The query of a download (run as a stream by the caller, never all in memory): the
 /// columns of `analysis_trials`, oldest first, and the input log of live trials when asked.
 /// The analysed trials, or with `status=all` every stored one with its rejection reason.
-pub fn download_sql(game: Option<&str>, filter: &ResultsFilter, participant: &str) -> (String, Vec<Bind>) {
+/// Each trial's recruiting service comes with it; the service's ids only when
+/// `recruiting_ids` (the researcher key, see crate::researcher).
+pub fn download_sql(
+    game: Option<&str>,
+    filter: &ResultsFilter,
+    participant: &str,
+    recruiting_ids: bool,
+) -> (String, Vec<Bind>) {
     let statuses = if filter.all_statuses { "1 = 1" } else { ANALYSED_STATUS };
     let w = where_clause(statuses, game, filter, participant);
     let logs = if filter.input_logs {
@@ -260,11 +267,22 @@ pub fn download_sql(game: Option<&str>, filter: &ResultsFilter, participant: &st
     } else {
         "NULL"
     };
+    let ids = if recruiting_ids {
+        "r.external_id AS recruiter_participant, r.study_id AS recruiter_study, r.session_id AS recruiter_session"
+    } else {
+        "NULL AS recruiter_participant, NULL AS recruiter_study, NULL AS recruiter_session"
+    };
+    // The filter is applied inside the subquery, whose columns it names unqualified (the
+    // joined tables have columns of the same names); the joins find a live trial's
+    // assignment and its recruitment by primary key.
     let sql = format!(
         "SELECT a.id, a.origin, a.source, a.status, a.participant, a.game, a.variant, a.parameter, a.outcome, \
          a.completion_ticks, a.created_at, a.controller, \
          (SELECT rejection_reason FROM trials t WHERE t.id = a.id AND a.status = 'rejected') AS rejection_reason, \
-         {logs} AS input_log FROM analysis_trials a WHERE {} \
+         r.service AS recruiter, {ids}, \
+         {logs} AS input_log FROM (SELECT * FROM analysis_trials WHERE {}) a \
+         LEFT JOIN trial_assignments ta ON ta.trial_id = a.id AND a.origin <> 'imported' \
+         LEFT JOIN recruitments r ON r.id = ta.recruitment_id \
          ORDER BY a.created_at, a.id",
         w.sql
     );

@@ -173,10 +173,15 @@ async fn assign(
     })
 }
 
+/// Stores the assignment, tied to the participant's current recruitment (the recruiting
+/// service's link they arrived with last, see crate::recruitment), so each trial is
+/// attributable to the study and submission it was played for. The automatic controller's
+/// trials (a controller set) belong to no study.
 async fn store_assignment(state: &AppState, participant: &Participant, assignment: &Assignment) -> sqlx::Result<()> {
     sqlx::query(
-        "INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, controller, created_at) \
-         VALUES ($1, $2, $3, $4, $5, $6, $7, $8)",
+        "INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, controller, created_at, recruitment_id) \
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, \
+         (SELECT id FROM recruitments WHERE participant_id = $2 AND $7 IS NULL ORDER BY last_seen_at DESC, id DESC LIMIT 1))",
     )
     .bind(assignment.trial_id.hyphenated().to_string())
     .bind(participant.id.hyphenated().to_string())

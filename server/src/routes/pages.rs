@@ -13,6 +13,8 @@ use crate::app::AppState;
 use crate::error::PageError;
 use crate::html::{escape, page};
 use crate::participant::{self, Participant, CONSENT_COOKIE, CONSENT_VERSION};
+use crate::recruitment::referral::Arrival;
+use crate::recruitment::store as recruitments;
 
 pub fn router() -> Router<AppState> {
     Router::new()
@@ -20,7 +22,12 @@ pub fn router() -> Router<AppState> {
         .route("/consent", get(consent_page).post(accept_consent))
 }
 
-async fn index(State(state): State<AppState>, participant: Participant) -> Result<Html<String>, PageError> {
+async fn index(
+    State(state): State<AppState>,
+    participant: Participant,
+    arrival: Arrival,
+) -> Result<Html<String>, PageError> {
+    arrival.record(&state.store.pool, &participant).await?;
     let wins = crate::results::wins_per_game(&state.store.pool, &participant.id.hyphenated().to_string()).await?;
     let mut games_list = String::new();
     for game in games::all() {
@@ -93,8 +100,20 @@ fn safe_next(next: Option<&str>) -> &str {
 async fn consent_page(
     State(state): State<AppState>,
     participant: Participant,
+    arrival: Arrival,
     Query(query): Query<NextQuery>,
-) -> Html<String> {
+) -> Result<Html<String>, PageError> {
+    arrival.record(&state.store.pool, &participant).await?;
+    let recruited = match recruitments::current_service(&state.store.pool, participant.id).await? {
+        // The id itself is not shown: the page is anyone's who holds the cookie.
+        Some(service) => format!(
+            "<li><strong>Recruited through {service}.</strong> You came here from {service}, which \
+             passed us your {service} ID; we store it with your games so the researchers can confirm \
+             your participation (and pay you). It is never published or shown on this site.</li>\n",
+            service = escape(service.title())
+        ),
+        None => String::new(),
+    };
     let next = safe_next(query.next.as_deref());
     let contact = match &state.contact {
         Some(c) => format!("contact <strong>{}</strong>", escape(c)),
@@ -120,7 +139,7 @@ address. With each game we store what you did in it and your browser's user-agen
 <li><strong>Voluntary.</strong> You may stop at any time, for any reason, by closing the page.</li>
 <li><strong>Age.</strong> You must be 18 years or older to take part.</li>
 <li><strong>Use of the data.</strong> The anonymous game records may be published for research.</li>
-</ul>
+{recruited}</ul>
 <p>If you have questions about this study, {contact}.</p>
 </section>
 <form method="post" action="/consent" class="consent-form">
@@ -129,7 +148,7 @@ address. With each game we store what you did in it and your browser's user-agen
 </form>"#,
         next = escape(next),
     );
-    page("Consent", &body)
+    Ok(page("Consent", &body))
 }
 
 #[derive(Deserialize)]

@@ -18,7 +18,8 @@ use crate::app::AppState;
 use crate::error::PageError;
 use crate::html::{escape, page};
 use crate::participant::Participant;
-use crate::{plot, results, stars};
+use crate::recruitment::referral::Arrival;
+use crate::{plot, recruitment, results, stars};
 
 pub fn router() -> Router<AppState> {
     Router::new()
@@ -102,11 +103,15 @@ fn game_body(game: &GameDefinition, canvas_attributes: &str, intro: &str) -> Str
 }
 
 async fn play(
+    State(state): State<AppState>,
     participant: Participant,
     Path(name): Path<String>,
+    arrival: Arrival,
     RawQuery(query): RawQuery,
 ) -> Result<Response, PageError> {
     let game = game_or_404(&name)?;
+    // Before the consent check: the consent page says what is kept of a recruiting link.
+    arrival.record(&state.store.pool, &participant).await?;
     if !participant.consented {
         // The query comes back after consent: recruiting services pass their participant
         // ids in it, and tests their switches.
@@ -280,10 +285,11 @@ async fn end_screen(
     } else {
         String::new()
     };
+    let completion = completion_html(&state, &id).await?;
     let next = next_game(game);
     Ok(Html(format!(
         r#"<h2>{headline}</h2>
-{comparison}<figure>
+{completion}{comparison}<figure>
 {plot}
 <figcaption>Everyone's finished games of {title}: <span class="key other">others</span>, <span class="key mine">yours</span>, this one ringed.</figcaption>
 </figure>
@@ -298,4 +304,18 @@ async fn end_screen(
         next_name = escape(next.name),
         next_title = escape(next.title),
     )))
+}
+
+/// The end of a crowdsourced study on this trial's end screen: the completion code and the
+/// way back to the recruiter, or how many trials are left. Only for a trial started under a
+/// recruiting service's link, and only when the server has a completion configured.
+async fn completion_html(state: &AppState, trial_id: &str) -> Result<String, PageError> {
+    let Some(completion) = &state.completion else {
+        return Ok(String::new());
+    };
+    let Some((recruitment_id, service)) = recruitment::store::of_trial(&state.store.pool, trial_id).await? else {
+        return Ok(String::new());
+    };
+    let played = recruitment::store::trials_played(&state.store.pool, &recruitment_id).await?;
+    Ok(completion.html(service, played))
 }

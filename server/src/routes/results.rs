@@ -5,6 +5,7 @@
 
 use axum::extract::rejection::QueryRejection;
 use axum::extract::{Path, Query, State};
+use axum::http::HeaderMap;
 use axum::response::{Html, IntoResponse, Response};
 use axum::routing::get;
 use axum::{Json, Router};
@@ -20,6 +21,7 @@ use crate::app::AppState;
 use crate::error::{ApiError, PageError};
 use crate::html::{escape, page};
 use crate::participant::Participant;
+use crate::researcher;
 
 /// Own trials marked on a plot, at most.
 const OWN_MARKED: i64 = 200;
@@ -99,6 +101,7 @@ async fn results_json(
 async fn results_page(
     State(state): State<AppState>,
     participant: Participant,
+    headers: HeaderMap,
     Path(name): Path<String>,
     query: Pairs,
 ) -> Result<Response, PageError> {
@@ -106,7 +109,15 @@ async fn results_page(
     let pairs = pairs(query).map_err(PageError::BadRequest)?;
     if let Some(format) = name.strip_prefix("trials.").and_then(Format::from_extension) {
         let filter = ResultsFilter::parse(&pairs, None).map_err(PageError::BadRequest)?;
-        return Ok(download::response(state.store.pool.clone(), None, &filter, &id, format));
+        let recruiting_ids = researcher::may_see_recruiting_ids(state.researcher_key.as_deref(), &headers)?;
+        return Ok(download::response(
+            state.store.pool.clone(),
+            None,
+            &filter,
+            &id,
+            format,
+            recruiting_ids,
+        ));
     }
     let game = games::find(&name).ok_or(PageError::NotFound)?;
     let filter = ResultsFilter::parse(&pairs, Some(game)).map_err(PageError::BadRequest)?;
@@ -123,6 +134,7 @@ async fn results_page(
 async fn game_download(
     State(state): State<AppState>,
     participant: Participant,
+    headers: HeaderMap,
     Path((name, file)): Path<(String, String)>,
     query: Pairs,
 ) -> Result<Response, PageError> {
@@ -133,6 +145,7 @@ async fn game_download(
         .ok_or(PageError::NotFound)?;
     let filter = ResultsFilter::parse(&pairs(query).map_err(PageError::BadRequest)?, Some(game))
         .map_err(PageError::BadRequest)?;
+    let recruiting_ids = researcher::may_see_recruiting_ids(state.researcher_key.as_deref(), &headers)?;
     let id = participant.id.hyphenated().to_string();
     Ok(download::response(
         state.store.pool.clone(),
@@ -140,6 +153,7 @@ async fn game_download(
         &filter,
         &id,
         format,
+        recruiting_ids,
     ))
 }
 
