@@ -2,7 +2,9 @@
 //! wires the listeners ([`crate::listeners`]), runs the requestAnimationFrame loop over the
 //! [`Trial`] state machine, hands the record to the [`outbox`] at the end (which sends it
 //! until the server acknowledges it) and then shows the end screen, and installs the
-//! `window.swarmControl` test hook.
+//! `window.swarmControl` test hook. For every page with a game canvas ([`drive`]): the
+//! canvas's backing store follows its size on screen ([`crate::canvas_fit`]), and the game
+//! pauses while the page is hidden.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -13,14 +15,15 @@ use wasm_bindgen::JsCast;
 use web_sys::{CanvasRenderingContext2d, Element, HtmlCanvasElement, Window};
 
 use crate::api;
+use crate::canvas_fit;
 use crate::controls::Controls;
 use crate::end_screen;
 use crate::listeners;
 use crate::outbox::{self, Delivery};
 use crate::page_config::{self, Mode};
-use crate::render::{Line, Renderer, PX_PER_UNIT};
+use crate::render::{Line, Renderer, FIELD_PX, PX_PER_UNIT};
 use crate::text;
-use crate::trial::{AbandonReason, Phase, Save, Trial};
+use crate::trial::{AbandonReason, PauseReason, Phase, Save, Trial};
 
 pub(crate) struct App {
     pub(crate) trial: Trial,
@@ -75,6 +78,18 @@ impl PageApp for App {
         let ran = self.trial.run_ticks(n, || controls.sample());
         self.dirty |= ran > 0;
         ran
+    }
+
+    fn redraw(&mut self) {
+        log_draw_error(self.render());
+    }
+
+    fn page_hidden(&mut self, hidden: bool) {
+        if hidden {
+            // The keyup of a key held now would never arrive.
+            self.controls.clear();
+            self.dirty |= self.trial.page_hidden();
+        }
     }
 
     fn state(&self) -> serde_json::Value {
@@ -132,12 +147,19 @@ impl App {
     }
 
     fn pause_lines(&self) -> Vec<Line> {
-        let [a, b, c] = text::pause_lines(self.pause_seconds_left(), self.input_model());
-        vec![
-            Line { text: a, size_px: 32 },
-            Line { text: b, size_px: 22 },
-            Line { text: c, size_px: 20 },
-        ]
+        self.pause_text()
+            .into_iter()
+            .zip([32, 22, 20])
+            .map(|(text, size_px)| Line { text, size_px })
+            .collect()
+    }
+
+    /// The pause's lines: a countdown in an idle pause, none after the page was hidden.
+    fn pause_text(&self) -> Vec<String> {
+        match self.trial.pause_reason() {
+            PauseReason::Idle => Vec::from(text::pause_lines(self.pause_seconds_left(), self.input_model())),
+            PauseReason::Hidden => Vec::from(text::hidden_pause_lines(self.input_model())),
+        }
     }
 
     fn end_lines(&self) -> Vec<Line> {
@@ -164,7 +186,7 @@ impl App {
         match self.trial.phase() {
             Phase::Overview => text::overview_status(self.trial.sim().robot_count(), self.input_model()),
             Phase::Running => text::timer(self.trial.sim().tick()),
-            Phase::Paused => text::pause_lines(self.pause_seconds_left(), self.input_model()).join(" "),
+            Phase::Paused => self.pause_text().join(" "),
             Phase::Finished(_) => {
                 let mut s = format!("{} {}", self.headline(), self.save_line());
                 if self.can_restart() {
@@ -178,6 +200,14 @@ impl App {
 
     fn input_model(&self) -> swarm_core::game::InputModel {
         self.trial.sim().scene().input
+    }
+
+    /// Whether the game uses the direction keys now: a keyboard game before or during play
+    /// (a key starts it, steers it, ends a pause). Mouse games never do, and no game once
+    /// it is over, so the keys scroll the page as usual then.
+    pub(crate) fn wants_direction_keys(&self) -> bool {
+        matches!(self.input_model(), swarm_core::game::InputModel::Keyboard { .. })
+            && matches!(self.trial.phase(), Phase::Overview | Phase::Running | Phase::Paused)
     }
 
     /// Play again once the record is saved, refused, or queued on this device (the next
@@ -254,7 +284,8 @@ fn show_start_failure(window: &Window, canvas: &HtmlCanvasElement, message: &str
         el.set_text_content(Some(&format!("{full}. Reload the page to try again.")));
     }
     if let Ok(ctx) = context_2d(canvas) {
-        let renderer = Renderer::new(ctx, canvas.width(), canvas.height());
+        canvas_fit::apply(canvas, canvas_fit::measure(window, canvas));
+        let renderer = Renderer::new(ctx, FIELD_PX, FIELD_PX);
         let _ = renderer.draw_message(&[
             Line {
                 text: "Could not start a trial".to_owned(),
@@ -291,13 +322,16 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
             return Err(format!("Could not start a trial: {message}"));
         }
     };
-    // Focus before the app exists: focus() can dispatch events synchronously.
+    // Focus before the app exists: focus() can dispatch events synchronously. It also
+    // scrolls the field into view.
     let _ = canvas.focus();
+    // The backing store at the screen's resolution before the first picture.
+    canvas_fit::apply(&canvas, canvas_fit::measure(&window, &canvas));
 
     let controls = Rc::new(Controls::default());
     let app = Rc::new(RefCell::new(App {
         trial,
-        renderer: Renderer::new(ctx, canvas.width(), canvas.height()),
+        renderer: Renderer::new(ctx, FIELD_PX, FIELD_PX),
         status: status_element(&window),
         last_status: String::new(),
         dirty: true,
@@ -310,7 +344,7 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
     crate::bench_frames::mark_first_frame();
 
     listeners::listen(&window, &canvas, &app).map_err(|e| api::js_error_text(&e))?;
-    drive(&window, app, save)
+    drive(&window, &canvas, app, save)
 }
 
 /// What [`drive`] needs of a page's app (the trial's here, `/watch`'s in
@@ -323,15 +357,39 @@ pub(crate) trait PageApp: 'static {
     fn state(&self) -> serde_json::Value;
     /// The test hook's `advance(n)` (manual-clock test mode only).
     fn advance(&mut self, n: u32) -> u32;
+    /// Draws the picture again now (the canvas was resized, which cleared it).
+    fn redraw(&mut self);
+    /// The page was hidden (`true`) or shown again (`false`).
+    fn page_hidden(&mut self, hidden: bool);
 }
 
-/// Installs the `window.swarmControl` test hook on `app` and runs its frames for the page's
+/// Installs the `window.swarmControl` test hook on `app`, keeps `canvas` sized to the
+/// screen, tells `app` when the page is hidden or shown, and runs its frames for the page's
 /// lifetime; a finished record goes to `save`.
 pub(crate) fn drive<A: PageApp, F: std::future::Future<Output = ()> + 'static>(
     window: &Window,
+    canvas: &HtmlCanvasElement,
     app: Rc<RefCell<A>>,
     save: fn(Rc<RefCell<A>>, TrialRecord) -> F,
 ) -> Result<(), String> {
+    // Redrawn at once, in the same task: waiting for the next frame would show the cleared
+    // canvas for a frame at every step of a window resize.
+    let resized_app = Rc::clone(&app);
+    canvas_fit::follow(window, canvas, move || {
+        if let Ok(mut app) = resized_app.try_borrow_mut() {
+            app.redraw();
+        }
+    })
+    .map_err(|e| api::js_error_text(&e))?;
+    if let Some(document) = window.document() {
+        let (hidden_app, hidden_document) = (Rc::clone(&app), document.clone());
+        listeners::on(&document, "visibilitychange", move |_| {
+            if let Ok(mut app) = hidden_app.try_borrow_mut() {
+                app.page_hidden(hidden_document.hidden());
+            }
+        })
+        .map_err(|e| api::js_error_text(&e))?;
+    }
     let hook_app = Rc::clone(&app);
     let hook = install_test_hook(window, move || hook_app.borrow().state()).map_err(|e| api::js_error_text(&e))?;
     let advance_app = Rc::clone(&app);

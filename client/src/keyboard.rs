@@ -37,6 +37,45 @@ pub fn is_plain(ctrl: bool, meta: bool, alt: bool) -> bool {
     !(ctrl || meta || alt)
 }
 
+/// What the element a key event is aimed at does with keys of its own
+/// ([`crate::key_target`] reads it from the event).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Target {
+    /// The page, the canvas, or any element without keys of its own.
+    Page,
+    /// A button, link or `<summary>`: Space and Enter activate it, arrows do nothing.
+    Control,
+    /// A text field, a select, any `<input>` (radios and sliders take the arrows) or an
+    /// editable element: every key is the user's.
+    TextEntry,
+}
+
+/// Whether a direction key goes to the game, which then steers with it and keeps it from
+/// scrolling the page; otherwise the browser does what it always does (scrolls, moves the
+/// caret, changes a select).
+///
+/// The game takes arrows and WASD only while it can use them (`wants`: a keyboard game
+/// before or during play, /watch until the run ends), while its field is at least partly on
+/// screen (a player who scrolled away to read cannot see what they would steer), and never
+/// from a form field.
+pub fn game_takes_direction(wants: bool, target: Target, field_on_screen: bool) -> bool {
+    wants && field_on_screen && target != Target::TextEntry
+}
+
+/// Whether a key that activates a focused control (Space, Enter) goes to the game: only
+/// when nothing that takes it has the focus, so a keyboard user can still press a focused
+/// button or follow a focused link, and Space still scrolls the page when the field is off
+/// screen.
+pub fn game_takes_activation(wants: bool, target: Target, field_on_screen: bool) -> bool {
+    wants && field_on_screen && target == Target::Page
+}
+
+/// Whether a letter shortcut (/watch's H, N, R, 1–3) goes to the game: anywhere but in a
+/// form field, while the field is on screen.
+pub fn game_takes_shortcut(target: Target, field_on_screen: bool) -> bool {
+    field_on_screen && target != Target::TextEntry
+}
+
 /// The keys held now, plus the keys pressed since the last sample.
 ///
 /// The latch makes a tap shorter than one tick (press and release between two frames) still
@@ -130,6 +169,47 @@ mod tests {
         assert!(!is_plain(true, false, false));
         assert!(!is_plain(false, true, false));
         assert!(!is_plain(false, false, true));
+    }
+
+    #[test]
+    fn the_game_takes_direction_keys_only_when_it_can_use_them() {
+        use Target::*;
+        assert!(game_takes_direction(true, Page, true));
+        assert!(
+            game_takes_direction(true, Control, true),
+            "arrows on a focused button steer"
+        );
+        assert!(
+            !game_takes_direction(true, TextEntry, true),
+            "a form field keeps its keys"
+        );
+        assert!(
+            !game_takes_direction(true, Page, false),
+            "the field is scrolled away: the page scrolls"
+        );
+        assert!(
+            !game_takes_direction(false, Page, true),
+            "the game is over: the page scrolls"
+        );
+    }
+
+    #[test]
+    fn space_and_enter_stay_with_a_focused_control() {
+        use Target::*;
+        assert!(game_takes_activation(true, Page, true));
+        assert!(
+            !game_takes_activation(true, Control, true),
+            "Space presses the focused button"
+        );
+        assert!(!game_takes_activation(true, TextEntry, true));
+        assert!(
+            !game_takes_activation(true, Page, false),
+            "Space scrolls when the field is away"
+        );
+        assert!(!game_takes_activation(false, Page, true));
+        assert!(game_takes_shortcut(Control, true));
+        assert!(!game_takes_shortcut(TextEntry, true), "typing a seed is not a shortcut");
+        assert!(!game_takes_shortcut(Page, false));
     }
 
     #[test]

@@ -6,21 +6,30 @@
 //! * Each entry point first sends the trials the [`outbox`] kept from earlier visits.
 //! * [`api`]: the server calls; [`outbox`]: finished trials kept until the server
 //!   acknowledges them; [`trial`]: the trial state machine; [`clock`]: frames →
-//!   ticks; [`keyboard`]: key events → key bits; [`render`]: the canvas drawing;
-//!   [`text`]: every string the player reads; [`game_loop`]: the browser wiring.
+//!   ticks; [`keyboard`]: key events → key bits, and when keys are the game's;
+//!   [`render`]: the canvas drawing; [`backing`] and [`canvas_fit`]: the canvas's
+//!   backing store at the screen's resolution; [`text`]: every string the player reads;
+//!   [`game_loop`]: the browser wiring.
 //!
 //! Everything but `game_loop`, `render` and the fetch, storage and timer calls is pure and
 //! tested natively.
 
 pub mod api;
+pub mod backing;
 pub mod bench_frames;
 pub mod bench_physics;
 #[cfg(target_arch = "wasm32")]
 pub mod bench_physics_js;
+pub mod canvas_fit;
 pub mod clock;
+#[cfg(test)]
+mod colour;
 pub mod controls;
+#[cfg(test)]
+mod css_contrast;
 pub mod end_screen;
 pub mod game_loop;
+pub mod key_target;
 pub mod keyboard;
 pub mod listeners;
 pub mod outbox;

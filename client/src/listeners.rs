@@ -3,6 +3,9 @@
 //! phones), the on-screen arrow buttons (keyboard games on touch screens), blur, and the
 //! click or Enter that plays again. Every listener lives as long as the page, so their
 //! closures are leaked on purpose.
+//!
+//! Keys are the game's only when it can use them ([`crate::keyboard::game_takes_direction`]);
+//! otherwise they do what they do on any page, scrolling first of all.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -14,7 +17,8 @@ use web_sys::{Element, Event, EventTarget, HtmlCanvasElement, KeyboardEvent, Win
 
 use crate::controls::Controls;
 use crate::game_loop::App;
-use crate::keyboard::{direction_bit, is_plain};
+use crate::key_target::{on_screen, reveal, target_of};
+use crate::keyboard::{direction_bit, game_takes_activation, game_takes_direction, is_plain};
 use crate::pointer::to_world;
 use crate::trial::Phase;
 
@@ -49,7 +53,7 @@ fn begin(app: &Rc<RefCell<App>>) {
 pub(crate) fn listen(window: &Window, canvas: &HtmlCanvasElement, app: &Rc<RefCell<App>>) -> Result<(), JsValue> {
     let controls = Rc::clone(&app.borrow().controls);
     let input = app.borrow().trial.sim().scene().input;
-    keyboard(window, app, &controls)?;
+    keyboard(window, canvas, app, &controls)?;
     match input {
         InputModel::Mouse { .. } => pointer(canvas, app, &controls)?,
         InputModel::Keyboard { .. } => {
@@ -68,20 +72,37 @@ pub(crate) fn listen(window: &Window, canvas: &HtmlCanvasElement, app: &Rc<RefCe
     })
 }
 
-fn keyboard(window: &Window, app: &Rc<RefCell<App>>, controls: &Rc<Controls>) -> Result<(), JsValue> {
-    let (down_app, down_controls, down_window) = (Rc::clone(app), Rc::clone(controls), window.clone());
+fn keyboard(
+    window: &Window,
+    canvas: &HtmlCanvasElement,
+    app: &Rc<RefCell<App>>,
+    controls: &Rc<Controls>,
+) -> Result<(), JsValue> {
+    let (down_app, down_controls, down_window, down_canvas) =
+        (Rc::clone(app), Rc::clone(controls), window.clone(), canvas.clone());
     on(window, "keydown", move |e| {
         let Some(e) = e.dyn_ref::<KeyboardEvent>() else { return };
         if !is_plain(e.ctrl_key(), e.meta_key(), e.alt_key()) {
             return;
         }
+        let Ok(app) = down_app.try_borrow() else { return };
+        let target = target_of(e);
+        let field_on_screen = on_screen(&down_window, &down_canvas);
         if let Some(bit) = direction_bit(&e.code(), &e.key()) {
-            // Arrows would scroll the page.
+            if !game_takes_direction(app.wants_direction_keys(), target, field_on_screen) {
+                return;
+            }
+            // The game's: steering must not scroll the page.
             e.prevent_default();
+            let starts = app.trial.phase() == Phase::Overview;
+            drop(app);
             down_controls.keys.press(bit);
             down_controls.tilt.keyboard_used();
             begin(&down_app);
-        } else if e.key() == "Enter" && down_app.try_borrow().is_ok_and(|a| a.can_restart()) {
+            if starts {
+                reveal(&down_window, &down_canvas);
+            }
+        } else if e.key() == "Enter" && game_takes_activation(app.can_restart(), target, field_on_screen) {
             e.prevent_default();
             reload(&down_window);
         }
@@ -89,9 +110,9 @@ fn keyboard(window: &Window, app: &Rc<RefCell<App>>, controls: &Rc<Controls>) ->
     let up_controls = Rc::clone(controls);
     on(window, "keyup", move |e| {
         let Some(e) = e.dyn_ref::<KeyboardEvent>() else { return };
-        // Released whatever the modifiers: a key must never stay stuck down.
+        // Released whatever the modifiers and wherever the focus: a key must never stay
+        // stuck down.
         if let Some(bit) = direction_bit(&e.code(), &e.key()) {
-            e.prevent_default();
             up_controls.keys.release(bit);
         }
     })

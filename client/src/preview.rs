@@ -1,6 +1,9 @@
 //! The landing page's previews: each `<canvas data-preview="GAME">` gets the game's opening
 //! scene (its first parameter level, seed 1, as the overview shows it), drawn by the game's
-//! renderer scaled down to the canvas.
+//! renderer scaled down to the canvas, at the screen's resolution.
+
+use std::cell::RefCell;
+use std::rc::Rc;
 
 use swarm_core::games;
 use swarm_core::sim::Simulation;
@@ -8,7 +11,8 @@ use wasm_bindgen::JsCast;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 use crate::api::js_error_text;
-use crate::render::{Renderer, PX_PER_UNIT};
+use crate::canvas_fit;
+use crate::render::{Renderer, FIELD_PX};
 
 /// The parameter level a preview shows: mid-domain for counts (a swarm, not one robot),
 /// the first name for choices.
@@ -21,9 +25,8 @@ fn preview_parameter(game: &swarm_core::game::GameDefinition) -> swarm_core::gam
 }
 
 pub fn draw_all() -> Result<(), String> {
-    let document = web_sys::window()
-        .and_then(|w| w.document())
-        .ok_or("there is no document")?;
+    let window = web_sys::window().ok_or("there is no window")?;
+    let document = window.document().ok_or("there is no document")?;
     let canvases = document
         .query_selector_all("canvas[data-preview]")
         .map_err(|e| js_error_text(&e))?;
@@ -40,14 +43,19 @@ pub fn draw_all() -> Result<(), String> {
             .flatten()
             .and_then(|c| c.dyn_into().ok())
             .ok_or("this browser cannot draw on a canvas")?;
-        // Draw at the game's 600 px scale, shrunk to the canvas.
-        let full = 20.0 * PX_PER_UNIT;
-        let scale = f64::from(canvas.width()) / full;
-        ctx.scale(scale, scale).map_err(|e| js_error_text(&e))?;
-        let mut renderer = Renderer::new(ctx, full as u32, full as u32);
-        renderer.draw_scene(&sim).map_err(|e| js_error_text(&e))?;
+        // The game's 600 px field, scaled to the small canvas at the screen's resolution
+        // (and drawn again if that changes: a zoom, another screen).
+        canvas_fit::apply(&canvas, canvas_fit::measure(&window, &canvas));
+        let preview = Rc::new(RefCell::new((Renderer::new(ctx, FIELD_PX, FIELD_PX), sim)));
+        let draw = move || {
+            let (renderer, sim) = &mut *preview.borrow_mut();
+            renderer.draw_scene(sim)
+        };
+        draw().map_err(|e| js_error_text(&e))?;
         canvas
             .set_attribute("data-drawn", "true")
+            .map_err(|e| js_error_text(&e))?;
+        canvas_fit::follow(&window, &canvas, move || crate::game_loop::log_draw_error(draw()))
             .map_err(|e| js_error_text(&e))?;
     }
     Ok(())

@@ -75,16 +75,28 @@ pub fn won_headline(ticks: u32) -> String {
 /// Headline when the player left the game paused too long.
 pub const INACTIVE_HEADLINE: &str = "The trial ended: no input for 40 seconds.";
 
-/// The pause overlay: "Are you still there?" and the countdown.
-pub fn pause_lines(seconds_left: u32, input: InputModel) -> [String; 3] {
-    let resume = match input {
+/// How to leave a pause.
+fn resume_line(input: InputModel) -> &'static str {
+    match input {
         InputModel::Keyboard { .. } => "Press an arrow key to continue.",
         InputModel::Mouse { .. } => "Press on the field to continue.",
-    };
+    }
+}
+
+/// The pause overlay: "Are you still there?" and the countdown.
+pub fn pause_lines(seconds_left: u32, input: InputModel) -> [String; 3] {
     [
         "Are you still there?".to_owned(),
-        resume.to_owned(),
+        resume_line(input).to_owned(),
         format!("The trial ends in {seconds_left} s."),
+    ]
+}
+
+/// The pause after the page was hidden: it has no countdown.
+pub fn hidden_pause_lines(input: InputModel) -> [String; 2] {
+    [
+        "Paused while the page was hidden.".to_owned(),
+        resume_line(input).to_owned(),
     ]
 }
 
@@ -178,6 +190,8 @@ mod tests {
         assert_eq!(lines[1], "to push away all 16 robots.");
         assert_eq!(pause_lines(9, repulsive)[1], "Press on the field to continue.");
         assert_eq!(pause_lines(9, KEYS)[1], "Press an arrow key to continue.");
+        assert_eq!(hidden_pause_lines(repulsive)[1], "Press on the field to continue.");
+        assert_eq!(hidden_pause_lines(KEYS)[0], "Paused while the page was hidden.");
     }
 
     #[test]

@@ -1,8 +1,8 @@
 //! The state machine of one trial, free of the browser so it is tested natively:
 //! overview (nothing simulated) → running (one logged input per tick) ⇄ paused (after 10
-//! simulated seconds without input; nothing simulated) → finished (won, or abandoned: at the
-//! game's length limit or after 30 s in the pause) → saved, queued (not acknowledged yet,
-//! kept by [`crate::outbox`] and sent again) or refused.
+//! simulated seconds without input, or while the page is hidden; nothing simulated) →
+//! finished (won, or abandoned: at the game's length limit or after 30 s in the pause) →
+//! saved, queued (not acknowledged yet, kept by [`crate::outbox`] and sent again) or refused.
 
 use serde_json::{json, Value};
 use swarm_core::game::GameDefinition;
@@ -21,8 +21,7 @@ pub enum Phase {
     /// The scene and the instructions are shown; the simulation does not step.
     Overview,
     Running,
-    /// "Are you still there?": no input for IDLE_TICKS_BEFORE_PAUSE ticks. The simulation
-    /// and the timer stop; a direction key resumes, PAUSE_MS_BEFORE_ABANDON ends the trial.
+    /// The simulation and the timer stop; a direction key resumes. Why: [`PauseReason`].
     Paused,
     Finished(Outcome),
 }
@@ -32,6 +31,18 @@ pub const IDLE_TICKS_BEFORE_PAUSE: u32 = 10 * swarm_core::time::TICK_HZ;
 /// Time in the pause before the trial is abandoned (30 s, as RX). Wall-clock time on purpose:
 /// nothing is simulated while paused, and the player's absence is a real-world matter.
 pub const PAUSE_MS_BEFORE_ABANDON: f64 = 30_000.0;
+
+/// Why a trial is paused.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PauseReason {
+    /// "Are you still there?": no input for IDLE_TICKS_BEFORE_PAUSE ticks;
+    /// PAUSE_MS_BEFORE_ABANDON of it (while the page is visible) ends the trial.
+    Idle,
+    /// The page was hidden (another tab, a minimised window, a locked phone) while the trial
+    /// ran. It waits for the player without a countdown: hiding the page is no sign that
+    /// they left, and nothing was simulated meanwhile.
+    Hidden,
+}
 
 /// Why an abandoned trial ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -85,8 +96,14 @@ pub struct Trial {
     save: Save,
     /// Consecutive ticks with no key held and no pointer pressed.
     idle_ticks: u32,
-    /// When the pause began (frame time), once a frame has seen it.
+    pause_reason: PauseReason,
+    /// When the visible stretch of the pause began (frame time), once a frame has seen it.
     paused_since_ms: Option<f64>,
+    /// Pause time from earlier visible stretches: an idle pause's countdown stops while the
+    /// page is hidden and goes on from there when it is back.
+    paused_before_ms: f64,
+    /// The latest frame's time: when the page is hidden, the last moment the player saw it.
+    last_frame_ms: f64,
     abandon_reason: Option<AbandonReason>,
 }
 
@@ -133,7 +150,10 @@ impl Trial {
             max_ticks: game.max_ticks,
             save: Save::NotYet,
             idle_ticks: 0,
+            pause_reason: PauseReason::Idle,
             paused_since_ms: None,
+            paused_before_ms: 0.0,
+            last_frame_ms: 0.0,
             abandon_reason: None,
         }
     }
@@ -173,6 +193,7 @@ impl Trial {
         self.phase = Phase::Running;
         self.idle_ticks = 0;
         self.paused_since_ms = None;
+        self.paused_before_ms = 0.0;
         // A fresh clock: its first frame runs one tick, then frames pay for ticks.
         self.clock = FixedStep::new();
         true
@@ -189,25 +210,56 @@ impl Trial {
         self.run_ticks(n, input)
     }
 
-    /// Ends a pause that has lasted PAUSE_MS_BEFORE_ABANDON (called every frame, whatever
-    /// drives the ticks).
+    /// Ends an idle pause that has lasted PAUSE_MS_BEFORE_ABANDON (called every frame,
+    /// whatever drives the ticks).
     pub fn check_pause(&mut self, now_ms: f64) {
-        if self.phase != Phase::Paused {
+        self.last_frame_ms = now_ms;
+        if self.phase != Phase::Paused || self.pause_reason != PauseReason::Idle {
             return;
         }
-        let since = *self.paused_since_ms.get_or_insert(now_ms);
-        if now_ms - since >= PAUSE_MS_BEFORE_ABANDON {
+        self.paused_since_ms.get_or_insert(now_ms);
+        if self.pause_left_ms(now_ms) <= 0.0 {
             self.phase = Phase::Finished(Outcome::Abandoned);
             self.abandon_reason = Some(AbandonReason::Inactivity);
         }
     }
 
-    /// Milliseconds left before a pause ends the trial (0 outside a pause).
+    /// Milliseconds left before an idle pause ends the trial (0 outside one).
     pub fn pause_left_ms(&self, now_ms: f64) -> f64 {
-        match (self.phase, self.paused_since_ms) {
-            (Phase::Paused, Some(since)) => (PAUSE_MS_BEFORE_ABANDON - (now_ms - since)).max(0.0),
-            (Phase::Paused, None) => PAUSE_MS_BEFORE_ABANDON,
-            _ => 0.0,
+        if self.phase != Phase::Paused || self.pause_reason != PauseReason::Idle {
+            return 0.0;
+        }
+        let this_stretch = self.paused_since_ms.map_or(0.0, |since| now_ms - since);
+        (PAUSE_MS_BEFORE_ABANDON - self.paused_before_ms - this_stretch).max(0.0)
+    }
+
+    /// Why the trial is paused (meaningful in [`Phase::Paused`] only).
+    pub fn pause_reason(&self) -> PauseReason {
+        self.pause_reason
+    }
+
+    /// The page was hidden. Hidden time is neither play nor inactivity: a running trial
+    /// pauses (and waits for a key, so the player is not timed while finding their place
+    /// again), and an idle pause's countdown stops until the page is back. Animation frames
+    /// stop in hidden pages, so without this the first frame back would run the clock's
+    /// maximum ticks at once and an idle pause could end at once. Returns whether the trial
+    /// changed.
+    pub fn page_hidden(&mut self) -> bool {
+        match (self.phase, self.pause_reason) {
+            (Phase::Running, _) => {
+                self.phase = Phase::Paused;
+                self.pause_reason = PauseReason::Hidden;
+                self.paused_since_ms = None;
+                self.paused_before_ms = 0.0;
+                true
+            }
+            (Phase::Paused, PauseReason::Idle) => {
+                if let Some(since) = self.paused_since_ms.take() {
+                    self.paused_before_ms += (self.last_frame_ms - since).max(0.0);
+                }
+                false
+            }
+            _ => false,
         }
     }
 
@@ -237,6 +289,9 @@ impl Trial {
                 self.abandon_reason = Some(AbandonReason::TimeLimit);
             } else if self.idle_ticks >= IDLE_TICKS_BEFORE_PAUSE {
                 self.phase = Phase::Paused;
+                self.pause_reason = PauseReason::Idle;
+                self.paused_since_ms = None;
+                self.paused_before_ms = 0.0;
             }
         }
         ran
@@ -318,8 +373,14 @@ impl Trial {
             Save::Queued { reason, on_device } => json!({"reason": reason, "on_device": on_device}),
             _ => Value::Null,
         };
+        let pause_reason = match (self.phase, self.pause_reason) {
+            (Phase::Paused, PauseReason::Idle) => Some("idle"),
+            (Phase::Paused, PauseReason::Hidden) => Some("hidden"),
+            _ => None,
+        };
         json!({
             "phase": self.phase_name(),
+            "pause_reason": pause_reason,
             "tick": self.sim.tick(),
             "robots": self.sim.robot_count(),
             "swarm_mean": self.swarm_mean().map(|(x, y)| json!([x, y])),
@@ -434,6 +495,65 @@ mod tests {
             "the pause is not in the log"
         );
         assert!(!t.begin(), "no resuming after the end");
+    }
+
+    #[test]
+    fn hiding_the_page_pauses_a_running_trial_until_a_key() {
+        let mut t = Trial::new(start(20)).unwrap();
+        t.begin();
+        assert_eq!(t.frame(1000.0, right), 1);
+        assert_eq!(t.frame(1000.0 + 2.0 * TICK_MS, right), 2);
+        let ticks = t.sim().tick();
+        assert!(t.page_hidden(), "a running trial pauses");
+        assert_eq!(t.phase_name(), "paused");
+        assert_eq!(t.pause_reason(), PauseReason::Hidden);
+        assert_eq!(t.state_json()["pause_reason"], "hidden");
+        // Back ten minutes later: the first frames simulate nothing (not the clock's
+        // backlog), and no countdown ends the trial.
+        for now in [601_000.0, 602_000.0, 700_000.0] {
+            assert_eq!(t.frame(now, right), 0);
+        }
+        assert_eq!(t.phase(), Phase::Paused);
+        assert_eq!(t.pause_left_ms(700_000.0), 0.0, "no countdown");
+        assert_eq!(t.sim().tick(), ticks, "hidden time is not play");
+        assert!(t.begin(), "a direction key resumes");
+        assert_eq!(t.frame(700_100.0, right), 1, "a fresh clock: one tick, no burst");
+        assert_eq!(t.state_json()["pause_reason"], Value::Null);
+        let record = t.record_now();
+        assert_eq!(replay(&record).unwrap().final_hash, t.sim().state_hash());
+    }
+
+    #[test]
+    fn hidden_time_does_not_count_toward_an_idle_pause() {
+        let mut t = Trial::new(start(20)).unwrap();
+        t.begin();
+        t.run_ticks(10, right);
+        t.run_ticks(IDLE_TICKS_BEFORE_PAUSE, idle);
+        assert_eq!(t.pause_reason(), PauseReason::Idle);
+        t.frame(10_000.0, idle);
+        t.frame(20_000.0, idle); // 10 s of the 30 seen
+        assert!(!t.page_hidden(), "still the same pause");
+        // Hidden for an hour, then back: 20 s are left, counted from the return.
+        t.frame(3_620_000.0, idle);
+        assert_eq!(t.phase(), Phase::Paused);
+        assert_eq!(t.pause_left_ms(3_620_000.0), 20_000.0);
+        t.frame(3_639_999.0, idle);
+        assert_eq!(t.phase(), Phase::Paused);
+        t.frame(3_640_000.0, idle);
+        assert_eq!(t.phase(), Phase::Finished(Outcome::Abandoned));
+        assert_eq!(t.abandon_reason(), Some(AbandonReason::Inactivity));
+    }
+
+    #[test]
+    fn hiding_the_page_outside_play_changes_nothing() {
+        let mut t = Trial::new(start(20)).unwrap();
+        assert!(!t.page_hidden(), "the overview simulates nothing anyway");
+        assert_eq!(t.phase(), Phase::Overview);
+        t.set_max_ticks(2);
+        t.begin();
+        t.run_ticks(5, right);
+        assert!(!t.page_hidden());
+        assert_eq!(t.phase(), Phase::Finished(Outcome::Abandoned));
     }
 
     #[test]

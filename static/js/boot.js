@@ -1,6 +1,9 @@
-// Loads the wasm client and calls one of its entry points on the page's canvas, turning
-// loading failures into a sentence in #game-status (the client shows its own errors once it
-// runs). Shared by play.js (a trial) and watch.js (the automatic controller).
+// Loads the wasm client and calls one of its entry points on the page's canvas: shows the
+// download's progress (load-progress.js), and turns loading failures into a sentence in
+// #game-status (the client shows its own errors once it runs). Shared by play.js (a trial)
+// and watch.js (the automatic controller).
+
+import { fetchWasm, progressIndicator } from "./load-progress.js";
 
 const status = document.getElementById("game-status");
 const canvas = document.getElementById("game-canvas");
@@ -14,6 +17,25 @@ function describe(error) {
   return String(error);
 }
 
+const TRY_ANOTHER = "Please try a current Firefox, Chrome, Safari or Edge.";
+
+// No WebAssembly at all: an old browser, or one where it is switched off (a security
+// setting, an enterprise policy, iOS Lockdown Mode).
+function hasWebAssembly() {
+  return typeof WebAssembly === "object" && typeof WebAssembly.instantiate === "function";
+}
+
+// The browser has WebAssembly but not what this build needs (e.g. SIMD, Safari before
+// 16.4), or refused to compile or link it.
+function isWasmRefusal(error) {
+  return (
+    hasWebAssembly() &&
+    (error instanceof WebAssembly.CompileError ||
+      error instanceof WebAssembly.LinkError ||
+      error instanceof WebAssembly.RuntimeError)
+  );
+}
+
 // `start(client, canvas)` runs the page; `failed(message)` words a failure to start;
 // `noun` names what is loading ("game").
 export async function boot({ noun, start, failed }) {
@@ -21,23 +43,39 @@ export async function boot({ noun, start, failed }) {
     show(`The ${noun} could not start: this page has no ${noun} canvas.`);
     return;
   }
-  if (typeof WebAssembly !== "object") {
-    show(`This browser cannot run the ${noun} (it has no WebAssembly). Please try a current Firefox, Chrome, Safari or Edge.`);
+  if (!hasWebAssembly()) {
+    show(
+      `This browser cannot run the ${noun}: it has no WebAssembly, or it is switched off ` +
+        `(some security settings and iOS Lockdown Mode turn it off). ${TRY_ANOTHER}`,
+    );
     return;
   }
   show(`Loading the ${noun}…`);
+  const progress = progressIndicator(canvas, noun);
 
   // A dynamic import, so a missing or broken bundle lands in the catch below instead of
   // failing the whole module silently.
   let client;
   try {
     client = await import("/static/pkg/swarm_client.js");
-    await client.default();
+    // Compiling overlaps the download (streaming); after the last byte the bar says
+    // "Starting…" for the rest of compiling and the start-up.
+    const wasm = await fetchWasm(progress.downloaded, () => {
+      progress.starting();
+      show(`Starting the ${noun}…`);
+    });
+    await client.default({ module_or_path: wasm });
   } catch (error) {
+    progress.remove();
     console.error(`SwarmControl: loading the ${noun} failed`, error);
-    show(`The ${noun} could not be loaded (${describe(error)}). Please reload the page.`);
+    if (isWasmRefusal(error)) {
+      show(`This browser cannot run the ${noun}: its WebAssembly refused the game's code (${describe(error)}). ${TRY_ANOTHER}`);
+    } else {
+      show(`The ${noun} could not be loaded (${describe(error)}). Please reload the page.`);
+    }
     return;
   }
+  progress.remove();
 
   try {
     // Resolves once the page is running; the rest runs from browser callbacks.

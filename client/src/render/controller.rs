@@ -13,10 +13,17 @@ use crate::watch::overlay::{Arrow, Ellipse, Marks};
 const POLICY: &str = "rgba(120,120,120,0.55)";
 const REGION: &str = "rgba(255,200,0,0.13)";
 const REGION_EDGE: &str = "rgba(200,150,0,0.7)";
-const VARIANCE: &str = "rgba(0,90,255,0.9)";
-const BAND_MAX: &str = "rgba(220,0,0,0.75)";
-const BAND_MIN: &str = "rgba(0,160,0,0.75)";
-const FIELD: &str = "rgba(200,0,200,0.9)";
+pub(super) const VARIANCE: &str = "rgba(0,90,255,0.9)";
+/// The two thresholds are a dark red and a mid green, and dashed differently: a red and a
+/// green of equal lightness (as these were) look alike to deuteranopes (CIEDE2000 6).
+pub(super) const BAND_MAX: &str = "rgba(150,0,0,0.9)";
+pub(super) const BAND_MIN: &str = "rgba(0,150,0,0.9)";
+const BAND_MAX_DASH: [f64; 2] = [12.0, 5.0];
+const BAND_MIN_DASH: [f64; 2] = [3.0, 4.0];
+/// A dark purple: the original magenta was too close to the variance's blue for
+/// tritanopes and deuteranopes (CIEDE2000 8).
+pub(super) const FIELD: &str = "rgba(100,0,100,0.9)";
+const FIELD_DASH: [f64; 2] = [6.0, 4.0];
 const CORNER: &str = "rgba(255,120,0,0.95)";
 const CONTROL: &str = "rgba(0,0,0,0.85)";
 const LABEL_BACKGROUND: &str = "rgba(255,255,255,0.85)";
@@ -47,14 +54,14 @@ impl Renderer {
             ctx.stroke_rect(px(min.x), px(min.y), px(max.x - min.x), px(max.y - min.y));
             ctx.set_line_dash(&dash(&[]))?;
         }
-        for (e, colour, dashed) in [
-            (m.band_max, BAND_MAX, true),
-            (m.band_min, BAND_MIN, true),
-            (m.variance, VARIANCE, false),
-            (m.repulsion, FIELD, true),
+        for (e, colour, dashes) in [
+            (m.band_max, BAND_MAX, &BAND_MAX_DASH[..]),
+            (m.band_min, BAND_MIN, &BAND_MIN_DASH[..]),
+            (m.variance, VARIANCE, &[][..]),
+            (m.repulsion, FIELD, &FIELD_DASH[..]),
         ] {
             if let Some(e) = e {
-                self.stroke_ellipse(&e, colour, dashed)?;
+                self.stroke_ellipse(&e, colour, dashes)?;
             }
         }
         if let Some(p) = m.mean {
@@ -108,13 +115,12 @@ impl Renderer {
         }
     }
 
-    fn stroke_ellipse(&self, e: &Ellipse, colour: &str, dashed: bool) -> Draw {
+    /// An ellipse outline, dashed by `dashes` (solid if empty).
+    fn stroke_ellipse(&self, e: &Ellipse, colour: &str, dashes: &[f64]) -> Draw {
         let ctx = &self.ctx;
         ctx.set_stroke_style_str(colour);
         ctx.set_line_width(2.0);
-        if dashed {
-            ctx.set_line_dash(&dash(&[6.0, 4.0]))?;
-        }
+        ctx.set_line_dash(&dash(dashes))?;
         ctx.begin_path();
         ctx.ellipse(px(e.center.x), px(e.center.y), px(e.rx), px(e.ry), 0.0, 0.0, TAU)?;
         ctx.stroke();

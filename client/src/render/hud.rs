@@ -6,9 +6,9 @@ use swarm_core::sim::Simulation;
 
 use super::{Draw, Renderer, INK};
 
-const BAR_BACKGROUND: &str = "rgba(255,255,255,0.85)";
-const BAR_FILL: &str = "lightgreen";
-const TARGET_MARK: &str = "red";
+pub(super) const BAR_BACKGROUND: &str = "rgba(255,255,255,0.85)";
+pub(super) const BAR_FILL: &str = "lightgreen";
+pub(super) const TARGET_MARK: &str = "red";
 
 impl Renderer {
     pub(super) fn draw_food_progress(&self, sim: &Simulation) -> Draw {

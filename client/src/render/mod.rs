@@ -1,11 +1,16 @@
-//! Drawing a simulation onto the canvas with the original's look: 600 × 600 px, 30 px per
-//! world unit, origin top-left, +y down (world and canvas axes agree, so no flips).
+//! Drawing a simulation onto the canvas with the original's look: a field of 600 × 600
+//! px, 30 px per world unit, origin top-left, +y down (world and canvas axes agree, so no
+//! flips). Those are the drawing's own pixels: the canvas's backing store may have any
+//! size (its on-screen size in device pixels, [`crate::canvas_fit`]) and the field is
+//! scaled to fill it, so lines and text stay sharp on every screen.
 //!
 //! This file draws the world (goals, walls, workpieces); [`swarm`] the robots in the four
 //! visualisation modes; [`pointer`] the mouse games' cursor and glyphs; [`hud`] foraging's
 //! progress bar; [`overlay`] the timer, the overview and the messages over the scene;
 //! [`controller`] the automatic controller's overlays of `/watch`.
 
+#[cfg(test)]
+mod colour_check;
 mod controller;
 mod hud;
 mod overlay;
@@ -21,8 +26,10 @@ use swarm_core::Vec2;
 use wasm_bindgen::JsValue;
 use web_sys::CanvasRenderingContext2d;
 
-/// Canvas pixels per world unit.
+/// Drawing pixels per world unit.
 pub const PX_PER_UNIT: f64 = 30.0;
+/// The field's side in drawing pixels (20 world units).
+pub const FIELD_PX: u32 = 600;
 
 const BACKGROUND: &str = "#EEEEEE";
 const WALL: &str = "rgb(95,96,98)";
@@ -47,6 +54,7 @@ pub struct Line {
 
 pub struct Renderer {
     ctx: CanvasRenderingContext2d,
+    /// The drawing's size in its own pixels (the field's [`FIELD_PX`] for the games).
     width: f64,
     height: f64,
     /// Robot centres, reused every frame so drawing allocates nothing.
@@ -58,6 +66,8 @@ pub struct Renderer {
 }
 
 impl Renderer {
+    /// A renderer drawing `width × height` of its own pixels, scaled to the canvas's backing
+    /// store whatever its size.
     pub fn new(ctx: CanvasRenderingContext2d, width: u32, height: u32) -> Self {
         Self {
             ctx,
@@ -69,9 +79,22 @@ impl Renderer {
         }
     }
 
+    /// Scales the drawing to the canvas's backing store. Set at the start of every
+    /// picture (a call per frame): resizing a canvas resets its context's transform, and
+    /// this way the next picture fits whoever resized it and however often.
+    fn fit_backing(&self) -> Draw {
+        let Some(canvas) = self.ctx.canvas() else {
+            return Ok(());
+        };
+        let sx = f64::from(canvas.width()) / self.width;
+        let sy = f64::from(canvas.height()) / self.height;
+        self.ctx.set_transform(sx, 0.0, 0.0, sy, 0.0, 0.0)
+    }
+
     /// Background, goals, walls, workpieces, robots and the mouse games' cursor, in that
     /// order (later on top), and foraging's progress bar.
     pub fn draw_scene(&mut self, sim: &Simulation) -> Draw {
+        self.fit_backing()?;
         let ctx = &self.ctx;
         let scene = sim.scene();
         ctx.set_fill_style_str(BACKGROUND);

@@ -7,9 +7,9 @@ use swarm_core::Vec2;
 use super::{font, px, reach_box, shape_reach, Draw, Line, Renderer, BACKGROUND, INK};
 use crate::text;
 
-const OVERLAY: &str = "rgba(200,200,200,0.5)";
-const CALL_TO_ACTION: &str = "#B00000";
-const LABEL_BACKGROUND: &str = "rgba(255,255,255,0.85)";
+pub(super) const OVERLAY: &str = "rgba(200,200,200,0.5)";
+pub(super) const CALL_TO_ACTION: &str = "#B00000";
+pub(super) const LABEL_BACKGROUND: &str = "rgba(255,255,255,0.85)";
 
 impl Renderer {
     /// "Time: 12.3 s" in the top-left corner, inside the frame.
@@ -118,6 +118,7 @@ impl Renderer {
 
     /// A message on an empty field (when no trial could be started).
     pub fn draw_message(&self, lines: &[Line]) -> Draw {
+        self.fit_backing()?;
         self.ctx.set_fill_style_str(BACKGROUND);
         self.ctx.fill_rect(0.0, 0.0, self.width, self.height);
         self.centred_lines(lines)

@@ -10,7 +10,7 @@ use swarm_core::Vec2;
 
 use super::{px, Draw, Renderer};
 
-const CURSOR: &str = "rgb(0,0,153)";
+pub(super) const CURSOR: &str = "rgb(0,0,153)";
 const GLYPH: &str = "white";
 const ARROW: &str = "rgba(0,0,153,0.5)";
 /// The original's arrow outline, in world units, pointing along +x.

@@ -14,14 +14,20 @@ use web_sys::CanvasRenderingContext2d;
 
 use super::{px, Draw, Renderer};
 
-const ROBOT_FILL: &str = "blue";
-const ROBOT_EDGE: &str = "rgb(50,50,255)";
+pub(super) const ROBOT_FILL: &str = "blue";
+pub(super) const ROBOT_EDGE: &str = "rgb(50,50,255)";
 /// A robot on a goal (robot positioning), a robot carrying food (foraging).
-const ROBOT_MARKED: &str = "lightblue";
-/// The food square drawn inside a carrier.
-const CARRIED_FOOD: &str = "lightgreen";
-/// Hull, mean marker and ellipse of the summary modes.
-const SWARM_SUMMARY: &str = "lightblue";
+pub(super) const ROBOT_MARKED: &str = "lightblue";
+/// The food square drawn inside a carrier: the free food's own green. The original's
+/// light green inside the light-blue carrier is invisible to tritanopes (CIEDE2000 8).
+pub(super) const CARRIED_FOOD: &str = "green";
+/// The mean marker's fill, edged with [`ROBOT_FILL`] (the original's).
+pub(super) const SWARM_SUMMARY: &str = "lightblue";
+/// The hull and the ellipse, 4 px lines that are all the player sees of the swarm in those
+/// views. The original's light blue has 1.3:1 contrast on the #EEEEEE field (ΔE 10 for
+/// protanopes); this mid blue has 3.3:1, what WCAG asks of graphics, and stays apart from
+/// the green object for every vision (see `colour_check`).
+pub(super) const SWARM_OUTLINE: &str = "#2f80ed";
 const MEAN_RADIUS_PX: f64 = 15.0;
 /// Half the width of a robot's edge (a 2 px line centred on its outline).
 const EDGE_HALF_PX: f64 = 1.0;
@@ -104,11 +110,12 @@ impl Renderer {
         Ok(())
     }
 
-    /// Convex-hull mode: the closed hull of the robot centres, no robots (spec §3).
+    /// Convex-hull mode: the closed hull of the robot centres, no robots (spec §3; the
+    /// original drew it light blue, see [`SWARM_OUTLINE`]).
     fn draw_hull(&self, points: &[Vec2]) -> Draw {
         let ctx = &self.ctx;
         let hull = convex_hull(points);
-        ctx.set_stroke_style_str(SWARM_SUMMARY);
+        ctx.set_stroke_style_str(SWARM_OUTLINE);
         ctx.set_line_width(4.0);
         ctx.begin_path();
         for (i, p) in hull.iter().enumerate() {
@@ -140,7 +147,7 @@ impl Renderer {
     fn draw_ellipse(&self, m: &Moments) -> Draw {
         let e = m.ellipse(ELLIPSE_SIGMA_SCALE);
         let ctx = &self.ctx;
-        ctx.set_stroke_style_str(SWARM_SUMMARY);
+        ctx.set_stroke_style_str(SWARM_OUTLINE);
         ctx.set_line_width(4.0);
         ctx.begin_path();
         ctx.ellipse(

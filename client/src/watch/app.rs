@@ -18,12 +18,14 @@ use super::session::{Driver, Watch};
 use super::text;
 use super::world::WatchSettings;
 use crate::api;
+use crate::canvas_fit;
 use crate::controls::Controls;
 use crate::game_loop::{context_2d, drive, log_draw_error, manual_clock_requested, status_element, window, PageApp};
-use crate::keyboard::{direction_bit, is_plain};
+use crate::key_target::{on_screen, target_of};
+use crate::keyboard::{direction_bit, game_takes_activation, game_takes_direction, game_takes_shortcut, is_plain};
 use crate::listeners::{on, reload};
 use crate::outbox;
-use crate::render::{Line, Renderer};
+use crate::render::{Line, Renderer, FIELD_PX};
 use crate::trial::Save;
 
 struct WatchApp {
@@ -64,6 +66,20 @@ impl PageApp for WatchApp {
         let ran = self.watch.run_ticks(n, || controls.sample());
         self.dirty |= ran > 0;
         ran
+    }
+
+    fn redraw(&mut self) {
+        log_draw_error(self.render());
+    }
+
+    /// Hidden, the run stands still (no backlog of ticks when it is back) and goes on by
+    /// itself once the page is shown again: a viewer's own pause is left as it is.
+    fn page_hidden(&mut self, hidden: bool) {
+        if hidden {
+            self.controls.clear();
+        }
+        self.watch.set_hidden(hidden);
+        self.dirty = true;
     }
 
     fn state(&self) -> serde_json::Value {
@@ -295,6 +311,7 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
         }
     };
     let ctx = context_2d(&canvas)?;
+    canvas_fit::apply(&canvas, canvas_fit::measure(&window, &canvas));
     let policy = overlay::policy_arrows(watch.pilot());
     let mut toggles = Toggles::ALL_ON;
     let document = window.document();
@@ -303,7 +320,7 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
     }
     let app = Rc::new(RefCell::new(WatchApp {
         watch,
-        renderer: Renderer::new(ctx, canvas.width(), canvas.height()),
+        renderer: Renderer::new(ctx, FIELD_PX, FIELD_PX),
         controls: Rc::new(Controls::default()),
         toggles,
         policy,
@@ -316,7 +333,7 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
     }));
     app.borrow().sync_buttons();
     listen(&window, &canvas, &app).map_err(|e| api::js_error_text(&e))?;
-    drive(&window, app, save)
+    drive(&window, &canvas, app, save)
 }
 
 /// The overlay checkboxes' current state (a reload keeps the boxes the viewer ticked).
@@ -339,25 +356,38 @@ fn read_toggles(document: &web_sys::Document, toggles: &mut Toggles) {
 
 fn listen(window: &Window, canvas: &HtmlCanvasElement, app: &Rc<RefCell<WatchApp>>) -> Result<(), JsValue> {
     let controls = Rc::clone(&app.borrow().controls);
-    let (down_app, down_controls, down_window) = (Rc::clone(app), Rc::clone(&controls), window.clone());
+    let (down_app, down_controls, down_window, down_canvas) =
+        (Rc::clone(app), Rc::clone(&controls), window.clone(), canvas.clone());
     on(window, "keydown", move |e| {
         let Some(e) = e.dyn_ref::<KeyboardEvent>() else { return };
-        if !is_plain(e.ctrl_key(), e.meta_key(), e.alt_key()) || is_form_field(e) {
+        if !is_plain(e.ctrl_key(), e.meta_key(), e.alt_key()) {
             return;
         }
         let Ok(mut app) = down_app.try_borrow_mut() else { return };
+        // The keys follow the play page's rules (crate::keyboard): the run's while its
+        // field is on screen and no form field or focused button needs them.
+        let target = target_of(e);
+        let field_on_screen = on_screen(&down_window, &down_canvas);
         if let Some(bit) = direction_bit(&e.code(), &e.key()) {
-            e.prevent_default();
-            if app.watch.is_finished() {
-                return;
+            if game_takes_direction(!app.watch.is_finished(), target, field_on_screen) {
+                e.prevent_default();
+                down_controls.keys.press(bit);
+                app.act("take-over");
             }
-            down_controls.keys.press(bit);
-            app.act("take-over");
+            return;
+        }
+        let space = e.code() == "Space" || e.key() == " ";
+        let ours = if space {
+            game_takes_activation(true, target, field_on_screen)
+        } else {
+            game_takes_shortcut(target, field_on_screen)
+        };
+        if !ours {
             return;
         }
         let action = match (e.code().as_str(), e.key().as_str()) {
             ("KeyH", _) | (_, "h" | "H") => "hand-back",
-            ("Space", _) | (_, " ") => "pause",
+            _ if space => "pause",
             ("KeyN", _) | (_, "n" | "N" | ".") => "step",
             ("Digit1", _) => "speed-1",
             ("Digit2", _) => "speed-4",
@@ -419,13 +449,6 @@ fn listen(window: &Window, canvas: &HtmlCanvasElement, app: &Rc<RefCell<WatchApp
         })?;
     }
     Ok(())
-}
-
-/// Typing in the settings form (a seed, a number of robots) must not steer or pause.
-fn is_form_field(e: &KeyboardEvent) -> bool {
-    e.target()
-        .and_then(|t| t.dyn_into::<Element>().ok())
-        .is_some_and(|el| matches!(el.tag_name().as_str(), "INPUT" | "SELECT" | "TEXTAREA"))
 }
 
 /// Registers the run as an AI trial with its world (that call needs the server: a run

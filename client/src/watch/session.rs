@@ -34,6 +34,8 @@ pub struct Watch {
     preset: &'static str,
     custom: bool,
     paused: bool,
+    /// The page is hidden: nothing runs, apart from (and whatever) the viewer's pause.
+    hidden: bool,
     speed: u32,
     /// The speed to go back to when the human hands back (they steer at 1x).
     speed_before_takeover: Option<u32>,
@@ -61,6 +63,7 @@ impl Watch {
             preset,
             custom,
             paused: false,
+            hidden: false,
             speed: 1,
             speed_before_takeover: None,
             driver: Driver::Ai,
@@ -125,7 +128,7 @@ impl Watch {
     /// One animation frame: the clock's ticks times the speed, with `keys()` sampled once
     /// per tick (used only while the human drives). Returns the ticks run.
     pub fn frame(&mut self, now_ms: f64, keys: impl FnMut() -> ControlInput) -> u32 {
-        if self.paused || self.is_finished() {
+        if self.paused || self.hidden || self.is_finished() {
             return 0;
         }
         let n = self.clock.advance(now_ms) * self.speed;
@@ -165,6 +168,17 @@ impl Watch {
         self.paused = false;
         // A fresh clock: the pause is not owed to the simulation.
         self.clock = FixedStep::new();
+    }
+
+    /// The page was hidden or shown again. Hidden, the run stands still; shown, it goes on
+    /// with a fresh clock, so the time away is not owed to the simulation (animation frames
+    /// stop in a hidden page, and the first one back would otherwise run the clock's
+    /// maximum at once).
+    pub fn set_hidden(&mut self, hidden: bool) {
+        if self.hidden && !hidden {
+            self.clock = FixedStep::new();
+        }
+        self.hidden = hidden;
     }
 
     /// Sets one of [`SPEEDS`]; false for any other value.
@@ -292,6 +306,24 @@ mod tests {
         assert_eq!(replayed.final_hash, w.sim().state_hash());
         assert_eq!(w.not_stored_reason(), None);
         assert!(!w.step(idle), "no step after the end");
+    }
+
+    #[test]
+    fn a_hidden_page_stands_still_and_owes_nothing_when_back() {
+        let mut w = watch(WatchSettings::default());
+        assert_eq!(w.frame(0.0, idle), 1);
+        assert_eq!(w.frame(TICK_MS, idle), 1);
+        w.set_hidden(true);
+        assert_eq!(w.frame(2.0 * TICK_MS, idle), 0, "nothing runs while hidden");
+        assert!(!w.is_paused(), "the viewer's pause is not touched");
+        w.set_hidden(false);
+        assert_eq!(
+            w.frame(60_000.0, idle),
+            1,
+            "a fresh clock: no backlog after a minute away"
+        );
+        assert_eq!(w.frame(60_000.0 + TICK_MS, idle), 1);
+        assert_eq!(w.sim().tick(), 4);
     }
 
     #[test]

@@ -1,0 +1,89 @@
+// The wasm client's download, shown while it lasts: a <progress> over the game field with
+// how much has arrived, then "Starting…" while the browser compiles it. Used by boot.js.
+//
+// The server sends the wasm precompressed (Content-Encoding br or gzip), and then
+// Content-Length is the compressed size while a stream yields decompressed bytes, so the
+// two cannot be divided; browsers do not expose the compressed count either. The bar is
+// determinate (percent) only for a response that is not content-encoded; otherwise it is
+// indeterminate (it moves without claiming a fraction) beside the megabytes received.
+
+const WASM_URL = "/static/pkg/swarm_client_bg.wasm";
+
+function megabytes(bytes) {
+  return `${(bytes / 1e6).toFixed(1)} MB`;
+}
+
+// The indicator, laid over the upper part of the game field (which is blank until the game
+// draws it, and the first thing in view: the status line under the field can be below the
+// window's edge). Placed from the canvas's layout box; .game is its positioned parent.
+export function progressIndicator(canvas, noun) {
+  const box = document.createElement("div");
+  box.className = "loading";
+  box.id = "game-loading";
+  const bar = document.createElement("progress");
+  bar.setAttribute("aria-label", `Loading the ${noun}`);
+  const amount = document.createElement("span");
+  // The bar itself tells assistive technology the value; the text is for the eyes.
+  amount.setAttribute("aria-hidden", "true");
+  amount.textContent = "Downloading…";
+  box.append(bar, amount);
+  canvas.after(box);
+  const place = () => {
+    box.style.left = `${canvas.offsetLeft + canvas.offsetWidth / 2}px`;
+    box.style.top = `${canvas.offsetTop + canvas.offsetHeight / 4}px`;
+  };
+  place();
+  addEventListener("resize", place);
+  return {
+    // `total` is null when the size cannot be known (see above).
+    downloaded(loaded, total) {
+      if (total) {
+        bar.max = total;
+        bar.value = Math.min(loaded, total);
+        amount.textContent = `${Math.floor((100 * Math.min(loaded, total)) / total)} % of ${megabytes(total)}`;
+      } else {
+        amount.textContent = `${megabytes(loaded)} downloaded`;
+      }
+    },
+    starting() {
+      bar.removeAttribute("value"); // indeterminate: compiling has no measure
+      amount.textContent = "Starting…";
+    },
+    remove() {
+      removeEventListener("resize", place);
+      box.remove();
+    },
+  };
+}
+
+// Fetches the wasm and returns a Response for wasm-bindgen's init that reports every chunk
+// to `downloaded(loaded, total)` as the browser compiles it (streaming compilation is kept),
+// and calls `finished()` after the last one.
+export async function fetchWasm(downloaded, finished) {
+  const response = await fetch(WASM_URL);
+  if (!response.ok) {
+    throw new Error(`the server answered HTTP ${response.status} for the game's code`);
+  }
+  const encoding = (response.headers.get("Content-Encoding") || "identity").toLowerCase();
+  const length = Number(response.headers.get("Content-Length"));
+  const total = encoding === "identity" && length > 0 ? length : null;
+  if (!response.body || typeof TransformStream !== "function") {
+    return response; // no streams: the bar stays indeterminate
+  }
+  let loaded = 0;
+  const counted = response.body.pipeThrough(
+    new TransformStream({
+      transform(chunk, controller) {
+        loaded += chunk.byteLength;
+        downloaded(loaded, total);
+        controller.enqueue(chunk);
+      },
+      flush() {
+        finished();
+      },
+    }),
+  );
+  return new Response(counted, {
+    headers: { "Content-Type": response.headers.get("Content-Type") || "application/wasm" },
+  });
+}
