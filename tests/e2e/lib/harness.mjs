@@ -1,0 +1,160 @@
+// What the browser tests share: the real server binary on 127.0.0.1 with a fresh SQLite
+// file, Debian's Chromium through playwright-core, and failures that say what was expected.
+import { chromium } from 'playwright-core';
+import { spawn } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+export const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../..');
+export const binary = process.env.SWARMCONTROL_BIN || path.join(repo, 'target/debug/swarmcontrol');
+export const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
+export const shots = path.join(repo, 'tests/e2e/screenshots');
+
+export const CHROMIUM_ARGS = [
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+  '--no-first-run',
+];
+
+/** A desktop window and a phone (iPhone-12-like: 390×844 CSS pixels at 3×, touch). */
+export const VIEWPORTS = {
+  desktop: { viewport: { width: 1280, height: 800 } },
+  phone: { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true },
+};
+
+export class Failure extends Error {}
+
+export function check(condition, message) {
+  if (!condition) throw new Failure(message);
+}
+
+/**
+ * Starts `swarmcontrol serve` on a free port and a fresh database in `dir`; resolves to
+ * { base, stop() } once it prints its address. Extra flags go after the defaults.
+ */
+export async function startServer(dir, extra = []) {
+  const child = spawn(
+    binary,
+    [
+      'serve',
+      '--addr', '127.0.0.1:0',
+      '--database-url', `sqlite://${dir}/e2e.db`,
+      '--static-dir', path.join(repo, 'static'),
+      '--rate-limit-address', '0',
+      '--rate-limit-participant', '0',
+      ...extra,
+    ],
+    { stdio: ['ignore', 'pipe', 'pipe'] },
+  );
+  let log = '';
+  child.stderr.on('data', (d) => {
+    log = (log + d).slice(-4000);
+  });
+  const addr = await new Promise((resolve, reject) => {
+    let out = '';
+    const timer = setTimeout(() => reject(new Failure(`the server printed no "listening" line within 60 s:\n${log}`)), 60000);
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/SwarmControl listening on http:\/\/([^/\s]+)\//);
+      if (m) {
+        clearTimeout(timer);
+        resolve(m[1]);
+      }
+    });
+    child.on('error', (e) => reject(new Failure(`cannot run ${binary}: ${e.message}`)));
+    child.on('exit', (code, signal) => {
+      clearTimeout(timer);
+      reject(new Failure(`the server exited (${signal || code}) before listening:\n${log}`));
+    });
+  });
+  return {
+    base: `http://${addr}`,
+    log: () => log,
+    async stop() {
+      if (child.exitCode !== null || child.signalCode !== null) return;
+      const exited = new Promise((resolve) => child.once('exit', resolve));
+      child.kill('SIGTERM');
+      await exited;
+    },
+  };
+}
+
+export async function launchBrowser() {
+  return chromium.launch({ executablePath: chromiumPath, args: CHROMIUM_ARGS });
+}
+
+export function tempDir(name) {
+  return fs.mkdtempSync(path.join(os.tmpdir(), `swarmcontrol-${name}-`));
+}
+
+/** The page's test hook: `window.swarmControl.state()`. */
+export const state = (page) => page.evaluate(() => window.swarmControl.state());
+
+/** Waits until the page's phase is one of `phases`; fails saying where it is instead. */
+export async function waitForPhase(page, phases, timeout, what) {
+  try {
+    await page.waitForFunction(
+      (phases) => window.swarmControl && phases.includes(window.swarmControl.state().phase),
+      phases,
+      { timeout, polling: 50 },
+    );
+  } catch {
+    const s = await state(page).catch(() => null);
+    throw new Failure(
+      `${what}: expected the page to reach ${phases.join(' or ')} within ${timeout} ms; it is at ` +
+        JSON.stringify(s && { phase: s.phase, tick: s.tick, outcome: s.outcome, error: s.error, queued: s.queued }),
+    );
+  }
+  return state(page);
+}
+
+const KEY_NAMES = { 1: 'ArrowLeft', 2: 'ArrowRight', 4: 'ArrowUp', 8: 'ArrowDown' };
+
+/**
+ * Plays a record's input log in the page through real input events, tick-exactly (the page
+ * must run with `?clock=manual`): arrow keys pressed and released as the log's key bits
+ * change, and for pointer runs the mouse moved to the run's point (hundredths of a world
+ * unit; the field is 20 units square) and held. Returns what is still held, for the caller
+ * to release once the trial has ended (a click on a finished field plays again).
+ */
+export async function playInput(page, input) {
+  const canvas = await page.locator('#game-canvas').boundingBox();
+  check(canvas, 'expected the game canvas #game-canvas on the page');
+  const at = (p) => [canvas.x + (p[0] / 100) * (canvas.width / 20), canvas.y + (p[1] / 100) * (canvas.height / 20)];
+  let held = 0;
+  let pressed = false;
+  for (const run of input) {
+    for (const bit of [1, 2, 4, 8]) {
+      if (run.k & bit && !(held & bit)) await page.keyboard.down(KEY_NAMES[bit]);
+      if (!(run.k & bit) && held & bit) await page.keyboard.up(KEY_NAMES[bit]);
+    }
+    held = run.k;
+    if (run.p) {
+      await page.mouse.move(...at(run.p));
+      if (!pressed) await page.mouse.down();
+      pressed = true;
+    } else if (pressed) {
+      await page.mouse.up();
+      pressed = false;
+    }
+    const ran = await page.evaluate((n) => window.swarmControl.advance(n), run.n);
+    if (ran < run.n) break;
+  }
+  return async () => {
+    for (const bit of [1, 2, 4, 8]) if (held & bit) await page.keyboard.up(KEY_NAMES[bit]);
+    if (pressed) await page.mouse.up();
+  };
+}
+
+/** Saves a screenshot under tests/e2e/screenshots/ and returns its path. */
+export async function screenshot(page, name) {
+  fs.mkdirSync(shots, { recursive: true });
+  const file = path.join(shots, `${name}.png`);
+  await page.screenshot({ path: file, fullPage: true });
+  return file;
+}
