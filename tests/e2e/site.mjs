@@ -5,8 +5,11 @@
 //
 //  1. A first visit: the participant cookie is set; the consent appears before a game;
 //     after accepting, the landing lists every experiment.
-//  2. (Not yet here: "Varying number" won with real key events in a recorded trial, which
-//     needs a keyboard autopilot that wins any N the server assigns; in progress, issue 9.)
+//  2. "Varying number" played with real key events until a win: the page's test hook gives
+//     the assigned N and seed, the keyboard autopilot (tests/examples/keyboard_win.rs) plans
+//     a winning key log for them natively, and the page plays it through keyboard events,
+//     tick-exactly (`?clock=manual`); then the end screen, and the trial stored and verified
+//     on the server.
 //  3. A mouse game ("Varying control", attractive) played with real pointer events, a won
 //     record of the fixtures replayed in the sandbox, which takes its parameter and seed.
 //  4. /watch: the automatic controller pushes the hexagon to the goal.
@@ -14,9 +17,11 @@
 //     its ANOVA table and its plots.
 //  6. Every page at desktop and phone size.
 //
-// Uses the server binary target/debug/swarmcontrol (built by `cargo test --workspace
-// --no-run`; or $SWARMCONTROL_BIN) and Debian's Chromium (/usr/bin/chromium, or $CHROMIUM).
+// Uses the server binary target/debug/swarmcontrol and target/debug/examples/keyboard_win
+// (both built by `cargo test --workspace --no-run`; $SWARMCONTROL_BIN, $KEYBOARD_WIN), and
+// Debian's Chromium (/usr/bin/chromium, or $CHROMIUM).
 //   (cd tests/e2e && npm ci) && node tests/e2e/site.mjs
+import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 import {
@@ -41,6 +46,7 @@ const EXPERIMENTS = [
   'robot-positioning',
   'foraging',
 ];
+const keyboardWin = process.env.KEYBOARD_WIN || path.join(repo, 'target/debug/examples/keyboard_win');
 const legacyExport = path.join(repo, 'datasets/swarmcontrol-2013/show_results1014.csv');
 
 const dir = tempDir('e2e');
@@ -95,6 +101,69 @@ async function firstVisit(kind) {
   return { context, page };
 }
 
+async function waitForVerdict(page, id) {
+  const t0 = Date.now();
+  for (;;) {
+    const response = await page.request.get(`${server.base}/api/trials/${id}`);
+    check(response.ok(), `expected GET /api/trials/${id} to answer 200, got ${response.status()}`);
+    const trial = await response.json();
+    if (trial.status !== 'pending') return trial;
+    check(Date.now() - t0 < 60000, `expected trial ${id} to be verified within 60 s; still pending`);
+    await new Promise((r) => setTimeout(r, 200));
+  }
+}
+
+/**
+ * The keyboard autopilot's winning key log for the trial the page was assigned, or null
+ * when it cannot win that N and seed (it exits 1 saying why).
+ */
+function plannedWin(s) {
+  const args = ['--game', s.game, '--variant', s.variant, '--parameter', JSON.stringify(s.parameter), '--seed', String(s.seed)];
+  try {
+    return JSON.parse(execFileSync(keyboardWin, args, { encoding: 'utf8', maxBuffer: 1 << 26, stdio: ['ignore', 'pipe', 'pipe'] }));
+  } catch (e) {
+    if (e.status === 1) {
+      console.log(`   the autopilot cannot win N = ${s.parameter}, seed ${s.seed}: ${String(e.stderr).trim().split('\n').pop()}`);
+      return null;
+    }
+    throw e;
+  }
+}
+
+async function winVaryingNumber({ page }, kind) {
+  // The server assigns N; a trial the autopilot cannot plan is left unplayed (it was only
+  // started, so nothing is stored) and the page is loaded again for a new assignment.
+  let s = null;
+  let record = null;
+  for (let attempt = 1; !record; attempt++) {
+    check(attempt <= 8, 'expected the keyboard autopilot to find a win within 8 assignments');
+    await page.goto(`${server.base}/play/varying-number?clock=manual`);
+    s = await waitForPhase(page, ['overview'], 20000, 'starting a trial of Varying number');
+    if (attempt === 1) await screenshot(page, `${kind}-play-overview`);
+    record = plannedWin(s);
+  }
+  check(record.outcome === 'won', `expected the keyboard autopilot to win N = ${s.parameter}, seed ${s.seed}`);
+  check(record.input.every((run) => !run.p), 'expected a keys-only input log');
+  await page.locator('#game-canvas').focus();
+  const release = await playInput(page, record.input);
+  const end = await waitForPhase(page, ['saved', 'queued', 'error'], 30000, 'finishing the won trial');
+  await release();
+  check(end.phase === 'saved', `expected the won trial to be saved, the page says ${JSON.stringify({ phase: end.phase, error: end.error, queued: end.queued })}`);
+  check(end.outcome === 'won' && end.tick === record.completion_ticks, `expected a win at tick ${record.completion_ticks}, the page has ${end.outcome} at ${end.tick}`);
+  const endScreen = page.locator('#end-screen');
+  await endScreen.waitFor({ state: 'visible', timeout: 10000 }).catch(() => {
+    throw new Failure('expected the end screen (#end-screen) to appear after the win');
+  });
+  const endText = await endScreen.innerText();
+  const seconds = (record.completion_ticks / 60).toFixed(1);
+  check(endText.includes(seconds), `expected the end screen to show the time ${seconds} s; it says: ${endText.slice(0, 300)}`);
+  await screenshot(page, `${kind}-play-won-end-screen`);
+  const trial = await waitForVerdict(page, end.saved_id);
+  check(trial.status === 'verified', `expected the server to verify the trial, it says ${JSON.stringify(trial)}`);
+  check(trial.outcome === 'won' && trial.completion_ticks === record.completion_ticks, `expected the stored trial to be the win, got ${JSON.stringify(trial)}`);
+  return { n: s.parameter, ticks: record.completion_ticks };
+}
+
 async function mouseGame({ page }, kind) {
   const record = JSON.parse(fs.readFileSync(path.join(repo, 'tests/fixtures/won-varying-control-attractive.json'), 'utf8'));
   check(record.input.some((run) => run.p), 'expected the fixture to use the pointer');
@@ -143,12 +212,17 @@ async function resultsPage({ page }, kind) {
 }
 
 try {
+  check(fs.existsSync(keyboardWin), `expected the keyboard autopilot at ${keyboardWin}: cargo test --workspace --no-run builds it`);
   server = await startServer(dir, ['--import-legacy', legacyExport]);
   browser = await launchBrowser();
   for (const kind of ['desktop', 'phone']) {
     let visit;
     await step(`${kind}: first visit, consent, the landing lists every experiment`, async () => {
       visit = await firstVisit(kind);
+    });
+    await step(`${kind}: Varying number won with key events, saved and verified`, async () => {
+      const won = await winVaryingNumber(visit, kind);
+      console.log(`   N = ${won.n}, won in ${won.ticks} ticks`);
     });
     await step(`${kind}: a mouse game won with pointer events`, () => mouseGame(visit, kind));
     await step(`${kind}: /watch, the automatic controller wins`, () => watchTheAi(visit, kind));

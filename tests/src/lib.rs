@@ -3,6 +3,7 @@
 
 pub mod ai_fixtures;
 pub mod honest_trials;
+pub mod keyboard_search;
 pub mod maze_driver;
 pub mod planning;
 

@@ -9,6 +9,7 @@ pub mod config;
 pub mod grid;
 pub mod hybrid;
 pub mod hysteresis;
+pub mod keyboard;
 pub mod layout;
 pub mod pd;
 pub mod potential_field;
