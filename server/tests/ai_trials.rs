@@ -197,7 +197,9 @@ async fn ai_trials_are_stored_as_ai_and_kept_out_of_the_human_results() {
     assert_eq!(lines.len(), 2, "both AI trials, of both games");
     for line in &lines {
         assert_eq!(line["origin"], "ai");
-        assert!(line["participant"].as_str().unwrap().starts_with("ai:"));
+        // The watcher, as a pseudonym (their id is their cookie).
+        let watcher = browser.cookie("participant").unwrap();
+        assert_eq!(line["participant"], common::published_participant("ai", &watcher));
     }
     assert!(lines
         .iter()

@@ -245,7 +245,7 @@ async fn a_prolific_participant_is_attributed_and_gets_the_code_after_the_studys
         let rows = csv_rows(&body);
         assert!(!rows.is_empty(), "{path}");
         for row in &rows {
-            assert_eq!(row["participant"], format!("live:{participant}"));
+            assert_eq!(row["participant"], common::published_participant("live", &participant));
             assert_eq!(row["recruiter"], "prolific");
             assert_eq!(row["recruiter_participant"], format!("prolific:{PID}"));
             assert_eq!(row["recruiter_study"], format!("prolific:{STUDY}"));

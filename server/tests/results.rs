@@ -229,7 +229,7 @@ async fn stored_trials(server: &Server) -> HashMap<String, Vec<String>> {
                     origin.clone(),
                     source,
                     status,
-                    format!("{origin}:{participant}"),
+                    common::published_participant(&origin, &participant),
                     game,
                     variant,
                     parameter,
@@ -249,6 +249,7 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
     let server = server_with_2013_data();
     let browser = Browser::consented(&server).await;
     let live_id = submit_won_trial(&browser, &server).await;
+    let participant = browser.cookie("participant").unwrap();
     let stored = stored_trials(&server).await;
     assert_eq!(stored.len(), 11_937, "11,936 imported and one live");
 
@@ -313,6 +314,10 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
         }
         // Identifiers no spreadsheet can take for a number, a date or a formula.
         assert!(fields[4].starts_with("live:") || fields[4].starts_with("imported:"));
+        assert!(
+            !fields[4].contains(&participant),
+            "the participant id is the cookie: never published"
+        );
         seen += 1;
     }
     assert_eq!(seen, stored.len(), "every trial, once");
@@ -347,6 +352,15 @@ async fn the_json_lines_download_and_only_mine_agree_with_the_database() {
     assert_eq!(live[0]["parameter"], 30);
     assert_eq!(live[0]["completion_ticks"], 3103);
     assert!(live[0].get("input_log").is_none(), "no logs unless asked");
+    let participant = browser.cookie("participant").unwrap();
+    assert_eq!(
+        live[0]["participant"],
+        common::published_participant("live", &participant)
+    );
+    assert!(
+        !body.contains(&participant),
+        "the participant id is the cookie: never published"
+    );
 
     let mine = json_of(&browser, &server, "/api/results/varying-number?mine=true")
         .await

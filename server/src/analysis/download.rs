@@ -14,6 +14,7 @@ use tokio::sync::mpsc;
 use tokio_stream::wrappers::ReceiverStream;
 
 use super::filters::ResultsFilter;
+use super::pseudonym::published_participant;
 use super::query::{bind_all, download_sql, Bind};
 
 /// The columns of a download, in order, with what they mean.
@@ -22,7 +23,7 @@ pub const COLUMNS: [(&str, &str); 19] = [
     ("origin", "live: played on this site by a person; ai: played on this site by the automatic controller (/watch); imported: from another platform's export. source=all selects live and imported, never ai."),
     ("source", "Where the row comes from: live, ai, or the import's name (swarmcontrol-2013 for the original site's export of 2013-10-14)."),
     ("status", "Replay verification: verified (the server re-simulated the input log and got the same outcome and time); imported for imported rows, which cannot be replayed. Only these are analysed and downloaded by default; with status=all the download adds pending (acknowledged, not yet re-simulated) and rejected trials (never in results)."),
-    ("participant", "Who played, as origin:value so no spreadsheet reads it as a number, date or formula, and ids of different origins never meet: live:<our anonymous UUID>, ai:<the UUID of the participant who watched the run>, imported:<the original site's value, verbatim, e.g. an MD5 of the IP, a cookie, #NAME? or empty>."),
+    ("participant", "Who played, as origin:value so no spreadsheet reads it as a number, date or formula, and ids of different origins never meet: live:<pseudonym>, ai:<the pseudonym of the participant who watched the run>, imported:<the original site's value, verbatim, e.g. an MD5 of the IP, a cookie, #NAME? or empty>. The pseudonym is the same for a participant in every download: 32 hex digits, the first half of SHA-256 of \"swarmcontrol participant pseudonym v1\", a zero byte and our participant id. Never the id itself, which is the participant cookie's value and would let anyone act as them."),
     ("game", "The experiment: varying-number, varying-visualization, varying-noise, varying-control, robot-positioning or foraging; journal-maze for the automatic controller's world."),
     ("variant", "The game's variant (varying-number: the force scaling, constant-total-force or diameter-force; journal-maze: the object's shape)."),
     ("parameter", "The value of the varied parameter assigned to the trial: robots, view, noise percent, controller (journal-maze: the noise W). AI trials: the value the viewer chose."),
@@ -176,7 +177,7 @@ impl Trial {
             self.origin.clone(),
             self.source.clone(),
             self.status.clone(),
-            format!("{}:{}", self.origin, self.participant),
+            published_participant(&self.origin, &self.participant),
             self.game.clone(),
             self.variant.clone(),
             self.parameter_text(),
@@ -206,7 +207,7 @@ impl Trial {
             "origin": self.origin,
             "source": self.source,
             "status": self.status,
-            "participant": format!("{}:{}", self.origin, self.participant),
+            "participant": published_participant(&self.origin, &self.participant),
             "game": self.game,
             "variant": self.variant,
             "parameter": parameter,

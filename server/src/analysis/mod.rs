@@ -1,11 +1,12 @@
 //! The analysis behind the results pages: which trials (filters), in which groups (levels),
 //! counted and tallied in SQL (query), turned into statistics (report), drawn (charts) and
-//! downloaded (download).
+//! downloaded (download, with participants as pseudonyms).
 
 pub mod cache;
 pub mod charts;
 pub mod download;
 pub mod filters;
 pub mod levels;
+pub mod pseudonym;
 pub mod query;
 pub mod report;

@@ -377,6 +377,24 @@ impl Browser {
     }
 }
 
+/// The `participant` column a download must show for a trial of `origin` by our
+/// participant id `id` (or the imported value), computed here from the data dictionary's
+/// formula rather than by the server's code: the first half of SHA-256 of the label, a zero
+/// byte and the id, in hex, for live and ai trials; imported values verbatim.
+pub fn published_participant(origin: &str, id: &str) -> String {
+    use sha2::{Digest, Sha256};
+    if origin == "imported" {
+        return format!("imported:{id}");
+    }
+    let mut input = b"swarmcontrol participant pseudonym v1\0".to_vec();
+    input.extend_from_slice(id.as_bytes());
+    let hex: String = Sha256::digest(&input)[..16]
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    format!("{origin}:{hex}")
+}
+
 /// The Set-Cookie header of `response` for cookie `name`, whole (with attributes).
 pub fn set_cookie(response: &reqwest::Response, name: &str) -> Option<String> {
     response
