@@ -38,6 +38,8 @@ pub(crate) struct App {
     /// `window.swarmControl.advance(n)`, never from frame timestamps, so a browser test can
     /// replay a key sequence tick-exactly through real keyboard events.
     manual_clock: bool,
+    /// The page shows its on-screen arrows (a touch screen), so the instructions name them.
+    on_screen_arrows: bool,
     /// Time of the latest frame, for the pause countdown.
     now_ms: f64,
 }
@@ -107,7 +109,7 @@ impl App {
         self.renderer.draw_scene(sim)?;
         self.renderer.draw_timer(sim.tick())?;
         match self.trial.phase() {
-            Phase::Overview => self.renderer.draw_overview(sim)?,
+            Phase::Overview => self.renderer.draw_overview(sim, self.play())?,
             Phase::Running => {}
             Phase::Paused => self.renderer.draw_end_overlay(&self.pause_lines())?,
             Phase::Finished(_) => self.renderer.draw_end_overlay(&self.end_lines())?,
@@ -157,8 +159,8 @@ impl App {
     /// The pause's lines: a countdown in an idle pause, none after the page was hidden.
     fn pause_text(&self) -> Vec<String> {
         match self.trial.pause_reason() {
-            PauseReason::Idle => Vec::from(text::pause_lines(self.pause_seconds_left(), self.input_model())),
-            PauseReason::Hidden => Vec::from(text::hidden_pause_lines(self.input_model())),
+            PauseReason::Idle => Vec::from(text::pause_lines(self.pause_seconds_left(), self.play())),
+            PauseReason::Hidden => Vec::from(text::hidden_pause_lines(self.play())),
         }
     }
 
@@ -184,7 +186,7 @@ impl App {
 
     fn status_text(&self) -> String {
         match self.trial.phase() {
-            Phase::Overview => text::overview_status(self.trial.sim().robot_count(), self.input_model()),
+            Phase::Overview => text::overview_status(self.trial.sim().robot_count(), self.play()),
             Phase::Running => text::timer(self.trial.sim().tick()),
             Phase::Paused => self.pause_text().join(" "),
             Phase::Finished(_) => {
@@ -200,6 +202,11 @@ impl App {
 
     fn input_model(&self) -> swarm_core::game::InputModel {
         self.trial.sim().scene().input
+    }
+
+    /// How this page is played, for the instructions.
+    fn play(&self) -> text::Play {
+        text::Play::of(self.input_model(), self.on_screen_arrows)
     }
 
     /// Whether the game uses the direction keys now: a keyboard game before or during play
@@ -266,6 +273,22 @@ pub(crate) fn install_advance(hook: &js_sys::Object, advance: impl Fn(u32) -> u3
     let advance = Closure::<dyn Fn(u32) -> u32>::new(advance);
     js_sys::Reflect::set(hook, &"advance".into(), &advance.into_js_value())?;
     Ok(())
+}
+
+/// Whether the page shows its on-screen arrows: the CSS shows `.touch-arrows` where the
+/// primary pointer is coarse (phones, tablets), so the same media query. Read once: a
+/// device does not change its primary pointer during a trial.
+fn on_screen_arrows_shown(window: &Window) -> bool {
+    let has_arrows = window
+        .document()
+        .and_then(|d| d.query_selector(".touch-arrows").ok().flatten())
+        .is_some();
+    has_arrows
+        && window
+            .match_media("(pointer: coarse)")
+            .ok()
+            .flatten()
+            .is_some_and(|m| m.matches())
 }
 
 /// Whether the page was opened with `?clock=manual`.
@@ -337,6 +360,7 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
         dirty: true,
         controls,
         manual_clock: manual_clock_requested(&window),
+        on_screen_arrows: on_screen_arrows_shown(&window),
         now_ms: 0.0,
     }));
     // Draw the overview now rather than on the first frame.

@@ -14,24 +14,53 @@ pub fn robots_label(n: usize) -> String {
     }
 }
 
+/// How the player gives the game its input on this page, which the instructions name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Play {
+    /// A keyboard game with a keyboard.
+    Keys,
+    /// A keyboard game on a touch screen, with the page's on-screen arrows under the field
+    /// (shown by the CSS where the primary pointer is coarse: phones, tablets).
+    OnScreenArrows,
+    /// A mouse game (a finger does as the mouse).
+    Pointer(MouseController),
+}
+
+impl Play {
+    /// The way to play `input` on a page that shows the on-screen arrows or not.
+    pub fn of(input: InputModel, on_screen_arrows: bool) -> Self {
+        match input {
+            InputModel::Keyboard { .. } if on_screen_arrows => Self::OnScreenArrows,
+            InputModel::Keyboard { .. } => Self::Keys,
+            InputModel::Mouse { controller } => Self::Pointer(controller),
+        }
+    }
+}
+
 /// The big instructions drawn over the scene before the first input, one entry per line.
-pub fn overview_lines(n: usize, input: InputModel) -> [String; 3] {
+pub fn overview_lines(n: usize, play: Play) -> [String; 3] {
     let all = if n == 1 {
         "the robot".to_owned()
     } else {
         format!("all {n} robots")
     };
-    match input {
-        InputModel::Keyboard { .. } => [
+    let move_them = if n == 1 {
+        "to move the robot.".to_owned()
+    } else {
+        format!("to move {all} at once.")
+    };
+    match play {
+        Play::Keys => [
             "Use the arrow keys (or WASD)".to_owned(),
-            if n == 1 {
-                "to move the robot.".to_owned()
-            } else {
-                format!("to move {all} at once.")
-            },
+            move_them,
             "Press an arrow key to start".to_owned(),
         ],
-        InputModel::Mouse { controller } => [
+        Play::OnScreenArrows => [
+            "Hold the arrows below the field".to_owned(),
+            move_them,
+            "Touch an arrow to start".to_owned(),
+        ],
+        Play::Pointer(controller) => [
             "Hold the mouse button (or touch)".to_owned(),
             format!("to {} {all}.", controller_verb(controller)),
             "Press on the field to start".to_owned(),
@@ -49,8 +78,8 @@ fn controller_verb(controller: MouseController) -> &'static str {
 }
 
 /// The overview in one sentence, for #game-status.
-pub fn overview_status(n: usize, input: InputModel) -> String {
-    let [a, b, c] = overview_lines(n, input);
+pub fn overview_status(n: usize, play: Play) -> String {
+    let [a, b, c] = overview_lines(n, play);
     format!("{a} {b} {c}.")
 }
 
@@ -76,27 +105,28 @@ pub fn won_headline(ticks: u32) -> String {
 pub const INACTIVE_HEADLINE: &str = "The trial ended: no input for 40 seconds.";
 
 /// How to leave a pause.
-fn resume_line(input: InputModel) -> &'static str {
-    match input {
-        InputModel::Keyboard { .. } => "Press an arrow key to continue.",
-        InputModel::Mouse { .. } => "Press on the field to continue.",
+fn resume_line(play: Play) -> &'static str {
+    match play {
+        Play::Keys => "Press an arrow key to continue.",
+        Play::OnScreenArrows => "Touch an arrow to continue.",
+        Play::Pointer(_) => "Press on the field to continue.",
     }
 }
 
 /// The pause overlay: "Are you still there?" and the countdown.
-pub fn pause_lines(seconds_left: u32, input: InputModel) -> [String; 3] {
+pub fn pause_lines(seconds_left: u32, play: Play) -> [String; 3] {
     [
         "Are you still there?".to_owned(),
-        resume_line(input).to_owned(),
+        resume_line(play).to_owned(),
         format!("The trial ends in {seconds_left} s."),
     ]
 }
 
 /// The pause after the page was hidden: it has no countdown.
-pub fn hidden_pause_lines(input: InputModel) -> [String; 2] {
+pub fn hidden_pause_lines(play: Play) -> [String; 2] {
     [
         "Paused while the page was hidden.".to_owned(),
-        resume_line(input).to_owned(),
+        resume_line(play).to_owned(),
     ]
 }
 
@@ -166,7 +196,7 @@ pub fn wrap(text: &str, max: f64, mut width: impl FnMut(&str) -> f64) -> Vec<Str
 mod tests {
     use super::*;
 
-    const KEYS: InputModel = InputModel::Keyboard { ramp_ticks: 12 };
+    const KEYS: Play = Play::Keys;
 
     #[test]
     fn overview_names_the_swarm_size_and_the_keys() {
@@ -182,9 +212,12 @@ mod tests {
 
     #[test]
     fn mouse_games_say_what_the_pointer_does() {
-        let repulsive = InputModel::Mouse {
-            controller: MouseController::Repulsive,
-        };
+        let repulsive = Play::of(
+            InputModel::Mouse {
+                controller: MouseController::Repulsive,
+            },
+            true,
+        );
         let lines = overview_lines(16, repulsive);
         assert_eq!(lines[0], "Hold the mouse button (or touch)");
         assert_eq!(lines[1], "to push away all 16 robots.");
@@ -192,6 +225,21 @@ mod tests {
         assert_eq!(pause_lines(9, KEYS)[1], "Press an arrow key to continue.");
         assert_eq!(hidden_pause_lines(repulsive)[1], "Press on the field to continue.");
         assert_eq!(hidden_pause_lines(KEYS)[0], "Paused while the page was hidden.");
+    }
+
+    #[test]
+    fn on_a_touch_screen_a_keyboard_game_names_the_on_screen_arrows() {
+        let keyboard = InputModel::Keyboard { ramp_ticks: 12 };
+        assert_eq!(Play::of(keyboard, false), Play::Keys);
+        let touch = Play::of(keyboard, true);
+        assert_eq!(touch, Play::OnScreenArrows);
+        assert_eq!(
+            overview_status(137, touch),
+            "Hold the arrows below the field to move all 137 robots at once. Touch an arrow to start."
+        );
+        assert!(overview_lines(1, touch).iter().all(|l| !l.contains("key")));
+        assert_eq!(pause_lines(9, touch)[1], "Touch an arrow to continue.");
+        assert_eq!(hidden_pause_lines(touch)[1], "Touch an arrow to continue.");
     }
 
     #[test]

@@ -9,7 +9,8 @@
 //     the assigned N and seed, the keyboard autopilot (tests/examples/keyboard_win.rs) plans
 //     a winning key log for them natively, and the page plays it through keyboard events,
 //     tick-exactly (`?clock=manual`); then the end screen, and the trial stored and verified
-//     on the server.
+//     on the server. Before it, the instructions: the arrow keys on a desktop, the
+//     on-screen arrows (shown) on a phone.
 //  3. A mouse game ("Varying control", attractive) played with real pointer events, a won
 //     record of the fixtures replayed in the sandbox, which takes its parameter and seed.
 //  4. /watch: the automatic controller pushes the hexagon to the goal.
@@ -32,6 +33,7 @@ import {
   playInput,
   repo,
   screenshot,
+  shots,
   startServer,
   state,
   tempDir,
@@ -130,6 +132,26 @@ function plannedWin(s) {
   }
 }
 
+/**
+ * A touch screen gets the on-screen arrows under the field and instructions naming them; a
+ * desktop neither. The phone's screenshot of them is of the window, not the full page: a
+ * full-page capture re-lays the page out without the touch emulation, so the arrows (shown
+ * for `pointer: coarse`) are missing from it.
+ */
+async function onScreenArrows(page, kind) {
+  const arrows = page.locator('.touch-arrows');
+  const status = await page.locator('#game-status').innerText();
+  if (kind === 'phone') {
+    check(await arrows.isVisible(), 'expected the on-screen arrows (.touch-arrows) under the field on a touch screen');
+    check(/arrows below the field/.test(status), `expected the instructions to name the on-screen arrows on a touch screen; #game-status says: ${status}`);
+    await arrows.scrollIntoViewIfNeeded();
+    await page.screenshot({ path: path.join(shots, `${kind}-play-touch-arrows.png`) });
+  } else {
+    check(!(await arrows.isVisible()), 'expected no on-screen arrows on a desktop');
+    check(/arrow keys/.test(status), `expected the instructions to name the arrow keys on a desktop; #game-status says: ${status}`);
+  }
+}
+
 async function winVaryingNumber({ page }, kind) {
   // The server assigns N; a trial the autopilot cannot plan is left unplayed (it was only
   // started, so nothing is stored) and the page is loaded again for a new assignment.
@@ -139,7 +161,10 @@ async function winVaryingNumber({ page }, kind) {
     check(attempt <= 8, 'expected the keyboard autopilot to find a win within 8 assignments');
     await page.goto(`${server.base}/play/varying-number?clock=manual`);
     s = await waitForPhase(page, ['overview'], 20000, 'starting a trial of Varying number');
-    if (attempt === 1) await screenshot(page, `${kind}-play-overview`);
+    if (attempt === 1) {
+      await screenshot(page, `${kind}-play-overview`);
+      await onScreenArrows(page, kind);
+    }
     record = plannedWin(s);
   }
   check(record.outcome === 'won', `expected the keyboard autopilot to win N = ${s.parameter}, seed ${s.seed}`);

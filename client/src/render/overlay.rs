@@ -22,9 +22,9 @@ impl Renderer {
         ctx.fill_text(&text::timer(ticks), 20.0, 20.0)
     }
 
-    /// The overview: labels by the object and the swarm, and the instructions in the empty
-    /// middle corridor of the maze.
-    pub fn draw_overview(&self, sim: &Simulation) -> Draw {
+    /// The overview: labels by the object and the swarm, and the instructions (for `play`,
+    /// how this page is played) in the empty middle corridor of the maze.
+    pub fn draw_overview(&self, sim: &Simulation, play: text::Play) -> Draw {
         let ctx = &self.ctx;
         let scene = sim.scene();
         ctx.set_font("bold 18px sans-serif");
@@ -48,7 +48,7 @@ impl Renderer {
             self.label(&text::robots_label(sim.robot_count()), x, y, "center")?;
         }
 
-        let [first, second, third] = text::overview_lines(sim.robot_count(), scene.input);
+        let [first, second, third] = text::overview_lines(sim.robot_count(), play);
         let lines = [(first, 26, INK), (second, 26, INK), (third, 24, CALL_TO_ACTION)];
         let mut widest: f64 = 0.0;
         for (t, size, _) in &lines {
