@@ -14,8 +14,8 @@ use std::time::{Duration, Instant};
 use common::{Browser, Server};
 use reqwest::StatusCode;
 use serde_json::{json, Value};
-use swarm_core::input::{InputLog, InputRun, Keys};
-use swarm_core::record::{Outcome, TrialRecord};
+use swarm_core::input::{InputRun, Keys};
+use swarm_core::record::TrialRecord;
 
 /// Concurrent clients, each a participant of its own.
 const CLIENTS: usize = 32;
@@ -40,21 +40,14 @@ struct Load {
 /// `r`: the logs differ, so a mixed-up row would show).
 fn record(a: &Value, c: usize, r: usize) -> TrialRecord {
     let keys = [Keys::RIGHT, Keys::UP, Keys::LEFT | Keys::DOWN, 0];
-    let runs = vec![
-        InputRun::keys(10 + (c % 7) as u32, keys[c % 4]),
-        InputRun::keys(5 + (r % 11) as u32, keys[(c + r) % 4]),
-        InputRun::keys(20, 0),
-    ];
-    let input = InputLog::from_runs(runs);
-    TrialRecord {
-        game: a["game"].as_str().unwrap().to_owned(),
-        variant: None,
-        parameter: serde_json::from_value(a["parameter"].clone()).unwrap(),
-        seed: a["seed"].as_u64().unwrap(),
-        completion_ticks: input.ticks() as u32,
-        input,
-        outcome: Outcome::Abandoned,
-    }
+    common::abandoned_record(
+        a,
+        vec![
+            InputRun::keys(10 + (c % 7) as u32, keys[c % 4]),
+            InputRun::keys(5 + (r % 11) as u32, keys[(c + r) % 4]),
+            InputRun::keys(20, 0),
+        ],
+    )
 }
 
 /// One client: start, submit, again, until told to stop or the server is gone.

@@ -9,7 +9,7 @@ use reqwest::StatusCode;
 use serde_json::{json, Value};
 use swarm_core::game::ParameterValue;
 use swarm_core::input::{InputLog, InputRun, Keys};
-use swarm_core::record::{Outcome, TrialRecord};
+use swarm_core::record::TrialRecord;
 use swarm_core::rng::MAX_SEED;
 use uuid::Uuid;
 
@@ -31,19 +31,14 @@ async fn assignment(browser: &Browser, server: &Server) -> Value {
 }
 
 fn record_for(assignment: &Value) -> TrialRecord {
-    TrialRecord {
-        game: assignment["game"].as_str().unwrap().to_owned(),
-        variant: None,
-        parameter: serde_json::from_value(assignment["parameter"].clone()).unwrap(),
-        seed: assignment["seed"].as_u64().unwrap(),
-        input: InputLog::from_runs(vec![
+    common::abandoned_record(
+        assignment,
+        vec![
             InputRun::keys(30, Keys::RIGHT),
             InputRun::keys(12, Keys::RIGHT | Keys::UP),
             InputRun::keys(18, 0),
-        ]),
-        outcome: Outcome::Abandoned,
-        completion_ticks: 60,
-    }
+        ],
+    )
 }
 
 async fn submit(browser: &Browser, server: &Server, body: &Value) -> reqwest::Response {

@@ -16,8 +16,8 @@ use std::time::{Duration, Instant};
 use common::{Browser, Server};
 use reqwest::StatusCode;
 use serde_json::{json, Value};
-use swarm_core::input::{InputLog, InputRun, Keys};
-use swarm_core::record::{Outcome, TrialRecord};
+use swarm_core::input::{InputRun, Keys};
+use swarm_core::record::TrialRecord;
 
 const CLIENTS: usize = 24;
 const TRIALS_PER_CLIENT: usize = 12;
@@ -25,20 +25,14 @@ const TRIALS_PER_CLIENT: usize = 12;
 /// An honest abandoned record of assignment `a` (the logs differ per client and round).
 fn record(a: &Value, c: usize, r: usize) -> TrialRecord {
     let keys = [Keys::RIGHT, Keys::UP, Keys::LEFT | Keys::DOWN, 0];
-    let input = InputLog::from_runs(vec![
-        InputRun::keys(8 + (c % 5) as u32, keys[c % 4]),
-        InputRun::keys(3 + (r % 7) as u32, keys[(c + r) % 4]),
-        InputRun::keys(12, 0),
-    ]);
-    TrialRecord {
-        game: a["game"].as_str().unwrap().to_owned(),
-        variant: None,
-        parameter: serde_json::from_value(a["parameter"].clone()).unwrap(),
-        seed: a["seed"].as_u64().unwrap(),
-        completion_ticks: input.ticks() as u32,
-        input,
-        outcome: Outcome::Abandoned,
-    }
+    common::abandoned_record(
+        a,
+        vec![
+            InputRun::keys(8 + (c % 5) as u32, keys[c % 4]),
+            InputRun::keys(3 + (r % 7) as u32, keys[(c + r) % 4]),
+            InputRun::keys(12, 0),
+        ],
+    )
 }
 
 /// One client: consents on one server, then starts each trial on one server and submits it
