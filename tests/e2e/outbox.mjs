@@ -15,82 +15,37 @@
 //     three exactly once, and GET /api/trials/{id} shows each.
 //
 // It starts the server binary itself (target/debug/swarmcontrol, or $SWARMCONTROL_BIN) on a
-// temporary SQLite file, uses Debian's Chromium (/usr/bin/chromium, or $CHROMIUM), saves
-// screenshots to tests/e2e/screenshots/, and exits non-zero with a message on any failure,
-// stopping the server in every case.
+// temporary SQLite file (tests/e2e/lib/server.mjs), uses Debian's Chromium
+// (/usr/bin/chromium, or $CHROMIUM), saves screenshots to tests/e2e/screenshots/, and exits
+// non-zero with a message on any failure, stopping the server in every case.
 //   (cd tests/e2e && npm ci) && node tests/e2e/outbox.mjs
-import { chromium } from 'playwright-core';
-import { spawn } from 'node:child_process';
 import fs from 'node:fs';
-import os from 'node:os';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { check, chromiumPath, launchBrowser, repo, shots, state, tempDir, waitForPhase } from './lib/harness.mjs';
+import { binary, startServer } from './lib/server.mjs';
 
-const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
-const binary = process.env.SWARMCONTROL_BIN || path.join(repo, 'target/debug/swarmcontrol');
-const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
-const shots = path.join(repo, 'tests/e2e/screenshots');
-const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'swarmcontrol-outbox-'));
+const tmp = tempDir('outbox');
 const PREFIX = 'swarmcontrol.outbox.v1.';
 const GAME = 'robot-positioning';
 const started = Date.now();
 
 let server = null;
-let serverLog = '';
 let browser = null;
 
 function fail(message) {
   throw new Error(message);
 }
 
-function check(condition, message) {
-  if (!condition) fail(message);
-}
-
-async function startServer(port) {
-  const child = spawn(
-    binary,
-    [
-      'serve',
-      '--addr', `127.0.0.1:${port}`,
-      '--database-url', `sqlite://${tmp}/t.db`,
-      '--static-dir', path.join(repo, 'static'),
-      '--rate-limit-address', '0',
-      '--rate-limit-participant', '0',
-    ],
-    { stdio: ['ignore', 'pipe', 'pipe'] },
-  );
-  server = child;
-  child.stderr.on('data', (d) => {
-    serverLog = (serverLog + d).slice(-4000);
-  });
-  const addr = await new Promise((resolve, reject) => {
-    let out = '';
-    const timer = setTimeout(() => reject(new Error('the server printed no "listening" line within 20 s')), 20000);
-    child.stdout.on('data', (d) => {
-      out += d;
-      const m = out.match(/SwarmControl listening on http:\/\/([^/\s]+)\//);
-      if (m) {
-        clearTimeout(timer);
-        resolve(m[1]);
-      }
-    });
-    child.on('error', (e) => reject(new Error(`cannot run ${binary}: ${e.message}`)));
-    child.on('exit', (code, signal) => {
-      clearTimeout(timer);
-      reject(new Error(`the server exited (${signal || code}) before listening`));
-    });
-  });
-  return addr;
+// The same database file every time, so a restarted server has every stored trial.
+async function serve(port) {
+  server = await startServer({ database: path.join(tmp, 't.db'), port, listenTimeoutMs: 20000 });
+  return server.addr;
 }
 
 async function killServer() {
   const child = server;
   server = null;
-  if (!child || child.exitCode !== null || child.signalCode !== null) return;
-  const exited = new Promise((resolve) => child.once('exit', resolve));
-  child.kill('SIGKILL');
-  await exited;
+  if (child) await child.kill();
 }
 
 // Restarts on the same port (the page's origin, so its localStorage and cookies, must stay);
@@ -98,28 +53,12 @@ async function killServer() {
 async function restartServer(port) {
   for (let attempt = 1; ; attempt++) {
     try {
-      return await startServer(port);
+      return await serve(port);
     } catch (e) {
       if (attempt >= 10) throw e;
       await new Promise((r) => setTimeout(r, 300));
     }
   }
-}
-
-const state = (page) => page.evaluate(() => window.swarmControl.state());
-
-async function waitForPhase(page, phases, timeout, what) {
-  try {
-    await page.waitForFunction(
-      (phases) => window.swarmControl && phases.includes(window.swarmControl.state().phase),
-      phases,
-      { timeout, polling: 50 },
-    );
-  } catch {
-    const s = await state(page).catch(() => null);
-    fail(`${what}: the page did not reach ${phases.join(' or ')} within ${timeout} ms; it is at ${JSON.stringify(s && { phase: s.phase, error: s.error, queued: s.queued })}`);
-  }
-  return state(page);
 }
 
 async function openTrial(context, base) {
@@ -155,14 +94,10 @@ async function main() {
   check(fs.existsSync(path.join(repo, 'static/pkg/swarm_client_bg.wasm')), 'no wasm bundle in static/pkg (build_wasm_bundle)');
   fs.mkdirSync(shots, { recursive: true });
 
-  const addr = await startServer(0);
-  const port = Number(addr.split(':').pop());
+  const addr = await serve(0);
+  const port = server.port;
   const base = `http://${addr}`;
-  browser = await chromium.launch({
-    executablePath: chromiumPath,
-    headless: true,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'],
-  });
+  browser = await launchBrowser(['--disable-quic']);
   const context = await browser.newContext({ viewport: { width: 900, height: 900 } });
   const consent = await context.newPage();
   await consent.goto(`${base}/consent?next=/`);
@@ -269,12 +204,7 @@ async function main() {
   );
 }
 
-// However the process ends, the server it started ends with it.
-process.on('exit', () => {
-  if (server) server.kill('SIGKILL');
-});
-for (const signal of ['SIGINT', 'SIGTERM']) process.on(signal, () => process.exit(1));
-
+// However the process ends, the server it started ends with it (lib/server.mjs).
 let failed = false;
 const watchdog = setTimeout(() => {
   console.error('outbox test FAILED: it took longer than 120 s');
@@ -285,7 +215,7 @@ try {
 } catch (e) {
   failed = true;
   console.error(`outbox test FAILED: ${e.message}`);
-  if (serverLog) console.error(`the server's last log lines:\n${serverLog.split('\n').slice(-15).join('\n')}`);
+  if (server) console.error(`the server's last log lines:\n${server.log().split('\n').slice(-15).join('\n')}`);
 } finally {
   clearTimeout(watchdog);
   if (browser) await browser.close().catch(() => {});

@@ -22,9 +22,10 @@
 // (both built by `cargo test --workspace --no-run`; $SWARMCONTROL_BIN, $KEYBOARD_WIN), and
 // Debian's Chromium (/usr/bin/chromium, or $CHROMIUM).
 //   (cd tests/e2e && npm ci) && node tests/e2e/site.mjs
-import { execFileSync } from 'node:child_process';
+import { execFile } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
+import { promisify } from 'node:util';
 import {
   Failure,
   VIEWPORTS,
@@ -117,14 +118,16 @@ async function waitForVerdict(page, id) {
 
 /**
  * The keyboard autopilot's winning key log for the trial the page was assigned, or null
- * when it cannot win that N and seed (it exits 1 saying why).
+ * when it cannot win that N and seed (it exits 1 saying why). Run asynchronously, so a
+ * signal still ends this process (and its server) while it plans.
  */
-function plannedWin(s) {
+async function plannedWin(s) {
   const args = ['--game', s.game, '--variant', s.variant, '--parameter', JSON.stringify(s.parameter), '--seed', String(s.seed)];
   try {
-    return JSON.parse(execFileSync(keyboardWin, args, { encoding: 'utf8', maxBuffer: 1 << 26, stdio: ['ignore', 'pipe', 'pipe'] }));
+    const { stdout } = await promisify(execFile)(keyboardWin, args, { encoding: 'utf8', maxBuffer: 1 << 26 });
+    return JSON.parse(stdout);
   } catch (e) {
-    if (e.status === 1) {
+    if (e.code === 1) {
       console.log(`   the autopilot cannot win N = ${s.parameter}, seed ${s.seed}: ${String(e.stderr).trim().split('\n').pop()}`);
       return null;
     }
@@ -165,7 +168,7 @@ async function winVaryingNumber({ page }, kind) {
       await screenshot(page, `${kind}-play-overview`);
       await onScreenArrows(page, kind);
     }
-    record = plannedWin(s);
+    record = await plannedWin(s);
   }
   check(record.outcome === 'won', `expected the keyboard autopilot to win N = ${s.parameter}, seed ${s.seed}`);
   check(record.input.every((run) => !run.p), 'expected a keys-only input log');

@@ -1,14 +1,12 @@
 // What the browser tests share: the real server binary on 127.0.0.1 with a fresh SQLite
 // file, Debian's Chromium through playwright-core, and failures that say what was expected.
 import { chromium } from 'playwright-core';
-import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { repo, startServer as startRealServer } from './server.mjs';
 
-export const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../..');
-export const binary = process.env.SWARMCONTROL_BIN || path.join(repo, 'target/debug/swarmcontrol');
+export { binary, repo } from './server.mjs';
 export const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
 export const shots = path.join(repo, 'tests/e2e/screenshots');
 
@@ -34,58 +32,20 @@ export function check(condition, message) {
 }
 
 /**
- * Starts `swarmcontrol serve` on a free port and a fresh database in `dir`; resolves to
- * { base, stop() } once it prints its address. Extra flags go after the defaults.
+ * Starts the server (`./server.mjs`) on a free port and a fresh database in `dir`; resolves
+ * to { base, log(), stop() } once it prints its address. Extra flags go after the defaults.
  */
 export async function startServer(dir, extra = []) {
-  const child = spawn(
-    binary,
-    [
-      'serve',
-      '--addr', '127.0.0.1:0',
-      '--database-url', `sqlite://${dir}/e2e.db`,
-      '--static-dir', path.join(repo, 'static'),
-      '--rate-limit-address', '0',
-      '--rate-limit-participant', '0',
-      ...extra,
-    ],
-    { stdio: ['ignore', 'pipe', 'pipe'] },
-  );
-  let log = '';
-  child.stderr.on('data', (d) => {
-    log = (log + d).slice(-4000);
-  });
-  const addr = await new Promise((resolve, reject) => {
-    let out = '';
-    const timer = setTimeout(() => reject(new Failure(`the server printed no "listening" line within 60 s:\n${log}`)), 60000);
-    child.stdout.on('data', (d) => {
-      out += d;
-      const m = out.match(/SwarmControl listening on http:\/\/([^/\s]+)\//);
-      if (m) {
-        clearTimeout(timer);
-        resolve(m[1]);
-      }
-    });
-    child.on('error', (e) => reject(new Failure(`cannot run ${binary}: ${e.message}`)));
-    child.on('exit', (code, signal) => {
-      clearTimeout(timer);
-      reject(new Failure(`the server exited (${signal || code}) before listening:\n${log}`));
-    });
-  });
-  return {
-    base: `http://${addr}`,
-    log: () => log,
-    async stop() {
-      if (child.exitCode !== null || child.signalCode !== null) return;
-      const exited = new Promise((resolve) => child.once('exit', resolve));
-      child.kill('SIGTERM');
-      await exited;
-    },
-  };
+  try {
+    return await startRealServer({ database: path.join(dir, 'e2e.db'), flags: extra });
+  } catch (e) {
+    throw new Failure(e.message);
+  }
 }
 
-export async function launchBrowser() {
-  return chromium.launch({ executablePath: chromiumPath, args: CHROMIUM_ARGS });
+/** Debian's Chromium, headless, with CHROMIUM_ARGS and `extraArgs`. */
+export async function launchBrowser(extraArgs = []) {
+  return chromium.launch({ executablePath: chromiumPath, args: [...CHROMIUM_ARGS, ...extraArgs] });
 }
 
 export function tempDir(name) {
