@@ -18,7 +18,7 @@ impl Controls {
     /// The input of one tick (clears the tap latches).
     pub fn sample(&self) -> ControlInput {
         ControlInput {
-            keys: Keys(self.keys.sample().0 | self.tilt.keys()),
+            keys: Keys(self.keys.sample().0 | self.tilt.sample()),
             pointer: self.pointer.sample(),
             force: None,
         }

@@ -1,4 +1,4 @@
-//! Device tilt → direction keys, for phones and tablets in the keyboard games (spec §1.2):
+//! Device tilt → direction keys, for phones and tablets in the keyboard games (docs/original.md P1.2):
 //! tilting the device past a threshold holds the direction it is tilted toward, like a ball
 //! rolling downhill. 5° during the game; 15° before it starts, so a phone lying slightly
 //! askew does not start the trial by itself. The axes follow the screen's orientation.
@@ -42,10 +42,14 @@ pub fn tilt_keys(beta: f64, gamma: f64, screen_angle: i32, threshold: f64) -> u8
 
 /// The tilt keys held now. Once a real key has been used, tilt is ignored for the rest of
 /// the page (the original's rule: a laptop's accelerometer must not fight the keyboard).
+/// Like a key tap, a tilt that holds a direction acts for at least the next tick even if
+/// the device is level again before it (it may start the game, or end the idle pause, and
+/// then that tick has input, as the rules the server replays by expect).
 #[derive(Debug, Default)]
 pub struct TiltState {
     neutral: Cell<Option<(f64, f64)>>,
     keys: Cell<u8>,
+    latched: Cell<u8>,
     keyboard_used: Cell<bool>,
 }
 
@@ -64,16 +68,26 @@ impl TiltState {
         };
         let keys = tilt_keys(beta - b0, gamma - g0, screen_angle, threshold);
         self.keys.set(keys);
+        self.latched.set(self.latched.get() | keys);
         keys
     }
 
     pub fn keyboard_used(&self) {
         self.keyboard_used.set(true);
         self.keys.set(0);
+        self.latched.set(0);
     }
 
+    /// The keys held now (for the test hook and drawing).
     pub fn keys(&self) -> u8 {
         self.keys.get()
+    }
+
+    /// The keys of one tick: held now, or held since the last tick; clears the latch.
+    pub fn sample(&self) -> u8 {
+        let keys = self.keys.get() | self.latched.get();
+        self.latched.set(0);
+        keys
     }
 }
 
@@ -117,5 +131,15 @@ mod tests {
         t.keyboard_used();
         assert_eq!(t.keys(), 0);
         assert_eq!(t.reading(0.0, 20.0, 0, true), 0);
+    }
+
+    #[test]
+    fn a_tilt_back_to_level_before_the_tick_still_acts_for_it() {
+        let t = TiltState::default();
+        t.reading(0.0, 0.0, 0, false);
+        assert_ne!(t.reading(0.0, 20.0, 0, false), 0, "tilted right: starts the game");
+        assert_eq!(t.reading(0.0, 0.0, 0, true), 0, "level again before the next tick");
+        assert_eq!(t.sample(), Keys::RIGHT, "the tick after still has the tilt");
+        assert_eq!(t.sample(), 0, "and only that one");
     }
 }

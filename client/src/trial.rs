@@ -1,15 +1,20 @@
-//! The state machine of one trial, free of the browser so it is tested natively:
-//! overview (nothing simulated) → running (one logged input per tick) ⇄ paused (after 10
-//! simulated seconds without input, or while the page is hidden; nothing simulated) →
-//! finished (won, or abandoned: at the game's length limit or after 30 s in the pause) →
-//! saved, queued (not acknowledged yet, kept by [`crate::outbox`] and sent again) or refused.
+//! The state machine of one trial on the page, free of the browser so it is tested natively:
+//! overview (nothing simulated) → running ⇄ paused (after 10 simulated seconds without
+//! input, or while the page is hidden; nothing simulated) → finished (won, or abandoned: at
+//! the game's length limit or after 30 s in the pause) → saved, queued (not acknowledged
+//! yet, kept by [`crate::outbox`] and sent again) or refused. A tick of the trial and its
+//! rules (the log, the win test, the time limit, the idle pause) are the core's
+//! `TrialRun`, the same the server's replay checks the record by; what is the page's own is
+//! here: the overview, the frame clock, the hidden page, the pause's wall-clock countdown,
+//! saving.
 
 use serde_json::{json, Value};
 use swarm_core::game::GameDefinition;
 use swarm_core::games;
-use swarm_core::input::{ControlInput, InputLog};
+use swarm_core::input::ControlInput;
 use swarm_core::record::{Outcome, TrialRecord};
 use swarm_core::sim::Simulation;
+use swarm_core::trial_run::{End, State, TrialRules, TrialRun};
 use swarm_core::visualization::Visualization;
 
 use crate::api::TrialStart;
@@ -26,8 +31,7 @@ pub enum Phase {
     Finished(Outcome),
 }
 
-/// Ticks without any key held before the game pauses (10 simulated seconds, as RX).
-pub const IDLE_TICKS_BEFORE_PAUSE: u32 = 10 * swarm_core::time::TICK_HZ;
+pub use swarm_core::trial_run::IDLE_TICKS_BEFORE_PAUSE;
 /// Time in the pause before the trial is abandoned (30 s, as RX). Wall-clock time on purpose:
 /// nothing is simulated while paused, and the player's absence is a real-world matter.
 pub const PAUSE_MS_BEFORE_ABANDON: f64 = 30_000.0;
@@ -88,14 +92,11 @@ pub struct Trial {
     start: TrialStart,
     /// The resolved variant (the server's, or the game's default if it sent none).
     variant: &'static str,
-    sim: Simulation,
-    log: InputLog,
+    /// The simulation, the log and the rules' counters.
+    run: TrialRun,
     phase: Phase,
     clock: FixedStep,
-    max_ticks: u32,
     save: Save,
-    /// Consecutive ticks with no key held and no pointer pressed.
-    idle_ticks: u32,
     pause_reason: PauseReason,
     /// When the visible stretch of the pause began (frame time), once a frame has seen it.
     paused_since_ms: Option<f64>,
@@ -143,13 +144,10 @@ impl Trial {
         Self {
             start,
             variant,
-            sim,
-            log: InputLog::new(),
+            run: TrialRun::new(sim, TrialRules::for_people(game)),
             phase: Phase::Overview,
             clock: FixedStep::new(),
-            max_ticks: game.max_ticks,
             save: Save::NotYet,
-            idle_ticks: 0,
             pause_reason: PauseReason::Idle,
             paused_since_ms: None,
             paused_before_ms: 0.0,
@@ -159,7 +157,7 @@ impl Trial {
     }
 
     pub fn sim(&self) -> &Simulation {
-        &self.sim
+        self.run.sim()
     }
 
     pub fn phase(&self) -> Phase {
@@ -171,7 +169,7 @@ impl Trial {
     }
 
     pub fn max_ticks(&self) -> u32 {
-        self.max_ticks
+        self.run.rules().time_limit
     }
 
     /// What the server (or the sandbox) started: game, parameter, seed.
@@ -189,9 +187,9 @@ impl Trial {
         if !matches!(self.phase, Phase::Overview | Phase::Paused) {
             return false;
         }
-        // Also the way out of the pause.
+        // Also the way out of the pause (the key's tick is the next input: taps are latched).
         self.phase = Phase::Running;
-        self.idle_ticks = 0;
+        self.run.resume();
         self.paused_since_ms = None;
         self.paused_before_ms = 0.0;
         // A fresh clock: its first frame runs one tick, then frames pay for ticks.
@@ -219,6 +217,7 @@ impl Trial {
         }
         self.paused_since_ms.get_or_insert(now_ms);
         if self.pause_left_ms(now_ms) <= 0.0 {
+            self.run.leave();
             self.phase = Phase::Finished(Outcome::Abandoned);
             self.abandon_reason = Some(AbandonReason::Inactivity);
         }
@@ -267,31 +266,29 @@ impl Trial {
         self.abandon_reason
     }
 
-    /// Runs up to `n` ticks, stopping early at the end of the trial. Returns the ticks run.
+    /// Runs up to `n` ticks, stopping early at the end of the trial or its idle pause.
+    /// Returns the ticks run.
     pub fn run_ticks(&mut self, n: u32, mut input: impl FnMut() -> ControlInput) -> u32 {
         let mut ran = 0;
         while ran < n && self.phase == Phase::Running {
-            let input = input();
-            // Logged before stepping: the log is exactly the inputs the simulation consumed,
-            // which is what the server replays.
-            self.log.push(input);
-            let won = self.sim.step(input);
+            let state = self.run.step(input());
             ran += 1;
-            self.idle_ticks = if input == ControlInput::default() {
-                self.idle_ticks + 1
-            } else {
-                0
-            };
-            if won {
-                self.phase = Phase::Finished(Outcome::Won);
-            } else if self.log.ticks() >= u64::from(self.max_ticks) {
-                self.phase = Phase::Finished(Outcome::Abandoned);
-                self.abandon_reason = Some(AbandonReason::TimeLimit);
-            } else if self.idle_ticks >= IDLE_TICKS_BEFORE_PAUSE {
-                self.phase = Phase::Paused;
-                self.pause_reason = PauseReason::Idle;
-                self.paused_since_ms = None;
-                self.paused_before_ms = 0.0;
+            match state {
+                State::Running => {}
+                State::Ended(End::Won) => self.phase = Phase::Finished(Outcome::Won),
+                State::Ended(end) => {
+                    self.phase = Phase::Finished(Outcome::Abandoned);
+                    self.abandon_reason = Some(match end {
+                        End::Inactivity => AbandonReason::Inactivity,
+                        _ => AbandonReason::TimeLimit,
+                    });
+                }
+                State::IdlePaused => {
+                    self.phase = Phase::Paused;
+                    self.pause_reason = PauseReason::Idle;
+                    self.paused_since_ms = None;
+                    self.paused_before_ms = 0.0;
+                }
             }
         }
         ran
@@ -307,9 +304,9 @@ impl Trial {
             variant: Some(self.variant.to_owned()),
             parameter: self.start.parameter.clone(),
             seed: self.start.seed,
-            input: self.log.clone(),
+            input: self.run.log().clone(),
             outcome,
-            completion_ticks: self.sim.tick(),
+            completion_ticks: self.run.tick(),
         })
     }
 
@@ -345,21 +342,17 @@ impl Trial {
 
     /// Mean robot centre in world units.
     pub fn swarm_mean(&self) -> Option<(f32, f32)> {
-        self.sim.swarm_moments().map(|m| (m.mean.x, m.mean.y))
+        self.sim().swarm_moments().map(|m| (m.mean.x, m.mean.y))
     }
 
     /// Everything an automated test needs to steer and check, in world units (+y down).
     pub fn state_json(&self) -> Value {
-        let object = (!self.sim.scene().workpieces.is_empty()).then(|| {
-            let (p, angle) = self.sim.workpiece_pose(0);
+        let sim = self.sim();
+        let object = (!sim.scene().workpieces.is_empty()).then(|| {
+            let (p, angle) = sim.workpiece_pose(0);
             json!([p.x, p.y, angle])
         });
-        let goal = self
-            .sim
-            .scene()
-            .goals
-            .first()
-            .map(|g| json!([g.position.x, g.position.y]));
+        let goal = sim.scene().goals.first().map(|g| json!([g.position.x, g.position.y]));
         let (saved_id, error) = match &self.save {
             Save::Saved(id) => (Some(id.as_str()), None),
             Save::Failed(message) => (None, Some(message.as_str())),
@@ -381,8 +374,8 @@ impl Trial {
         json!({
             "phase": self.phase_name(),
             "pause_reason": pause_reason,
-            "tick": self.sim.tick(),
-            "robots": self.sim.robot_count(),
+            "tick": sim.tick(),
+            "robots": sim.robot_count(),
             "swarm_mean": self.swarm_mean().map(|(x, y)| json!([x, y])),
             "object": object,
             "goal": goal,
@@ -395,13 +388,19 @@ impl Trial {
             "variant": self.variant,
             "parameter": self.start.parameter,
             "seed": self.start.seed,
-            "max_ticks": self.max_ticks,
+            "max_ticks": self.max_ticks(),
         })
     }
 
+    /// A shorter length limit, before the first tick (tests of the limit).
     #[cfg(test)]
     fn set_max_ticks(&mut self, max: u32) {
-        self.max_ticks = max;
+        assert_eq!(self.run.tick(), 0, "the rules are set before the trial runs");
+        let rules = TrialRules {
+            time_limit: max,
+            ..*self.run.rules()
+        };
+        self.run = TrialRun::new(self.run.sim().clone(), rules);
     }
 
     /// The record as if the trial were abandoned now (to replay a running trial in tests).
@@ -412,9 +411,9 @@ impl Trial {
             variant: Some(self.variant.to_owned()),
             parameter: self.start.parameter.clone(),
             seed: self.start.seed,
-            input: self.log.clone(),
+            input: self.run.log().clone(),
             outcome: Outcome::Abandoned,
-            completion_ticks: self.sim.tick(),
+            completion_ticks: self.run.tick(),
         }
     }
 }
@@ -427,6 +426,7 @@ mod tests {
     use swarm_core::games::varying_number;
     use swarm_core::input::Keys;
     use swarm_core::record::replay;
+    use swarm_core::verify::{verify, PlayedBy, Verdict};
 
     fn start(n: u32) -> TrialStart {
         TrialStart {
@@ -493,6 +493,11 @@ mod tests {
             replay(&record).unwrap().ticks,
             record.completion_ticks,
             "the pause is not in the log"
+        );
+        assert_eq!(
+            verify(&record, PlayedBy::Person),
+            Ok(Verdict::Verified),
+            "the server's replay ends it by the same rule"
         );
         assert!(!t.begin(), "no resuming after the end");
     }

@@ -16,8 +16,9 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use sqlx::Row;
+use swarm_core::controller::config::Preset;
 use swarm_core::record::TrialRecord;
-use swarm_core::verify::{verify, Verdict};
+use swarm_core::verify::{verify, PlayedBy, Verdict};
 use tokio::sync::{watch, Notify, Semaphore};
 use tokio::task::JoinHandle;
 
@@ -99,13 +100,27 @@ pub fn spawn(
     })
 }
 
+/// Who played a stored trial, from its `controller` column: the rules its replay applies
+/// (a person's: the length limit and the idle pause; the controller's: its timeout, and its
+/// NaN guard may stop it).
+fn played_by(controller: Option<&str>) -> Result<PlayedBy, String> {
+    match controller {
+        None => Ok(PlayedBy::Person),
+        Some(name) => Preset::from_name(name)
+            .map(|p| PlayedBy::Controller {
+                timeout_ticks: p.config().timeout_ticks,
+            })
+            .ok_or_else(|| format!("unknown controller {name:?}")),
+    }
+}
+
 /// The verdict on a stored trial: its status and, when rejected, why.
-fn judge(record: Result<TrialRecord, String>) -> (Status, Option<String>) {
-    let record = match record {
+fn judge(record: Result<(TrialRecord, PlayedBy), String>) -> (Status, Option<String>) {
+    let (record, by) = match record {
         Ok(r) => r,
         Err(e) => return (Status::Rejected, Some(format!("the stored trial does not parse: {e}"))),
     };
-    match verify(&record) {
+    match verify(&record, by) {
         Ok(Verdict::Verified) => (Status::Verified, None),
         Ok(Verdict::Rejected(mismatch)) => (Status::Rejected, Some(mismatch.to_string())),
         Err(e) => (Status::Rejected, Some(e.to_string())),
@@ -132,7 +147,11 @@ async fn verify_batch(
         .await?;
     let trials = rows
         .iter()
-        .map(|r| Ok((r.try_get::<String, _>("id")?, record_of(r))))
+        .map(|r| {
+            let controller: Option<String> = r.try_get("controller")?;
+            let stored = record_of(r).and_then(|record| Ok((record, played_by(controller.as_deref())?)));
+            Ok((r.try_get::<String, _>("id")?, stored))
+        })
         .collect::<Result<Vec<_>, sqlx::Error>>()?;
     let mut n = 0;
     let mut running = tokio::task::JoinSet::new();

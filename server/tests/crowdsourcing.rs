@@ -36,17 +36,14 @@ fn study_server(trials: &str) -> Server {
     ])
 }
 
-/// Starts and submits an abandoned "Robot positioning" trial (30 idle-left ticks, which
-/// replays as abandoned, so verification accepts it); its id.
+/// Starts and submits an honest abandoned "Robot positioning" trial (half a second of the
+/// left key, then the idle pause: verification accepts it); its id.
 async fn play_trial(browser: &Browser, server: &Server) -> String {
     let a = browser
         .post_json(server, "/api/trials/start", &json!({ "game": "robot-positioning" }))
         .await;
     let id = a["trial_id"].as_str().expect("an assignment").to_owned();
-    let record = json!({
-        "game": a["game"], "variant": a["variant"], "parameter": a["parameter"], "seed": a["seed"],
-        "input": [{"n": 30, "k": 1}], "outcome": "abandoned", "completion_ticks": 30
-    });
+    let record = common::abandoned_record(&a, vec![swarm_core::input::InputRun::keys(30, 1)]);
     let response = browser
         .http
         .post(server.url("/api/trials"))
@@ -197,10 +194,7 @@ async fn a_prolific_participant_is_attributed_and_gets_the_code_after_the_studys
     let a = browser
         .post_json(&server, "/api/trials/start", &json!({ "game": "varying-noise" }))
         .await;
-    let record = json!({
-        "game": a["game"], "variant": a["variant"], "parameter": a["parameter"], "seed": a["seed"],
-        "input": [{"n": 20, "k": 2}], "outcome": "abandoned", "completion_ticks": 20
-    });
+    let record = common::abandoned_record(&a, vec![swarm_core::input::InputRun::keys(20, 2)]);
     let two = a["trial_id"].as_str().unwrap().to_owned();
     let submitted = browser
         .post_json(&server, "/api/trials", &json!({ "trial_id": two, "record": record }))

@@ -126,7 +126,7 @@ async fn the_end_screen_shows_the_time_everyones_results_the_stars_and_the_next_
     // The last experiment's next one wraps around to the first.
     let id = abandon_one(&me, &server, "foraging").await;
     let (_, html) = me.get(&server, &format!("/trials/{id}/end")).await;
-    assert!(html.contains("This game ended unfinished after 0.5 seconds"), "{html}");
+    assert!(html.contains("This game ended unfinished after 10.5 seconds"), "{html}");
     assert!(html.contains(r#"href="/play/varying-number">Next experiment: Varying number</a>"#));
 }
 

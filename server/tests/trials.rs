@@ -183,8 +183,9 @@ async fn a_submitted_trial_is_stored_and_read_back() {
     assert_eq!(got["parameter"], a["parameter"]);
     assert_eq!(got["seed"], a["seed"]);
     assert_eq!(got["outcome"], "abandoned");
-    assert_eq!(got["completion_ticks"], 60);
-    assert_eq!(got["completion_seconds"], 1.0);
+    // A second of play, then the ten idle seconds of the pause nobody came back from.
+    assert_eq!(got["completion_ticks"], 642);
+    assert_eq!(got["completion_seconds"], 10.7);
     assert_eq!(got["input"], serde_json::to_value(&record.input).unwrap());
     assert_eq!(got["user_agent"], "swarm-server-tests/1.0");
     assert_eq!(got["source"], "live");
@@ -220,7 +221,7 @@ async fn a_submitted_trial_is_stored_and_read_back() {
     );
     assert_eq!(row.4 as u64, record.seed);
     assert_eq!(row.5, "abandoned");
-    assert_eq!(row.6, 60);
+    assert_eq!(row.6, 642);
     assert_eq!(serde_json::from_str::<InputLog>(&row.7).unwrap(), record.input);
     assert_eq!(row.8, "live");
     assert!(matches!(row.9.as_str(), "pending" | "verified"), "{}", row.9);
@@ -466,9 +467,7 @@ async fn balanced_assignment_fills_the_levels_evenly() {
             least,
             "round {round}: {mode} in {counts:?}"
         );
-        let mut record = record_for(&assigned);
-        record.input = InputLog::from_runs(vec![InputRun::keys(5, Keys::RIGHT)]);
-        record.completion_ticks = 5;
+        let record = common::abandoned_record(&assigned, vec![InputRun::keys(5, Keys::RIGHT)]);
         let body = json!({ "trial_id": assigned["trial_id"], "record": record });
         assert_eq!(submit(&browser, &server, &body).await.status(), StatusCode::CREATED);
         // The assignment balances analysable trials: this one counts once verified.

@@ -75,7 +75,12 @@ async fn honest_trials_verify_and_forged_ones_are_rejected_with_the_reason() {
     );
     let v = browser.await_verdict(&server, &idle).await;
     assert_eq!(v["status"], "rejected");
-    assert!(v["rejection_reason"].as_str().unwrap().contains("claims won"), "{v}");
+    // The replay runs under the player's rules: ten idle seconds open the pause, which only
+    // an input ends, so a log idle past it cannot have gone on to win.
+    assert!(
+        v["rejection_reason"].as_str().unwrap().contains("stays idle through the pause"),
+        "{v}"
+    );
 
     // The results count the honest win only, and say what they leave out.
     let results = browser

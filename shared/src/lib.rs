@@ -7,10 +7,13 @@
 //! * [`mouse`]: the force laws of the mouse controllers (attractive, repulsive, global).
 //! * [`game`]: the game-definition model; [`games`]: the registry of concrete games.
 //! * [`sim`]: the rapier2d simulation of a scene.
-//! * [`record`]: trial records and their replay; [`verify`]: a replay against its claims.
+//! * [`trial_run`]: one trial tick by tick under its rules (time limit, idle pause), for
+//!   every player and the replay; [`record`]: trial records and their replay; [`verify`]: a
+//!   replay against its claims and the rules it was played by.
 //! * [`swarm_stats`]: mean, covariance ellipse and convex hull of a swarm.
 //! * [`stats`]: the analysis statistics (summaries, ANOVA, Welch, Kruskal–Wallis, trends).
-//! * [`controller`]: the journal paper's automatic controller and its headless trials.
+//! * [`controller`]: the journal paper's automatic controller and its headless trials;
+//!   [`watch_protocol`]: the words `/watch`'s page and the client share.
 
 pub mod contact_margins;
 pub mod controller;
@@ -27,8 +30,10 @@ pub mod sim;
 pub mod stats;
 pub mod swarm_stats;
 pub mod time;
+pub mod trial_run;
 pub mod verify;
 pub mod visualization;
+pub mod watch_protocol;
 
 /// 2-D vector type of the simulation (rapier's `Vector`, a glam `Vec2`), in world units.
 pub use rapier2d::math::Vector as Vec2;

@@ -11,6 +11,7 @@ use crate::games;
 use crate::input::InputLog;
 use crate::rng::MAX_SEED;
 use crate::sim::Simulation;
+use crate::trial_run::{play_log, End, RuleBreach, TrialRules};
 
 /// How a trial ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -158,22 +159,19 @@ pub struct ReplayResult {
     pub final_hash: u64,
 }
 
-/// Re-runs a record from its seed and input log. The replay stops at the first tick on which
-/// the win test holds; input after it is ignored.
+/// Re-runs a record from its seed and input log, under no rules but the win test: the
+/// replay stops at the first tick on which it holds, and input after it is ignored (the
+/// determinism fixtures' replay; verification replays under the player's rules,
+/// [`crate::verify`]).
 pub fn replay(record: &TrialRecord) -> Result<ReplayResult, RecordError> {
     let game = record.validate()?;
-    let mut sim = Simulation::for_trial(game, &record.parameter, record.variant.as_deref(), record.seed)?;
-    let mut won = false;
-    for input in record.input.iter() {
-        if sim.step(input) {
-            won = true;
-            break;
-        }
-    }
+    let sim = Simulation::for_trial(game, &record.parameter, record.variant.as_deref(), record.seed)?;
+    let (run, end) = play_log(sim, TrialRules::win_test_only(), &record.input);
+    let won = matches!(end, Ok(End::Won) | Err(RuleBreach::GoesOnAfter { end: End::Won, .. }));
     Ok(ReplayResult {
         outcome: if won { Outcome::Won } else { Outcome::Abandoned },
-        ticks: sim.tick(),
-        final_hash: sim.state_hash(),
+        ticks: run.tick(),
+        final_hash: run.sim().state_hash(),
     })
 }
 

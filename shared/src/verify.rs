@@ -1,17 +1,30 @@
 //! Replay verification: a submitted record is believed only if re-simulating its seed and
-//! input log gives exactly the outcome and completion ticks it claims. The original stored
-//! whatever time a browser posted; here a forged time, a forged outcome or a log played on
-//! another seed is caught by the same deterministic core that the browser ran.
+//! input log under the rules it was played by gives exactly the outcome and completion
+//! ticks it claims, and ends the way those rules end a trial. The original stored whatever
+//! time a browser posted; here a forged time, a forged outcome, a log played on another
+//! seed, or one no player could have sent (idle through the pause, going on after the end,
+//! stopping mid-run) is caught by the same deterministic core, and the same
+//! [`TrialRun`](crate::trial_run::TrialRun), that the browser ran.
 
 use std::fmt;
 
-use crate::record::{replay, Outcome, RecordError, TrialRecord};
+use crate::record::{Outcome, RecordError, TrialRecord};
+use crate::sim::Simulation;
+use crate::trial_run::{play_log, RuleBreach, TrialRules};
 
 /// Why a replay disagrees with its record.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mismatch {
-    Outcome { claimed: Outcome, replayed: Outcome },
-    CompletionTicks { claimed: u32, replayed: u32 },
+    Outcome {
+        claimed: Outcome,
+        replayed: Outcome,
+    },
+    CompletionTicks {
+        claimed: u32,
+        replayed: u32,
+    },
+    /// The log breaks the rules its player played by.
+    Rules(RuleBreach),
 }
 
 impl fmt::Display for Mismatch {
@@ -27,6 +40,7 @@ impl fmt::Display for Mismatch {
                 f,
                 "the record claims completion after {claimed} ticks but its input log replays to {replayed}"
             ),
+            Self::Rules(breach) => breach.fmt(f),
         }
     }
 }
@@ -38,18 +52,51 @@ pub enum Verdict {
     Rejected(Mismatch),
 }
 
-/// Replays `record` and compares; an invalid record is an error, not a verdict.
-pub fn verify(record: &TrialRecord) -> Result<Verdict, RecordError> {
-    let result = replay(record)?;
-    Ok(if result.outcome != record.outcome {
+/// Who played a record, and so the rules it is replayed by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlayedBy {
+    /// A person, on the page: the game's length limit and the idle pause.
+    Person,
+    /// The automatic controller with this timeout (at most the game's limit); its NaN guard
+    /// may stop it at any tick.
+    Controller { timeout_ticks: u32 },
+}
+
+impl PlayedBy {
+    pub fn rules(self, game: &crate::game::GameDefinition) -> TrialRules {
+        match self {
+            PlayedBy::Person => TrialRules::for_people(game),
+            PlayedBy::Controller { timeout_ticks } => TrialRules::for_controller_in(game, timeout_ticks),
+        }
+    }
+}
+
+/// Replays `record` under the rules of `by` and compares; an invalid record is an error,
+/// not a verdict. One pass: a log that breaks the rules is rejected at the first breach.
+pub fn verify(record: &TrialRecord, by: PlayedBy) -> Result<Verdict, RecordError> {
+    let game = record.validate()?;
+    let sim = Simulation::for_trial(game, &record.parameter, record.variant.as_deref(), record.seed)?;
+    let (run, end) = play_log(sim, by.rules(game), &record.input);
+    let end = match end {
+        Ok(end) => end,
+        // A log that ends mid-run never won: a claimed win is first of all a false one.
+        Err(RuleBreach::EndsWhileRunning { .. }) if record.outcome == Outcome::Won => {
+            return Ok(Verdict::Rejected(Mismatch::Outcome {
+                claimed: Outcome::Won,
+                replayed: Outcome::Abandoned,
+            }))
+        }
+        Err(breach) => return Ok(Verdict::Rejected(Mismatch::Rules(breach))),
+    };
+    Ok(if end.outcome() != record.outcome {
         Verdict::Rejected(Mismatch::Outcome {
             claimed: record.outcome,
-            replayed: result.outcome,
+            replayed: end.outcome(),
         })
-    } else if result.ticks != record.completion_ticks {
+    } else if run.tick() != record.completion_ticks {
         Verdict::Rejected(Mismatch::CompletionTicks {
             claimed: record.completion_ticks,
-            replayed: result.ticks,
+            replayed: run.tick(),
         })
     } else {
         Verdict::Verified

@@ -6,8 +6,8 @@
 
 use std::time::Instant;
 
-use swarm_core::verify::{verify, Verdict};
-use swarm_tests::won_records;
+use swarm_core::verify::{verify, PlayedBy, Verdict};
+use swarm_tests::{played_by, won_records};
 
 fn main() {
     println!("| game | ticks per trial | trials verified per second | ticks per second |");
@@ -17,7 +17,7 @@ fn main() {
         let started = Instant::now();
         let mut trials = 0u32;
         while trials < 3 || started.elapsed().as_secs_f64() < 1.0 {
-            assert_eq!(verify(&record).unwrap(), Verdict::Verified);
+            assert_eq!(verify(&record, PlayedBy::Person).unwrap(), Verdict::Verified);
             trials += 1;
         }
         let seconds = started.elapsed().as_secs_f64();
@@ -40,7 +40,7 @@ fn main() {
     let ticks: u64 = honest.iter().map(|r| u64::from(r.completion_ticks)).sum();
     let started = Instant::now();
     for record in &honest {
-        assert_eq!(verify(record).unwrap(), Verdict::Verified);
+        assert_eq!(verify(record, played_by(record)).unwrap(), Verdict::Verified);
     }
     let seconds = started.elapsed().as_secs_f64();
     println!(

@@ -8,13 +8,13 @@
 //! holds a key combination, or presses, drags and releases the pointer in the mouse games,
 //! for a random number of ticks, and rests between; in "Robot positioning" the player
 //! mostly steers the first robot toward its goal, so the one-robot trials are often won.
-//! The trial is stepped and ended as the client's `Trial::run_ticks` (client/src/trial.rs)
-//! does it: the input is logged, then the simulation steps; the trial is won on the tick
-//! the win test fires, abandoned at the game's length limit, and paused after ten simulated
-//! seconds without input. A pause ends with the player back (the next tick has input) or,
-//! once the player has left, in an abandoned trial whose log ends with exactly those ten
-//! idle seconds: the client submits a record at no other moment. Completion ticks are the
-//! simulation's tick at the end, as in `Trial::record`.
+//! The trial is stepped and ended by the core's `TrialRun` under people's rules, as the
+//! client's `Trial` steps it (client/src/trial.rs): won on the tick the win test fires,
+//! abandoned at the game's length limit, paused after ten simulated seconds without input.
+//! A pause ends with the player back (the next tick has input) or, once the player has
+//! left, in an abandoned trial whose log ends with exactly those ten idle seconds: the
+//! client submits a record at no other moment. Completion ticks are the simulation's tick
+//! at the end, as in `Trial::record`.
 //!
 //! Every 25th trial is one of the automatic controller's (`controller::ai_trial`) on the
 //! journal maze, set up as `/watch` sets it up (`client/src/watch/world.rs`) but with a
@@ -30,19 +30,16 @@ use swarm_core::controller::autopilot::Autopilot;
 use swarm_core::controller::config::Preset;
 use swarm_core::game::{GameDefinition, InputModel, ParameterDomain, ParameterValue};
 use swarm_core::games::{self, journal_maze, robot_positioning};
-use swarm_core::input::{ControlInput, InputLog, Keys, Pointer};
-use swarm_core::record::{Outcome, TrialRecord};
+use swarm_core::input::{ControlInput, Keys, Pointer};
+use swarm_core::record::TrialRecord;
 use swarm_core::rng::MAX_SEED;
 use swarm_core::sim::Simulation;
-use swarm_core::time::TICK_HZ;
+use swarm_core::trial_run::{End, State, TrialRules, TrialRun, IDLE_TICKS_BEFORE_PAUSE};
 
 /// How many records [`honest_trials`] makes.
 pub const TRIALS: usize = 200;
 /// Every `AI_EVERY`-th record (index ≡ AI_EVERY − 1) is an automatic controller's.
 pub const AI_EVERY: usize = 25;
-/// Ticks without input after which the client pauses (`IDLE_TICKS_BEFORE_PAUSE` of
-/// client/src/trial.rs: ten simulated seconds).
-pub const IDLE_TICKS_BEFORE_PAUSE: u32 = 10 * TICK_HZ;
 /// Most ticks a player plays before leaving (the trial then ends after the idle pause).
 pub const MAX_ACTIVE_TICKS: u32 = 900;
 /// The rounds of "Robot positioning" whose player never stops until the game's 15-minute
@@ -94,7 +91,7 @@ fn player_record(game: &'static GameDefinition, round: usize, seed: u64, rng: &m
     } else {
         levels[level].clone()
     };
-    let mut sim = Simulation::for_trial(game, &parameter, Some(variant), seed).expect("a level of the domain");
+    let sim = Simulation::for_trial(game, &parameter, Some(variant), seed).expect("a level of the domain");
     let mut player = Player::new(game, &sim, marathon, PlayerRng(rng.next()));
     // A heavy scene is played for less long, so the 200 trials verify in seconds.
     let bodies = (sim.scene().robots.len() + sim.scene().workpieces.len()) as u32;
@@ -103,35 +100,30 @@ fn player_record(game: &'static GameDefinition, round: usize, seed: u64, rng: &m
     } else {
         rng.between(30, (MAX_ACTIVE_TICKS * 40 / bodies.max(40)).max(60))
     };
-    let mut log = InputLog::new();
-    let mut idle_ticks = 0;
-    let outcome = loop {
-        let input = if sim.tick() < active_ticks {
-            player.input(&sim)
+    let mut run = TrialRun::new(sim, TrialRules::for_people(game));
+    let end = loop {
+        let input = if run.tick() < active_ticks {
+            player.input(run.sim())
         } else {
             ControlInput::default()
         };
-        log.push(input);
-        let won = sim.step(input);
-        idle_ticks = if input == ControlInput::default() {
-            idle_ticks + 1
-        } else {
-            0
-        };
-        if won {
-            break Outcome::Won;
-        } else if log.ticks() >= u64::from(game.max_ticks) {
-            break Outcome::Abandoned;
-        } else if idle_ticks >= IDLE_TICKS_BEFORE_PAUSE {
-            if sim.tick() >= active_ticks {
-                // Left: the pause runs out and the client abandons the trial.
-                break Outcome::Abandoned;
+        match run.step(input) {
+            State::Running => {}
+            State::Ended(end) => break end,
+            // Left: the pause runs out and the client abandons the trial.
+            State::IdlePaused if run.tick() >= active_ticks => {
+                run.leave();
+                break End::Inactivity;
             }
             // Back: the key (or press) that ends the pause is the next tick's input.
-            idle_ticks = 0;
-            player.resume();
+            State::IdlePaused => {
+                run.resume();
+                player.resume();
+            }
         }
     };
+    let outcome = end.outcome();
+    let (sim, log) = run.into_parts();
     TrialRecord {
         game: game.name.to_owned(),
         // The client always sends the variant it resolved.

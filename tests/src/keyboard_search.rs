@@ -39,10 +39,10 @@ use swarm_core::game::{GameDefinition, ParameterValue, Scene, Shape};
 use swarm_core::input::{ControlInput, InputLog, Keys};
 use swarm_core::record::{Outcome, TrialRecord};
 use swarm_core::sim::Simulation;
-use swarm_core::verify::{verify, Verdict};
+use swarm_core::verify::{verify, PlayedBy, Verdict};
 use swarm_core::Vec2;
 
-use crate::honest_trials::IDLE_TICKS_BEFORE_PAUSE;
+use swarm_core::trial_run::IDLE_TICKS_BEFORE_PAUSE;
 
 /// How close the hexagon is to the goal: minus the planner grid's breadth-first distance to
 /// the goal cell, interpolated between the centres of the free cells around it, so that it
@@ -707,7 +707,7 @@ pub fn keyboard_win(
         completion_ticks: ticks,
     };
     playable_on_the_page(&record.input).map_err(NoWin::NotPlayable)?;
-    match verify(&record) {
+    match verify(&record, PlayedBy::Person) {
         Ok(Verdict::Verified) => Ok(Win {
             record,
             found,

@@ -8,7 +8,10 @@ pub mod maze_driver;
 pub mod planning;
 
 use serde::{Deserialize, Serialize};
+use swarm_core::controller::config::Preset;
+use swarm_core::games;
 use swarm_core::record::{Outcome, TrialRecord};
+use swarm_core::verify::PlayedBy;
 
 /// A record and what its replay produced natively when the fixture was made.
 #[derive(Debug, Serialize, Deserialize)]
@@ -42,4 +45,16 @@ pub fn won_records() -> Vec<TrialRecord> {
     .into_iter()
     .map(|json| serde_json::from_str(json).expect("a won fixture parses"))
     .collect()
+}
+
+/// Who played a record of the fixtures, as the server knows it from the trial's source: the
+/// automatic controller on its own worlds (the journal maze), a person everywhere else.
+pub fn played_by(record: &TrialRecord) -> PlayedBy {
+    if games::controller_worlds().iter().any(|g| g.name == record.game) {
+        PlayedBy::Controller {
+            timeout_ticks: Preset::ViPfOr.config().timeout_ticks,
+        }
+    } else {
+        PlayedBy::Person
+    }
 }

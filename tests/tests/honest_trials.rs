@@ -75,8 +75,10 @@ mod native {
     use super::FIXTURE;
     use swarm_core::games;
     use swarm_core::record::{Outcome, TrialRecord};
+    use swarm_core::trial_run::IDLE_TICKS_BEFORE_PAUSE;
     use swarm_core::verify::{verify, Mismatch, Verdict};
-    use swarm_tests::honest_trials::{AI_EVERY, IDLE_TICKS_BEFORE_PAUSE, TRIALS};
+    use swarm_tests::honest_trials::{AI_EVERY, TRIALS};
+    use swarm_tests::played_by;
 
     /// The records of the fixture (one a line), not the native generator's.
     fn fixture_records() -> Vec<TrialRecord> {
@@ -101,7 +103,7 @@ mod native {
         let verdicts: Vec<_> = std::thread::scope(|s| {
             let workers: Vec<_> = records
                 .chunks(chunk)
-                .map(|part| s.spawn(move || part.iter().map(verify).collect::<Vec<_>>()))
+                .map(|part| s.spawn(move || part.iter().map(|r| verify(r, played_by(r))).collect::<Vec<_>>()))
                 .collect();
             workers.into_iter().flat_map(|w| w.join().unwrap()).collect()
         });
@@ -202,7 +204,7 @@ mod native {
             let mut sooner = honest.clone();
             sooner.completion_ticks = n - 1;
             assert_eq!(
-                verify(&sooner),
+                verify(&sooner, played_by(&sooner)),
                 Ok(Verdict::Rejected(Mismatch::CompletionTicks {
                     claimed: n - 1,
                     replayed: n
@@ -212,14 +214,14 @@ mod native {
             let mut later = honest.clone();
             later.completion_ticks = n + 1;
             // At the limit a longer time is not even well formed.
-            assert_ne!(verify(&later), Ok(Verdict::Verified), "{what}: a tick later");
+            assert_ne!(verify(&later, played_by(&later)), Ok(Verdict::Verified), "{what}: a tick later");
             let mut flipped = honest.clone();
             flipped.outcome = match honest.outcome {
                 Outcome::Won => Outcome::Abandoned,
                 Outcome::Abandoned => Outcome::Won,
             };
             assert_eq!(
-                verify(&flipped),
+                verify(&flipped, played_by(&flipped)),
                 Ok(Verdict::Rejected(Mismatch::Outcome {
                     claimed: flipped.outcome,
                     replayed: honest.outcome

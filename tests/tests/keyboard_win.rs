@@ -12,8 +12,8 @@ use swarm_core::game::ParameterValue;
 use swarm_core::games::varying_number;
 use swarm_core::input::{ControlInput, InputLog, Keys};
 use swarm_core::record::Outcome;
-use swarm_core::verify::{verify, Verdict};
-use swarm_tests::honest_trials::IDLE_TICKS_BEFORE_PAUSE;
+use swarm_core::verify::{verify, PlayedBy, Verdict};
+use swarm_core::trial_run::IDLE_TICKS_BEFORE_PAUSE;
 use swarm_tests::keyboard_search::{keyboard_win, playable_on_the_page, Plan, Win};
 
 const PLANS: [Plan; 2] = [Plan::ForTheHexagon, Plan::AsCoded];
@@ -49,7 +49,7 @@ fn assert_won_with_keys_only(win: &Win, n: u32) {
         u64::from(record.completion_ticks),
         "N = {n}: the log ends at the win"
     );
-    assert_eq!(verify(record), Ok(Verdict::Verified), "N = {n}");
+    assert_eq!(verify(record, PlayedBy::Person), Ok(Verdict::Verified), "N = {n}");
     assert_eq!(playable_on_the_page(&record.input), Ok(()), "N = {n}");
     assert_ne!(
         record.input.runs()[0].k,

@@ -90,7 +90,8 @@ pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::E
 }
 
 /// The claim's statement: pending trials nobody holds, oldest first, marked as this
-/// server's until the lease ends; their records come back. On PostgreSQL the rows another
+/// server's until the lease ends; their records (and the controller that played each, if
+/// one did: the rules it is replayed by) come back. On PostgreSQL the rows another
 /// server's claim has locked in a transaction not yet committed are skipped (`FOR UPDATE
 /// SKIP LOCKED`), so two servers never claim one trial; the outer condition rechecks what
 /// the lock found.
@@ -99,7 +100,7 @@ pub async fn take_claim(tx: &mut Tx, backend: Backend, claim: &Claim) -> Result<
         "UPDATE trials SET claimed_by = $1, claim_expires_at = $2 WHERE {PENDING} AND id IN \
          (SELECT id FROM trials WHERE {PENDING} AND (claim_expires_at IS NULL OR claim_expires_at < $3) \
          ORDER BY created_at, id LIMIT $4{}) \
-         RETURNING id, {RECORD_COLUMNS}",
+         RETURNING id, controller, {RECORD_COLUMNS}",
         backend.skip_locked()
     );
     sqlx::query(AssertSqlSafe(sql))

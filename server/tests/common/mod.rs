@@ -514,12 +514,23 @@ pub async fn submit_record(
 }
 
 /// An honest abandoned record of the trial `assignment` (the JSON of `POST
-/// /api/trials/start`) with these input runs: it replays as abandoned on its last tick,
-/// so verification accepts it whatever the runs.
+/// /api/trials/start`) with these input runs, then idle until the pause opens: a player who
+/// played them and left, ended as the page ends it (ten idle seconds, then the pause ran
+/// out), so verification accepts it whatever the runs (none may idle that long).
 pub fn abandoned_record(
     assignment: &serde_json::Value,
-    runs: Vec<swarm_core::input::InputRun>,
+    mut runs: Vec<swarm_core::input::InputRun>,
 ) -> swarm_core::record::TrialRecord {
+    use swarm_core::input::InputRun;
+    use swarm_core::trial_run::IDLE_TICKS_BEFORE_PAUSE;
+    let idle_at_end: u32 = runs
+        .iter()
+        .rev()
+        .take_while(|r| r.input() == Default::default())
+        .map(|r| r.n)
+        .sum();
+    assert!(idle_at_end < IDLE_TICKS_BEFORE_PAUSE, "the runs already idle into the pause");
+    runs.push(InputRun::keys(IDLE_TICKS_BEFORE_PAUSE - idle_at_end, 0));
     let input = swarm_core::input::InputLog::from_runs(runs);
     swarm_core::record::TrialRecord {
         game: assignment["game"].as_str().unwrap().to_owned(),

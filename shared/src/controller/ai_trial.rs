@@ -1,6 +1,6 @@
 //! One headless trial of the automatic controller: the world of a configuration, the
 //! autopilot at the wheel from tick 0, until the object is delivered, the NaN guard fires
-//! or the timeout (spec `automatic-controller.md` §2.7, §5.2). Everything is simulated
+//! or the timeout (docs/original.md C2.7, C5.2). Everything is simulated
 //! ticks, so a trial's outcome depends on its configuration and seed only.
 
 use crate::game::{GameDefinition, ParameterValue, Scene};
@@ -9,6 +9,7 @@ use crate::games::journal_maze;
 use crate::input::{ControlInput, InputLog};
 use crate::sim::Simulation;
 use crate::time::TICK_HZ;
+use crate::trial_run::{End, State, TrialRules, TrialRun};
 
 use super::autopilot::Autopilot;
 use super::config::ControllerConfig;
@@ -94,26 +95,24 @@ pub fn run(scene: Scene, pilot: Autopilot, seed: u64, timeout_ticks: u32) -> AiT
 
 /// A trial of the autopilot one tick at a time: [`run`] and the browser's watch mode step
 /// it the same way, so a watched trial and a headless one of the same world and seed are
-/// the same trial. Each tick: the input (the autopilot's, or a human's who took over) is
-/// logged, the world steps, a win ends it, else the autopilot observes and decides.
+/// the same trial. Each tick is the core's [`TrialRun`] under the controller's rules (its
+/// timeout, no idle pause): the input (the autopilot's, or a human's who took over) is
+/// logged, the world steps, a win ends it; then the autopilot observes and decides, and its
+/// NaN guard may stop it.
 pub struct AiRun {
-    sim: Simulation,
+    run: TrialRun,
     pilot: Autopilot,
-    input: InputLog,
     /// Ticks in push, variance, re-gather and stuck mode.
     mode_ticks: [u32; 4],
-    timeout_ticks: u32,
     outcome: Option<AiOutcome>,
 }
 
 impl AiRun {
     pub fn new(scene: Scene, pilot: Autopilot, seed: u64, timeout_ticks: u32) -> Self {
         Self {
-            sim: Simulation::new(scene, seed),
+            run: TrialRun::new(Simulation::new(scene, seed), TrialRules::for_controller(timeout_ticks)),
             pilot,
-            input: InputLog::new(),
             mode_ticks: [0; 4],
-            timeout_ticks,
             outcome: None,
         }
     }
@@ -126,32 +125,35 @@ impl AiRun {
         if self.outcome.is_some() {
             return self.outcome;
         }
-        if self.sim.tick() >= self.timeout_ticks {
+        if self.run.end() == Some(End::TimeLimit) {
             self.outcome = Some(AiOutcome::Timeout);
             return self.outcome;
         }
         let input = human.unwrap_or_else(|| self.pilot.input());
-        self.input.push(input);
-        if self.sim.step(input) {
+        let state = self.run.step(input);
+        if state == State::Ended(End::Won) {
             self.outcome = Some(AiOutcome::Delivered);
             return self.outcome;
         }
-        match self.pilot.observe(&self.sim).mode {
+        match self.pilot.observe(self.run.sim()).mode {
             DecisionMode::Push => self.mode_ticks[0] += 1,
             DecisionMode::Variance => self.mode_ticks[1] += 1,
             DecisionMode::Regather => self.mode_ticks[2] += 1,
             DecisionMode::Stuck => self.mode_ticks[3] += 1,
-            DecisionMode::Failed if human.is_none() => self.outcome = Some(AiOutcome::Failed),
+            DecisionMode::Failed if human.is_none() => {
+                self.run.stop();
+                self.outcome = Some(AiOutcome::Failed);
+            }
             DecisionMode::Failed => {}
         }
-        if self.outcome.is_none() && self.sim.tick() >= self.timeout_ticks {
+        if self.outcome.is_none() && state == State::Ended(End::TimeLimit) {
             self.outcome = Some(AiOutcome::Timeout);
         }
         self.outcome
     }
 
     pub fn sim(&self) -> &Simulation {
-        &self.sim
+        self.run.sim()
     }
 
     pub fn pilot(&self) -> &Autopilot {
@@ -160,7 +162,7 @@ impl AiRun {
 
     /// The input so far, one entry per tick.
     pub fn input(&self) -> &InputLog {
-        &self.input
+        self.run.log()
     }
 
     pub fn outcome(&self) -> Option<AiOutcome> {
@@ -168,7 +170,7 @@ impl AiRun {
     }
 
     pub fn timeout_ticks(&self) -> u32 {
-        self.timeout_ticks
+        self.run.rules().time_limit
     }
 
     /// The finished trial; `None` while it runs.
@@ -176,13 +178,13 @@ impl AiRun {
         let [push_ticks, variance_ticks, regather_ticks, stuck_ticks] = self.mode_ticks;
         Some(AiTrial {
             outcome: self.outcome?,
-            ticks: self.sim.tick(),
+            ticks: self.run.tick(),
             push_ticks,
             variance_ticks,
             regather_ticks,
             stuck_ticks,
-            input: self.input.clone(),
-            final_hash: self.sim.state_hash(),
+            input: self.run.log().clone(),
+            final_hash: self.run.sim().state_hash(),
         })
     }
 }

@@ -19,8 +19,9 @@ use std::fmt;
 
 use crate::game::{GameDefinition, GameError, InputModel, ParameterValue, Scene};
 use crate::games::journal_maze::PUSH_FORCE;
-use crate::input::{ControlInput, InputLog, KeyboardModel, Keys};
+use crate::input::{ControlInput, KeyboardModel, Keys};
 use crate::sim::Simulation;
+use crate::trial_run::{End, State, TrialRules, TrialRun};
 use crate::Vec2;
 
 use super::ai_trial::{AiOutcome, AiTrial};
@@ -151,42 +152,44 @@ impl KeyboardPilot {
 }
 
 /// A trial of `pilot` on `scene` with noise seed `seed`, until the win, the controller's NaN
-/// guard (it has no u to aim for: `Failed`) or `timeout_ticks`. The tick order is
+/// guard (it has no u to aim for: `Failed`) or `timeout_ticks`, each tick the core's
+/// [`TrialRun`] under the controller's rules. The tick order is
 /// [`super::ai_trial::AiRun`]'s: input, log, step, win test, observe, so the keys follow the
 /// decision of the tick before, the controller's usual latency; the first tick's keys follow
 /// a decision on the start, so the log begins with a key as a trial on the page does.
 pub fn run(scene: Scene, mut pilot: KeyboardPilot, seed: u64, timeout_ticks: u32) -> AiTrial {
-    let mut sim = Simulation::new(scene, seed);
-    let mut input = InputLog::new();
+    let mut run = TrialRun::new(Simulation::new(scene, seed), TrialRules::for_controller(timeout_ticks));
     let mut mode_ticks = [0u32; 4];
-    pilot.observe(&sim);
+    pilot.observe(run.sim());
     let outcome = loop {
-        if sim.tick() >= timeout_ticks {
+        if run.end() == Some(End::TimeLimit) {
             break AiOutcome::Timeout;
         }
-        let keys = ControlInput::keys(pilot.keys().0);
-        input.push(keys);
-        if sim.step(keys) {
+        let state = run.step(ControlInput::keys(pilot.keys().0));
+        if state == State::Ended(End::Won) {
             break AiOutcome::Delivered;
         }
-        match pilot.observe(&sim) {
+        match pilot.observe(run.sim()) {
             DecisionMode::Push => mode_ticks[0] += 1,
             DecisionMode::Variance => mode_ticks[1] += 1,
             DecisionMode::Regather => mode_ticks[2] += 1,
             DecisionMode::Stuck => mode_ticks[3] += 1,
-            DecisionMode::Failed => break AiOutcome::Failed,
+            DecisionMode::Failed => {
+                run.stop();
+                break AiOutcome::Failed;
+            }
         }
     };
     let [push_ticks, variance_ticks, regather_ticks, stuck_ticks] = mode_ticks;
     AiTrial {
         outcome,
-        ticks: sim.tick(),
+        ticks: run.tick(),
         push_ticks,
         variance_ticks,
         regather_ticks,
         stuck_ticks,
-        input,
-        final_hash: sim.state_hash(),
+        input: run.log().clone(),
+        final_hash: run.sim().state_hash(),
     }
 }
 
