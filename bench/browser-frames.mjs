@@ -6,7 +6,7 @@
 // 99th percentile of the whole frame (simulation + issuing the drawing + rasterising it),
 // its parts, and the requestAnimationFrame intervals; `--json FILE` writes every sample.
 //
-//   source scripts/lib/toolchain.sh && build_wasm_bundle && cargo build -p swarm-server
+//   source scripts/lib/toolchain.sh && build_bench_bundle && cargo build -p swarm-server
 //   node bench/browser-frames.mjs [--frames 600] [--warmup 120] [--dpr 1,2] [--robots 500,5000]
 //                                 [--views full-state,convex-hull,mean,mean-variance] [--json out.json]
 //

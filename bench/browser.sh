@@ -16,6 +16,7 @@ ensure_wasm_bindgen
 ensure_chromium
 ensure_e2e_node_modules
 build_wasm_bundle
+build_bench_bundle
 say "Building the server"
 cargo build -p swarm-server
 

@@ -39,9 +39,9 @@ done
 # scalar build really is without simd128.
 wasm_build() {
   local variant="$1" flags="$2"
-  say "wasm ($variant): cargo build -p swarm-client --release --target wasm32-unknown-unknown, RUSTFLAGS=\"$flags\""
+  say "wasm ($variant): cargo build -p swarm-client --release --target wasm32-unknown-unknown --features bench, RUSTFLAGS=\"$flags\""
   CARGO_TARGET_DIR="$OUT/cargo-$variant" RUSTFLAGS="$flags" \
-    cargo build -q -p swarm-client --release --target wasm32-unknown-unknown
+    cargo build -q -p swarm-client --release --target wasm32-unknown-unknown --features bench
   rm -rf "$OUT/pkg-$variant"
   wasm-bindgen --target nodejs --out-dir "$OUT/pkg-$variant" \
     "$OUT/cargo-$variant/wasm32-unknown-unknown/release/swarm_client.wasm"

@@ -9,8 +9,9 @@
 //!   `/static/bench/frames.html`, linked from nowhere) calls once per animation frame; the
 //!   samples stay in wasm until the page asks for them, so no particle and no sample crosses
 //!   the JS/wasm boundary during the run.
-//! * [`mark_first_frame`]: the `performance.mark` the play and watch pages set when their
-//!   first frame is drawn, read by `bench/page-weight.mjs`.
+//!
+//! `js` exists with the `bench` feature only: the bench bundle (`static/bench/pkg/`), not
+//! the site's.
 
 use swarm_core::game::{ParameterValue, Scene};
 use swarm_core::games::varying_number;
@@ -24,9 +25,6 @@ pub const SEED: u64 = 1;
 /// The key held on every tick: the swarm drives right along the bottom corridor into the
 /// hexagon and the wall beyond it, so the contacts grow as the run goes on.
 pub const KEYS: u8 = Keys::RIGHT;
-
-/// Name of the mark the client sets when it has drawn a page's first frame.
-pub const FIRST_FRAME_MARK: &str = "swarmcontrol:first-frame";
 
 /// The "Varying number" scene with `n` robots (the experiment's constant-total-force
 /// variant), built by the game's own function for any `n`, shown in `view`.
@@ -46,33 +44,22 @@ pub fn input() -> ControlInput {
     ControlInput::keys(KEYS)
 }
 
-/// Marks the first drawn frame of a page (`performance.mark("swarmcontrol:first-frame")`),
-/// once per page: later calls do nothing.
-pub fn mark_first_frame() {
-    #[cfg(target_arch = "wasm32")]
-    js::mark_first_frame();
-}
-
-/// The browser-facing wrapper (wasm only).
-#[cfg(target_arch = "wasm32")]
+/// The browser-facing wrapper (wasm, `bench` feature only).
+#[cfg(all(feature = "bench", target_arch = "wasm32"))]
 pub mod js {
-    use std::cell::Cell;
-
     use swarm_core::sim::Simulation;
     use swarm_core::visualization::Visualization;
     use wasm_bindgen::prelude::*;
     use wasm_bindgen::JsCast;
     use web_sys::HtmlCanvasElement;
 
-    use crate::game_loop::context_2d;
+    use crate::page::dom::context_2d;
     use crate::render::Renderer;
 
     #[wasm_bindgen]
     extern "C" {
         #[wasm_bindgen(js_namespace = performance, js_name = now)]
         fn performance_now() -> f64;
-        #[wasm_bindgen(catch, js_namespace = performance, js_name = mark)]
-        fn performance_mark(name: &str) -> Result<JsValue, JsValue>;
 
         /// The canvas context again, for the one call web-sys's bindings here lack.
         type RasterContext;
@@ -81,16 +68,6 @@ pub mod js {
         /// outside the time measured.
         #[wasm_bindgen(method, js_name = getImageData)]
         fn get_image_data(this: &RasterContext, x: f64, y: f64, w: f64, h: f64) -> JsValue;
-    }
-
-    thread_local! {
-        static MARKED: Cell<bool> = const { Cell::new(false) };
-    }
-
-    pub(super) fn mark_first_frame() {
-        if !MARKED.with(|m| m.replace(true)) {
-            let _ = performance_mark(super::FIRST_FRAME_MARK);
-        }
     }
 
     /// `new FrameBench(canvas, robots, view)`, then `frame()` once per animation frame;

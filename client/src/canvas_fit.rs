@@ -14,7 +14,7 @@ use web_sys::{
 };
 
 use crate::backing::{backing_size, capped};
-use crate::listeners::on;
+use crate::page::dom::on;
 
 /// The canvas's content box in CSS pixels times the pixel ratio, as it is laid out now.
 pub(crate) fn measure(window: &Window, canvas: &HtmlCanvasElement) -> (u32, u32) {

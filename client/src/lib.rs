@@ -4,21 +4,26 @@
 //! * [`start_play`]: the export `static/js/play.js` calls; [`start_watch`]: `/watch`'s
 //!   (`static/js/watch.js`), the automatic controller steering live ([`watch`]).
 //! * Each entry point first sends the trials the [`outbox`] kept from earlier visits.
+//! * [`page`]: the shell of every page with a game canvas (frame loop, test hook, keys);
+//!   [`play`]: the play page on it, [`watch`]: `/watch` on it.
 //! * [`api`]: the server calls; [`outbox`]: finished trials kept until the server
-//!   acknowledges them; [`trial`]: the trial state machine; [`clock`]: frames →
-//!   ticks; [`keyboard`]: key events → key bits, and when keys are the game's;
-//!   [`render`]: the canvas drawing; [`backing`] and [`canvas_fit`]: the canvas's
-//!   backing store at the screen's resolution; [`text`]: every string the player reads;
-//!   [`game_loop`]: the browser wiring.
+//!   acknowledges them; [`trial`]: the trial state machine of the page (its ticks and rules
+//!   are the core's `TrialRun`); [`clock`]: frames → ticks; [`keyboard`]: key events → key
+//!   bits, and when keys are the game's; [`render`]: the canvas drawing; [`backing`] and
+//!   [`canvas_fit`]: the canvas's backing store at the screen's resolution; [`text`]:
+//!   every string the player reads.
+//! * [`bench_frames`] and [`bench_physics`]: the benchmarks' scenes; their entry points for
+//!   JavaScript exist with the `bench` feature only, built into a bundle of their own
+//!   (`build_bench_bundle`), not the site's.
 //!
-//! Everything but `game_loop`, `render` and the fetch, storage and timer calls is pure and
-//! tested natively.
+//! Everything but `page`, `play`, `render` and the fetch, storage and timer calls is pure
+//! and tested natively.
 
 pub mod api;
 pub mod backing;
 pub mod bench_frames;
 pub mod bench_physics;
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(feature = "bench", target_arch = "wasm32"))]
 pub mod bench_physics_js;
 pub mod canvas_fit;
 pub mod clock;
@@ -28,12 +33,12 @@ pub mod controls;
 #[cfg(test)]
 mod css_contrast;
 pub mod end_screen;
-pub mod game_loop;
 pub mod key_target;
 pub mod keyboard;
-pub mod listeners;
 pub mod outbox;
+pub(crate) mod page;
 pub mod page_config;
+pub(crate) mod play;
 pub mod pointer;
 pub mod preview;
 pub mod render;
@@ -52,7 +57,7 @@ use wasm_bindgen::prelude::*;
 pub async fn start_play(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
     install_panic_hook();
     outbox::page_loaded();
-    game_loop::start(canvas)
+    play::start(canvas)
         .await
         .map_err(|message| js_sys::Error::new(&message).into())
 }

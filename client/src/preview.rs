@@ -55,7 +55,7 @@ pub fn draw_all() -> Result<(), String> {
         canvas
             .set_attribute("data-drawn", "true")
             .map_err(|e| js_error_text(&e))?;
-        canvas_fit::follow(&window, &canvas, move || crate::game_loop::log_draw_error(draw()))
+        canvas_fit::follow(&window, &canvas, move || crate::page::dom::log_draw_error(draw()))
             .map_err(|e| js_error_text(&e))?;
     }
     Ok(())

@@ -40,16 +40,32 @@ ensure_wasm_bindgen() {
 # Builds the browser bundle into static/pkg (served at /static/pkg/), with a .br and a .gz
 # beside each file, which the server sends to browsers that accept them (docs/performance.md,
 # "Page weight and first frame"). The name section goes: it only names functions in stack
-# traces, and is a tenth of the module.
+# traces, and is a tenth of the module. The benchmarks' entry points are not in it
+# (build_bench_bundle).
 build_wasm_bundle() {
   say "Building the wasm bundle"
-  (cd "$REPO_ROOT" && cargo build -p swarm-client --release --target wasm32-unknown-unknown)
-  local target_dir="${CARGO_TARGET_DIR:-$REPO_ROOT/target}"
-  rm -rf "$REPO_ROOT/static/pkg"
-  wasm-bindgen --target web --no-typescript --remove-name-section --remove-producers-section \
-    --out-dir "$REPO_ROOT/static/pkg" "$target_dir/wasm32-unknown-unknown/release/swarm_client.wasm"
-  compress_bundle "$REPO_ROOT/static/pkg"
+  _build_bundle "" "$REPO_ROOT/static/pkg"
   say "Bundle: $(du -h "$REPO_ROOT/static/pkg/swarm_client_bg.wasm" | cut -f1) of wasm in static/pkg$(bundle_compressed_note "$REPO_ROOT/static/pkg/swarm_client_bg.wasm")"
+}
+
+# The benchmarks' bundle: the site's client with the `bench` feature (the frame benchmark's
+# FrameBench, the physics benchmark's PhysicsBench), in static/bench/pkg (served at
+# /static/bench/pkg/, which static/bench/frames.html loads), built in a target directory of
+# its own so the site's bundle is never rebuilt with it.
+build_bench_bundle() {
+  say "Building the benchmarks' wasm bundle (--features bench)"
+  CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$REPO_ROOT/target}/bench-bundle" _build_bundle bench "$REPO_ROOT/static/bench/pkg"
+}
+
+# _build_bundle FEATURES OUT_DIR: the client for wasm32 in release, bound into OUT_DIR.
+_build_bundle() {
+  local features="$1" out="$2"
+  local target_dir="${CARGO_TARGET_DIR:-$REPO_ROOT/target}"
+  (cd "$REPO_ROOT" && cargo build -p swarm-client --release --target wasm32-unknown-unknown ${features:+--features "$features"})
+  rm -rf "$out"
+  wasm-bindgen --target web --no-typescript --remove-name-section --remove-producers-section \
+    --out-dir "$out" "$target_dir/wasm32-unknown-unknown/release/swarm_client.wasm"
+  compress_bundle "$out"
 }
 
 # Writes FILE.gz (gzip -9) and, where Debian's brotli is or can be installed, FILE.br

@@ -1,5 +1,6 @@
 // The frame benchmark page (/static/bench/frames.html, linked from nowhere): runs the
-// client's FrameBench (client/src/bench_frames.rs) once per animation frame, a warm-up first,
+// client's FrameBench (client/src/bench_frames.rs, in the bench bundle static/bench/pkg that
+// build_bench_bundle makes) once per animation frame, a warm-up first,
 // and publishes the samples as window.swarmControlBench.result for bench/browser-frames.mjs.
 // Every frame's simulation, drawing and rasterising are timed inside wasm; this file keeps
 // the intervals between animation frames only.
@@ -68,7 +69,7 @@ function run(frameBench) {
 }
 
 try {
-  const client = await import("/static/pkg/swarm_client.js");
+  const client = await import("/static/bench/pkg/swarm_client.js");
   await client.default();
   status.textContent = `Running ${settings.robots} robots, ${settings.view}: ${settings.warmup} frames of warm-up, then ${settings.frames}…`;
   const frameBench = new client.FrameBench(canvas, settings.robots, settings.view, settings.frames);

@@ -4,7 +4,7 @@
 //! 3:1 contrast on the field (WCAG 1.4.11); the text drawn on the canvas has 4.5:1, or 3:1
 //! where it is large (WCAG 1.4.3).
 //!
-//! The original changed its palette after testing with a colour-blindness filter (spec §3);
+//! The original changed its palette after testing with a colour-blindness filter (docs/original.md P3);
 //! this keeps its blue robots, green object and goals and grey walls, and checks them.
 
 use super::controller::{BAND_MAX, BAND_MIN, FIELD, VARIANCE};

@@ -1,4 +1,4 @@
-//! The mouse games' pointer (spec §1.3): attractive and repulsive show a dark-blue "+"
+//! The mouse games' pointer (docs/original.md P1.3): attractive and repulsive show a dark-blue "+"
 //! crosshair at the pointer and a "−" (attractive) or "+" (repulsive) on every robot, the
 //! sign of its charge; global shows a translucent arrow at the centre pointing toward the
 //! pointer. Drawn only while the button is held, where the last tick had it.

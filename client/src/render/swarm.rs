@@ -1,4 +1,4 @@
-//! The swarm in the four visualisation modes (spec §3): every robot (full state), the hull
+//! The swarm in the four visualisation modes (docs/original.md P3): every robot (full state), the hull
 //! of the robot centres, a disc at the mean, or the mean and its covariance ellipse. The
 //! statistics come from swarm-core; only the drawing is here.
 
@@ -110,7 +110,7 @@ impl Renderer {
         Ok(())
     }
 
-    /// Convex-hull mode: the closed hull of the robot centres, no robots (spec §3; the
+    /// Convex-hull mode: the closed hull of the robot centres, no robots (docs/original.md P3; the
     /// original drew it light blue, see [`SWARM_OUTLINE`]).
     fn draw_hull(&self, points: &[Vec2]) -> Draw {
         let ctx = &self.ctx;

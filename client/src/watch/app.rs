@@ -1,14 +1,16 @@
-//! The browser side of `/watch`: builds the run from the canvas's settings, draws it with
-//! the overlays every frame something changed, wires the keys (a direction key takes over,
-//! H hands back, Space pauses, N steps, R watches again) and the page's buttons and
-//! checkboxes, stores the finished run as an AI trial when it is one, and installs the
-//! `window.swarmControl` test hook (`state()`, and `advance(n)` with `?clock=manual`).
+//! The browser side of `/watch`, on the page shell ([`crate::page`]): builds the run from
+//! the canvas's settings, draws it with the overlays, takes the keys (a direction key takes
+//! over, H hands back, Space pauses, N steps, 1/2/3 the speeds, R watches again) and the
+//! page's buttons and checkboxes (their words: `swarm_core::watch_protocol`), and stores
+//! the finished run as an AI trial when it is one.
 
 use std::cell::RefCell;
 use std::rc::Rc;
 
 use serde_json::json;
+use swarm_core::input::ControlInput;
 use swarm_core::record::TrialRecord;
+use swarm_core::watch_protocol::{Overlay, Speed, WatchAction};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{Element, HtmlCanvasElement, KeyboardEvent, Window};
@@ -20,66 +22,54 @@ use super::world::WatchSettings;
 use crate::api;
 use crate::canvas_fit;
 use crate::controls::Controls;
-use crate::game_loop::{context_2d, drive, log_draw_error, manual_clock_requested, status_element, window, PageApp};
-use crate::key_target::{on_screen, target_of};
-use crate::keyboard::{direction_bit, game_takes_activation, game_takes_direction, game_takes_shortcut, is_plain};
-use crate::listeners::{on, reload};
+use crate::keyboard::{game_takes_activation, game_takes_shortcut, Target};
 use crate::outbox;
+use crate::page::dom::{context_2d, on, reload, status_element, window};
+use crate::page::keys::{self, KeyPage};
+use crate::page::{drive, Page, PageApp, Settled};
 use crate::render::{Line, Renderer, FIELD_PX};
 use crate::trial::Save;
 
 struct WatchApp {
     watch: Watch,
     renderer: Renderer,
+    /// The keys held (the same the shell samples), cleared when the human hands back.
     controls: Rc<Controls>,
     toggles: Toggles,
     /// The grid's policy: fixed for the run, computed once.
     policy: Vec<Arrow>,
-    status: Option<Element>,
-    last_status: String,
-    dirty: bool,
-    manual_clock: bool,
     save: Save,
     document: Option<web_sys::Document>,
 }
 
+type WatchPage = Page<WatchApp>;
+
 impl PageApp for WatchApp {
-    /// One animation frame; returns the record when the run has just ended and is to be
-    /// stored.
-    fn frame(&mut self, now_ms: f64) -> Option<TrialRecord> {
-        if !self.manual_clock {
-            let controls = Rc::clone(&self.controls);
-            self.dirty |= self.watch.frame(now_ms, || controls.sample()) > 0;
-        }
-        let record = self.end_if_finished();
-        if std::mem::take(&mut self.dirty) {
-            log_draw_error(self.render());
-        }
-        record
+    fn clock_ticks(&mut self, now_ms: f64, input: &mut dyn FnMut() -> ControlInput) -> u32 {
+        self.watch.frame(now_ms, input)
     }
 
-    fn advance(&mut self, n: u32) -> u32 {
-        if !self.manual_clock {
-            return 0;
-        }
-        let controls = Rc::clone(&self.controls);
-        let ran = self.watch.run_ticks(n, || controls.sample());
-        self.dirty |= ran > 0;
-        ran
+    fn run_ticks(&mut self, n: u32, input: &mut dyn FnMut() -> ControlInput) -> u32 {
+        self.watch.run_ticks(n, input)
     }
 
-    fn redraw(&mut self) {
-        log_draw_error(self.render());
+    fn settle(&mut self, _now_ms: f64) -> Settled {
+        self.end_if_finished()
+    }
+
+    fn render(&mut self) -> Result<(), JsValue> {
+        self.draw()
+    }
+
+    fn status_text(&self) -> String {
+        self.status_line()
     }
 
     /// Hidden, the run stands still (no backlog of ticks when it is back) and goes on by
     /// itself once the page is shown again: a viewer's own pause is left as it is.
-    fn page_hidden(&mut self, hidden: bool) {
-        if hidden {
-            self.controls.clear();
-        }
+    fn page_hidden(&mut self, hidden: bool) -> bool {
         self.watch.set_hidden(hidden);
-        self.dirty = true;
+        true
     }
 
     fn state(&self) -> serde_json::Value {
@@ -125,22 +115,27 @@ impl PageApp for WatchApp {
 }
 
 impl WatchApp {
-    fn end_if_finished(&mut self) -> Option<TrialRecord> {
+    /// The first frame after the run ended: its record to store, unless it is not one.
+    fn end_if_finished(&mut self) -> Settled {
         if !self.watch.is_finished() || self.save != Save::NotYet {
-            return None;
+            return Settled::default();
         }
-        self.dirty = true;
-        self.controls.clear();
         self.sync_buttons();
-        if self.watch.not_stored_reason().is_some() {
+        let record = if self.watch.not_stored_reason().is_some() {
             self.save = Save::NotRecorded;
-            return None;
+            None
+        } else {
+            self.save = Save::Saving;
+            self.watch.record()
+        };
+        Settled {
+            changed: true,
+            ended: true,
+            record,
         }
-        self.save = Save::Saving;
-        self.watch.record()
     }
 
-    fn render(&mut self) -> Result<(), JsValue> {
+    fn draw(&mut self) -> Result<(), JsValue> {
         let sim = self.watch.sim();
         self.renderer.draw_scene(sim)?;
         if self.toggles.policy {
@@ -162,14 +157,6 @@ impl WatchApp {
                 .map(|(text, size_px)| Line { text, size_px })
                 .collect();
             self.renderer.draw_end_overlay(&lines)?;
-        }
-        crate::bench_frames::mark_first_frame();
-        let status = self.status_text();
-        if status != self.last_status {
-            if let Some(el) = &self.status {
-                el.set_text_content(Some(&status));
-            }
-            self.last_status = status;
         }
         Ok(())
     }
@@ -209,7 +196,7 @@ impl WatchApp {
         vec![headline, self.save_line(), text::WATCH_AGAIN.to_owned()]
     }
 
-    fn status_text(&self) -> String {
+    fn status_line(&self) -> String {
         if self.watch.is_finished() {
             return self.end_lines().join(" ");
         }
@@ -227,33 +214,31 @@ impl WatchApp {
         )
     }
 
-    /// A button, key or checkbox; returns whether anything changed.
-    fn act(&mut self, action: &str) -> bool {
+    /// A button or key; returns whether anything changed.
+    fn act(&mut self, action: WatchAction) -> bool {
         let controls = Rc::clone(&self.controls);
         let changed = match action {
-            "pause" => {
+            WatchAction::Pause => {
                 self.watch.toggle_pause();
                 true
             }
-            "step" => {
+            WatchAction::Step => {
                 if !self.watch.is_paused() {
                     self.watch.toggle_pause();
                 }
                 self.watch.step(|| controls.sample());
                 true
             }
-            "hand-back" => {
+            WatchAction::HandBack => {
                 self.controls.clear();
                 self.watch.hand_back()
             }
-            "take-over" => self.watch.take_over(),
-            _ => match action.strip_prefix("speed-").and_then(|s| s.parse::<u32>().ok()) {
-                Some(speed) => self.watch.set_speed(speed),
-                None => false,
-            },
+            WatchAction::TakeOver => self.watch.take_over(),
+            WatchAction::Speed(speed) => self.watch.set_speed(speed),
+            // A reload, by the listener that has the window.
+            WatchAction::Restart => false,
         };
         if changed {
-            self.dirty = true;
             self.sync_buttons();
         }
         changed
@@ -271,20 +256,23 @@ impl WatchApp {
             let Some(el) = buttons.item(i).and_then(|n| n.dyn_into::<Element>().ok()) else {
                 continue;
             };
-            let action = el.get_attribute("data-watch").unwrap_or_default();
-            let pressed = match action.strip_prefix("speed-") {
-                Some(s) => Some(s == self.watch.speed().to_string()),
-                None => (action == "pause").then(|| self.watch.is_paused()),
+            let Some(action) = el.get_attribute("data-watch").and_then(|a| WatchAction::from_name(&a)) else {
+                continue;
+            };
+            let pressed = match action {
+                WatchAction::Speed(s) => Some(s.ticks() == self.watch.speed()),
+                WatchAction::Pause => Some(self.watch.is_paused()),
+                _ => None,
             };
             if let Some(p) = pressed {
                 let _ = el.set_attribute("aria-pressed", if p { "true" } else { "false" });
             }
-            if action == "pause" {
+            if action == WatchAction::Pause {
                 el.set_text_content(Some(if self.watch.is_paused() { "Resume" } else { "Pause" }));
             }
             // Restart stays: it is how to watch again.
-            let disabled =
-                action != "restart" && (over || (action == "hand-back" && self.watch.driver() != Driver::Human));
+            let disabled = action != WatchAction::Restart
+                && (over || (action == WatchAction::HandBack && self.watch.driver() != Driver::Human));
             let _ = if disabled {
                 el.set_attribute("disabled", "")
             } else {
@@ -318,22 +306,21 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
     if let Some(doc) = &document {
         read_toggles(doc, &mut toggles);
     }
-    let app = Rc::new(RefCell::new(WatchApp {
+    let controls = Rc::new(Controls::default());
+    let app = WatchApp {
         watch,
         renderer: Renderer::new(ctx, FIELD_PX, FIELD_PX),
-        controls: Rc::new(Controls::default()),
+        controls: Rc::clone(&controls),
         toggles,
         policy,
-        status,
-        last_status: String::new(),
-        dirty: true,
-        manual_clock: manual_clock_requested(&window),
         save: Save::NotYet,
         document,
-    }));
-    app.borrow().sync_buttons();
-    listen(&window, &canvas, &app).map_err(|e| api::js_error_text(&e))?;
-    drive(&window, &canvas, app, save)
+    };
+    app.sync_buttons();
+    let page = Rc::new(RefCell::new(Page::new(&window, app, controls)));
+    keys::listen(&window, &canvas, &page).map_err(|e| api::js_error_text(&e))?;
+    listen(&window, &page).map_err(|e| api::js_error_text(&e))?;
+    drive(&window, &canvas, page, save)
 }
 
 /// The overlay checkboxes' current state (a reload keeps the boxes the viewer ticked).
@@ -348,34 +335,24 @@ fn read_toggles(document: &web_sys::Document, toggles: &mut Toggles) {
         let checked = js_sys::Reflect::get(&el, &"checked".into())
             .ok()
             .and_then(|v| v.as_bool());
-        if let (Some(name), Some(on)) = (el.get_attribute("data-overlay"), checked) {
-            toggles.set(&name, on);
+        let overlay = el.get_attribute("data-overlay").and_then(|n| Overlay::from_name(&n));
+        if let (Some(overlay), Some(on)) = (overlay, checked) {
+            toggles.set(overlay, on);
         }
     }
 }
 
-fn listen(window: &Window, canvas: &HtmlCanvasElement, app: &Rc<RefCell<WatchApp>>) -> Result<(), JsValue> {
-    let controls = Rc::clone(&app.borrow().controls);
-    let (down_app, down_controls, down_window, down_canvas) =
-        (Rc::clone(app), Rc::clone(&controls), window.clone(), canvas.clone());
-    on(window, "keydown", move |e| {
-        let Some(e) = e.dyn_ref::<KeyboardEvent>() else { return };
-        if !is_plain(e.ctrl_key(), e.meta_key(), e.alt_key()) {
-            return;
-        }
-        let Ok(mut app) = down_app.try_borrow_mut() else { return };
-        // The keys follow the play page's rules (crate::keyboard): the run's while its
-        // field is on screen and no form field or focused button needs them.
-        let target = target_of(e);
-        let field_on_screen = on_screen(&down_window, &down_canvas);
-        if let Some(bit) = direction_bit(&e.code(), &e.key()) {
-            if game_takes_direction(!app.watch.is_finished(), target, field_on_screen) {
-                e.prevent_default();
-                down_controls.keys.press(bit);
-                app.act("take-over");
-            }
-            return;
-        }
+impl KeyPage for WatchApp {
+    /// The run's while it runs (a direction key takes over).
+    fn wants_direction_keys(&self) -> bool {
+        !self.watch.is_finished()
+    }
+
+    fn direction_pressed(&mut self, _window: &Window, _canvas: &HtmlCanvasElement) {
+        self.act(WatchAction::TakeOver);
+    }
+
+    fn other_key(&mut self, e: &KeyboardEvent, window: &Window, target: Target, field_on_screen: bool) -> bool {
         let space = e.code() == "Space" || e.key() == " ";
         let ours = if space {
             game_takes_activation(true, target, field_on_screen)
@@ -383,40 +360,32 @@ fn listen(window: &Window, canvas: &HtmlCanvasElement, app: &Rc<RefCell<WatchApp
             game_takes_shortcut(target, field_on_screen)
         };
         if !ours {
-            return;
+            return false;
         }
         let action = match (e.code().as_str(), e.key().as_str()) {
-            ("KeyH", _) | (_, "h" | "H") => "hand-back",
-            _ if space => "pause",
-            ("KeyN", _) | (_, "n" | "N" | ".") => "step",
-            ("Digit1", _) => "speed-1",
-            ("Digit2", _) => "speed-4",
-            ("Digit3", _) => "speed-16",
+            ("KeyH", _) | (_, "h" | "H") => WatchAction::HandBack,
+            _ if space => WatchAction::Pause,
+            ("KeyN", _) | (_, "n" | "N" | ".") => WatchAction::Step,
+            ("Digit1", _) => WatchAction::Speed(Speed::X1),
+            ("Digit2", _) => WatchAction::Speed(Speed::X4),
+            ("Digit3", _) => WatchAction::Speed(Speed::X16),
             ("KeyR", _) | (_, "r" | "R") => {
-                reload(&down_window);
-                return;
+                reload(window);
+                return true;
             }
-            _ => return,
+            _ => return false,
         };
-        e.prevent_default();
-        app.act(action);
-    })?;
-    let up_controls = Rc::clone(&controls);
-    on(window, "keyup", move |e| {
-        let Some(e) = e.dyn_ref::<KeyboardEvent>() else { return };
-        if let Some(bit) = direction_bit(&e.code(), &e.key()) {
-            up_controls.keys.release(bit);
-        }
-    })?;
-    let blur_controls = Rc::clone(&controls);
-    on(window, "blur", move |_| blur_controls.clear())?;
-    let (click_app, click_window) = (Rc::clone(app), window.clone());
-    on(canvas, "click", move |_| {
-        if click_app.try_borrow().is_ok_and(|a| a.watch.is_finished()) {
-            reload(&click_window);
-        }
-    })?;
+        self.act(action);
+        true
+    }
 
+    fn can_restart(&self) -> bool {
+        self.watch.is_finished()
+    }
+}
+
+/// The page's buttons (`data-watch`) and overlay checkboxes (`data-overlay`).
+fn listen(window: &Window, page: &Rc<RefCell<WatchPage>>) -> Result<(), JsValue> {
     let Some(document) = window.document() else {
         return Ok(());
     };
@@ -425,13 +394,18 @@ fn listen(window: &Window, canvas: &HtmlCanvasElement, app: &Rc<RefCell<WatchApp
         let Some(button) = buttons.item(i).and_then(|n| n.dyn_into::<Element>().ok()) else {
             continue;
         };
-        let action = button.get_attribute("data-watch").unwrap_or_default();
-        let (button_app, button_window) = (Rc::clone(app), window.clone());
+        let Some(action) = button
+            .get_attribute("data-watch")
+            .and_then(|a| WatchAction::from_name(&a))
+        else {
+            continue;
+        };
+        let (button_page, button_window) = (Rc::clone(page), window.clone());
         on(&button, "click", move |_| {
-            if action == "restart" {
+            if action == WatchAction::Restart {
                 reload(&button_window);
-            } else if let Ok(mut app) = button_app.try_borrow_mut() {
-                app.act(&action);
+            } else if let Ok(mut page) = button_page.try_borrow_mut() {
+                page.dirty |= page.app.act(action);
             }
         })?;
     }
@@ -440,11 +414,11 @@ fn listen(window: &Window, canvas: &HtmlCanvasElement, app: &Rc<RefCell<WatchApp
         let Some(el) = boxes.item(i).and_then(|n| n.dyn_into::<Element>().ok()) else {
             continue;
         };
-        let (box_app, box_document) = (Rc::clone(app), document.clone());
+        let (box_page, box_document) = (Rc::clone(page), document.clone());
         on(&el, "change", move |_| {
-            if let Ok(mut app) = box_app.try_borrow_mut() {
-                read_toggles(&box_document, &mut app.toggles);
-                app.dirty = true;
+            if let Ok(mut page) = box_page.try_borrow_mut() {
+                read_toggles(&box_document, &mut page.app.toggles);
+                page.dirty = true;
             }
         })?;
     }
@@ -454,9 +428,9 @@ fn listen(window: &Window, canvas: &HtmlCanvasElement, app: &Rc<RefCell<WatchApp
 /// Registers the run as an AI trial with its world (that call needs the server: a run
 /// that cannot be registered is not stored), then hands its record to the outbox, which
 /// sends it until the server acknowledges it.
-async fn save(app: Rc<RefCell<WatchApp>>, record: TrialRecord) {
+async fn save(page: Rc<RefCell<WatchPage>>, record: TrialRecord) {
     let body = {
-        let app = app.borrow();
+        let app = &page.borrow().app;
         let key = app.watch.key();
         api::ai_start_body(key.game, app.watch.preset(), key.variant, &key.parameter, key.seed)
     };
@@ -464,19 +438,20 @@ async fn save(app: Rc<RefCell<WatchApp>>, record: TrialRecord) {
         Ok(start) => start,
         Err(message) => {
             web_sys::console::error_1(&format!("SwarmControl: storing the AI trial failed: {message}").into());
-            saved(&app, Save::Failed(message));
+            saved(&page, Save::Failed(message));
             return;
         }
     };
     let body = api::submit_body(&start.trial_id, &record);
-    outbox::submit(&start.trial_id, body, move |delivery| saved(&app, delivery.into()));
+    outbox::submit(&start.trial_id, body, move |delivery| saved(&page, delivery.into()));
 }
 
 /// Shows where the run's record is, on the field and in the links under it.
-fn saved(app: &Rc<RefCell<WatchApp>>, save: Save) {
-    let mut app = app.borrow_mut();
+fn saved(page: &Rc<RefCell<WatchPage>>, save: Save) {
+    let mut page = page.borrow_mut();
+    page.dirty = true;
+    let app = &mut page.app;
     app.save = save;
-    app.dirty = true;
     let game = app.watch.key().game;
     if let Some(section) = app.document.as_ref().and_then(|d| d.get_element_by_id("end-screen")) {
         section.set_inner_html(&text::end_links(game, matches!(app.save, Save::Saved(_))));

@@ -5,6 +5,7 @@
 use swarm_core::controller::autopilot::Autopilot;
 use swarm_core::controller::hybrid::{Decision, DecisionMode};
 use swarm_core::games::journal_maze::PUSH_FORCE;
+use swarm_core::watch_protocol::Overlay;
 use swarm_core::Vec2;
 
 /// Cells of the planner's grid per side (its 1 × 1 cells over the 20 × 20 field).
@@ -30,8 +31,6 @@ pub struct Toggles {
 }
 
 impl Toggles {
-    pub const NAMES: [&'static str; 5] = ["policy", "region", "statistics", "field", "control"];
-
     pub const ALL_ON: Self = Self {
         policy: true,
         region: true,
@@ -40,18 +39,16 @@ impl Toggles {
         control: true,
     };
 
-    /// Sets the overlay called `name`; false for an unknown name.
-    pub fn set(&mut self, name: &str, on: bool) -> bool {
-        let slot = match name {
-            "policy" => &mut self.policy,
-            "region" => &mut self.region,
-            "statistics" => &mut self.statistics,
-            "field" => &mut self.field,
-            "control" => &mut self.control,
-            _ => return false,
+    /// Turns `overlay` on or off.
+    pub fn set(&mut self, overlay: Overlay, on: bool) {
+        let slot = match overlay {
+            Overlay::Policy => &mut self.policy,
+            Overlay::Region => &mut self.region,
+            Overlay::Statistics => &mut self.statistics,
+            Overlay::Field => &mut self.field,
+            Overlay::Control => &mut self.control,
         };
         *slot = on;
-        true
     }
 }
 
@@ -286,8 +283,8 @@ mod tests {
         };
         assert_eq!(marks(&pilot, &decision(), object, none), Marks::default());
         let mut on = none;
-        assert!(on.set("field", true));
-        assert!(!on.set("everything", true));
+        on.set(Overlay::Field, true);
+        assert!(on.field && !on.policy);
         let far = Decision {
             corner: Some(5),
             repulsion: false,

@@ -13,11 +13,11 @@ use swarm_core::input::ControlInput;
 use swarm_core::record::TrialRecord;
 use swarm_core::sim::Simulation;
 
+use swarm_core::watch_protocol::Speed;
+
 use super::world::{Prepared, RecordKey};
 use crate::clock::FixedStep;
 
-/// The speeds offered: simulated ticks per clock tick.
-pub const SPEEDS: [u32; 3] = [1, 4, 16];
 
 /// Who gives the input.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -36,9 +36,9 @@ pub struct Watch {
     paused: bool,
     /// The page is hidden: nothing runs, apart from (and whatever) the viewer's pause.
     hidden: bool,
-    speed: u32,
+    speed: Speed,
     /// The speed to go back to when the human hands back (they steer at 1x).
-    speed_before_takeover: Option<u32>,
+    speed_before_takeover: Option<Speed>,
     driver: Driver,
     took_over: bool,
     clock: FixedStep,
@@ -64,7 +64,7 @@ impl Watch {
             custom,
             paused: false,
             hidden: false,
-            speed: 1,
+            speed: Speed::X1,
             speed_before_takeover: None,
             driver: Driver::Ai,
             took_over: false,
@@ -105,8 +105,9 @@ impl Watch {
         self.paused
     }
 
+    /// Simulated ticks per clock tick.
     pub fn speed(&self) -> u32 {
-        self.speed
+        self.speed.ticks()
     }
 
     pub fn driver(&self) -> Driver {
@@ -131,7 +132,7 @@ impl Watch {
         if self.paused || self.hidden || self.is_finished() {
             return 0;
         }
-        let n = self.clock.advance(now_ms) * self.speed;
+        let n = self.clock.advance(now_ms) * self.speed.ticks();
         self.run_ticks(n, keys)
     }
 
@@ -181,11 +182,8 @@ impl Watch {
         self.hidden = hidden;
     }
 
-    /// Sets one of [`SPEEDS`]; false for any other value.
-    pub fn set_speed(&mut self, speed: u32) -> bool {
-        if !SPEEDS.contains(&speed) {
-            return false;
-        }
+    /// Sets the speed; whether it changed.
+    pub fn set_speed(&mut self, speed: Speed) -> bool {
         if self.driver == Driver::Human {
             // Remembered for the hand-back; the human keeps steering at the new speed.
             self.speed_before_takeover = Some(speed);
@@ -204,7 +202,7 @@ impl Watch {
         self.driver = Driver::Human;
         self.took_over = true;
         self.speed_before_takeover = Some(self.speed);
-        self.speed = 1;
+        self.speed = Speed::X1;
         if self.paused {
             self.resume();
         }
@@ -217,7 +215,7 @@ impl Watch {
             return false;
         }
         self.driver = Driver::Ai;
-        self.speed = self.speed_before_takeover.take().unwrap_or(1);
+        self.speed = self.speed_before_takeover.take().unwrap_or(Speed::X1);
         true
     }
 
@@ -277,7 +275,7 @@ mod tests {
 
         let mut w = Watch::new(prepared).unwrap();
         // Frames at 16x with a jittery clock, a pause and single steps in between.
-        w.set_speed(16);
+        w.set_speed(Speed::X16);
         let mut now = 0.0;
         let mut frames = 0;
         while !w.is_finished() {
@@ -327,15 +325,14 @@ mod tests {
     }
 
     #[test]
-    fn speeds_multiply_the_clock_and_only_the_three_exist() {
+    fn speeds_multiply_the_clock() {
         let mut w = watch(WatchSettings::default());
         assert_eq!(w.frame(0.0, idle), 1, "the first frame runs one clock tick");
         assert_eq!(w.frame(TICK_MS, idle), 1);
-        assert!(w.set_speed(4));
+        assert!(w.set_speed(Speed::X4));
         assert_eq!(w.frame(2.0 * TICK_MS, idle), 4);
-        assert!(w.set_speed(16));
+        assert!(w.set_speed(Speed::X16));
         assert_eq!(w.frame(4.0 * TICK_MS, idle), 32, "two clock ticks at 16x");
-        assert!(!w.set_speed(8));
         assert_eq!(w.speed(), 16);
         assert_eq!(w.sim().tick(), 38);
     }
@@ -357,7 +354,7 @@ mod tests {
     #[test]
     fn a_human_takes_over_at_1x_the_keys_steer_and_the_autopilot_keeps_observing() {
         let mut w = watch(WatchSettings::default());
-        w.set_speed(16);
+        w.set_speed(Speed::X16);
         w.run_ticks(30, idle);
         w.toggle_pause();
         assert!(w.take_over());

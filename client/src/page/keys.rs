@@ -1,0 +1,79 @@
+//! The keys, the window's blur and a click on the finished field, wired the same way on
+//! every page with a game: plain direction keys are the game's while it wants them, its
+//! field is on screen and no form field or focused control needs them ([`crate::keyboard`],
+//! [`crate::key_target`]); they go into the controls, and the page is told. Any other plain
+//! key is offered to the page. Released keys always come out (a key must never stay stuck
+//! down), a blurred window releases everything, and a click on a finished field plays again.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::{HtmlCanvasElement, KeyboardEvent, Window};
+
+use super::dom::{on, reload};
+use super::{Page, PageApp};
+use crate::key_target::{on_screen, target_of};
+use crate::keyboard::{direction_bit, game_takes_direction, is_plain, Target};
+
+/// What a page does with its keys.
+pub(crate) trait KeyPage: PageApp {
+    /// Whether the game uses the direction keys now (they must not scroll the page then).
+    fn wants_direction_keys(&self) -> bool;
+    /// A direction key went down and is held in the controls now.
+    fn direction_pressed(&mut self, window: &Window, canvas: &HtmlCanvasElement);
+    /// Any other plain key went down: whether the page took it (its default is then
+    /// prevented).
+    fn other_key(&mut self, e: &KeyboardEvent, window: &Window, target: Target, field_on_screen: bool) -> bool;
+    /// Whether a click on the field (or Enter) plays again: the run is over.
+    fn can_restart(&self) -> bool;
+}
+
+pub(crate) fn listen<A: KeyPage>(
+    window: &Window,
+    canvas: &HtmlCanvasElement,
+    page: &Rc<RefCell<Page<A>>>,
+) -> Result<(), JsValue> {
+    let (down_page, down_window, down_canvas) = (Rc::clone(page), window.clone(), canvas.clone());
+    on(window, "keydown", move |e| {
+        let Some(e) = e.dyn_ref::<KeyboardEvent>() else { return };
+        if !is_plain(e.ctrl_key(), e.meta_key(), e.alt_key()) {
+            return;
+        }
+        let Ok(mut page) = down_page.try_borrow_mut() else {
+            return;
+        };
+        let target = target_of(e);
+        let field_on_screen = on_screen(&down_window, &down_canvas);
+        if let Some(bit) = direction_bit(&e.code(), &e.key()) {
+            if game_takes_direction(page.app.wants_direction_keys(), target, field_on_screen) {
+                // The game's: steering must not scroll the page.
+                e.prevent_default();
+                page.controls.keys.press(bit);
+                page.controls.tilt.keyboard_used();
+                page.app.direction_pressed(&down_window, &down_canvas);
+                page.dirty = true;
+            }
+        } else if page.app.other_key(e, &down_window, target, field_on_screen) {
+            e.prevent_default();
+            page.dirty = true;
+        }
+    })?;
+    let up_controls = Rc::clone(&page.borrow().controls);
+    on(window, "keyup", move |e| {
+        let Some(e) = e.dyn_ref::<KeyboardEvent>() else { return };
+        // Released whatever the modifiers and wherever the focus.
+        if let Some(bit) = direction_bit(&e.code(), &e.key()) {
+            up_controls.keys.release(bit);
+        }
+    })?;
+    let blur_controls = Rc::clone(&page.borrow().controls);
+    on(window, "blur", move |_| blur_controls.clear())?;
+    let (click_page, click_window) = (Rc::clone(page), window.clone());
+    on(canvas, "click", move |_| {
+        if click_page.try_borrow().is_ok_and(|p| p.app.can_restart()) {
+            reload(&click_window);
+        }
+    })
+}
