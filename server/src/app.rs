@@ -1,8 +1,6 @@
 //! The router: which paths exist and which layers wrap them.
 
 use std::path::Path;
-use std::sync::Arc;
-use std::time::Duration;
 
 use axum::extract::DefaultBodyLimit;
 use axum::middleware;
@@ -10,88 +8,20 @@ use axum::Router;
 use tower_http::services::ServeDir;
 use tower_http::trace::TraceLayer;
 
-use crate::config::ServeConfig;
 use crate::error::{self, BODY_LIMIT};
 use crate::participant;
-use crate::rate_limit::{self, RateLimiter, RateLimits};
 use crate::routes;
-
-#[derive(Clone)]
-pub struct AppState {
-    /// The database and which kind it is.
-    pub store: crate::db::Store,
-    /// Contact for questions about the study, shown on the consent page.
-    pub contact: Option<Arc<str>>,
-    /// Games assigned balanced rather than uniformly (`--balanced`).
-    pub balanced: Arc<[&'static str]>,
-    /// Each game's completion-time counts for the results pages (derived, rebuilt at will).
-    pub results_cache: Arc<crate::analysis::cache::ResultsCache>,
-    /// Cookies carry `Secure` (the site is served over TLS, behind a proxy or not).
-    pub secure_cookies: bool,
-    /// Wakes the replay verification of submitted trials.
-    pub verifier: Arc<crate::verification::Verifier>,
-    pub rate_limits: Arc<RateLimits>,
-    /// Participants known to have consented (their requests skip the database read).
-    pub consented: Arc<crate::participant::ConsentedParticipants>,
-    /// Commits submitted trials in groups (one fsync for all waiting at once).
-    pub trial_writer: crate::trial_writer::TrialWriter,
-    /// How long a request may take (`--request-timeout-seconds`).
-    pub request_timeout: Duration,
-    /// The end of a crowdsourced study (`--completion-code`, `--completion-url`), if set.
-    pub completion: Option<Arc<crate::recruitment::completion::Completion>>,
-    /// Opens the recruiting services' ids in downloads (`--researcher-key`).
-    pub researcher_key: Option<Arc<str>>,
-}
-
-impl AppState {
-    /// Fails on a `--balanced` name that is no game, so a typo cannot silently leave an
-    /// experiment on uniform assignment, and on completion settings or a researcher key
-    /// that cannot be right.
-    pub fn new(store: crate::db::Store, config: &ServeConfig) -> Result<Self, String> {
-        let balanced = config
-            .balanced
-            .iter()
-            .map(|name| {
-                swarm_core::games::find(name)
-                    .map(|g| g.name)
-                    .ok_or_else(|| format!("--balanced: unknown game {name:?}"))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let completion = crate::recruitment::completion::Completion::from_config(config)?.map(Arc::new);
-        let researcher_key = crate::researcher::check_key(config.researcher_key.as_deref())?.map(Arc::from);
-        // Servers sharing a PostgreSQL share their rate limits through it.
-        let shared_buckets = match store.backend {
-            crate::db::Backend::Postgres => Some(crate::shared_buckets::SharedBuckets::new(&config.database_url)?),
-            crate::db::Backend::Sqlite => None,
-        };
-        Ok(Self {
-            trial_writer: crate::trial_writer::TrialWriter::spawn(store.clone()),
-            store,
-            contact: config.contact.as_deref().map(Arc::from),
-            balanced: balanced.into(),
-            results_cache: Arc::default(),
-            consented: Arc::default(),
-            secure_cookies: config.secure_cookies,
-            verifier: Arc::default(),
-            rate_limits: Arc::new(RateLimits {
-                per_address: RateLimiter::new(config.rate_limit_address),
-                per_participant: RateLimiter::new(config.rate_limit_participant),
-                forwarded_header: config.forwarded_header.clone(),
-                shared: shared_buckets,
-            }),
-            request_timeout: Duration::from_secs(config.request_timeout_seconds.max(1)),
-            completion,
-            researcher_key,
-        })
-    }
-}
+use crate::state::AppState;
 
 pub fn router(state: AppState, static_dir: &Path) -> Router {
     let api = routes::api::router()
         .merge(routes::results::api_router())
         .fallback(error::api_not_found)
         .method_not_allowed_fallback(error::api_method_not_allowed)
-        .layer(middleware::from_fn_with_state(state.clone(), rate_limit::limit_api));
+        .layer(middleware::from_fn_with_state(
+            state.rate_limits.clone(),
+            participant::limit_api,
+        ));
 
     // Pages and API get a participant; health checks and static files do not, so probes and
     // asset fetches never create participants.

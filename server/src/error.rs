@@ -10,7 +10,7 @@ use axum::response::{IntoResponse, Response};
 use axum::Json;
 use serde::de::DeserializeOwned;
 
-use crate::html;
+use crate::views::error::error_page;
 
 /// Largest accepted request body. A 15-minute trial's input log is at most a few hundred
 /// KiB even with a key change on every tick.
@@ -157,12 +157,7 @@ impl IntoResponse for PageError {
                 "Something went wrong on our side. Please try again later.",
             ),
         };
-        let body = format!(
-            "<h1>{}</h1>\n<p>{}</p>\n<p><a href=\"/\">Back to the games</a></p>",
-            html::escape(title),
-            html::escape(text)
-        );
-        (status, html::page(title, &body)).into_response()
+        (status, error_page(title, text)).into_response()
     }
 }
 

@@ -1,12 +1,13 @@
 //! `swarmcontrol`: the SwarmControl web server.
 
+mod ai_worlds;
 mod analysis;
 mod app;
 mod config;
+mod consented;
 mod db;
 mod end_screen;
 mod error;
-mod html;
 mod legacy;
 mod participant;
 mod rate_limit;
@@ -17,11 +18,14 @@ mod routes;
 mod security;
 mod shared_buckets;
 mod stars;
+mod state;
+mod svg;
 mod sweep;
 mod timestamp;
 mod trial_writer;
 mod trials;
 mod verification;
+mod views;
 
 use std::io::Write;
 
@@ -89,7 +93,7 @@ async fn serve(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> {
             .map_err(|e| format!("--import-legacy: {e}"))?;
         eprint!("{report}");
     }
-    let state = app::AppState::new(store.clone(), &config)?;
+    let state = state::AppState::new(store.clone(), &config)?;
     analysis::cache::warm(state.results_cache.clone(), store.clone());
     let workers = config
         .verify_workers

@@ -3,6 +3,8 @@
 //! when it is missing or malformed), so handlers only ever see a participant that exists in
 //! the database. The id comes from the cookie alone, never from a request body.
 
+use std::sync::Arc;
+
 use axum::extract::{FromRequestParts, Request, State};
 use axum::http::header::{COOKIE, SET_COOKIE};
 use axum::http::request::Parts;
@@ -12,8 +14,9 @@ use axum::response::{IntoResponse, Response};
 use sqlx::AnyPool;
 use uuid::Uuid;
 
-use crate::app::AppState;
 use crate::error::{ApiError, PageError};
+use crate::rate_limit::RateLimits;
+use crate::state::AppState;
 use crate::timestamp;
 
 pub const PARTICIPANT_COOKIE: &str = "participant";
@@ -103,33 +106,19 @@ pub async fn ensure_participant(State(state): State<AppState>, mut req: Request,
     response
 }
 
-/// Participants known to have consented, so their requests need no database read. Safe to
-/// keep in memory, and with several servers on one database: a participant row is never
-/// deleted and consent is never withdrawn, so "consented" stays true; everyone else is read
-/// from the database. Bounded: when full it starts again empty (a read each for a while).
-#[derive(Default)]
-pub struct ConsentedParticipants {
-    ids: std::sync::Mutex<std::collections::HashSet<Uuid>>,
-}
-
-/// About 10 MB of ids at most.
-const CONSENTED_KEPT: usize = 250_000;
-
-impl ConsentedParticipants {
-    fn contains(&self, id: &Uuid) -> bool {
-        self.ids
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner)
-            .contains(id)
+/// Middleware of the API (inside the participant middleware): every API request counts
+/// against its address and its participant.
+pub async fn limit_api(State(limits): State<Arc<RateLimits>>, req: Request, next: Next) -> Response {
+    let address = limits.client_address(req.headers(), crate::rate_limit::peer(&req));
+    if let Err(too_many) = limits.check_address(address).await {
+        return too_many.into_response();
     }
-
-    pub fn insert(&self, id: Uuid) {
-        let mut ids = self.ids.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        if ids.len() >= CONSENTED_KEPT {
-            ids.clear();
+    if let Some(participant) = req.extensions().get::<Participant>().map(|p| p.id) {
+        if let Err(too_many) = limits.check_participant(participant).await {
+            return too_many.into_response();
         }
-        ids.insert(id);
     }
+    next.run(req).await
 }
 
 /// Finds the participant of a cookie id, or makes a new one. Returns whether a new cookie

@@ -13,15 +13,12 @@ use std::net::{IpAddr, SocketAddr};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-use axum::extract::{ConnectInfo, Request, State};
+use axum::extract::{ConnectInfo, Request};
 use axum::http::{HeaderMap, HeaderValue, StatusCode};
-use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use uuid::Uuid;
 
-use crate::app::AppState;
 use crate::error::ApiError;
-use crate::participant::Participant;
 use crate::shared_buckets::SharedBuckets;
 
 /// Buckets kept before full ones (idle clients) are dropped.
@@ -180,22 +177,6 @@ impl IntoResponse for TooMany {
 /// The peer address axum recorded for the connection, if it was served with connect info.
 pub fn peer(req: &Request) -> Option<SocketAddr> {
     req.extensions().get::<ConnectInfo<SocketAddr>>().map(|c| c.0)
-}
-
-/// Middleware of the API (inside the participant middleware): every API request counts
-/// against its address and its participant.
-pub async fn limit_api(State(state): State<AppState>, req: Request, next: Next) -> Response {
-    let limits = &state.rate_limits;
-    let address = limits.client_address(req.headers(), peer(&req));
-    if let Err(too_many) = limits.check_address(address).await {
-        return too_many.into_response();
-    }
-    if let Some(participant) = req.extensions().get::<Participant>().map(|p| p.id) {
-        if let Err(too_many) = limits.check_participant(participant).await {
-            return too_many.into_response();
-        }
-    }
-    next.run(req).await
 }
 
 #[cfg(test)]

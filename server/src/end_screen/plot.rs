@@ -5,25 +5,32 @@
 //! whatever their number: a dot per distinct (level, time) up to [`MAX_DOTS`], above that a
 //! density grid of fixed cells, one path per shade. x is the parameter (a linear axis for
 //! counts, one column per name for choices, dots spread deterministically within it), y the
-//! completion time.
+//! completion time. The frame and axes are `crate::svg`'s.
 
 use std::collections::HashMap;
 use std::fmt::Write;
 
+use maud::{html, Markup};
 use swarm_core::game::{GameDefinition, ParameterDomain, ParameterValue};
 use swarm_core::time::TICK_HZ;
 
 use crate::analysis::cache::{Levels, ParameterCounts};
-use crate::analysis::charts::nice_step;
-use crate::html::escape;
+use crate::svg::{px, Axis, Fixed, Frame, Layout};
 use crate::trials::kinds::{Origin, Status};
 
-const WIDTH: f64 = 560.0;
-const HEIGHT: f64 = 320.0;
-const LEFT: f64 = 56.0;
-const TOP: f64 = 16.0;
-const PLOT_W: f64 = 488.0;
-const PLOT_H: f64 = 256.0;
+/// 560 × 320, a plot area of 488 × 256 px.
+const LAYOUT: Layout = Layout {
+    width: 560.0,
+    height: 320.0,
+    left: 56.0,
+    right: 16.0,
+    top: 16.0,
+    bottom: 48.0,
+};
+const LEFT: f64 = LAYOUT.left;
+const TOP: f64 = LAYOUT.top;
+const PLOT_W: f64 = LAYOUT.area_width();
+const PLOT_H: f64 = LAYOUT.area_height();
 /// Above this many distinct points of everyone's, the plot is a density grid.
 pub const MAX_DOTS: usize = 400;
 /// The grid's cells: 8 px squares, 61 × 32 of them filling the plot area.
@@ -136,7 +143,7 @@ fn layers(domain: &ParameterDomain, levels: Option<&Levels>, cutoff: i64, own: &
             }
         }
     }
-    let y_max = y_scale(slowest).1;
+    let y_max = time_axis(slowest).hi;
     for layer in &mut out {
         if as_grid {
             layer.grid = vec![0; COLUMNS * ROWS];
@@ -147,7 +154,7 @@ fn layers(domain: &ParameterDomain, levels: Option<&Levels>, cutoff: i64, own: &
                 Origin::Live => held.get(json.as_str()).map_or(&[], Vec::as_slice),
                 _ => &[],
             };
-            let column = x_of(domain, value, 0).map(|x| column_of(x));
+            let column = x_of(domain, value, 0).map(column_of);
             for (ticks, n) in counts.of(layer.origin).won.iter().filter(|(t, _)| **t <= cutoff) {
                 let n = n.saturating_sub(mine.iter().filter(|t| *t == ticks).count() as u64);
                 if n == 0 {
@@ -179,16 +186,9 @@ fn column_of(x: f64) -> usize {
     (((x - LEFT) / CELL) as usize).min(COLUMNS - 1)
 }
 
-/// The y axis for times up to `slowest` seconds: its step and its top.
-fn y_scale(slowest: f64) -> (f64, f64) {
-    let step = nice_step(slowest.max(1.0), 5.0);
-    (step, (slowest / step).ceil().max(1.0) * step)
-}
-
-/// Axis numbers: whole ones without a decimal.
-fn fmt(v: f64) -> String {
-    let s = format!("{v:.1}");
-    s.trim_end_matches(".0").to_owned()
+/// The y axis for times up to `slowest` seconds (at least one).
+fn time_axis(slowest: f64) -> Axis {
+    Axis::nice(0.0, slowest.max(1.0), 5.0)
 }
 
 fn plural(n: u64, one: &str, many: &str) -> String {
@@ -207,10 +207,10 @@ pub fn completion_times(
     cutoff: i64,
     own: &[OwnMark],
     this: Option<&str>,
-) -> String {
+) -> Markup {
     let ([live, imported], slowest) = layers(&game.domain, levels, cutoff, own);
-    let (step, y_max) = y_scale(slowest);
-    let y_of = |s: f64| TOP + PLOT_H * (1.0 - s / y_max);
+    let axis = time_axis(slowest);
+    let y_of = |s: f64| LAYOUT.y(&axis, s);
     let label = format!(
         "Completion times of {}: {} played here, {} on the original site (2013), {} of yours; by {}",
         game.title,
@@ -219,149 +219,99 @@ pub fn completion_times(
         own.len(),
         game.parameter_label.to_lowercase()
     );
-    let mut svg = String::with_capacity(16 * 1024);
-    let _ = write!(
-        svg,
-        "<svg class=\"plot\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {WIDTH} {HEIGHT}\" role=\"img\" aria-label=\"{label}\">\n<title>{label}</title>\n\
-         <rect x=\"{LEFT}\" y=\"{TOP}\" width=\"{PLOT_W}\" height=\"{PLOT_H}\" fill=\"#ffffff\" stroke=\"#888\"/>\n",
-        label = escape(&label)
-    );
-    axes(&mut svg, game, step, y_max, &y_of);
-    if live.trials + imported.trials == 0 && own.is_empty() {
-        let _ = writeln!(
-            svg,
-            "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" font-size=\"14\">No finished games yet</text>",
-            LEFT + PLOT_W / 2.0,
-            TOP + PLOT_H / 2.0
-        );
-    }
-    if live.grid.is_empty() {
-        for layer in [&imported, &live] {
-            for (x, s, n) in &layer.dots {
-                let _ = writeln!(
-                    svg,
-                    "<circle class=\"{}\" cx=\"{x:.1}\" cy=\"{:.1}\" r=\"3\" fill-opacity=\"{:.2}\"/>",
-                    layer.class,
-                    y_of(*s),
-                    (0.45 + 0.15 * (*n as f64 - 1.0)).min(0.95),
-                );
+    let this = this.and_then(|id| own.iter().find(|m| m.id == id));
+    let body = html! {
+        rect x=(LEFT) y=(TOP) width=(PLOT_W) height=(PLOT_H) fill="#ffffff" stroke="#888" {}
+        (LAYOUT.y_axis(&axis, "Completion time (s)"))
+        (x_axis(game))
+        @if live.trials + imported.trials == 0 && own.is_empty() {
+            text x=(px(LEFT + PLOT_W / 2.0)) y=(px(TOP + PLOT_H / 2.0)) text-anchor="middle" font-size="14" {
+                "No finished games yet"
             }
         }
-    } else {
-        for layer in [&imported, &live] {
-            density(&mut svg, layer);
-        }
-    }
-    // The player's own on top, those awaiting their verdict hollow; this game ringed last.
-    for m in own {
-        let Some(x) = x_of(&game.domain, &m.parameter, id_key(&m.id)) else {
-            continue;
-        };
-        let (class, what) = match m.status {
-            Status::Pending => ("mine pending", "yours, being checked"),
-            _ => ("mine", "yours"),
-        };
-        let _ = writeln!(
-            svg,
-            "<circle class=\"{class}\" cx=\"{x:.1}\" cy=\"{:.1}\" r=\"4\"><title>{what}: {} s</title></circle>",
-            y_of(seconds(m.ticks)),
-            swarm_core::time::format_seconds(u32::try_from(m.ticks).unwrap_or(u32::MAX)),
-        );
-    }
-    if let Some(m) = this.and_then(|id| own.iter().find(|m| m.id == id)) {
-        if let Some(x) = x_of(&game.domain, &m.parameter, id_key(&m.id)) {
-            let y = y_of(seconds(m.ticks));
-            let _ = writeln!(
-                svg,
-                "<circle class=\"this-game\" cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"8\" fill=\"none\" stroke=\"#b00000\" stroke-width=\"2.5\"/><text x=\"{:.1}\" y=\"{:.1}\" font-size=\"12\" fill=\"#b00000\">you</text>",
-                x + 10.0,
-                y - 8.0
-            );
-        }
-    }
-    svg.push_str("</svg>");
-    svg
-}
-
-/// The y grid and labels, the x ticks (names of a choice, a few values of a count), the
-/// axis titles.
-fn axes(svg: &mut String, game: &GameDefinition, step: f64, y_max: f64, y_of: &dyn Fn(f64) -> f64) {
-    let mut s = 0.0;
-    while s <= y_max + 1e-9 {
-        let y = y_of(s);
-        let _ = writeln!(
-            svg,
-            "<line x1=\"{LEFT}\" x2=\"{}\" y1=\"{y:.1}\" y2=\"{y:.1}\" stroke=\"#e4e4e0\"/><text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\" font-size=\"12\">{}</text>",
-            LEFT + PLOT_W,
-            LEFT - 6.0,
-            y + 4.0,
-            fmt(s)
-        );
-        s += step;
-    }
-    match game.domain {
-        ParameterDomain::Choice(names) => {
-            let slot = PLOT_W / names.len() as f64;
-            for (i, name) in names.iter().enumerate() {
-                tick_label(svg, LEFT + slot * (i as f64 + 0.5), name);
-            }
-        }
-        ParameterDomain::Integer { min, max, .. } => {
-            let xstep = nice_step(f64::from(max - min), 5.0).max(1.0);
-            let mut v = (f64::from(min) / xstep).ceil() * xstep;
-            while v <= f64::from(max) + 1e-9 {
-                if let Some(x) = x_of(&game.domain, &ParameterValue::Integer(v as u32), 0) {
-                    tick_label(svg, x, &fmt(v));
+        @for layer in [&imported, &live] {
+            @if live.grid.is_empty() {
+                @for (x, s, n) in &layer.dots {
+                    circle class=(layer.class) cx=(px(*x)) cy=(px(y_of(*s))) r="3"
+                        fill-opacity=(Fixed((0.45 + 0.15 * (*n as f64 - 1.0)).min(0.95), 2)) {}
                 }
-                v += xstep;
+            } @else {
+                (density(layer))
             }
         }
-    }
-    let _ = writeln!(
-        svg,
-        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" font-size=\"13\">{}</text>\n\
-         <text transform=\"translate(14 {:.1}) rotate(-90)\" text-anchor=\"middle\" font-size=\"13\">Completion time (s)</text>",
-        LEFT + PLOT_W / 2.0,
-        HEIGHT - 8.0,
-        escape(game.parameter_label),
-        TOP + PLOT_H / 2.0
-    );
+        // The player's own on top, those awaiting their verdict hollow; this game ringed last.
+        @for m in own {
+            @if let Some(x) = x_of(&game.domain, &m.parameter, id_key(&m.id)) {
+                @let (class, what) = match m.status {
+                    Status::Pending => ("mine pending", "yours, being checked"),
+                    _ => ("mine", "yours"),
+                };
+                circle class=(class) cx=(px(x)) cy=(px(y_of(seconds(m.ticks)))) r="4" {
+                    title { (what) ": " (swarm_core::time::format_seconds(u32::try_from(m.ticks).unwrap_or(u32::MAX))) " s" }
+                }
+            }
+        }
+        @if let Some(m) = this {
+            @if let Some(x) = x_of(&game.domain, &m.parameter, id_key(&m.id)) {
+                @let y = y_of(seconds(m.ticks));
+                circle class="this-game" cx=(px(x)) cy=(px(y)) r="8" fill="none" stroke="#b00000" stroke-width="2.5" {}
+                text x=(px(x + 10.0)) y=(px(y - 8.0)) font-size="12" fill="#b00000" { "you" }
+            }
+        }
+    };
+    let frame = Frame {
+        class: Some("plot"),
+        title: &label,
+        description: None,
+        standalone: false,
+    };
+    LAYOUT.frame(&frame, body)
 }
 
-fn tick_label(svg: &mut String, x: f64, text: &str) {
-    let _ = writeln!(
-        svg,
-        "<text x=\"{x:.1}\" y=\"{:.1}\" text-anchor=\"middle\" font-size=\"12\">{}</text>",
-        TOP + PLOT_H + 16.0,
-        escape(text)
-    );
+/// The x axis: the names of a choice, a few values of a count; and its title.
+fn x_axis(game: &GameDefinition) -> Markup {
+    html! {
+        @match game.domain {
+            ParameterDomain::Choice(names) => {
+                @let slot = PLOT_W / names.len() as f64;
+                @for (i, name) in names.iter().enumerate() {
+                    (LAYOUT.x_label(LEFT + slot * (i as f64 + 0.5), name))
+                }
+            }
+            ParameterDomain::Integer { min, max, .. } => {
+                @let axis = Axis::whole_numbers(f64::from(min), f64::from(max), 5.0);
+                @for v in axis.ticks() {
+                    @if let Some(x) = x_of(&game.domain, &ParameterValue::Integer(v as u32), 0) {
+                        (LAYOUT.x_label(x, &axis.label(v)))
+                    }
+                }
+            }
+        }
+        (LAYOUT.x_title(game.parameter_label))
+    }
 }
 
 /// A layer's grid, its cells shaded by how many trials fall in each (on a log scale), one
 /// path per shade: at most 61 × 32 cells of a dozen bytes each, however many trials.
-fn density(svg: &mut String, layer: &Layer) {
+fn density(layer: &Layer) -> Markup {
     let most = layer.grid.iter().copied().max().unwrap_or(0);
-    if most == 0 {
-        return;
-    }
     let mut paths = vec![String::new(); SHADES];
-    for (i, n) in layer.grid.iter().enumerate().filter(|(_, n)| **n > 0) {
-        let shade = (((*n as f64).ln_1p() / (most as f64).ln_1p()) * SHADES as f64).ceil() as usize;
-        let (c, r) = (i % COLUMNS, i / COLUMNS);
-        let _ = write!(
-            paths[shade.clamp(1, SHADES) - 1],
-            "M{} {}h8v8h-8z",
-            LEFT as usize + c * CELL as usize,
-            (TOP + PLOT_H) as usize - (r + 1) * CELL as usize
-        );
+    if most > 0 {
+        for (i, n) in layer.grid.iter().enumerate().filter(|(_, n)| **n > 0) {
+            let shade = (((*n as f64).ln_1p() / (most as f64).ln_1p()) * SHADES as f64).ceil() as usize;
+            let (c, r) = (i % COLUMNS, i / COLUMNS);
+            let _ = write!(
+                paths[shade.clamp(1, SHADES) - 1],
+                "M{} {}h8v8h-8z",
+                LEFT as usize + c * CELL as usize,
+                (TOP + PLOT_H) as usize - (r + 1) * CELL as usize
+            );
+        }
     }
-    for (shade, d) in paths.iter().enumerate().filter(|(_, d)| !d.is_empty()) {
-        let _ = writeln!(
-            svg,
-            "<path class=\"{} density\" fill-opacity=\"{:.2}\" d=\"{d}\"/>",
-            layer.class,
-            0.2 + 0.75 * (shade + 1) as f64 / SHADES as f64
-        );
+    html! {
+        @for (shade, d) in paths.iter().enumerate().filter(|(_, d)| !d.is_empty()) {
+            path class={ (layer.class) " density" } fill-opacity=(Fixed(0.2 + 0.75 * (shade + 1) as f64 / SHADES as f64, 2)) d=(d) {}
+        }
     }
 }
 
@@ -417,7 +367,7 @@ mod tests {
             mark("c", "\"mean\"", 1800, Status::Verified, true),
             mark("d", "\"mean\"", 1200, Status::Pending, false),
         ];
-        let svg = completion_times(game, t.variant(game.default_variant()), 18_000, &own, Some("c"));
+        let svg = completion_times(game, t.variant(game.default_variant()), 18_000, &own, Some("c")).into_string();
         assert_eq!(svg.matches("class=\"other\"").count(), 2);
         assert_eq!(svg.matches("class=\"original\"").count(), 1);
         assert_eq!(svg.matches("class=\"mine\"").count(), 1);
@@ -437,7 +387,7 @@ mod tests {
     fn the_cutoff_leaves_slow_games_out_and_empty_plots_say_so() {
         let game = games::find("varying-number").unwrap();
         let t = table(game.name, &[("30", Origin::Live, 20_000, 1)]);
-        let svg = completion_times(game, t.variant(game.default_variant()), 18_000, &[], None);
+        let svg = completion_times(game, t.variant(game.default_variant()), 18_000, &[], None).into_string();
         assert!(svg.contains("No finished games yet"));
         assert!(svg.contains(">100</text>") && svg.contains(">500</text>"));
         let low = x_of(&game.domain, &ParameterValue::Integer(1), 0).unwrap();
@@ -461,7 +411,7 @@ mod tests {
             .map(|(n, t)| (json[*n as usize - 1].as_str(), Origin::Live, *t, 10))
             .collect();
         let t = table(game.name, &rows);
-        let svg = completion_times(game, t.variant(game.default_variant()), 18_000, &[], None);
+        let svg = completion_times(game, t.variant(game.default_variant()), 18_000, &[], None).into_string();
         assert!(svg.contains("1000000 finished games played here"), "{}", &svg[..300]);
         assert!(!svg.contains("<circle class=\"other\""), "a density grid, not dots");
         assert!(svg.contains("class=\"other density\""));

@@ -3,12 +3,12 @@
 //!
 //! | `Task` (spec)                  | game                    | parameter                              | variant |
 //! |--------------------------------|-------------------------|----------------------------------------|---------|
-//! | `maze_positioning` (§2.1)      | `varying-number`        | `Robot count` (1..=500); Mode `default` | `constant-total-force` before 2013-08-23, `diameter-force` from then on |
-//! | `varying_visualization` (§2.2, §3) | `varying-visualization` | Mode: `full-state`, `convex-hull`, `mean`, `mean & variance` → `mean-variance` | `original` |
-//! | `varying_control` (§2.3)       | `varying-control`       | Mode: `attractive`, `repulsive`, `global` | `original` |
-//! | `pyramid_building` (§2.4)      | `varying-noise`         | Mode = noise level `0.0`..`10.0` → 20 × level percent (0..=200 step 2) | `original` |
-//! | `robot_positioning` (§2.5)     | `robot-positioning`     | `Robot count` (1..=10); Mode `default`  | `original` |
-//! | `forage` (§2.6, not in the 2013-10-14 export) | `foraging` | Mode: controller name             | `original` |
+//! | `maze_positioning` (P2.1)      | `varying-number`        | `Robot count` (1..=500); Mode `default` | `constant-total-force` before 2013-08-23, `diameter-force` from then on |
+//! | `varying_visualization` (P2.2, P3) | `varying-visualization` | Mode: `full-state`, `convex-hull`, `mean`, `mean & variance` → `mean-variance` | `original` |
+//! | `varying_control` (P2.3)       | `varying-control`       | Mode: `attractive`, `repulsive`, `global` | `original` |
+//! | `pyramid_building` (P2.4)      | `varying-noise`         | Mode = noise level `0.0`..`10.0` → 20 × level percent (0..=200 step 2) | `original` |
+//! | `robot_positioning` (P2.5)     | `robot-positioning`     | `Robot count` (1..=10); Mode `default`  | `original` |
+//! | `forage` (P2.6, not in the 2013-10-14 export) | `foraging` | Mode: controller name             | `original` |
 //!
 //! The games with a fixed swarm (visualization 100, control 16, pyramid 8, forage 100 robots)
 //! also require `Robot count` to be that number: another count would not be our game.
@@ -26,7 +26,7 @@ use super::parse::{self, LegacyRow};
 use super::{RejectKind, Rejection};
 
 /// Commit `e669c7c` (2013-08-23) changed Varying number's per-robot force from `r²/0.25` to
-/// diameter scaling (spec §2.1, §7, "we hose the first 26 results"). Rows created before
+/// diameter scaling (docs/original.md P2.1, P7, "we hose the first 26 results"). Rows created before
 /// this day ran the older scaling: exactly 26 maze_positioning rows of the export do.
 pub const FORCE_SCALING_CHANGE: OffsetDateTime = datetime!(2013-08-23 00:00:00 UTC);
 
@@ -152,7 +152,7 @@ pub fn map_row(row: &LegacyRow) -> Result<MappedTrial, Rejection> {
 }
 
 /// Pyramid building's noise level (`"2.5"`, `"9"`) as the percent of control force players
-/// were shown, 20 × level (spec §2.4), if that is a whole number. Whether it is one of the
+/// were shown, 20 × level (docs/original.md P2.4), if that is a whole number. Whether it is one of the
 /// game's levels is the domain check's business.
 pub fn noise_percent(level: &str) -> Option<u32> {
     let (digits, scale) = parse::decimal(level)?;

@@ -1,4 +1,4 @@
-//! The file format of the original site's CSV export (`GET /result.csv`, spec §4.1), and the
+//! The file format of the original site's CSV export (`GET /result.csv`, docs/original.md P4.1), and the
 //! syntax of its fields. Pure: bytes in, rows (or why a row is unusable) out; no database.
 //!
 //! The export's quirks (datasets/swarmcontrol-2013/README.md and docs/legacy-import.md):

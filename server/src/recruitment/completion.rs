@@ -6,9 +6,6 @@
 //! trials are left. Participants who came on their own see none of it.
 
 use crate::config::ServeConfig;
-use crate::html::escape;
-
-use super::referral::Service;
 
 /// Longest completion URL accepted; recruiters' are well under 200 characters.
 const MAX_URL_CHARS: usize = 2048;
@@ -55,63 +52,42 @@ impl Completion {
         }))
     }
 
-    /// The end-screen section of a participant recruited through `service` who has played
-    /// `played` verified trials of the study, with `checking` more awaiting their verdict
-    /// (which count once verified: a forged record earns nothing).
-    pub fn html(&self, service: Service, played: u64, checking: u64) -> String {
+    /// Where a participant recruited for the study stands, having played `played`
+    /// verified trials of it with `checking` more awaiting their verdict (which count once
+    /// verified: a forged record earns nothing).
+    pub fn progress(&self, played: u64, checking: u64) -> Progress<'_> {
         let needed = u64::from(self.trials);
-        let games = |n: u64| if n == 1 { "game" } else { "games" };
         if played < needed {
-            let left = needed - played;
-            let what = if self.code.is_some() {
-                "your completion code"
-            } else {
-                "the way back"
+            return Progress::Playing {
+                played,
+                needed,
+                checking,
+                gives_code: self.code.is_some(),
             };
-            if checking >= left {
-                return format!(
-                    "<section class=\"completion notice\">\n<p>Study progress: {played} of {needed} {} played, \
-                     and {checking} more being checked: {what} appears here once {} verified.</p>\n</section>\n",
-                    games(needed),
-                    if checking == 1 { "it is" } else { "they are" },
-                );
-            }
-            let checking = match checking {
-                0 => String::new(),
-                n => format!(" ({n} more being checked)"),
-            };
-            return format!(
-                "<section class=\"completion notice\">\n<p>Study progress: {played} of {needed} {} played{checking}. \
-                 Play {left} more to complete the study{and_code}.</p>\n</section>\n",
-                games(needed),
-                and_code = if self.code.is_some() {
-                    " and get your completion code"
-                } else {
-                    ""
-                },
-            );
         }
-        let mut html = String::from(
-            "<section class=\"completion notice\" aria-labelledby=\"completion-title\">\n\
-             <h2 id=\"completion-title\">You have completed the study. Thank you!</h2>\n",
-        );
-        if let Some(code) = &self.code {
-            html.push_str(&format!(
-                "<p>Your completion code for {service}: <strong class=\"completion-code\">{code}</strong></p>\n",
-                service = escape(service.title()),
-                code = escape(code),
-            ));
+        Progress::Complete {
+            code: self.code.as_deref(),
+            link: self.link.as_deref(),
         }
-        if let Some(link) = &self.link {
-            html.push_str(&format!(
-                "<p class=\"end-actions\"><a class=\"button completion-link\" href=\"{link}\">Return to {service} to confirm your participation</a></p>\n",
-                link = escape(link),
-                service = escape(service.title()),
-            ));
-        }
-        html.push_str("<p>You may go on playing; further games are recorded too.</p>\n</section>\n");
-        html
     }
+}
+
+/// Where a recruited participant is in the study (`crate::views::completion` shows it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Progress<'a> {
+    /// `played` of the `needed` trials verified, `checking` more awaiting their verdict;
+    /// `gives_code`: the end shows a completion code (otherwise only the way back).
+    Playing {
+        played: u64,
+        needed: u64,
+        checking: u64,
+        gives_code: bool,
+    },
+    /// Done: the completion code and the link back to the recruiter, as configured.
+    Complete {
+        code: Option<&'a str>,
+        link: Option<&'a str>,
+    },
 }
 
 /// `url` checked (an absolute http(s) URL of printable ASCII whose only placeholder is
@@ -172,14 +148,12 @@ mod tests {
         ])
         .unwrap()
         .unwrap();
-        let html = c.html(Service::Prolific, 1, 0);
-        assert!(
-            html.contains("<strong class=\"completion-code\">C1A2B3C4</strong>"),
-            "{html}"
-        );
-        assert!(
-            html.contains("href=\"https://app.prolific.com/submissions/complete?cc=C1A2B3C4\""),
-            "{html}"
+        assert_eq!(
+            c.progress(1, 0),
+            Progress::Complete {
+                code: Some("C1A2B3C4"),
+                link: Some("https://app.prolific.com/submissions/complete?cc=C1A2B3C4"),
+            }
         );
     }
 
@@ -188,23 +162,22 @@ mod tests {
         let c = completion(&["--completion-code", "X", "--completion-trials", "3"])
             .unwrap()
             .unwrap();
-        let html = c.html(Service::Mturk, 1, 0);
-        assert!(html.contains("1 of 3 games played. Play 2 more"), "{html}");
-        assert!(!html.contains("completion-code"), "{html}");
-        assert!(c.html(Service::Mturk, 3, 0).contains(">X</strong>"));
-        assert!(c.html(Service::Mturk, 4, 0).contains(">X</strong>"));
+        let playing = |played, checking| Progress::Playing {
+            played,
+            needed: 3,
+            checking,
+            gives_code: true,
+        };
+        assert_eq!(c.progress(1, 0), playing(1, 0));
+        let done = Progress::Complete {
+            code: Some("X"),
+            link: None,
+        };
+        assert_eq!(c.progress(3, 0), done);
+        assert_eq!(c.progress(4, 0), done);
         // Trials awaiting their verdict count once verified.
-        let html = c.html(Service::Mturk, 1, 1);
-        assert!(
-            html.contains("1 of 3 games played (1 more being checked). Play 2 more"),
-            "{html}"
-        );
-        let html = c.html(Service::Mturk, 2, 1);
-        assert!(
-            html.contains("and 1 more being checked: your completion code appears here once it is verified"),
-            "{html}"
-        );
-        assert!(!html.contains(">X</strong>"), "{html}");
+        assert_eq!(c.progress(1, 1), playing(1, 1));
+        assert_eq!(c.progress(2, 1), playing(2, 1));
     }
 
     #[test]
@@ -212,9 +185,14 @@ mod tests {
         let c = completion(&["--completion-url", "https://example.org/done?a=1&b=2"])
             .unwrap()
             .unwrap();
-        let html = c.html(Service::Prolific, 1, 0);
-        assert!(html.contains("href=\"https://example.org/done?a=1&amp;b=2\""), "{html}");
-        assert!(!html.contains("completion-code"));
+        assert_eq!(
+            c.progress(1, 0),
+            Progress::Complete {
+                code: None,
+                link: Some("https://example.org/done?a=1&b=2"),
+            }
+        );
+        assert!(matches!(c.progress(0, 0), Progress::Playing { gives_code: false, .. }));
     }
 
     #[test]

@@ -19,7 +19,6 @@ use axum::{Json, Router};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use swarm_core::controller::config::Preset;
-use swarm_core::controller::layout::MazeLayout;
 use swarm_core::game::{GameDefinition, ParameterValue};
 use swarm_core::games;
 use swarm_core::record::TrialRecord;
@@ -27,9 +26,10 @@ use swarm_core::rng::{SimRng, Stream, MAX_SEED};
 use swarm_core::time::ticks_to_seconds;
 use uuid::Uuid;
 
-use crate::app::AppState;
+use crate::ai_worlds::drivable;
 use crate::error::{ApiError, ApiJson};
 use crate::participant::Participant;
+use crate::state::AppState;
 use crate::trials::kinds::{Origin, Status};
 use crate::trials::rows::NewTrial;
 use crate::trials::writes::Written;
@@ -71,13 +71,6 @@ struct Started {
     seed: u64,
     #[serde(skip_serializing_if = "Option::is_none")]
     controller: Option<&'static str>,
-}
-
-/// Whether the automatic controller can drive `game`: an S-maze with one object, as the
-/// autopilot requires (`MazeLayout::for_scene`).
-pub fn drivable(game: &GameDefinition) -> bool {
-    game.scene(&game.domain.levels()[0], None, 1)
-        .is_ok_and(|scene| scene.workpieces.len() == 1 && MazeLayout::for_scene(&scene).is_some())
 }
 
 /// The preset of an AI trial's start, checked: a known preset, on a game the controller can

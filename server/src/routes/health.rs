@@ -6,7 +6,7 @@ use axum::response::{IntoResponse, Response};
 use axum::Json;
 use serde_json::json;
 
-use crate::app::AppState;
+use crate::state::AppState;
 
 /// 200 when the database answers, 503 otherwise: a server without its database cannot
 /// store trials, so it should not get players. Also says which store it uses, which server

@@ -1,4 +1,4 @@
-//! What the paper's authors recorded (spec `automatic-controller.md` §0.2 and §4.2, mean ±
+//! What the paper's authors recorded (docs/original.md C0.2 and C4.2, mean ±
 //! sample SD over successes, recomputed from their result files), for the comparison.
 
 use swarm_core::controller::config::{ObjectShape, Preset};

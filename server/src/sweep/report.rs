@@ -1,6 +1,6 @@
 //! The sweep's outputs in text: one CSV row per trial, and a summary per group (successes,
 //! failures by kind, mean and sample SD over successes, median and quartiles), the paper's
-//! way of reporting (spec `automatic-controller.md` §5.2: failures counted apart).
+//! way of reporting (docs/original.md C5.2: failures counted apart).
 
 use std::fmt::Write;
 

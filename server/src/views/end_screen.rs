@@ -1,0 +1,121 @@
+//! The end screen after a saved trial (`/trials/{id}/end`), an HTML fragment the client puts
+//! under the field: what became of the game, the study's progress for a recruited
+//! participant, where the time stands, the plot, the stars and where to go next. Its
+//! `data-status` tells the client whether the verdict is still awaited.
+
+use maud::{html, Markup};
+use swarm_core::game::GameDefinition;
+use swarm_core::time::format_seconds;
+
+use super::{completion, stars};
+use crate::end_screen::ranking::Ranking;
+use crate::recruitment::completion::Progress;
+use crate::recruitment::referral::Service;
+use crate::trials::kinds::{Outcome, Status};
+use crate::trials::own::Wins;
+use crate::trials::rows::StoredTrial;
+
+/// What the end screen of one trial shows.
+pub struct EndScreen<'a> {
+    pub game: &'a GameDefinition,
+    pub trial: &'a StoredTrial,
+    /// The study's end, for a participant sent by a recruiting service.
+    pub completion: Option<(Service, Progress<'a>)>,
+    /// Where its time stands, for a counted win.
+    pub ranking: Option<Ranking>,
+    /// Everyone's times and the player's (`crate::end_screen::plot`).
+    pub plot: Markup,
+    /// The cutoff of the trials in the plot and the ranking.
+    pub cutoff_seconds: i64,
+    /// The player's wins of the game.
+    pub wins: Wins,
+    /// The game after this one ("Next experiment").
+    pub next: &'a GameDefinition,
+}
+
+pub fn end_screen(e: &EndScreen) -> Markup {
+    let game = e.game;
+    html! {
+        div class="end-screen-body" data-status=(e.trial.status.as_str()) {
+            (headline(e.trial))
+            @if let Some((service, progress)) = &e.completion {
+                (completion::section(*service, progress))
+            }
+            @if let Some(ranking) = e.ranking {
+                (comparison(game, e.trial, ranking))
+            }
+            figure {
+                (e.plot)
+                figcaption {
+                    "Everyone's finished games of " (game.title)
+                    @if game.variants.len() > 1 { " (" (e.trial.variant()) ")" }
+                    " within " (e.cutoff_seconds) " s: "
+                    span class="key other" { "played here" } ", "
+                    span class="key original" { "by the original site's players (2013)" } ", "
+                    span class="key mine" { "yours" }
+                    " (hollow while being checked), this one ringed."
+                }
+            }
+            p class="badges" {
+                "Your stars for " (game.title) ": "
+                (stars::end_of_game_stars(e.wins.verified))
+                (stars::checking(e.wins.pending))
+            }
+            p class="end-actions" {
+                a class="button" href={ "/play/" (game.name) } { "Play again" }
+                " "
+                a class="button" href={ "/play/" (e.next.name) } { "Next experiment: " (e.next.title) }
+            }
+        }
+    }
+}
+
+/// What became of the game: its time, and where it is in verification.
+fn headline(trial: &StoredTrial) -> Markup {
+    let seconds = format_seconds(trial.record.completion_ticks);
+    if trial.status == Status::Rejected {
+        let reason = trial.rejection_reason.as_deref().unwrap_or("no reason was recorded");
+        return html! {
+            h2 { "This game was not counted" }
+            p class="rejected" {
+                "The server replays every game from its inputs before it counts it, and the replay of this one \
+                 did not match what was sent: " (reason) ". It is in no results and earns no star."
+            }
+        };
+    }
+    html! {
+        @match trial.record.outcome {
+            Outcome::Won => { h2 { "You finished in " (seconds) " seconds!" } }
+            Outcome::Abandoned => {
+                h2 { "This game ended unfinished after " (seconds) " seconds; it is recorded too." }
+            }
+        }
+        @if trial.status == Status::Pending {
+            p class="checking" {
+                "Being checked: the server replays every game from its inputs before it counts it \
+                 (this takes a moment); a win earns its star once verified."
+            }
+        }
+    }
+}
+
+/// "You were faster than X of the Y other finished games at …"; nothing without others.
+fn comparison(game: &GameDefinition, trial: &StoredTrial, r: Ranking) -> Markup {
+    let games = if r.others == 1 {
+        "other finished game"
+    } else {
+        "other finished games"
+    };
+    html! {
+        @if r.others > 0 {
+            p class="ranking" {
+                "You were faster than " (r.slower) " of the " (r.others) " " (games) " at "
+                (game.parameter_label.to_lowercase()) " " (trial.record.parameter.to_string())
+                @if r.imported > 0 {
+                    " (" (r.imported) " of them by players of the original site in 2013)"
+                }
+                "."
+            }
+        }
+    }
+}

@@ -1,0 +1,131 @@
+//! The game pages: `/play/{name}` (a recorded trial) and `/sandbox/{name}` (free play, with
+//! its settings form). Both are the same page around the canvas; the canvas' data
+//! attributes tell the client which game, and in the sandbox which settings.
+
+use maud::{html, Markup};
+use swarm_core::game::{GameDefinition, InputModel, ParameterDomain, ParameterValue};
+use swarm_core::rng::MAX_SEED;
+use swarm_core::visualization::Visualization;
+
+use super::form::options;
+use super::layout::page;
+
+/// The sandbox's checked settings.
+pub struct Sandbox<'a> {
+    pub parameter: &'a ParameterValue,
+    /// The parameter as JSON, as the client reads it.
+    pub parameter_json: &'a str,
+    pub view: Option<Visualization>,
+    pub seed: u64,
+}
+
+/// The experiment's page of `game`, whose input is `input`.
+pub fn play_page(game: &GameDefinition, input: InputModel) -> Markup {
+    let intro = html! {
+        p class="game-links" {
+            "Want to practise first? "
+            a href={ "/sandbox/" (game.name) } { "Play in the sandbox" }
+            " (not recorded)."
+        }
+    };
+    page(game.title, game_body(game, input, None, intro))
+}
+
+/// The sandbox page of `game` with settings `s`.
+pub fn sandbox_page(game: &GameDefinition, input: InputModel, s: &Sandbox) -> Markup {
+    let intro = html! {
+        p class="notice" {
+            "Sandbox: choose any setting and view; nothing you do here is recorded. "
+            a href={ "/play/" (game.name) } { "Play the experiment" }
+            " to take part."
+        }
+        (sandbox_form(game, s))
+    };
+    page(
+        &format!("{} sandbox", game.title),
+        game_body(game, input, Some(s), intro),
+    )
+}
+
+/// Everything around the canvas, for both the experiment and the sandbox.
+fn game_body(game: &GameDefinition, input: InputModel, sandbox: Option<&Sandbox>, intro: Markup) -> Markup {
+    let keyboard = matches!(input, InputModel::Keyboard { .. });
+    let mouse = matches!(input, InputModel::Mouse { .. });
+    html! {
+        h1 { (game.title) }
+        (intro)
+        section class="how-to-play" {
+            h2 { "How to play" }
+            ul {
+                @for line in game.how_to_play {
+                    li { (line) }
+                }
+            }
+        }
+        div class={ "game" @if mouse { " mouse-game" } } {
+            canvas id="game-canvas" width="600" height="600" data-game=(game.name)
+                data-sandbox[sandbox.is_some()]
+                data-parameter=[sandbox.map(|s| s.parameter_json)]
+                data-view=[sandbox.map(|s| s.view.map_or("", |v| v.name()))]
+                data-seed=[sandbox.map(|s| s.seed)]
+                tabindex="0" {}
+            @if keyboard {
+                (touch_arrows())
+            }
+            div id="game-status" role="status" {}
+            section id="end-screen" class="end-screen" hidden aria-live="polite" {}
+        }
+        section class="science" {
+            h2 { "The science" }
+            @for line in game.science {
+                p { (line) }
+            }
+        }
+        script type="module" src="/static/js/play.js" {}
+    }
+}
+
+/// On-screen arrows for keyboard games; the CSS shows them on touch screens only.
+fn touch_arrows() -> Markup {
+    html! {
+        div class="touch-arrows" aria-label="Direction buttons" {
+            button type="button" data-arrow="up" aria-label="Up" { "▲" }
+            button type="button" data-arrow="left" aria-label="Left" { "◀" }
+            button type="button" data-arrow="down" aria-label="Down" { "▼" }
+            button type="button" data-arrow="right" aria-label="Right" { "▶" }
+        }
+    }
+}
+
+/// The sandbox's settings: a plain GET form, so every setting is a shareable URL.
+fn sandbox_form(game: &GameDefinition, s: &Sandbox) -> Markup {
+    let levels: Vec<String> = game.domain.levels().iter().map(ToString::to_string).collect();
+    html! {
+        form class="sandbox-form" method="get" {
+            label for="sandbox-parameter" { (game.parameter_label) }
+            " "
+            @match (game.domain, s.parameter) {
+                (ParameterDomain::Integer { min, max, step }, ParameterValue::Integer(v)) => {
+                    input id="sandbox-parameter" name="parameter" type="number" min=(min) max=(max) step=(step) value=(v);
+                }
+                _ => {
+                    select id="sandbox-parameter" name="parameter" {
+                        (options(&levels, &s.parameter.to_string(), None))
+                    }
+                }
+            }
+            " "
+            label for="sandbox-view" { "View" }
+            " "
+            select id="sandbox-view" name="view" {
+                (options(&Visualization::NAMES, s.view.map_or("", |v| v.name()), Some("the game's own")))
+            }
+            " "
+            label for="sandbox-seed" { "Seed" }
+            " "
+            input id="sandbox-seed" name="seed" type="number" min="0" max=(MAX_SEED) value=(s.seed);
+            " "
+            button type="submit" { "Start" }
+        }
+    }
+}

@@ -1,0 +1,53 @@
+//! How the results pages write numbers: plain text, escaped where it is spliced.
+
+/// Numbers in tables: three decimals, one for large values (sums of squares), scientific
+/// notation for tiny ones; "–" for undefined, "∞" for infinite.
+pub fn fmt_num(v: f64) -> String {
+    if !v.is_finite() {
+        return if v.is_infinite() { "∞".into() } else { "–".into() };
+    }
+    let a = v.abs();
+    if a >= 1000.0 {
+        format!("{v:.1}")
+    } else if a != 0.0 && a < 0.001 {
+        format!("{v:.3e}")
+    } else {
+        format!("{v:.3}")
+    }
+}
+
+pub fn fmt_opt(v: Option<f64>) -> String {
+    v.map_or_else(|| "–".into(), fmt_num)
+}
+
+/// Seconds in the per-level table: a tenth of a second is the precision that matters to a
+/// reader (the JSON has every digit).
+pub fn fmt_secs(v: Option<f64>) -> String {
+    v.map_or_else(|| "–".into(), |s| format!("{s:.1}"))
+}
+
+/// A p-value as a statistics package prints it, with the relation: "= 0.0123", or
+/// "< 0.0001 (4.2e-11)" for small ones (the value itself kept for the curious).
+pub fn fmt_p(p: f64) -> String {
+    if p < 1e-4 {
+        format!("< 0.0001 ({p:.2e})")
+    } else {
+        format!("= {p:.4}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_read_as_a_statistics_package_prints_them() {
+        assert_eq!(fmt_num(1234.56), "1234.6");
+        assert_eq!(fmt_num(0.00001234), "1.234e-5");
+        assert_eq!(fmt_num(f64::NAN), "–");
+        assert_eq!(fmt_opt(None), "–");
+        assert_eq!(fmt_secs(Some(51.66)), "51.7");
+        assert_eq!(fmt_p(0.01234), "= 0.0123");
+        assert_eq!(fmt_p(4.2e-11), "< 0.0001 (4.20e-11)");
+    }
+}

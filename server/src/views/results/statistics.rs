@@ -1,0 +1,130 @@
+//! A results page's numbers: the per-level table of completion times, and whether the
+//! parameter changes them (the ANOVA table, Welch's ANOVA, Kruskal–Wallis, the trend).
+
+use maud::{html, Markup};
+
+use super::column_heads;
+use super::numbers::{fmt_num, fmt_opt, fmt_p, fmt_secs};
+use crate::analysis::report::{FitReport, ResultsReport};
+
+pub fn levels_table(report: &ResultsReport) -> Markup {
+    let label = report.parameter_label.to_lowercase();
+    html! {
+        div class="table-scroll" {
+            table class="levels" {
+                caption { "Completion time (s) of won trials within the cutoff, per " (label) }
+                thead {
+                    (column_heads(&[report.parameter_label, "n", "mean", "SD", "median", "95% CI of the mean"]))
+                }
+                tbody {
+                    @for l in &report.levels {
+                        tr {
+                            th scope="row" { (l.label) }
+                            td class="num" { (l.n) }
+                            td class="num" { (fmt_secs(l.mean)) }
+                            td class="num" { (fmt_secs(l.sd)) }
+                            td class="num" { (fmt_secs(l.median)) }
+                            td class="num" {
+                                @match l.ci95 {
+                                    Some([lo, hi]) => { (format!("{lo:.1} – {hi:.1}")) }
+                                    None => { "–" }
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+pub fn tests_section(report: &ResultsReport) -> Markup {
+    html! {
+        h2 { "Does the parameter change completion time?" }
+        @match &report.anova {
+            Some(a) => {
+                div class="table-scroll" {
+                    table class="anova" {
+                        caption { "One-way ANOVA" }
+                        thead { (column_heads(&["Source", "Sum of squares", "df", "Mean square", "F", "p"])) }
+                        tbody {
+                            tr {
+                                th scope="row" { "Between groups" }
+                                td class="num" { (fmt_num(a.between.ss)) }
+                                td class="num" { (a.between.df) }
+                                td class="num" { (fmt_opt(a.between.ms)) }
+                                td class="num" { (fmt_num(a.f)) }
+                                td class="num" { (fmt_p(a.p).trim_start_matches("= ")) }
+                            }
+                            tr {
+                                th scope="row" { "Within groups" }
+                                td class="num" { (fmt_num(a.within.ss)) }
+                                td class="num" { (a.within.df) }
+                                td class="num" { (fmt_opt(a.within.ms)) }
+                                td {}
+                                td {}
+                            }
+                            tr {
+                                th scope="row" { "Total" }
+                                td class="num" { (fmt_num(a.total.ss)) }
+                                td class="num" { (a.total.df) }
+                                td {}
+                                td {}
+                                td {}
+                            }
+                        }
+                    }
+                }
+                p class="effect" { "Effect size: η² = " (fmt_num(a.eta_squared)) }
+            }
+            None => {
+                p class="no-test" {
+                    "Not enough trials for an ANOVA: it needs won trials in at least two groups and more trials than groups."
+                }
+            }
+        }
+        ul class="checks" {
+            @match &report.welch {
+                Some(w) => {
+                    li {
+                        "Welch's ANOVA (does not assume equal variances): F(" (fmt_num(w.df1)) ", " (fmt_num(w.df2))
+                        ") = " (fmt_num(w.f)) ", p " (fmt_p(w.p)) " (" (w.groups_used) " groups with n ≥ 2 and some spread)"
+                    }
+                }
+                None => { li { "Welch's ANOVA: needs two groups with at least two different times each." } }
+            }
+            @match &report.kruskal_wallis {
+                Some(k) => {
+                    li {
+                        "Kruskal–Wallis (does not assume normality; ties corrected): H = " (fmt_num(k.h))
+                        ", df = " (k.df) ", p " (fmt_p(k.p))
+                    }
+                }
+                None => { li { "Kruskal–Wallis: needs won trials in at least two groups." } }
+            }
+        }
+        @if let Some(trend) = &report.trend {
+            p class="trend" {
+                "Least-squares trend, with x the " (report.parameter_label.to_lowercase()) ": linear "
+                (describe(&trend.linear, &["x"])) "; quadratic " (describe(&trend.quadratic, &["x", "x²"])) "."
+            }
+        }
+    }
+}
+
+/// A fitted polynomial as an equation ("time = 12.000 + 0.300·x (R² = 0.120)").
+fn describe(fit: &Option<FitReport>, terms: &[&str]) -> String {
+    let Some(f) = fit else {
+        return "not enough distinct values".into();
+    };
+    let mut eq = String::new();
+    for (i, c) in f.coefficients.iter().enumerate() {
+        if i == 0 {
+            eq.push_str(&fmt_num(*c));
+        } else {
+            let sign = if *c < 0.0 { "−" } else { "+" };
+            eq.push_str(&format!(" {sign} {}·{}", fmt_num(c.abs()), terms[i - 1]));
+        }
+    }
+    format!("time = {eq} (R² = {})", fmt_num(f.r_squared))
+}
