@@ -8,8 +8,8 @@
 //! * [`game`]: the game-definition model; [`games`]: the registry of concrete games.
 //! * [`sim`]: the rapier2d simulation of a scene.
 //! * [`trial_run`]: one trial tick by tick under its rules (time limit, idle pause), for
-//!   every player and the replay; [`record`]: trial records and their replay; [`verify`]: a
-//!   replay against its claims and the rules it was played by.
+//!   every player and the replay; [`record`]: trial records and their replay ([`outcome`]:
+//!   how one ended); [`verify`]: a replay against its claims and the rules it was played by.
 //! * [`swarm_stats`]: mean, covariance ellipse and convex hull of a swarm.
 //! * [`stats`]: the analysis statistics (summaries, ANOVA, Welch, Kruskal–Wallis, trends).
 //! * [`controller`]: the journal paper's automatic controller and its headless trials;
@@ -24,6 +24,7 @@ pub mod hash;
 pub mod input;
 pub mod matching;
 pub mod mouse;
+pub mod outcome;
 pub mod record;
 pub mod rng;
 pub mod sim;

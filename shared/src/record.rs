@@ -13,29 +13,7 @@ use crate::rng::MAX_SEED;
 use crate::sim::Simulation;
 use crate::trial_run::{play_log, End, RuleBreach, TrialRules};
 
-/// How a trial ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Outcome {
-    /// The win test held.
-    Won,
-    /// The player stopped (inactivity, leaving, or the game's length limit) before winning.
-    Abandoned,
-}
-
-impl Outcome {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::Won => "won",
-            Self::Abandoned => "abandoned",
-        }
-    }
-
-    /// The outcome [`Outcome::as_str`] names.
-    pub fn from_name(name: &str) -> Option<Self> {
-        [Self::Won, Self::Abandoned].into_iter().find(|o| o.as_str() == name)
-    }
-}
+pub use crate::outcome::Outcome;
 
 /// One trial as the client reports it. The input log starts at the first input (the
 /// simulation does not run during the overview) and has one entry per simulated tick.

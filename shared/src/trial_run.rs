@@ -12,7 +12,7 @@ use std::fmt;
 
 use crate::game::GameDefinition;
 use crate::input::{ControlInput, InputLog};
-use crate::record::Outcome;
+use crate::outcome::Outcome;
 use crate::sim::Simulation;
 use crate::time::TICK_HZ;
 
