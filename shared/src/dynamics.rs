@@ -41,7 +41,7 @@ mod tests {
 
     #[test]
     fn the_spec_example_terminal_speed() {
-        // r = 0.5, F = 50: v* ≈ 5.3 units/s (spec §1.1).
+        // r = 0.5, F = 50: v* ≈ 5.3 units/s (docs/original.md P1.1).
         let m = std::f32::consts::PI * 0.25;
         assert!((box2d_terminal_speed(50.0, m, 10.0) - 5.305).abs() < 0.01);
     }

@@ -178,7 +178,7 @@ pub struct Material {
 
 /// What the bodies are made of. Every SwarmControl.net game used one material for all
 /// bodies and robots of density 1 with damping 10 ([`Materials::SWARMCONTROL`]); the journal
-/// controller's world had its own (spec `automatic-controller.md` §2.2–2.4), mixed as
+/// controller's world had its own (docs/original.md C2.2–C2.4), mixed as
 /// Box2D mixes them: friction √(f1·f2), restitution max(e1, e2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Materials {
@@ -229,10 +229,10 @@ pub enum InputModel {
     Mouse { controller: MouseController },
 }
 
-/// The foraging mechanics (spec §2.6): a robot that touches food picks it up, which makes it
-/// a carrier, `growth` times its radius, moved to the midpoint between it and the food; a
-/// carrier whose centre enters the home circle drops the food there. Every workpiece of
-/// the scene is food.
+/// The foraging mechanics (docs/original.md P2.6): a robot that touches food picks it up, which
+/// makes it a carrier, `growth` times its radius, moved to the midpoint between it and the food; a
+/// carrier whose centre enters the home circle drops the food there. Every workpiece of the scene
+/// is food.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Carriers {
     pub home_center: Vec2,
@@ -249,7 +249,7 @@ pub enum WinTest {
     /// Box2D fixture AABBs).
     ObjectInGoal { object: usize, goal: usize },
     /// The object's centre of mass is strictly inside the goal's bounding box (the journal
-    /// controller's test, `|bx − 16| < 2 && |by − 3| < 2`, spec `automatic-controller.md` §2.5).
+    /// controller's test, `|bx − 16| < 2 && |by − 3| < 2`, docs/original.md C2.5).
     ObjectCentreInGoal { object: usize, goal: usize },
     /// Every goal has a robot whose centre is closer than `capture_radius` to the goal's
     /// centre, a different robot for each goal.

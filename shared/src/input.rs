@@ -60,7 +60,7 @@ impl Pointer {
 /// of the robots' full force (10000 is what a held key gives at the end of its ramp).
 /// Quantised for the same reasons as [`Pointer`]: exact in JSON, the same on every target.
 /// The original applied the controller's force unclamped (|u| up to ≈ 1.4 of the push
-/// force, spec `automatic-controller.md` §2.6), so it may exceed 1, up to [`Force::MAX`].
+/// force, docs/original.md C2.6), so it may exceed 1, up to [`Force::MAX`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Force(pub i32, pub i32);
 
@@ -129,11 +129,11 @@ impl ControlInput {
     }
 }
 
-/// The keyboard model of the original (spec §1.2): every held direction ramps linearly from
-/// zero to full force over `ramp_ticks`, timed from the tick its key went down; pressing a
-/// direction while its opposite is held makes the newer one win; a diagonal is normalised so
-/// it is no faster than a straight push. The output is the control vector with |u| ≤ 1,
-/// +y down (the up key gives −y).
+/// The keyboard model of the original (docs/original.md P1.2): every held direction ramps linearly
+/// from zero to full force over `ramp_ticks`, timed from the tick its key went down; pressing a
+/// direction while its opposite is held makes the newer one win; a diagonal is normalised so it is
+/// no faster than a straight push. The output is the control vector with |u| ≤ 1, +y down (the up
+/// key gives −y).
 #[derive(Clone, Debug)]
 pub struct KeyboardModel {
     ramp_ticks: u32,

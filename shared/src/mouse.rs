@@ -1,5 +1,5 @@
-//! The mouse controllers of "Varying control" and "Foraging" (spec §1.3): while the button
-//! or finger is held, every robot gets a force that depends on where the pointer is.
+//! The mouse controllers of "Varying control" and "Foraging" (docs/original.md P1.3): while the
+//! button or finger is held, every robot gets a force that depends on where the pointer is.
 //! - global: the same force of 40 for every robot, in the direction from the field's centre
 //!   to the pointer (a joystick drawn as an arrow at the centre);
 //! - attractive: a pull toward the pointer whose magnitude follows a scanning-tunnelling

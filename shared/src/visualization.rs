@@ -1,5 +1,5 @@
-//! The four ways a swarm can be shown (spec §3). The physics is the same in every mode; only
-//! what the player sees of the robots changes.
+//! The four ways a swarm can be shown (docs/original.md P3). The physics is the same in every mode;
+//! only what the player sees of the robots changes.
 
 use std::fmt;
 

@@ -1,7 +1,7 @@
 //! The automatic controller at the wheel of a [`Simulation`]: it reads the swarm and the
 //! object after each tick, decides, and gives its control vector as the next tick's input,
-//! so the controller sees the world with the original's one tick of latency (spec
-//! `automatic-controller.md` §2.6: u is built from the previous frame's decision).
+//! so the controller sees the world with the original's one tick of latency
+//! (docs/original.md C2.6: u is built from the previous frame's decision).
 
 use crate::game::Scene;
 use crate::games::journal_maze::PUSH_FORCE;

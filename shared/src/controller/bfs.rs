@@ -1,6 +1,6 @@
-//! The BFS planner of `ObjectManipulation_BFSGradient` (spec §3.2, "BFS alternative"): the
-//! 4-connected distance map from the goal cell and its finite-difference gradient, exactly
-//! as coded, so the BFS+PF+OR row can be replayed.
+//! The BFS planner of `ObjectManipulation_BFSGradient` (docs/original.md C3.2, "BFS alternative"):
+//! the 4-connected distance map from the goal cell and its finite-difference gradient, exactly as
+//! coded, so the BFS+PF+OR row can be replayed.
 //!
 //! Kept as coded:
 //! * obstacles hold −1, cells never reached hold `infinity` = 400 (and enter the gradient

@@ -1,11 +1,11 @@
 //! Every switch and constant of the automatic block-pushing controller in one type, with the
 //! five rows of the paper's table as named presets.
 //!
-//! The rows were five hand-edited copies of one page, not one controller with flags (spec
-//! §0.3, §3.10): besides planner, PF and OR they differ in noise W, robot damping, hexagon
-//! material and threshold constants. Each preset sets what its file really ran (§3.10,
-//! §5.1), so a row is reproduced by its preset, not by toggling features on another one.
-//! Wall-clock timers of the original are ticks at 60 Hz here (§5.2.4).
+//! The rows were five hand-edited copies of one page, not one controller with flags
+//! (docs/original.md C0.3, C3.10): besides planner, PF and OR they differ in noise W, robot
+//! damping, hexagon material and threshold constants. Each preset sets what its file really ran
+//! (C3.10, C5.1), so a row is reproduced by its preset, not by toggling features on another one.
+//! Wall-clock timers of the original are ticks at 60 Hz here (C5.2.4).
 
 use crate::game::Shape;
 use crate::time::TICK_HZ;
@@ -19,13 +19,13 @@ use super::stats::IndexLoop;
 /// What gives the object's desired direction D(b).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Planner {
-    /// The MDP's value-iteration policy (§3.2).
+    /// The MDP's value-iteration policy (C3.2).
     ValueIteration,
-    /// The negated finite-difference gradient of the BFS distance map (§3.2, BFSGradient).
+    /// The negated finite-difference gradient of the BFS distance map (C3.2, BFSGradient).
     BfsGradient,
 }
 
-/// Which corner variance mode packs the swarm against when not stuck (§3.5).
+/// Which corner variance mode packs the swarm against when not stuck (C3.5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CornerRule {
     /// The corner nearest to the object, 0 → 1 (BaseOnly, FlowAroundOnly).
@@ -34,7 +34,7 @@ pub enum CornerRule {
     RegionTable,
 }
 
-/// The per-file differences of the re-gather mode (§3.8, §3.10).
+/// The per-file differences of the re-gather mode (C3.8, C3.10).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Regather {
     /// `69113b9`: pre-step toward corner k − 1, strict comparisons.
@@ -45,7 +45,7 @@ pub enum Regather {
     BfsGradient,
 }
 
-/// The object shapes of the sweeps (§2.4), sizes as in the data version.
+/// The object shapes of the sweeps (C2.4), sizes as in the data version.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ObjectShape {
     /// Circumradius 1.5, pointy left and right: every table row.
@@ -63,7 +63,7 @@ pub enum ObjectShape {
 }
 
 impl ObjectShape {
-    /// URL and command-line names, in the order of the spec's table (§2.4).
+    /// URL and command-line names, in the order of the spec's table (C2.4).
     pub const NAMES: &'static [&'static str] = &["hexagon", "square", "short-rect", "long-rect", "circle", "triangle"];
     pub const ALL: [Self; 6] = [
         Self::Hexagon,
@@ -82,7 +82,7 @@ impl ObjectShape {
         Self::NAMES[self as usize]
     }
 
-    /// Density and friction the shape sweep gave this shape (§2.4): 8 / 0.3 for the boxes
+    /// Density and friction the shape sweep gave this shape (C2.4): 8 / 0.3 for the boxes
     /// and the circle, the hexagon's 6 / 0.8 for the triangle; `None` for the hexagon, which
     /// keeps its preset's.
     pub fn sweep_material(self) -> Option<(f32, f32)> {
@@ -117,40 +117,40 @@ impl ObjectShape {
 pub struct ControllerConfig {
     // Feature switches.
     pub planner: Planner,
-    /// The potential field of §3.6; off, the push goal is RegionsOnly's (§3.6, last bullet).
+    /// The potential field of C3.6; off, the push goal is RegionsOnly's (C3.6, last bullet).
     pub potential_field: bool,
-    /// Outlier rejection: region statistics, the region state machine, re-gather (§3.8).
+    /// Outlier rejection: region statistics, the region state machine, re-gather (C3.8).
     pub outlier_rejection: bool,
     pub corner_rule: CornerRule,
-    /// The corner step when stuck (§3.5).
+    /// The corner step when stuck (C3.5).
     pub stuck_corner: CornerStep,
     /// The re-gather variant; `None` without outlier rejection.
     pub regather: Option<Regather>,
-    /// Ends a trial as failed when the statistics are NaN (§2.7; OR variants only).
+    /// Ends a trial as failed when the statistics are NaN (C2.7; OR variants only).
     pub nan_guard: bool,
-    /// Fixes the undefined re-gather corner (§3.8), which the code turned into a NaN goal and
+    /// Fixes the undefined re-gather corner (C3.8), which the code turned into a NaN goal and
     /// a failed trial: see [`super::regions::fixed_corner`]. On in every preset (the
     /// original's data show the failure rarely, our engine's swarm reaches it often; the
     /// docs say why), off for the code as it was.
     pub fix_undefined_corner: bool,
-    /// Fixes the `robotCornerCount` latch (§3.8) that lets re-gather run once per trial: a
+    /// Fixes the `robotCornerCount` latch (C3.8) that lets re-gather run once per trial: a
     /// new episode starts its count at zero. See [`super::regions::RegatherState::update`].
     pub fix_regather_latch: bool,
     /// Where the maze's corners and regions are: the journal's as coded, or derived from
     /// the scene the controller runs on ([`MazeLayout::for_scene`]).
     pub layout: MazeLayout,
-    /// The statistics' loops (§3.3): as coded in every preset; no effect without OR.
+    /// The statistics' loops (C3.3): as coded in every preset; no effect without OR.
     pub index_loop: IndexLoop,
 
     // Control law and mode switch.
     pub gains: PdGains,
     pub thresholds: ThresholdRule,
-    /// σ²min while stuck near the object (§3.4).
+    /// σ²min while stuck near the object (C3.4).
     pub stuck_sigma_min: f32,
-    /// |b − x̄| below which the stuck override applies, m (§3.4).
+    /// |b − x̄| below which the stuck override applies, m (C3.4).
     pub stuck_override_radius: f32,
 
-    // Potential field and push points (§3.6).
+    // Potential field and push points (C3.6).
     pub zeta: f32,
     pub eta: f32,
     pub rho0: f32,
@@ -162,12 +162,12 @@ pub struct ControllerConfig {
     pub close_offset: f32,
     pub close_radius: f32,
 
-    // Planner (§3.2).
+    // Planner (C3.2).
     pub gamma: f32,
     pub vi_iterations: u32,
     pub p_straight: f32,
 
-    // Stuck rule, re-gather, timers (§3.8, §3.9, §5.2.4).
+    // Stuck rule, re-gather, timers (C3.8, C3.9, C5.2.4).
     /// |x̄ − x̄₀| below which a window counts as stuck, m.
     pub stuck_distance: f32,
     pub stuck_window_ticks: u32,
@@ -180,7 +180,7 @@ pub struct ControllerConfig {
     pub regather_exit_count: u32,
     pub regather_exit_radius: f32,
 
-    // World (§2.3–2.6).
+    // World (C2.3–C2.6).
     /// Brownian noise W: a force of magnitude U[0, W) per robot per tick.
     pub noise_w: f32,
     pub robot_count: u32,
@@ -197,7 +197,7 @@ pub struct ControllerConfig {
     /// Linear and angular, Box2DWeb units.
     pub object_damping: f32,
     pub object_start: Vec2,
-    /// Success: the object's COM strictly inside this square (§2.5).
+    /// Success: the object's COM strictly inside this square (C2.5).
     pub goal_center: Vec2,
     pub goal_half: f32,
 }
@@ -205,21 +205,21 @@ pub struct ControllerConfig {
 /// The five rows of the paper's table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Preset {
-    /// "VI": `ObjectManipulation_BaseOnly.html` (blob `9ee99a9`, §3.10). Despite the row's
-    /// name its file contains the PF code, so PF is on (§0.3, §5.1); W = 25, damping 2,
-    /// hexagon 10/0.8, thresholds 0.6/0.3. The data has 8 successes and 6 timeouts (§0.2).
+    /// "VI": `ObjectManipulation_BaseOnly.html` (blob `9ee99a9`, C3.10). Despite the row's
+    /// name its file contains the PF code, so PF is on (C0.3, C5.1); W = 25, damping 2,
+    /// hexagon 10/0.8, thresholds 0.6/0.3. The data has 8 successes and 6 timeouts (C0.2).
     Vi,
-    /// "VI+PF": `ObjectManipulation_FlowAroundOnly.html` (`83c4d65`, §3.10): W = 10,
-    /// thresholds 0.7/0.6, the stuck corner step that can end at 0 (§3.5).
+    /// "VI+PF": `ObjectManipulation_FlowAroundOnly.html` (`83c4d65`, C3.10): W = 10,
+    /// thresholds 0.7/0.6, the stuck corner step that can end at 0 (C3.5).
     ViPf,
-    /// "VI+OR": `ObjectManipulation_RegionsOnly.html` (`ffceed6`, §3.10): no PF (the push
-    /// goal of §3.6's RegionsOnly bullet), RegionsOnly re-gather, thresholds 0.55/0.3.
+    /// "VI+OR": `ObjectManipulation_RegionsOnly.html` (`ffceed6`, C3.10): no PF (the push
+    /// goal of C3.6's RegionsOnly bullet), RegionsOnly re-gather, thresholds 0.55/0.3.
     ViOr,
-    /// "BFS+PF+OR": `ObjectManipulation_BFSGradient.html` (`2e2e41b`, §3.10): BFS gradient,
+    /// "BFS+PF+OR": `ObjectManipulation_BFSGradient.html` (`2e2e41b`, C3.10): BFS gradient,
     /// damping 2, hexagon 8/2, thresholds 0.55/0.3.
     BfsPfOr,
     /// "VI+PF+OR": `RegionBasedBlockPushing_Complete.html` at `c1b52e8` (blob `69113b9`)
-    /// with n = 100 (§5.1): thresholds 0.9/0.5 (13.5/7.5). The one to ship (§5.3).
+    /// with n = 100 (C5.1): thresholds 0.9/0.5 (13.5/7.5). The one to ship (C5.3).
     ViPfOr,
 }
 
@@ -236,7 +236,7 @@ impl Preset {
         Self::NAMES[self as usize]
     }
 
-    /// The row's published mean ± SD in seconds, recomputed from its data file (§0.2).
+    /// The row's published mean ± SD in seconds, recomputed from its data file (C0.2).
     pub fn reported_seconds(self) -> (f64, f64) {
         match self {
             Self::Vi => (367.29, 253.40),
@@ -247,7 +247,7 @@ impl Preset {
         }
     }
 
-    /// The configuration the row's file ran (§3.10).
+    /// The configuration the row's file ran (C3.10).
     pub fn config(self) -> ControllerConfig {
         let base = ControllerConfig::vi_pf_or();
         let linear = |c_max, c_min| ThresholdRule::LinearInN { c_max, c_min };
@@ -307,7 +307,7 @@ impl ControllerConfig {
         }
     }
 
-    /// VI+PF+OR (`69113b9`, n = 100): the reference the others are edits of (§2, §3.10).
+    /// VI+PF+OR (`69113b9`, n = 100): the reference the others are edits of (C2, C3.10).
     fn vi_pf_or() -> Self {
         Self {
             planner: Planner::ValueIteration,

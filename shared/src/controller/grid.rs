@@ -1,5 +1,5 @@
-//! The planners' 20 × 20 occupancy grid (spec §3.1), derived from a scene's walls so that
-//! any maze, not only the hard-coded one of the original, can be planned on.
+//! The planners' 20 × 20 occupancy grid (docs/original.md C3.1), derived from a scene's walls so
+//! that any maze, not only the hard-coded one of the original, can be planned on.
 //!
 //! Cell (i, j) covers [i, i+1) × [j, j+1); a position maps to (floor x, floor y). A cell is an
 //! obstacle when its centre lies inside a wall, where a wall thinner than a cell first grows
@@ -90,7 +90,8 @@ mod tests {
     use super::*;
     use crate::games::{journal_maze, maze};
 
-    /// The obstacle cells of spec §3.1: the border, row 13 for i = 0..14, row 6 for i = 5..19.
+    /// The obstacle cells of docs/original.md C3.1: the border, row 13 for i = 0..14, row 6 for i =
+    /// 5..19.
     fn spec_obstacle(i: usize, j: usize) -> bool {
         i == 0 || i == 19 || j == 0 || j == 19 || (j == 13 && i <= 14) || (j == 6 && i >= 5)
     }

@@ -1,25 +1,25 @@
-//! The automatic controller's per-tick decision (spec `automatic-controller.md` §3), composed
+//! The automatic controller's per-tick decision (docs/original.md C3), composed
 //! from the other controller modules as a pure state machine: it reads an [`Observation`] of
 //! the swarm and the object and returns a [`Decision`], the control force u before any
 //! engine scaling plus what the "watch the AI" overlay draws. It never touches a simulation.
 //!
-//! One tick, in this order (§3.3–§3.9; the modules' docs give each step's details):
-//! 1. with outlier rejection (§3.8): the region tracker follows the object's cell, then the
+//! One tick, in this order (C3.3–C3.9; the modules' docs give each step's details):
+//! 1. with outlier rejection (C3.8): the region tracker follows the object's cell, then the
 //!    region holding most robots is recounted over all robots;
-//! 2. the statistics of the counted robots (§3.3): all robots without OR, else those in the
+//! 2. the statistics of the counted robots (C3.3): all robots without OR, else those in the
 //!    active region; none counted is the original's 0/0 = NaN, which ends the trial here
-//!    (the NaN guard, §2.7): a [`Decision`] with u = 0 and `failed` set;
-//! 3. the stuck window (§3.9): a verdict forces the mode on the hysteresis switch;
-//! 4. the band of §3.4 for n_reg robots, with the stuck override (σ²min → 0.1 while stuck,
+//!    (the NaN guard, C2.7): a [`Decision`] with u = 0 and `failed` set;
+//! 3. the stuck window (C3.9): a verdict forces the mode on the hysteresis switch;
+//! 4. the band of C3.4 for n_reg robots, with the stuck override (σ²min → 0.1 while stuck,
 //!    near the object and not re-gathering; "re-gathering" is the previous tick's state,
 //!    as the code tests `robotVar` before its re-gather block runs);
-//! 5. the hysteresis switch (§3.4);
-//! 6. re-gather (§3.8), which overrides the switch's mode while active; its undefined corner
+//! 5. the hysteresis switch (C3.4);
+//! 6. re-gather (C3.8), which overrides the switch's mode while active; its undefined corner
 //!    is the NaN outcome again;
-//! 7. the goal: variance mode x̄ + unit(C[k] − x̄) with the corner of §3.5; push mode the
-//!    latched potential field, or the per-tick push point without PF (§3.6), from the
+//! 7. the goal: variance mode x̄ + unit(C[k] − x̄) with the corner of C3.5; push mode the
+//!    latched potential field, or the per-tick push point without PF (C3.6), from the
 //!    planner's forward direction D(b) at the object's cell;
-//! 8. the PD law u = Kp·(goal − x̄) − Kd·v̄ (§3.7).
+//! 8. the PD law u = Kp·(goal − x̄) − Kd·v̄ (C3.7).
 
 use crate::game::Scene;
 use crate::Vec2;
@@ -39,7 +39,7 @@ use super::value_iteration::ValueIteration;
 
 /// What the controller sees on one tick: the simulation's tick counter (60 Hz), every
 /// robot's position and velocity (same length and order: index order matters to the
-/// as-coded statistics, §3.3) and the object's centre of mass.
+/// as-coded statistics, C3.3) and the object's centre of mass.
 #[derive(Clone, Copy, Debug)]
 pub struct Observation<'a> {
     pub tick: u32,
@@ -48,7 +48,7 @@ pub struct Observation<'a> {
     pub object: Vec2,
 }
 
-/// A solved planner (§3.2): the value-iteration policy or the BFS distance map.
+/// A solved planner (C3.2): the value-iteration policy or the BFS distance map.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SolvedPlanner {
     ValueIteration(Box<ValueIteration>),
@@ -64,7 +64,7 @@ impl SolvedPlanner {
         }
     }
 
-    /// The configuration's planner on the grid of `scene` (§3.1); `None` if the scene has
+    /// The configuration's planner on the grid of `scene` (C3.1); `None` if the scene has
     /// no goal.
     pub fn for_scene(scene: &Scene, cfg: &ControllerConfig) -> Option<Self> {
         Grid::for_scene(scene).map(|g| Self::solve(cfg.planner, &g))
@@ -82,31 +82,31 @@ impl SolvedPlanner {
 /// What steered the swarm this tick, for the overlay.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DecisionMode {
-    /// Mean control toward the push goal (§3.6).
+    /// Mean control toward the push goal (C3.6).
     Push,
-    /// Variance mode toward a corner (§3.5), not stuck.
+    /// Variance mode toward a corner (C3.5), not stuck.
     Variance,
-    /// Re-gather toward a corner (§3.8).
+    /// Re-gather toward a corner (C3.8).
     Regather,
-    /// Variance mode while the stuck flag is set: the stuck corner (§3.5, §3.9).
+    /// Variance mode while the stuck flag is set: the stuck corner (C3.5, C3.9).
     Stuck,
-    /// The NaN outcome (§2.7, §3.8): no robot counted or an undefined re-gather corner.
+    /// The NaN outcome (C2.7, C3.8): no robot counted or an undefined re-gather corner.
     Failed,
 }
 
 /// One tick's decision. Every field but `u`, `mode` and `failed` is for drawing.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Decision {
-    /// The control force of §3.7, the same for every robot, before any engine scaling.
+    /// The control force of C3.7, the same for every robot, before any engine scaling.
     pub u: Vec2,
     pub mode: DecisionMode,
-    /// The NaN guard fired (§2.7): u is zero and the trial is a failure.
+    /// The NaN guard fired (C2.7): u is zero and the trial is a failure.
     pub failed: bool,
     /// The PD goal: the mean plus a unit vector, except RegionsOnly's close-in push point.
     pub goal: Vec2,
     /// The corner steered toward (variance, stuck and re-gather modes).
     pub corner: Option<usize>,
-    /// The active OR region (§3.8); `None` without outlier rejection.
+    /// The active OR region (C3.8); `None` without outlier rejection.
     pub region: Option<Region>,
     /// The region holding most robots; `None` without outlier rejection.
     pub most_robots: Option<Region>,
@@ -117,17 +117,17 @@ pub struct Decision {
     pub var_y: f32,
     /// The band the switch used this tick, stuck override included.
     pub band: Band,
-    /// The stuck flag `timer_var` (§3.9).
+    /// The stuck flag `timer_var` (C3.9).
     pub stuck: bool,
     /// The planner's D(b) at the object.
     pub forward: Vec2,
-    /// The potential field's attractive point and whether repulsion is active (§3.6);
+    /// The potential field's attractive point and whether repulsion is active (C3.6);
     /// `None` / false outside push mode or without PF.
     pub attractive: Option<Vec2>,
     pub repulsion: bool,
 }
 
-/// The controller's state across ticks (§3): the switch, the PF latch, the region tracker,
+/// The controller's state across ticks (C3): the switch, the PF latch, the region tracker,
 /// re-gather, the stuck window and the last region-table corner.
 #[derive(Clone, Debug)]
 pub struct HybridController {
@@ -172,13 +172,13 @@ impl HybridController {
         &self.planner
     }
 
-    /// One tick of §3 in the order of the module doc.
+    /// One tick of C3 in the order of the module doc.
     pub fn step(&mut self, obs: &Observation) -> Decision {
         let cfg = self.config.clone();
         let object = obs.object;
         let forward = self.planner.forward_at(object);
 
-        // 1–2. Regions and statistics (§3.3, §3.8).
+        // 1–2. Regions and statistics (C3.3, C3.8).
         let (region, most) = if cfg.outlier_rejection {
             let r = self.tracker.update_region(object);
             let m = self.tracker.update_most(obs.positions);
@@ -227,21 +227,21 @@ impl HybridController {
             return failed(band, self.window.is_stuck());
         }
 
-        // 3. Stuck window (§3.9): a verdict forces the mode before the switch.
+        // 3. Stuck window (C3.9): a verdict forces the mode before the switch.
         if let Some(verdict) = self.window.update(obs.tick, mean, &cfg) {
             verdict.apply(&mut self.hysteresis);
         }
         let stuck = self.window.is_stuck();
 
-        // 4–5. Band with the stuck override, then the switch (§3.4).
+        // 4–5. Band with the stuck override, then the switch (C3.4).
         let band = cfg.thresholds.band(count, cfg.robot_radius, cfg.noise_w);
         let band = override_band(band, stuck, object, mean, self.regather.is_active(), &cfg);
         let mode = self.hysteresis.update(moments.var_x, moments.var_y, band);
 
-        // 6. Re-gather (§3.8) overrides the switch while active.
+        // 6. Re-gather (C3.8) overrides the switch while active.
         let regather = self.regather.update(count, stuck, object, obs.positions, &cfg);
 
-        // 7. Goal (§3.5, §3.6, §3.8).
+        // 7. Goal (C3.5, C3.6, C3.8).
         let mut attractive = None;
         let mut repulsion = false;
         let (decision_mode, goal, corner) = match regather {
@@ -272,7 +272,7 @@ impl HybridController {
             },
         };
 
-        // 8. PD law (§3.7).
+        // 8. PD law (C3.7).
         let u = pd_control(mean, mean_velocity, goal, cfg.gains);
         if !(u.x.is_finite() && u.y.is_finite()) {
             let mut d = failed(band, stuck);
@@ -299,7 +299,7 @@ impl HybridController {
         }
     }
 
-    /// The variance-mode corner (§3.5): the stuck corner while stuck; otherwise the region
+    /// The variance-mode corner (C3.5): the stuck corner while stuck; otherwise the region
     /// table with OR (keeping the last corner for pairs it does not list, the nearest-corner
     /// rule before any) or the nearest corner to the object, 0 → 1.
     fn variance_corner(&mut self, object: Vec2, region: Option<Region>, most: Option<Region>, stuck: bool) -> usize {
@@ -366,7 +366,7 @@ mod tests {
         assert!(!d.failed && finite(d.u), "{d:?}");
         assert_eq!(d.count, 100);
         assert_eq!(d.region, Some(Region::Main(0)));
-        // Start variances 1.96 / 0.29 lie below σ²max = 13.5 (§3.4), and the switch starts
+        // Start variances 1.96 / 0.29 lie below σ²max = 13.5 (C3.4), and the switch starts
         // in push mode: push.
         assert!((d.var_x - 1.96).abs() < 0.01 && (d.var_y - 0.29).abs() < 0.01, "{d:?}");
         assert!((d.band.max - 13.5).abs() < 1e-4 && (d.band.min - 7.5).abs() < 1e-4);
@@ -402,7 +402,7 @@ mod tests {
         let d = step(&mut c, 0, &swarm);
         assert!(d.var_x > d.band.max, "{d:?}");
         assert_eq!(d.mode, DecisionMode::Variance);
-        // Object in main 0: the region table's corner 0 (§3.5).
+        // Object in main 0: the region table's corner 0 (C3.5).
         assert_eq!(d.corner, Some(0));
         let to_corner = (crate::controller::layout::MazeLayout::JOURNAL.corners[0] - d.mean).normalize();
         assert!((d.goal - d.mean - to_corner).length() < 1e-5);
@@ -432,7 +432,7 @@ mod tests {
     fn a_minority_in_the_active_region_triggers_regather() {
         let mut c = controller(Preset::ViPfOr);
         // 40 robots in main 0 (n_reg = 40 < 50), 60 in main 2: re-gather, object in main 0
-        // → corner 1 (§3.8).
+        // → corner 1 (C3.8).
         let mut swarm = block(Vec2::new(2.0, 16.0), 0.3, 0.3);
         for p in swarm.iter_mut().skip(40) {
             p.y -= 13.0;
@@ -457,7 +457,7 @@ mod tests {
         let d = step(&mut c, window, &swarm);
         assert!(d.stuck, "{d:?}");
         assert_eq!(d.mode, DecisionMode::Stuck);
-        // σ²min dropped to 0.1 (§3.4), the corner nearest the object (3) stepped back (2).
+        // σ²min dropped to 0.1 (C3.4), the corner nearest the object (3) stepped back (2).
         assert!((d.band.min - 0.1).abs() < 1e-6);
         assert_eq!(d.corner, Some(2));
         assert!(finite(d.u) && !d.failed);

@@ -1,5 +1,5 @@
-//! The hybrid controller's mode switch (paper Alg. 1, spec §3.4) and the choice of the corner
-//! the swarm is packed against in variance mode (§3.5).
+//! The hybrid controller's mode switch (paper Alg. 1, docs/original.md C3.4) and the choice of the
+//! corner the swarm is packed against in variance mode (C3.5).
 //!
 //! As coded there is one flag for both axes: enter variance mode when σx² > σ²max **or**
 //! σy² > σ²max, leave it when σx² < σ²min **and** σy² < σ²min; both comparisons are strict,
@@ -12,14 +12,14 @@ use crate::Vec2;
 /// robot radius r and the noise W.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ThresholdRule {
-    /// The table variants (§3.4): σ²max = c_max·n·r, σ²min = c_min·n·r.
+    /// The table variants (C3.4): σ²max = c_max·n·r, σ²min = c_min·n·r.
     LinearInN { c_max: f32, c_min: f32 },
-    /// Later files (§3.4; HEAD Complete and Polished): c_max = slope·W + intercept,
+    /// Later files (C3.4; HEAD Complete and Polished): c_max = slope·W + intercept,
     /// c_min = c_max − gap, then linear in n as above.
     NoiseLinear { slope: f32, intercept: f32, gap: f32 },
-    /// Constant thresholds: the demos and games (1.91 / 0.663, §4.1) and the IROS file (§2.9).
+    /// Constant thresholds: the demos and games (1.91 / 0.663, C4.1) and the IROS file (C2.9).
     Fixed { max: f32, min: f32 },
-    /// The paper's eq. sigMaxMin, coded nowhere (§0.4): σ²min = 2.5r + 0.55nr²,
+    /// The paper's eq. sigMaxMin, coded nowhere (C0.4): σ²min = 2.5r + 0.55nr²,
     /// σ²max = 15r + 0.55nr², plus 0.003W and 0.006W when `with_noise` (paper §VI).
     Paper { with_noise: bool },
 }
@@ -62,7 +62,7 @@ impl ThresholdRule {
 }
 
 impl Band {
-    /// The stuck override of §3.4: while the stuck flag is set, the swarm is within 4 m of the
+    /// The stuck override of C3.4: while the stuck flag is set, the swarm is within 4 m of the
     /// object and no re-gather runs, σ²min drops to `min` (0.1), so variance mode persists
     /// until the stuck timer clears it. The caller decides when it applies.
     pub fn with_min(self, min: f32) -> Band {
@@ -73,9 +73,9 @@ impl Band {
 /// What the swarm is steered by.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
-    /// Mean control: push the object (§3.6).
+    /// Mean control: push the object (C3.6).
     Push,
-    /// Variance control: pack the swarm against a corner (§3.5). The code's `flagVar`.
+    /// Variance control: pack the swarm against a corner (C3.5). The code's `flagVar`.
     Variance,
 }
 
@@ -89,7 +89,7 @@ fn next(mode: Mode, above_max: bool, below_min: bool) -> Mode {
     }
 }
 
-/// The combined switch of the code (§3.4). Starts in push mode.
+/// The combined switch of the code (C3.4). Starts in push mode.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Hysteresis {
     variance: bool,
@@ -104,7 +104,7 @@ impl Hysteresis {
         }
     }
 
-    /// Sets the mode outright: the stuck timer does this every 5 s (§3.9), before the switch.
+    /// Sets the mode outright: the stuck timer does this every 5 s (C3.9), before the switch.
     pub fn set(&mut self, mode: Mode) {
         self.variance = mode == Mode::Variance;
     }
@@ -164,7 +164,7 @@ pub fn euclidean(a: Vec2, b: Vec2) -> f32 {
     libm::sqrtf((a - b).length_squared())
 }
 
-/// How the corner index follows from the corner nearest to the object (§3.5).
+/// How the corner index follows from the corner nearest to the object (C3.5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CornerStep {
     /// Not stuck, no region table (BaseOnly, FlowAroundOnly): k, but 0 becomes 1.
@@ -187,14 +187,14 @@ impl CornerStep {
     }
 }
 
-/// An outlier-rejection region (§3.8): a main corridor 0..=2 or a transfer column 0..=1.
+/// An outlier-rejection region (C3.8): a main corridor 0..=2 or a transfer column 0..=1.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Region {
     Main(u8),
     Transfer(u8),
 }
 
-/// The region table of the OR variants when not stuck (`findRegionBasedVar`, §3.5), from the
+/// The region table of the OR variants when not stuck (`findRegionBasedVar`, C3.5), from the
 /// object's region and the region holding most robots. `None` for pairs the code's table
 /// does not list (non-adjacent regions); the caller keeps its previous corner.
 pub fn region_table_corner(object: Region, most_robots: Region) -> Option<usize> {

@@ -1,4 +1,4 @@
-//! Where the S-maze's corners and regions are (spec `automatic-controller.md` §3.5, §3.8):
+//! Where the S-maze's corners and regions are (docs/original.md C3.5, C3.8):
 //! the journal maze's as coded, or derived from any S-maze's walls by the same rules, so the
 //! controller runs on our "Varying number" maze (bars 0.4 thick at y 6.66 and 13.33, field
 //! [0.4, 19.6]) as on the journal's (bars 1 thick at y 6.5 and 13.53, field [1, 19]).
@@ -39,7 +39,7 @@ pub struct MazeLayout {
 }
 
 impl MazeLayout {
-    /// The journal maze as coded (§3.5 corners, §3.8 table).
+    /// The journal maze as coded (C3.5 corners, C3.8 table).
     pub const JOURNAL: Self = Self {
         corners: [
             Vec2::new(1.0, 19.0),

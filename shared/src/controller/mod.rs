@@ -1,4 +1,4 @@
-//! The automatic controller of the journal paper (spec `automatic-controller.md` §3): the
+//! The automatic controller of the journal paper (docs/original.md C3): the
 //! occupancy grid it plans on and the two planners that give the object's desired direction
 //! D(b) per cell, MDP value iteration and the BFS distance gradient.
 

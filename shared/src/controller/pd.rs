@@ -1,8 +1,8 @@
-//! The PD law on the swarm mean, as the controller applies it (spec §3.7, paper eq.
+//! The PD law on the swarm mean, as the controller applies it (docs/original.md C3.7, paper eq.
 //! PDcontrolPosition): u = Kp·(goal − x̄) + Kd·(0 − v̄), the same force for every robot, with
-//! no clamp (the paper's "maximum speed 3 m/s" exists nowhere in the code, §4.1).
+//! no clamp (the paper's "maximum speed 3 m/s" exists nowhere in the code, C4.1).
 //!
-//! In every variant the goal is the mean plus a unit vector (§3.6), so Kp·(goal − x̄) has
+//! In every variant the goal is the mean plus a unit vector (C3.6), so Kp·(goal − x̄) has
 //! magnitude Kp whatever the distance; [`goal_along`] builds that goal.
 
 use crate::Vec2;
@@ -15,9 +15,9 @@ pub struct PdGains {
 }
 
 impl PdGains {
-    /// The block-pushing gains of all five table variants (§3.7, §3.10).
+    /// The block-pushing gains of all five table variants (C3.7, C3.10).
     pub const BLOCK_PUSHING: Self = Self { kp: 10.0, kd: 1.0 };
-    /// The mean-control demo's gains, the ones the paper quotes (§4.1).
+    /// The mean-control demo's gains, the ones the paper quotes (C4.1).
     pub const MEAN_DEMO: Self = Self { kp: 4.0, kd: 1.0 };
 }
 
@@ -38,7 +38,7 @@ pub fn unit(direction: Vec2) -> Vec2 {
     }
 }
 
-/// The goal of §3.5–3.6: the mean plus the unit vector along `direction` (toward a corner,
+/// The goal of C3.5–C3.6: the mean plus the unit vector along `direction` (toward a corner,
 /// toward the push point, or the potential field's steering direction).
 pub fn goal_along(mean: Vec2, direction: Vec2) -> Vec2 {
     mean + unit(direction)
@@ -70,16 +70,16 @@ mod tests {
         let mean = Vec2::new(3.0, 17.0);
         let g = goal_along(mean, Vec2::new(30.0, -40.0));
         assert!((g - Vec2::new(3.6, 16.2)).length() < EPS);
-        // |Kp·(goal − x̄)| = Kp at any distance (§3.7), and u is not clamped.
+        // |Kp·(goal − x̄)| = Kp at any distance (C3.7), and u is not clamped.
         let u = pd_control(mean, Vec2::ZERO, g, PdGains::BLOCK_PUSHING);
         assert!((u.length() - 10.0).abs() < EPS);
         assert_eq!(goal_along(mean, Vec2::ZERO), mean + Vec2::X);
     }
 
-    /// Point-mass robots integrated as Box2DWeb 2.1a does (spec §2.6): v += dt·F/m, then
-    /// v *= clamp(1 − dt·c, 0, 1), then x += dt·v; they do not collide with each other and
-    /// stop at the walls of an empty 18 × 18 box. The simulation applies only keyboard or
-    /// pointer input, not an arbitrary force vector, so the law is tested here.
+    /// Point-mass robots integrated as Box2DWeb 2.1a does (docs/original.md C2.6): v += dt·F/m,
+    /// then v *= clamp(1 − dt·c, 0, 1), then x += dt·v; they do not collide with each other and
+    /// stop at the walls of an empty 18 × 18 box. The simulation applies only keyboard or pointer
+    /// input, not an arbitrary force vector, so the law is tested here.
     struct PointSwarm {
         x: Vec<Vec2>,
         v: Vec<Vec2>,
@@ -114,7 +114,7 @@ mod tests {
     }
 
     fn swarm() -> PointSwarm {
-        // Six robots of the table's mass 10·π·0.15², damping 1 (§2.3), spread over 2 m.
+        // Six robots of the table's mass 10·π·0.15², damping 1 (C2.3), spread over 2 m.
         let x: Vec<Vec2> = (0..6)
             .map(|i| Vec2::new(3.0 + 0.4 * i as f32, 15.0 + 0.3 * (i % 3) as f32))
             .collect();
@@ -149,7 +149,7 @@ mod tests {
 
     #[test]
     fn with_the_unit_goal_the_mean_reaches_the_target_and_stays_near() {
-        // The applied form (§3.6–3.7): goal = x̄ + unit(target − x̄), so |Kp term| = 10
+        // The applied form (C3.6–C3.7): goal = x̄ + unit(target − x̄), so |Kp term| = 10
         // always; the swarm crosses 11 m, then chatters around the target.
         let target = Vec2::new(14.0, 5.0);
         let mut s = swarm();

@@ -1,8 +1,8 @@
-//! Push mode's goal (spec §3.6): where the swarm mean is steered so that the swarm gets
+//! Push mode's goal (docs/original.md C3.6): where the swarm mean is steered so that the swarm gets
 //! behind the object and pushes it along the planner's forward direction D(b).
 //!
 //! The planner stores `policy = −D(b)`, the "behind" direction, unnormalised (diagonals are
-//! (±1, ±1), BFS magnitudes 0.5, 1 or √2; §3.2). As coded:
+//! (±1, ±1), BFS magnitudes 0.5, 1 or √2; C3.2). As coded:
 //! * α = atan2(policy), the attractive point a = b + `behind_offset`·(cos α, sin α): a unit
 //!   direction, so a lies exactly 0.8 m behind the object;
 //! * inside ρ0 and outside the half-cone of `goal_angle` (π/4) about the behind axis, the
@@ -11,10 +11,10 @@
 //! * otherwise it is unit(b + r_p·policy − x̄) with the **unnormalised** policy, r_p =
 //!   `close_offset` within `close_radius` of the object (the swarm drives through its
 //!   centre), else `behind_offset`;
-//! * the goal is x̄ + that unit vector (§3.7's PD law then has |Kp term| = Kp), and the
+//! * the goal is x̄ + that unit vector (C3.7's PD law then has |Kp term| = Kp), and the
 //!   direction is recomputed at most once per `pf_latch_ticks` ([`PfLatch`]).
 //!
-//! Without the potential field (RegionsOnly, §3.6 last bullet) the goal is recomputed every
+//! Without the potential field (RegionsOnly, C3.6 last bullet) the goal is recomputed every
 //! tick by [`regions_only_goal`].
 
 use core::f32::consts::PI;
@@ -28,7 +28,7 @@ fn behind(forward: Vec2) -> Vec2 {
     -forward
 }
 
-/// `angle` wrapped into [−π, π] (§3.6's Δ). Inputs are differences of two atan2 values, so
+/// `angle` wrapped into [−π, π] (C3.6's Δ). Inputs are differences of two atan2 values, so
 /// one turn either way suffices.
 fn wrap(angle: f32) -> f32 {
     if angle > PI {
@@ -40,7 +40,7 @@ fn wrap(angle: f32) -> f32 {
     }
 }
 
-/// The attractive point a = b + `behind_offset`·(cos α, sin α), α = atan2(−D(b)) (§3.6).
+/// The attractive point a = b + `behind_offset`·(cos α, sin α), α = atan2(−D(b)) (C3.6).
 /// D(b) = 0 (the goal cell's "stay") makes the policy (−0, −0) and atan2(−0, −0) = −π, in
 /// JavaScript as here: a lies −x of the object.
 pub fn attractive_point(object: Vec2, forward: Vec2, cfg: &ControllerConfig) -> Vec2 {
@@ -49,9 +49,9 @@ pub fn attractive_point(object: Vec2, forward: Vec2, cfg: &ControllerConfig) -> 
     object + cfg.behind_offset * Vec2::new(libm::cosf(alpha), libm::sinf(alpha))
 }
 
-/// Whether the repulsion applies (§3.6): the swarm mean is within ρ0 of the object and the
+/// Whether the repulsion applies (C3.6): the swarm mean is within ρ0 of the object and the
 /// angle between (x̄ − b) and the behind axis exceeds `goal_angle`, i.e. the swarm is not in
-/// the π/4 half-cone behind the object (the paper's θ = π/2 is not what ran, §0.4). The
+/// the π/4 half-cone behind the object (the paper's θ = π/2 is not what ran, C0.4). The
 /// comparisons are strict, as coded. A mean exactly on the object (ρ = 0) made the original
 /// divide by zero (NaN); here it counts as not repelled, so the swarm heads for the push point.
 pub fn repulsion_active(object: Vec2, mean: Vec2, forward: Vec2, cfg: &ControllerConfig) -> bool {
@@ -62,7 +62,7 @@ pub fn repulsion_active(object: Vec2, mean: Vec2, forward: Vec2, cfg: &Controlle
     rho > 0.0 && rho < cfg.rho0 && libm::fabsf(delta) > cfg.goal_angle
 }
 
-/// The point the swarm heads for when not repelled (§3.6 "Otherwise"): b + r_p·policy with
+/// The point the swarm heads for when not repelled (C3.6 "Otherwise"): b + r_p·policy with
 /// the unnormalised policy, r_p = `close_offset` when |b − x̄| < `close_radius`.
 pub fn push_point(object: Vec2, mean: Vec2, forward: Vec2, cfg: &ControllerConfig) -> Vec2 {
     let r_p = if libm::sqrtf((object - mean).length_squared()) < cfg.close_radius {
@@ -73,7 +73,7 @@ pub fn push_point(object: Vec2, mean: Vec2, forward: Vec2, cfg: &ControllerConfi
     object + r_p * behind(forward)
 }
 
-/// The potential field's steering direction on a recompute (§3.6): a unit vector.
+/// The potential field's steering direction on a recompute (C3.6): a unit vector.
 pub fn pf_direction(object: Vec2, mean: Vec2, forward: Vec2, cfg: &ControllerConfig) -> Vec2 {
     if !repulsion_active(object, mean, forward, cfg) {
         return unit(push_point(object, mean, forward, cfg) - mean);
@@ -87,7 +87,7 @@ pub fn pf_direction(object: Vec2, mean: Vec2, forward: Vec2, cfg: &ControllerCon
     -unit(f_att + f_rep)
 }
 
-/// The 1 s PF update latch (§3.6, §5.2.4): the direction (`distX`, `distY`) is recomputed on
+/// The 1 s PF update latch (C3.6, C5.2.4): the direction (`distX`, `distY`) is recomputed on
 /// the first call and then whenever `pf_latch_ticks` have passed since the last recompute,
 /// and reused in between; the goal is always the *current* mean plus the held direction.
 ///
@@ -124,7 +124,7 @@ impl PfLatch {
     }
 }
 
-/// RegionsOnly's push goal (no PF, recomputed every tick, §3.6 last bullet): within
+/// RegionsOnly's push goal (no PF, recomputed every tick, C3.6 last bullet): within
 /// `close_radius` the **absolute** point b + `close_offset`·policy, so |u| grows with the
 /// distance to it; farther, x̄ + unit(b + `behind_offset`·policy − x̄).
 pub fn regions_only_goal(object: Vec2, mean: Vec2, forward: Vec2, cfg: &ControllerConfig) -> Vec2 {
@@ -219,7 +219,7 @@ mod tests {
         // Without repulsion it would have headed straight for the attractive point, nearer b.
         let direct = mean + (attractive_point(B, FWD, &c) - mean).normalize();
         assert!(dist(direct, B) < dist(mean, B));
-        // The magnitudes of §3.6 on the axis: at ρ = 2 repulsion is 6.25 against ζ = 2.
+        // The magnitudes of C3.6 on the axis: at ρ = 2 repulsion is 6.25 against ζ = 2.
         let on_axis = Vec2::new(12.0, 10.0);
         assert!(dist(pf_direction(B, on_axis, FWD, &c), Vec2::X) < EPS);
         // At ρ = 2.9 repulsion is 75·(1/2.9 − 1/3)/2.9 ≈ 0.30 < ζ: the swarm goes around.

@@ -1,6 +1,6 @@
-//! Outlier rejection on the S-maze (spec §3.8): over the main and transfer regions of a
-//! [`MazeLayout`], the state machine that picks the active region from the object's cell, which region holds
-//! "most robots", and the re-gather mode.
+//! Outlier rejection on the S-maze (docs/original.md C3.8): over the main and transfer regions of a
+//! [`MazeLayout`], the state machine that picks the active region from the object's cell, which
+//! region holds "most robots", and the re-gather mode.
 //!
 //! Masks are over cells (floor x, floor y) with the code's inclusive index ranges 0..=20; the
 //! main corridors overlap the transfer columns. Every OR preset ran the bugs below, and the
@@ -18,7 +18,7 @@ use super::layout::MazeLayout;
 use super::stats::cell_of;
 use crate::Vec2;
 
-/// `findAdjRegion` (§3.8): M0 → {T0}, M1 → {T0, T1}, M2 → {T1}, T0 → {M0, M1},
+/// `findAdjRegion` (C3.8): M0 → {T0}, M1 → {T0, T1}, M2 → {T1}, T0 → {M0, M1},
 /// T1 → {M1, M2}; none for a stale index.
 pub fn adjacent(region: Region) -> &'static [Region] {
     use Region::{Main, Transfer};
@@ -63,7 +63,7 @@ impl RegionTracker {
         }
     }
 
-    /// The active region: only robots in its mask enter the statistics (§3.3).
+    /// The active region: only robots in its mask enter the statistics (C3.3).
     pub fn region(&self) -> Region {
         self.region
     }
@@ -77,7 +77,7 @@ impl RegionTracker {
     /// holds the object's cell nothing changes; otherwise the kind toggles main ↔ transfer
     /// and the index becomes that of the region of the new kind holding the object.
     ///
-    /// Bug kept (§3.8, §5.3): if no region of the new kind holds the object, the index stays
+    /// Bug kept (C3.8, C5.3): if no region of the new kind holds the object, the index stays
     /// stale, e.g. main 2 → transfer 2, a region that does not exist; here its mask is empty,
     /// so the next tick toggles back (the JavaScript indexed an undefined array). On the S
     /// maze the object cannot reach such a cell, since every free cell is in a main region
@@ -96,7 +96,7 @@ impl RegionTracker {
     ///
     /// * Two neighbours: the strict maximum of the three counts; on a tie the previous value
     ///   stays (it may be a region not adjacent any more).
-    /// * One neighbour, bug kept (§3.8): the code compares the active region's count with the
+    /// * One neighbour, bug kept (C3.8): the code compares the active region's count with the
     ///   neighbour's *index* (`regionRobotCount > adj1`), so the active region wins unless it
     ///   holds no robot (M0 vs T0) or at most one (M2 vs T1).
     pub fn update_most(&mut self, positions: &[Vec2]) -> Region {
@@ -127,11 +127,11 @@ impl RegionTracker {
 pub enum RegatherStep {
     /// Not re-gathering: the hysteresis decides.
     Off,
-    /// Goal = region mean + unit vector toward corner k of the layout (§3.8).
+    /// Goal = region mean + unit vector toward corner k of the layout (C3.8).
     Toward(usize),
     /// Object in main 1 while the two most populated main regions are not {0, 1} or {1, 2}:
     /// the code's corner is undefined and its goal NaN, which the NaN guard ends as a failed
-    /// trial (bug kept, §3.8). `prestep` is the corner the goal pointed to just before it was
+    /// trial (bug kept, C3.8). `prestep` is the corner the goal pointed to just before it was
     /// overwritten (none in RegionsOnly), a fallback for a caller that fixes the bug.
     Undefined { prestep: Option<usize> },
 }
@@ -155,7 +155,7 @@ impl RegatherState {
     /// 3. while active: pick the corner and recount all robots within
     ///    `regather_exit_radius` of it.
     ///
-    /// Bug kept (§3.8): the count is only recomputed in step 3 and never reset, so after an
+    /// Bug kept (C3.8): the count is only recomputed in step 3 and never reset, so after an
     /// episode that ended on the count every later trigger is cancelled in the same tick;
     /// re-gather runs once per trial unless ended by the stuck flag. Off without OR.
     pub fn update(
@@ -209,7 +209,7 @@ impl RegatherState {
 }
 
 /// The re-gather corner from the object's main region and the robot counts per main region
-/// (§3.8): main 0 → 1, main 2 → 4, main 1 → 2 if the two most populated are {0, 1}, 3 if
+/// (C3.8): main 0 → 1, main 2 → 4, main 1 → 2 if the two most populated are {0, 1}, 3 if
 /// {1, 2}, else `None` (undefined). The ranking compares main 0 with main 2 and main 1 with
 /// the other: Complete strictly, BFSGradient with ≥ (ties favour {0, 1}), RegionsOnly with
 /// a +2 margin for the compared region (`a + 2 > b`). The exact RegionsOnly and BFSGradient
@@ -239,7 +239,7 @@ pub fn fixed_corner(object_main: Option<u8>, counts: [usize; 3], object: Vec2, c
         .or_else(|| prestep_corner(Regather::Complete, object, corners))
 }
 
-/// The pre-step of §3.8/§3.10: the corner nearest to the object, k − 1 (0 → 1) in Complete,
+/// The pre-step of C3.8/C3.10: the corner nearest to the object, k − 1 (0 → 1) in Complete,
 /// without the − 1 in BFSGradient; RegionsOnly has none.
 pub fn prestep_corner(variant: Regather, object: Vec2, corners: &[Vec2]) -> Option<usize> {
     let k = nearest_corner(corners, object, euclidean)?;

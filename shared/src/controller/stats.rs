@@ -1,22 +1,23 @@
-//! Swarm statistics for the automatic controller (spec §3.3): how many robots count, their
-//! mean, population variances σx², σy², cov_xy, and the mean velocity for the PD's D term,
-//! optionally over only the robots whose grid cell lies in a region (outlier rejection, §3.8).
+//! Swarm statistics for the automatic controller (docs/original.md C3.3): how many robots count,
+//! their mean, population variances σx², σy², cov_xy, and the mean velocity for the PD's D term,
+//! optionally over only the robots whose grid cell lies in a region (outlier rejection, C3.8).
 //!
 //! The mean and covariance are [`Moments`] of the counted robots (divided by n, as the paper's
 //! eq. for σ² and the code do). [`IndexLoop::AsCoded`] reproduces the original's index-range
-//! bug instead (see there): §3.3 and §5.3 say it underestimates the variance and so changes
+//! bug instead (see there): C3.3 and C5.3 say it underestimates the variance and so changes
 //! when corner mode starts, and the table's OR rows ran with it.
 
 use crate::swarm_stats::Moments;
 use crate::Vec2;
 
-/// The grid cell of a position: (floor x, floor y) on the 1 m grid (spec §3.1). Positions
-/// outside the field give cells outside 0..20; the region masks simply do not contain them.
+/// The grid cell of a position: (floor x, floor y) on the 1 m grid (docs/original.md C3.1).
+/// Positions outside the field give cells outside 0..20; the region masks simply do not contain
+/// them.
 pub fn cell_of(p: Vec2) -> (i32, i32) {
     (libm::floorf(p.x) as i32, libm::floorf(p.y) as i32)
 }
 
-/// Which robots a region predicate is asked about: their cell (spec §3.8 masks cells).
+/// Which robots a region predicate is asked about: their cell (docs/original.md C3.8 masks cells).
 pub type RegionFilter<'a> = &'a dyn Fn((i32, i32)) -> bool;
 
 /// How the variance and the mean velocity pick their robots when a region filters them.
@@ -24,29 +25,29 @@ pub type RegionFilter<'a> = &'a dyn Fn((i32, i32)) -> bool;
 pub enum IndexLoop {
     /// Every counted robot, and only those, in all sums.
     Correct,
-    /// The original's loops (spec §3.3): the mean is over the n_reg robots in the region, but
-    /// the variance loop runs over indices i < n_reg, adding only the robots among those
-    /// first n_reg that lie in the region, and divides by n_reg; the mean velocity averages
-    /// the first n_reg robots whether in the region or not. Identical to `Correct` without a
-    /// region (n_reg = n).
+    /// The original's loops (docs/original.md C3.3): the mean is over the n_reg robots in the
+    /// region, but the variance loop runs over indices i < n_reg, adding only the robots among
+    /// those first n_reg that lie in the region, and divides by n_reg; the mean velocity averages
+    /// the first n_reg robots whether in the region or not. Identical to `Correct` without a region
+    /// (n_reg = n).
     AsCoded,
 }
 
 /// The statistics the controller uses in one tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SwarmStats {
-    /// n_reg: robots counted (all robots without a region). The thresholds use it (§3.4).
+    /// n_reg: robots counted (all robots without a region). The thresholds use it (C3.4).
     pub count: usize,
     /// Mean and population covariance of the counted robots.
     pub moments: Moments,
-    /// Mean velocity for the D term of the PD law (§3.7).
+    /// Mean velocity for the D term of the PD law (C3.7).
     pub mean_velocity: Vec2,
 }
 
 /// Statistics of the robots at `positions` (with `velocities`, the same length and order:
 /// index order matters to [`IndexLoop::AsCoded`]), over those whose cell satisfies `region`,
 /// or all of them for `None`. `None` when no robot counts: the original divided by zero
-/// there and got NaN, which its OR variants caught with the NaN guard (§2.7).
+/// there and got NaN, which its OR variants caught with the NaN guard (C2.7).
 pub fn swarm_stats(
     positions: &[Vec2],
     velocities: &[Vec2],

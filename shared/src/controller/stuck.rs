@@ -1,16 +1,17 @@
-//! The stuck rule (spec §3.9) and what it does to the mode switch and the corner (§3.4, §3.5).
+//! The stuck rule (docs/original.md C3.9) and what it does to the mode switch and the corner (C3.4,
+//! C3.5).
 //!
 //! As coded, a window starts with the swarm mean x̄₀ at t₀; once the window has run, the
 //! mean's displacement |x̄ − x̄₀| is compared with `stuck_distance` (0.1 m):
 //! * below it, variance mode is forced (`flagVar = true`) and the stuck flag `timer_var` set;
 //! * otherwise push mode is forced (`flagVar = false`) and the flag cleared. This else branch
 //!   is kept on purpose: every preset ran it, and it overrides the hysteresis every 5 s
-//!   whenever the swarm moved (§3.9, §5.3);
+//!   whenever the swarm moved (C3.9, C5.3);
 //! * either way a new window starts at the current mean.
 //!
 //! The tracked point is the swarm mean x̄ as in the code (the config's `stuck_distance` is
 //! documented as |x̄ − x̄₀|), not the object's COM. The original's 5 s were wall-clock with a
-//! strict `>`; here a window is exactly `stuck_window_ticks` (300) ticks (§5.2.4).
+//! strict `>`; here a window is exactly `stuck_window_ticks` (300) ticks (C5.2.4).
 
 use super::config::ControllerConfig;
 use super::hysteresis::{euclidean, nearest_corner, Band, Hysteresis, Mode};
@@ -71,7 +72,7 @@ impl StuckWindow {
     }
 }
 
-/// The variance-mode corner while stuck (§3.5): the corner nearest to the **object's COM**,
+/// The variance-mode corner while stuck (C3.5): the corner nearest to the **object's COM**,
 /// stepped back by the configuration's `stuck_corner` (k − 1, 0 → 1; FlowAroundOnly can end
 /// at 0).
 pub fn stuck_corner(object: Vec2, cfg: &ControllerConfig) -> usize {
@@ -79,7 +80,7 @@ pub fn stuck_corner(object: Vec2, cfg: &ControllerConfig) -> usize {
     cfg.stuck_corner.apply(k)
 }
 
-/// The band of §3.4 with the stuck override: while stuck, with the swarm mean within
+/// The band of C3.4 with the stuck override: while stuck, with the swarm mean within
 /// `stuck_override_radius` of the object and no re-gather running, σ²min drops to
 /// `stuck_sigma_min` (0.1), so variance mode persists until the next verdict.
 pub fn override_band(

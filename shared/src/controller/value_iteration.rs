@@ -1,5 +1,5 @@
 //! MDP value iteration, exactly as `policy_MDP` and the loop in `init()` of the original
-//! coded it (spec §3.2), so that the remake's policy is the original's cell for cell.
+//! coded it (docs/original.md C3.2), so that the remake's policy is the original's cell for cell.
 //!
 //! Semantics kept on purpose, quirks included:
 //! * values start at −100 (obstacle), −1 (free), +100 (goal); rewards −1 free, +100 goal;
@@ -154,7 +154,7 @@ mod tests {
     use super::*;
     use crate::games::journal_maze;
 
-    /// The derived policy of spec §3.2, rows y = 0..19, numpad digits of D(b).
+    /// The derived policy of docs/original.md C3.2, rows y = 0..19, numpad digits of D(b).
     const SPEC_POLICY: [&str; SIZE] = [
         "####################",
         "#333333333333333211#",

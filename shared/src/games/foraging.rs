@@ -1,6 +1,6 @@
-//! "Foraging" (spec §2.6): a hundred small robots, steered with the mouse as in "Varying
-//! control", gather fifty food items scattered over the S-maze and bring them home. A robot
-//! that touches food carries it (it grows 1.5× and turns light blue); a carrier that reaches
+//! "Foraging" (docs/original.md P2.6): a hundred small robots, steered with the mouse as in
+//! "Varying control", gather fifty food items scattered over the S-maze and bring them home. A
+//! robot that touches food carries it (it grows 1.5× and turns light blue); a carrier that reaches
 //! the home circle drops it. The trial is won when 90 % (45 items) are home.
 //!
 //! Departures: food is placed uniformly on [0.5, 19.5]² outside the home quadrant as the

@@ -1,4 +1,4 @@
-//! The journal maze (spec `automatic-controller.md` §2): the world in which the automatic
+//! The journal maze (docs/original.md C2): the world in which the automatic
 //! controller of "Steering a Particle Swarm Using Global Inputs and Swarm Statistics" pushed
 //! a hexagon through an S-maze, built as a scene so the controller and the sweeps can run
 //! it. It is not a player experiment: [`crate::games::all`] does not list it, but
@@ -7,8 +7,8 @@
 //! shapes.
 //!
 //! As in the original (`RegionBasedBlockPushing_Complete.html`, blob `69113b9`): the walls of
-//! §2.2 with their half-extents, frames included; 100 robots of radius 0.15 on the start grid
-//! of §2.3; the hexagon of §2.4 (circumradius 1.5, pointy left and right, density 6, linear
+//! C2.2 with their half-extents, frames included; 100 robots of radius 0.15 on the start grid
+//! of C2.3; the hexagon of C2.4 (circumradius 1.5, pointy left and right, density 6, linear
 //! and angular damping 1) at (7, 15.5); Brownian noise W (the parameter, default 5), a force
 //! of magnitude U[0, W) in a uniform direction per robot per tick.
 //!
@@ -40,13 +40,13 @@ use crate::Vec2;
 pub const ROBOTS: u32 = 100;
 /// Robot radius (`robotrad`).
 pub const ROBOT_RADIUS: f32 = 0.15;
-/// The robots' material (§2.3).
+/// The robots' material (C2.3).
 pub const ROBOT_DENSITY: f32 = 10.0;
 pub const ROBOT_MATERIAL: Material = Material {
     friction: 2.0,
     restitution: 0.5,
 };
-/// The walls' material (§2.2).
+/// The walls' material (C2.2).
 pub const WALL_MATERIAL: Material = Material {
     friction: 0.5,
     restitution: 0.25,
@@ -78,14 +78,14 @@ pub static GAME: GameDefinition = GameDefinition {
     ],
     // The sweeps' noise levels reach 200; the table's rows ran 5 to 25.
     domain: ParameterDomain::Integer { min: 0, max: 200, step: 1 },
-    // The object's shape (§2.4), the hexagon of every table row first.
+    // The object's shape (C2.4), the hexagon of every table row first.
     variants: ObjectShape::NAMES,
     // The original's timeout: 1000 s.
     max_ticks: 1000 * TICK_HZ,
     build,
 };
 
-/// The static bodies of §2.2: four frames and the two maze bars, as `SetAsBox(hx, hy)`.
+/// The static bodies of C2.2: four frames and the two maze bars, as `SetAsBox(hx, hy)`.
 pub fn walls() -> Vec<Wall> {
     let wall = |cx: f32, cy: f32, hx: f32, hy: f32| Wall {
         center: Vec2::new(cx, cy),
@@ -103,7 +103,7 @@ pub fn walls() -> Vec<Wall> {
     ]
 }
 
-/// The start grid of §2.3: rows of floor(5/(2r)) = 16 from (1.5, 18.5), spaced 2r, upward.
+/// The start grid of C2.3: rows of floor(5/(2r)) = 16 from (1.5, 18.5), spaced 2r, upward.
 pub fn start_positions(n: u32) -> Vec<Vec2> {
     start_grid(n, ROBOT_RADIUS)
 }
@@ -142,7 +142,7 @@ pub fn scene(noise: u32) -> Scene {
     })
 }
 
-/// The world a controller configuration ran in (§2, §3.10): its number and size of robots,
+/// The world a controller configuration ran in (C2, C3.10): its number and size of robots,
 /// noise, robot damping, object shape, material, density and damping, start and goal.
 pub fn scene_for(cfg: &ControllerConfig) -> Scene {
     Scene {
@@ -249,7 +249,7 @@ mod tests {
             .iter()
             .map(|r| signed_distance(r.position, &hex) - r.radius)
             .fold(f32::INFINITY, f32::min);
-        // Robot 95 at (6.0, 17.0) is ≈ 0.17 from the vertex (6.25, 16.8) (spec §2.3).
+        // Robot 95 at (6.0, 17.0) is ≈ 0.17 from the vertex (6.25, 16.8) (docs/original.md C2.3).
         assert!(nearest > 0.0, "a robot overlaps the hexagon: gap {nearest}");
         for r in &scene.robots {
             for w in &scene.walls {

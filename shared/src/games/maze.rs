@@ -1,5 +1,5 @@
-//! Pieces of the original's world shared by several games: the outer frame, the S-maze, the
-//! hexagon and the maze goal (spec §1.1 and §2.1). Coordinates are world units on the 20 × 20
+//! Pieces of the original's world shared by several games: the outer frame, the S-maze, the hexagon
+//! and the maze goal (docs/original.md P1.1 and P2.1). Coordinates are world units on the 20 × 20
 //! field, origin top-left, +y down.
 
 use crate::dynamics::OBJECT_DAMPING_BOX2D;

@@ -1,6 +1,6 @@
-//! The world of the two block games, "Varying noise" (the original's pyramid building) and
-//! "Varying control" (spec §2.3, §2.4): the outer frame, a short wall across the middle,
-//! six square blocks below it and a pyramid of goal squares sitting on top of it.
+//! The world of the two block games, "Varying noise" (the original's pyramid building) and "Varying
+//! control" (docs/original.md P2.3, P2.4): the outer frame, a short wall across the middle, six
+//! square blocks below it and a pyramid of goal squares sitting on top of it.
 
 use crate::dynamics::OBJECT_DAMPING_BOX2D;
 use crate::game::{Goal, Shape, Wall, Workpiece};

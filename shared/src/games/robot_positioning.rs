@@ -1,5 +1,5 @@
-//! "Robot positioning" (spec §2.5): move N robots (N uniform on 1..=10) onto N goal circles
-//! around a single 1 × 1 obstacle. The first N goals of a list that, complete, spells a
+//! "Robot positioning" (docs/original.md P2.5): move N robots (N uniform on 1..=10) onto N goal
+//! circles around a single 1 × 1 obstacle. The first N goals of a list that, complete, spells a
 //! block letter "A". Radius 0.5, force 50 per robot, a 1 s ramp, no noise.
 //!
 //! Departure: the original's start layout had a precedence bug (`floor(i/3) − 1.05 + 8`),

@@ -1,5 +1,5 @@
-//! "Varying noise" (the original's "pyramid building", spec §2.4): eight robots, pushed with
-//! the arrow keys at force 50 with no ramp, build a pyramid of six blocks on the short wall
+//! "Varying noise" (the original's "pyramid building", docs/original.md P2.4): eight robots, pushed
+//! with the arrow keys at force 50 with no ramp, build a pyramid of six blocks on the short wall
 //! while Brownian noise of 0–200 % of the control force shakes every robot.
 //!
 //! Noise: per robot per tick a force of magnitude U[0, level·50/100] in a uniform direction,

@@ -1,5 +1,5 @@
-//! "Varying number" (spec §2.1): push the hexagon through the S-maze into the goal with N
-//! robots, N uniform on 1..=500, radius 2/√N so the swarm's total area stays 4π.
+//! "Varying number" (docs/original.md P2.1): push the hexagon through the S-maze into the goal with
+//! N robots, N uniform on 1..=500, radius 2/√N so the swarm's total area stays 4π.
 //!
 //! Force scaling, two named variants:
 //! * `constant-total-force` (default): per-robot force 80·r², so the total force (320) and the

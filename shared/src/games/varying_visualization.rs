@@ -1,5 +1,5 @@
-//! "Varying visualization" (spec §2.2): the maze, hexagon, goal and win test of "Varying
-//! number", with 100 robots of radius 0.2 placed uniformly at random in the bottom-left
+//! "Varying visualization" (docs/original.md P2.2): the maze, hexagon, goal and win test of
+//! "Varying number", with 100 robots of radius 0.2 placed uniformly at random in the bottom-left
 //! corridor, Brownian noise always on, and the visualisation mode as the parameter.
 //!
 //! Forces as the original: control 40·r²/0.25 = 6.4 per robot (terminal ≈ 4.24 units/s),
