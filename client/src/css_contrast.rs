@@ -33,7 +33,12 @@ const PAIRS: &[(&str, &str, &str, f64)] = &[
     ("hovered buttons", "--on-accent", "--accent-hover", 4.5),
     ("the end screen's key: others", "--key-other", "--surface", 4.5),
     ("the end screen's key: yours", "--key-mine", "--surface", 4.5),
-    ("the end screen's key: the original site's players", "--key-original", "--surface", 4.5),
+    (
+        "the end screen's key: the original site's players",
+        "--key-original",
+        "--surface",
+        4.5,
+    ),
     // Stars are pictures of a count (WCAG 1.4.11: 3:1); filled and empty differ in shape.
     ("stars", "--star", "--surface", 3.0),
     ("empty stars", "--star-empty", "--surface", 3.0),

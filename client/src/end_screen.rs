@@ -110,9 +110,15 @@ mod tests {
 
     #[test]
     fn only_a_trial_awaiting_its_verdict_is_asked_for_again() {
-        assert!(awaits_verdict("<div class=\"end-screen-body\" data-status=\"pending\">"));
-        assert!(!awaits_verdict("<div class=\"end-screen-body\" data-status=\"verified\">"));
-        assert!(!awaits_verdict("<div class=\"end-screen-body\" data-status=\"rejected\">"));
+        assert!(awaits_verdict(
+            "<div class=\"end-screen-body\" data-status=\"pending\">"
+        ));
+        assert!(!awaits_verdict(
+            "<div class=\"end-screen-body\" data-status=\"verified\">"
+        ));
+        assert!(!awaits_verdict(
+            "<div class=\"end-screen-body\" data-status=\"rejected\">"
+        ));
         assert!(RECHECK_MS.iter().map(|ms| i64::from(*ms)).sum::<i64>() >= 60_000);
     }
 }

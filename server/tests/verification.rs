@@ -78,7 +78,10 @@ async fn honest_trials_verify_and_forged_ones_are_rejected_with_the_reason() {
     // The replay runs under the player's rules: ten idle seconds open the pause, which only
     // an input ends, so a log idle past it cannot have gone on to win.
     assert!(
-        v["rejection_reason"].as_str().unwrap().contains("stays idle through the pause"),
+        v["rejection_reason"]
+            .as_str()
+            .unwrap()
+            .contains("stays idle through the pause"),
         "{v}"
     );
 

@@ -410,7 +410,10 @@ mod tests {
         assert_eq!(json, r#"[{"n":2,"k":0,"u":[8000,-6000]},{"n":1,"k":4}]"#);
         let back: InputLog = serde_json::from_str(&json).unwrap();
         assert_eq!(back, log);
-        assert_eq!(back.iter().next().unwrap().force.unwrap().vector(), Vec2::new(0.8, -0.6));
+        assert_eq!(
+            back.iter().next().unwrap().force.unwrap().vector(),
+            Vec2::new(0.8, -0.6)
+        );
     }
 
     #[test]

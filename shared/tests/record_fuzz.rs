@@ -30,8 +30,9 @@ fn known_games() -> Vec<&'static swarm_core::game::GameDefinition> {
 /// variants or none, a level of its domain), sometimes not.
 fn game_variant_parameter() -> impl Strategy<Value = (String, Option<String>, ParameterValue)> {
     let valid = proptest::sample::select(known_games()).prop_flat_map(|g| {
-        let variants: Vec<Option<String>> =
-            std::iter::once(None).chain(g.variants.iter().map(|v| Some((*v).to_owned()))).collect();
+        let variants: Vec<Option<String>> = std::iter::once(None)
+            .chain(g.variants.iter().map(|v| Some((*v).to_owned())))
+            .collect();
         (
             Just(g.name.to_owned()),
             proptest::sample::select(variants),
@@ -43,7 +44,8 @@ fn game_variant_parameter() -> impl Strategy<Value = (String, Option<String>, Pa
         proptest::option::of(proptest::sample::select(vec!["x".to_owned(), "hexagon".to_owned()])),
         prop_oneof![
             any::<u32>().prop_map(ParameterValue::Integer),
-            proptest::sample::select(vec!["mean", "attractive", "", "🦀"]).prop_map(|s| ParameterValue::Choice(s.to_owned())),
+            proptest::sample::select(vec!["mean", "attractive", "", "🦀"])
+                .prop_map(|s| ParameterValue::Choice(s.to_owned())),
         ],
     );
     prop_oneof![4 => valid, 1 => wild]
@@ -70,15 +72,17 @@ fn record() -> impl Strategy<Value = TrialRecord> {
         any::<bool>(),
         prop_oneof![9 => 0u32..400, 1 => any::<u32>()],
     )
-        .prop_map(|((game, variant, parameter), seed, runs, won, completion_ticks)| TrialRecord {
-            game,
-            variant,
-            parameter,
-            seed,
-            input: InputLog::from_runs(runs),
-            outcome: if won { Outcome::Won } else { Outcome::Abandoned },
-            completion_ticks,
-        })
+        .prop_map(
+            |((game, variant, parameter), seed, runs, won, completion_ticks)| TrialRecord {
+                game,
+                variant,
+                parameter,
+                seed,
+                input: InputLog::from_runs(runs),
+                outcome: if won { Outcome::Won } else { Outcome::Abandoned },
+                completion_ticks,
+            },
+        )
 }
 
 proptest! {

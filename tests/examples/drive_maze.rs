@@ -38,7 +38,10 @@ fn main() {
         if snaps.contains(&sim.tick()) {
             snapshot(&sim);
         }
-        if sim.step(ControlInput { keys, ..Default::default() }) {
+        if sim.step(ControlInput {
+            keys,
+            ..Default::default()
+        }) {
             println!("WON at tick {} ({:.1} s)", sim.tick(), sim.tick() as f64 / 60.0);
             return;
         }

@@ -15,7 +15,12 @@ fn main() {
     let fixtures: Vec<AiFixture> = SEEDS
         .map(|seed| {
             let t = run_journal(&config, &planner, seed);
-            println!("seed {seed}: {} after {} ticks ({:.1} s)", t.outcome.as_str(), t.ticks, t.seconds());
+            println!(
+                "seed {seed}: {} after {} ticks ({:.1} s)",
+                t.outcome.as_str(),
+                t.ticks,
+                t.seconds()
+            );
             AiFixture {
                 seed,
                 outcome: t.outcome.as_str().to_owned(),
@@ -25,6 +30,7 @@ fn main() {
         })
         .collect();
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/ai-vi-pf-or.json");
-    std::fs::write(path, serde_json::to_string_pretty(&fixtures).unwrap() + "\n").expect("the fixtures folder is writable");
+    std::fs::write(path, serde_json::to_string_pretty(&fixtures).unwrap() + "\n")
+        .expect("the fixtures folder is writable");
     println!("wrote {path}");
 }

@@ -21,13 +21,21 @@ fn vi_pf_or_delivers_on_nine_of_ten_seeds_as_recorded() {
     let config = Preset::ViPfOr.config();
     let planner = SolvedPlanner::for_scene(&journal_maze::scene_for(&config), &config).expect("the maze has a goal");
     let fixtures = ai_fixtures();
-    assert_eq!(fixtures.iter().map(|f| f.seed).collect::<Vec<_>>(), SEEDS.collect::<Vec<_>>());
+    assert_eq!(
+        fixtures.iter().map(|f| f.seed).collect::<Vec<_>>(),
+        SEEDS.collect::<Vec<_>>()
+    );
     let mut delivered = 0;
     for f in &fixtures {
         let t = run_journal(&config, &planner, f.seed);
         assert_eq!(t.outcome.as_str(), f.outcome, "seed {}: outcome", f.seed);
         assert_eq!(t.ticks, f.ticks, "seed {}: ticks", f.seed);
-        assert_eq!(format_hash(t.final_hash), f.final_hash, "seed {}: final state differs on this target", f.seed);
+        assert_eq!(
+            format_hash(t.final_hash),
+            f.final_hash,
+            "seed {}: final state differs on this target",
+            f.seed
+        );
         if t.outcome == AiOutcome::Delivered {
             delivered += 1;
             assert!(t.ticks < config.timeout_ticks);
@@ -50,7 +58,11 @@ fn an_ai_trial_is_a_record_that_replays_to_the_same_win() {
         seed,
     );
     let json = serde_json::to_string(&record).unwrap();
-    assert!(json.contains(r#""u":["#), "the log holds control vectors: {}", &json[..200.min(json.len())]);
+    assert!(
+        json.contains(r#""u":["#),
+        "the log holds control vectors: {}",
+        &json[..200.min(json.len())]
+    );
     let result = replay(&serde_json::from_str(&json).unwrap()).expect("the record is valid");
     assert_eq!((result.outcome, result.ticks), (Outcome::Won, t.ticks));
     assert_eq!(result.final_hash, t.final_hash);
@@ -83,6 +95,9 @@ fn the_journal_game_driven_by_for_scene_is_the_headless_trial() {
     let pilot = Autopilot::for_scene(&scene, Preset::ViPfOr.config()).unwrap();
     let watched = run(scene, pilot, 1, game.max_ticks);
     let fixture = &ai_fixtures()[0];
-    assert_eq!((watched.outcome.as_str(), watched.ticks), (fixture.outcome.as_str(), fixture.ticks));
+    assert_eq!(
+        (watched.outcome.as_str(), watched.ticks),
+        (fixture.outcome.as_str(), fixture.ticks)
+    );
     assert_eq!(format_hash(watched.final_hash), fixture.final_hash);
 }

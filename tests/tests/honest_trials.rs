@@ -214,7 +214,11 @@ mod native {
             let mut later = honest.clone();
             later.completion_ticks = n + 1;
             // At the limit a longer time is not even well formed.
-            assert_ne!(verify(&later, played_by(&later)), Ok(Verdict::Verified), "{what}: a tick later");
+            assert_ne!(
+                verify(&later, played_by(&later)),
+                Ok(Verdict::Verified),
+                "{what}: a tick later"
+            );
             let mut flipped = honest.clone();
             flipped.outcome = match honest.outcome {
                 Outcome::Won => Outcome::Abandoned,

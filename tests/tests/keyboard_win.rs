@@ -12,8 +12,8 @@ use swarm_core::game::ParameterValue;
 use swarm_core::games::varying_number;
 use swarm_core::input::{ControlInput, InputLog, Keys};
 use swarm_core::record::Outcome;
-use swarm_core::verify::{verify, PlayedBy, Verdict};
 use swarm_core::trial_run::IDLE_TICKS_BEFORE_PAUSE;
+use swarm_core::verify::{verify, PlayedBy, Verdict};
 use swarm_tests::keyboard_search::{keyboard_win, playable_on_the_page, Plan, Win};
 
 const PLANS: [Plan; 2] = [Plan::ForTheHexagon, Plan::AsCoded];

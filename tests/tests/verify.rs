@@ -70,7 +70,10 @@ fn forgeries_are_rejected_with_the_mismatch() {
     let planner = SolvedPlanner::for_scene(&journal_maze::scene_for(&config), &config).unwrap();
     let t = run_journal(&config, &planner, 4);
     let elsewhere = t.to_record(&journal_maze::GAME, None, ParameterValue::Integer(5), 5);
-    assert!(matches!(verify(&elsewhere, played_by(&elsewhere)).unwrap(), Verdict::Rejected(_)));
+    assert!(matches!(
+        verify(&elsewhere, played_by(&elsewhere)).unwrap(),
+        Verdict::Rejected(_)
+    ));
 }
 
 /// `honest`'s log cut `short` ticks before its win, then `idle` idle ticks, claimed abandoned.
@@ -98,7 +101,12 @@ fn a_persons_trial_must_end_the_way_the_page_ends_one() {
     for honest in won_records() {
         // Abandoned by the idle pause: ten idle seconds after the last input.
         let idled_out = left_early(&honest, 30, IDLE_TICKS_BEFORE_PAUSE);
-        assert_eq!(verify(&idled_out, PlayedBy::Person).unwrap(), Verdict::Verified, "{}", honest.game);
+        assert_eq!(
+            verify(&idled_out, PlayedBy::Person).unwrap(),
+            Verdict::Verified,
+            "{}",
+            honest.game
+        );
         // Claimed abandoned while still running: no rule of the page ends a trial there.
         let stopped = left_early(&honest, 30, 60);
         assert_eq!(

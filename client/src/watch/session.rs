@@ -18,7 +18,6 @@ use swarm_core::watch_protocol::Speed;
 use super::world::{Prepared, RecordKey};
 use crate::clock::FixedStep;
 
-
 /// Who gives the input.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Driver {

@@ -529,7 +529,10 @@ pub fn abandoned_record(
         .take_while(|r| r.input() == Default::default())
         .map(|r| r.n)
         .sum();
-    assert!(idle_at_end < IDLE_TICKS_BEFORE_PAUSE, "the runs already idle into the pause");
+    assert!(
+        idle_at_end < IDLE_TICKS_BEFORE_PAUSE,
+        "the runs already idle into the pause"
+    );
     runs.push(InputRun::keys(IDLE_TICKS_BEFORE_PAUSE - idle_at_end, 0));
     let input = swarm_core::input::InputLog::from_runs(runs);
     swarm_core::record::TrialRecord {

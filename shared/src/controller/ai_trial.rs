@@ -4,9 +4,9 @@
 //! ticks, so a trial's outcome depends on its configuration and seed only.
 
 use crate::game::{GameDefinition, ParameterValue, Scene};
-use crate::record::{Outcome, TrialRecord};
 use crate::games::journal_maze;
 use crate::input::{ControlInput, InputLog};
+use crate::record::{Outcome, TrialRecord};
 use crate::sim::Simulation;
 use crate::time::TICK_HZ;
 use crate::trial_run::{End, State, TrialRules, TrialRun};
@@ -61,7 +61,13 @@ impl AiTrial {
 
     /// The trial as a human trial's record of `game` (whose scene it ran in): won when
     /// delivered, else abandoned at its last tick, with the controller's input log.
-    pub fn to_record(&self, game: &GameDefinition, variant: Option<&str>, parameter: ParameterValue, seed: u64) -> TrialRecord {
+    pub fn to_record(
+        &self,
+        game: &GameDefinition,
+        variant: Option<&str>,
+        parameter: ParameterValue,
+        seed: u64,
+    ) -> TrialRecord {
         TrialRecord {
             game: game.name.to_owned(),
             variant: variant.map(str::to_owned),

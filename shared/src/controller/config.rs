@@ -297,8 +297,9 @@ impl ControllerConfig {
     /// sweep gave that shape ([`ObjectShape::sweep_material`]; the hexagon keeps this
     /// configuration's).
     pub fn with_object(self, shape: ObjectShape) -> Self {
-        let (object_density, object_friction) =
-            shape.sweep_material().unwrap_or((self.object_density, self.object_friction));
+        let (object_density, object_friction) = shape
+            .sweep_material()
+            .unwrap_or((self.object_density, self.object_friction));
         Self {
             object: shape,
             object_density,

@@ -27,9 +27,7 @@ use crate::Vec2;
 use super::bfs::DistanceMap;
 use super::config::{ControllerConfig, CornerRule, Planner};
 use super::grid::Grid;
-use super::hysteresis::{
-    euclidean, nearest_corner, region_table_corner, Band, CornerStep, Hysteresis, Mode, Region,
-};
+use super::hysteresis::{euclidean, nearest_corner, region_table_corner, Band, CornerStep, Hysteresis, Mode, Region};
 use super::pd::{goal_along, pd_control};
 use super::potential_field::{attractive_point, push_goal, repulsion_active, PfLatch};
 use super::regions::{RegatherState, RegatherStep, RegionTracker};
@@ -250,7 +248,11 @@ impl HybridController {
                 (d.count, d.mean, d.var_x, d.var_y) = (count, mean, moments.var_x, moments.var_y);
                 return d;
             }
-            RegatherStep::Toward(k) => (DecisionMode::Regather, goal_along(mean, layout.corners[k] - mean), Some(k)),
+            RegatherStep::Toward(k) => (
+                DecisionMode::Regather,
+                goal_along(mean, layout.corners[k] - mean),
+                Some(k),
+            ),
             RegatherStep::Off => match mode {
                 Mode::Variance => {
                     let k = self.variance_corner(object, region, most, stuck);

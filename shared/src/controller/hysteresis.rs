@@ -294,7 +294,14 @@ mod tests {
 
     #[test]
     fn corners_from_the_object_position() {
-        let at = |x, y| nearest_corner(&crate::controller::layout::MazeLayout::JOURNAL.corners, Vec2::new(x, y), euclidean).unwrap();
+        let at = |x, y| {
+            nearest_corner(
+                &crate::controller::layout::MazeLayout::JOURNAL.corners,
+                Vec2::new(x, y),
+                euclidean,
+            )
+            .unwrap()
+        };
         // The object's start (7, 15.5) is nearer to (1, 13) (6.50) than to (1, 19) (6.95):
         // derived, the nearest-corner rule starts with k = 3, across the lower wall.
         assert_eq!(at(7.0, 15.5), 3);
@@ -312,7 +319,14 @@ mod tests {
         assert_eq!(CornerStep::PreviousAfterZeroToOne.apply(4), 3);
         // A custom distance, |Δx| only: corners 0, 3 and 4 tie at 1 from (2, 1); 0 wins.
         let by_x = |a: Vec2, b: Vec2| (a.x - b.x).abs();
-        assert_eq!(nearest_corner(&crate::controller::layout::MazeLayout::JOURNAL.corners, Vec2::new(2.0, 1.0), by_x), Some(0));
+        assert_eq!(
+            nearest_corner(
+                &crate::controller::layout::MazeLayout::JOURNAL.corners,
+                Vec2::new(2.0, 1.0),
+                by_x
+            ),
+            Some(0)
+        );
         assert_eq!(nearest_corner(&[], Vec2::ZERO, euclidean), None);
     }
 

@@ -63,12 +63,18 @@ impl MazeLayout {
     /// code's rounding: the journal maze keeps the code's (1, 13)), else the derived one.
     pub fn for_scene_as_coded(scene: &Scene, coded: &MazeLayout) -> Option<Self> {
         let derived = Self::for_scene(scene)?;
-        let same_corners = derived.corners.iter().zip(&coded.corners).all(|(a, b)| (*a - *b).length() < 0.05);
-        Some(if derived.main == coded.main && derived.transfer == coded.transfer && same_corners {
-            *coded
-        } else {
-            derived
-        })
+        let same_corners = derived
+            .corners
+            .iter()
+            .zip(&coded.corners)
+            .all(|(a, b)| (*a - *b).length() < 0.05);
+        Some(
+            if derived.main == coded.main && derived.transfer == coded.transfer && same_corners {
+                *coded
+            } else {
+                derived
+            },
+        )
     }
 
     /// The layout of walls that form an S-maze: a rectangular frame and two horizontal
@@ -78,10 +84,26 @@ impl MazeLayout {
         let hi = |w: &Wall| w.center + w.half;
         // The frame: the free field is bounded by the walls that reach the field's edges.
         let field = (Vec2::ZERO, Vec2::splat(20.0));
-        let x0 = walls.iter().filter(|w| lo(w).x <= field.0.x && lo(w).y <= field.0.y + 1.0 && hi(w).y >= field.1.y - 1.0).map(|w| hi(w).x).fold(f32::NAN, f32::max);
-        let x1 = walls.iter().filter(|w| hi(w).x >= field.1.x && lo(w).y <= field.0.y + 1.0 && hi(w).y >= field.1.y - 1.0).map(|w| lo(w).x).fold(f32::NAN, f32::min);
-        let y0 = walls.iter().filter(|w| lo(w).y <= field.0.y && lo(w).x <= field.0.x + 1.0 && hi(w).x >= field.1.x - 1.0).map(|w| hi(w).y).fold(f32::NAN, f32::max);
-        let y1 = walls.iter().filter(|w| hi(w).y >= field.1.y && lo(w).x <= field.0.x + 1.0 && hi(w).x >= field.1.x - 1.0).map(|w| lo(w).y).fold(f32::NAN, f32::min);
+        let x0 = walls
+            .iter()
+            .filter(|w| lo(w).x <= field.0.x && lo(w).y <= field.0.y + 1.0 && hi(w).y >= field.1.y - 1.0)
+            .map(|w| hi(w).x)
+            .fold(f32::NAN, f32::max);
+        let x1 = walls
+            .iter()
+            .filter(|w| hi(w).x >= field.1.x && lo(w).y <= field.0.y + 1.0 && hi(w).y >= field.1.y - 1.0)
+            .map(|w| lo(w).x)
+            .fold(f32::NAN, f32::min);
+        let y0 = walls
+            .iter()
+            .filter(|w| lo(w).y <= field.0.y && lo(w).x <= field.0.x + 1.0 && hi(w).x >= field.1.x - 1.0)
+            .map(|w| hi(w).y)
+            .fold(f32::NAN, f32::max);
+        let y1 = walls
+            .iter()
+            .filter(|w| hi(w).y >= field.1.y && lo(w).x <= field.0.x + 1.0 && hi(w).x >= field.1.x - 1.0)
+            .map(|w| lo(w).y)
+            .fold(f32::NAN, f32::min);
         if ![x0, x1, y0, y1].iter().all(|v| v.is_finite()) || x0 >= x1 || y0 >= y1 {
             return None;
         }

@@ -314,7 +314,10 @@ mod tests {
     #[test]
     fn masks_and_adjacency() {
         let j = MazeLayout::JOURNAL;
-        assert!(j.contains(Main(1), (17, 9)) && j.contains(Transfer(0), (17, 9)), "overlap");
+        assert!(
+            j.contains(Main(1), (17, 9)) && j.contains(Transfer(0), (17, 9)),
+            "overlap"
+        );
         assert_eq!(adjacent(Main(1)), [Transfer(0), Transfer(1)]);
         assert_eq!(adjacent(Transfer(1)), [Main(1), Main(2)]);
         assert_eq!(adjacent(Transfer(2)), []);
@@ -375,7 +378,11 @@ mod tests {
         let fixed = Preset::ViPfOr.config();
         let mut r = RegatherState::default();
         assert_eq!(r.update(49, false, object, &gathered, &fixed), RegatherStep::Toward(1));
-        assert_eq!(r.update(80, false, object, &far, &fixed), RegatherStep::Off, "count ≥ 60");
+        assert_eq!(
+            r.update(80, false, object, &far, &fixed),
+            RegatherStep::Off,
+            "count ≥ 60"
+        );
         assert_eq!(r.update(10, false, object, &far, &fixed), RegatherStep::Toward(1));
 
         // Without outlier rejection there is no re-gather.
@@ -410,7 +417,10 @@ mod tests {
         // Fixed, that case takes the pre-step corner, and a swarm wholly in main 1 (a tie
         // of 0 and 0) gathers at corner 2.
         let fixed = Preset::ViPfOr.config();
-        assert_eq!(RegatherState::default().update(5, false, v(12.0, 9.5), &pos, &fixed), RegatherStep::Toward(1));
+        assert_eq!(
+            RegatherState::default().update(5, false, v(12.0, 9.5), &pos, &fixed),
+            RegatherStep::Toward(1)
+        );
         let middle = vec![v(10.0, 9.0); 50];
         assert_eq!(
             RegatherState::default().update(5, false, v(12.0, 9.5), &middle, &fixed),

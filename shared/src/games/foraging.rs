@@ -10,9 +10,9 @@
 //! it (one item per trip).
 
 use crate::dynamics::OBJECT_DAMPING_BOX2D;
-use crate::game::{Materials, 
-    robots_at, Carriers, GameDefinition, Goal, InputModel, ParameterDomain, ParameterValue, Scene, Shape, Wall,
-    WinTest, Workpiece,
+use crate::game::{
+    robots_at, Carriers, GameDefinition, Goal, InputModel, Materials, ParameterDomain, ParameterValue, Scene, Shape,
+    Wall, WinTest, Workpiece,
 };
 use crate::games::maze;
 use crate::mouse::MouseController;

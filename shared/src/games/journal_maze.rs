@@ -147,7 +147,11 @@ pub fn scene(noise: u32) -> Scene {
 pub fn scene_for(cfg: &ControllerConfig) -> Scene {
     Scene {
         walls: walls(),
-        robots: robots_at(start_grid(cfg.robot_count, cfg.robot_radius), cfg.robot_radius, PUSH_FORCE),
+        robots: robots_at(
+            start_grid(cfg.robot_count, cfg.robot_radius),
+            cfg.robot_radius,
+            PUSH_FORCE,
+        ),
         workpieces: vec![Workpiece {
             shape: cfg.object.shape(),
             position: cfg.object_start,
@@ -287,7 +291,10 @@ mod tests {
         assert_eq!(vi.noise_max_force, 25.0);
         assert_eq!(vi.workpieces[0].density, 10.0);
         let bfs = scene_for(&Preset::BfsPfOr.config());
-        assert_eq!((bfs.workpieces[0].density, bfs.materials.workpiece.friction), (8.0, 2.0));
+        assert_eq!(
+            (bfs.workpieces[0].density, bfs.materials.workpiece.friction),
+            (8.0, 2.0)
+        );
         let square = scene_for(&ControllerConfig {
             object: crate::controller::config::ObjectShape::Square,
             robot_count: 20,

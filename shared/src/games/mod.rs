@@ -34,5 +34,9 @@ pub fn controller_worlds() -> &'static [&'static GameDefinition] {
 
 /// The game (or controller world) with this URL name.
 pub fn find(name: &str) -> Option<&'static GameDefinition> {
-    all().iter().chain(controller_worlds()).copied().find(|g| g.name == name)
+    all()
+        .iter()
+        .chain(controller_worlds())
+        .copied()
+        .find(|g| g.name == name)
 }

@@ -6,8 +6,9 @@
 //! which put its rows 1.0 apart, exactly touching; we space the rows 1.05 apart like the
 //! columns, from the same first row y = 6.95.
 
-use crate::game::{Materials, 
-    robots_at, GameDefinition, Goal, InputModel, ParameterDomain, ParameterValue, Scene, Shape, Wall, WinTest,
+use crate::game::{
+    robots_at, GameDefinition, Goal, InputModel, Materials, ParameterDomain, ParameterValue, Scene, Shape, Wall,
+    WinTest,
 };
 use crate::games::maze;
 use crate::rng::SimRng;

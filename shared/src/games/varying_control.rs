@@ -4,7 +4,7 @@
 //! (all pushed the same way, toward the pointer as seen from the centre). See [`crate::mouse`] for
 //! the force laws.
 
-use crate::game::{Materials, robots_at, GameDefinition, InputModel, ParameterDomain, ParameterValue, Scene, WinTest};
+use crate::game::{robots_at, GameDefinition, InputModel, Materials, ParameterDomain, ParameterValue, Scene, WinTest};
 use crate::games::pyramid;
 use crate::mouse::MouseController;
 use crate::rng::SimRng;

@@ -10,7 +10,7 @@
 //! draw is uniform over those 101 levels (the original's `toFixed(1)` rounding gave the two
 //! end levels half the probability of the others).
 
-use crate::game::{Materials, robots_at, GameDefinition, InputModel, ParameterDomain, ParameterValue, Scene, WinTest};
+use crate::game::{robots_at, GameDefinition, InputModel, Materials, ParameterDomain, ParameterValue, Scene, WinTest};
 use crate::games::pyramid;
 use crate::rng::SimRng;
 use crate::time::TICK_HZ;

@@ -9,7 +9,7 @@
 //! * `diameter-force`: per-robot force 40·r (the site after commit e669c7c): total force
 //!   80·√N, top speed ≈ 0.53·√N units/s.
 
-use crate::game::{Materials, robots_at, GameDefinition, InputModel, ParameterDomain, ParameterValue, Scene, WinTest};
+use crate::game::{robots_at, GameDefinition, InputModel, Materials, ParameterDomain, ParameterValue, Scene, WinTest};
 use crate::games::maze;
 use crate::rng::SimRng;
 use crate::time::TICK_HZ;

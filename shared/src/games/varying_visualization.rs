@@ -6,7 +6,7 @@
 //! a 2 s ramp, and per robot per tick a noise force of magnitude U[0, 5] (up to 78 % of the
 //! control force) in a uniform direction.
 
-use crate::game::{Materials, robots_at, GameDefinition, InputModel, ParameterDomain, ParameterValue, Scene, WinTest};
+use crate::game::{robots_at, GameDefinition, InputModel, Materials, ParameterDomain, ParameterValue, Scene, WinTest};
 use crate::games::maze;
 use crate::rng::SimRng;
 use crate::time::TICK_HZ;
