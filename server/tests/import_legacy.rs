@@ -1,10 +1,12 @@
 //! `swarmcontrol import-legacy` (and `serve --import-legacy`) against the real export of the
 //! original site, datasets/swarmcontrol-2013/show_results1014.csv: every row read (bare CR line
 //! ends, a header naming fewer columns than the rows hold), the exact counts, idempotence,
-//! and values read back from the database.
+//! values read back from the database, and the unknown participants (`#NAME?`, empty) that
+//! the analysis gives no participant, also in a database that held the import before.
 
 mod common;
 
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
@@ -114,6 +116,10 @@ async fn imports_the_real_export_exactly_once() {
         );
     }
     assert!(!report.contains("foraging"), "no forage rows in this export:\n{report}");
+    assert!(
+        report.contains("note: 169 of the file's rows have an unknown participant"),
+        "{report}"
+    );
 
     let pool = open(&database_url).await;
     assert_eq!(scalar(&pool, "SELECT COUNT(*) FROM imported_trials").await, 11_936);
@@ -163,7 +169,8 @@ async fn imports_the_real_export_exactly_once() {
         0
     );
 
-    // Participants kept verbatim: 2,917 distinct values, `#NAME?` (several people) included.
+    // Participants kept verbatim: 2,917 distinct values, `#NAME?` (several people) and the
+    // empty value included; the analysis sees the 2,915 others (below).
     assert_eq!(
         scalar(
             &pool,
@@ -188,6 +195,8 @@ async fn imports_the_real_export_exactly_once() {
         .await,
         2
     );
+
+    assert_unknown_participants_in_the_view(&pool).await;
 
     // The unnamed seventh column: user agents of the later rows are stored, early rows have none.
     assert_eq!(
@@ -378,6 +387,10 @@ async fn imports_the_real_export_exactly_once() {
             "{report}"
         );
     }
+    assert!(
+        report.contains("note: 169 of the file's rows have an unknown participant"),
+        "{report}"
+    );
     let pool = open(&database_url).await;
     let ids_after: Vec<(String,)> = sqlx::query_as("SELECT id FROM imported_trials ORDER BY row_hash")
         .fetch_all(&pool)
@@ -385,6 +398,252 @@ async fn imports_the_real_export_exactly_once() {
         .unwrap();
     assert_eq!(ids_after, ids_before);
     pool.close().await;
+}
+
+/// Imported trials per participant as `analysis_trials` (every grouping's source) shows
+/// them: the number of participants and the most trials of one.
+async fn imported_participants(pool: &AnyPool) -> (i64, i64) {
+    let distinct = scalar(
+        pool,
+        "SELECT COUNT(DISTINCT participant) FROM analysis_trials WHERE origin = 'imported'",
+    )
+    .await;
+    let most = scalar(
+        pool,
+        "SELECT MAX(n) FROM (SELECT COUNT(*) AS n FROM analysis_trials \
+         WHERE origin = 'imported' AND participant IS NOT NULL GROUP BY participant) p",
+    )
+    .await;
+    (distinct, most)
+}
+
+/// The fixed view: the 167 `#NAME?` and 2 empty rows have no participant, the 2,915 known
+/// values remain, the largest of them a real one (125 trials, where `#NAME?` had 167); the
+/// raw values are unchanged.
+async fn assert_unknown_participants_in_the_view(pool: &AnyPool) {
+    assert_eq!(
+        scalar(
+            pool,
+            "SELECT COUNT(*) FROM analysis_trials WHERE origin = 'imported' AND participant IS NULL"
+        )
+        .await,
+        169
+    );
+    assert_eq!(
+        scalar(
+            pool,
+            "SELECT COUNT(*) FROM analysis_trials WHERE participant = '#NAME?' OR participant = ''"
+        )
+        .await,
+        0
+    );
+    assert_eq!(imported_participants(pool).await, (2_915, 125));
+    assert_eq!(
+        scalar(
+            pool,
+            "SELECT COUNT(*) FROM analysis_trials a JOIN imported_trials i ON i.id = a.id \
+             WHERE (a.participant IS NULL) <> (i.original_participant IN ('', '#NAME?'))"
+        )
+        .await,
+        0,
+        "exactly the rows of unknown participant lose it"
+    );
+    assert_eq!(
+        scalar(
+            pool,
+            "SELECT COUNT(*) FROM analysis_trials a JOIN imported_trials i ON i.id = a.id \
+             WHERE a.participant <> i.original_participant"
+        )
+        .await,
+        0,
+        "the known ones are kept verbatim"
+    );
+}
+
+/// The migration before the one that gives unknown imported participants none.
+const BEFORE_UNKNOWN_PARTICIPANTS: i64 = 20261219000003 - 1;
+
+/// A writable pool on a test database (`common::open_database` is read-only on SQLite).
+async fn open_writable(database_url: &str) -> AnyPool {
+    sqlx::any::install_default_drivers();
+    let url = if database_url.starts_with("sqlite:") {
+        format!("{database_url}?mode=rwc")
+    } else {
+        database_url.to_owned()
+    };
+    sqlx::any::AnyPoolOptions::new()
+        .max_connections(1)
+        .connect(&url)
+        .await
+        .expect("open the test database for writing")
+}
+
+/// Copies every imported trial, as stored, from one database to another.
+async fn copy_imported_trials(from: &AnyPool, to: &AnyPool) -> usize {
+    let rows = sqlx::query(
+        "SELECT id, source, row_hash, source_line, game, variant, parameter, original_task, original_mode, \
+         original_participant, original_run_time, original_created_at, original_robot_count, user_agent, \
+         completion_ticks, created_at, imported_at FROM imported_trials ORDER BY source_line",
+    )
+    .fetch_all(from)
+    .await
+    .unwrap();
+    let mut tx = to.begin().await.unwrap();
+    for row in &rows {
+        let text = |i: usize| row.try_get::<Option<String>, _>(i).unwrap();
+        let int = |i: usize| row.try_get::<i64, _>(i).unwrap();
+        sqlx::query(
+            "INSERT INTO imported_trials (id, source, row_hash, source_line, game, variant, parameter, \
+             original_task, original_mode, original_participant, original_run_time, original_created_at, \
+             original_robot_count, user_agent, completion_ticks, created_at, imported_at) \
+             VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17)",
+        )
+        .bind(text(0))
+        .bind(text(1))
+        .bind(text(2))
+        .bind(int(3))
+        .bind(text(4))
+        .bind(text(5))
+        .bind(text(6))
+        .bind(text(7))
+        .bind(text(8))
+        .bind(text(9))
+        .bind(text(10))
+        .bind(text(11))
+        .bind(text(12))
+        .bind(text(13))
+        .bind(int(14))
+        .bind(text(15))
+        .bind(text(16))
+        .execute(&mut *tx)
+        .await
+        .unwrap();
+    }
+    tx.commit().await.unwrap();
+    rows.len()
+}
+
+async fn ids_and_hashes(pool: &AnyPool) -> Vec<(String, String, String)> {
+    sqlx::query_as("SELECT id, row_hash, original_participant FROM imported_trials ORDER BY id")
+        .fetch_all(pool)
+        .await
+        .unwrap()
+}
+
+/// A database that held the import before unknown participants existed (its schema made by
+/// the migrations before that one, its rows those of a real import) gets them at the next
+/// start, without a re-import: same rows, ids and hashes, and a download in which the 169
+/// rows have no participant rather than one shared by all of them.
+#[tokio::test]
+async fn a_database_holding_the_import_gets_unknown_participants_at_its_next_start() {
+    let file = common::legacy_file();
+    let dir = tempfile::tempdir().unwrap();
+    let donor_url = common::fresh_database_url(dir.path(), "donor.db");
+    let old_url = common::fresh_database_url(dir.path(), "old.db");
+
+    let output = import(&file, &donor_url);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let donor = open(&donor_url).await;
+    let stored = ids_and_hashes(&donor).await;
+
+    let migrations = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../migrations")
+        .join(common::store_name());
+    let migrator = sqlx::migrate::Migrator::new(migrations.as_path()).await.unwrap();
+    let old = open_writable(&old_url).await;
+    migrator.run_to(BEFORE_UNKNOWN_PARTICIPANTS, &old).await.unwrap();
+    assert_eq!(copy_imported_trials(&donor, &old).await, 11_936);
+    donor.close().await;
+
+    // Before: `#NAME?` and the empty value are two people, `#NAME?` the one with most trials.
+    assert_eq!(
+        scalar(
+            &old,
+            "SELECT COUNT(*) FROM analysis_trials WHERE origin = 'imported' AND participant IS NULL"
+        )
+        .await,
+        0
+    );
+    assert_eq!(
+        scalar(
+            &old,
+            "SELECT COUNT(*) FROM analysis_trials WHERE participant = '#NAME?'"
+        )
+        .await,
+        167
+    );
+    assert_eq!(
+        scalar(&old, "SELECT COUNT(*) FROM analysis_trials WHERE participant = ''").await,
+        2
+    );
+    assert_eq!(imported_participants(&old).await, (2_917, 167));
+    old.close().await;
+
+    // The next start migrates; nothing is imported again.
+    let server = common::Server::start_on_database(&old_url, &[]);
+    let pool = server.db().await;
+    assert_eq!(scalar(&pool, "SELECT COUNT(*) FROM imported_trials").await, 11_936);
+    assert_unknown_participants_in_the_view(&pool).await;
+    assert_eq!(ids_and_hashes(&pool).await, stored, "rows, ids and hashes as imported");
+    let unknown: HashSet<String> =
+        sqlx::query_as::<_, (String,)>("SELECT id FROM imported_trials WHERE original_participant IN ('', '#NAME?')")
+            .fetch_all(&pool)
+            .await
+            .unwrap()
+            .into_iter()
+            .map(|(id,)| id)
+            .collect();
+    assert_eq!(unknown.len(), 169);
+    pool.close().await;
+
+    let browser = common::Browser::consented(&server).await;
+    let (status, csv) = browser.get(&server, "/results/trials.csv").await;
+    assert!(status.is_success(), "{status}");
+    let mut reader = csv::ReaderBuilder::new().from_reader(csv.as_bytes());
+    let participant_at = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|h| h == "participant")
+        .unwrap();
+    let participants: HashMap<String, String> = reader
+        .records()
+        .map(|r| {
+            let r = r.unwrap();
+            (r[0].to_owned(), r[participant_at].to_owned())
+        })
+        .collect();
+    assert_eq!(participants.len(), 11_936);
+    for id in &unknown {
+        assert_eq!(participants[id], "", "trial {id}: no participant");
+    }
+    let known: HashSet<&String> = participants
+        .iter()
+        .filter(|(id, _)| !unknown.contains(*id))
+        .map(|(_, p)| p)
+        .collect();
+    assert_eq!(known.len(), 2_915);
+    assert!(known
+        .iter()
+        .all(|p| p.starts_with("imported:") && p.len() > "imported:".len() && p.as_str() != "imported:#NAME?"));
+
+    let (status, jsonl) = browser.get(&server, "/results/trials.jsonl").await;
+    assert!(status.is_success(), "{status}");
+    let mut unknown_in_json = 0;
+    for line in jsonl.lines() {
+        let trial: serde_json::Value = serde_json::from_str(line).unwrap();
+        let id = trial["trial_id"].as_str().unwrap();
+        if unknown.contains(id) {
+            assert!(trial["participant"].is_null(), "{trial}");
+            unknown_in_json += 1;
+        } else {
+            assert!(
+                trial["participant"].as_str().unwrap().len() > "imported:".len(),
+                "{trial}"
+            );
+        }
+    }
+    assert_eq!(unknown_in_json, 169);
 }
 
 #[tokio::test]

@@ -156,14 +156,15 @@ async fn bad_filters_are_4xx_that_say_what_is_wrong() {
     assert_eq!(status, StatusCode::NOT_FOUND);
 }
 
-/// A row of `analysis_trials`: id, origin, source, status, participant, game, variant,
-/// parameter, outcome, completion ticks, created at.
+/// A row of `analysis_trials`: id, origin, source, status, participant (none for an
+/// imported row of unknown participant), game, variant, parameter, outcome, completion
+/// ticks, created at.
 type StoredRow = (
     String,
     String,
     String,
     String,
-    String,
+    Option<String>,
     String,
     String,
     String,
@@ -176,7 +177,7 @@ type StoredRow = (
 async fn stored_trials(server: &Server) -> HashMap<String, Vec<String>> {
     let pool = server.db().await;
     let rows: Vec<StoredRow> = sqlx::query_as(
-        "SELECT id, origin, source, status, COALESCE(participant, ''), game, variant, parameter, outcome, \
+        "SELECT id, origin, source, status, participant, game, variant, parameter, outcome, \
              completion_ticks, created_at FROM analysis_trials",
     )
     .fetch_all(&pool)
@@ -195,7 +196,9 @@ async fn stored_trials(server: &Server) -> HashMap<String, Vec<String>> {
                     origin.clone(),
                     source,
                     status,
-                    common::published_participant(&origin, &participant),
+                    participant
+                        .map(|p| common::published_participant(&origin, &p))
+                        .unwrap_or_default(),
                     game,
                     variant,
                     parameter,
@@ -279,7 +282,12 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
             assert_eq!(fields[18], "", "imported trials have no input log");
         }
         // Identifiers no spreadsheet can take for a number, a date or a formula.
-        assert!(fields[4].starts_with("live:") || fields[4].starts_with("imported:"));
+        // (Empty: an imported trial of unknown participant.)
+        assert!(
+            fields[4].starts_with("live:")
+                || fields[4].starts_with("imported:")
+                || (fields[1] == "imported" && fields[4].is_empty())
+        );
         assert!(
             !fields[4].contains(&participant),
             "the participant id is the cookie: never published"
@@ -287,11 +295,16 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
         seen += 1;
     }
     assert_eq!(seen, stored.len(), "every trial, once");
-    let name_mangled = stored.values().filter(|f| f[4] == "imported:#NAME?").count();
-    assert_eq!(
-        name_mangled, 167,
-        "the spreadsheet-mangled values of 2013 are kept verbatim"
-    );
+    // 2013's `#NAME?` (167 rows) and empty (2) values are nobody in particular: no
+    // participant, rather than one shared by all of them.
+    let unknown = stored
+        .values()
+        .filter(|f| f[1] == "imported" && f[4].is_empty())
+        .count();
+    assert_eq!(unknown, 169, "imported trials of unknown participant");
+    assert!(!stored
+        .values()
+        .any(|f| f[4] == "imported:#NAME?" || f[4] == "imported:"));
 }
 
 #[tokio::test]

@@ -24,7 +24,7 @@ pub const COLUMNS: [(&str, &str); 19] = [
     ("origin", "live: played on this site by a person; ai: played on this site by the automatic controller (/watch); imported: from another platform's export. source=all selects live and imported, never ai."),
     ("source", "Where the row comes from: live, ai, or the import's name (swarmcontrol-2013 for the original site's export of 2013-10-14)."),
     ("status", "Replay verification: verified (the server re-simulated the input log and got the same outcome and time); imported for imported rows, which cannot be replayed. Only these are analysed and downloaded by default; with status=all the download adds pending (acknowledged, not yet re-simulated) and rejected trials (never in results)."),
-    ("participant", "Who played, as origin:value so no spreadsheet reads it as a number, date or formula, and ids of different origins never meet: live:<pseudonym>, ai:<the pseudonym of the participant who watched the run>, imported:<the original site's value, verbatim, e.g. an MD5 of the IP, a cookie, #NAME? or empty>. The pseudonym is the same for a participant in every download: 32 hex digits, the first half of SHA-256 of \"swarmcontrol participant pseudonym v1\", a zero byte and our participant id. Never the id itself, which is the participant cookie's value and would let anyone act as them."),
+    ("participant", "Who played, as origin:value so no spreadsheet reads it as a number, date or formula, and ids of different origins never meet: live:<pseudonym>, ai:<the pseudonym of the participant who watched the run>, imported:<the original site's value, verbatim: an MD5 of the IP or a cookie>; empty (JSON null) for an imported trial whose participant is unknown, the original #NAME? or empty value that several people share, so that nothing counts them as one person. The pseudonym is the same for a participant in every download: 32 hex digits, the first half of SHA-256 of \"swarmcontrol participant pseudonym v1\", a zero byte and our participant id. Never the id itself, which is the participant cookie's value and would let anyone act as them."),
     ("game", "The experiment: varying-number, varying-visualization, varying-noise, varying-control, robot-positioning or foraging; journal-maze for the automatic controller's world."),
     ("variant", "The game's variant (varying-number: the force scaling, constant-total-force or diameter-force; journal-maze: the object's shape)."),
     ("parameter", "The value of the varied parameter assigned to the trial: robots, view, noise percent, controller (journal-maze: the noise W). AI trials: the value the viewer chose."),
@@ -112,7 +112,8 @@ struct Trial {
     origin: String,
     source: String,
     status: String,
-    participant: String,
+    /// `None` for an imported trial whose participant is unknown (the view's NULL).
+    participant: Option<String>,
     game: String,
     variant: String,
     parameter: String,
@@ -135,7 +136,7 @@ impl Trial {
             origin: row.try_get("origin")?,
             source: row.try_get("source")?,
             status: row.try_get("status")?,
-            participant: row.try_get::<Option<String>, _>("participant")?.unwrap_or_default(),
+            participant: row.try_get("participant")?,
             game: row.try_get("game")?,
             variant: row.try_get("variant")?,
             parameter: row.try_get("parameter")?,
@@ -168,6 +169,13 @@ impl Trial {
         }
     }
 
+    /// The participant column; `None` (empty in CSV, null in JSON) for an unknown imported
+    /// participant, rather than `imported:`, which would make all of them one person again.
+    fn participant_text(&self) -> Option<String> {
+        let participant = self.participant.as_deref()?;
+        Some(published_participant(&self.origin, participant))
+    }
+
     fn seconds(&self) -> f64 {
         self.completion_ticks as f64 / f64::from(TICK_HZ)
     }
@@ -178,7 +186,7 @@ impl Trial {
             self.origin.clone(),
             self.source.clone(),
             self.status.clone(),
-            published_participant(&self.origin, &self.participant),
+            self.participant_text().unwrap_or_default(),
             self.game.clone(),
             self.variant.clone(),
             self.parameter_text(),
@@ -208,7 +216,7 @@ impl Trial {
             "origin": self.origin,
             "source": self.source,
             "status": self.status,
-            "participant": published_participant(&self.origin, &self.participant),
+            "participant": self.participant_text(),
             "game": self.game,
             "variant": self.variant,
             "parameter": parameter,

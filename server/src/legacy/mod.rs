@@ -26,6 +26,18 @@ use crate::{db, timestamp};
 /// `imported_trials.source` of rows from the original site's export.
 pub const SOURCE: &str = "swarmcontrol-2013";
 
+/// Participant values that name nobody in particular: empty, and `#NAME?`, a spreadsheet's
+/// rendering of every cookie that began with `-` (several people share it). Such a row keeps
+/// the value in `original_participant` (raw data, part of the row hash) and has no
+/// participant (NULL) in `analysis_trials`, whose definition (migration
+/// 20261219000003_unknown_imported_participants.sql, on both stores) says the same.
+pub const UNKNOWN_PARTICIPANTS: [&str; 2] = ["", "#NAME?"];
+
+/// Whether an original participant value stands for one person.
+pub fn participant_known(value: &str) -> bool {
+    !UNKNOWN_PARTICIPANTS.contains(&value)
+}
+
 /// Arguments of `swarmcontrol import-legacy`.
 #[derive(Args, Debug, Clone)]
 pub struct ImportArgs {
@@ -135,6 +147,8 @@ pub struct Report {
     pub per_game: Vec<(&'static str, &'static str, GameCount)>,
     /// Mapped rows longer than their game's longest trial today (kept as they are).
     pub longer_than_max_ticks: u64,
+    /// Mapped rows whose participant is unknown ([`participant_known`]).
+    pub unknown_participants: u64,
     pub elapsed: Duration,
 }
 
@@ -206,6 +220,13 @@ impl fmt::Display for Report {
                 f,
                 "  note: {} of the file's rows ran longer than their game's longest trial today (max_ticks); kept as they are",
                 self.longer_than_max_ticks
+            )?;
+        }
+        if self.unknown_participants > 0 {
+            writeln!(
+                f,
+                "  note: {} of the file's rows have an unknown participant (#NAME? or empty, shared by several people): kept verbatim in original_participant, no participant in the analysis",
+                self.unknown_participants
             )?;
         }
         writeln!(f, "  took {:.2} s", self.elapsed.as_secs_f64())
@@ -289,6 +310,10 @@ pub async fn import_file(pool: &AnyPool, file: &Path) -> Result<Report, ImportEr
         }
     }
     per_game.retain(|(_, _, c)| c.imported + c.already_present > 0);
+    let unknown_participants = mapped
+        .iter()
+        .filter(|(row, _, _)| !participant_known(&row.participant))
+        .count() as u64;
 
     let imported = inserted.iter().filter(|&&new| new).count() as u64;
     Ok(Report {
@@ -300,6 +325,34 @@ pub async fn import_file(pool: &AnyPool, file: &Path) -> Result<Report, ImportEr
         rejected,
         per_game,
         longer_than_max_ticks,
+        unknown_participants,
         elapsed: started.elapsed(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unknown_participants_are_the_empty_and_the_mangled_values() {
+        assert!(!participant_known(""));
+        assert!(!participant_known("#NAME?"));
+        assert!(participant_known("QYmsicrjz7zLB38sqelnUw"));
+        assert!(participant_known("1298a14055b8b0e86233f8ee1631da03"));
+        assert!(participant_known("#name?"), "only the spreadsheet's exact rendering");
+    }
+
+    #[test]
+    fn the_view_of_both_stores_applies_the_same_rule() {
+        // The SQL cannot call participant_known: the migrations must list the same values.
+        let condition = "CASE WHEN original_participant IN ('', '#NAME?') THEN NULL ELSE original_participant END";
+        assert_eq!(UNKNOWN_PARTICIPANTS, ["", "#NAME?"], "update the migrations too");
+        for migration in [
+            include_str!("../../../migrations/sqlite/20261219000003_unknown_imported_participants.sql"),
+            include_str!("../../../migrations/postgres/20261219000003_unknown_imported_participants.sql"),
+        ] {
+            assert!(migration.contains(condition), "{migration}");
+        }
+    }
 }

@@ -18,6 +18,8 @@ pub struct ImportedTrial<'a> {
     pub parameter: String,
     pub original_task: &'a str,
     pub original_mode: &'a str,
+    /// Verbatim, the unknown values (`#NAME?`, empty) too: `analysis_trials` gives those rows
+    /// no participant (see `crate::legacy::UNKNOWN_PARTICIPANTS`).
     pub original_participant: &'a str,
     pub original_run_time: &'a str,
     pub original_created_at: &'a str,
