@@ -6,14 +6,19 @@
 //! and scipy.stats.t.ppf for the 95 % CI; scipy.stats.f_oneway for F and p with the table's
 //! sums of squares in numpy; Welch's ANOVA by the textbook formula (Welch 1951) in numpy
 //! with scipy.stats.f.sf (scipy has none; cross-checked against pingouin.welch_anova);
-//! scipy.stats.kruskal; numpy.polyfit with R² in numpy. Samples given as (value, count)
-//! are expanded with numpy.repeat on the Python side and stay counted on the Rust side.
+//! scipy.stats.kruskal; numpy.polyfit with R² in numpy; the chi-square test of
+//! independence with scipy.stats.chi2_contingency(table, correction=False) (Pearson's X²,
+//! no Yates correction, on the table without its all-zero rows and columns) and Cramér's V
+//! with scipy.stats.contingency.association. Samples given as (value, count) are expanded
+//! with numpy.repeat on the Python side and stay counted on the Rust side.
 //!
 //! The data sets: unequal group sizes, a group of one, integer-valued data (heavy ties),
 //! a null case (large p), a strongly significant case (p < 1e-30), completion-time-like
 //! data (4 groups of 20–200 values in seconds, 2 decimals), a million tick-valued times
-//! as counts, an empty group; and three trend sets (x in 1..500, tick-valued y with
-//! counts, x in 0..1).
+//! as counts, an empty group; three trend sets (x in 1..500, tick-valued y with
+//! counts, x in 0..1); and contingency tables (2×2, 3×2, 5×3, a zero row and a zero
+//! column, small expected counts, a few cells below 5, a null case, a million trials with
+//! p ≈ 1e-150, one that is not testable once its zero row is dropped).
 //!
 //! Every value must agree to 6 significant digits: relative error ≤ 1e-6 (p-values too,
 //! however small), absolute below a tiny floor for values near 0.
@@ -23,7 +28,10 @@
 //!     /tmp/statsvenv/bin/python shared/tests/reference/make_stats_reference.py
 
 use serde::Deserialize;
-use swarm_core::stats::{fit_polynomial, kruskal_wallis, one_way_anova, summarize, welch_anova, Tally};
+use swarm_core::stats::{
+    chi_square_independence, fit_polynomial, kruskal_wallis, one_way_anova, summarize, welch_anova, Cochran,
+    ContingencyError, Tally,
+};
 
 const REL: f64 = 1e-6;
 /// Below this magnitude a reference value (other than a p-value) is compared absolutely.
@@ -33,6 +41,7 @@ const FLOOR: f64 = 1e-9;
 struct Reference {
     group_sets: Vec<GroupSet>,
     trend_sets: Vec<TrendSet>,
+    contingency_tables: Vec<ContingencyTable>,
 }
 
 #[derive(Deserialize)]
@@ -112,6 +121,36 @@ struct FitRef {
     r_squared: f64,
     n: u64,
     eval: Vec<(f64, f64)>,
+}
+
+#[derive(Deserialize)]
+struct ContingencyTable {
+    name: String,
+    table: Vec<Vec<u64>>,
+    chi_square: ChiSquareRef,
+}
+
+#[derive(Deserialize)]
+struct ChiSquareRef {
+    rows: usize,
+    columns: usize,
+    dropped_rows: Vec<usize>,
+    dropped_columns: Vec<usize>,
+    result: Option<ChiSquareResultRef>,
+}
+
+#[derive(Deserialize)]
+struct ChiSquareResultRef {
+    statistic: f64,
+    df: u64,
+    p: f64,
+    expected: Vec<Vec<f64>>,
+    min_expected: f64,
+    cells_below_one: usize,
+    cells_below_five: usize,
+    cochran_satisfied: bool,
+    cramers_v: f64,
+    n: u64,
 }
 
 fn reference() -> Reference {
@@ -314,4 +353,68 @@ fn polynomial_fits_match_numpy_polyfit() {
         }
     }
     c.finish(50);
+}
+
+#[test]
+fn chi_square_matches_scipy_chi2_contingency() {
+    let mut c = Checker::default();
+    let r = reference();
+    assert!(r.contingency_tables.len() >= 6);
+    for set in &r.contingency_tables {
+        let ctx = &set.name;
+        let want = &set.chi_square;
+        let got = match (chi_square_independence(&set.table), &want.result) {
+            (Ok(got), Some(_)) => got,
+            (Err(e), None) => {
+                let too_small = ContingencyError::TooSmall {
+                    rows: want.rows,
+                    columns: want.columns,
+                };
+                c.same(&format!("{ctx} error"), e, too_small);
+                continue;
+            }
+            (got, want) => {
+                c.same(&format!("{ctx} testable"), got.is_ok(), want.is_some());
+                continue;
+            }
+        };
+        let w = want.result.as_ref().expect("matched above");
+        c.same(&format!("{ctx} rows"), got.rows, want.rows);
+        c.same(&format!("{ctx} columns"), got.columns, want.columns);
+        c.same(&format!("{ctx} dropped rows"), &got.dropped_rows, &want.dropped_rows);
+        c.same(
+            &format!("{ctx} dropped columns"),
+            &got.dropped_columns,
+            &want.dropped_columns,
+        );
+        c.value(&format!("{ctx} statistic"), got.statistic, w.statistic);
+        c.same(&format!("{ctx} df"), got.df, w.df);
+        c.p(&format!("{ctx} p"), got.p, w.p);
+        c.same(&format!("{ctx} n"), got.n, w.n);
+        c.same(&format!("{ctx} expected rows"), got.expected.len(), w.expected.len());
+        for (i, (g, w)) in got.expected.iter().zip(&w.expected).enumerate() {
+            c.same(&format!("{ctx} expected row {i} length"), g.len(), w.len());
+            for (j, (g, w)) in g.iter().zip(w).enumerate() {
+                c.value(&format!("{ctx} expected[{i}][{j}]"), *g, *w);
+            }
+        }
+        c.value(&format!("{ctx} min expected"), got.min_expected, w.min_expected);
+        c.same(&format!("{ctx} cells below 1"), got.cells_below_one, w.cells_below_one);
+        c.same(
+            &format!("{ctx} cells below 5"),
+            got.cells_below_five,
+            w.cells_below_five,
+        );
+        c.same(
+            &format!("{ctx} Cochran"),
+            got.cochran,
+            if w.cochran_satisfied {
+                Cochran::Satisfied
+            } else {
+                Cochran::Violated
+            },
+        );
+        c.value(&format!("{ctx} Cramér's V"), got.cramers_v, w.cramers_v);
+    }
+    c.finish(150);
 }

@@ -1,6 +1,6 @@
 //! Statistics for the results pages: per-group summaries and the tests that compare
-//! conditions (classical and Welch's one-way ANOVA, Kruskal–Wallis), and polynomial
-//! trends against a numeric condition.
+//! conditions (classical and Welch's one-way ANOVA, Kruskal–Wallis), polynomial trends
+//! against a numeric condition, and the chi-square test of an attrition table.
 //!
 //! The server computes a frequency table per group in SQL (completion times come from
 //! integer ticks, so ties are common) and hands it over as a [`Tally`]; everything here
@@ -18,8 +18,11 @@
 //! * [`welch`]: [`welch_anova`], the F test without equal variances.
 //! * [`kruskal`]: [`kruskal_wallis`], the rank test, tie-corrected.
 //! * [`trend`]: [`fit_polynomial`], weighted least-squares lines and parabolas.
+//! * [`chi_square`]: [`chi_square_independence`], Pearson's test of independence for a
+//!   contingency table, with Cramér's V and Cochran's rule.
 
 pub mod anova;
+pub mod chi_square;
 pub mod descriptive;
 pub mod kruskal;
 mod moments;
@@ -28,6 +31,7 @@ pub mod trend;
 pub mod welch;
 
 pub use anova::{one_way_anova, AnovaRow, AnovaTable};
+pub use chi_square::{chi_square_independence, ChiSquare, Cochran, ContingencyError};
 pub use descriptive::{quantile, summarize, Summary};
 pub use kruskal::{kruskal_wallis, KruskalWallis};
 pub use tally::Tally;

@@ -23,6 +23,18 @@ numpy.repeat, so the references are plain computations on the expanded sample):
 * Polynomial fits: coefficients = numpy.polyfit(x, y, degree) on the expanded points,
   reversed to constant term first; R^2 = 1 - SS_res / SS_tot in numpy (residuals from
   numpy.polyval); eval = numpy.polyval at a few x.
+* Chi-square test of independence (contingency tables): rows and columns whose counts are
+  all zero are dropped first (as swarm_core does; scipy refuses a table with a zero
+  margin), then statistic, p, dof and expected counts = scipy.stats.chi2_contingency(
+  table, correction=False), i.e. Pearson's X^2 without the Yates continuity correction
+  (scipy would apply Yates to the 2x2 tables with its default correction=True, swarm_core
+  never does); the expected counts are written in the shape of the table given, 0 in
+  the dropped rows and columns (R_i C_j / N is exactly 0 there); Cramer's V =
+  scipy.stats.contingency.association(table, method="cramer", correction=False);
+  min_expected and the cells with an expected count below 1 and below 5 in numpy on
+  scipy's expected counts, Cochran's rule = none below 1 and at most 20 % below 5 (no
+  expected count lies within 1e-9 of 1 or 5, asserted, so float rounding cannot decide).
+  Null when fewer than 2 rows or 2 columns remain.
 
 Regenerate (from the repository root):
     python3 -m venv /tmp/statsvenv && /tmp/statsvenv/bin/pip install scipy numpy pingouin
@@ -341,6 +353,121 @@ def trend_sets():
     return sets
 
 
+def chi_square(table):
+    obs = np.asarray(table, dtype=np.int64)
+    keep_rows = obs.sum(axis=1) > 0
+    keep_cols = obs.sum(axis=0) > 0
+    out = {
+        "rows": int(np.sum(keep_rows)),
+        "columns": int(np.sum(keep_cols)),
+        "dropped_rows": [int(i) for i in np.flatnonzero(~keep_rows)],
+        "dropped_columns": [int(j) for j in np.flatnonzero(~keep_cols)],
+        "result": None,
+    }
+    if out["rows"] < 2 or out["columns"] < 2:
+        return out
+    tested = obs[keep_rows][:, keep_cols]
+    res = st.chi2_contingency(tested, correction=False)
+    exp = res.expected_freq
+    assert np.all(np.abs(exp - 1) > 1e-9) and np.all(np.abs(exp - 5) > 1e-9), exp
+    expected = np.zeros(obs.shape)
+    expected[np.ix_(keep_rows, keep_cols)] = exp
+    below_one = int(np.sum(exp < 1))
+    below_five = int(np.sum(exp < 5))
+    out["result"] = {
+        "statistic": fnum(res.statistic),
+        "df": int(res.dof),
+        "p": fnum(res.pvalue),
+        "expected": [[fnum(e) for e in row] for row in expected],
+        "min_expected": fnum(np.min(exp)),
+        "cells_below_one": below_one,
+        "cells_below_five": below_five,
+        "cochran_satisfied": below_one == 0 and 5 * below_five <= exp.size,
+        "cramers_v": fnum(st.contingency.association(tested, method="cramer", correction=False)),
+        "n": int(obs.sum()),
+    }
+    return out
+
+
+def contingency_tables():
+    tables = [
+        {
+            "name": "two_by_two",
+            "description": "finished / not finished in two level groups",
+            "table": [[48, 12], [31, 29]],
+        },
+        {
+            "name": "three_by_two",
+            "description": "finished / not finished in three robot-count bins",
+            "table": [[45, 5], [38, 12], [30, 25]],
+        },
+        {
+            "name": "five_by_three",
+            "description": "won / time limit / left in five robot-count bins",
+            "table": [[52, 8, 10], [47, 14, 9], [40, 19, 13], [33, 25, 12], [21, 30, 16]],
+        },
+        {
+            "name": "zero_row_and_column",
+            "description": "won / time limit / idle / left / never reported in four level groups, "
+            "one group nobody played (zero row) and no trial unreported (zero column); "
+            "3 of the 12 tested cells expected below 5 (Cochran's rule broken)",
+            "table": [[30, 6, 2, 4, 0], [0, 0, 0, 0, 0], [25, 9, 3, 6, 0], [18, 12, 5, 7, 0]],
+        },
+        {
+            "name": "small_expected",
+            "description": "a sparse 4x3 table, one group of a single trial: expected counts "
+            "below 1 and most below 5 (Cochran's rule broken)",
+            "table": [[3, 1, 0], [2, 4, 1], [0, 2, 5], [0, 1, 0]],
+        },
+        {
+            "name": "few_below_five",
+            "description": "a 4x3 table with one column of rare endings: 2 of 12 cells expected "
+            "below 5, none below 1 (Cochran's rule holds)",
+            "table": [[40, 25, 3], [35, 30, 2], [80, 50, 9], [85, 55, 10]],
+        },
+        {
+            "name": "null",
+            "description": "three groups with nearly the same proportions: large p",
+            "table": [[50, 30, 20], [52, 28, 21], [49, 31, 19]],
+        },
+    ]
+
+    # A million trials in four level groups over five endings, a modest effect: p far
+    # below 1e-30 but far above the smallest double.
+    rng = np.random.default_rng(31)
+    probs = np.array([0.70, 0.15, 0.06, 0.06, 0.03])
+    shift = np.array([-0.012, 0.006, 0.003, 0.002, 0.001])
+    table = []
+    for g, total in enumerate([150_000, 250_000, 300_000, 300_000]):
+        table.append([int(c) for c in rng.multinomial(total, probs + g * shift)])
+    tables.append(
+        {
+            "name": "million_trials",
+            "description": "a million trials in four level groups over five endings, modest effect",
+            "table": table,
+        }
+    )
+
+    tables.append(
+        {
+            "name": "not_testable",
+            "description": "a single non-empty row once the zero row is dropped: no test",
+            "table": [[0, 0, 0], [12, 0, 7]],
+        }
+    )
+
+    for t in tables:
+        t["chi_square"] = chi_square(t["table"])
+
+    by_name = {t["name"]: t["chi_square"]["result"] for t in tables}
+    assert by_name["null"]["p"] > 0.3, by_name["null"]
+    assert 1e-300 < by_name["million_trials"]["p"] < 1e-30, by_name["million_trials"]
+    assert not by_name["small_expected"]["cochran_satisfied"] and by_name["small_expected"]["cells_below_one"] > 0
+    assert by_name["few_below_five"]["cochran_satisfied"] and by_name["few_below_five"]["cells_below_five"] > 0
+    assert by_name["not_testable"] is None
+    return tables
+
+
 def main():
     doc = {
         "generator": "shared/tests/reference/make_stats_reference.py (see its header for how each value is computed)",
@@ -352,6 +479,7 @@ def main():
         },
         "group_sets": group_sets(),
         "trend_sets": trend_sets(),
+        "contingency_tables": contingency_tables(),
     }
     with open(OUT, "w") as f:
         json.dump(doc, f, indent=1)
