@@ -48,7 +48,7 @@ pub static GAME: GameDefinition = GameDefinition {
     science: &[
         "Can identical robots that all receive the same command be put into any pattern? With one obstacle to push against, yes: the obstacle breaks the symmetry, holding some robots back while others move.",
         "Each trial here asks for a different number of robots. The number of moves needed grows with the number of robots, and some patterns (hollow ones) are much harder than others.",
-        "The original players discovered that identical input sequences solve one and two robots, and three and four robots.",
+        "In the original site's 2013 data, the median time jumped from 12 s with 4 robots to 60 s with 5, the first goal pattern with a hole; the original team's 2018 paper suggests the hole caused the jump.",
     ],
     domain: ParameterDomain::Integer { min: 1, max: 10, step: 1 },
     variants: &["original"],

@@ -27,7 +27,7 @@ pub static GAME: GameDefinition = GameDefinition {
     science: &[
         "How should we steer a swarm we can only push as a whole? A magnetic or electric field can pull particles toward a point (like the tip of a scanning tunnelling microscope), push them away, or push them all in one direction.",
         "The attractive and repulsive laws here are the original's model of a microscope tip hovering two units above the field: the force peaks at a distance of two and fades further out and right under the tip.",
-        "In the original experiment attractive control was fastest and repulsive slowest: its median time was four times longer.",
+        "In the original site's 2013 data, attractive control was fastest and repulsive slowest: its median time was 2.6 times longer (197 s against 76 s).",
     ],
     domain: ParameterDomain::Choice(MouseController::NAMES),
     variants: &["original"],

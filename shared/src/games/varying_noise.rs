@@ -39,7 +39,7 @@ pub static GAME: GameDefinition = GameDefinition {
     science: &[
         "Tiny robots, such as bacteria or microscopic particles, are always jostled by Brownian motion: random kicks from the molecules around them.",
         "Each trial here adds a different amount of such noise, from none to twice the force you control, drawn anew for every robot on every tick.",
-        "Surprisingly, noise hurts less than you might think: in the original experiment completion times rose only by about 40 % at the highest noise, because noise also helps to break up jams.",
+        "Surprisingly, noise hurts less than you might think: in the original site's 2013 data the median time at 180–200 % noise was only 14 % longer than at 0–19 % (the original team's 2018 paper reports about 40 %).",
     ],
     domain: ParameterDomain::Integer {
         min: 0,

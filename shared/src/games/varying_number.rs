@@ -34,7 +34,7 @@ pub static GAME: GameDefinition = GameDefinition {
     science: &[
         "Many robots too small to carry their own computer, such as magnetically steered micro-robots or living cells, can only be steered all at once: every robot receives the same command.",
         "Each trial here has a different number of robots, from one to five hundred. Does a bigger swarm help, because it pushes more widely, or hurt, because it is harder to keep together?",
-        "In the original experiment, with the total force kept constant, completion times barely changed with the number of robots: a large swarm was no harder to steer than a few.",
+        "In the original site's 2013 data, where the swarm's total force grew with its number of robots (this site's default keeps it constant), the median time was 208 s with 2–4 robots, 75 s with 100–199 and 102 s with 200–500.",
     ],
     domain: ParameterDomain::Integer { min: 1, max: 500, step: 1 },
     variants: &[CONSTANT_TOTAL_FORCE, DIAMETER_FORCE],

@@ -32,7 +32,7 @@ pub static GAME: GameDefinition = GameDefinition {
     science: &[
         "Watching every particle of a microscopic swarm can be impossible: a microscope may see only a blur, and photobleaching fades fluorescent markers.",
         "Each trial here shows the swarm in one of four ways: every robot, only the outline (convex hull), only the average position (mean), or the mean with an ellipse for the spread (variance).",
-        "The original experiment found that players did better seeing only the mean and variance than seeing every robot, a lesson its authors used to build automatic controllers.",
+        "In the original site's 2013 data, players were fastest seeing only the mean (median 111 s) or the mean and variance (119 s) and slower seeing every robot (138 s), a lesson the original team used to build automatic controllers.",
     ],
     domain: ParameterDomain::Choice(&Visualization::NAMES),
     variants: &["original"],
