@@ -17,8 +17,8 @@ use std::time::Duration;
 
 use sqlx::Row;
 use swarm_core::controller::config::Preset;
-use swarm_core::record::TrialRecord;
-use swarm_core::verify::{verify, PlayedBy, Verdict};
+use swarm_core::record::{EndReason, TrialRecord};
+use swarm_core::verify::{verify_ending, Checked, PlayedBy, Verdict};
 use tokio::sync::{watch, Notify, Semaphore};
 use tokio::task::JoinHandle;
 
@@ -114,16 +114,29 @@ fn played_by(controller: Option<&str>) -> Result<PlayedBy, String> {
     }
 }
 
-/// The verdict on a stored trial: its status and, when rejected, why.
-fn judge(record: Result<(TrialRecord, PlayedBy), String>) -> (Status, Option<String>) {
+/// The verdict on a stored trial: its status, when rejected why, and when verified and
+/// abandoned how it ended.
+fn judge(record: Result<(TrialRecord, PlayedBy), String>) -> (Status, Option<String>, Option<EndReason>) {
     let (record, by) = match record {
         Ok(r) => r,
-        Err(e) => return (Status::Rejected, Some(format!("the stored trial does not parse: {e}"))),
+        Err(e) => {
+            return (
+                Status::Rejected,
+                Some(format!("the stored trial does not parse: {e}")),
+                None,
+            )
+        }
     };
-    match verify(&record, by) {
-        Ok(Verdict::Verified) => (Status::Verified, None),
-        Ok(Verdict::Rejected(mismatch)) => (Status::Rejected, Some(mismatch.to_string())),
-        Err(e) => (Status::Rejected, Some(e.to_string())),
+    match verify_ending(&record, by) {
+        Ok(Checked {
+            verdict: Verdict::Verified,
+            end_reason,
+        }) => (Status::Verified, None, end_reason),
+        Ok(Checked {
+            verdict: Verdict::Rejected(mismatch),
+            ..
+        }) => (Status::Rejected, Some(mismatch.to_string()), None),
+        Err(e) => (Status::Rejected, Some(e.to_string()), None),
     }
 }
 
@@ -174,15 +187,16 @@ async fn verify_batch(
     // The batch's verdicts go to the one writer, committed with whatever else is waiting.
     let stored = verdicts
         .iter()
-        .map(|(id, (status, reason))| TrialVerdict {
+        .map(|(id, (status, reason, end_reason))| TrialVerdict {
             id: id.clone(),
             status: *status,
             reason: reason.clone(),
+            end_reason: *end_reason,
         })
         .collect();
     writer.record_verdicts(stored).await?;
     verifier.verified.fetch_add(verdicts.len() as u64, Ordering::Relaxed);
-    for (id, (status, _)) in &verdicts {
+    for (id, (status, ..)) in &verdicts {
         if *status == Status::Rejected {
             tracing::warn!(trial = %id, "trial rejected by replay verification");
         }

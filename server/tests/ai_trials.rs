@@ -268,6 +268,7 @@ async fn bad_ai_starts_are_refused_and_store_nothing() {
         input: InputLog::from_runs(vec![InputRun::keys(10, 0)]),
         outcome: Outcome::Abandoned,
         completion_ticks: 10,
+        end_reason: None,
     };
     let body = |r: &TrialRecord| json!({ "trial_id": a["trial_id"], "record": r });
     error(

@@ -121,7 +121,6 @@ async fn start_hands_out_a_uniform_parameter_and_a_fresh_seed() {
 #[tokio::test]
 async fn assignment_stays_inside_each_games_domain_and_reaches_every_choice() {
     let server = Server::start();
-    let browser = Browser::new(&server);
     for game in swarm_core::games::all() {
         let mut seen = std::collections::HashSet::new();
         // Until every choice has been drawn (a few dozen starts; the bound only stops a
@@ -134,6 +133,8 @@ async fn assignment_stays_inside_each_games_domain_and_reaches_every_choice() {
             if draw >= 60 && seen.len() >= wanted {
                 break;
             }
+            // A participant's level is held until won, so each draw is a new participant's.
+            let browser = Browser::new(&server);
             let response = start(&browser, &server, json!({ "game": game.name })).await;
             assert_eq!(response.status(), StatusCode::CREATED, "{}", game.name);
             let a: Value = response.json().await.unwrap();
@@ -447,9 +448,10 @@ async fn bad_submissions_are_refused_and_change_nothing() {
 #[tokio::test]
 async fn balanced_assignment_fills_the_levels_evenly() {
     let server = Server::start_with_args(&["--balanced", "varying-visualization"]);
-    let browser = Browser::new(&server);
     let mut counts = std::collections::HashMap::new();
     for round in 0..12 {
+        // Each round a new participant: one's own level is held until won (held_levels.rs).
+        let browser = Browser::new(&server);
         let response = start(&browser, &server, json!({ "game": "varying-visualization" })).await;
         assert_eq!(response.status(), StatusCode::CREATED);
         let assigned: Value = response.json().await.unwrap();

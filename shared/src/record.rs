@@ -13,7 +13,7 @@ use crate::rng::MAX_SEED;
 use crate::sim::Simulation;
 use crate::trial_run::{play_log, End, RuleBreach, TrialRules};
 
-pub use crate::outcome::Outcome;
+pub use crate::outcome::{EndReason, Outcome};
 
 /// One trial as the client reports it. The input log starts at the first input (the
 /// simulation does not run during the overview) and has one entry per simulated tick.
@@ -30,6 +30,10 @@ pub struct TrialRecord {
     pub outcome: Outcome,
     /// Ticks from the first input to the win (or to abandoning).
     pub completion_ticks: u32,
+    /// Why an abandoned trial ended (absent for wins, for the controller's trials and in
+    /// records from before end reasons, which are accepted as they were).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_reason: Option<EndReason>,
 }
 
 /// Why a record is not acceptable as it stands.
@@ -38,12 +42,33 @@ pub enum RecordError {
     UnknownGame(String),
     Game(GameError),
     SeedTooLarge(u64),
-    EmptyRun { index: usize },
-    InvalidKeys { index: usize, keys: u8 },
-    PointerOutsideField { index: usize, x: u16, y: u16 },
-    ForceTooLarge { index: usize, x: i32, y: i32 },
-    TooLong { ticks: u64, max: u32 },
-    CompletionTooLong { ticks: u32, max: u32 },
+    EmptyRun {
+        index: usize,
+    },
+    InvalidKeys {
+        index: usize,
+        keys: u8,
+    },
+    PointerOutsideField {
+        index: usize,
+        x: u16,
+        y: u16,
+    },
+    ForceTooLarge {
+        index: usize,
+        x: i32,
+        y: i32,
+    },
+    TooLong {
+        ticks: u64,
+        max: u32,
+    },
+    CompletionTooLong {
+        ticks: u32,
+        max: u32,
+    },
+    /// A won record gives a reason for abandoning.
+    EndReasonOfAWin(EndReason),
 }
 
 impl fmt::Display for RecordError {
@@ -73,6 +98,11 @@ impl fmt::Display for RecordError {
             Self::CompletionTooLong { ticks, max } => {
                 write!(f, "completion_ticks {ticks} is more than this game's limit of {max}")
             }
+            Self::EndReasonOfAWin(r) => write!(
+                f,
+                "a won trial has no end_reason (got {:?}); only an abandoned one says why it ended",
+                r.as_str()
+            ),
         }
     }
 }
@@ -123,6 +153,9 @@ impl TrialRecord {
                 max: game.max_ticks,
             });
         }
+        if let (Outcome::Won, Some(reason)) = (self.outcome, self.end_reason) {
+            return Err(RecordError::EndReasonOfAWin(reason));
+        }
         Ok(game)
     }
 }
@@ -167,6 +200,7 @@ mod tests {
             input: InputLog::from_runs(runs),
             outcome: Outcome::Abandoned,
             completion_ticks: 10,
+            end_reason: None,
         }
     }
 

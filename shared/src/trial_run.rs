@@ -12,7 +12,7 @@ use std::fmt;
 
 use crate::game::GameDefinition;
 use crate::input::{ControlInput, InputLog};
-use crate::outcome::Outcome;
+use crate::outcome::{EndReason, Outcome};
 use crate::sim::Simulation;
 use crate::time::TICK_HZ;
 
@@ -81,13 +81,16 @@ pub enum End {
     Inactivity,
     /// Its player stopped it (the controller's NaN guard), where the rules allow that.
     Stopped,
+    /// Its page went away while it ran or was paused (closed, reloaded, navigated away
+    /// from): the browser's word, which a replay can only check for not contradicting the log.
+    Left,
 }
 
 impl End {
     pub fn outcome(self) -> Outcome {
         match self {
             End::Won => Outcome::Won,
-            End::TimeLimit | End::Inactivity | End::Stopped => Outcome::Abandoned,
+            End::TimeLimit | End::Inactivity | End::Stopped | End::Left => Outcome::Abandoned,
         }
     }
 
@@ -97,6 +100,17 @@ impl End {
             End::TimeLimit => "the time limit",
             End::Inactivity => "the idle pause",
             End::Stopped => "stopped by its player",
+            End::Left => "its page left",
+        }
+    }
+
+    /// The reason a record states for this end (none for a win or the controller's stop).
+    pub fn reason(self) -> Option<EndReason> {
+        match self {
+            End::TimeLimit => Some(EndReason::TimeLimit),
+            End::Inactivity => Some(EndReason::Idle),
+            End::Left => Some(EndReason::Left),
+            End::Won | End::Stopped => None,
         }
     }
 }
@@ -173,6 +187,13 @@ impl TrialRun {
     pub fn leave(&mut self) {
         if self.state == State::IdlePaused {
             self.state = State::Ended(End::Inactivity);
+        }
+    }
+
+    /// The page goes away while the trial runs or is paused: it ends here, abandoned.
+    pub fn page_left(&mut self) {
+        if matches!(self.state, State::Running | State::IdlePaused) {
+            self.state = State::Ended(End::Left);
         }
     }
 

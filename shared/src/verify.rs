@@ -8,9 +8,9 @@
 
 use std::fmt;
 
-use crate::record::{Outcome, RecordError, TrialRecord};
+use crate::record::{EndReason, Outcome, RecordError, TrialRecord};
 use crate::sim::Simulation;
-use crate::trial_run::{play_log, RuleBreach, TrialRules};
+use crate::trial_run::{play_log, End, RuleBreach, TrialRules};
 
 /// Why a replay disagrees with its record.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,6 +25,11 @@ pub enum Mismatch {
     },
     /// The log breaks the rules its player played by.
     Rules(RuleBreach),
+    /// The record says it ended for one reason, the replay ends it another way.
+    EndReason {
+        claimed: EndReason,
+        replayed: End,
+    },
 }
 
 impl fmt::Display for Mismatch {
@@ -41,6 +46,12 @@ impl fmt::Display for Mismatch {
                 "the record claims completion after {claimed} ticks but its input log replays to {replayed}"
             ),
             Self::Rules(breach) => breach.fmt(f),
+            Self::EndReason { claimed, replayed } => write!(
+                f,
+                "the record says it ended by {} but its input log replays to an end by {}",
+                claimed.as_str(),
+                replayed.as_str()
+            ),
         }
     }
 }
@@ -71,34 +82,65 @@ impl PlayedBy {
     }
 }
 
+/// A verdict and, for a verified abandoned trial, why it ended (the replay's finding, or the
+/// browser's word for `left`): what the server stores as the trial's end reason.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Checked {
+    pub verdict: Verdict,
+    pub end_reason: Option<EndReason>,
+}
+
 /// Replays `record` under the rules of `by` and compares; an invalid record is an error,
 /// not a verdict. One pass: a log that breaks the rules is rejected at the first breach.
 pub fn verify(record: &TrialRecord, by: PlayedBy) -> Result<Verdict, RecordError> {
+    verify_ending(record, by).map(|c| c.verdict)
+}
+
+/// [`verify`], also saying why a verified abandoned trial ended. A claimed end reason must be
+/// the replay's (the time limit, the idle pause), except `left`, which the replay cannot see:
+/// it is believed when the log does not contradict it (it ends while the trial runs or its
+/// pause is open, never after a win or the time limit).
+pub fn verify_ending(record: &TrialRecord, by: PlayedBy) -> Result<Checked, RecordError> {
     let game = record.validate()?;
     let sim = Simulation::for_trial(game, &record.parameter, record.variant.as_deref(), record.seed)?;
     let (run, end) = play_log(sim, by.rules(game), &record.input);
+    let rejected = |m| {
+        Ok(Checked {
+            verdict: Verdict::Rejected(m),
+            end_reason: None,
+        })
+    };
+    let left = record.end_reason == Some(EndReason::Left);
     let end = match end {
+        Ok(End::Inactivity) if left => End::Left,
+        Err(RuleBreach::EndsWhileRunning { .. }) if left => End::Left,
         Ok(end) => end,
         // A log that ends mid-run never won: a claimed win is first of all a false one.
         Err(RuleBreach::EndsWhileRunning { .. }) if record.outcome == Outcome::Won => {
-            return Ok(Verdict::Rejected(Mismatch::Outcome {
+            return rejected(Mismatch::Outcome {
                 claimed: Outcome::Won,
                 replayed: Outcome::Abandoned,
-            }))
+            })
         }
-        Err(breach) => return Ok(Verdict::Rejected(Mismatch::Rules(breach))),
+        Err(breach) => return rejected(Mismatch::Rules(breach)),
     };
-    Ok(if end.outcome() != record.outcome {
-        Verdict::Rejected(Mismatch::Outcome {
+    if end.outcome() != record.outcome {
+        return rejected(Mismatch::Outcome {
             claimed: record.outcome,
             replayed: end.outcome(),
-        })
-    } else if run.tick() != record.completion_ticks {
-        Verdict::Rejected(Mismatch::CompletionTicks {
+        });
+    }
+    if let Some(claimed) = record.end_reason.filter(|c| end.reason() != Some(*c)) {
+        return rejected(Mismatch::EndReason { claimed, replayed: end });
+    }
+    if run.tick() != record.completion_ticks {
+        return rejected(Mismatch::CompletionTicks {
             claimed: record.completion_ticks,
             replayed: run.tick(),
-        })
-    } else {
-        Verdict::Verified
+        });
+    }
+    Ok(Checked {
+        verdict: Verdict::Verified,
+        end_reason: end.reason(),
     })
 }

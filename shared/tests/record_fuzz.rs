@@ -81,6 +81,7 @@ fn record() -> impl Strategy<Value = TrialRecord> {
                 input: InputLog::from_runs(runs),
                 outcome: if won { Outcome::Won } else { Outcome::Abandoned },
                 completion_ticks,
+                end_reason: None,
             },
         )
 }
@@ -122,6 +123,7 @@ fn a_valid_generated_record_is_replayed_not_just_rejected() {
         input: InputLog::from_runs(vec![InputRun::keys(30, Keys::UP)]),
         outcome: Outcome::Abandoned,
         completion_ticks: 30,
+        end_reason: None,
     };
     assert!(r.validate().is_ok());
     assert_eq!(replay(&r).unwrap().ticks, 30);

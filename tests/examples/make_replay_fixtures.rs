@@ -37,6 +37,7 @@ fn scripted_record(n: u32, variant: Option<&str>, seed: u64, ticks: u32) -> Tria
         input,
         outcome: if won { Outcome::Won } else { Outcome::Abandoned },
         completion_ticks: sim.tick(),
+        end_reason: None,
     }
 }
 

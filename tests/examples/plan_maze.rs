@@ -163,6 +163,7 @@ fn main() {
         outcome: if won { Outcome::Won } else { Outcome::Abandoned },
         completion_ticks: sim.tick(),
         input: log,
+        end_reason: None,
     };
     println!("{}", serde_json::to_string(&record).unwrap());
 }

@@ -133,6 +133,7 @@ fn player_record(game: &'static GameDefinition, round: usize, seed: u64, rng: &m
         input: log,
         outcome,
         completion_ticks: sim.tick(),
+        end_reason: None,
     }
 }
 

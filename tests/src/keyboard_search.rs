@@ -705,6 +705,7 @@ pub fn keyboard_win(
         input,
         outcome: Outcome::Won,
         completion_ticks: ticks,
+        end_reason: None,
     };
     playable_on_the_page(&record.input).map_err(NoWin::NotPlayable)?;
     match verify(&record, PlayedBy::Person) {

@@ -57,6 +57,7 @@ pub fn print_won_record(
         outcome: Outcome::Won,
         completion_ticks: sim.tick(),
         input: log,
+        end_reason: None,
     };
     let replayed = replay(&record).expect("the record replays");
     assert_eq!(

@@ -9,9 +9,10 @@ use swarm_core::controller::hybrid::SolvedPlanner;
 use swarm_core::game::ParameterValue;
 use swarm_core::games::journal_maze;
 use swarm_core::input::{InputLog, InputRun};
-use swarm_core::record::{Outcome, TrialRecord};
+use swarm_core::record::{EndReason, Outcome, RecordError, TrialRecord};
+use swarm_core::trial_run::End;
 use swarm_core::trial_run::{RuleBreach, IDLE_TICKS_BEFORE_PAUSE};
-use swarm_core::verify::{verify, Mismatch, PlayedBy, Verdict};
+use swarm_core::verify::{verify, verify_ending, Checked, Mismatch, PlayedBy, Verdict};
 use swarm_tests::{played_by, won_records};
 
 #[cfg(target_arch = "wasm32")]
@@ -126,6 +127,62 @@ fn a_persons_trial_must_end_the_way_the_page_ends_one() {
             ),
             "{}: idle through the pause",
             honest.game
+        );
+    }
+}
+
+#[test]
+fn a_stated_end_reason_is_checked_where_the_replay_can_see_it() {
+    let with = |r: &TrialRecord, reason| TrialRecord {
+        end_reason: Some(reason),
+        ..r.clone()
+    };
+    for honest in won_records() {
+        // Left mid-run, or during the pause's countdown: the browser's word, believed.
+        for idle in [60, IDLE_TICKS_BEFORE_PAUSE] {
+            let left = with(&left_early(&honest, 30, idle), EndReason::Left);
+            assert_eq!(
+                verify_ending(&left, PlayedBy::Person).unwrap(),
+                Checked {
+                    verdict: Verdict::Verified,
+                    end_reason: Some(EndReason::Left)
+                },
+                "{}",
+                honest.game
+            );
+        }
+        // The idle pause, stated and replayed; the same log cannot claim the time limit.
+        let idled = left_early(&honest, 30, IDLE_TICKS_BEFORE_PAUSE);
+        assert_eq!(
+            verify_ending(&idled, PlayedBy::Person).unwrap().end_reason,
+            Some(EndReason::Idle),
+            "an old record without a reason gets the replay's"
+        );
+        assert_eq!(
+            verify(&with(&idled, EndReason::TimeLimit), PlayedBy::Person).unwrap(),
+            Verdict::Rejected(Mismatch::EndReason {
+                claimed: EndReason::TimeLimit,
+                replayed: End::Inactivity
+            }),
+            "{}",
+            honest.game
+        );
+        // "Left" cannot hide a win: the log that won is a win.
+        let mut won_then_left = with(&honest, EndReason::Left);
+        won_then_left.outcome = Outcome::Abandoned;
+        assert_eq!(
+            verify(&won_then_left, PlayedBy::Person).unwrap(),
+            Verdict::Rejected(Mismatch::Outcome {
+                claimed: Outcome::Abandoned,
+                replayed: Outcome::Won
+            }),
+            "{}",
+            honest.game
+        );
+        // A win gives no reason for abandoning.
+        assert_eq!(
+            with(&honest, EndReason::Left).validate().unwrap_err(),
+            RecordError::EndReasonOfAWin(EndReason::Left)
         );
     }
 }

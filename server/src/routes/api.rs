@@ -33,7 +33,7 @@ use crate::state::AppState;
 use crate::trials::kinds::{Origin, Status};
 use crate::trials::rows::NewTrial;
 use crate::trials::writes::Written;
-use crate::trials::{assignments, own};
+use crate::trials::{assignments, holds, own};
 
 /// Longest user-agent string stored, in characters; real ones are far shorter.
 const USER_AGENT_MAX_CHARS: usize = 512;
@@ -117,20 +117,53 @@ async fn start_trial(
         game.check_parameter(parameter)
             .map_err(|e| ApiError::unprocessable(e.to_string()))?;
     }
+    // A person's level is held until a trial at it is won or reaches the time limit
+    // (trials/holds.rs): starting again, in any tab, gives a new trial at the same level.
+    let participant_id = participant.id.hyphenated().to_string();
+    let held = match controller {
+        None => {
+            holds::current(
+                &state.store.pool,
+                &participant_id,
+                game.name,
+                variant,
+                time::OffsetDateTime::now_utc(),
+            )
+            .await?
+        }
+        Some(_) => None,
+    };
     // A drawn seed is given out once (a unique index, whichever server draws it): the
     // rare draw of one already issued is drawn again.
     let mut attempts = 0;
     loop {
         attempts += 1;
-        let started = assign(&state, game, variant, &request, controller).await?;
+        let started = assign(
+            &state,
+            game,
+            variant,
+            &request,
+            controller,
+            held.as_ref().map(|(_, p)| p),
+        )
+        .await?;
+        let hold = match (&held, controller) {
+            (Some((hold, _)), _) => Some(hold.clone()),
+            (None, None) => Some(holds::Hold {
+                id: started.trial_id.hyphenated().to_string(),
+                since: crate::timestamp::now(),
+            }),
+            (None, Some(_)) => None,
+        };
         let stored = assignments::Assignment {
             trial_id: started.trial_id.hyphenated().to_string(),
-            participant_id: participant.id.hyphenated().to_string(),
+            participant_id: participant_id.clone(),
             game: started.game.to_owned(),
             variant: started.variant.to_owned(),
             parameter: started.parameter.clone(),
             seed: started.seed,
             controller: started.controller.map(str::to_owned),
+            hold,
         };
         match assignments::insert(&state.store.pool, &stored).await {
             Ok(()) => return Ok((StatusCode::CREATED, Json(started))),
@@ -144,20 +177,22 @@ async fn start_trial(
 
 /// The trial's seed and parameter: the OS generator's seed (players must not be able to
 /// predict, and pick, their layouts; MAX_SEED + 1 is a power of two, so masking keeps the
-/// draw uniform) unless an AI trial chose one, and the parameter drawn from it.
+/// draw uniform) unless an AI trial chose one, and the parameter: the one `held`, or drawn
+/// from the seed.
 async fn assign(
     state: &AppState,
     game: &'static GameDefinition,
     variant: &'static str,
     request: &StartRequest,
     controller: Option<&'static str>,
+    held: Option<&ParameterValue>,
 ) -> Result<Started, ApiError> {
     let seed = match request.seed {
         Some(seed) => seed,
         None => getrandom::u64().map_err(ApiError::internal)? & MAX_SEED,
     };
     let mut rng = SimRng::new(seed, Stream::Parameter);
-    let parameter = if let Some(parameter) = &request.parameter {
+    let parameter = if let Some(parameter) = request.parameter.as_ref().or(held) {
         parameter.clone()
     } else if state.balanced.contains(&game.name) {
         // The analysable human trials played here at each level (the controller's trials
@@ -305,6 +340,9 @@ struct TrialView {
     parameter: Value,
     seed: u64,
     outcome: String,
+    /// Why an abandoned trial ended (`time-limit`, `idle`, `left`), once stated or replayed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    end_reason: Option<&'static str>,
     completion_ticks: u32,
     completion_seconds: f64,
     input: Value,
@@ -343,6 +381,7 @@ async fn get_trial(
         parameter: serde_json::to_value(&record.parameter).map_err(ApiError::internal)?,
         seed: record.seed,
         outcome: record.outcome.as_str().to_owned(),
+        end_reason: record.end_reason.map(|r| r.as_str()),
         completion_ticks: record.completion_ticks,
         completion_seconds: ticks_to_seconds(record.completion_ticks),
         input: serde_json::to_value(&record.input).map_err(ApiError::internal)?,

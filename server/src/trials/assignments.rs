@@ -18,6 +18,8 @@ pub struct Assignment {
     pub seed: u64,
     /// The automatic controller's preset, for its trials; `None` for a person's.
     pub controller: Option<String>,
+    /// The held level it belongs to (a person's trials only, [`super::holds`]).
+    pub hold: Option<super::holds::Hold>,
 }
 
 /// Stores the assignment, tied to the participant's current recruitment (the recruiting
@@ -26,8 +28,9 @@ pub struct Assignment {
 /// trials (a controller set) belong to no study.
 pub async fn insert(pool: &AnyPool, a: &Assignment) -> sqlx::Result<()> {
     sqlx::query(
-        "INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, controller, created_at, recruitment_id) \
-         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, \
+        "INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, controller, created_at, \
+         hold_id, held_since, recruitment_id) \
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, \
          (SELECT id FROM recruitments WHERE participant_id = $2 AND $7 IS NULL ORDER BY last_seen_at DESC, id DESC LIMIT 1))",
     )
     .bind(&a.trial_id)
@@ -38,6 +41,8 @@ pub async fn insert(pool: &AnyPool, a: &Assignment) -> sqlx::Result<()> {
     .bind(seed_i64(a.seed))
     .bind(&a.controller)
     .bind(crate::timestamp::now())
+    .bind(a.hold.as_ref().map(|h| h.id.as_str()))
+    .bind(a.hold.as_ref().map(|h| h.since.as_str()))
     .execute(pool)
     .await?;
     Ok(())
@@ -47,7 +52,8 @@ pub async fn insert(pool: &AnyPool, a: &Assignment) -> sqlx::Result<()> {
 /// absent as a made-up id: existence is not revealed).
 pub async fn find(pool: &AnyPool, trial_id: &str, participant: &str) -> sqlx::Result<Option<Assignment>> {
     let Some(row) = sqlx::query(
-        "SELECT game, variant, parameter, seed, controller FROM trial_assignments WHERE trial_id = $1 AND participant_id = $2",
+        "SELECT game, variant, parameter, seed, controller, hold_id, held_since FROM trial_assignments \
+         WHERE trial_id = $1 AND participant_id = $2",
     )
     .bind(trial_id)
     .bind(participant)
@@ -66,6 +72,10 @@ pub async fn find(pool: &AnyPool, trial_id: &str, participant: &str) -> sqlx::Re
             .map_err(|e| decode(format!("parameter: {e}")))?,
         seed: u64::try_from(row.try_get::<i64, _>("seed")?).map_err(|e| decode(format!("seed: {e}")))?,
         controller: row.try_get("controller")?,
+        hold: match (row.try_get("hold_id")?, row.try_get("held_since")?) {
+            (Some(id), Some(since)) => Some(super::holds::Hold { id, since }),
+            _ => None,
+        },
     }))
 }
 

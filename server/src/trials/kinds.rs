@@ -3,7 +3,7 @@
 //! only when a query repeats the index's condition word for word). Each name is written
 //! once, in the macros below, and both the enums and the SQL take it from there.
 
-pub use swarm_core::record::Outcome;
+pub use swarm_core::record::{EndReason, Outcome};
 
 /// The stored names of the statuses, origins and outcomes.
 macro_rules! name {

@@ -9,7 +9,8 @@
 //! * [`own`]: one participant's own trials, any status, each marked with it: the end
 //!   screen, `GET /api/trials/{id}`, the stars, their marks on the results plots.
 //! * [`writes`]: a submission (pending), the verification queue's claims and verdicts.
-//! * [`assignments`]: the trials handed out; [`imported`]: the imported rows.
+//! * [`assignments`]: the trials handed out, and [`holds`]: the level each participant holds
+//!   in an experiment; [`imported`]: the imported rows.
 //!
 //! Status, origin and outcome are typed ([`kinds`]), the record ↔ row mapping is [`rows`].
 //! docs/decisions.md ("One rule for which trials a view counts") says why.
@@ -17,6 +18,7 @@
 pub mod analysable;
 pub mod assignments;
 pub mod export;
+pub mod holds;
 pub mod imported;
 pub mod kinds;
 pub mod own;

@@ -7,7 +7,7 @@ use sqlx::Row;
 use swarm_core::game::ParameterValue;
 use swarm_core::record::TrialRecord;
 
-use super::kinds::{Origin, Outcome, Status};
+use super::kinds::{EndReason, Origin, Outcome, Status};
 
 /// A parameter value as stored: JSON, a bare number or a bare string.
 pub fn parameter_json(value: &ParameterValue) -> String {
@@ -29,6 +29,8 @@ pub struct NewTrial {
     pub seed: i64,
     pub outcome: Outcome,
     pub completion_ticks: i64,
+    /// The record's claim (confirmed, or filled in, by the verdict).
+    pub end_reason: Option<EndReason>,
     /// JSON: the run-length input log.
     pub input_log: String,
     pub user_agent: Option<String>,
@@ -57,6 +59,7 @@ impl NewTrial {
             seed: seed_i64(record.seed),
             outcome: record.outcome,
             completion_ticks: i64::from(record.completion_ticks),
+            end_reason: record.end_reason,
             input_log: serde_json::to_string(&record.input).expect("an input log always serializes"),
             user_agent,
             origin,
@@ -67,7 +70,7 @@ impl NewTrial {
 }
 
 /// The columns [`record_of`] reads.
-pub const RECORD_COLUMNS: &str = "game, variant, parameter, seed, input_log, outcome, completion_ticks";
+pub const RECORD_COLUMNS: &str = "game, variant, parameter, seed, input_log, outcome, completion_ticks, end_reason";
 
 /// The record a stored row holds (the server wrote it from a validated record, so an error
 /// here means the row was changed behind its back).
@@ -75,6 +78,13 @@ pub fn record_of(row: &AnyRow) -> Result<TrialRecord, String> {
     let text = |column: &str| row.try_get::<String, _>(column).map_err(|e| e.to_string());
     let number = |column: &str| row.try_get::<i64, _>(column).map_err(|e| e.to_string());
     let outcome = text("outcome")?;
+    let end_reason = match row
+        .try_get::<Option<String>, _>("end_reason")
+        .map_err(|e| e.to_string())?
+    {
+        Some(name) => Some(EndReason::from_name(&name).ok_or_else(|| format!("unknown end reason {name:?}"))?),
+        None => None,
+    };
     Ok(TrialRecord {
         game: text("game")?,
         variant: Some(text("variant")?),
@@ -83,12 +93,13 @@ pub fn record_of(row: &AnyRow) -> Result<TrialRecord, String> {
         input: serde_json::from_str(&text("input_log")?).map_err(|e| format!("input log: {e}"))?,
         outcome: Outcome::from_name(&outcome).ok_or_else(|| format!("unknown outcome {outcome:?}"))?,
         completion_ticks: u32::try_from(number("completion_ticks")?).map_err(|e| format!("completion_ticks: {e}"))?,
+        end_reason,
     })
 }
 
 /// The columns [`StoredTrial::from_row`] reads.
 pub const STORED_COLUMNS: &str = "id, participant_id, game, variant, parameter, seed, input_log, outcome, \
-     completion_ticks, user_agent, source, controller, status, rejection_reason, verified_seq, created_at";
+     completion_ticks, end_reason, user_agent, source, controller, status, rejection_reason, verified_seq, created_at";
 
 /// A stored trial, whole.
 #[derive(Clone, Debug)]

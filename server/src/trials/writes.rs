@@ -5,7 +5,7 @@
 use sqlx::any::AnyRow;
 use sqlx::AssertSqlSafe;
 
-use super::kinds::{Status, PENDING};
+use super::kinds::{EndReason, Status, PENDING};
 use super::rows::{NewTrial, RECORD_COLUMNS};
 use crate::db::Backend;
 
@@ -25,6 +25,8 @@ pub struct TrialVerdict {
     pub id: String,
     pub status: Status,
     pub reason: Option<String>,
+    /// A verified abandoned trial's end, as the replay found it (kept as claimed if `None`).
+    pub end_reason: Option<EndReason>,
 }
 
 /// A claim on pending trials for verification: who, until when (a lease), how many, and
@@ -41,8 +43,8 @@ pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
     // racing submissions of one trial is stored; the other learns it is a repeat.
     let done = sqlx::query(
         "INSERT INTO trials (id, participant_id, game, variant, parameter, seed, outcome, completion_ticks, \
-         input_log, user_agent, source, controller, status, created_at) \
-         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14) ON CONFLICT (id) DO NOTHING",
+         input_log, user_agent, source, controller, status, created_at, end_reason) \
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15) ON CONFLICT (id) DO NOTHING",
     )
     .bind(&t.id)
     .bind(&t.participant_id)
@@ -58,6 +60,7 @@ pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
     .bind(&t.controller)
     .bind(Status::Pending.as_str())
     .bind(&t.created_at)
+    .bind(t.end_reason.map(EndReason::as_str))
     .execute(&mut **tx)
     .await?;
     Ok(if done.rows_affected() == 1 {
@@ -76,13 +79,14 @@ pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::E
         // maximum come off the partial index instead of a scan of every trial.
         sqlx::query(AssertSqlSafe(format!(
             "UPDATE trials SET status = $1, rejection_reason = $2, verified_seq = CASE WHEN $3 = 1 \
-             THEN (SELECT COALESCE(MAX(verified_seq), 0) + 1 FROM trials WHERE verified_seq IS NOT NULL) END \
-             WHERE id = $4 AND {PENDING}"
+             THEN (SELECT COALESCE(MAX(verified_seq), 0) + 1 FROM trials WHERE verified_seq IS NOT NULL) END, \
+             end_reason = COALESCE($5, end_reason) WHERE id = $4 AND {PENDING}"
         )))
         .bind(v.status.as_str())
         .bind(&v.reason)
         .bind(i64::from(v.status == Status::Verified))
         .bind(&v.id)
+        .bind(v.end_reason.map(EndReason::as_str))
         .execute(&mut **tx)
         .await?;
     }

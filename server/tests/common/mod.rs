@@ -543,6 +543,7 @@ pub fn abandoned_record(
         completion_ticks: input.ticks() as u32,
         input,
         outcome: swarm_core::record::Outcome::Abandoned,
+        end_reason: None,
     }
 }
 

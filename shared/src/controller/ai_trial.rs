@@ -80,6 +80,7 @@ impl AiTrial {
                 Outcome::Abandoned
             },
             completion_ticks: self.ticks,
+            end_reason: None,
         }
     }
 }
