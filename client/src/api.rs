@@ -177,6 +177,43 @@ pub async fn post_submission(body: &str) -> Result<Reply, String> {
     .await
 }
 
+/// The most a `keepalive` request may carry: browsers allow 64 KiB in flight per page for
+/// requests that outlive it (fetch's keepalive quota, the same as `sendBeacon`'s).
+pub const KEEPALIVE_MAX_BYTES: usize = 64 * 1024;
+
+/// Sends a submission that must outlive the page (it is being closed or left): a `fetch`
+/// with `keepalive`, fired and not awaited, so the browser delivers it after the page is
+/// gone. Returns whether it was sent; a body over [`KEEPALIVE_MAX_BYTES`] is not (the
+/// outbox keeps it for the next visit). `sendBeacon` would do too, but sends no JSON
+/// content type without a Blob, and this is the same request as every other submission.
+pub fn post_submission_keepalive(body: &str) -> bool {
+    if body.len() > KEEPALIVE_MAX_BYTES {
+        return false;
+    }
+    let Some(window) = web_sys::window() else {
+        return false;
+    };
+    let init = RequestInit::new();
+    init.set_method("POST");
+    init.set_credentials(RequestCredentials::SameOrigin);
+    init.set_body(&JsValue::from_str(body));
+    // web-sys has no setter for `keepalive` in this version: set it as the field it is.
+    if js_sys::Reflect::set(&init, &"keepalive".into(), &JsValue::TRUE).is_err() {
+        return false;
+    }
+    let Ok(request) = Request::new_with_str_and_init(SUBMIT_URL, &init) else {
+        return false;
+    };
+    if request.headers().set("Content-Type", "application/json").is_err() {
+        return false;
+    }
+    // A failure is no error of the page's: the outbox still holds the trial.
+    let ignore = wasm_bindgen::closure::Closure::<dyn FnMut(JsValue)>::new(|_| {});
+    let _ = window.fetch_with_request(&request).catch(&ignore);
+    ignore.forget(); // once per page, as it goes
+    true
+}
+
 /// `AbortSignal.timeout(ms)` where the browser has it (older ones wait as long as fetch does).
 fn timeout_signal(ms: f64) -> Option<AbortSignal> {
     let class = js_sys::Reflect::get(&js_sys::global(), &"AbortSignal".into()).ok()?;
@@ -296,6 +333,7 @@ mod tests {
             input: InputLog::from_runs(vec![InputRun::keys(3, Keys::UP)]),
             outcome: Outcome::Won,
             completion_ticks: 3,
+            end_reason: None,
         };
         assert_eq!(
             submit_body("t-1", &record),

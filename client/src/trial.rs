@@ -12,7 +12,7 @@ use serde_json::{json, Value};
 use swarm_core::game::GameDefinition;
 use swarm_core::games;
 use swarm_core::input::ControlInput;
-use swarm_core::record::{Outcome, TrialRecord};
+use swarm_core::record::{EndReason, Outcome, TrialRecord};
 use swarm_core::sim::Simulation;
 use swarm_core::trial_run::{End, State, TrialRules, TrialRun};
 use swarm_core::visualization::Visualization;
@@ -46,13 +46,6 @@ pub enum PauseReason {
     /// ran. It waits for the player without a countdown: hiding the page is no sign that
     /// they left, and nothing was simulated meanwhile.
     Hidden,
-}
-
-/// Why an abandoned trial ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum AbandonReason {
-    TimeLimit,
-    Inactivity,
 }
 
 /// Where the record of a finished trial is.
@@ -105,7 +98,7 @@ pub struct Trial {
     paused_before_ms: f64,
     /// The latest frame's time: when the page is hidden, the last moment the player saw it.
     last_frame_ms: f64,
-    abandon_reason: Option<AbandonReason>,
+    abandon_reason: Option<EndReason>,
 }
 
 impl Trial {
@@ -219,7 +212,7 @@ impl Trial {
         if self.pause_left_ms(now_ms) <= 0.0 {
             self.run.leave();
             self.phase = Phase::Finished(Outcome::Abandoned);
-            self.abandon_reason = Some(AbandonReason::Inactivity);
+            self.abandon_reason = Some(EndReason::Idle);
         }
     }
 
@@ -262,8 +255,22 @@ impl Trial {
         }
     }
 
-    pub fn abandon_reason(&self) -> Option<AbandonReason> {
+    pub fn abandon_reason(&self) -> Option<EndReason> {
         self.abandon_reason
+    }
+
+    /// The page goes away (closed, reloaded, navigated from) while the trial runs or is
+    /// paused: it ends abandoned, for the reason `left`, and its record is returned to be
+    /// saved at once (the first save, as [`Trial::start_saving`]). The overview is no trial
+    /// yet, a finished trial is saved already, a sandbox trial is never recorded: `None`.
+    pub fn page_left(&mut self) -> Option<TrialRecord> {
+        if !matches!(self.phase, Phase::Running | Phase::Paused) || self.save == Save::NotRecorded {
+            return None;
+        }
+        self.run.page_left();
+        self.phase = Phase::Finished(Outcome::Abandoned);
+        self.abandon_reason = Some(EndReason::Left);
+        self.start_saving()
     }
 
     /// Runs up to `n` ticks, stopping early at the end of the trial or its idle pause.
@@ -278,10 +285,7 @@ impl Trial {
                 State::Ended(End::Won) => self.phase = Phase::Finished(Outcome::Won),
                 State::Ended(end) => {
                     self.phase = Phase::Finished(Outcome::Abandoned);
-                    self.abandon_reason = Some(match end {
-                        End::Inactivity => AbandonReason::Inactivity,
-                        _ => AbandonReason::TimeLimit,
-                    });
+                    self.abandon_reason = end.reason();
                 }
                 State::IdlePaused => {
                     self.phase = Phase::Paused;
@@ -307,6 +311,7 @@ impl Trial {
             input: self.run.log().clone(),
             outcome,
             completion_ticks: self.run.tick(),
+            end_reason: self.abandon_reason,
         })
     }
 
@@ -414,6 +419,7 @@ impl Trial {
             input: self.run.log().clone(),
             outcome: Outcome::Abandoned,
             completion_ticks: self.run.tick(),
+            end_reason: None,
         }
     }
 }
@@ -485,7 +491,7 @@ mod tests {
         assert_eq!(t.phase(), Phase::Paused);
         t.frame(50_000.0 + PAUSE_MS_BEFORE_ABANDON, idle);
         assert_eq!(t.phase(), Phase::Finished(Outcome::Abandoned));
-        assert_eq!(t.abandon_reason(), Some(AbandonReason::Inactivity));
+        assert_eq!(t.abandon_reason(), Some(EndReason::Idle));
         let record = t.record().expect("an abandoned trial is recorded too");
         assert_eq!(record.outcome, Outcome::Abandoned);
         assert_eq!(record.completion_ticks, 10 + IDLE_TICKS_BEFORE_PAUSE);
@@ -500,6 +506,45 @@ mod tests {
             "the server's replay ends it by the same rule"
         );
         assert!(!t.begin(), "no resuming after the end");
+    }
+
+    #[test]
+    fn a_page_that_goes_away_leaves_its_trial_abandoned_for_the_reason_left() {
+        // The overview is no trial yet; a sandbox trial is never recorded.
+        assert_eq!(Trial::new(start(20)).unwrap().page_left(), None);
+        let mut sandbox = Trial::sandbox(start(20), None).unwrap();
+        sandbox.begin();
+        sandbox.run_ticks(10, right);
+        assert_eq!(sandbox.page_left(), None);
+        // Running, and in an idle pause: recorded as it stands, saved once.
+        for idle_after in [0, IDLE_TICKS_BEFORE_PAUSE] {
+            let mut t = Trial::new(start(20)).unwrap();
+            t.begin();
+            t.run_ticks(90, right);
+            t.run_ticks(idle_after, idle);
+            let record = t.page_left().expect("a running or paused trial is recorded");
+            assert_eq!(
+                (record.outcome, record.end_reason, record.completion_ticks),
+                (Outcome::Abandoned, Some(EndReason::Left), 90 + idle_after)
+            );
+            assert_eq!(t.phase_name(), "abandoned");
+            assert_eq!(t.page_left(), None, "saved once");
+            assert_eq!(
+                swarm_core::verify::verify_ending(&record, PlayedBy::Person).map(|c| (c.verdict, c.end_reason)),
+                Ok((Verdict::Verified, Some(EndReason::Left))),
+                "the server takes the browser's word where the log does not contradict it"
+            );
+        }
+        // A finished trial is saved already.
+        let mut t = Trial::new(start(20)).unwrap();
+        t.begin();
+        t.run_ticks(10, right);
+        t.run_ticks(IDLE_TICKS_BEFORE_PAUSE, idle);
+        t.frame(0.0, idle);
+        t.frame(PAUSE_MS_BEFORE_ABANDON, idle);
+        assert_eq!(t.record().map(|r| r.end_reason), Some(Some(EndReason::Idle)));
+        t.start_saving();
+        assert_eq!(t.page_left(), None);
     }
 
     #[test]
@@ -546,7 +591,7 @@ mod tests {
         assert_eq!(t.phase(), Phase::Paused);
         t.frame(3_640_000.0, idle);
         assert_eq!(t.phase(), Phase::Finished(Outcome::Abandoned));
-        assert_eq!(t.abandon_reason(), Some(AbandonReason::Inactivity));
+        assert_eq!(t.abandon_reason(), Some(EndReason::Idle));
     }
 
     #[test]

@@ -3,7 +3,8 @@
 // mode), then checks the page says the trial was won.
 //
 // Varying number has no randomness in its layout, so its record is replayed in a recorded
-// trial at /play (reloading until the server assigns the record's N) and must end saved.
+// trial at /play (a new participant each time until the server assigns the record's N: a
+// participant's level is held until won, so reloading would not change it) and must end saved.
 // The other games lay out or shake their robots from the seed, which the server draws, so
 // their records are replayed in the sandbox, which takes the record's parameter and seed.
 //   (cd tests/e2e && npm install)
@@ -18,23 +19,31 @@ const browser = await chromium.launch({
   executablePath: '/usr/bin/chromium',
   args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'],
 });
-const page = await browser.newPage({ viewport: { width: 1000, height: 1000 } });
-page.on('pageerror', (e) => console.log('pageerror:', e.message));
-await page.goto(base + '/consent?next=/');
-await page.getByRole('button', { name: /accept/i }).click();
+/** A new participant (a new browser context) who has accepted the consent. */
+async function participant() {
+  const context = await browser.newContext({ viewport: { width: 1000, height: 1000 } });
+  const page = await context.newPage();
+  page.on('pageerror', (e) => console.log('pageerror:', e.message));
+  await page.goto(base + '/consent?next=/');
+  await page.getByRole('button', { name: /accept/i }).click();
+  return { context, page };
+}
+let { context, page } = await participant();
 const state = () => page.evaluate(() => window.swarmControl.state());
 const overview = () => page.waitForFunction(() => window.swarmControl && window.swarmControl.state().phase === 'overview');
 
 const recorded = record.game === 'varying-number';
 if (recorded) {
-  let loads = 0;
+  let participants = 0;
   for (;;) {
-    loads++;
+    participants++;
     await page.goto(`${base}/play/${record.game}?clock=manual`);
     await overview();
     if ((await state()).parameter === record.parameter) break;
+    await context.close();
+    ({ context, page } = await participant());
   }
-  console.log('page loads until N =', record.parameter, ':', loads);
+  console.log('participants until N =', record.parameter, ':', participants);
 } else {
   const parameter = encodeURIComponent(String(record.parameter));
   await page.goto(`${base}/sandbox/${record.game}?parameter=${parameter}&seed=${record.seed}&clock=manual`);

@@ -176,18 +176,42 @@ async function onScreenArrows(page, kind) {
   }
 }
 
-async function winVaryingNumber({ page }, kind) {
-  // The server assigns N; a trial the autopilot cannot plan is left unplayed (it was only
-  // started, so nothing is stored) and the page is loaded again for a new assignment.
+/** A new visitor who has accepted the consent: a new participant, with levels of its own. */
+async function consentedVisitor(kind) {
+  const visit = await visitor(kind);
+  await visit.page.goto(`${server.base}/consent?next=/`);
+  await accept(visit.page);
+  return visit;
+}
+
+async function winVaryingNumber(visit, kind) {
+  // The server assigns N, and holds it for the participant until a trial at it is won (or
+  // reaches the time limit): reloading gives the same N. So a trial the autopilot cannot
+  // plan is left in its overview (no trial yet, nothing stored) and a new participant, in a
+  // new browser context, gets a new assignment.
   let s = null;
   let record = null;
+  let page = visit.page;
+  const others = [];
   for (let attempt = 1; !record; attempt++) {
     check(attempt <= 40, 'expected the keyboard autopilot to find a win within 40 assignments (it wins about 17 in 20)');
+    if (attempt > 1) {
+      const other = await consentedVisitor(kind);
+      others.push(other);
+      page = other.page;
+    }
     await page.goto(`${server.base}/play/varying-number?clock=manual`);
     s = await waitForPhase(page, ['overview'], 20000, 'starting a trial of Varying number');
     if (attempt === 1) {
       await shot(page, `${kind}-play-overview`);
       await onScreenArrows(page, kind);
+      await page.reload();
+      const again = await waitForPhase(page, ['overview'], 20000, 'loading the game again');
+      check(
+        JSON.stringify(again.parameter) === JSON.stringify(s.parameter) && again.trial_id !== s.trial_id,
+        `expected a reload to give a new trial at the same level (N = ${s.parameter}), got N = ${again.parameter}`,
+      );
+      s = again;
     }
     record = await plannedWin(s);
   }
@@ -213,7 +237,62 @@ async function winVaryingNumber({ page }, kind) {
   const trial = await waitForVerdict(page, end.saved_id);
   check(trial.status === 'verified', `expected the server to verify the trial, it says ${JSON.stringify(trial)}`);
   check(trial.outcome === 'won' && trial.completion_ticks === record.completion_ticks, `expected the stored trial to be the win, got ${JSON.stringify(trial)}`);
-  return { n: s.parameter, ticks: record.completion_ticks };
+  for (const other of others) {
+    checkClean(other.page, 'while looking for a level the autopilot can win');
+    await other.context.close();
+  }
+  return { n: s.parameter, ticks: record.completion_ticks, participants: others.length + 1 };
+}
+
+/** Whether the trial `id` is stored (its sender may read it) within `ms`. */
+async function storedWithin(page, id, ms) {
+  for (const t0 = Date.now(); Date.now() - t0 < ms; await new Promise((r) => setTimeout(r, 100))) {
+    if ((await page.request.get(`${server.base}/api/trials/${id}`)).ok()) return true;
+  }
+  return false;
+}
+
+/**
+ * A trial left while it runs is recorded: played a few seconds (the manual clock), then
+ * the page reloaded, then, in the trial the reload started, a link to another page
+ * followed. Each left trial is stored as abandoned with the reason "left" and verified,
+ * with the ticks played; the level stays the participant's.
+ */
+async function leftTrials({ page }) {
+  const left = [];
+  for (const leave of ['reload', 'navigate']) {
+    await page.goto(`${server.base}/play/varying-number?clock=manual`);
+    await waitForPhase(page, ['overview'], 20000, 'starting a trial of Varying number');
+    await page.locator('#game-canvas').focus();
+    await page.keyboard.down('ArrowRight');
+    await page.evaluate(() => window.swarmControl.advance(150));
+    await page.keyboard.up('ArrowRight');
+    const s = await state(page);
+    check(s.phase === 'running' && s.tick >= 150, `expected a running trial after 150 ticks, the page says ${JSON.stringify({ phase: s.phase, tick: s.tick })}`);
+    if (leave === 'reload') await page.reload();
+    else {
+      await Promise.all([page.waitForNavigation(), page.locator('a[href="/results"]').first().click()]);
+      // The results page runs no client, so only the request sent as the game's page went
+      // away (fetch with keepalive) can have delivered this one.
+      check(await storedWithin(page, s.trial_id, 10000), `expected the trial left by a link to be delivered as its page went away`);
+    }
+    left.push(s);
+  }
+  // The next page load sends what the keepalive request may not have.
+  await page.goto(`${server.base}/play/varying-number?clock=manual`);
+  const next = await waitForPhase(page, ['overview'], 20000, 'starting a trial after leaving two');
+  for (const s of left) {
+    check(await storedWithin(page, s.trial_id, 10000), `expected the left trial ${s.trial_id} to be stored`);
+    const trial = await waitForVerdict(page, s.trial_id);
+    check(
+      trial.status === 'verified' && trial.outcome === 'abandoned' && trial.end_reason === 'left' && trial.completion_ticks === s.tick,
+      `expected the left trial stored as abandoned (left) after ${s.tick} ticks and verified, got ${JSON.stringify({ ...trial, input: undefined })}`,
+    );
+  }
+  check(
+    left.every((s) => JSON.stringify(s.parameter) === JSON.stringify(next.parameter)),
+    `expected leaving to keep the level: N = ${left.map((s) => s.parameter).join(', ')}, then ${next.parameter}`,
+  );
 }
 
 async function mouseGame({ page }, kind) {
@@ -273,9 +352,10 @@ try {
     await step(`${on}: first visit, consent, the landing lists every experiment`, visit, () => firstVisit(visit, kind));
     await step(`${on}: Varying number won with key events, saved and verified`, visit, async () => {
       const won = await winVaryingNumber(visit, kind);
-      console.log(`   N = ${won.n}, won in ${won.ticks} ticks`);
+      console.log(`   N = ${won.n}, won in ${won.ticks} ticks (participants tried: ${won.participants})`);
     });
     if (!storePass) {
+      await step(`${on}: a trial left by a reload and one left by a link are stored as left`, visit, () => leftTrials(visit));
       await step(`${on}: a mouse game won with pointer events`, visit, () => mouseGame(visit, kind));
       await step(`${on}: /watch, the automatic controller wins`, visit, () => watchTheAi(visit, kind));
     }

@@ -128,6 +128,16 @@ pub fn submit(trial_id: &str, body: String, watcher: impl Fn(&Delivery) + 'stati
     flush();
 }
 
+/// Queues the trial of a page that is going away and sends it with a request that outlives
+/// the page ([`api::post_submission_keepalive`]). Nobody on this page hears the answer: the
+/// entry stays stored, and the next page load sends it again (the same body is answered
+/// 200 with its receipt if this one arrived), so it is delivered even when the browser
+/// dropped the request or the body was too large for it.
+pub fn submit_on_leaving(trial_id: &str, body: String) {
+    store(&Entry::new(trial_id, body.clone(), now_ms()));
+    api::post_submission_keepalive(&body);
+}
+
 /// Sends the trials kept from earlier visits; once per page, from each entry point.
 pub fn page_loaded() {
     let first = PAGE.with(|p| {

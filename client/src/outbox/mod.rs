@@ -16,6 +16,9 @@
 //!   ([`backoff_ms`], `Retry-After` honoured); the API's other refusals (404, 409, 413, 422)
 //!   take it off and say why in the console, since sending the same body again can never
 //!   succeed.
+//! * A trial whose page goes away while it runs is stored as left and sent with a
+//!   `keepalive` request that outlives the page ([`submit_on_leaving`]); its entry stays
+//!   until the next page load sends it again and the server acknowledges it.
 //! * Corrupt entries are dropped with a console warning; a browser that stores nothing
 //!   (storage disabled, quota full) keeps the trials in the page's memory and says so.
 //! * Every page that runs the client sends the whole queue once at load ([`page_loaded`]),
@@ -29,5 +32,5 @@
 pub mod browser;
 pub mod queue;
 
-pub use browser::{page_loaded, submit};
+pub use browser::{page_loaded, submit, submit_on_leaving};
 pub use queue::Delivery;

@@ -1,7 +1,8 @@
 //! The browser events only the play page listens to: pointer events on the canvas (mouse
 //! games), device tilt (keyboard games on phones) and the on-screen arrow buttons (keyboard
-//! games on touch screens). The keys, the blur and the click that plays again are the page
-//! shell's ([`crate::page::keys`]). Every listener lives as long as the page, so their
+//! games on touch screens), and the page going away (a running trial is recorded as left).
+//! The keys, the blur and the click that plays again are the page shell's
+//! ([`crate::page::keys`]). Every listener lives as long as the page, so their
 //! closures are leaked on purpose.
 
 use std::cell::RefCell;
@@ -14,6 +15,7 @@ use web_sys::{Element, Event, HtmlCanvasElement, Window};
 
 use super::PlayPage;
 use crate::keyboard::direction_bit;
+use crate::{api, outbox};
 use crate::page::dom::on;
 use crate::page::keys::KeyPage;
 use crate::pointer::to_world;
@@ -35,6 +37,7 @@ fn begin(page: &Rc<RefCell<PlayPage>>) {
 }
 
 pub(super) fn listen(window: &Window, canvas: &HtmlCanvasElement, page: &Rc<RefCell<PlayPage>>) -> Result<(), JsValue> {
+    leaving(window, page)?;
     let input = page.borrow().app.trial.sim().scene().input;
     match input {
         InputModel::Mouse { .. } => pointer(canvas, page),
@@ -43,6 +46,27 @@ pub(super) fn listen(window: &Window, canvas: &HtmlCanvasElement, page: &Rc<RefC
             arrow_buttons(window, page)
         }
     }
+}
+
+/// `pagehide`: the page is going away (closed, reloaded, another page opened). A trial
+/// that runs or is paused ends here as abandoned, reason `left`, and goes to the outbox,
+/// sent by a request that outlives the page and otherwise at the next visit. Not when the
+/// page enters the back-forward cache (`persisted`): it may come back, paused as when
+/// hidden. A hidden tab is the shell's pause, not this.
+fn leaving(window: &Window, page: &Rc<RefCell<PlayPage>>) -> Result<(), JsValue> {
+    let leaving_page = Rc::clone(page);
+    on(window, "pagehide", move |e| {
+        if js_sys::Reflect::get(&e, &"persisted".into()).is_ok_and(|p| p.is_truthy()) {
+            return;
+        }
+        let Ok(mut page) = leaving_page.try_borrow_mut() else {
+            return;
+        };
+        if let Some(record) = page.app.trial.page_left() {
+            let trial_id = page.app.trial.trial_id().to_owned();
+            outbox::submit_on_leaving(&trial_id, api::submit_body(&trial_id, &record));
+        }
+    })
 }
 
 /// Mouse, pen and touch through Pointer Events. The pointer is captured on press, so a drag

@@ -10,8 +10,8 @@ use std::cell::RefCell;
 use std::rc::Rc;
 
 use swarm_core::input::ControlInput;
-use swarm_core::record::Outcome;
 use swarm_core::record::TrialRecord;
+use swarm_core::record::{EndReason, Outcome};
 use wasm_bindgen::prelude::*;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, KeyboardEvent, Window};
 
@@ -28,7 +28,7 @@ use crate::page::{drive, install_test_hook, Page, PageApp, Settled};
 use crate::page_config::{self, Mode};
 use crate::render::{Line, Renderer, FIELD_PX, PX_PER_UNIT};
 use crate::text;
-use crate::trial::{AbandonReason, PauseReason, Phase, Save, Trial};
+use crate::trial::{PauseReason, Phase, Save, Trial};
 
 pub(crate) struct App {
     pub(crate) trial: Trial,
@@ -150,7 +150,7 @@ impl KeyPage for App {
 impl App {
     fn headline(&self) -> String {
         match self.trial.phase() {
-            Phase::Finished(Outcome::Abandoned) if self.trial.abandon_reason() == Some(AbandonReason::Inactivity) => {
+            Phase::Finished(Outcome::Abandoned) if self.trial.abandon_reason() == Some(EndReason::Idle) => {
                 text::INACTIVE_HEADLINE.to_owned()
             }
             Phase::Finished(Outcome::Abandoned) => text::abandoned_headline(self.trial.max_ticks()),
