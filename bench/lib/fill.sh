@@ -15,9 +15,11 @@ BEGIN;
 INSERT INTO participants (id, created_at, consented_at)
   VALUES ('00000000-0000-4000-8000-000000000000', '2026-12-13T00:00:00.000Z', '2026-12-13T00:00:00.000Z');
 WITH RECURSIVE i(n) AS (SELECT 1 UNION ALL SELECT n + 1 FROM i WHERE n < $trials)
-INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, created_at)
+-- Each start reported (its trial below is stored), as a submission marks it.
+INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, created_at, reported_at)
   SELECT printf('00000000-0000-4000-8000-%012d', n), '00000000-0000-4000-8000-000000000000', 'varying-number',
          'constant-total-force', CAST(1 + abs(random()) % 500 AS TEXT), n,
+         strftime('%Y-%m-%dT%H:%M:%S.000Z', 1765000000 + n * 10, 'unixepoch'),
          strftime('%Y-%m-%dT%H:%M:%S.000Z', 1765000000 + n * 10, 'unixepoch')
   FROM i;
 -- Verified, as the server's replay would leave them (the results analyse verified trials).

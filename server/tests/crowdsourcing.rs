@@ -286,6 +286,51 @@ async fn a_prolific_participant_is_attributed_and_gets_the_code_after_the_studys
     }
 }
 
+/// Starts a "Robot positioning" trial and submits it as left after half a second of the left
+/// key (the page went away while it ran); verified, as the browser's word; its id.
+async fn leave_trial(browser: &Browser, server: &Server) -> String {
+    let a = browser
+        .post_json(server, "/api/trials/start", &json!({ "game": "robot-positioning" }))
+        .await;
+    let id = a["trial_id"].as_str().expect("an assignment").to_owned();
+    let record = common::left_record(&a, vec![swarm_core::input::InputRun::keys(30, 1)]);
+    let submitted = browser
+        .post_json(server, "/api/trials", &json!({ "trial_id": id, "record": record }))
+        .await;
+    assert_eq!(submitted["status"], "pending", "{submitted}");
+    let verdict = browser.await_verdict(server, &id).await;
+    assert_eq!(
+        (verdict["status"].clone(), verdict["end_reason"].clone()),
+        (json!("verified"), json!("left")),
+        "{verdict}"
+    );
+    id
+}
+
+#[tokio::test]
+async fn trials_left_while_running_earn_no_completion_code() {
+    let server = study_server("2");
+    let browser = Browser::consented(&server).await;
+    let (status, _) = browser.get(&server, &prolific_link("robot-positioning")).await;
+    assert_eq!(status, StatusCode::OK);
+    // Starting and leaving, again and again: each trial is stored and verified, none counts.
+    for _ in 0..4 {
+        let id = leave_trial(&browser, &server).await;
+        let end = end_screen(&browser, &server, &id).await;
+        assert!(
+            end.contains("Study progress: 0 of 2 games played. Play 2 more"),
+            "{end}"
+        );
+        assert!(!end.contains(CODE), "{end}");
+    }
+    // Two trials played until they end (the idle pause): the code.
+    play_trial(&browser, &server).await;
+    let last = play_trial(&browser, &server).await;
+    let end = end_screen(&browser, &server, &last).await;
+    assert!(end.contains("You have completed the study"), "{end}");
+    assert!(end.contains(CODE), "{end}");
+}
+
 #[tokio::test]
 async fn each_study_link_has_its_own_trials_and_progress() {
     let server = study_server("2");

@@ -81,6 +81,67 @@ async fn the_visualization_experiment_shows_its_four_views_the_anova_and_the_plo
 }
 
 #[tokio::test]
+async fn each_group_says_how_many_wins_the_cutoff_excludes_and_uneven_cuts_are_flagged() {
+    let server = server_with_2013_data();
+    let browser = Browser::consented(&server).await;
+    let (_, report) = json_of(&browser, &server, "/api/results/varying-noise").await;
+    let levels = report["levels"].as_array().unwrap();
+    let excluded: Vec<u64> = levels.iter().map(|l| l["excluded"].as_u64().unwrap()).collect();
+    // The 2013 data: 213 of the 819 wins of Varying noise are slower than 300 s, from 17 of
+    // 93 (18.3 %) at 80–99 % noise to 30 of 67 (44.8 %) at 180–200 %.
+    assert_eq!(
+        (
+            report["counts"]["completed"].clone(),
+            report["counts"]["excluded"].clone()
+        ),
+        (json!(819), json!(213))
+    );
+    assert_eq!(excluded, [23, 26, 18, 20, 17, 25, 19, 13, 22, 30]);
+    assert_eq!(excluded.iter().sum::<u64>(), 213, "every excluded win is in a group");
+    let share = |i: usize| levels[i]["excluded_share"].as_f64().unwrap();
+    assert!((share(4) - 17.0 / 93.0).abs() < 1e-12 && (share(9) - 30.0 / 67.0).abs() < 1e-12);
+    let check = &report["cutoff_check"];
+    assert_eq!(check["warning"], true);
+    assert_eq!(
+        check["large"].as_array().unwrap().len(),
+        10,
+        "every group loses more than 10 %"
+    );
+    assert_eq!(
+        (check["least_cut"].clone(), check["most_cut"].clone()),
+        (json!("80–99"), json!("180–200"))
+    );
+    let spread = check["spread_points"].as_f64().unwrap();
+    assert!((spread - 100.0 * (30.0 / 67.0 - 17.0 / 93.0)).abs() < 1e-9, "{spread}");
+    let (_, page) = browser.get(&server, "/results/varying-noise").await;
+    assert!(
+        page.contains("<td class=\"num\">30 (44.8 %)</td>"),
+        "the share on the page"
+    );
+    assert!(
+        page.contains("excludes more than 10.0 % of the wins in every group")
+            && page.contains("differs by 26.5 percentage points between 80–99 (18.3 %) and 180–200 (44.8 %)"),
+        "the warning names the threshold and the groups"
+    );
+
+    // A cutoff no 2013 win exceeds excludes nothing and warns of nothing.
+    let (_, all_in) = json_of(&browser, &server, "/api/results/varying-noise?cutoff=86400").await;
+    assert!(all_in["levels"].as_array().unwrap().iter().all(|l| l["excluded"] == 0));
+    assert_eq!(all_in["cutoff_check"]["warning"], false);
+    let (_, page) = browser.get(&server, "/results/varying-noise?cutoff=86400").await;
+    assert!(!page.contains("Mind the cutoff"));
+    // Named levels too: the visualization's 107 excluded wins, view by view.
+    let (_, views) = json_of(&browser, &server, "/api/results/varying-visualization").await;
+    let lost: u64 = views["levels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["excluded"].as_u64().unwrap())
+        .sum();
+    assert_eq!(lost, 107, "the 107 excluded wins, by view");
+}
+
+#[tokio::test]
 async fn the_cutoff_date_and_source_filters_change_what_is_counted() {
     let server = server_with_2013_data();
     let browser = Browser::consented(&server).await;
@@ -157,8 +218,8 @@ async fn bad_filters_are_4xx_that_say_what_is_wrong() {
 }
 
 /// A row of `analysis_trials`: id, origin, source, status, participant (none for an
-/// imported row of unknown participant), game, variant, parameter, outcome, completion
-/// ticks, created at.
+/// imported row of unknown participant), game, variant, parameter, outcome, end reason,
+/// completion ticks, created at.
 type StoredRow = (
     String,
     String,
@@ -169,6 +230,7 @@ type StoredRow = (
     String,
     String,
     String,
+    Option<String>,
     i64,
     String,
 );
@@ -178,7 +240,7 @@ async fn stored_trials(server: &Server) -> HashMap<String, Vec<String>> {
     let pool = server.db().await;
     let rows: Vec<StoredRow> = sqlx::query_as(
         "SELECT id, origin, source, status, participant, game, variant, parameter, outcome, \
-             completion_ticks, created_at FROM analysis_trials",
+             end_reason, completion_ticks, created_at FROM analysis_trials",
     )
     .fetch_all(&pool)
     .await
@@ -186,7 +248,20 @@ async fn stored_trials(server: &Server) -> HashMap<String, Vec<String>> {
     pool.close().await;
     rows.into_iter()
         .map(
-            |(id, origin, source, status, participant, game, variant, parameter, outcome, ticks, created)| {
+            |(
+                id,
+                origin,
+                source,
+                status,
+                participant,
+                game,
+                variant,
+                parameter,
+                outcome,
+                end_reason,
+                ticks,
+                created,
+            )| {
                 let parameter = match serde_json::from_str::<Value>(&parameter).unwrap() {
                     Value::String(s) => s,
                     other => other.to_string(),
@@ -203,6 +278,7 @@ async fn stored_trials(server: &Server) -> HashMap<String, Vec<String>> {
                     variant,
                     parameter,
                     outcome,
+                    end_reason.unwrap_or_default(),
                     ticks.to_string(),
                     format!("{:.3}", ticks as f64 / 60.0),
                     created,
@@ -252,6 +328,7 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
             "variant",
             "parameter",
             "outcome",
+            "end_reason",
             "completion_ticks",
             "completion_seconds",
             "created_at",
@@ -269,17 +346,18 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
         let record = record.unwrap();
         let fields: Vec<String> = record.iter().map(str::to_owned).collect();
         let expected = &stored[&fields[0]];
-        assert_eq!(&fields[..12], &expected[..], "trial {}", fields[0]);
-        assert_eq!(fields[12], "", "no controller: people's trials");
-        assert_eq!(fields[13], "", "nothing rejected");
-        assert_eq!(fields[14..18], ["", "", "", ""], "nobody was recruited");
+        assert_eq!(&fields[..13], &expected[..], "trial {}", fields[0]);
+        assert_eq!(fields[9], "", "no end reason: every trial here was won");
+        assert_eq!(fields[13], "", "no controller: people's trials");
+        assert_eq!(fields[14], "", "nothing rejected");
+        assert_eq!(fields[15..19], ["", "", "", ""], "nobody was recruited");
         if fields[0] == live_id {
-            let log: InputLog = serde_json::from_str(&fields[18]).unwrap();
+            let log: InputLog = serde_json::from_str(&fields[19]).unwrap();
             let fixture: TrialRecord =
                 serde_json::from_str(include_str!("../../tests/fixtures/won-varying-number-n30.json")).unwrap();
             assert_eq!(log, fixture.input, "the input log comes back exactly");
         } else {
-            assert_eq!(fields[18], "", "imported trials have no input log");
+            assert_eq!(fields[19], "", "imported trials have no input log");
         }
         // Identifiers no spreadsheet can take for a number, a date or a formula.
         // (Empty: an imported trial of unknown participant.)

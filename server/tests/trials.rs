@@ -502,6 +502,46 @@ async fn balanced_assignment_fills_the_levels_evenly() {
 }
 
 #[tokio::test]
+async fn left_trials_do_not_make_a_level_look_played_for_the_balanced_assignment() {
+    let server = Server::start_with_args(&["--balanced", "varying-visualization"]);
+    let player = Browser::consented(&server).await;
+    let play = |view: &'static str, left: bool| {
+        let (server, player) = (&server, &player);
+        async move {
+            let a = server.assign_level(player, "varying-visualization", &json!(view)).await;
+            let runs = vec![InputRun::keys(5, Keys::RIGHT)];
+            let record = if left {
+                common::left_record(&a, runs)
+            } else {
+                common::abandoned_record(&a, runs)
+            };
+            let body = json!({ "trial_id": a["trial_id"], "record": record });
+            assert_eq!(submit(player, server, &body).await.status(), StatusCode::CREATED);
+            let verdict = player.await_verdict(server, a["trial_id"].as_str().unwrap()).await;
+            assert_eq!(verdict["status"], "verified", "{verdict}");
+        }
+    };
+    // Two trials left at each of three views; one at "mean" played until the idle pause
+    // ended it. Counting left trials, "mean" would be the least played view (1 against 2).
+    for view in ["full-state", "convex-hull", "mean-variance"] {
+        play(view, true).await;
+        play(view, true).await;
+    }
+    play("mean", false).await;
+    for round in 0..8 {
+        // A new participant each time: nobody holds a level yet.
+        let browser = Browser::new(&server);
+        let response = start(&browser, &server, json!({ "game": "varying-visualization" })).await;
+        assert_eq!(response.status(), StatusCode::CREATED);
+        let assigned: Value = response.json().await.unwrap();
+        assert_ne!(
+            assigned["parameter"], "mean",
+            "round {round}: the views whose trials were left count as unplayed"
+        );
+    }
+}
+
+#[tokio::test]
 async fn unknown_api_routes_answer_json() {
     let server = Server::start();
     let browser = Browser::new(&server);

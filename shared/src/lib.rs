@@ -11,7 +11,8 @@
 //!   every player and the replay; [`record`]: trial records and their replay ([`outcome`]:
 //!   how one ended); [`verify`]: a replay against its claims and the rules it was played by.
 //! * [`swarm_stats`]: mean, covariance ellipse and convex hull of a swarm.
-//! * [`stats`]: the analysis statistics (summaries, ANOVA, Welch, Kruskal–Wallis, trends).
+//! * [`stats`]: the analysis statistics (summaries, ANOVA, Welch, Kruskal–Wallis, trends,
+//!   the chi-square test of independence).
 //! * [`controller`]: the journal paper's automatic controller and its headless trials;
 //!   [`watch_protocol`]: the words `/watch`'s page and the client share.
 

@@ -20,16 +20,26 @@ use tokio::sync::Mutex;
 use super::filters::ResultsFilter;
 use crate::db::Store;
 use crate::trials::analysable::{self, Counts, Tally, Versions};
-use crate::trials::kinds::{Origin, Outcome};
+use crate::trials::attrition::Fate;
+use crate::trials::kinds::{EndReason, Origin, Outcome, Status};
 
 /// Trials of one origin at one parameter value: completion ticks → how many won, how many
-/// abandoned, all of them, and the slowest win (0: none).
+/// abandoned (and by how they ended), all of them, and the slowest win (0: none).
 #[derive(Debug, Default)]
 pub struct OriginCounts {
     pub won: HashMap<i64, u64>,
     pub abandoned: u64,
+    /// The abandoned trials by end reason (`None`: verified before end reasons were stored).
+    pub abandoned_by: HashMap<Option<EndReason>, u64>,
     pub trials: u64,
     pub max_won_ticks: i64,
+}
+
+impl OriginCounts {
+    /// Trials whose page went away while they ran.
+    pub fn left(&self) -> u64 {
+        self.abandoned_by.get(&Some(EndReason::Left)).copied().unwrap_or(0)
+    }
 }
 
 /// Trials of one parameter value, by origin.
@@ -89,7 +99,10 @@ impl GameCounts {
                 *counts.won.entry(t.ticks).or_default() += t.n;
                 counts.max_won_ticks = counts.max_won_ticks.max(t.ticks);
             }
-            Outcome::Abandoned => counts.abandoned += t.n,
+            Outcome::Abandoned => {
+                counts.abandoned += t.n;
+                *counts.abandoned_by.entry(t.end_reason).or_default() += t.n;
+            }
         }
         counts.trials += t.n;
     }
@@ -111,12 +124,33 @@ impl GameCounts {
     }
 
     /// How many analysable trials people played here at `level` (won or abandoned, every
-    /// variant): what the balanced assignment evens out.
+    /// variant): what the balanced assignment evens out. Trials whose page went away while
+    /// they ran do not count: a level that players leave must not look played.
     pub fn live_trials_at(&self, level: &ParameterValue) -> u64 {
         self.levels()
             .filter(|(value, _)| value == level)
-            .map(|(_, c)| c.of(Origin::Live).trials)
+            .map(|(_, c)| {
+                let live = c.of(Origin::Live);
+                live.trials - live.left()
+            })
             .sum()
+    }
+
+    /// People's verified trials played here, by parameter value and how they ended (every
+    /// variant): the verified part of the attrition table (`crate::trials::attrition`).
+    pub fn live_fates(&self) -> impl Iterator<Item = (&ParameterValue, Fate, u64)> + '_ {
+        self.levels().flat_map(|(value, c)| {
+            let live = c.of(Origin::Live);
+            let won = (Fate::Won, live.won.values().sum::<u64>());
+            let abandoned = live.abandoned_by.iter().filter_map(|(reason, n)| {
+                let fate = Fate::of_record(Status::Verified, Outcome::Abandoned, *reason)?;
+                Some((fate, *n))
+            });
+            std::iter::once(won)
+                .chain(abandoned)
+                .filter(|(_, n)| *n > 0)
+                .map(move |(fate, n)| (value, fate, n))
+        })
     }
 }
 
@@ -180,7 +214,8 @@ pub fn warm(cache: Arc<ResultsCache>, store: Store) {
 }
 
 /// The counts of `filter` (its origin and cutoff; no dates, not "mine") and its won trials
-/// within the cutoff as (value, ticks, how many).
+/// as (value, ticks, how many), those slower than the cutoff too (the report counts them
+/// per group and leaves them out).
 pub fn select<'a>(
     table: &'a GameCounts,
     filter: &ResultsFilter,
@@ -199,13 +234,9 @@ pub fn select<'a>(
     }
     let won = table.levels().flat_map(move |(value, c)| {
         let origins = origins.clone();
-        origins.into_iter().flat_map(move |origin| {
-            c.of(origin)
-                .won
-                .iter()
-                .filter(move |(ticks, _)| **ticks <= cutoff)
-                .map(move |(ticks, n)| (value, *ticks, *n))
-        })
+        origins
+            .into_iter()
+            .flat_map(move |origin| c.of(origin).won.iter().map(move |(ticks, n)| (value, *ticks, *n)))
     });
     (counts, won)
 }

@@ -19,7 +19,7 @@ use crate::trials::export::download_sql;
 use crate::trials::sql::bind_all;
 
 /// The columns of a download, in order, with what they mean.
-pub const COLUMNS: [(&str, &str); 19] = [
+pub const COLUMNS: [(&str, &str); 20] = [
     ("trial_id", "The trial's id: a UUID (live trials, issued by the server at start; imported trials, derived from the original row)."),
     ("origin", "live: played on this site by a person; ai: played on this site by the automatic controller (/watch); imported: from another platform's export. source=all selects live and imported, never ai."),
     ("source", "Where the row comes from: live, ai, or the import's name (swarmcontrol-2013 for the original site's export of 2013-10-14)."),
@@ -29,6 +29,7 @@ pub const COLUMNS: [(&str, &str); 19] = [
     ("variant", "The game's variant (varying-number: the force scaling, constant-total-force or diameter-force; journal-maze: the object's shape)."),
     ("parameter", "The value of the varied parameter assigned to the trial: robots, view, noise percent, controller (journal-maze: the noise W). AI trials: the value the viewer chose."),
     ("outcome", "won: the task was completed; abandoned: the player stopped or stayed inactive."),
+    ("end_reason", "How an abandoned trial ended: time-limit (the game's length limit of 15 minutes passed; ai trials: the controller's timeout), idle (the pause after ten seconds without input ran out) or left (the page was closed, reloaded or left while the trial ran: the browser's own report, which the replay checks only for not contradicting the input log). Empty for won and imported trials, an ai trial its controller stopped, and trials verified before records stated an end reason. Pending and rejected trials (status=all): the record's claim."),
     ("completion_ticks", "Simulated ticks at 60 Hz from the first input to the win (or to the abandonment); imported: the original run time × 60, rounded."),
     ("completion_seconds", "completion_ticks / 60, in seconds."),
     ("created_at", "When the trial was stored (imported: when the original site stored it), ISO 8601 UTC."),
@@ -118,6 +119,7 @@ struct Trial {
     variant: String,
     parameter: String,
     outcome: String,
+    end_reason: Option<String>,
     completion_ticks: i64,
     created_at: String,
     controller: Option<String>,
@@ -141,6 +143,7 @@ impl Trial {
             variant: row.try_get("variant")?,
             parameter: row.try_get("parameter")?,
             outcome: row.try_get("outcome")?,
+            end_reason: row.try_get("end_reason")?,
             completion_ticks: row.try_get("completion_ticks")?,
             created_at: row.try_get("created_at")?,
             controller: row.try_get("controller")?,
@@ -191,6 +194,7 @@ impl Trial {
             self.variant.clone(),
             self.parameter_text(),
             self.outcome.clone(),
+            self.end_reason.clone().unwrap_or_default(),
             self.completion_ticks.to_string(),
             format!("{:.3}", self.seconds()),
             self.created_at.clone(),
@@ -221,6 +225,7 @@ impl Trial {
             "variant": self.variant,
             "parameter": parameter,
             "outcome": self.outcome,
+            "end_reason": self.end_reason,
             "completion_ticks": self.completion_ticks,
             "completion_seconds": self.seconds(),
             "created_at": self.created_at,

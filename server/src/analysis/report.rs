@@ -9,6 +9,8 @@ use swarm_core::game::{GameDefinition, ParameterValue};
 use swarm_core::stats::{self, Tally};
 use swarm_core::time::TICK_HZ;
 
+use super::attrition::AttritionReport;
+use super::cutoff::{self, CutoffCheck, GroupWins};
 use super::filters::ResultsFilter;
 use super::levels::Levels;
 use crate::trials::analysable::Counts;
@@ -22,11 +24,16 @@ pub struct ResultsReport {
     pub counts: CountsReport,
     /// One entry per group, in the game's order; groups without trials have n = 0.
     pub levels: Vec<LevelReport>,
+    /// Whether the cutoff cuts the groups' wins alike.
+    pub cutoff_check: CutoffCheck,
     pub anova: Option<AnovaReport>,
     pub welch: Option<WelchReport>,
     pub kruskal_wallis: Option<KruskalReport>,
     /// Numeric parameters: completion time against the parameter value.
     pub trend: Option<TrendReport>,
+    /// Every trial people started here, per group, by how it ended, and whether finishing
+    /// depends on the group; `None` for imported or the controller's trials (no starts).
+    pub attrition: Option<AttritionReport>,
     /// Won trials within the cutoff: (parameter value, seconds, how many) for numeric
     /// parameters, for the scatter plot. Not serialised (the downloads have every trial).
     #[serde(skip)]
@@ -64,7 +71,11 @@ pub struct CountsReport {
 #[derive(Debug, Serialize)]
 pub struct LevelReport {
     pub label: String,
+    /// Won trials within the cutoff: the ones the statistics below describe.
     pub n: u64,
+    /// Won trials slower than the cutoff, and their share of the group's wins.
+    pub excluded: u64,
+    pub excluded_share: Option<f64>,
     pub mean: Option<f64>,
     pub sd: Option<f64>,
     pub median: Option<f64>,
@@ -127,22 +138,29 @@ fn seconds(ticks: i64) -> f64 {
     ticks as f64 / f64::from(TICK_HZ)
 }
 
-/// Builds the report from the counts and the won trials within the cutoff, given as
-/// (parameter value, completion ticks, how many).
+/// Builds the report from the counts, the won trials given as (parameter value, completion
+/// ticks, how many), those slower than the cutoff too, and the attrition table.
 pub fn build<'a>(
     game: &'static GameDefinition,
     filter: &ResultsFilter,
     counts: Counts,
     won: impl IntoIterator<Item = (&'a ParameterValue, i64, u64)>,
+    attrition: Option<AttritionReport>,
 ) -> ResultsReport {
     let levels = Levels::of(game, filter.bins.as_deref());
+    let cutoff = filter.cutoff_ticks();
     let mut per_level: Vec<HashMap<i64, u64>> = vec![HashMap::new(); levels.len()];
+    let mut excluded = vec![0u64; levels.len()];
     let mut points = Vec::new();
     let mut per_x: BTreeMap<u32, TickSums> = BTreeMap::new();
     for (value, ticks, n) in won {
         let Some(index) = levels.index_of(value) else {
             continue;
         };
+        if ticks > cutoff {
+            excluded[index] += n;
+            continue;
+        }
         *per_level[index].entry(ticks).or_default() += n;
         if let ParameterValue::Integer(x) = value {
             points.push((f64::from(*x), seconds(ticks), n));
@@ -153,11 +171,21 @@ pub fn build<'a>(
         .into_iter()
         .map(|counts| Tally::from_counts(counts.into_iter().map(|(ticks, n)| (seconds(ticks), n))))
         .collect();
-    let level_reports = tallies
+    let level_reports: Vec<LevelReport> = tallies
         .iter()
         .enumerate()
-        .map(|(i, t)| level_report(levels.label(i), t))
+        .map(|(i, t)| level_report(levels.label(i), t, excluded[i]))
         .collect();
+    let cutoff_check = cutoff::check(
+        &level_reports
+            .iter()
+            .map(|l| GroupWins {
+                label: &l.label,
+                analysed: l.n,
+                excluded: l.excluded,
+            })
+            .collect::<Vec<_>>(),
+    );
     let trend = levels.is_numeric().then(|| TrendReport {
         linear: fit(&per_x, 1),
         quadratic: fit(&per_x, 2),
@@ -189,6 +217,7 @@ pub fn build<'a>(
             rejected: counts.rejected,
         },
         levels: level_reports,
+        cutoff_check,
         anova: stats::one_way_anova(&tallies).map(|a| AnovaReport {
             between: AnovaRowReport {
                 ss: a.between.ss,
@@ -222,15 +251,18 @@ pub fn build<'a>(
             p: k.p,
         }),
         trend,
+        attrition,
         points,
     }
 }
 
-fn level_report(label: String, tally: &Tally) -> LevelReport {
+fn level_report(label: String, tally: &Tally, excluded: u64) -> LevelReport {
     let s = stats::summarize(tally);
     LevelReport {
         label,
         n: tally.n(),
+        excluded,
+        excluded_share: cutoff::share(tally.n(), excluded),
         mean: s.as_ref().map(|s| s.mean),
         sd: s.as_ref().and_then(|s| s.sd),
         median: s.as_ref().map(|s| s.median),

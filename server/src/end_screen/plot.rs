@@ -332,6 +332,7 @@ mod tests {
                 parameter: (*parameter).to_owned(),
                 origin: *origin,
                 outcome: Outcome::Won,
+                end_reason: None,
                 ticks: *ticks,
                 n: *n,
             });

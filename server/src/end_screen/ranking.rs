@@ -56,6 +56,7 @@ mod tests {
                 parameter: (*parameter).into(),
                 origin: *origin,
                 outcome: *outcome,
+                end_reason: None,
                 ticks: *ticks,
                 n: 1,
             });

@@ -195,8 +195,9 @@ async fn assign(
     let parameter = if let Some(parameter) = request.parameter.as_ref().or(held) {
         parameter.clone()
     } else if state.balanced.contains(&game.name) {
-        // The analysable human trials played here at each level (the controller's trials
-        // and those awaiting or failing verification do not steer the assignment).
+        // The analysable human trials played here at each level (the controller's trials,
+        // those awaiting or failing verification and those left while running do not steer
+        // the assignment).
         let table = state.results_cache.game(&state.store, game.name).await?;
         game.domain.draw_balanced(|level| table.live_trials_at(level), &mut rng)
     } else {

@@ -14,15 +14,18 @@ use swarm_core::game::{GameDefinition, ParameterValue};
 use swarm_core::games;
 
 use crate::ai_worlds::drivable;
-use crate::analysis::cache;
 use crate::analysis::download::{self, Format, COLUMNS};
-use crate::analysis::filters::ResultsFilter;
+use crate::analysis::filters::{ResultsFilter, SourceFilter};
+use crate::analysis::levels::Levels;
 use crate::analysis::report::{self, ResultsReport};
+use crate::analysis::{attrition, cache};
 use crate::error::{ApiError, PageError};
 use crate::participant::Participant;
 use crate::researcher;
 use crate::state::AppState;
+use crate::trials;
 use crate::trials::analysable::{self, Counts};
+use crate::trials::attrition::{Fate, FateCount};
 use crate::trials::kinds::{Origin, Status};
 use crate::trials::own::{self, OwnWin};
 use crate::views;
@@ -60,17 +63,39 @@ async fn report_for(
     filter: &ResultsFilter,
     participant: &str,
 ) -> sqlx::Result<ResultsReport> {
-    let (pending, rejected) = analysable::unverified(&state.store.pool, game.name, filter, participant).await?;
+    let pool = &state.store.pool;
+    let (pending, rejected) = analysable::unverified(pool, game.name, filter, participant).await?;
+    let levels = Levels::of(game, filter.bins.as_deref());
+    // Only people's trials played here have starts: none for imported ones or the
+    // controller's (which it registers once they have ended).
+    let with_starts = matches!(filter.origin, SourceFilter::All | SourceFilter::Live);
+    let now = time::OffsetDateTime::now_utc();
     if filter.from.is_none() && filter.to.is_none() && !filter.mine {
+        // Read before the table is locked: the starts not (yet) verified, which are few.
+        let unfinished = if with_starts {
+            Some(parsed_fates(trials::attrition::unfinished(pool, game.name, now).await?))
+        } else {
+            None
+        };
         let table = state.results_cache.game(&state.store, game.name).await?;
+        let attrition = unfinished.map(|u| {
+            let rest = u.iter().map(|(v, f, n)| (v, *f, *n));
+            attrition::build(&levels, table.live_fates().chain(rest))
+        });
         let (counts, won) = cache::select(&table, filter);
         let counts = Counts {
             pending,
             rejected,
             ..counts
         };
-        return Ok(report::build(game, filter, counts, won));
+        return Ok(report::build(game, filter, counts, won, attrition));
     }
+    let attrition = if with_starts {
+        let starts = parsed_fates(trials::attrition::of_starts(pool, game.name, filter, participant, now).await?);
+        Some(attrition::build(&levels, starts.iter().map(|(v, f, n)| (v, *f, *n))))
+    } else {
+        None
+    };
     let counts = Counts {
         pending,
         rejected,
@@ -86,7 +111,17 @@ async fn report_for(
         filter,
         counts,
         parsed.iter().map(|(v, t, n)| (v, *t, *n)),
+        attrition,
     ))
+}
+
+/// Starts counted by fate, with their parameter values read (values that do not parse are
+/// left out, as everywhere in the results).
+fn parsed_fates(fates: Vec<FateCount>) -> Vec<(ParameterValue, Fate, u64)> {
+    fates
+        .into_iter()
+        .filter_map(|c| Some((serde_json::from_str(&c.parameter).ok()?, c.fate, c.n)))
+        .collect()
 }
 
 async fn results_json(

@@ -11,7 +11,8 @@
 use sqlx::{AnyPool, AssertSqlSafe, Row};
 
 use super::kinds::{
-    Origin, Outcome, Status, AI_SOURCE, ANALYSABLE, HUMAN_SOURCE, ORIGIN_OF_SOURCE, PENDING, UNVERIFIED, VERIFIED,
+    EndReason, Origin, Outcome, Status, AI_SOURCE, ANALYSABLE, HUMAN_SOURCE, NOT_LEFT, ORIGIN_OF_SOURCE, PENDING,
+    UNVERIFIED, VERIFIED,
 };
 use super::sql::{bind_all, Bind};
 use crate::analysis::filters::{ResultsFilter, SourceFilter};
@@ -41,14 +42,19 @@ fn from_clause(filter: &ResultsFilter, participant: &str) -> (String, Vec<Bind>)
 
 /// The filter's days, on `created_at` (the same column in `trials` and `analysis_trials`).
 pub(super) fn push_days(sql: &mut String, binds: &mut Vec<Bind>, filter: &ResultsFilter) {
+    push_days_of("created_at", sql, binds, filter);
+}
+
+/// The filter's days, on the timestamp column `column`.
+pub(super) fn push_days_of(column: &str, sql: &mut String, binds: &mut Vec<Bind>, filter: &ResultsFilter) {
     if let Some(from) = &filter.from {
-        sql.push_str(" AND created_at >= ?");
+        sql.push_str(&format!(" AND {column} >= ?"));
         binds.push(Bind::Text(from.clone()));
     }
     if let Some(to) = &filter.to {
         // Timestamps are ISO 8601 text: every instant of day `to` sorts below `to` + "U"
         // ("2013-10-14T..." < "2013-10-14U"), the next day above it.
-        sql.push_str(" AND created_at < ?");
+        sql.push_str(&format!(" AND {column} < ?"));
         binds.push(Bind::Text(format!("{to}U")));
     }
 }
@@ -159,8 +165,11 @@ pub async fn counts(pool: &AnyPool, game: &str, filter: &ResultsFilter, particip
     Ok(counts)
 }
 
-/// The analysable won trials of the filter within its cutoff, as (parameter JSON,
-/// completion ticks, how many).
+/// The analysable won trials of the filter, as (parameter JSON, completion ticks, how many):
+/// those slower than the cutoff too, which the report counts per group and leaves out. The
+/// range `completion_ticks >= 0` holds for every row (a CHECK of both tables) and is there
+/// for SQLite's planner: without a bound on the ticks it reads "only mine" from the game's
+/// index in parameter order, every trial of the game, instead of the participant's own.
 pub async fn won_tallies(
     pool: &AnyPool,
     game: &str,
@@ -171,12 +180,11 @@ pub async fn won_tallies(
     let (from, mut binds) = from_clause(filter, participant);
     let sql = format!(
         "SELECT parameter, completion_ticks, COUNT(*) FROM {from} \
-         WHERE {} AND outcome = ? AND completion_ticks <= ? GROUP BY parameter, completion_ticks",
+         WHERE {} AND outcome = ? AND completion_ticks >= 0 GROUP BY parameter, completion_ticks",
         w.sql
     );
     binds.extend(w.binds);
     binds.push(Bind::Text(Outcome::Won.as_str().to_owned()));
-    binds.push(Bind::Int(filter.cutoff_ticks()));
     let rows: Vec<(String, i64, i64)> = bind_all!(sqlx::query_as(AssertSqlSafe(crate::db::numbered(&sql))), binds)
         .fetch_all(pool)
         .await?;
@@ -230,12 +238,15 @@ pub async fn trials_per_game(pool: &AnyPool) -> sqlx::Result<Vec<(String, Origin
 
 /// Trials played under a recruitment (won or abandoned), toward its completion code:
 /// (verified, pending). Verified ones count, so a forged record earns nothing; a pending
-/// one counts once its verdict is in (its sender is told it is being checked).
+/// one counts once its verdict is in (its sender is told it is being checked). A trial whose
+/// page went away while it ran counts for nothing: leaving at once, again and again, must
+/// not earn the code.
 pub async fn played_under_recruitment(pool: &AnyPool, recruitment_id: &str) -> sqlx::Result<(u64, u64)> {
+    // `end_reason` is the trial's: assignments have none.
     let (verified, pending): (i64, i64) = sqlx::query_as(AssertSqlSafe(format!(
         "SELECT COALESCE(SUM(CASE WHEN t.{VERIFIED} THEN 1 ELSE 0 END), 0), \
          COALESCE(SUM(CASE WHEN t.{PENDING} THEN 1 ELSE 0 END), 0) \
-         FROM trial_assignments a JOIN trials t ON t.id = a.trial_id WHERE a.recruitment_id = $1"
+         FROM trial_assignments a JOIN trials t ON t.id = a.trial_id WHERE a.recruitment_id = $1 AND {NOT_LEFT}"
     )))
     .bind(recruitment_id)
     .fetch_one(pool)
@@ -280,16 +291,19 @@ pub struct Tally {
     pub parameter: String,
     pub origin: Origin,
     pub outcome: Outcome,
+    /// How an abandoned trial ended (`None`: won, or verified before end reasons).
+    pub end_reason: Option<EndReason>,
     pub ticks: i64,
     pub n: u64,
 }
 
 /// The trials of `game` verified after verification number `after` up to `upto`, tallied.
 pub async fn verified_between(store: &Store, game: &str, after: i64, upto: i64) -> sqlx::Result<Vec<Tally>> {
-    let rows: Vec<(String, String, String, String, i64, i64)> = sqlx::query_as(AssertSqlSafe(format!(
-        "SELECT variant, parameter, {ORIGIN_OF_SOURCE} AS origin, outcome, completion_ticks, COUNT(*) FROM trials \
-         WHERE game = $1 AND {VERIFIED} AND verified_seq > $2 AND verified_seq <= $3 \
-         GROUP BY variant, parameter, origin, outcome, completion_ticks"
+    type Row = (String, String, String, String, Option<String>, i64, i64);
+    let rows: Vec<Row> = sqlx::query_as(AssertSqlSafe(format!(
+        "SELECT variant, parameter, {ORIGIN_OF_SOURCE} AS origin, outcome, end_reason, completion_ticks, COUNT(*) \
+         FROM trials WHERE game = $1 AND {VERIFIED} AND verified_seq > $2 AND verified_seq <= $3 \
+         GROUP BY variant, parameter, origin, outcome, end_reason, completion_ticks"
     )))
     .bind(game)
     .bind(after)
@@ -298,12 +312,13 @@ pub async fn verified_between(store: &Store, game: &str, after: i64, upto: i64) 
     .await?;
     Ok(rows
         .into_iter()
-        .filter_map(|(variant, parameter, origin, outcome, ticks, n)| {
+        .filter_map(|(variant, parameter, origin, outcome, end_reason, ticks, n)| {
             Some(Tally {
                 variant,
                 parameter,
                 origin: Origin::from_name(&origin)?,
                 outcome: Outcome::from_name(&outcome)?,
+                end_reason: end_reason.as_deref().and_then(EndReason::from_name),
                 ticks,
                 n: count(n),
             })
@@ -331,6 +346,7 @@ pub async fn imported_between(store: &Store, game: &str, after: i64, upto: i64) 
             parameter,
             origin: Origin::Imported,
             outcome: Outcome::Won,
+            end_reason: None,
             ticks,
             n: count(n),
         })

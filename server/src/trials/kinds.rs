@@ -110,6 +110,14 @@ pub const WON: &str = concat!("outcome = '", name!(won), "'");
 /// Over `trials`: the automatic controller's trials, and people's.
 pub const AI_SOURCE: &str = concat!("source = '", name!(ai), "'");
 pub const HUMAN_SOURCE: &str = concat!("source <> '", name!(ai), "'");
+/// Over `trial_assignments`: people's starts (the automatic controller's have its preset).
+pub const PEOPLES_START: &str = "controller IS NULL";
+/// Over `trial_assignments`: people's starts whose record has not been stored (the
+/// condition of the partial index `trial_assignments_unreported`).
+pub const UNREPORTED_START: &str = "controller IS NULL AND reported_at IS NULL";
+/// Over `trials`: not a trial whose page went away while it ran (its player's word): such
+/// trials count toward neither a completion code nor the balanced assignment.
+pub const NOT_LEFT: &str = "(end_reason IS NULL OR end_reason <> 'left')";
 /// Over `trials`: the origin of a row, as `analysis_trials` gives it.
 pub const ORIGIN_OF_SOURCE: &str = concat!(
     "CASE WHEN source = '",
@@ -148,6 +156,23 @@ mod tests {
         .concat();
         assert!(migrations.contains(&format!("WHERE {UNVERIFIED};")), "{UNVERIFIED}");
         assert!(migrations.contains(&format!("WHERE {PENDING};")), "{PENDING}");
+        for attrition in [
+            include_str!("../../../migrations/sqlite/20261219000004_attrition.sql"),
+            include_str!("../../../migrations/postgres/20261219000004_attrition.sql"),
+        ] {
+            assert!(
+                attrition.contains(&format!("WHERE {UNREPORTED_START};")),
+                "{UNREPORTED_START}"
+            );
+            assert!(
+                attrition.contains(&format!("WHERE {PEOPLES_START};")),
+                "{PEOPLES_START}"
+            );
+        }
+        assert_eq!(
+            NOT_LEFT,
+            format!("(end_reason IS NULL OR end_reason <> '{}')", EndReason::Left.as_str())
+        );
         assert_eq!(ANALYSABLE, "status IN ('verified', 'imported')");
         assert_eq!(WON, format!("outcome = '{}'", Outcome::Won.as_str()));
         assert_eq!(ORIGIN_OF_SOURCE, "CASE WHEN source = 'ai' THEN 'ai' ELSE 'live' END");

@@ -5,18 +5,22 @@
 //! * [`analysable`]: verified by replay, and imported (the results' rule). What anyone but a
 //!   trial's sender sees: results pages and JSON, default downloads ([`export`]), the end
 //!   screen's plot and ranking and the balanced assignment (both from the in-memory tables of
-//!   `crate::analysis::cache`, which read through here), the completion code's count.
+//!   `crate::analysis::cache`, which read through here), the completion code's count (those
+//!   two leave out trials whose page went away while they ran).
 //! * [`own`]: one participant's own trials, any status, each marked with it: the end
 //!   screen, `GET /api/trials/{id}`, the stars, their marks on the results plots.
 //! * [`writes`]: a submission (pending), the verification queue's claims and verdicts.
 //! * [`assignments`]: the trials handed out, and [`holds`]: the level each participant holds
 //!   in an experiment; [`imported`]: the imported rows.
+//! * [`attrition`]: every start by people and how it ended, records or none (the results'
+//!   attrition table; its verified records come from `crate::analysis::cache`).
 //!
 //! Status, origin and outcome are typed ([`kinds`]), the record ↔ row mapping is [`rows`].
 //! docs/decisions.md ("One rule for which trials a view counts") says why.
 
 pub mod analysable;
 pub mod assignments;
+pub mod attrition;
 pub mod export;
 pub mod holds;
 pub mod imported;

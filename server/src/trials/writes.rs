@@ -63,11 +63,17 @@ pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
     .bind(t.end_reason.map(EndReason::as_str))
     .execute(&mut **tx)
     .await?;
-    Ok(if done.rows_affected() == 1 {
-        Written::Inserted
-    } else {
-        Written::AlreadyStored
-    })
+    if done.rows_affected() != 1 {
+        return Ok(Written::AlreadyStored);
+    }
+    // The start is reported: it leaves the index of the starts without a record, which the
+    // results count as never reported or still running (super::attrition).
+    sqlx::query("UPDATE trial_assignments SET reported_at = $1 WHERE trial_id = $2")
+        .bind(&t.created_at)
+        .bind(&t.id)
+        .execute(&mut **tx)
+        .await?;
+    Ok(Written::Inserted)
 }
 
 pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::Error> {

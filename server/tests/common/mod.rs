@@ -547,6 +547,26 @@ pub fn abandoned_record(
     }
 }
 
+/// A record of the trial `assignment` whose page went away after these input runs, while it
+/// ran: abandoned, end reason `left` (the browser's word, which verification accepts where
+/// the log does not contradict it).
+pub fn left_record(
+    assignment: &serde_json::Value,
+    runs: Vec<swarm_core::input::InputRun>,
+) -> swarm_core::record::TrialRecord {
+    let input = swarm_core::input::InputLog::from_runs(runs);
+    swarm_core::record::TrialRecord {
+        game: assignment["game"].as_str().unwrap().to_owned(),
+        variant: None,
+        parameter: serde_json::from_value(assignment["parameter"].clone()).unwrap(),
+        seed: assignment["seed"].as_u64().unwrap(),
+        completion_ticks: input.ticks() as u32,
+        input,
+        outcome: swarm_core::record::Outcome::Abandoned,
+        end_reason: Some(swarm_core::record::EndReason::Left),
+    }
+}
+
 /// The `participant` column a download must show for a trial of `origin` by our
 /// participant id `id` (or the imported value), computed here from the data dictionary's
 /// formula rather than by the server's code: the first half of SHA-256 of the label, a zero

@@ -1,7 +1,8 @@
 //! The research side's pages: `/results` and the data dictionary (`index`), and
 //! `/results/<game>`: its filter form, the counts, the per-level table, the plots, the
-//! tests and the downloads of the trials counted.
+//! tests, every started trial and how it ended, and the downloads of the trials counted.
 
+mod attrition;
 mod filter;
 mod index;
 mod numbers;
@@ -45,6 +46,7 @@ pub fn game_page(
             (statistics::levels_table(report))
             div class="plots" { (charts::plots(game, filter, report, own)) }
             (statistics::tests_section(report))
+            (attrition::attrition_section(report))
             p class="downloads" {
                 "These trials: "
                 a href={ "/results/" (name) "/trials.csv?" (q) } { "CSV" } " · "

@@ -36,6 +36,11 @@ pub fn fmt_p(p: f64) -> String {
     }
 }
 
+/// A share (0 to 1) as a percentage with one decimal: "26.0 %".
+pub fn fmt_percent(share: f64) -> String {
+    format!("{:.1} %", 100.0 * share)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -49,5 +54,6 @@ mod tests {
         assert_eq!(fmt_secs(Some(51.66)), "51.7");
         assert_eq!(fmt_p(0.01234), "= 0.0123");
         assert_eq!(fmt_p(4.2e-11), "< 0.0001 (4.20e-11)");
+        assert_eq!(fmt_percent(213.0 / 819.0), "26.0 %");
     }
 }

@@ -4,7 +4,7 @@
 use maud::{html, Markup};
 
 use super::column_heads;
-use super::numbers::{fmt_num, fmt_opt, fmt_p, fmt_secs};
+use super::numbers::{fmt_num, fmt_opt, fmt_p, fmt_percent, fmt_secs};
 use crate::analysis::report::{FitReport, ResultsReport};
 
 pub fn levels_table(report: &ResultsReport) -> Markup {
@@ -14,13 +14,20 @@ pub fn levels_table(report: &ResultsReport) -> Markup {
             table class="levels" {
                 caption { "Completion time (s) of won trials within the cutoff, per " (label) }
                 thead {
-                    (column_heads(&[report.parameter_label, "n", "mean", "SD", "median", "95% CI of the mean"]))
+                    (column_heads(&[
+                        report.parameter_label, "n", "excluded by the cutoff", "mean", "SD", "median",
+                        "95% CI of the mean",
+                    ]))
                 }
                 tbody {
                     @for l in &report.levels {
                         tr {
                             th scope="row" { (l.label) }
                             td class="num" { (l.n) }
+                            td class="num" {
+                                (l.excluded)
+                                @if let Some(share) = l.excluded_share { " (" (fmt_percent(share)) ")" }
+                            }
                             td class="num" { (fmt_secs(l.mean)) }
                             td class="num" { (fmt_secs(l.sd)) }
                             td class="num" { (fmt_secs(l.median)) }
@@ -33,6 +40,46 @@ pub fn levels_table(report: &ResultsReport) -> Markup {
                         }
                     }
                 }
+            }
+        }
+        (cutoff_warning(report))
+    }
+}
+
+/// What the cutoff does to the groups, when it cuts them much or unevenly.
+fn cutoff_warning(report: &ResultsReport) -> Markup {
+    let c = &report.cutoff_check;
+    let share_of = |label: &str| {
+        report
+            .levels
+            .iter()
+            .find(|l| l.label == label)
+            .and_then(|l| l.excluded_share)
+            .map(fmt_percent)
+            .unwrap_or_default()
+    };
+    let judged = report.levels.iter().filter(|l| l.n + l.excluded >= c.min_wins).count();
+    let spread = match (c.spread_points, &c.least_cut, &c.most_cut) {
+        (Some(points), Some(least), Some(most)) if points > c.spread_points_limit => Some((points, least, most)),
+        _ => None,
+    };
+    html! {
+        @if c.warning {
+            p class="cutoff-warning" {
+                strong { "Mind the cutoff." }
+                @if !c.large.is_empty() {
+                    " The cutoff of " (report.filter.cutoff_seconds) " s excludes more than "
+                    (fmt_percent(c.large_share)) " of the wins in "
+                    @if c.large.len() == judged && judged > 1 { "every group" } @else { (c.large.join(", ")) }
+                    "."
+                }
+                @if let Some((points, least, most)) = spread {
+                    " The share it excludes differs by " (format!("{points:.1}")) " percentage points between "
+                    (least) " (" (share_of(least)) ") and " (most) " (" (share_of(most)) "), more than "
+                    (c.spread_points_limit) "."
+                }
+                " The statistics above describe the faster players of those groups only: compare them with care, \
+                 or try a higher cutoff. (Groups with at least " (c.min_wins) " wins are judged.)"
             }
         }
     }
