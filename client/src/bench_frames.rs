@@ -13,10 +13,9 @@
 //! `js` exists with the `bench` feature only: the bench bundle (`static/bench/pkg/`), not
 //! the site's.
 
-use swarm_core::game::{ParameterValue, Scene};
+use swarm_core::game::Scene;
 use swarm_core::games::varying_number;
 use swarm_core::input::{ControlInput, Keys};
-use swarm_core::rng::{SimRng, Stream};
 use swarm_core::visualization::Visualization;
 
 /// Seed of the scene's layout stream (the start grid draws nothing from it).
@@ -29,12 +28,7 @@ pub const KEYS: u8 = Keys::RIGHT;
 /// The "Varying number" scene with `n` robots (the experiment's constant-total-force
 /// variant), built by the game's own function for any `n`, shown in `view`.
 pub fn scene(n: u32, view: Visualization) -> Scene {
-    let mut layout = SimRng::new(SEED, Stream::Layout);
-    let mut scene = (varying_number::GAME.build)(
-        &ParameterValue::Integer(n),
-        varying_number::CONSTANT_TOTAL_FORCE,
-        &mut layout,
-    );
+    let mut scene = varying_number::scene_with(n, varying_number::CONSTANT_TOTAL_FORCE);
     scene.visualization = view;
     scene
 }

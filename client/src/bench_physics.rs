@@ -21,7 +21,6 @@
 use swarm_core::game::{ParameterValue, Scene};
 use swarm_core::games::{varying_number, varying_visualization};
 use swarm_core::input::{ControlInput, Keys};
-use swarm_core::rng::{SimRng, Stream};
 use swarm_core::sim::Simulation;
 
 /// Ticks of one benchmark run (50 simulated seconds).
@@ -31,8 +30,13 @@ pub const TICKS: u32 = 3000;
 /// random draw, so only the noise depends on it).
 pub const SEED: u64 = 1;
 
-/// Noise magnitude per unit of control force: "Varying visualization"'s 5 against its 6.4.
-pub const NOISE_PER_FORCE: f32 = varying_visualization::NOISE_MAX_FORCE / varying_visualization::ROBOT_FORCE;
+/// Noise magnitude per unit of control force: "Varying visualization"'s (5 against 6.4).
+pub fn noise_per_force() -> f32 {
+    let scene = varying_visualization::GAME
+        .scene(&ParameterValue::Choice("full-state".into()), None, SEED)
+        .expect("full-state is a level");
+    scene.noise_max_force / scene.robots[0].max_force
+}
 
 /// The key schedule: (first tick after the phase, keys held, name). It drives the swarm
 /// right along the bottom corridor with the hexagon, up through the right-hand opening,
@@ -56,14 +60,9 @@ pub fn keys_at(tick: u32) -> u8 {
 /// The "Varying number" scene with `n` robots (constant total force, the experiment's
 /// variant), built by the game's own function for any `n`, with the benchmark's noise.
 pub fn scene(n: u32) -> Scene {
-    let mut layout = SimRng::new(SEED, Stream::Layout);
-    let mut scene = (varying_number::GAME.build)(
-        &ParameterValue::Integer(n),
-        varying_number::CONSTANT_TOTAL_FORCE,
-        &mut layout,
-    );
+    let mut scene = varying_number::scene_with(n, varying_number::CONSTANT_TOTAL_FORCE);
     let force = scene.robots.first().map_or(0.0, |r| r.max_force);
-    scene.noise_max_force = NOISE_PER_FORCE * force;
+    scene.noise_max_force = noise_per_force() * force;
     scene
 }
 

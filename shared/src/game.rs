@@ -292,6 +292,12 @@ pub enum GameError {
         domain: String,
         value: String,
     },
+    /// A data-defined setup that could not be laid out for this level and seed (a region too
+    /// crowded to place a body); the message names the field.
+    Layout {
+        game: &'static str,
+        message: String,
+    },
 }
 
 impl fmt::Display for GameError {
@@ -301,6 +307,7 @@ impl fmt::Display for GameError {
             Self::ParameterOutsideDomain { game, domain, value } => {
                 write!(f, "parameter {value} is outside the domain of {game} ({domain})")
             }
+            Self::Layout { game, message } => write!(f, "game {game} cannot be laid out: {message}"),
         }
     }
 }
@@ -326,14 +333,47 @@ pub struct GameDefinition {
     pub variants: &'static [&'static str],
     /// Longest trial accepted, in ticks; the client abandons a trial at this length.
     pub max_ticks: u32,
-    /// Lays out the scene for a parameter value that is already known to be in the domain
-    /// and a variant known to exist. `layout` is the seed's layout stream.
-    pub build: fn(&ParameterValue, &str, &mut SimRng) -> Scene,
+    /// Listed for players (an experiment) or not (a scene for the controller and `/watch`).
+    pub listed: bool,
+    /// Stars on the landing card before any win.
+    pub landing_stars: u32,
+    /// The definition's canonical JSON, for a data-defined game (what the page sends the
+    /// client, and what the server stores per version).
+    pub source: Option<&'static str>,
+    /// The content hash of `source`: the version a trial is assigned and verified under.
+    pub version: Option<&'static str>,
+    pub build: Build,
+}
+
+/// How a game lays out its scene for a parameter value already known to be in the domain
+/// and a variant known to exist; `layout` is the seed's layout stream.
+pub enum Build {
+    /// Rust (the journal maze, whose scene the controller's configurations shape).
+    Code(fn(&ParameterValue, &str, &mut SimRng) -> Scene),
+    /// An experiment file ([`crate::experiment`]).
+    Data(&'static crate::experiment::Compiled),
+}
+
+impl fmt::Debug for Build {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Code(_) => f.write_str("Build::Code"),
+            Self::Data(c) => write!(f, "Build::Data({})", c.experiment.name),
+        }
+    }
 }
 
 impl GameDefinition {
     pub fn default_variant(&self) -> &'static str {
         self.variants[0]
+    }
+
+    /// The robot count of every trial, when the definition fixes it.
+    pub fn fixed_robot_count(&self) -> Option<u32> {
+        match &self.build {
+            Build::Data(compiled) => compiled.fixed_robot_count(),
+            Build::Code(_) => None,
+        }
     }
 
     /// Resolves an optional variant name to one of this game's variants.
@@ -371,7 +411,10 @@ impl GameDefinition {
         let variant = self.variant(variant)?;
         self.check_parameter(value)?;
         let mut layout = SimRng::new(seed, crate::rng::Stream::Layout);
-        Ok((self.build)(value, variant, &mut layout))
+        match &self.build {
+            Build::Code(build) => Ok(build(value, variant, &mut layout)),
+            Build::Data(compiled) => compiled.scene(value, variant, &mut layout),
+        }
     }
 }
 

@@ -19,6 +19,7 @@
 pub mod contact_margins;
 pub mod controller;
 pub mod dynamics;
+pub mod experiment;
 pub mod game;
 pub mod games;
 pub mod hash;

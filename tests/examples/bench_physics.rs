@@ -23,7 +23,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use bench_physics::{keys_at, scene, Bench, NOISE_PER_FORCE, SCHEDULE, SEED, TICKS};
+use bench_physics::{keys_at, noise_per_force, scene, Bench, SCHEDULE, SEED, TICKS};
 use serde_json::{json, Value};
 use swarm_core::contact_margins::length_unit;
 use swarm_core::dynamics::rapier_damping;
@@ -126,7 +126,7 @@ fn export(n: u32, ticks: u32) -> Value {
         },
         "noise": {
             "max_force": scene.noise_max_force,
-            "per_unit_force": NOISE_PER_FORCE,
+            "per_unit_force": noise_per_force(),
             "law": "per robot per tick: magnitude U[0, max_force], direction U[0, 2π), added to the control force",
         },
         "input": {

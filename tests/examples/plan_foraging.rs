@@ -8,7 +8,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use swarm_core::game::{ParameterValue, Scene};
+use swarm_core::game::{ParameterValue, Scene, WinTest};
 use swarm_core::games::foraging;
 use swarm_core::input::{ControlInput, InputLog};
 use swarm_core::sim::Simulation;
@@ -173,9 +173,14 @@ fn main() {
     let parameter = ParameterValue::Choice(controller);
     let mut sim = Simulation::for_trial(game, &parameter, None, seed).expect("a valid trial");
     let clearance = clearances(sim.scene());
-    let home = DistanceField::to(foraging::HOME_CENTER, &clearance);
+    let home_centre = sim.scene().carriers.expect("foraging has carriers").home_center;
+    let food = sim.scene().workpieces.len();
+    let WinTest::FoodHome { needed } = sim.scene().win else {
+        panic!("foraging is won by food brought home")
+    };
+    let home = DistanceField::to(home_centre, &clearance);
     let mut log = InputLog::new();
-    let mut at = foraging::HOME_CENTER;
+    let mut at = home_centre;
     let mut pointer = at;
     let mut going_home = false;
     let mut trip: Vec<usize> = Vec::new();
@@ -189,10 +194,8 @@ fn main() {
             speed: (robots.iter().map(|&i| sim.robot_velocity(i)).sum::<Vec2>() / robots.len() as f32).length(),
         };
         let carriers = robots.iter().filter(|&&i| sim.is_carrying(i)).count();
-        let lying: Vec<usize> = (0..foraging::FOOD as usize)
-            .filter(|&f| sim.workpiece_present(f))
-            .collect();
-        let wanted = foraging::NEEDED.saturating_sub(sim.food_collected()) as usize;
+        let lying: Vec<usize> = (0..food).filter(|&f| sim.workpiece_present(f)).collect();
+        let wanted = needed.saturating_sub(sim.food_collected()) as usize;
         if !going_home && (carriers >= TRIP.min(wanted) || lying.is_empty()) {
             going_home = true;
             trip = robots.iter().copied().filter(|&i| sim.is_carrying(i)).collect();
@@ -207,7 +210,6 @@ fn main() {
             going_home = false;
         }
         pointer = if going_home {
-            let home_centre = foraging::HOME_CENTER;
             let outermost = robots.iter().copied().filter(|&i| sim.is_carrying(i)).max_by(|&i, &j| {
                 let d = |i: usize| (sim.robot_position(i) - home_centre).length_squared();
                 d(i).total_cmp(&d(j))
@@ -248,7 +250,7 @@ fn main() {
             }
             match &target {
                 Some((f, field)) => advance(pointer, moving, field, sim.workpiece_pose(*f).0, &clearance),
-                None => foraging::HOME_CENTER,
+                None => home_centre,
             }
         };
         if sim.tick().is_multiple_of(600) {

@@ -15,11 +15,11 @@ use web_sys::{Element, Event, HtmlCanvasElement, Window};
 
 use super::PlayPage;
 use crate::keyboard::direction_bit;
-use crate::{api, outbox};
 use crate::page::dom::on;
 use crate::page::keys::KeyPage;
 use crate::pointer::to_world;
 use crate::trial::Phase;
+use crate::{api, outbox};
 
 /// A number field of a JS object (`clientX`, `beta`…): read generically so fractional
 /// pointer positions survive (web-sys gives integer `clientX`).

@@ -203,8 +203,8 @@ impl ResultsCache {
 pub fn warm(cache: Arc<ResultsCache>, store: Store) {
     tokio::spawn(async move {
         let games = swarm_core::games::all()
-            .iter()
-            .chain(swarm_core::games::controller_worlds());
+            .into_iter()
+            .chain(swarm_core::games::controller_worlds().iter().copied());
         for game in games {
             if let Err(e) = cache.game(&store, game.name).await {
                 tracing::warn!(game = game.name, "results table not built ahead: {e}");

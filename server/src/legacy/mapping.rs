@@ -64,23 +64,16 @@ enum Source {
 /// The game of an original task, with how its parameter is read and, for the games with a
 /// fixed swarm, the robot count the row must have.
 fn task(name: &str) -> Option<(&'static GameDefinition, Source, Option<u32>)> {
-    Some(match name {
-        "maze_positioning" => (&varying_number::GAME, Source::RobotCount, None),
-        "varying_visualization" => (
-            &varying_visualization::GAME,
-            Source::Visualization,
-            Some(varying_visualization::ROBOTS),
-        ),
-        "varying_control" => (
-            &varying_control::GAME,
-            Source::Controller,
-            Some(varying_control::ROBOTS),
-        ),
-        "pyramid_building" => (&varying_noise::GAME, Source::NoiseLevel, Some(varying_noise::ROBOTS)),
-        "robot_positioning" => (&robot_positioning::GAME, Source::RobotCount, None),
-        "forage" => (&foraging::GAME, Source::Controller, Some(foraging::ROBOTS)),
+    let (game, source): (&'static GameDefinition, Source) = match name {
+        "maze_positioning" => (&varying_number::GAME, Source::RobotCount),
+        "varying_visualization" => (&varying_visualization::GAME, Source::Visualization),
+        "varying_control" => (&varying_control::GAME, Source::Controller),
+        "pyramid_building" => (&varying_noise::GAME, Source::NoiseLevel),
+        "robot_positioning" => (&robot_positioning::GAME, Source::RobotCount),
+        "forage" => (&foraging::GAME, Source::Controller),
         _ => return None,
-    })
+    };
+    Some((game, source, game.fixed_robot_count()))
 }
 
 /// The trial a row records, or why it cannot be imported.

@@ -28,8 +28,8 @@
 
 use crate::controller::config::{ControllerConfig, ObjectShape, Preset};
 use crate::game::{
-    robots_at, GameDefinition, Goal, InputModel, Material, Materials, ParameterDomain, ParameterValue, Scene, Shape,
-    Wall, WinTest, Workpiece,
+    robots_at, Build, GameDefinition, Goal, InputModel, Material, Materials, ParameterDomain, ParameterValue, Scene,
+    Shape, Wall, WinTest, Workpiece,
 };
 use crate::rng::SimRng;
 use crate::time::TICK_HZ;
@@ -82,7 +82,11 @@ pub static GAME: GameDefinition = GameDefinition {
     variants: ObjectShape::NAMES,
     // The original's timeout: 1000 s.
     max_ticks: 1000 * TICK_HZ,
-    build,
+    listed: false,
+    landing_stars: 3,
+    source: None,
+    version: None,
+    build: Build::Code(build),
 };
 
 /// The static bodies of C2.2: four frames and the two maze bars, as `SetAsBox(hx, hy)`.

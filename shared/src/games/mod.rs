@@ -1,4 +1,7 @@
-//! The registry of games. Every game the platform knows is listed here, by its URL name.
+//! The registry of games. The six experiments are files of the experiment format
+//! (`shared/experiments/*.json`, compiled in; [`crate::experiment`]); the journal maze is
+//! Rust, its scene shaped by the controller's configurations. A server adds the experiments
+//! it loads from a folder with [`register`] before it serves.
 
 pub mod foraging;
 pub mod journal_maze;
@@ -10,23 +13,79 @@ pub mod varying_noise;
 pub mod varying_number;
 pub mod varying_visualization;
 
+use std::sync::RwLock;
+
 use crate::game::GameDefinition;
 
-/// Every game, in the order the landing page lists them.
-pub fn all() -> &'static [&'static GameDefinition] {
-    static ALL: [&GameDefinition; 6] = [
+/// A built-in experiment file as a definition; a built-in file that does not load is a bug
+/// caught by every test.
+pub fn builtin(text: &str) -> GameDefinition {
+    crate::experiment::load(text).unwrap_or_else(|e| panic!("a built-in experiment does not load: {e}"))
+}
+
+/// The built-in experiments, in the order the landing page lists them.
+pub fn builtins() -> [&'static GameDefinition; 6] {
+    [
         &varying_number::GAME,
         &varying_visualization::GAME,
         &varying_noise::GAME,
         &varying_control::GAME,
         &robot_positioning::GAME,
         &foraging::GAME,
-    ];
-    &ALL
+    ]
+}
+
+/// Definitions added at run time (a server's `--experiments` folder, a page's definition).
+static REGISTERED: RwLock<Vec<&'static GameDefinition>> = RwLock::new(Vec::new());
+
+/// Why a definition cannot be registered.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct NameTaken(pub String);
+
+impl std::fmt::Display for NameTaken {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "an experiment named {:?} already exists with other content", self.0)
+    }
+}
+
+/// Adds definitions, all or none: a name may not repeat a built-in's or, with other
+/// content, one registered before (the same content again is accepted and kept once).
+pub fn register(defs: Vec<GameDefinition>) -> Result<Vec<&'static GameDefinition>, NameTaken> {
+    let mut registered = REGISTERED.write().expect("the registry lock is never poisoned");
+    for (i, d) in defs.iter().enumerate() {
+        let clash = builtins().iter().chain(controller_worlds()).any(|b| b.name == d.name)
+            || registered.iter().any(|r| r.name == d.name && r.version != d.version)
+            || defs[..i].iter().any(|o| o.name == d.name);
+        if clash {
+            return Err(NameTaken(d.name.to_owned()));
+        }
+    }
+    let mut out = Vec::new();
+    for d in defs {
+        match registered.iter().find(|r| r.name == d.name) {
+            Some(existing) => out.push(*existing),
+            None => {
+                let d: &'static GameDefinition = Box::leak(Box::new(d));
+                registered.push(d);
+                out.push(d);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Every experiment offered to players, built-ins first, in the order the landing page lists
+/// them.
+pub fn all() -> Vec<&'static GameDefinition> {
+    let registered = REGISTERED.read().expect("the registry lock is never poisoned");
+    builtins()
+        .into_iter()
+        .chain(registered.iter().copied().filter(|d| d.listed))
+        .collect()
 }
 
 /// Worlds that are not player experiments but whose trials are stored and replayed: the
-/// journal paper's maze, where the automatic controller runs.
+/// journal paper's maze, where the automatic controller runs, and registered scenes.
 pub fn controller_worlds() -> &'static [&'static GameDefinition] {
     static WORLDS: [&GameDefinition; 1] = [&journal_maze::GAME];
     &WORLDS
@@ -34,9 +93,13 @@ pub fn controller_worlds() -> &'static [&'static GameDefinition] {
 
 /// The game (or controller world) with this URL name.
 pub fn find(name: &str) -> Option<&'static GameDefinition> {
-    all()
-        .iter()
-        .chain(controller_worlds())
-        .copied()
+    if let Some(g) = builtins()
+        .into_iter()
+        .chain(controller_worlds().iter().copied())
         .find(|g| g.name == name)
+    {
+        return Some(g);
+    }
+    let registered = REGISTERED.read().expect("the registry lock is never poisoned");
+    registered.iter().copied().find(|g| g.name == name)
 }

@@ -6,98 +6,25 @@
 //! which put its rows 1.0 apart, exactly touching; we space the rows 1.05 apart like the
 //! columns, from the same first row y = 6.95.
 
-use crate::game::{
-    robots_at, GameDefinition, Goal, InputModel, Materials, ParameterDomain, ParameterValue, Scene, Shape, Wall,
-    WinTest,
-};
-use crate::games::maze;
-use crate::rng::SimRng;
-use crate::time::TICK_HZ;
-use crate::visualization::Visualization;
-use crate::Vec2;
+use crate::game::GameDefinition;
 
-pub const RADIUS: f32 = 0.5;
-pub const ROBOT_FORCE: f32 = 50.0;
-/// A robot is on a goal when its centre is closer than this to the goal's centre.
-pub const CAPTURE_RADIUS: f32 = 0.5;
-
-/// The goal centres in the original's order; all ten make the letter "A".
-pub const GOALS: [(f32, f32); 10] = [
-    (8., 6.),
-    (7., 7.),
-    (9., 7.),
-    (7., 8.),
-    (8., 8.),
-    (9., 8.),
-    (7., 9.),
-    (9., 9.),
-    (7., 6.),
-    (9., 6.),
-];
-
-pub static GAME: GameDefinition = GameDefinition {
-    name: "robot-positioning",
-    title: "Robot positioning",
-    parameter_label: "Number of robots",
-    how_to_play: &[
-        "The arrow keys or W, A, S, D move every robot at once, in the same direction.",
-        "Put one robot on each green goal circle; a goal turns light green when a robot is on it.",
-        "Use the obstacle in the middle to hold some robots back while others move.",
-        "The timer starts at your first key press.",
-    ],
-    science: &[
-        "Can identical robots that all receive the same command be put into any pattern? With one obstacle to push against, yes: the obstacle breaks the symmetry, holding some robots back while others move.",
-        "Each trial here asks for a different number of robots. The number of moves needed grows with the number of robots, and some patterns (hollow ones) are much harder than others.",
-        "In the original site's 2013 data, the median time jumped from 12 s with 4 robots to 60 s with 5, the first goal pattern with a hole; the original team's 2018 paper suggests the hole caused the jump.",
-    ],
-    domain: ParameterDomain::Integer { min: 1, max: 10, step: 1 },
-    variants: &["original"],
-    max_ticks: 15 * 60 * TICK_HZ,
-    build,
-};
-
-/// Start grid right of the obstacle: three columns 1.05 apart from x = 12, rows 1.05 apart
-/// from y = 6.95.
-pub fn start_positions(n: u32) -> Vec<Vec2> {
-    (0..n)
-        .map(|i| Vec2::new(12.0 + 1.05 * (i % 3) as f32, 6.95 + 1.05 * (i / 3) as f32))
-        .collect()
-}
-
-fn build(value: &ParameterValue, _variant: &str, _layout: &mut SimRng) -> Scene {
-    let ParameterValue::Integer(n) = *value else {
-        unreachable!("the domain check admits only integers")
-    };
-    let mut walls = maze::outer_frame();
-    walls.push(Wall {
-        center: Vec2::new(10.0, 10.0),
-        half: Vec2::new(0.5, 0.5),
-    });
-    Scene {
-        walls,
-        robots: robots_at(start_positions(n), RADIUS, ROBOT_FORCE),
-        workpieces: vec![],
-        goals: GOALS[..n as usize]
-            .iter()
-            .map(|&(x, y)| Goal {
-                shape: Shape::Circle { radius: CAPTURE_RADIUS },
-                position: Vec2::new(x, y),
-            })
-            .collect(),
-        input: InputModel::Keyboard { ramp_ticks: TICK_HZ },
-        noise_max_force: 0.0,
-        carriers: None,
-        win: WinTest::RobotsOnGoals {
-            capture_radius: CAPTURE_RADIUS,
-        },
-        visualization: Visualization::FullState,
-        materials: Materials::SWARMCONTROL,
-    }
-}
+/// The game; its one source of truth is `shared/experiments/robot-positioning.json`.
+pub static GAME: std::sync::LazyLock<GameDefinition> =
+    std::sync::LazyLock::new(|| crate::games::builtin(include_str!("../../experiments/robot-positioning.json")));
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::game::ParameterValue;
+    use crate::Vec2;
+
+    const RADIUS: f32 = 0.5;
+    const CAPTURE_RADIUS: f32 = 0.5;
+
+    fn start_positions(n: u32) -> Vec<Vec2> {
+        let scene = GAME.scene(&ParameterValue::Integer(n), None, 1).unwrap();
+        scene.robots.iter().map(|r| r.position).collect()
+    }
     use crate::input::{ControlInput, Keys};
     use crate::sim::Simulation;
     use crate::swarm_stats::Moments;

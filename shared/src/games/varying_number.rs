@@ -9,88 +9,57 @@
 //! * `diameter-force`: per-robot force 40·r (the site after commit e669c7c): total force
 //!   80·√N, top speed ≈ 0.53·√N units/s.
 
-use crate::game::{robots_at, GameDefinition, InputModel, Materials, ParameterDomain, ParameterValue, Scene, WinTest};
-use crate::games::maze;
-use crate::rng::SimRng;
-use crate::time::TICK_HZ;
-use crate::visualization::Visualization;
+use crate::experiment::format::Setup;
+use crate::game::{Build, GameDefinition};
 use crate::Vec2;
 
 pub const CONSTANT_TOTAL_FORCE: &str = "constant-total-force";
 pub const DIAMETER_FORCE: &str = "diameter-force";
 
-/// Control "impulse" of the original task, before its per-robot scaling.
-const IMPULSE: f32 = 20.0;
+/// The game; its one source of truth is `shared/experiments/varying-number.json`.
+pub static GAME: std::sync::LazyLock<GameDefinition> =
+    std::sync::LazyLock::new(|| crate::games::builtin(include_str!("../../experiments/varying-number.json")));
 
-pub static GAME: GameDefinition = GameDefinition {
-    name: "varying-number",
-    title: "Varying number",
-    parameter_label: "Number of robots",
-    how_to_play: &[
-        "The arrow keys or W, A, S, D move every robot at once, in the same direction.",
-        "Push the green hexagon through the maze into the goal circle.",
-        "The timer starts at your first key press.",
-    ],
-    science: &[
-        "Many robots too small to carry their own computer, such as magnetically steered micro-robots or living cells, can only be steered all at once: every robot receives the same command.",
-        "Each trial here has a different number of robots, from one to five hundred. Does a bigger swarm help, because it pushes more widely, or hurt, because it is harder to keep together?",
-        "In the original site's 2013 data, where the swarm's total force grew with its number of robots (this site's default keeps it constant), the median time was 208 s with 2–4 robots, 75 s with 100–199 and 102 s with 200–500.",
-    ],
-    domain: ParameterDomain::Integer { min: 1, max: 500, step: 1 },
-    variants: &[CONSTANT_TOTAL_FORCE, DIAMETER_FORCE],
-    max_ticks: 15 * 60 * TICK_HZ,
-    build,
-};
-
-/// Robot radius for N robots.
-pub fn radius(n: u32) -> f32 {
-    2.0 / libm::sqrtf(n as f32)
-}
-
-/// Per-robot force at full input for radius `r` under a force-scaling variant.
-pub fn robot_force(r: f32, variant: &str) -> f32 {
-    if variant == DIAMETER_FORCE {
-        IMPULSE * (0.5 * r / 0.25)
-    } else {
-        IMPULSE * (r * r / 0.25)
-    }
-}
-
-/// The original's start grid in the bottom-left corridor.
-pub fn start_positions(n: u32) -> Vec<Vec2> {
-    let r = radius(n);
-    let row = ((7.0 / (2.0 * r)) as u32).max(1);
-    (0..n)
-        .map(|i| {
-            Vec2::new(
-                (i % row) as f32 * 2.1 * r + r + 0.5,
-                (i / row) as f32 * 2.1 * r + 14.0 + r,
-            )
-        })
-        .collect()
-}
-
-fn build(value: &ParameterValue, variant: &str, _layout: &mut SimRng) -> Scene {
-    let ParameterValue::Integer(n) = *value else {
-        unreachable!("the domain check admits only integers")
+fn setup(variant: &str) -> &'static Setup {
+    let Build::Data(compiled) = &GAME.build else {
+        unreachable!("varying-number is an experiment file")
     };
-    let r = radius(n);
-    let max_force = robot_force(r, variant);
-    Scene {
-        walls: maze::s_maze(),
-        robots: robots_at(start_positions(n), r, max_force),
-        workpieces: vec![maze::hexagon()],
-        goals: vec![maze::maze_goal()],
-        // The original's 0.2 s ramp.
-        input: InputModel::Keyboard {
-            ramp_ticks: TICK_HZ / 5,
-        },
-        noise_max_force: 0.0,
-        carriers: None,
-        win: WinTest::ObjectInGoal { object: 0, goal: 0 },
-        visualization: Visualization::FullState,
-        materials: Materials::SWARMCONTROL,
-    }
+    compiled.setup_of(variant).expect("a variant of varying-number")
+}
+
+/// Robot radius for N robots, by the file's rule (for any N, also outside the domain).
+pub fn radius(n: u32) -> f32 {
+    let n = n as f32;
+    setup(CONSTANT_TOTAL_FORCE)
+        .robots
+        .radius
+        .eval(&[("level", n), ("n", n)])
+        .expect("the rule needs only N")
+}
+
+/// Per-robot force at full input for radius `r` under a force-scaling variant, by the file's
+/// rule.
+pub fn robot_force(r: f32, variant: &str) -> f32 {
+    setup(variant)
+        .robots
+        .force
+        .eval(&[("r", r)])
+        .expect("the rule needs only r")
+}
+
+/// The scene with N robots under a variant, for any N (benchmarks go past the domain's
+/// 500); the seed's layout stream is unused (the start is a grid).
+pub fn scene_with(n: u32, variant: &str) -> crate::game::Scene {
+    let mut layout = crate::rng::SimRng::new(1, crate::rng::Stream::Layout);
+    crate::experiment::build::scene(setup(variant), Some(n), &mut layout).expect("varying-number lays out any N")
+}
+
+/// The start grid of N robots.
+pub fn start_positions(n: u32) -> Vec<Vec2> {
+    let scene = GAME
+        .scene(&crate::game::ParameterValue::Integer(n), None, 1)
+        .expect("N in the domain");
+    scene.robots.iter().map(|r| r.position).collect()
 }
 
 #[cfg(test)]

@@ -6,73 +6,19 @@
 //! a 2 s ramp, and per robot per tick a noise force of magnitude U[0, 5] (up to 78 % of the
 //! control force) in a uniform direction.
 
-use crate::game::{robots_at, GameDefinition, InputModel, Materials, ParameterDomain, ParameterValue, Scene, WinTest};
-use crate::games::maze;
-use crate::rng::SimRng;
-use crate::time::TICK_HZ;
-use crate::visualization::Visualization;
-use crate::Vec2;
+use crate::game::GameDefinition;
 
-pub const ROBOTS: u32 = 100;
-pub const RADIUS: f32 = 0.2;
-/// 40·r²/0.25 at r = 0.2.
-pub const ROBOT_FORCE: f32 = 6.4;
-pub const NOISE_MAX_FORCE: f32 = 5.0;
-
-pub static GAME: GameDefinition = GameDefinition {
-    name: "varying-visualization",
-    title: "Varying visualization",
-    parameter_label: "Visualization",
-    how_to_play: &[
-        "The arrow keys or W, A, S, D move every robot at once, in the same direction.",
-        "Push the green hexagon through the maze into the goal circle.",
-        "You may not see every robot: this game shows the swarm in one of four ways.",
-        "The robots jiggle on their own (Brownian noise). The timer starts at your first key press.",
-    ],
-    science: &[
-        "Watching every particle of a microscopic swarm can be impossible: a microscope may see only a blur, and photobleaching fades fluorescent markers.",
-        "Each trial here shows the swarm in one of four ways: every robot, only the outline (convex hull), only the average position (mean), or the mean with an ellipse for the spread (variance).",
-        "In the original site's 2013 data, players were fastest seeing only the mean (median 111 s) or the mean and variance (119 s) and slower seeing every robot (138 s), a lesson the original team used to build automatic controllers.",
-    ],
-    domain: ParameterDomain::Choice(&Visualization::NAMES),
-    variants: &["original"],
-    max_ticks: 15 * 60 * TICK_HZ,
-    build,
-};
-
-/// Uniform start positions in x ∈ [0.7, 7.7], y ∈ [14.2, 19.2] (overlaps are pushed apart by
-/// the physics on the first steps, as Box2D did).
-pub fn start_positions(layout: &mut SimRng) -> Vec<Vec2> {
-    (0..ROBOTS)
-        .map(|_| Vec2::new(layout.range_f32(0.7, 7.7), layout.range_f32(14.2, 19.2)))
-        .collect()
-}
-
-fn build(value: &ParameterValue, _variant: &str, layout: &mut SimRng) -> Scene {
-    let ParameterValue::Choice(mode) = value else {
-        unreachable!("the domain check admits only mode names")
-    };
-    let visualization = Visualization::from_name(mode).expect("the domain holds only known modes");
-    Scene {
-        walls: maze::s_maze(),
-        robots: robots_at(start_positions(layout), RADIUS, ROBOT_FORCE),
-        workpieces: vec![maze::hexagon()],
-        goals: vec![maze::maze_goal()],
-        input: InputModel::Keyboard {
-            ramp_ticks: 2 * TICK_HZ,
-        },
-        noise_max_force: NOISE_MAX_FORCE,
-        carriers: None,
-        win: WinTest::ObjectInGoal { object: 0, goal: 0 },
-        visualization,
-        materials: Materials::SWARMCONTROL,
-    }
-}
+/// The game; its one source of truth is `shared/experiments/varying-visualization.json`.
+pub static GAME: std::sync::LazyLock<GameDefinition> =
+    std::sync::LazyLock::new(|| crate::games::builtin(include_str!("../../experiments/varying-visualization.json")));
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::game::ParameterValue;
     use crate::sim::Simulation;
+    use crate::visualization::Visualization;
+    use crate::Vec2;
 
     #[test]
     fn each_mode_gives_the_same_physics_and_its_own_visualization() {
