@@ -57,6 +57,7 @@ use wasm_bindgen::prelude::*;
 pub async fn start_play(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
     install_panic_hook();
     outbox::page_loaded();
+    page::experiments::register_from_page().map_err(|m| js_sys::Error::new(&m))?;
     play::start(canvas)
         .await
         .map_err(|message| js_sys::Error::new(&message).into())
@@ -69,6 +70,7 @@ pub async fn start_play(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValu
 pub async fn start_watch(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
     install_panic_hook();
     outbox::page_loaded();
+    page::experiments::register_from_page().map_err(|m| js_sys::Error::new(&m))?;
     watch::app::start(canvas)
         .await
         .map_err(|message| js_sys::Error::new(&message).into())
@@ -80,6 +82,7 @@ pub async fn start_watch(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsVal
 pub fn draw_previews() -> Result<(), JsValue> {
     install_panic_hook();
     outbox::page_loaded();
+    page::experiments::register_from_page().map_err(|m| js_sys::Error::new(&m))?;
     preview::draw_all().map_err(|message| js_sys::Error::new(&message).into())
 }
 

@@ -6,6 +6,11 @@ use clap::Args;
 
 #[derive(Args, Debug, Clone)]
 pub struct ServeConfig {
+    /// A folder of experiment files (docs/experiments.md) served beside the built-in games;
+    /// every file is checked at start, and a bad one stops the start with its message.
+    #[arg(long, env = "SWARMCONTROL_EXPERIMENTS")]
+    pub experiments: Option<PathBuf>,
+
     /// Address to listen on; port 0 picks a free port (the real one is printed).
     #[arg(long, env = "SWARMCONTROL_ADDR", default_value = "127.0.0.1:8080")]
     pub addr: String,

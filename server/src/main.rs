@@ -8,6 +8,7 @@ mod consented;
 mod db;
 mod end_screen;
 mod error;
+mod experiments;
 mod legacy;
 mod participant;
 mod rate_limit;
@@ -67,7 +68,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .init();
     let runtime = tokio::runtime::Runtime::new()?;
     match cli.command {
-        Command::Serve(config) => runtime.block_on(serve(config)),
+        Command::Serve(config) => {
+            // The reason in words (a bad experiment file names its file and field), not Debug.
+            if let Err(e) = runtime.block_on(serve(config)) {
+                eprintln!("swarmcontrol serve: {e}");
+                std::process::exit(1);
+            }
+            Ok(())
+        }
         Command::Sweep(args) => {
             if let Err(e) = sweep::run(&args) {
                 eprintln!("swarmcontrol sweep: {e}");
@@ -86,6 +94,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 }
 
 async fn serve(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> {
+    // Before the store: a bad experiment file stops the start and changes nothing.
+    if let Some(dir) = &config.experiments {
+        let loaded = experiments::register_dir(dir)?;
+        let names: Vec<&str> = loaded.iter().map(|g| g.name).collect();
+        tracing::info!(folder = %dir.display(), experiments = ?names, "experiments loaded");
+    }
     let store = db::connect(&config.database_url).await?;
     if let Some(file) = &config.import_legacy {
         let report = legacy::import_file(&store.pool, file)
@@ -94,12 +108,15 @@ async fn serve(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> {
         eprint!("{report}");
     }
     let state = state::AppState::new(store.clone(), &config)?;
+    // Every definition served is kept by version, before any trial is assigned under it.
+    experiments::store_versions(&store.pool).await?;
     analysis::cache::warm(state.results_cache.clone(), store.clone());
     let workers = config
         .verify_workers
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let (stop_verifying, stop) = tokio::sync::watch::channel(false);
     let verifying = verification::spawn(
+        store.pool.clone(),
         state.trial_writer.clone(),
         state.verifier.clone(),
         workers,

@@ -4,7 +4,8 @@
 //! draws them.
 //! - End of a game: more than five wins show one star "×N"; otherwise five stars, as many
 //!   filled as wins.
-//! - Landing page: max(3, wins) stars (four for Varying visualization, one per mode), as
+//! - Landing page: max(base, wins) stars, base the definition's `landing_stars` (3; four for
+//!   Varying visualization, one per mode), as
 //!   many filled as wins, so the row grows past three.
 
 /// How many stars to draw and how many of them filled, or `None` for the "×N" badge.
@@ -12,9 +13,9 @@ pub fn end_of_game(wins: u64) -> Option<(u64, u64)> {
     (wins <= 5).then_some((5, wins))
 }
 
-pub fn landing(wins: u64, game: &str) -> (u64, u64) {
-    let base = if game == "varying-visualization" { 4 } else { 3 };
-    (wins.max(base), wins)
+/// `base` is the game's own number (its definition's `landing_stars`).
+pub fn landing(wins: u64, base: u32) -> (u64, u64) {
+    (wins.max(u64::from(base)), wins)
 }
 
 #[cfg(test)]
@@ -30,9 +31,10 @@ mod tests {
 
     #[test]
     fn landing_rule_grows_past_three() {
-        assert_eq!(landing(0, "varying-number"), (3, 0));
-        assert_eq!(landing(2, "varying-number"), (3, 2));
-        assert_eq!(landing(7, "varying-number"), (7, 7));
-        assert_eq!(landing(1, "varying-visualization"), (4, 1));
+        assert_eq!(landing(0, 3), (3, 0));
+        assert_eq!(landing(2, 3), (3, 2));
+        assert_eq!(landing(7, 3), (7, 7));
+        let vv = swarm_core::games::find("varying-visualization").unwrap();
+        assert_eq!(landing(1, vv.landing_stars), (4, 1), "four stars, one per mode");
     }
 }

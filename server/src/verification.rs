@@ -17,16 +17,18 @@ use std::time::Duration;
 
 use sqlx::Row;
 use swarm_core::controller::config::Preset;
+use swarm_core::game::GameDefinition;
 use swarm_core::record::{EndReason, TrialRecord};
-use swarm_core::verify::{verify_ending, Checked, PlayedBy, Verdict};
+use swarm_core::verify::{verify_ending_under, Checked, PlayedBy, Verdict};
 use tokio::sync::{watch, Notify, Semaphore};
 use tokio::task::JoinHandle;
 
-use crate::timestamp;
 use crate::trial_writer::TrialWriter;
 use crate::trials::kinds::Status;
 use crate::trials::rows::record_of;
 use crate::trials::writes::{Claim, TrialVerdict};
+use crate::{experiments, timestamp};
+use sqlx::AnyPool;
 
 /// Trials claimed per round, per worker: enough to keep the workers busy while a round's
 /// verdicts are committed, few enough that a stopping server finishes its claim in seconds.
@@ -67,6 +69,7 @@ impl Verifier {
 /// `lease`. It stops when `stop` turns true, after verifying what it has claimed; await the
 /// handle to know its last verdict is stored.
 pub fn spawn(
+    pool: AnyPool,
     writer: TrialWriter,
     verifier: Arc<Verifier>,
     workers: usize,
@@ -79,7 +82,7 @@ pub fn spawn(
         }
         let permits = Arc::new(Semaphore::new(workers));
         while !*stop.borrow() {
-            match verify_batch(&writer, &verifier, &permits, workers, lease).await {
+            match verify_batch(&pool, &writer, &verifier, &permits, workers, lease).await {
                 Ok(0) => {
                     tokio::select! {
                         _ = tokio::time::timeout(IDLE_LOOK, verifier.wake.notified()) => {}
@@ -116,8 +119,10 @@ fn played_by(controller: Option<&str>) -> Result<PlayedBy, String> {
 
 /// The verdict on a stored trial: its status, when rejected why, and when verified and
 /// abandoned how it ended.
-fn judge(record: Result<(TrialRecord, PlayedBy), String>) -> (Status, Option<String>, Option<EndReason>) {
-    let (record, by) = match record {
+fn judge(
+    record: Result<(TrialRecord, PlayedBy, &'static GameDefinition), String>,
+) -> (Status, Option<String>, Option<EndReason>) {
+    let (record, by, game) = match record {
         Ok(r) => r,
         Err(e) => {
             return (
@@ -127,7 +132,7 @@ fn judge(record: Result<(TrialRecord, PlayedBy), String>) -> (Status, Option<Str
             )
         }
     };
-    match verify_ending(&record, by) {
+    match verify_ending_under(game, &record, by) {
         Ok(Checked {
             verdict: Verdict::Verified,
             end_reason,
@@ -143,6 +148,7 @@ fn judge(record: Result<(TrialRecord, PlayedBy), String>) -> (Status, Option<Str
 /// Claims up to [`CLAIM_PER_WORKER`] pending trials per worker, verifies them and stores
 /// the verdicts; returns how many it verified.
 async fn verify_batch(
+    pool: &AnyPool,
     writer: &TrialWriter,
     verifier: &Verifier,
     permits: &Arc<Semaphore>,
@@ -158,14 +164,19 @@ async fn verify_batch(
             limit: i64::try_from(workers * CLAIM_PER_WORKER).unwrap_or(i64::MAX),
         })
         .await?;
-    let trials = rows
-        .iter()
-        .map(|r| {
-            let controller: Option<String> = r.try_get("controller")?;
-            let stored = record_of(r).and_then(|record| Ok((record, played_by(controller.as_deref())?)));
-            Ok((r.try_get::<String, _>("id")?, stored))
-        })
-        .collect::<Result<Vec<_>, sqlx::Error>>()?;
+    let mut trials = Vec::with_capacity(rows.len());
+    for r in &rows {
+        let controller: Option<String> = r.try_get("controller")?;
+        let version: Option<String> = r.try_get("definition_version")?;
+        let stored = match record_of(r).and_then(|record| Ok((record, played_by(controller.as_deref())?))) {
+            // Verified under the definition the trial was assigned under.
+            Ok((record, by)) => experiments::definition_for(pool, &record.game, version.as_deref())
+                .await
+                .map(|game| (record, by, game)),
+            Err(e) => Err(e),
+        };
+        trials.push((r.try_get::<String, _>("id")?, stored));
+    }
     let mut n = 0;
     let mut running = tokio::task::JoinSet::new();
     for (id, record) in trials {

@@ -337,12 +337,20 @@ pub struct GameDefinition {
     pub listed: bool,
     /// Stars on the landing card before any win.
     pub landing_stars: u32,
+    /// Whether the automatic controller can drive it (an S-maze with one piece), and its limits.
+    pub automatic_controller: Option<ControllerLimits>,
     /// The definition's canonical JSON, for a data-defined game (what the page sends the
     /// client, and what the server stores per version).
     pub source: Option<&'static str>,
     /// The content hash of `source`: the version a trial is assigned and verified under.
     pub version: Option<&'static str>,
     pub build: Build,
+}
+
+/// What the automatic controller may be given in a world it drives (`/watch`'s limits).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ControllerLimits {
+    pub max_robots: u32,
 }
 
 /// How a game lays out its scene for a parameter value already known to be in the domain
@@ -366,6 +374,15 @@ impl fmt::Debug for Build {
 impl GameDefinition {
     pub fn default_variant(&self) -> &'static str {
         self.variants[0]
+    }
+
+    /// The kind of input every trial takes (the definition's; a file's levels and variants
+    /// may change the law, never the kind).
+    pub fn input(&self) -> InputModel {
+        match &self.build {
+            Build::Data(compiled) => compiled.input_kind(),
+            Build::Code(_) => InputModel::Keyboard { ramp_ticks: 0 },
+        }
     }
 
     /// The robot count of every trial, when the definition fixes it.

@@ -121,6 +121,15 @@ impl TrialRecord {
     /// no longer than the game allows. Returns the game.
     pub fn validate(&self) -> Result<&'static GameDefinition, RecordError> {
         let game = games::find(&self.game).ok_or_else(|| RecordError::UnknownGame(self.game.clone()))?;
+        self.validate_for(game)
+    }
+
+    /// [`Self::validate`] against a given definition of the record's game (the version the
+    /// trial was assigned under, which may no longer be the registered one).
+    pub fn validate_for<'g>(&self, game: &'g GameDefinition) -> Result<&'g GameDefinition, RecordError> {
+        if game.name != self.game {
+            return Err(RecordError::UnknownGame(self.game.clone()));
+        }
         game.variant(self.variant.as_deref())?;
         game.check_parameter(&self.parameter)?;
         if self.seed > MAX_SEED {

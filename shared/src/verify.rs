@@ -8,6 +8,7 @@
 
 use std::fmt;
 
+use crate::game::GameDefinition;
 use crate::record::{EndReason, Outcome, RecordError, TrialRecord};
 use crate::sim::Simulation;
 use crate::trial_run::{play_log, End, RuleBreach, TrialRules};
@@ -101,7 +102,13 @@ pub fn verify(record: &TrialRecord, by: PlayedBy) -> Result<Verdict, RecordError
 /// it is believed when the log does not contradict it (it ends while the trial runs or its
 /// pause is open, never after a win or the time limit).
 pub fn verify_ending(record: &TrialRecord, by: PlayedBy) -> Result<Checked, RecordError> {
-    let game = record.validate()?;
+    verify_ending_under(record.validate()?, record, by)
+}
+
+/// [`verify_ending`] under a given definition of the record's game: the version its trial
+/// was assigned under, so editing an experiment file never changes a stored verdict.
+pub fn verify_ending_under(game: &GameDefinition, record: &TrialRecord, by: PlayedBy) -> Result<Checked, RecordError> {
+    let game = record.validate_for(game)?;
     let sim = Simulation::for_trial(game, &record.parameter, record.variant.as_deref(), record.seed)?;
     let (run, end) = play_log(sim, by.rules(game), &record.input);
     let rejected = |m| {

@@ -6,6 +6,7 @@
 //! `window.swarmControl` test hook, and the keys ([`keys`]).
 
 pub(crate) mod dom;
+pub(crate) mod experiments;
 pub(crate) mod keys;
 
 use std::cell::RefCell;

@@ -164,6 +164,7 @@ async fn start_trial(
             seed: started.seed,
             controller: started.controller.map(str::to_owned),
             hold,
+            definition_version: game.version.map(str::to_owned),
         };
         match assignments::insert(&state.store.pool, &stored).await {
             Ok(()) => return Ok((StatusCode::CREATED, Json(started))),

@@ -8,7 +8,7 @@ use axum::routing::get;
 use axum::Router;
 use maud::Markup;
 use serde::Deserialize;
-use swarm_core::game::{GameDefinition, InputModel, ParameterDomain, ParameterValue};
+use swarm_core::game::{GameDefinition, ParameterDomain, ParameterValue};
 use swarm_core::games;
 use swarm_core::rng::MAX_SEED;
 use swarm_core::visualization::Visualization;
@@ -33,13 +33,6 @@ fn game_or_404(name: &str) -> Result<&'static GameDefinition, PageError> {
 }
 
 /// The input model of a game (the same for every level; read from its first level's scene).
-fn input_of(game: &GameDefinition) -> InputModel {
-    let first = &game.domain.levels()[0];
-    game.scene(first, None, 1)
-        .map(|s| s.input)
-        .unwrap_or(InputModel::Keyboard { ramp_ticks: 0 })
-}
-
 async fn play(
     State(state): State<AppState>,
     participant: Participant,
@@ -59,7 +52,7 @@ async fn play(
         };
         return Ok(Redirect::to(&format!("/consent?next={}", super::pages::encode_query_value(&next))).into_response());
     }
-    Ok(views::play::play_page(game, input_of(game)).into_response())
+    Ok(views::play::play_page(game, game.input()).into_response())
 }
 
 #[derive(Deserialize)]
@@ -114,7 +107,7 @@ async fn sandbox(Path(name): Path<String>, Query(query): Query<SandboxQuery>) ->
         view,
         seed,
     };
-    Ok(views::play::sandbox_page(game, input_of(game), &settings).into_response())
+    Ok(views::play::sandbox_page(game, game.input(), &settings).into_response())
 }
 
 async fn end_screen(

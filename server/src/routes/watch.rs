@@ -21,8 +21,6 @@ use crate::error::PageError;
 use crate::state::AppState;
 use crate::views::watch::{watch_page, Limits, Settings};
 
-/// Most robots offered (the "Varying number" domain's top).
-const MAX_ROBOTS: u32 = 500;
 /// Largest noise W offered (the journal maze's domain, the sweeps' top).
 const MAX_NOISE: u32 = 200;
 
@@ -75,13 +73,21 @@ fn named(
     })
 }
 
+/// Most robots the world's definition lets the controller be given.
+fn max_robots(world: &str) -> u32 {
+    swarm_core::games::find(world)
+        .and_then(|g| g.automatic_controller)
+        .map_or(1, |c| c.max_robots)
+}
+
 fn check(query: &WatchQuery) -> Result<Settings, PageError> {
     let worlds: Vec<&'static str> = ai_worlds::all().iter().map(|g| g.name).collect();
     let world = named(&query.world, journal_maze::GAME.name, "world", &worlds)?;
+    let max_robots = max_robots(world);
     let preset = named(&query.preset, Preset::ViPfOr.name(), "preset", Preset::NAMES)?;
     let shape = named(&query.shape, ObjectShape::Hexagon.name(), "shape", ObjectShape::NAMES)?;
     let view = named(&query.view, "", "view", &Visualization::NAMES)?;
-    let robots = number(&query.robots, "number of robots", u64::from(MAX_ROBOTS))?;
+    let robots = number(&query.robots, "number of robots", u64::from(max_robots))?;
     if robots == Some(0) {
         return Err(PageError::BadRequest("the number of robots must be at least 1".into()));
     }
@@ -103,7 +109,7 @@ async fn watch(Query(query): Query<WatchQuery>) -> Result<Markup, PageError> {
     let settings = check(&query)?;
     let worlds: Vec<&str> = ai_worlds::all().iter().map(|g| g.name).collect();
     let limits = Limits {
-        max_robots: MAX_ROBOTS,
+        max_robots: max_robots(settings.world),
         max_noise: MAX_NOISE,
     };
     Ok(watch_page(&settings, &worlds, &limits))

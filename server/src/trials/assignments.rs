@@ -20,6 +20,8 @@ pub struct Assignment {
     pub controller: Option<String>,
     /// The held level it belongs to (a person's trials only, [`super::holds`]).
     pub hold: Option<super::holds::Hold>,
+    /// The version of the game's definition it was assigned under (a data-defined game's).
+    pub definition_version: Option<String>,
 }
 
 /// Stores the assignment, tied to the participant's current recruitment (the recruiting
@@ -29,8 +31,8 @@ pub struct Assignment {
 pub async fn insert(pool: &AnyPool, a: &Assignment) -> sqlx::Result<()> {
     sqlx::query(
         "INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, controller, created_at, \
-         hold_id, held_since, recruitment_id) \
-         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, \
+         hold_id, held_since, definition_version, recruitment_id) \
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, \
          (SELECT id FROM recruitments WHERE participant_id = $2 AND $7 IS NULL ORDER BY last_seen_at DESC, id DESC LIMIT 1))",
     )
     .bind(&a.trial_id)
@@ -43,6 +45,7 @@ pub async fn insert(pool: &AnyPool, a: &Assignment) -> sqlx::Result<()> {
     .bind(crate::timestamp::now())
     .bind(a.hold.as_ref().map(|h| h.id.as_str()))
     .bind(a.hold.as_ref().map(|h| h.since.as_str()))
+    .bind(&a.definition_version)
     .execute(pool)
     .await?;
     Ok(())
@@ -52,7 +55,7 @@ pub async fn insert(pool: &AnyPool, a: &Assignment) -> sqlx::Result<()> {
 /// absent as a made-up id: existence is not revealed).
 pub async fn find(pool: &AnyPool, trial_id: &str, participant: &str) -> sqlx::Result<Option<Assignment>> {
     let Some(row) = sqlx::query(
-        "SELECT game, variant, parameter, seed, controller, hold_id, held_since FROM trial_assignments \
+        "SELECT game, variant, parameter, seed, controller, hold_id, held_since, definition_version FROM trial_assignments \
          WHERE trial_id = $1 AND participant_id = $2",
     )
     .bind(trial_id)
@@ -76,6 +79,7 @@ pub async fn find(pool: &AnyPool, trial_id: &str, participant: &str) -> sqlx::Re
             (Some(id), Some(since)) => Some(super::holds::Hold { id, since }),
             _ => None,
         },
+        definition_version: row.try_get("definition_version")?,
     }))
 }
 

@@ -73,6 +73,14 @@ pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
         .bind(&t.id)
         .execute(&mut **tx)
         .await?;
+    // The definition it is verified under: the one it was assigned under.
+    sqlx::query(
+        "UPDATE trials SET definition_version = (SELECT definition_version FROM trial_assignments WHERE trial_id = $1) \
+         WHERE id = $1",
+    )
+    .bind(&t.id)
+    .execute(&mut **tx)
+    .await?;
     Ok(Written::Inserted)
 }
 
@@ -110,7 +118,7 @@ pub async fn take_claim(tx: &mut Tx, backend: Backend, claim: &Claim) -> Result<
         "UPDATE trials SET claimed_by = $1, claim_expires_at = $2 WHERE {PENDING} AND id IN \
          (SELECT id FROM trials WHERE {PENDING} AND (claim_expires_at IS NULL OR claim_expires_at < $3) \
          ORDER BY created_at, id LIMIT $4{}) \
-         RETURNING id, controller, {RECORD_COLUMNS}",
+         RETURNING id, controller, definition_version, {RECORD_COLUMNS}",
         backend.skip_locked()
     );
     sqlx::query(AssertSqlSafe(sql))

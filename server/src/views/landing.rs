@@ -44,6 +44,7 @@ pub fn landing_page(games: &[(&GameDefinition, Wins)]) -> Markup {
                 ", with the plan and the statistics it uses drawn on the field, and take over with the arrow keys \
                  whenever you like."
             }
+            (super::loaded_experiments())
             script type="module" src="/static/js/previews.js" {}
         },
     )
@@ -60,7 +61,7 @@ fn card(game: &GameDefinition, wins: Wins) -> Markup {
                 h3 { a href=(play) { (game.title) } }
                 p class="parameter" { "Varies: " (game.parameter_label) }
                 p class="game-stars" {
-                    (stars::landing_stars(wins.verified, game.name))
+                    (stars::landing_stars(wins.verified, game.landing_stars))
                     (stars::checking(wins.pending))
                 }
                 p class="game-card-links" {

@@ -17,3 +17,20 @@ pub mod play;
 pub mod results;
 pub mod stars;
 pub mod watch;
+
+/// The definitions of the experiments this server loaded from files, for the page's client
+/// (which knows only the built-in games): a JSON array of their canonical sources in a
+/// `<script type="application/json">`, read by `client/src/page/experiments.rs`.
+pub fn loaded_experiments() -> maud::Markup {
+    let sources: Vec<&str> = swarm_core::games::registered()
+        .iter()
+        .filter_map(|g| g.source)
+        .collect();
+    // `</` cannot end the element early: JSON allows `<\/` for `</`.
+    let json = serde_json::to_string(&sources)
+        .expect("strings serialise")
+        .replace("</", "<\\/");
+    maud::html! {
+        script type="application/json" id="experiment-definitions" { (maud::PreEscaped(json)) }
+    }
+}

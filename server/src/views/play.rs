@@ -81,6 +81,7 @@ fn game_body(game: &GameDefinition, input: InputModel, sandbox: Option<&Sandbox>
                 p { (line) }
             }
         }
+        (super::loaded_experiments())
         script type="module" src="/static/js/play.js" {}
     }
 }

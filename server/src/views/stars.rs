@@ -39,8 +39,8 @@ pub fn end_of_game_stars(wins: u64) -> Markup {
 }
 
 /// The stars of `game` on the landing page.
-pub fn landing_stars(wins: u64, game: &str) -> Markup {
-    let (total, filled) = landing(wins, game);
+pub fn landing_stars(wins: u64, base: u32) -> Markup {
+    let (total, filled) = landing(wins, base);
     row(total, filled, wins)
 }
 
@@ -69,9 +69,7 @@ mod tests {
 
     #[test]
     fn landing_stars_are_labelled_and_checking_counted() {
-        assert!(landing_stars(1, "foraging")
-            .into_string()
-            .contains("aria-label=\"1 game won\""));
+        assert!(landing_stars(1, 3).into_string().contains("aria-label=\"1 game won\""));
         assert_eq!(checking(0).into_string(), "");
         assert!(checking(1).into_string().contains("1 more win being checked"));
         assert!(checking(3).into_string().contains("3 more wins being checked"));

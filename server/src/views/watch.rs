@@ -76,6 +76,7 @@ pub fn watch_page(s: &Settings, worlds: &[&str], limits: &Limits) -> Markup {
                 section id="end-screen" class="end-screen" hidden aria-live="polite" {}
             }
             (science())
+            (super::loaded_experiments())
             script type="module" src="/static/js/watch.js" {}
         },
     )

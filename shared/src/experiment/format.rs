@@ -38,12 +38,24 @@ pub struct Experiment {
     pub variants: Vec<Variant>,
     /// Longest trial, in seconds of simulated time.
     pub time_limit_s: u32,
+    /// The automatic controller may drive it (`/watch` lists it): only an S-maze with one
+    /// piece, which the load checks.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub automatic_controller: Option<AutomaticController>,
     /// Stars drawn on the landing card before any win (default 3).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub landing_stars: Option<u32>,
     /// The world of a trial (kept as JSON so that variants and levels can patch it).
     #[cfg_attr(feature = "schema", schemars(with = "Setup"))]
     pub setup: serde_json::Value,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
+pub struct AutomaticController {
+    /// Most robots `/watch` may ask for.
+    pub max_robots: u32,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]

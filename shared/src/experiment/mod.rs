@@ -87,6 +87,18 @@ impl Compiled {
         })
     }
 
+    /// The kind of input of every setup (checked to be one kind at load).
+    pub fn input_kind(&self) -> crate::game::InputModel {
+        match &self.first_setup().input {
+            format::Input::Keys { ramp_ticks } => crate::game::InputModel::Keyboard {
+                ramp_ticks: *ramp_ticks,
+            },
+            format::Input::Pointer { .. } => crate::game::InputModel::Mouse {
+                controller: crate::mouse::MouseController::Global,
+            },
+        }
+    }
+
     /// The robot count when the file fixes it (a number, the same in every variant and level).
     pub fn fixed_robot_count(&self) -> Option<u32> {
         let counts: Vec<Option<f32>> = self
@@ -230,6 +242,9 @@ fn definition(compiled: Compiled) -> GameDefinition {
         max_ticks: e.time_limit_s * TICK_HZ,
         listed: e.role == Role::Experiment,
         landing_stars: e.landing_stars.unwrap_or(3),
+        automatic_controller: e.automatic_controller.as_ref().map(|c| crate::game::ControllerLimits {
+            max_robots: c.max_robots,
+        }),
         source: Some(leak(canonical)),
         version: Some(leak(version)),
         build: Build::Data(Box::leak(Box::new(compiled))),

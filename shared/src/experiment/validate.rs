@@ -182,6 +182,29 @@ pub fn sampled_scenes(compiled: &Compiled) -> Result<(), ExperimentError> {
     let e = &compiled.experiment;
     let domain = super::parameter_domain(&e.parameter.domain);
     let first_input = compiled.first_input_kind();
+    if let Some(c) = &e.automatic_controller {
+        if !(1..=MAX_ROBOTS).contains(&c.max_robots) {
+            fail(
+                "automatic_controller.max_robots",
+                format!("must be 1 to {MAX_ROBOTS}, not {}", c.max_robots),
+            )?;
+        }
+        let level = domain.levels()[0].clone();
+        let mut layout = SimRng::new(1, Stream::Layout);
+        let drivable = compiled
+            .scene(
+                &level,
+                compiled.variant_names().next().unwrap_or(super::DEFAULT_VARIANT),
+                &mut layout,
+            )
+            .is_ok_and(|s| s.workpieces.len() == 1 && crate::controller::layout::MazeLayout::for_scene(&s).is_some());
+        if !drivable {
+            fail(
+                "automatic_controller",
+                "the automatic controller drives an S-maze with one piece to push; this setup is not one",
+            )?;
+        }
+    }
     for variant in compiled.variant_names() {
         for level in sampled_levels(&domain) {
             for seed in [1, 2] {

@@ -84,6 +84,7 @@ pub static GAME: GameDefinition = GameDefinition {
     max_ticks: 1000 * TICK_HZ,
     listed: false,
     landing_stars: 3,
+    automatic_controller: Some(crate::game::ControllerLimits { max_robots: 500 }),
     source: None,
     version: None,
     build: Build::Code(build),

@@ -38,13 +38,20 @@ pub fn builtins() -> [&'static GameDefinition; 6] {
 /// Definitions added at run time (a server's `--experiments` folder, a page's definition).
 static REGISTERED: RwLock<Vec<&'static GameDefinition>> = RwLock::new(Vec::new());
 
-/// Why a definition cannot be registered.
+/// Why a definition cannot be registered: its name is taken.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct NameTaken(pub String);
+pub struct NameTaken {
+    pub name: String,
+    pub built_in: bool,
+}
 
 impl std::fmt::Display for NameTaken {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "an experiment named {:?} already exists with other content", self.0)
+        if self.built_in {
+            write!(f, "{:?} is the name of a built-in game; choose another", self.name)
+        } else {
+            write!(f, "two experiments are named {:?}", self.name)
+        }
     }
 }
 
@@ -53,11 +60,14 @@ impl std::fmt::Display for NameTaken {
 pub fn register(defs: Vec<GameDefinition>) -> Result<Vec<&'static GameDefinition>, NameTaken> {
     let mut registered = REGISTERED.write().expect("the registry lock is never poisoned");
     for (i, d) in defs.iter().enumerate() {
-        let clash = builtins().iter().chain(controller_worlds()).any(|b| b.name == d.name)
-            || registered.iter().any(|r| r.name == d.name && r.version != d.version)
+        let built_in = builtins().iter().chain(controller_worlds()).any(|b| b.name == d.name);
+        let clash = registered.iter().any(|r| r.name == d.name && r.version != d.version)
             || defs[..i].iter().any(|o| o.name == d.name);
-        if clash {
-            return Err(NameTaken(d.name.to_owned()));
+        if built_in || clash {
+            return Err(NameTaken {
+                name: d.name.to_owned(),
+                built_in,
+            });
         }
     }
     let mut out = Vec::new();
@@ -72,6 +82,12 @@ pub fn register(defs: Vec<GameDefinition>) -> Result<Vec<&'static GameDefinition
         }
     }
     Ok(out)
+}
+
+/// The definitions added at run time (what a page must hand its client: the client knows
+/// only the built-in ones).
+pub fn registered() -> Vec<&'static GameDefinition> {
+    REGISTERED.read().expect("the registry lock is never poisoned").clone()
 }
 
 /// Every experiment offered to players, built-ins first, in the order the landing page lists
