@@ -3,6 +3,7 @@
 mod ai_worlds;
 mod analysis;
 mod app;
+mod check_experiment;
 mod config;
 mod consented;
 mod db;
@@ -57,6 +58,9 @@ enum Command {
     /// core: the paper's table (--preset all) and its parameter sweeps (comma-separated
     /// --robots, --noise, --damping, --shape). Writes a CSV per trial and prints a summary.
     Sweep(sweep::SweepArgs),
+    /// Checks an experiment file as the server would at start (docs/experiments.md) and
+    /// draws its start scene at sampled levels (the ends and some between) into an SVG.
+    CheckExperiment(check_experiment::CheckArgs),
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -83,6 +87,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             Ok(())
         }
+        Command::CheckExperiment(args) => match check_experiment::run(&args) {
+            Ok(summary) => {
+                print!("{summary}");
+                Ok(())
+            }
+            Err(e) => {
+                eprintln!("swarmcontrol check-experiment: {e}");
+                std::process::exit(1);
+            }
+        },
         Command::ImportLegacy(args) => {
             if let Err(e) = runtime.block_on(legacy::run(&args)) {
                 eprintln!("swarmcontrol import-legacy: {e}");

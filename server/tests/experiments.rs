@@ -130,8 +130,8 @@ async fn a_dropped_file_is_played_verified_and_analysed_like_a_built_in_game() {
     // The download holds the verified trial (the rejected one is not analysed).
     assert_eq!(csv.lines().filter(|l| l.contains("reach-the-goal")).count(), 1, "{csv}");
     assert!(
-        csv.contains(&format!(",reach-the-goal,original,{},won,", a["parameter"])),
-        "{csv}"
+        csv.contains(&format!(",reach-the-goal,original,{version},{},won,", a["parameter"])),
+        "the row names the definition's version: {csv}"
     );
     pool.close().await;
 }
@@ -246,4 +246,45 @@ async fn the_repository_experiments_folder_loads_and_is_served() {
             .await;
         assert_eq!(a["game"], name.as_str(), "{a}");
     }
+}
+
+#[test]
+fn check_experiment_checks_a_file_and_draws_its_start_scenes() {
+    let out_dir = tempfile::tempdir().unwrap();
+    let picture = out_dir.path().join("scenes.svg");
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../experiments/block-pushing-by-number.json");
+    let out = Command::new(env!("CARGO_BIN_EXE_swarmcontrol"))
+        .args(["check-experiment", arg(&file), "--picture", arg(&picture)])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.starts_with("ok: block-pushing-by-number"), "{stdout}");
+    assert!(
+        stdout.contains("robots at the sampled levels: 1, 4, 8, 12, 16"),
+        "{stdout}"
+    );
+    let svg = std::fs::read_to_string(&picture).unwrap();
+    assert!(svg.starts_with("<svg"), "{svg}");
+    for level in [1, 4, 8, 12, 16] {
+        assert!(svg.contains(&format!("Number of robots = {level}<")), "panel {level}");
+    }
+    // 16 robots drawn in the last panel, with the six blocks and three goals of every panel.
+    assert_eq!(svg.matches("fill=\"#1f5fbf\"").count(), 1 + 4 + 8 + 12 + 16);
+
+    let bad = out_dir.path().join("bad.json");
+    std::fs::write(
+        &bad,
+        reach_the_goal(7.0).replace("\"robots-on-goals\"", "\"robots-in-goals\""),
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_swarmcontrol"))
+        .args(["check-experiment", arg(&bad)])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && stderr.contains("bad.json: setup.win.kind: unknown variant `robots-in-goals`"),
+        "{stderr}"
+    );
 }

@@ -326,6 +326,7 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
             "participant",
             "game",
             "variant",
+            "definition_version",
             "parameter",
             "outcome",
             "end_reason",

@@ -37,6 +37,9 @@ fn every_built_in_file_round_trips_through_the_format_unchanged() {
             "{name}: the canonical form is a fixed point"
         );
         let game = games::find(name).unwrap();
+        // Compiled in without the sampled-scene checks; here they run in full.
+        let checked = experiment::load(text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(checked.version, game.version, "{name}");
         assert_eq!(game.version.unwrap(), version_of(&canonical), "{name}");
         assert_eq!(game.source.unwrap(), canonical, "{name}");
     }

@@ -58,6 +58,8 @@ const EXPERIMENTS = [
   'varying-control',
   'robot-positioning',
   'foraging',
+  // From the repository's experiments/ folder, which the server is started with.
+  'block-pushing-by-number',
 ];
 const keyboardWin = process.env.KEYBOARD_WIN || path.join(repo, 'target/debug/examples/keyboard_win');
 const legacyExport = path.join(repo, 'datasets/swarmcontrol-2013/show_results1014.csv');
@@ -325,6 +327,23 @@ async function watchTheAi({ page }, kind) {
   await shot(page, `${kind}-watch-won`);
 }
 
+// An experiment the server loaded from a file (experiments/, no Rust of its own): its card
+// and preview on the landing page, and its sandbox plays from the definition the page hands
+// the client.
+async function fileExperiment({ page }, kind) {
+  await page.goto(`${server.base}/`);
+  const card = page.locator('canvas[data-preview="block-pushing-by-number"]');
+  check(await card.count() === 1, 'expected the landing page to preview the file experiment block-pushing-by-number');
+  await page.goto(`${server.base}/sandbox/block-pushing-by-number?parameter=4&seed=1&clock=manual`);
+  await waitForPhase(page, ['overview'], 20000, 'opening the file experiment\'s sandbox');
+  await page.keyboard.down('ArrowDown');
+  await page.evaluate(() => window.swarmControl.advance(120));
+  await page.keyboard.up('ArrowDown');
+  const s = await state(page);
+  check(s.phase === 'running' && s.tick >= 100, `expected the file experiment to run under the keys: ${JSON.stringify({ phase: s.phase, tick: s.tick })}`);
+  await shot(page, `${kind}-file-experiment`);
+}
+
 async function resultsPage({ page }, kind) {
   await page.goto(`${server.base}/results/varying-number`);
   const anova = page.locator('table.anova');
@@ -344,7 +363,7 @@ async function resultsPage({ page }, kind) {
 
 try {
   check(fs.existsSync(keyboardWin), `expected the keyboard autopilot at ${keyboardWin}: cargo test --workspace --no-run builds it`);
-  server = await startServer(dir, ['--import-legacy', legacyExport], databaseUrl);
+  server = await startServer(dir, ['--import-legacy', legacyExport, '--experiments', path.join(repo, 'experiments')], databaseUrl);
   browser = await launchBrowser();
   for (const kind of storePass ? ['desktop'] : ['desktop', 'phone']) {
     const visit = await visitor(kind);
@@ -358,6 +377,7 @@ try {
       await step(`${on}: a trial left by a reload and one left by a link are stored as left`, visit, () => leftTrials(visit));
       await step(`${on}: a mouse game won with pointer events`, visit, () => mouseGame(visit, kind));
       await step(`${on}: /watch, the automatic controller wins`, visit, () => watchTheAi(visit, kind));
+      await step(`${on}: an experiment loaded from a file plays`, visit, () => fileExperiment(visit, kind));
     }
     await step(`${on}: the results page shows its ANOVA and plots`, visit, () => resultsPage(visit, kind));
     await visit.context.close();

@@ -17,7 +17,8 @@ pub fn register_from_page() -> Result<(), String> {
         serde_json::from_str(&text).map_err(|e| format!("the page's experiment definitions do not parse: {e}"))?;
     let definitions = sources
         .iter()
-        .map(|s| swarm_core::experiment::load(s))
+        // The server loaded each in full before it served the page.
+        .map(|s| swarm_core::experiment::load_checked_source(s))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| format!("an experiment of this page does not load: {e}"))?;
     swarm_core::games::register(definitions).map_err(|e| e.to_string())?;

@@ -19,7 +19,7 @@ use crate::trials::export::download_sql;
 use crate::trials::sql::bind_all;
 
 /// The columns of a download, in order, with what they mean.
-pub const COLUMNS: [(&str, &str); 20] = [
+pub const COLUMNS: [(&str, &str); 21] = [
     ("trial_id", "The trial's id: a UUID (live trials, issued by the server at start; imported trials, derived from the original row)."),
     ("origin", "live: played on this site by a person; ai: played on this site by the automatic controller (/watch); imported: from another platform's export. source=all selects live and imported, never ai."),
     ("source", "Where the row comes from: live, ai, or the import's name (swarmcontrol-2013 for the original site's export of 2013-10-14)."),
@@ -27,6 +27,7 @@ pub const COLUMNS: [(&str, &str); 20] = [
     ("participant", "Who played, as origin:value so no spreadsheet reads it as a number, date or formula, and ids of different origins never meet: live:<pseudonym>, ai:<the pseudonym of the participant who watched the run>, imported:<the original site's value, verbatim: an MD5 of the IP or a cookie>; empty (JSON null) for an imported trial whose participant is unknown, the original #NAME? or empty value that several people share, so that nothing counts them as one person. The pseudonym is the same for a participant in every download: 32 hex digits, the first half of SHA-256 of \"swarmcontrol participant pseudonym v1\", a zero byte and our participant id. Never the id itself, which is the participant cookie's value and would let anyone act as them."),
     ("game", "The experiment: varying-number, varying-visualization, varying-noise, varying-control, robot-positioning or foraging; journal-maze for the automatic controller's world."),
     ("variant", "The game's variant (varying-number: the force scaling, constant-total-force or diameter-force; journal-maze: the object's shape)."),
+    ("definition_version", "The version of the game's definition the trial was assigned, played and verified under: the 16-hex-digit hash of its experiment file (docs/experiments.md); a new version when the file changes. Empty for imported trials and trials from before versions (played under the built-in games, whose files lay out the same scenes)."),
     ("parameter", "The value of the varied parameter assigned to the trial: robots, view, noise percent, controller (journal-maze: the noise W). AI trials: the value the viewer chose."),
     ("outcome", "won: the task was completed; abandoned: the player stopped or stayed inactive."),
     ("end_reason", "How an abandoned trial ended: time-limit (the game's length limit of 15 minutes passed; ai trials: the controller's timeout), idle (the pause after ten seconds without input ran out) or left (the page was closed, reloaded or left while the trial ran: the browser's own report, which the replay checks only for not contradicting the input log). Empty for won and imported trials, an ai trial its controller stopped, and trials verified before records stated an end reason. Pending and rejected trials (status=all): the record's claim."),
@@ -117,6 +118,7 @@ struct Trial {
     participant: Option<String>,
     game: String,
     variant: String,
+    definition_version: Option<String>,
     parameter: String,
     outcome: String,
     end_reason: Option<String>,
@@ -141,6 +143,7 @@ impl Trial {
             participant: row.try_get("participant")?,
             game: row.try_get("game")?,
             variant: row.try_get("variant")?,
+            definition_version: row.try_get("definition_version")?,
             parameter: row.try_get("parameter")?,
             outcome: row.try_get("outcome")?,
             end_reason: row.try_get("end_reason")?,
@@ -192,6 +195,7 @@ impl Trial {
             self.participant_text().unwrap_or_default(),
             self.game.clone(),
             self.variant.clone(),
+            self.definition_version.clone().unwrap_or_default(),
             self.parameter_text(),
             self.outcome.clone(),
             self.end_reason.clone().unwrap_or_default(),
@@ -223,6 +227,7 @@ impl Trial {
             "participant": self.participant_text(),
             "game": self.game,
             "variant": self.variant,
+            "definition_version": self.definition_version,
             "parameter": parameter,
             "outcome": self.outcome,
             "end_reason": self.end_reason,

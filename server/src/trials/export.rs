@@ -34,7 +34,7 @@ pub fn download_sql(
     // joined tables have columns of the same names); the joins find a live trial's
     // assignment and its recruitment by primary key.
     let sql = format!(
-        "SELECT a.id, a.origin, a.source, a.status, a.participant, a.game, a.variant, a.parameter, a.outcome, \
+        "SELECT a.id, a.origin, a.source, a.status, a.participant, a.game, a.variant, ta.definition_version, a.parameter, a.outcome, \
          a.end_reason, a.completion_ticks, a.created_at, a.controller, \
          (SELECT rejection_reason FROM trials t WHERE t.id = a.id AND a.status = '{rejected}') AS rejection_reason, \
          r.service AS recruiter, {ids}, \

@@ -208,6 +208,28 @@ pub fn load(text: &str) -> Result<GameDefinition, ExperimentError> {
     Ok(definition(compiled))
 }
 
+/// [`load`] without laying out the sampled scenes, for sources already checked: the
+/// compiled-in built-in files (which the tests load in full) and a page's definitions (which
+/// its server loaded in full). It keeps the browser from checking what the server did, and
+/// the bundle from carrying the overlap tests.
+pub fn load_checked_source(text: &str) -> Result<GameDefinition, ExperimentError> {
+    // Plain serde_json from one `Value`, without the paths of the messages: one
+    // instantiation of each type's deserializer in the browser's bundle, not three.
+    let unchecked = |e: serde_json::Error| ExperimentError::new("", format!("a checked source does not parse: {e}"));
+    let value: serde_json::Value = serde_json::from_str(text).map_err(unchecked)?;
+    let experiment: Experiment = serde_json::from_value(value).map_err(unchecked)?;
+    let setups = validate::patched_setups(&experiment)
+        .into_iter()
+        .map(|row| {
+            row.into_iter()
+                .map(serde_json::from_value)
+                .collect::<Result<Vec<Setup>, _>>()
+        })
+        .collect::<Result<_, _>>()
+        .map_err(unchecked)?;
+    Ok(definition(Compiled { experiment, setups }))
+}
+
 fn strings(v: &[String]) -> &'static [&'static str] {
     Box::leak(v.iter().map(|s| leak(s.clone())).collect::<Vec<_>>().into_boxed_slice())
 }

@@ -114,18 +114,18 @@ pub fn experiment(e: &Experiment) -> Result<(), ExperimentError> {
     Ok(())
 }
 
-/// Every variant's setup at every named level (one per variant for integer levels), with
-/// the patches applied and parsed.
-pub fn setups(e: &Experiment) -> Result<Vec<Vec<Setup>>, ExperimentError> {
+/// Every variant's setup at every named level (one per variant for integer levels) as JSON,
+/// the variant's patch and then the level's applied, with where each came from.
+fn patched(e: &Experiment) -> Vec<Vec<(String, serde_json::Value)>> {
+    let no_patch = serde_json::Value::Null;
     let variant_patches: Vec<(String, &serde_json::Value)> = if e.variants.is_empty() {
-        vec![(String::new(), &serde_json::Value::Null)]
+        vec![(String::new(), &no_patch)]
     } else {
         e.variants
             .iter()
             .map(|v| (format!(" (variant {})", v.name), &v.patch))
             .collect()
     };
-    let no_patch = serde_json::Value::Null;
     let level_patches: Vec<(String, &serde_json::Value)> = match &e.parameter.domain {
         Domain::Integers { .. } => vec![(String::new(), &no_patch)],
         Domain::Choices(choices) => choices
@@ -142,6 +142,29 @@ pub fn setups(e: &Experiment) -> Result<Vec<Vec<Setup>>, ExperimentError> {
                     let mut value = e.setup.clone();
                     patch::merge(&mut value, vpatch);
                     patch::merge(&mut value, lpatch);
+                    (format!("{vname}{lname}"), value)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// [`patched`] without the labels, for a source already checked.
+pub fn patched_setups(e: &Experiment) -> Vec<Vec<serde_json::Value>> {
+    patched(e)
+        .into_iter()
+        .map(|row| row.into_iter().map(|(_, v)| v).collect())
+        .collect()
+}
+
+/// Every variant's setup at every named level, parsed, each error naming its field and the
+/// variant and level whose patches made it.
+pub fn setups(e: &Experiment) -> Result<Vec<Vec<Setup>>, ExperimentError> {
+    patched(e)
+        .into_iter()
+        .map(|row| {
+            row.into_iter()
+                .map(|(at, value)| {
                     serde_path_to_error::deserialize(value).map_err(|err| {
                         let path = err.path().to_string();
                         let field = if path == "." {
@@ -156,7 +179,7 @@ pub fn setups(e: &Experiment) -> Result<Vec<Vec<Setup>>, ExperimentError> {
                                  as in {\"keys\": null, \"pointer\": {…}})",
                             );
                         }
-                        ExperimentError::new(format!("{field}{vname}{lname}"), message)
+                        ExperimentError::new(format!("{field}{at}"), message)
                     })
                 })
                 .collect()

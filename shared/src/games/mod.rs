@@ -17,10 +17,10 @@ use std::sync::RwLock;
 
 use crate::game::GameDefinition;
 
-/// A built-in experiment file as a definition; a built-in file that does not load is a bug
-/// caught by every test.
+/// A built-in experiment file as a definition. Its full checks run in the tests
+/// (`shared/tests/experiment_files.rs`), not on every start of every page.
 pub fn builtin(text: &str) -> GameDefinition {
-    crate::experiment::load(text).unwrap_or_else(|e| panic!("a built-in experiment does not load: {e}"))
+    crate::experiment::load_checked_source(text).unwrap_or_else(|e| panic!("a built-in experiment does not load: {e}"))
 }
 
 /// The built-in experiments, in the order the landing page lists them.
