@@ -358,15 +358,28 @@ pub struct ControllerLimits {
 pub enum Build {
     /// Rust (the journal maze, whose scene the controller's configurations shape).
     Code(fn(&ParameterValue, &str, &mut SimRng) -> Scene),
-    /// An experiment file ([`crate::experiment`]).
-    Data(&'static crate::experiment::Compiled),
+    /// An experiment file, compiled (the experiment module's `Compiled`).
+    Data(&'static dyn DataGame),
+}
+
+/// What the game model asks of a data-defined game; the experiment module implements it, so
+/// the model does not depend on the format.
+pub trait DataGame: Send + Sync + fmt::Debug + std::any::Any {
+    /// The scene of a value known to be in the domain, under a variant known to exist.
+    fn scene(&self, value: &ParameterValue, variant: &str, layout: &mut SimRng) -> Result<Scene, GameError>;
+    /// The kind of input of every trial.
+    fn input_kind(&self) -> InputModel;
+    /// The robot count of every trial, when the definition fixes it.
+    fn fixed_robot_count(&self) -> Option<u32>;
+    /// For code that knows the concrete type (the experiment module's `Compiled`).
+    fn as_any(&self) -> &dyn std::any::Any;
 }
 
 impl fmt::Debug for Build {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::Code(_) => f.write_str("Build::Code"),
-            Self::Data(c) => write!(f, "Build::Data({})", c.experiment.name),
+            Self::Data(c) => write!(f, "Build::Data({c:?})"),
         }
     }
 }

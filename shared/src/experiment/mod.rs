@@ -56,11 +56,34 @@ impl std::error::Error for ExperimentError {}
 
 /// A loaded experiment: the file as parsed and its setup for every variant and named level,
 /// patches applied.
-#[derive(Debug)]
 pub struct Compiled {
     pub experiment: Experiment,
     /// `setups[variant][choice]` (one entry per variant for an integer domain).
     setups: Vec<Vec<Setup>>,
+}
+
+impl std::fmt::Debug for Compiled {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Compiled({})", self.experiment.name)
+    }
+}
+
+impl crate::game::DataGame for Compiled {
+    fn scene(&self, value: &ParameterValue, variant: &str, layout: &mut SimRng) -> Result<Scene, GameError> {
+        Compiled::scene(self, value, variant, layout)
+    }
+
+    fn input_kind(&self) -> crate::game::InputModel {
+        Compiled::input_kind(self)
+    }
+
+    fn fixed_robot_count(&self) -> Option<u32> {
+        Compiled::fixed_robot_count(self)
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
 }
 
 impl Compiled {

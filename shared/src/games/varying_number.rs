@@ -21,10 +21,14 @@ pub static GAME: std::sync::LazyLock<GameDefinition> =
     std::sync::LazyLock::new(|| crate::games::builtin(include_str!("../../experiments/varying-number.json")));
 
 fn setup(variant: &str) -> &'static Setup {
-    let Build::Data(compiled) = &GAME.build else {
-        unreachable!("varying-number is an experiment file")
+    let compiled = match &GAME.build {
+        Build::Data(data) => data.as_any().downcast_ref::<crate::experiment::Compiled>(),
+        Build::Code(_) => None,
     };
-    compiled.setup_of(variant).expect("a variant of varying-number")
+    compiled
+        .expect("varying-number is an experiment file")
+        .setup_of(variant)
+        .expect("a variant of varying-number")
 }
 
 /// Robot radius for N robots, by the file's rule (for any N, also outside the domain).
