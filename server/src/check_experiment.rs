@@ -112,6 +112,9 @@ fn shape(s: &Shape, position: Vec2, angle: f32, style: &str) -> Markup {
                 (polygon(&corners.map(|(x, y)| Vec2::new(x, y)), position, cos, sin, style))
             }
             Shape::Polygon { vertices } => { (polygon(vertices, position, cos, sin, style)) }
+            Shape::Compound { parts } => {
+                @for part in parts { (polygon(part, position, cos, sin, style)) }
+            }
         }
     }
 }
@@ -136,6 +139,9 @@ fn panel(scene: &Scene) -> Markup {
         }
         @for wall in &scene.walls {
             (shape(&Shape::Rect { half: wall.half }, wall.center, 0.0, "fill:#444"))
+        }
+        @for obstacle in &scene.obstacles {
+            (polygon(obstacle, Vec2::ZERO, 1.0, 0.0, "fill:#444"))
         }
         @for piece in &scene.workpieces {
             (shape(&piece.shape, piece.position, piece.angle, "fill:#3cb371;stroke:#1d6b3f;stroke-width:1"))

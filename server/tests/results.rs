@@ -345,7 +345,11 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
     let mut seen = 0;
     for record in reader.records() {
         let record = record.unwrap();
-        let fields: Vec<String> = record.iter().map(str::to_owned).collect();
+        let mut fields: Vec<String> = record.iter().map(str::to_owned).collect();
+        // The definition's version: the live trial's (Varying number's file), none for imported rows.
+        let version = fields.remove(7);
+        let live_version = swarm_core::games::find("varying-number").unwrap().version.unwrap();
+        assert_eq!(version, if fields[1] == "imported" { "" } else { live_version });
         let expected = &stored[&fields[0]];
         assert_eq!(&fields[..13], &expected[..], "trial {}", fields[0]);
         assert_eq!(fields[9], "", "no end reason: every trial here was won");

@@ -114,6 +114,11 @@ pub enum Shape {
     Polygon {
         vertices: Vec<Vec2>,
     },
+    /// Several convex polygons around one body origin (the 2017 games' pieces). Parts may
+    /// overlap; each counts its own mass, as Box2D's fixtures did.
+    Compound {
+        parts: Vec<Vec<Vec2>>,
+    },
 }
 
 impl Shape {
@@ -241,7 +246,7 @@ pub struct Carriers {
 }
 
 /// When a trial is won.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum WinTest {
     /// Never won (sandboxes, benchmarks, calibration scenes).
     Never,
@@ -259,12 +264,21 @@ pub enum WinTest {
     BlocksCoverGoals,
     /// At least `needed` food items have been brought home (foraging).
     FoodHome { needed: u32 },
+    /// Every listed pair of pieces has its body origins closer than `distance` (the 2017
+    /// games' assembly tests compared origins, not centres of mass).
+    PiecesWithin { pairs: Vec<(usize, usize)>, distance: f32 },
+    /// The piece's body origin is closer than `distance` to `point`.
+    PieceNear { piece: usize, point: Vec2, distance: f32 },
+    /// Every one of the tests at once.
+    AllOf(Vec<WinTest>),
 }
 
 /// Everything the simulation needs to run one trial.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
     pub walls: Vec<Wall>,
+    /// Static convex polygons in world coordinates (peg-in-hole's dished goal).
+    pub obstacles: Vec<Vec<Vec2>>,
     pub robots: Vec<Robot>,
     pub workpieces: Vec<Workpiece>,
     pub goals: Vec<Goal>,

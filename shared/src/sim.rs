@@ -7,6 +7,8 @@ use rapier2d::prelude::{
     SharedShape,
 };
 
+use rapier2d::parry::math::Pose;
+
 use crate::contact_margins;
 use crate::dynamics::rapier_damping;
 use crate::game::{Carriers, GameDefinition, GameError, InputModel, Material, ParameterValue, Scene, Shape, WinTest};
@@ -62,6 +64,7 @@ fn shape_bounds(shape: &Shape, position: Vec2, cos: f32, sin: f32) -> Bounds {
             points_bounds(corners.into_iter().map(rotate))
         }
         Shape::Polygon { vertices } => points_bounds(vertices.iter().copied().map(rotate)),
+        Shape::Compound { parts } => points_bounds(parts.iter().flatten().copied().map(rotate)),
     }
 }
 
@@ -77,14 +80,21 @@ fn points_bounds(points: impl Iterator<Item = Vec2>) -> Bounds {
     b
 }
 
-fn collider_for(shape: &Shape) -> ColliderBuilder {
+/// The collision shape of a game's shape: what the simulation builds its bodies of, and
+/// what an experiment file's start overlaps are checked with.
+pub fn collision_shape(shape: &Shape) -> SharedShape {
+    let convex =
+        |points: &[Vec2]| SharedShape::convex_hull(points).expect("a game's polygon is convex and not degenerate");
     match shape {
-        Shape::Circle { radius } => ColliderBuilder::ball(*radius),
-        Shape::Rect { half } => ColliderBuilder::cuboid(half.x, half.y),
-        Shape::Polygon { vertices } => {
-            ColliderBuilder::convex_hull(vertices).expect("a game's polygon is convex and not degenerate")
-        }
+        Shape::Circle { radius } => SharedShape::ball(*radius),
+        Shape::Rect { half } => SharedShape::cuboid(half.x, half.y),
+        Shape::Polygon { vertices } => convex(vertices),
+        Shape::Compound { parts } => SharedShape::compound(parts.iter().map(|p| (Pose::IDENTITY, convex(p))).collect()),
     }
+}
+
+fn collider_for(shape: &Shape) -> ColliderBuilder {
+    ColliderBuilder::new(collision_shape(shape))
 }
 
 /// Tag in a workpiece collider's `user_data` (the low bits hold its index), so a robot's
@@ -175,6 +185,11 @@ impl Simulation {
         let walls = world.insert_body(RigidBodyBuilder::fixed());
         for wall in &scene.walls {
             let collider = ColliderBuilder::cuboid(wall.half.x, wall.half.y).translation(wall.center);
+            world.insert_collider(with_material(collider, m.wall, m.box2d_mixing), Some(walls));
+        }
+        for polygon in &scene.obstacles {
+            let collider =
+                ColliderBuilder::convex_hull(polygon).expect("a game's obstacle is convex and not degenerate");
             world.insert_collider(with_material(collider, m.wall, m.box2d_mixing), Some(walls));
         }
 
@@ -357,7 +372,12 @@ impl Simulation {
     }
 
     fn win_test(&self) -> bool {
-        match self.scene.win {
+        self.passes(&self.scene.win)
+    }
+
+    fn passes(&self, test: &WinTest) -> bool {
+        let origin = |i: usize| self.world.bodies[self.workpieces[i]].translation();
+        match *test {
             WinTest::Never => false,
             WinTest::ObjectInGoal { object, goal } => {
                 let goal = &self.scene.goals[goal];
@@ -373,6 +393,11 @@ impl Simulation {
             WinTest::RobotsOnGoals { capture_radius } => self.robots_on_goals(capture_radius) == self.scene.goals.len(),
             WinTest::BlocksCoverGoals => self.block_cover().goals.iter().all(|g| *g),
             WinTest::FoodHome { needed } => self.forage.collected >= needed,
+            WinTest::PiecesWithin { ref pairs, distance } => {
+                pairs.iter().all(|&(a, b)| (origin(a) - origin(b)).length() < distance)
+            }
+            WinTest::PieceNear { piece, point, distance } => (origin(piece) - point).length() < distance,
+            WinTest::AllOf(ref tests) => tests.iter().all(|t| self.passes(t)),
         }
     }
 
@@ -578,6 +603,7 @@ mod tests {
     /// An empty field with one robot (or one workpiece pushed by nothing): a free body.
     fn free_scene(robots: Vec<Robot>, workpieces: Vec<Workpiece>) -> Scene {
         Scene {
+            obstacles: vec![],
             walls: vec![],
             robots,
             workpieces,

@@ -58,8 +58,11 @@ const EXPERIMENTS = [
   'varying-control',
   'robot-positioning',
   'foraging',
-  // From the repository's experiments/ folder, which the server is started with.
+  // From the repository's experiments/ folder, which the server is started with, in the
+  // order of their file names.
+  'assembly',
   'block-pushing-by-number',
+  'peg-in-hole',
 ];
 const keyboardWin = process.env.KEYBOARD_WIN || path.join(repo, 'target/debug/examples/keyboard_win');
 const legacyExport = path.join(repo, 'datasets/swarmcontrol-2013/show_results1014.csv');

@@ -587,6 +587,7 @@ fn shape_half_width(shape: &Shape) -> f32 {
         Shape::Circle { radius } => *radius,
         Shape::Rect { half } => half.x,
         Shape::Polygon { vertices } => vertices.iter().map(|v| v.x.abs()).fold(0.0, f32::max),
+        Shape::Compound { parts } => parts.iter().flatten().map(|v| v.x.abs()).fold(0.0, f32::max),
     }
 }
 

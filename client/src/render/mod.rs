@@ -113,6 +113,19 @@ impl Renderer {
             let min = wall.center - wall.half;
             ctx.fill_rect(px(min.x), px(min.y), px(2.0 * wall.half.x), px(2.0 * wall.half.y));
         }
+        if !scene.obstacles.is_empty() {
+            ctx.begin_path();
+            for polygon in &scene.obstacles {
+                self.shape_path(
+                    &Shape::Polygon {
+                        vertices: polygon.clone(),
+                    },
+                    Vec2::ZERO,
+                    0.0,
+                )?;
+            }
+            ctx.fill();
+        }
         self.draw_workpieces(sim, cover.as_ref())?;
 
         sim.robot_positions_into(&mut self.positions);
@@ -210,6 +223,8 @@ impl Renderer {
                 Vec2::new(-half.x, half.y),
             ]),
             Shape::Polygon { vertices } => polygon(vertices),
+            // Each part its own closed subpath: one fill shows their union.
+            Shape::Compound { parts } => parts.iter().for_each(|p| polygon(p)),
         }
         Ok(())
     }
@@ -224,6 +239,9 @@ fn scaled(shape: &Shape, factor: f32) -> Shape {
         Shape::Rect { half } => Shape::Rect { half: *half * factor },
         Shape::Polygon { vertices } => Shape::Polygon {
             vertices: vertices.iter().map(|v| *v * factor).collect(),
+        },
+        Shape::Compound { parts } => Shape::Compound {
+            parts: parts.iter().map(|p| p.iter().map(|v| *v * factor).collect()).collect(),
         },
     }
 }
@@ -243,5 +261,6 @@ fn shape_reach(shape: &Shape) -> f32 {
         Shape::Circle { radius } => *radius,
         Shape::Rect { half } => half.length(),
         Shape::Polygon { vertices } => vertices.iter().map(|v| v.length()).fold(0.0, f32::max),
+        Shape::Compound { parts } => parts.iter().flatten().map(|v| v.length()).fold(0.0, f32::max),
     }
 }

@@ -302,12 +302,14 @@ impl Server {
         let participant = browser
             .cookie("participant")
             .expect("the browser has a participant (visit a page first)");
-        let variant = swarm_core::games::find(game).expect("a game").default_variant();
+        let definition = swarm_core::games::find(game).expect("a game");
+        let variant = definition.default_variant();
         let trial_id = uuid::Uuid::new_v4().hyphenated().to_string();
         let pool = self.db_writer().await;
         sqlx::query(
-            "INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, controller, created_at, recruitment_id) \
-             VALUES ($1, $2, $3, $4, $5, $6, NULL, $7, \
+            "INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, controller, created_at, \
+             definition_version, recruitment_id) \
+             VALUES ($1, $2, $3, $4, $5, $6, NULL, $7, $8, \
              (SELECT id FROM recruitments WHERE participant_id = $2 ORDER BY last_seen_at DESC, id DESC LIMIT 1))",
         )
         .bind(&trial_id)
@@ -317,6 +319,7 @@ impl Server {
         .bind(parameter.to_string())
         .bind(i64::try_from(seed).unwrap())
         .bind("2026-12-18T00:00:00.000Z")
+        .bind(definition.version)
         .execute(&pool)
         .await
         .expect("store the assignment");

@@ -57,6 +57,9 @@ pub fn shape(spec: &ShapeSpec) -> Shape {
             vertices: vertices.iter().copied().map(vec).collect(),
         },
         ShapeSpec::RegularPolygon { sides, radius } => Shape::regular_polygon(*sides, *radius),
+        ShapeSpec::Compound { parts } => Shape::Compound {
+            parts: parts.iter().map(|p| p.iter().copied().map(vec).collect()).collect(),
+        },
     }
 }
 
@@ -64,13 +67,55 @@ fn walls(setup: &Setup) -> Vec<Wall> {
     setup
         .walls
         .iter()
-        .map(|w| match w {
-            WallSpec::Box { center, half } => Wall {
+        .filter_map(|w| match w {
+            WallSpec::Box { center, half } => Some(Wall {
                 center: vec(*center),
                 half: vec(*half),
-            },
+            }),
+            WallSpec::Polygon { .. } => None,
         })
         .collect()
+}
+
+/// The static convex polygons among the walls, in world coordinates.
+fn obstacles(setup: &Setup) -> Vec<Vec<Vec2>> {
+    setup
+        .walls
+        .iter()
+        .filter_map(|w| match w {
+            WallSpec::Polygon { vertices } => Some(vertices.iter().copied().map(vec).collect()),
+            WallSpec::Box { .. } => None,
+        })
+        .collect()
+}
+
+fn win(w: &Win) -> WinTest {
+    match w {
+        Win::Never => WinTest::Never,
+        Win::ObjectInGoal { piece, goal } => WinTest::ObjectInGoal {
+            object: *piece,
+            goal: *goal,
+        },
+        Win::ObjectCentreInGoal { piece, goal } => WinTest::ObjectCentreInGoal {
+            object: *piece,
+            goal: *goal,
+        },
+        Win::RobotsOnGoals { capture_radius } => WinTest::RobotsOnGoals {
+            capture_radius: *capture_radius,
+        },
+        Win::BlocksCoverGoals => WinTest::BlocksCoverGoals,
+        Win::ItemsHome { needed } => WinTest::FoodHome { needed: *needed },
+        Win::PiecesWithin { pairs, distance } => WinTest::PiecesWithin {
+            pairs: pairs.iter().map(|[a, b]| (*a, *b)).collect(),
+            distance: *distance,
+        },
+        Win::PieceNear { piece, point, distance } => WinTest::PieceNear {
+            piece: *piece,
+            point: vec(*point),
+            distance: *distance,
+        },
+        Win::AllOf { tests } => WinTest::AllOf(tests.iter().map(win).collect()),
+    }
 }
 
 /// A uniform draw over the region, again while it falls in a keep-out.
@@ -203,14 +248,7 @@ pub fn scene(setup: &Setup, level: Option<u32>, layout: &mut SimRng) -> Result<S
             ),
         )
     })?;
-    let win = match setup.win {
-        Win::Never => WinTest::Never,
-        Win::ObjectInGoal { piece, goal } => WinTest::ObjectInGoal { object: piece, goal },
-        Win::ObjectCentreInGoal { piece, goal } => WinTest::ObjectCentreInGoal { object: piece, goal },
-        Win::RobotsOnGoals { capture_radius } => WinTest::RobotsOnGoals { capture_radius },
-        Win::BlocksCoverGoals => WinTest::BlocksCoverGoals,
-        Win::ItemsHome { needed } => WinTest::FoodHome { needed },
-    };
+    let win = win(&setup.win);
     let carriers = setup.foraging.as_ref().map(|f| Carriers {
         home_center: vec(f.home),
         home_radius: f.home_radius,
@@ -234,6 +272,7 @@ pub fn scene(setup: &Setup, level: Option<u32>, layout: &mut SimRng) -> Result<S
         }
     };
     Ok(Scene {
+        obstacles: obstacles(setup),
         walls,
         robots: positions
             .into_iter()

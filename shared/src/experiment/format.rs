@@ -160,6 +160,8 @@ fn full_state() -> String {
 pub enum WallSpec {
     /// An axis-aligned box.
     Box { center: Point, half: Point },
+    /// A convex polygon, vertices in world coordinates (a static body such as a dished goal).
+    Polygon { vertices: Vec<Point> },
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -232,6 +234,11 @@ pub enum ShapeSpec {
         sides: u32,
         radius: f32,
     },
+    /// Several convex polygons around one body origin; parts may overlap (each counts its
+    /// own mass, as Box2D's fixtures did).
+    Compound {
+        parts: Vec<Vec<Point>>,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -296,6 +303,12 @@ pub enum Win {
     BlocksCoverGoals,
     /// At least `needed` items brought home (needs `foraging`).
     ItemsHome { needed: u32 },
+    /// Every listed pair of pieces has its body origins closer than `distance`.
+    PiecesWithin { pairs: Vec<[usize; 2]>, distance: f32 },
+    /// The piece's body origin is closer than `distance` to `point`.
+    PieceNear { piece: usize, point: Point, distance: f32 },
+    /// All of the tests at once.
+    AllOf { tests: Vec<Win> },
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -21,6 +21,7 @@ pub const MAX_GOALS: usize = 50;
 pub const MAX_TIME_LIMIT_S: u32 = 3600;
 pub const MAX_LEVELS: u64 = 10_000;
 pub const MAX_POLYGON_VERTICES: usize = 16;
+pub const MAX_PARTS: usize = 16;
 /// Every body's centre lies within this margin of the 20 × 20 field the page draws.
 pub const FIELD_MARGIN: f32 = 5.0;
 pub const MAX_RADIUS: f32 = 5.0;
@@ -323,6 +324,20 @@ fn check_shape(shape: &Shape, field: &str) -> Result<(), ExperimentError> {
                 )?;
             }
         }
+        Shape::Compound { parts } => {
+            if !(1..=MAX_PARTS).contains(&parts.len()) {
+                fail(
+                    field,
+                    format!("a compound needs 1 to {MAX_PARTS} parts, not {}", parts.len()),
+                )?;
+            }
+            for (k, part) in parts.iter().enumerate() {
+                check_shape(
+                    &Shape::Polygon { vertices: part.clone() },
+                    &format!("{field}.compound.parts[{k}]"),
+                )?;
+            }
+        }
     }
     Ok(())
 }
@@ -339,14 +354,6 @@ pub fn non_convex_vertex(vertices: &[Vec2]) -> Option<usize> {
         let t = turn(k);
         t == 0.0 || t.signum() != sign
     })
-}
-
-fn collider(shape: &Shape) -> SharedShape {
-    match shape {
-        Shape::Circle { radius } => SharedShape::ball(*radius),
-        Shape::Rect { half } => SharedShape::cuboid(half.x, half.y),
-        Shape::Polygon { vertices } => SharedShape::convex_hull(vertices).expect("a checked polygon is convex"),
-    }
 }
 
 fn view(b: &(SharedShape, Vec2, f32)) -> (&SharedShape, Vec2, f32) {
@@ -410,6 +417,18 @@ pub fn scene_bounds(scene: &Scene, drawn: &[bool], robots_drawn: bool) -> Result
             fail(format!("walls[{i}]"), format!("centre {} is off the field", w.center))?;
         }
     }
+    for (i, polygon) in scene.obstacles.iter().enumerate() {
+        let field = format!("walls (polygon {i})");
+        check_shape(
+            &Shape::Polygon {
+                vertices: polygon.clone(),
+            },
+            &field,
+        )?;
+        if let Some(v) = polygon.iter().find(|v| !in_field(**v)) {
+            fail(field, format!("vertex {v} is off the field"))?;
+        }
+    }
     for (i, p) in scene.workpieces.iter().enumerate() {
         check_shape(&p.shape, &format!("pieces[{i}].shape"))?;
         if !in_field(p.position) {
@@ -438,8 +457,48 @@ pub fn scene_bounds(scene: &Scene, drawn: &[bool], robots_drawn: bool) -> Result
 }
 
 fn win_refs(scene: &Scene) -> Result<(), ExperimentError> {
+    win_test_refs(scene, &scene.win)
+}
+
+fn win_test_refs(scene: &Scene, test: &WinTest) -> Result<(), ExperimentError> {
     let (pieces, goals) = (scene.workpieces.len(), scene.goals.len());
-    match scene.win {
+    let piece_exists = |p: usize| {
+        if p < pieces {
+            Ok(())
+        } else {
+            fail("win", format!("piece {p} does not exist (the setup has {pieces})"))
+        }
+    };
+    let positive = |d: f32| {
+        if d > 0.0 && d.is_finite() {
+            Ok(())
+        } else {
+            fail("win.distance", format!("must be above 0, not {d}"))
+        }
+    };
+    match *test {
+        WinTest::PiecesWithin { ref pairs, distance } => {
+            if pairs.is_empty() {
+                fail("win.pairs", "name at least one pair of pieces")?;
+            }
+            for &(a, b) in pairs {
+                piece_exists(a)?;
+                piece_exists(b)?;
+            }
+            positive(distance)?;
+        }
+        WinTest::PieceNear { piece, distance, .. } => {
+            piece_exists(piece)?;
+            positive(distance)?;
+        }
+        WinTest::AllOf(ref tests) => {
+            if tests.is_empty() {
+                fail("win.tests", "name at least one test")?;
+            }
+            for t in tests {
+                win_test_refs(scene, t)?;
+            }
+        }
         WinTest::Never => {}
         WinTest::ObjectInGoal { object, goal } | WinTest::ObjectCentreInGoal { object, goal } => {
             if object >= pieces {
@@ -492,15 +551,20 @@ fn win_refs(scene: &Scene) -> Result<(), ExperimentError> {
 /// wall's edge is pushed out by the physics on the first tick): a check of some seeds cannot
 /// promise more. Robots may overlap each other.
 fn start_overlaps(scene: &Scene, drawn: &[bool], robots_drawn: bool) -> Result<(), ExperimentError> {
+    // Box walls first, then the static polygons: "wall k" counts the setup's walls so.
     let walls: Vec<(SharedShape, Vec2, f32)> = scene
         .walls
         .iter()
         .map(|w| (SharedShape::cuboid(w.half.x, w.half.y), w.center, 0.0))
+        .chain(scene.obstacles.iter().map(|p| {
+            let shape = SharedShape::convex_hull(p).expect("a checked obstacle is convex");
+            (shape, Vec2::ZERO, 0.0)
+        }))
         .collect();
     let pieces: Vec<(SharedShape, Vec2, f32)> = scene
         .workpieces
         .iter()
-        .map(|p| (collider(&p.shape), p.position, p.angle))
+        .map(|p| (crate::sim::collision_shape(&p.shape), p.position, p.angle))
         .collect();
     for (i, p) in pieces.iter().enumerate() {
         if drawn[i] {

@@ -152,6 +152,7 @@ pub fn scene(noise: u32) -> Scene {
 pub fn scene_for(cfg: &ControllerConfig) -> Scene {
     Scene {
         walls: walls(),
+        obstacles: vec![],
         robots: robots_at(
             start_grid(cfg.robot_count, cfg.robot_radius),
             cfg.robot_radius,
