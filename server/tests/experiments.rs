@@ -177,6 +177,44 @@ async fn a_trial_is_verified_under_the_version_it_was_assigned_under() {
     assert_eq!(browser.await_verdict(&server, &id).await["status"], "verified");
 }
 
+#[tokio::test]
+async fn a_record_is_accepted_under_its_version_when_the_file_narrowed_since_its_start() {
+    let first = reach_the_goal(7.0);
+    let folder = folder_with(&[("reach-the-goal.json", &first)]);
+    let server = Server::start_with_args(&["--experiments", arg(folder.path())]);
+    // A start at level 2 or 3 (each participant's level is held: a new one per try).
+    let mut found = None;
+    for _ in 0..40 {
+        let browser = Browser::consented(&server).await;
+        let a = browser
+            .post_json(&server, "/api/trials/start", &json!({"game": "reach-the-goal"}))
+            .await;
+        if a["parameter"].as_u64().unwrap() >= 2 {
+            found = Some((browser, a));
+            break;
+        }
+    }
+    let (browser, a) = found.expect("a level above 1 in 40 draws of three levels");
+    let record = serde_json::to_value(won_record(&first, &a)).unwrap();
+
+    // The researcher narrows the domain to one robot and restarts before the trial is sent.
+    let mut narrowed: Value = serde_json::from_str(&first).unwrap();
+    narrowed["parameter"]["integers"]["max"] = json!(1);
+    std::fs::write(folder.path().join("reach-the-goal.json"), narrowed.to_string()).unwrap();
+    let server = server.restart_with_args(&["--experiments", arg(folder.path())]);
+    let id = submit_record(&browser, &server, &a, &record).await;
+    assert_eq!(browser.await_verdict(&server, &id).await["status"], "verified");
+    // A record of no trial still gets its own error.
+    let response = browser
+        .http
+        .post(server.url("/api/trials"))
+        .json(&json!({"trial_id": uuid::Uuid::new_v4(), "record": record}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(response.status(), reqwest::StatusCode::UNPROCESSABLE_ENTITY);
+}
+
 /// Starts the server binary on `folder` and returns its exit status and stderr; it must not
 /// get as far as listening.
 fn start_fails(folder: &Path, database: &Path) -> (bool, String) {

@@ -214,6 +214,28 @@ async fn assign(
     })
 }
 
+/// The definition trial `trial_id` was assigned under, when it is another version than the
+/// registered one and accepts `record`.
+async fn assigned_definition(
+    state: &AppState,
+    trial_id: &str,
+    participant_id: &str,
+    record: &TrialRecord,
+) -> Option<&'static GameDefinition> {
+    let assigned = assignments::find(&state.store.pool, trial_id, participant_id)
+        .await
+        .ok()??;
+    let version = assigned.definition_version?;
+    let current = swarm_core::games::find(&record.game).and_then(|g| g.version);
+    if current == Some(version.as_str()) {
+        return None;
+    }
+    let game = crate::experiments::definition_for(&state.store.pool, &record.game, Some(&version))
+        .await
+        .ok()?;
+    record.validate_for(game).ok()
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SubmitRequest {
@@ -235,12 +257,19 @@ async fn submit_trial(
     ApiJson(request): ApiJson<SubmitRequest>,
 ) -> Result<(StatusCode, Json<Submitted>), ApiError> {
     let record = &request.record;
-    let game = record.validate().map_err(|e| ApiError::unprocessable(e.to_string()))?;
+    let trial_id = request.trial_id.hyphenated().to_string();
+    let participant_id = participant.id.hyphenated().to_string();
+    let game = match record.validate() {
+        Ok(game) => game,
+        // The current definition refuses it; the version it was assigned under may not (its
+        // file was edited since the start). Otherwise the record's own error, as before.
+        Err(e) => assigned_definition(&state, &trial_id, &participant_id, record)
+            .await
+            .ok_or_else(|| ApiError::unprocessable(e.to_string()))?,
+    };
     let variant = game
         .variant(record.variant.as_deref())
         .map_err(|e| ApiError::unprocessable(e.to_string()))?;
-    let trial_id = request.trial_id.hyphenated().to_string();
-    let participant_id = participant.id.hyphenated().to_string();
 
     let assigned = assignments::find(&state.store.pool, &trial_id, &participant_id)
         .await?
