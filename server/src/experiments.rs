@@ -100,8 +100,12 @@ pub async fn definition_for(
         .ok_or_else(|| format!("definition version {version} of {game:?} is not stored"))?;
     let source: String = row.try_get("source").map_err(|e| e.to_string())?;
     let loaded = experiment::load(&source).map_err(|e| format!("stored version {version} of {game:?}: {e}"))?;
-    let loaded: &'static GameDefinition = Box::leak(Box::new(loaded));
+    // Two verifications may have loaded it at once: the first one kept serves both.
     let mut earlier = EARLIER.lock().expect("never poisoned");
+    if let Some((_, g)) = earlier.iter().find(|(v, _)| v == version) {
+        return Ok(g);
+    }
+    let loaded: &'static GameDefinition = Box::leak(Box::new(loaded));
     earlier.push((version.to_owned(), loaded));
     Ok(loaded)
 }

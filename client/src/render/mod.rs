@@ -116,13 +116,7 @@ impl Renderer {
         if !scene.obstacles.is_empty() {
             ctx.begin_path();
             for polygon in &scene.obstacles {
-                self.shape_path(
-                    &Shape::Polygon {
-                        vertices: polygon.clone(),
-                    },
-                    Vec2::ZERO,
-                    0.0,
-                )?;
+                polygon_path(ctx, polygon, Vec2::ZERO, (0.0, 1.0));
             }
             ctx.fill();
         }
@@ -192,24 +186,8 @@ impl Renderer {
     /// Adds a shape at a pose to the current path.
     fn shape_path(&self, shape: &Shape, position: Vec2, angle: f32) -> Draw {
         let ctx = &self.ctx;
-        let (sin, cos) = angle.sin_cos();
-        let place = |v: Vec2| {
-            (
-                px(cos * v.x - sin * v.y + position.x),
-                px(sin * v.x + cos * v.y + position.y),
-            )
-        };
-        let polygon = |points: &[Vec2]| {
-            for (i, v) in points.iter().enumerate() {
-                let (x, y) = place(*v);
-                if i == 0 {
-                    ctx.move_to(x, y);
-                } else {
-                    ctx.line_to(x, y);
-                }
-            }
-            ctx.close_path();
-        };
+        let turn = angle.sin_cos();
+        let polygon = |points: &[Vec2]| polygon_path(ctx, points, position, turn);
         match shape {
             Shape::Circle { radius } => {
                 let (x, y, r) = (px(position.x), px(position.y), px(*radius));
@@ -228,6 +206,23 @@ impl Renderer {
         }
         Ok(())
     }
+}
+
+/// Adds a closed polygon, its vertices turned by (sin, cos) and moved to `position`, to the
+/// current path.
+fn polygon_path(ctx: &CanvasRenderingContext2d, points: &[Vec2], position: Vec2, (sin, cos): (f32, f32)) {
+    for (i, v) in points.iter().enumerate() {
+        let (x, y) = (
+            px(cos * v.x - sin * v.y + position.x),
+            px(sin * v.x + cos * v.y + position.y),
+        );
+        if i == 0 {
+            ctx.move_to(x, y);
+        } else {
+            ctx.line_to(x, y);
+        }
+    }
+    ctx.close_path();
 }
 
 /// A shape grown by `factor` about its origin (for drawing only).

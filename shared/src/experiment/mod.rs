@@ -57,6 +57,8 @@ impl std::error::Error for ExperimentError {}
 /// A loaded experiment: the file as parsed and its setup for every variant and named level,
 /// patches applied.
 pub struct Compiled {
+    /// The experiment's name, leaked once (a definition lives as long as the process).
+    name: &'static str,
     pub experiment: Experiment,
     /// `setups[variant][choice]` (one entry per variant for an integer domain).
     setups: Vec<Vec<Setup>>,
@@ -87,8 +89,26 @@ impl crate::game::DataGame for Compiled {
 }
 
 impl Compiled {
+    fn new(experiment: Experiment, setups: Vec<Vec<Setup>>) -> Self {
+        Self {
+            name: leak(experiment.name.clone()),
+            experiment,
+            setups,
+        }
+    }
+
     /// The scene of `value` (known to be in the domain) under `variant` (known to exist).
     pub fn scene(&self, value: &ParameterValue, variant: &str, layout: &mut SimRng) -> Result<Scene, GameError> {
+        let (setup, level) = self.setup_at(value, variant);
+        build::scene(setup, level, layout).map_err(|e| GameError::Layout {
+            game: self.name,
+            message: format!("setup.{}: {}", e.field, e.message),
+        })
+    }
+
+    /// The setup `value` (known to be in the domain) under `variant` (known to exist) lays
+    /// out from, and the level as the setup names it (`None` for named levels).
+    pub(crate) fn setup_at(&self, value: &ParameterValue, variant: &str) -> (&Setup, Option<u32>) {
         let v = self
             .variant_names()
             .position(|n| n == variant)
@@ -104,10 +124,7 @@ impl Compiled {
             ),
             _ => unreachable!("the domain check admits only values of the domain's kind"),
         };
-        build::scene(&self.setups[v][choice], level, layout).map_err(|e| GameError::Layout {
-            game: leak(self.experiment.name.clone()),
-            message: format!("setup.{}: {}", e.field, e.message),
-        })
+        (&self.setups[v][choice], level)
     }
 
     /// The kind of input of every setup (checked to be one kind at load).
@@ -226,9 +243,10 @@ pub fn load(text: &str) -> Result<GameDefinition, ExperimentError> {
     let experiment = parse(text)?;
     validate::experiment(&experiment)?;
     let setups = validate::setups(&experiment)?;
-    let compiled = Compiled { experiment, setups };
-    validate::sampled_scenes(&compiled)?;
-    Ok(definition(compiled))
+    let compiled = Compiled::new(experiment, setups);
+    let domain = parameter_domain(&compiled.experiment.parameter.domain);
+    validate::sampled_scenes(&compiled, &domain)?;
+    Ok(definition(compiled, domain))
 }
 
 /// [`load`] without laying out the sampled scenes, for sources already checked: the
@@ -250,7 +268,9 @@ pub fn load_checked_source(text: &str) -> Result<GameDefinition, ExperimentError
         })
         .collect::<Result<_, _>>()
         .map_err(unchecked)?;
-    Ok(definition(Compiled { experiment, setups }))
+    let compiled = Compiled::new(experiment, setups);
+    let domain = parameter_domain(&compiled.experiment.parameter.domain);
+    Ok(definition(compiled, domain))
 }
 
 fn strings(v: &[String]) -> &'static [&'static str] {
@@ -271,13 +291,12 @@ pub fn parameter_domain(domain: &Domain) -> ParameterDomain {
     }
 }
 
-fn definition(compiled: Compiled) -> GameDefinition {
+fn definition(compiled: Compiled, domain: ParameterDomain) -> GameDefinition {
     let e = &compiled.experiment;
-    let domain = parameter_domain(&e.parameter.domain);
     let canonical = canonical_json(e);
     let version = version_of(&canonical);
     GameDefinition {
-        name: leak(e.name.clone()),
+        name: compiled.name,
         title: leak(e.title.clone()),
         parameter_label: leak(e.parameter.label.clone()),
         how_to_play: strings(&e.how_to_play),

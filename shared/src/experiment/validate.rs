@@ -7,11 +7,11 @@ use rapier2d::parry::math::Pose;
 use rapier2d::parry::query::intersection_test;
 use rapier2d::prelude::SharedShape;
 
-use crate::game::{InputModel, ParameterValue, Scene, Shape, WinTest};
+use crate::game::{ParameterDomain, ParameterValue, Scene, Shape, WinTest};
 use crate::rng::{SimRng, Stream};
 use crate::Vec2;
 
-use super::format::{Domain, Experiment, Setup};
+use super::format::{Domain, Experiment, Placement, Setup, Spawn};
 use super::{patch, Compiled, ExperimentError};
 
 pub const MAX_ROBOTS: u32 = 1000;
@@ -190,9 +190,9 @@ pub fn setups(e: &Experiment) -> Result<Vec<Vec<Setup>>, ExperimentError> {
 
 /// The levels a check lays out: every named level; of integers the two ends and three
 /// between.
-pub fn sampled_levels(domain: &crate::game::ParameterDomain) -> Vec<ParameterValue> {
+pub fn sampled_levels(domain: &ParameterDomain) -> Vec<ParameterValue> {
     let levels = domain.levels();
-    if levels.len() <= 5 || matches!(domain, crate::game::ParameterDomain::Choice(_)) {
+    if levels.len() <= 5 || matches!(domain, ParameterDomain::Choice(_)) {
         return levels;
     }
     let last = levels.len() - 1;
@@ -201,11 +201,11 @@ pub fn sampled_levels(domain: &crate::game::ParameterDomain) -> Vec<ParameterVal
     picks.into_iter().map(|i| levels[i].clone()).collect()
 }
 
-/// Lays out every variant at the sampled levels and seeds and checks each scene.
-pub fn sampled_scenes(compiled: &Compiled) -> Result<(), ExperimentError> {
+/// Lays out every variant at the sampled levels of `domain` (the experiment's) and seeds
+/// and checks each scene.
+pub fn sampled_scenes(compiled: &Compiled, domain: &ParameterDomain) -> Result<(), ExperimentError> {
     let e = &compiled.experiment;
-    let domain = super::parameter_domain(&e.parameter.domain);
-    let first_input = compiled.first_input_kind();
+    let input_kind = std::mem::discriminant(&compiled.input_kind());
     if let Some(c) = &e.automatic_controller {
         if !(1..=MAX_ROBOTS).contains(&c.max_robots) {
             fail(
@@ -230,20 +230,16 @@ pub fn sampled_scenes(compiled: &Compiled) -> Result<(), ExperimentError> {
         }
     }
     for variant in compiled.variant_names() {
-        for level in sampled_levels(&domain) {
+        for level in sampled_levels(domain) {
+            let (setup, at_level) = compiled.setup_at(&level, variant);
             for seed in [1, 2] {
                 let mut layout = SimRng::new(seed, Stream::Layout);
                 let at = format!(" (variant {variant}, level {level}, seed {seed})");
-                let scene = compiled.scene(&level, variant, &mut layout).map_err(|err| match err {
-                    crate::game::GameError::Layout { message, .. } => {
-                        let (field, message) = message.split_once(": ").unwrap_or(("setup", &message));
-                        ExperimentError::new(format!("{field}{at}"), message)
-                    }
-                    other => ExperimentError::new("setup", other.to_string()),
-                })?;
-                scene_bounds(&scene, &compiled.drawn_pieces(&scene), compiled.robots_drawn())
+                let scene = super::build::scene(setup, at_level, &mut layout)
                     .map_err(|e| ExperimentError::new(format!("setup.{}{at}", e.field), e.message))?;
-                if std::mem::discriminant(&scene.input) != first_input {
+                scene_bounds(&scene, &drawn_pieces(setup, &scene), robots_drawn(setup))
+                    .map_err(|e| ExperimentError::new(format!("setup.{}{at}", e.field), e.message))?;
+                if std::mem::discriminant(&scene.input) != input_kind {
                     fail(
                         format!("setup.input{at}"),
                         "every variant and level must take the same kind of input (keys or pointer)",
@@ -255,35 +251,22 @@ pub fn sampled_scenes(compiled: &Compiled) -> Result<(), ExperimentError> {
     Ok(())
 }
 
-impl Compiled {
-    /// Which of a scene's pieces were drawn at random (in the order the scene lists them).
-    fn drawn_pieces(&self, scene: &Scene) -> Vec<bool> {
-        let mut drawn = Vec::with_capacity(scene.workpieces.len());
-        for piece in &self.first_setup().pieces {
-            let (count, random) = match &piece.at {
-                super::format::Placement::Point(_) => (1, false),
-                super::format::Placement::Points(ps) => (ps.len(), false),
-                super::format::Placement::Uniform { count, .. } => (*count as usize, true),
-            };
-            drawn.extend(std::iter::repeat_n(random, count));
-        }
-        drawn.resize(scene.workpieces.len(), false);
-        drawn
-    }
-
-    fn robots_drawn(&self) -> bool {
-        matches!(self.first_setup().robots.spawn, super::format::Spawn::Uniform(_))
-    }
-
-    fn first_input_kind(&self) -> std::mem::Discriminant<InputModel> {
-        let input = match &self.first_setup().input {
-            super::format::Input::Keys { .. } => InputModel::Keyboard { ramp_ticks: 0 },
-            super::format::Input::Pointer { .. } => InputModel::Mouse {
-                controller: crate::mouse::MouseController::Global,
-            },
+/// Which of a scene's pieces its setup draws at random (in the order the scene lists them).
+fn drawn_pieces(setup: &Setup, scene: &Scene) -> Vec<bool> {
+    let mut drawn = Vec::with_capacity(scene.workpieces.len());
+    for piece in &setup.pieces {
+        let (count, random) = match &piece.at {
+            Placement::Point(_) => (1, false),
+            Placement::Points(ps) => (ps.len(), false),
+            Placement::Uniform { count, .. } => (*count as usize, true),
         };
-        std::mem::discriminant(&input)
+        drawn.extend(std::iter::repeat_n(random, count));
     }
+    drawn
+}
+
+fn robots_drawn(setup: &Setup) -> bool {
+    matches!(setup.robots.spawn, Spawn::Uniform(_))
 }
 
 fn check_shape(shape: &Shape, field: &str) -> Result<(), ExperimentError> {
