@@ -10,7 +10,7 @@
 use swarm_core::game::ParameterValue;
 
 use crate::api;
-use crate::watch::world::{watchable, World};
+use crate::watch::world::World;
 
 /// Where the fragment of a trial's end screen is.
 pub fn url(trial_id: &str) -> String {
@@ -19,14 +19,10 @@ pub fn url(trial_id: &str) -> String {
 
 /// `/watch` on the world and level of a finished trial, if the controller can drive it.
 pub fn watch_url(game: &str, parameter: &ParameterValue) -> Option<String> {
-    if !watchable(game) {
-        return None;
-    }
-    let level = match (World::from_name(game)?, parameter) {
-        (World::VaryingNumber, ParameterValue::Integer(n)) => format!("&robots={n}"),
-        (World::VaryingVisualization, ParameterValue::Choice(view)) => format!("&view={view}"),
-        (World::JournalMaze, ParameterValue::Integer(w)) => format!("&noise={w}"),
-        _ => String::new(),
+    // The world's level is one of /watch's settings (its definition says which).
+    let level = match World::from_name(game)?.level() {
+        Some(setting) => format!("&{}={parameter}", setting.query_key()),
+        None => String::new(),
     };
     Some(format!("/watch?world={game}{level}"))
 }

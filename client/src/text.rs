@@ -1,7 +1,7 @@
 //! Every string the player reads, as pure functions so they are tested natively and the
 //! canvas code only places them.
 
-use swarm_core::game::InputModel;
+use swarm_core::game::{InputModel, Measure};
 use swarm_core::mouse::MouseController;
 use swarm_core::time::ticks_to_seconds;
 
@@ -100,6 +100,13 @@ pub fn timer(ticks: u32) -> String {
 /// Headline of the win overlay.
 pub fn won_headline(ticks: u32) -> String {
     format!("You finished in {} seconds!", seconds(ticks))
+}
+
+/// Headline of a game whose result is the share of robots saved: "You saved 87 % of the
+/// robots in 63.2 seconds." (the core's formatter, as the end screen shows it).
+pub fn saved_headline(percent: f64, ticks: u32) -> String {
+    let saved = Measure::PercentSaved.format(Measure::key_of_score(percent));
+    format!("You saved {saved} of the robots in {} seconds.", seconds(ticks))
 }
 
 /// Headline when the player left the game paused too long.
@@ -256,6 +263,10 @@ mod tests {
         assert_eq!(timer(738), "Time: 12.3 s");
         assert_eq!(timer(59), "Time: 1.0 s");
         assert_eq!(won_headline(2541), "You finished in 42.4 seconds!");
+        assert_eq!(
+            saved_headline(87.0, 2541),
+            "You saved 87 % of the robots in 42.4 seconds."
+        );
     }
 
     #[test]

@@ -9,7 +9,7 @@
 //! saving.
 
 use serde_json::{json, Value};
-use swarm_core::game::GameDefinition;
+use swarm_core::game::{GameDefinition, Measure};
 use swarm_core::games;
 use swarm_core::input::ControlInput;
 use swarm_core::record::{EndReason, Outcome, TrialRecord};
@@ -99,6 +99,8 @@ pub struct Trial {
     /// The latest frame's time: when the page is hidden, the last moment the player saw it.
     last_frame_ms: f64,
     abandon_reason: Option<EndReason>,
+    /// What the game's result measures (a time, or the share saved).
+    measure: Measure,
 }
 
 impl Trial {
@@ -146,6 +148,7 @@ impl Trial {
             paused_before_ms: 0.0,
             last_frame_ms: 0.0,
             abandon_reason: None,
+            measure: game.measure,
         }
     }
 
@@ -159,6 +162,12 @@ impl Trial {
 
     pub fn save(&self) -> &Save {
         &self.save
+    }
+
+    /// The result once the trial has ended in a way that gives one, under its game's
+    /// measure (the core's rule: `TrialRun::result`).
+    pub fn result(&self) -> Option<(Measure, f64)> {
+        self.run.result(self.measure).map(|r| (self.measure, r))
     }
 
     pub fn max_ticks(&self) -> u32 {

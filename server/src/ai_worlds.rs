@@ -13,7 +13,7 @@ pub fn drivable(game: &GameDefinition) -> bool {
 
 /// Every such world: the journal maze and every S-maze experiment.
 pub fn all() -> Vec<&'static GameDefinition> {
-    std::iter::once(&journal_maze::GAME)
+    std::iter::once(&*journal_maze::GAME)
         .chain(games::all())
         .filter(|g| drivable(g))
         .collect()

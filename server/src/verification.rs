@@ -117,17 +117,19 @@ fn played_by(controller: Option<&str>) -> Result<PlayedBy, String> {
     }
 }
 
-/// The verdict on a stored trial: its status, when rejected why, and when verified and
-/// abandoned how it ended.
-fn judge(
-    record: Result<(TrialRecord, PlayedBy, &'static GameDefinition), String>,
-) -> (Status, Option<String>, Option<EndReason>) {
+/// The verdict on a stored trial: its status, when rejected why, when verified and
+/// abandoned how it ended, and its score where its game's measure is not a time.
+type Judged = (Status, Option<String>, Option<EndReason>, Option<f64>);
+
+/// The verdict on a stored trial (see [`Judged`]).
+fn judge(record: Result<(TrialRecord, PlayedBy, &'static GameDefinition), String>) -> Judged {
     let (record, by, game) = match record {
         Ok(r) => r,
         Err(e) => {
             return (
                 Status::Rejected,
                 Some(format!("the stored trial does not parse: {e}")),
+                None,
                 None,
             )
         }
@@ -136,12 +138,13 @@ fn judge(
         Ok(Checked {
             verdict: Verdict::Verified,
             end_reason,
-        }) => (Status::Verified, None, end_reason),
+            score,
+        }) => (Status::Verified, None, end_reason, score),
         Ok(Checked {
             verdict: Verdict::Rejected(mismatch),
             ..
-        }) => (Status::Rejected, Some(mismatch.to_string()), None),
-        Err(e) => (Status::Rejected, Some(e.to_string()), None),
+        }) => (Status::Rejected, Some(mismatch.to_string()), None, None),
+        Err(e) => (Status::Rejected, Some(e.to_string()), None, None),
     }
 }
 
@@ -198,11 +201,12 @@ async fn verify_batch(
     // The batch's verdicts go to the one writer, committed with whatever else is waiting.
     let stored = verdicts
         .iter()
-        .map(|(id, (status, reason, end_reason))| TrialVerdict {
+        .map(|(id, (status, reason, end_reason, score))| TrialVerdict {
             id: id.clone(),
             status: *status,
             reason: reason.clone(),
             end_reason: *end_reason,
+            score: *score,
         })
         .collect();
     writer.record_verdicts(stored).await?;

@@ -332,6 +332,7 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
             "end_reason",
             "completion_ticks",
             "completion_seconds",
+            "score",
             "created_at",
             "controller",
             "rejection_reason",
@@ -350,6 +351,7 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
         let version = fields.remove(7);
         let live_version = swarm_core::games::find("varying-number").unwrap().version.unwrap();
         assert_eq!(version, if fields[1] == "imported" { "" } else { live_version });
+        assert_eq!(fields.remove(12), "", "no score: Varying number measures time");
         let expected = &stored[&fields[0]];
         assert_eq!(&fields[..13], &expected[..], "trial {}", fields[0]);
         assert_eq!(fields[9], "", "no end reason: every trial here was won");

@@ -271,6 +271,111 @@ pub enum WinTest {
     PieceNear { piece: usize, point: Vec2, distance: f32 },
     /// Every one of the tests at once.
     AllOf(Vec<WinTest>),
+    /// No robot is left in the field: each was saved or caught (needs [`Predation`]).
+    EveryRobotSavedOrCaught,
+}
+
+/// The pursuit of the predator game: piece `pursuer` is pushed every tick with `force`
+/// toward the nearest robot still in the field (centre to centre, if nearer than `reach`);
+/// a robot it touches is caught, a robot whose centre is strictly inside the home circle
+/// is saved, and either leaves the field (docs/experiments.md "Predation").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Predation {
+    pub pursuer: usize,
+    pub force: f32,
+    pub reach: f32,
+    pub home_center: Vec2,
+    pub home_radius: f32,
+}
+
+/// What a trial's result measures: its completion time (won trials, the faster the better,
+/// within the results' cutoff) or the share of robots saved (every trial that ran to its
+/// end, the more the better, no cutoff). Everything downstream of a verified trial reads
+/// which from here.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(rename_all = "kebab-case")]
+pub enum Measure {
+    #[default]
+    CompletionTime,
+    PercentSaved,
+}
+
+impl Measure {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::CompletionTime => "completion-time",
+            Self::PercentSaved => "percent-saved",
+        }
+    }
+
+    /// What is measured, for titles ("Completion time by …").
+    pub fn noun(self) -> &'static str {
+        match self {
+            Self::CompletionTime => "Completion time",
+            Self::PercentSaved => "Robots saved",
+        }
+    }
+
+    /// The unit of [`Self::value_of`].
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::CompletionTime => "s",
+            Self::PercentSaved => "%",
+        }
+    }
+
+    /// For axes and table headers: "Completion time (s)".
+    pub fn label(self) -> String {
+        format!("{} ({})", self.noun(), self.unit())
+    }
+
+    pub fn is_time(self) -> bool {
+        self == Self::CompletionTime
+    }
+
+    /// Results are tallied by an integer key, so that sums and counts are exact whatever
+    /// order trials come in: completion ticks, or hundredths of a percent. Keys per unit.
+    pub fn key_scale(self) -> f64 {
+        match self {
+            Self::CompletionTime => f64::from(crate::time::TICK_HZ),
+            Self::PercentSaved => 100.0,
+        }
+    }
+
+    /// The result a key stands for, in the measure's unit (seconds, percent).
+    pub fn value_of(self, key: i64) -> f64 {
+        key as f64 / self.key_scale()
+    }
+
+    /// The key of a score (the share saved, in percent).
+    pub fn key_of_score(score: f64) -> i64 {
+        libm::round(score * 100.0) as i64
+    }
+
+    /// Whether result `a` is better than result `b` (keys): shorter times, larger shares.
+    pub fn better(self, a: i64, b: i64) -> bool {
+        match self {
+            Self::CompletionTime => a < b,
+            Self::PercentSaved => a > b,
+        }
+    }
+
+    /// A result as pages show it: "129.3 s", "87 %" (one decimal where the share has one).
+    pub fn format(self, key: i64) -> String {
+        match self {
+            Self::CompletionTime => {
+                let ticks = u32::try_from(key.max(0)).unwrap_or(u32::MAX);
+                format!("{} s", crate::time::format_seconds(ticks))
+            }
+            Self::PercentSaved if key % 100 == 0 => format!("{} %", key / 100),
+            // Tenths of a percent, rounded half up in integers as the seconds are.
+            Self::PercentSaved => {
+                let tenths = (key.max(0) + 5) / 10;
+                format!("{}.{} %", tenths / 10, tenths % 10)
+            }
+        }
+    }
 }
 
 /// Everything the simulation needs to run one trial.
@@ -289,6 +394,8 @@ pub struct Scene {
     pub win: WinTest,
     /// Foraging's pick-up and drop-off rules, for the games that have them.
     pub carriers: Option<Carriers>,
+    /// The predator game's pursuit, rescue and capture.
+    pub predation: Option<Predation>,
     /// What the player sees of the swarm (the parameter of "Varying visualization").
     pub visualization: Visualization,
     pub materials: Materials,
@@ -351,6 +458,8 @@ pub struct GameDefinition {
     pub listed: bool,
     /// Stars on the landing card before any win.
     pub landing_stars: u32,
+    /// What a trial's result measures.
+    pub measure: Measure,
     /// Whether the automatic controller can drive it (an S-maze with one piece), and its limits.
     pub automatic_controller: Option<ControllerLimits>,
     /// The definition's canonical JSON, for a data-defined game (what the page sends the
@@ -358,22 +467,45 @@ pub struct GameDefinition {
     pub source: Option<&'static str>,
     /// The content hash of `source`: the version a trial is assigned and verified under.
     pub version: Option<&'static str>,
-    pub build: Build,
+    /// How it lays out its scene: its experiment file, compiled (the experiment module's
+    /// `Compiled`), seen through [`DataGame`] so the model does not depend on the format.
+    pub build: &'static dyn DataGame,
 }
 
-/// What the automatic controller may be given in a world it drives (`/watch`'s limits).
+/// What the automatic controller may be given in a world it drives (`/watch`'s limits), and
+/// which of `/watch`'s settings the world's level and variant are.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ControllerLimits {
     pub max_robots: u32,
+    /// The setting that is the level (a run with it is a stored trial of that level);
+    /// `None`: the domain's first level, every setting makes a custom world.
+    pub level: Option<WatchLevel>,
+    /// The variants are `/watch`'s object shapes (the journal maze's).
+    pub shape_variants: bool,
 }
 
-/// How a game lays out its scene for a parameter value already known to be in the domain
-/// and a variant known to exist; `layout` is the seed's layout stream.
-pub enum Build {
-    /// Rust (the journal maze, whose scene the controller's configurations shape).
-    Code(fn(&ParameterValue, &str, &mut SimRng) -> Scene),
-    /// An experiment file, compiled (the experiment module's `Compiled`).
-    Data(&'static dyn DataGame),
+/// A setting of `/watch` that can be a world's level.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(rename_all = "kebab-case")]
+pub enum WatchLevel {
+    /// The number of robots (an integer domain).
+    Robots,
+    /// The view (a domain of the visualisation names).
+    View,
+    /// The Brownian noise (an integer domain).
+    Noise,
+}
+
+impl WatchLevel {
+    /// The query key of `/watch` that sets it (`?robots=40`).
+    pub fn query_key(self) -> &'static str {
+        match self {
+            Self::Robots => "robots",
+            Self::View => "view",
+            Self::Noise => "noise",
+        }
+    }
 }
 
 /// What the game model asks of a data-defined game; the experiment module implements it, so
@@ -389,15 +521,6 @@ pub trait DataGame: Send + Sync + fmt::Debug + std::any::Any {
     fn as_any(&self) -> &dyn std::any::Any;
 }
 
-impl fmt::Debug for Build {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::Code(_) => f.write_str("Build::Code"),
-            Self::Data(c) => write!(f, "Build::Data({c:?})"),
-        }
-    }
-}
-
 impl GameDefinition {
     pub fn default_variant(&self) -> &'static str {
         self.variants[0]
@@ -406,18 +529,12 @@ impl GameDefinition {
     /// The kind of input every trial takes (the definition's; a file's levels and variants
     /// may change the law, never the kind).
     pub fn input(&self) -> InputModel {
-        match &self.build {
-            Build::Data(compiled) => compiled.input_kind(),
-            Build::Code(_) => InputModel::Keyboard { ramp_ticks: 0 },
-        }
+        self.build.input_kind()
     }
 
     /// The robot count of every trial, when the definition fixes it.
     pub fn fixed_robot_count(&self) -> Option<u32> {
-        match &self.build {
-            Build::Data(compiled) => compiled.fixed_robot_count(),
-            Build::Code(_) => None,
-        }
+        self.build.fixed_robot_count()
     }
 
     /// Resolves an optional variant name to one of this game's variants.
@@ -455,10 +572,7 @@ impl GameDefinition {
         let variant = self.variant(variant)?;
         self.check_parameter(value)?;
         let mut layout = SimRng::new(seed, crate::rng::Stream::Layout);
-        match &self.build {
-            Build::Code(build) => Ok(build(value, variant, &mut layout)),
-            Build::Data(compiled) => compiled.scene(value, variant, &mut layout),
-        }
+        self.build.scene(value, variant, &mut layout)
     }
 }
 
@@ -574,6 +688,23 @@ mod tests {
             let n = ends[&ParameterValue::Integer(end)] as f64;
             assert!((n - expected).abs() < 0.25 * expected, "level {end}: {n}");
         }
+    }
+
+    #[test]
+    fn measures_key_compare_and_format_their_results() {
+        let time = Measure::CompletionTime;
+        let saved = Measure::PercentSaved;
+        assert_eq!(time.value_of(90), 1.5);
+        assert_eq!(time.format(7755), "129.3 s");
+        assert!(time.better(60, 61) && !time.better(61, 60));
+        assert_eq!(Measure::key_of_score(87.0), 8700);
+        assert_eq!(Measure::key_of_score(100.0 / 3.0), 3333);
+        assert_eq!(saved.value_of(8700), 87.0);
+        assert!(saved.better(8700, 8600) && !saved.better(8600, 8700));
+        assert_eq!(saved.format(8700), "87 %");
+        assert_eq!(saved.format(3333), "33.3 %");
+        assert_eq!(saved.format(8725), "87.3 %", "half up, as the seconds");
+        assert_eq!(saved.format(0), "0 %");
     }
 
     #[test]

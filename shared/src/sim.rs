@@ -19,6 +19,10 @@ use crate::swarm_stats::Moments;
 use crate::time::DT;
 use crate::Vec2;
 
+mod predation;
+
+use predation::PreyState;
+
 /// A collider of `material`: with Box2D mixing (√(f1·f2), max(e1, e2)) the friction is
 /// stored as √f and combined by product, which gives the geometric mean exactly.
 fn with_material(collider: ColliderBuilder, material: Material, box2d_mixing: bool) -> ColliderBuilder {
@@ -124,6 +128,7 @@ pub struct Simulation {
     /// Where the pointer was held during the last tick (mouse games).
     pointer: Option<Vec2>,
     forage: ForageState,
+    prey: PreyState,
 }
 
 /// The state of the foraging mechanics (empty vectors in games without them).
@@ -168,6 +173,7 @@ impl Clone for Simulation {
             control: self.control,
             pointer: self.pointer,
             forage: self.forage.clone(),
+            prey: self.prey.clone(),
         }
     }
 }
@@ -243,6 +249,7 @@ impl Simulation {
             },
             None => ForageState::default(),
         };
+        let prey = PreyState::new(scene.predation.is_some(), scene.robots.len());
         Self {
             world,
             scene,
@@ -256,6 +263,7 @@ impl Simulation {
             control: Vec2::ZERO,
             pointer: None,
             forage,
+            prey,
         }
     }
 
@@ -286,7 +294,10 @@ impl Simulation {
         self.control = u;
         self.pointer = input.pointer.map(|p| p.world());
         let noise_max = self.scene.noise_max_force;
-        for (handle, robot) in self.robots.iter().zip(&self.scene.robots) {
+        for (i, (handle, robot)) in self.robots.iter().zip(&self.scene.robots).enumerate() {
+            if !self.prey.present(i) {
+                continue;
+            }
             let mut force = match (mouse, self.pointer) {
                 (None, _) => u * robot.max_force,
                 (Some(controller), Some(pointer)) => {
@@ -304,7 +315,13 @@ impl Simulation {
             body.reset_forces(false);
             body.add_force(force, false);
         }
+        if let Some(predation) = self.scene.predation {
+            self.chase(predation);
+        }
         self.world.step();
+        if let Some(predation) = self.scene.predation {
+            self.catch_and_save(predation);
+        }
         if let Some(carriers) = self.scene.carriers {
             self.pick_up_food(carriers);
             self.drop_food_at_home(carriers);
@@ -323,20 +340,8 @@ impl Simulation {
             if self.forage.carrying[i] {
                 continue;
             }
-            let robot_collider = self.robot_colliders[i];
             let touched = self
-                .world
-                .contact_pairs_with(robot_collider)
-                .filter(|pair| pair.has_any_active_contact())
-                .filter_map(|pair| {
-                    let other = if pair.collider1 == robot_collider {
-                        pair.collider2
-                    } else {
-                        pair.collider1
-                    };
-                    let data = self.world.colliders[other].user_data;
-                    (data & WORKPIECE_TAG != 0).then_some((data & !WORKPIECE_TAG) as usize)
-                })
+                .workpieces_touching(i)
                 .filter(|&food| self.forage.present[food])
                 .min();
             let Some(food) = touched else { continue };
@@ -348,6 +353,23 @@ impl Simulation {
             self.world.bodies[self.robots[i]].set_translation((robot_position + food_position) * 0.5, true);
             self.set_robot_radius(i, self.scene.robots[i].radius * carriers.growth);
         }
+    }
+
+    /// The workpieces robot `i` touched in the last step (active contacts).
+    fn workpieces_touching(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
+        let robot_collider = self.robot_colliders[i];
+        self.world
+            .contact_pairs_with(robot_collider)
+            .filter(|pair| pair.has_any_active_contact())
+            .filter_map(move |pair| {
+                let other = if pair.collider1 == robot_collider {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                let data = self.world.colliders[other].user_data;
+                (data & WORKPIECE_TAG != 0).then_some((data & !WORKPIECE_TAG) as usize)
+            })
     }
 
     /// Carriers whose centre is inside the home circle drop their food: collected + 1.
@@ -398,6 +420,7 @@ impl Simulation {
             }
             WinTest::PieceNear { piece, point, distance } => (origin(piece) - point).length() < distance,
             WinTest::AllOf(ref tests) => tests.iter().all(|t| self.passes(t)),
+            WinTest::EveryRobotSavedOrCaught => self.prey.resolved() == self.robots.len(),
         }
     }
 
@@ -526,9 +549,13 @@ impl Simulation {
         (0..self.robots.len()).map(|i| self.robot_position(i)).collect()
     }
 
-    /// Mean and covariance of the robot centres (`None` without robots).
+    /// Mean and covariance of the centres of the robots in the field (`None` without any).
     pub fn swarm_moments(&self) -> Option<Moments> {
-        Moments::of(&self.robot_positions())
+        let present: Vec<Vec2> = (0..self.robots.len())
+            .filter(|&i| self.prey.present(i))
+            .map(|i| self.robot_position(i))
+            .collect();
+        Moments::of(&present)
     }
 
     pub fn robot_count(&self) -> usize {
@@ -569,6 +596,7 @@ impl Simulation {
     pub fn state_hash(&self) -> u64 {
         let mut h = StateHasher::default();
         h.u32(self.tick);
+        self.prey.hash_into(&mut h);
         if self.scene.carriers.is_some() {
             h.u32(self.forage.collected);
             for carrying in &self.forage.carrying {
@@ -611,6 +639,7 @@ mod tests {
             input: InputModel::Keyboard { ramp_ticks: 0 },
             noise_max_force: 0.0,
             carriers: None,
+            predation: None,
             win: WinTest::Never,
             visualization: Default::default(),
             materials: Materials::SWARMCONTROL,

@@ -10,7 +10,7 @@
 
 use std::fmt;
 
-use crate::game::GameDefinition;
+use crate::game::{GameDefinition, Measure};
 use crate::input::{ControlInput, InputLog};
 use crate::outcome::{EndReason, Outcome};
 use crate::sim::Simulation;
@@ -218,6 +218,18 @@ impl TrialRun {
 
     pub fn sim(&self) -> &Simulation {
         &self.sim
+    }
+
+    /// The trial's result under `measure`, once it has ended in a way that gives one: a
+    /// won trial's completion time in seconds; the share of robots saved in a trial that ran
+    /// to its end (won, or the time limit). `None` otherwise: a trial left or idled away has
+    /// no result under either measure.
+    pub fn result(&self, measure: Measure) -> Option<f64> {
+        match (measure, self.end()?) {
+            (Measure::CompletionTime, End::Won) => Some(crate::time::ticks_to_seconds(self.tick())),
+            (Measure::PercentSaved, End::Won | End::TimeLimit) => Some(self.sim.percent_saved()),
+            _ => None,
+        }
     }
 
     pub fn log(&self) -> &InputLog {

@@ -85,10 +85,13 @@ impl PlayedBy {
 
 /// A verdict and, for a verified abandoned trial, why it ended (the replay's finding, or the
 /// browser's word for `left`): what the server stores as the trial's end reason.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Checked {
     pub verdict: Verdict,
     pub end_reason: Option<EndReason>,
+    /// A verified trial's result under its game's measure where it is not the completion
+    /// time (the share of robots saved): found by the replay, never taken from the record.
+    pub score: Option<f64>,
 }
 
 /// Replays `record` under the rules of `by` and compares; an invalid record is an error,
@@ -115,6 +118,7 @@ pub fn verify_ending_under(game: &GameDefinition, record: &TrialRecord, by: Play
         Ok(Checked {
             verdict: Verdict::Rejected(m),
             end_reason: None,
+            score: None,
         })
     };
     let left = record.end_reason == Some(EndReason::Left);
@@ -149,5 +153,6 @@ pub fn verify_ending_under(game: &GameDefinition, record: &TrialRecord, by: Play
     Ok(Checked {
         verdict: Verdict::Verified,
         end_reason: end.reason(),
+        score: (!game.measure.is_time()).then(|| run.result(game.measure)).flatten(),
     })
 }

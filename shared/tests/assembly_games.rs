@@ -2,9 +2,10 @@
 //! `assembly.json`): their compound pieces weigh what Box2D's fixtures did, the dished goal
 //! is a static body, and their win tests compare body origins.
 
+mod common;
+
 use swarm_core::experiment;
 use swarm_core::game::{GameDefinition, ParameterValue, Scene};
-use swarm_core::input::ControlInput;
 use swarm_core::sim::Simulation;
 use swarm_core::Vec2;
 
@@ -16,17 +17,8 @@ fn scene(game: &GameDefinition, level: u32) -> Scene {
 }
 
 /// One tick of `scene` with its pieces placed at (position, angle).
-fn won_with(mut scene: Scene, poses: &[(Vec2, f32)]) -> bool {
-    for (piece, &(position, angle)) in scene.workpieces.iter_mut().zip(poses) {
-        piece.position = position;
-        piece.angle = angle;
-    }
-    // No robots in the way of the placed pieces.
-    scene.robots.truncate(1);
-    scene.robots[0].position = Vec2::new(2.0, 10.0);
-    scene.noise_max_force = 0.0;
-    let mut sim = Simulation::new(scene, 1);
-    sim.step(ControlInput::default())
+fn won_with(scene: Scene, poses: &[(Vec2, f32)]) -> bool {
+    common::won_with(scene, poses, Vec2::new(2.0, 10.0))
 }
 
 #[test]

@@ -14,6 +14,8 @@
 //  3. A mouse game ("Varying control", attractive) played with real pointer events, a won
 //     record of the fixtures replayed in the sandbox, which takes its parameter and seed.
 //  4. /watch: the automatic controller pushes the hexagon to the goal.
+//  4b. An experiment loaded from a file plays in its sandbox; a 2017 game (predator) is
+//     played on its recorded page to its end, and its share saved is verified and shown.
 //  5. The results page of an experiment (the original's 2013 data imported at start) shows
 //     its ANOVA table and its plots.
 //  6. Every page at desktop and phone size.
@@ -60,9 +62,12 @@ const EXPERIMENTS = [
   'foraging',
   // From the repository's experiments/ folder, which the server is started with, in the
   // order of their file names.
+  'assembly-and-delivery',
   'assembly',
   'block-pushing-by-number',
   'peg-in-hole',
+  'predator',
+  'puzzle',
 ];
 const keyboardWin = process.env.KEYBOARD_WIN || path.join(repo, 'target/debug/examples/keyboard_win');
 const legacyExport = path.join(repo, 'datasets/swarmcontrol-2013/show_results1014.csv');
@@ -347,6 +352,48 @@ async function fileExperiment({ page }, kind) {
   await shot(page, `${kind}-file-experiment`);
 }
 
+// A 2017 game played to its end on its recorded page: predator, whose pursuer hunts on its
+// own and whose result is the share of robots saved (found by the server's replay), not a
+// time. The pointer is held where the assigned controller drives robots home (at home for
+// attractive, across the field from it for repulsive, toward it from the centre for global)
+// until no robot is left or the three minutes are up.
+async function predatorGame({ page }, kind) {
+  await page.goto(`${server.base}/play/predator?clock=manual`);
+  const s = await waitForPhase(page, ['overview'], 20000, 'starting a trial of Predator');
+  const canvas = await page.locator('#game-canvas').boundingBox();
+  const [x, y] = { attractive: [3.4, 16.5], repulsive: [17, 3], global: [1, 19] }[s.parameter] || [3.4, 16.5];
+  await page.mouse.move(canvas.x + canvas.width * (x / 20), canvas.y + canvas.height * (y / 20));
+  await page.mouse.down();
+  for (let i = 0; i < 12; i++) {
+    const s = await state(page);
+    if (s.phase !== 'overview' && s.phase !== 'running') break;
+    await page.evaluate(() => window.swarmControl.advance(1200));
+  }
+  const end = await waitForPhase(page, ['saved', 'queued', 'error'], 30000, 'finishing the predator game');
+  check(end.phase === 'saved', `expected the predator game to be saved, the page says ${JSON.stringify({ phase: end.phase, error: end.error })}`);
+  check(end.tick <= 180 * 60, `expected the game to end by its time limit, it ran ${end.tick} ticks`);
+  const trial = await waitForVerdict(page, end.saved_id);
+  check(
+    trial.status === 'verified' && typeof trial.score === 'number' && trial.score >= 0 && trial.score <= 100,
+    `expected the server to verify the predator game and find its share saved, it says ${JSON.stringify({ ...trial, input: undefined })}`,
+  );
+  const endScreen = page.locator('#end-screen');
+  let text = '';
+  for (const t0 = Date.now(); Date.now() - t0 < 40000; await new Promise((r) => setTimeout(r, 250))) {
+    text = await endScreen.innerText().catch(() => '');
+    if (/You saved [0-9.]+ % of the robots/.test(text)) break;
+  }
+  const shown = text.match(/You saved ([0-9.]+) % of the robots/);
+  check(
+    shown && Math.abs(Number(shown[1]) - trial.score) <= 0.05,
+    `expected the end screen to show the share saved, ${trial.score} %; it says: ${text.slice(0, 300)}`,
+  );
+  console.log(`   ${trial.parameter}: ${trial.score} % saved in ${trial.completion_ticks} ticks (${trial.outcome}${trial.end_reason ? `, ${trial.end_reason}` : ''})`);
+  await shot(page, `${kind}-predator-end-screen`);
+  // Released only now: a click on a finished field plays again (a new page load).
+  await Promise.all([page.waitForNavigation({ timeout: 5000 }).catch(() => {}), page.mouse.up()]);
+}
+
 async function resultsPage({ page }, kind) {
   await page.goto(`${server.base}/results/varying-number`);
   const anova = page.locator('table.anova');
@@ -381,6 +428,9 @@ try {
       await step(`${on}: a mouse game won with pointer events`, visit, () => mouseGame(visit, kind));
       await step(`${on}: /watch, the automatic controller wins`, visit, () => watchTheAi(visit, kind));
       await step(`${on}: an experiment loaded from a file plays`, visit, () => fileExperiment(visit, kind));
+      if (kind === 'desktop') {
+        await step(`${on}: a 2017 game (predator) played to its end, its share saved verified`, visit, () => predatorGame(visit, kind));
+      }
     }
     await step(`${on}: the results page shows its ANOVA and plots`, visit, () => resultsPage(visit, kind));
     await visit.context.close();

@@ -145,7 +145,8 @@ fn a_stated_end_reason_is_checked_where_the_replay_can_see_it() {
                 verify_ending(&left, PlayedBy::Person).unwrap(),
                 Checked {
                     verdict: Verdict::Verified,
-                    end_reason: Some(EndReason::Left)
+                    end_reason: Some(EndReason::Left),
+                    score: None,
                 },
                 "{}",
                 honest.game

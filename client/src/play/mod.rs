@@ -9,6 +9,7 @@ mod listeners;
 use std::cell::RefCell;
 use std::rc::Rc;
 
+use swarm_core::game::Measure;
 use swarm_core::input::ControlInput;
 use swarm_core::record::TrialRecord;
 use swarm_core::record::{EndReason, Outcome};
@@ -149,6 +150,10 @@ impl KeyPage for App {
 
 impl App {
     fn headline(&self) -> String {
+        // A share saved is the result, however the game ran to its end.
+        if let Some((Measure::PercentSaved, percent)) = self.trial.result() {
+            return text::saved_headline(percent, self.trial.sim().tick());
+        }
         match self.trial.phase() {
             Phase::Finished(Outcome::Abandoned) if self.trial.abandon_reason() == Some(EndReason::Idle) => {
                 text::INACTIVE_HEADLINE.to_owned()

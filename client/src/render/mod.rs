@@ -128,6 +128,9 @@ impl Renderer {
         if scene.carriers.is_some() {
             self.draw_food_progress(sim)?;
         }
+        if scene.predation.is_some() {
+            self.draw_rescue_tally(sim)?;
+        }
         Ok(())
     }
 
@@ -154,7 +157,11 @@ impl Renderer {
         ctx.set_font("bold 20px sans-serif");
         ctx.set_text_align("center");
         ctx.set_text_baseline("middle");
-        let word = if scene.carriers.is_some() { "Home" } else { "Goal" };
+        let word = if scene.carriers.is_some() || scene.predation.is_some() {
+            "Home"
+        } else {
+            "Goal"
+        };
         // Only goals big enough to hold the word are labelled (not robot positioning's dots).
         for goal in scene.goals.iter().filter(|g| shape_reach(&g.shape) >= 1.5) {
             ctx.fill_text(word, px(goal.position.x), px(goal.position.y))?;

@@ -44,7 +44,12 @@ impl Renderer {
         }
         // The summary modes: positions and moments once per frame, shared by what is drawn.
         self.points.clear();
-        let centres = self.positions.chunks_exact(2).map(|xy| Vec2::new(xy[0], xy[1]));
+        let centres = self
+            .positions
+            .chunks_exact(2)
+            .enumerate()
+            .filter(|(i, _)| sim.robot_present(*i))
+            .map(|(_, xy)| Vec2::new(xy[0], xy[1]));
         self.points.extend(centres);
         let points = &self.points;
         let Some(moments) = Moments::of(points) else {
@@ -80,7 +85,8 @@ impl Renderer {
                 for (i, xy) in positions.chunks_exact(2).enumerate() {
                     let r = px(sim.robot_radius(i)) + grow;
                     // Robots under 1 px are all edge (the 2 px line covers them whole).
-                    if marked(i) == wanted && r > 0.0 {
+                    // Robots saved or caught have left the field (predator).
+                    if marked(i) == wanted && r > 0.0 && sim.robot_present(i) {
                         discs.extend_from_slice(&[px(xy[0]), px(xy[1]), r]);
                     }
                 }

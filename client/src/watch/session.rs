@@ -386,7 +386,7 @@ mod tests {
     #[test]
     fn the_timeout_ends_the_run_as_abandoned() {
         let mut prepared = WatchSettings {
-            world: World::VaryingNumber,
+            world: World::from_name("varying-number").unwrap(),
             robots: Some(20),
             ..WatchSettings::default()
         }

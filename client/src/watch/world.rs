@@ -4,39 +4,61 @@
 //!
 //! A run is stored only if its scene is exactly the one its game record (game, variant,
 //! parameter, seed) rebuilds, because a stored trial must replay from its record alone.
-//! The view is drawing only, so it never makes a world custom (except in "Varying
-//! visualization", where it is the parameter). On the journal maze the record's world is
-//! the VI+PF+OR one whatever the preset (`journal_maze::GAME`'s own materials): the preset
-//! changes the controller, not the physics; the sweeps run each row's own world.
+//! The view is drawing only, so it never makes a world custom (except where it is the
+//! level, as in "Varying visualization"). Which setting is a world's level, and whether its
+//! variants are the object shapes, are its definition's (`automatic_controller`), so a file
+//! experiment the controller can drive is a world here with no code of its own. On the
+//! journal maze the record's world is the VI+PF+OR one whatever the preset (its file's own
+//! materials): the preset changes the controller, not the physics; the sweeps run each
+//! row's own world.
 
 use swarm_core::controller::config::{ControllerConfig, ObjectShape, Preset};
-use swarm_core::game::{GameDefinition, ParameterValue, Scene};
-use swarm_core::games::{self, journal_maze, varying_number, varying_visualization};
+use swarm_core::game::{ControllerLimits, GameDefinition, ParameterValue, Scene, WatchLevel};
+use swarm_core::games::{self, journal_maze};
 use swarm_core::visualization::Visualization;
 
-/// The worlds the autopilot can drive: S-mazes with one object and one goal.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum World {
-    JournalMaze,
-    VaryingNumber,
-    VaryingVisualization,
+/// A world the autopilot can drive: a definition with `automatic_controller` (an S-maze with
+/// one object and one goal, which its load checks).
+#[derive(Clone, Copy, Debug)]
+pub struct World {
+    game: &'static GameDefinition,
+    limits: ControllerLimits,
+}
+
+impl PartialEq for World {
+    fn eq(&self, other: &Self) -> bool {
+        self.game.name == other.game.name
+    }
 }
 
 impl World {
-    /// URL names, which are also the games' names.
-    pub const NAMES: [&'static str; 3] = ["journal-maze", "varying-number", "varying-visualization"];
-    const ALL: [Self; 3] = [Self::JournalMaze, Self::VaryingNumber, Self::VaryingVisualization];
-
+    /// The world of the game named `name` (URL names are the games'), if the controller
+    /// drives it.
     pub fn from_name(name: &str) -> Option<Self> {
-        Self::NAMES.iter().position(|n| *n == name).map(|i| Self::ALL[i])
+        let game = games::find(name)?;
+        Some(Self {
+            game,
+            limits: game.automatic_controller?,
+        })
+    }
+
+    /// The journal maze: `/watch`'s default world.
+    pub fn journal_maze() -> Self {
+        Self::from_name(journal_maze::GAME.name).expect("the journal maze is the controller's world")
     }
 
     pub fn game(self) -> &'static GameDefinition {
-        match self {
-            Self::JournalMaze => &journal_maze::GAME,
-            Self::VaryingNumber => &varying_number::GAME,
-            Self::VaryingVisualization => &varying_visualization::GAME,
-        }
+        self.game
+    }
+
+    /// Which setting is the level.
+    pub fn level(self) -> Option<WatchLevel> {
+        self.limits.level
+    }
+
+    /// Most robots the page offers in it.
+    pub fn max_robots(self) -> u32 {
+        self.limits.max_robots
     }
 }
 
@@ -55,7 +77,7 @@ pub struct WatchSettings {
 impl Default for WatchSettings {
     fn default() -> Self {
         Self {
-            world: World::JournalMaze,
+            world: World::journal_maze(),
             preset: Preset::ViPfOr,
             robots: None,
             noise: None,
@@ -89,26 +111,25 @@ pub struct Prepared {
     pub timeout_ticks: u32,
 }
 
-/// Most robots the page offers (the varying-number domain's top).
-pub const MAX_ROBOTS: u32 = 500;
-
 impl WatchSettings {
     /// Builds the world; the error is a sentence for the page.
     pub fn prepare(&self) -> Result<Prepared, String> {
-        let game = self.world.game();
-        let variant = game.default_variant();
+        let world = self.world;
+        let game = world.game();
         let base = self.preset.config();
-        let (parameter, variant) = match self.world {
-            // The noise W is the parameter and the shape the variant.
-            World::JournalMaze => (
-                ParameterValue::Integer(self.noise.unwrap_or(base.noise_w as u32)),
-                self.shape.name(),
-            ),
-            World::VaryingNumber => (ParameterValue::Integer(self.robots.unwrap_or(100)), variant),
-            World::VaryingVisualization => (
-                ParameterValue::Choice(self.view.unwrap_or(Visualization::FullState).name().to_owned()),
-                variant,
-            ),
+        // The shape is the variant where the variants are shapes (the journal maze's).
+        let variant = if world.limits.shape_variants {
+            game.variant(Some(self.shape.name())).map_err(|e| e.to_string())?
+        } else {
+            game.default_variant()
+        };
+        let parameter = match world.level() {
+            Some(WatchLevel::Noise) => ParameterValue::Integer(self.noise.unwrap_or(base.noise_w as u32)),
+            Some(WatchLevel::Robots) => ParameterValue::Integer(self.robots.unwrap_or(base.robot_count)),
+            Some(WatchLevel::View) => {
+                ParameterValue::Choice(self.view.unwrap_or(Visualization::FullState).name().to_owned())
+            }
+            None => game.domain.levels()[0].clone(),
         };
         let key = RecordKey {
             game: game.name,
@@ -120,37 +141,34 @@ impl WatchSettings {
             .scene(&key.parameter, Some(variant), self.seed)
             .map_err(|e| e.to_string())?;
         let mut scene = record_scene.clone();
-        match self.world {
-            World::JournalMaze => {
-                if let Some(n) = self.robots.filter(|n| *n != journal_maze::ROBOTS) {
-                    check_robots(n)?;
-                    let noise_w = scene.noise_max_force;
-                    scene = journal_maze::scene_for(&ControllerConfig {
-                        robot_count: n,
-                        noise_w,
-                        object: self.shape,
-                        ..Preset::ViPfOr.config()
-                    });
-                }
+        if world.limits.shape_variants {
+            // The controller's own world: another count is its start grid for that many.
+            if let Some(n) = self.robots.filter(|n| *n as usize != scene.robots.len()) {
+                check_robots(n, world.max_robots())?;
+                let noise_w = scene.noise_max_force;
+                scene = journal_maze::scene_for(&ControllerConfig {
+                    robot_count: n,
+                    noise_w,
+                    object: self.shape,
+                    ..Preset::ViPfOr.config()
+                });
             }
-            World::VaryingNumber | World::VaryingVisualization => {
-                if let Some(noise) = self.noise {
-                    scene.noise_max_force = noise as f32;
+        } else {
+            if let Some(noise) = self.noise.filter(|_| world.level() != Some(WatchLevel::Noise)) {
+                scene.noise_max_force = noise as f32;
+            }
+            if self.shape != ObjectShape::Hexagon {
+                scene.workpieces[0].shape = self.shape.shape();
+            }
+            if let Some(n) = self.robots.filter(|_| world.level() != Some(WatchLevel::Robots)) {
+                if n == 0 || n as usize > scene.robots.len() {
+                    return Err(format!(
+                        "{} has {} robots; choose at most that many",
+                        game.title,
+                        scene.robots.len()
+                    ));
                 }
-                if self.shape != ObjectShape::Hexagon {
-                    scene.workpieces[0].shape = self.shape.shape();
-                }
-                if self.world == World::VaryingVisualization {
-                    if let Some(n) = self.robots {
-                        if n == 0 || n as usize > scene.robots.len() {
-                            return Err(format!(
-                                "Varying visualization has {} robots; choose at most that many",
-                                scene.robots.len()
-                            ));
-                        }
-                        scene.robots.truncate(n as usize);
-                    }
-                }
+                scene.robots.truncate(n as usize);
             }
         }
         // The view is drawing only: compare the worlds in the record's view.
@@ -209,17 +227,17 @@ impl WatchSettings {
     }
 }
 
-fn check_robots(n: u32) -> Result<(), String> {
-    if (1..=MAX_ROBOTS).contains(&n) {
+fn check_robots(n: u32, max: u32) -> Result<(), String> {
+    if (1..=max).contains(&n) {
         Ok(())
     } else {
-        Err(format!("the number of robots must be 1 to {MAX_ROBOTS}, not {n}"))
+        Err(format!("the number of robots must be 1 to {max}, not {n}"))
     }
 }
 
 /// Whether `game` is a world of `/watch` (for the end screen's "Watch the AI" button).
 pub fn watchable(game: &str) -> bool {
-    World::from_name(game).is_some() && games::find(game).is_some()
+    World::from_name(game).is_some()
 }
 
 #[cfg(test)]
@@ -280,7 +298,7 @@ mod tests {
     #[test]
     fn the_game_mazes_store_their_parameter_and_customise_the_rest() {
         let s = WatchSettings {
-            world: World::VaryingNumber,
+            world: World::from_name("varying-number").unwrap(),
             robots: Some(40),
             ..WatchSettings::default()
         };
@@ -290,7 +308,7 @@ mod tests {
             ("varying-number", ParameterValue::Integer(40))
         );
         assert!(!p.custom);
-        assert_eq!(p.timeout_ticks, varying_number::GAME.max_ticks);
+        assert_eq!(p.timeout_ticks, games::find("varying-number").unwrap().max_ticks);
         let noisy = WatchSettings {
             noise: Some(3),
             ..s.clone()
@@ -307,7 +325,7 @@ mod tests {
         assert!(circle.custom);
 
         let v = WatchSettings {
-            world: World::VaryingVisualization,
+            world: World::from_name("varying-visualization").unwrap(),
             view: Some(Visualization::Mean),
             ..WatchSettings::default()
         }
@@ -340,7 +358,7 @@ mod tests {
         assert_eq!(
             s,
             WatchSettings {
-                world: World::VaryingNumber,
+                world: World::from_name("varying-number").unwrap(),
                 preset: Preset::BfsPfOr,
                 robots: Some(40),
                 noise: None,
@@ -354,12 +372,18 @@ mod tests {
     }
 
     #[test]
-    fn world_names_are_the_games() {
-        for name in World::NAMES {
+    fn the_worlds_are_the_definitions_the_controller_drives() {
+        for name in ["journal-maze", "varying-number", "varying-visualization"] {
             assert_eq!(World::from_name(name).unwrap().game().name, name);
             assert!(watchable(name));
         }
         assert!(!watchable("foraging"));
         assert!(!watchable("varying-noise"), "the pyramid is not an S-maze");
+        assert_eq!(World::journal_maze().level(), Some(WatchLevel::Noise));
+        assert_eq!(
+            World::from_name("varying-number").unwrap().level(),
+            Some(WatchLevel::Robots)
+        );
+        assert_eq!(World::from_name("varying-number").unwrap().max_robots(), 500);
     }
 }

@@ -1,4 +1,5 @@
-//! Each game's frequency table of the analysable trials' completion times, kept in memory so
+//! Each game's frequency table of the analysable trials' results (completion times, or the
+//! shares saved where the game measures that), kept in memory so
 //! a results page or an end screen over a million trials does not re-read a million rows.
 //! It is derived data, never the only copy: every request first asks the database what
 //! changed (one cheap query), reads only the trials verified since (by `verified_seq`, given
@@ -14,25 +15,27 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use swarm_core::game::ParameterValue;
+use swarm_core::game::{Measure, ParameterValue};
 use tokio::sync::Mutex;
 
 use super::filters::ResultsFilter;
 use crate::db::Store;
-use crate::trials::analysable::{self, Counts, Tally, Versions};
+use crate::trials::analysable::{self, cutoff_key, Counts, Tally, Versions};
 use crate::trials::attrition::Fate;
 use crate::trials::kinds::{EndReason, Origin, Outcome, Status};
 
-/// Trials of one origin at one parameter value: completion ticks → how many won, how many
-/// abandoned (and by how they ended), all of them, and the slowest win (0: none).
+/// Trials of one origin at one parameter value: result key (`Measure::key_scale`: the
+/// completion ticks of a win, or the share saved) → how many, how many won, how many
+/// abandoned (and by how they ended), all of them, and the largest result key (0: none).
 #[derive(Debug, Default)]
 pub struct OriginCounts {
-    pub won: HashMap<i64, u64>,
+    pub results: HashMap<i64, u64>,
+    pub won: u64,
     pub abandoned: u64,
     /// The abandoned trials by end reason (`None`: verified before end reasons were stored).
     pub abandoned_by: HashMap<Option<EndReason>, u64>,
     pub trials: u64,
-    pub max_won_ticks: i64,
+    pub max_result: i64,
 }
 
 impl OriginCounts {
@@ -94,11 +97,12 @@ impl GameCounts {
             }
         };
         let counts = entry.1.of_mut(t.origin);
+        if let Some(key) = t.result {
+            *counts.results.entry(key).or_default() += t.n;
+            counts.max_result = counts.max_result.max(key);
+        }
         match t.outcome {
-            Outcome::Won => {
-                *counts.won.entry(t.ticks).or_default() += t.n;
-                counts.max_won_ticks = counts.max_won_ticks.max(t.ticks);
-            }
+            Outcome::Won => counts.won += t.n,
             Outcome::Abandoned => {
                 counts.abandoned += t.n;
                 *counts.abandoned_by.entry(t.end_reason).or_default() += t.n;
@@ -141,7 +145,7 @@ impl GameCounts {
     pub fn live_fates(&self) -> impl Iterator<Item = (&ParameterValue, Fate, u64)> + '_ {
         self.levels().flat_map(|(value, c)| {
             let live = c.of(Origin::Live);
-            let won = (Fate::Won, live.won.values().sum::<u64>());
+            let won = (Fate::Won, live.won);
             let abandoned = live.abandoned_by.iter().filter_map(|(reason, n)| {
                 let fate = Fate::of_record(Status::Verified, Outcome::Abandoned, *reason)?;
                 Some((fate, *n))
@@ -166,6 +170,7 @@ pub type Locked = tokio::sync::OwnedMutexGuard<GameCounts>;
 
 impl ResultsCache {
     pub async fn game(&self, store: &Store, game: &'static str) -> sqlx::Result<Locked> {
+        let measure = swarm_core::games::find(game).map(|g| g.measure).unwrap_or_default();
         let slot = Arc::clone(self.games.lock().await.entry(game).or_default());
         let mut counts = slot.lock_owned().await;
         let now = analysable::versions(store).await?;
@@ -182,7 +187,9 @@ impl ResultsCache {
             };
         }
         if counts.read.verified_seq < now.verified_seq {
-            for tally in analysable::verified_between(store, game, counts.read.verified_seq, now.verified_seq).await? {
+            for tally in
+                analysable::verified_between(store, game, measure, counts.read.verified_seq, now.verified_seq).await?
+            {
                 counts.add(tally);
             }
             counts.read.verified_seq = now.verified_seq;
@@ -213,30 +220,33 @@ pub fn warm(cache: Arc<ResultsCache>, store: Store) {
     });
 }
 
-/// The counts of `filter` (its origin and cutoff; no dates, not "mine") and its won trials
-/// as (value, ticks, how many), those slower than the cutoff too (the report counts them
-/// per group and leaves them out).
+/// The counts of `filter` (its origin and cutoff; no dates, not "mine") and its trials with
+/// a result as (value, result key, how many), wins slower than the cutoff too (the report
+/// counts them per group and leaves them out).
 pub fn select<'a>(
     table: &'a GameCounts,
+    measure: Measure,
     filter: &ResultsFilter,
 ) -> (Counts, impl Iterator<Item = (&'a ParameterValue, i64, u64)> + 'a) {
-    let cutoff = filter.cutoff_ticks();
+    let cutoff = cutoff_key(measure, filter);
     let origins: Vec<Origin> = Origin::ALL.into_iter().filter(|o| filter.origin.selects(*o)).collect();
     let mut counts = Counts::default();
     for (_, c) in table.levels() {
         for origin in &origins {
             let of = c.of(*origin);
-            for (ticks, n) in &of.won {
-                counts.add(*origin, Outcome::Won, *ticks > cutoff, *n);
+            let mut with_result = 0;
+            for (key, n) in &of.results {
+                counts.add(*origin, true, *key > cutoff, *n);
+                with_result += n;
             }
-            counts.add(*origin, Outcome::Abandoned, false, of.abandoned);
+            counts.add(*origin, false, false, of.trials - with_result);
         }
     }
-    let won = table.levels().flat_map(move |(value, c)| {
+    let results = table.levels().flat_map(move |(value, c)| {
         let origins = origins.clone();
         origins
             .into_iter()
-            .flat_map(move |origin| c.of(origin).won.iter().map(move |(ticks, n)| (value, *ticks, *n)))
+            .flat_map(move |origin| c.of(origin).results.iter().map(move |(key, n)| (value, *key, *n)))
     });
-    (counts, won)
+    (counts, results)
 }

@@ -6,14 +6,13 @@
 use std::fmt::Write;
 
 use maud::{html, Markup};
-use swarm_core::game::{GameDefinition, ParameterDomain, ParameterValue};
-use swarm_core::time::ticks_to_seconds;
+use swarm_core::game::{GameDefinition, Measure, ParameterDomain, ParameterValue};
 
 use super::filters::ResultsFilter;
 use super::levels::Levels;
 use super::report::ResultsReport;
 use crate::svg::{px, Axis, Fixed, Frame, Layout};
-use crate::trials::own::OwnWin;
+use crate::trials::own::OwnResult;
 
 const LAYOUT: Layout = Layout {
     width: 640.0,
@@ -27,17 +26,16 @@ const LAYOUT: Layout = Layout {
 const MAX_DOTS: usize = 3000;
 const GRID_COLUMNS: usize = 100;
 const GRID_ROWS: usize = 50;
-const TIME_TITLE: &str = "completion time (s)";
 
-/// The plots of `game`'s `report` for `filter`, the asking player's wins `own` marked: the
-/// box plot, and for a numeric parameter the scatter.
-pub fn plots(game: &GameDefinition, filter: &ResultsFilter, report: &ResultsReport, own: &[OwnWin]) -> Markup {
+/// The plots of `game`'s `report` for `filter`, the asking player's results `own` marked:
+/// the box plot, and for a numeric parameter the scatter.
+pub fn plots(game: &GameDefinition, filter: &ResultsFilter, report: &ResultsReport, own: &[OwnResult]) -> Markup {
     let own_values: Vec<(ParameterValue, f64)> = own
         .iter()
         .filter_map(|w| {
             Some((
                 serde_json::from_str(&w.parameter).ok()?,
-                ticks_to_seconds(u32::try_from(w.ticks).ok()?),
+                game.measure.value_of(w.result),
             ))
         })
         .collect();
@@ -62,9 +60,19 @@ pub fn plots(game: &GameDefinition, filter: &ResultsFilter, report: &ResultsRepo
     html! { (box_plot(report, &own_levels)) @if let Some(scatter) = scatter { (scatter) } }
 }
 
-/// The time axis: from 0 to past the slowest time any group shows (its max).
-fn time_axis(report: &ResultsReport) -> Axis {
-    Axis::nice(0.0, report.levels.iter().filter_map(|l| l.max).fold(1.0, f64::max), 6.0)
+/// The result axis: a time from 0 to past the slowest any group shows (its max); a share
+/// from 0 to 100 %.
+fn result_axis(report: &ResultsReport) -> Axis {
+    let top = match report.measure {
+        Measure::CompletionTime => report.levels.iter().filter_map(|l| l.max).fold(1.0, f64::max),
+        Measure::PercentSaved => 100.0,
+    };
+    Axis::nice(0.0, top, 6.0)
+}
+
+/// The result axis' title: "completion time (s)".
+fn result_title(report: &ResultsReport) -> String {
+    report.measure.label().to_lowercase()
 }
 
 fn frame(title: &str, description: &str, body: Markup) -> Markup {
@@ -80,12 +88,12 @@ fn frame(title: &str, description: &str, body: Markup) -> Markup {
 /// Box plots: quartile box, median line, whiskers to the extremes (within the cutoff),
 /// the mean as a diamond with its 95 % interval, and the asking player's trials as dots.
 pub fn box_plot(report: &ResultsReport, own: &[(usize, f64)]) -> Markup {
-    let axis = time_axis(report);
+    let axis = result_axis(report);
     let y = |s: f64| LAYOUT.y(&axis, s);
     let column = LAYOUT.area_width() / report.levels.len().max(1) as f64;
     let half = (column * 0.3).min(40.0);
     let body = html! {
-        (LAYOUT.y_axis(&axis, TIME_TITLE))
+        (LAYOUT.y_axis(&axis, &result_title(report)))
         @for (i, level) in report.levels.iter().enumerate() {
             @let cx = LAYOUT.left + column * (i as f64 + 0.5);
             (LAYOUT.x_label(cx, &level.label))
@@ -103,7 +111,7 @@ pub fn box_plot(report: &ResultsReport, own: &[(usize, f64)]) -> Markup {
                         line class="ci" x1=(px(x)) x2=(px(x)) y1=(px(y(lo.max(0.0)))) y2=(px(y(hi))) {}
                     }
                     path class="mean" d={ "M" (px(x)) " " (px(y(mean) - 5.0)) " l5 5 l-5 5 l-5 -5 z" } {
-                        title { "mean " (Fixed(mean, 1)) " s" }
+                        title { "mean " (Fixed(mean, 1)) " " (report.measure.unit()) }
                     }
                 }
             }
@@ -111,27 +119,27 @@ pub fn box_plot(report: &ResultsReport, own: &[(usize, f64)]) -> Markup {
         @for (i, (level, secs)) in own.iter().enumerate() {
             @let x = LAYOUT.left + column * (*level as f64 + 0.5) - half - 8.0 - (i % 3) as f64 * 3.0;
             circle class="mine" cx=(px(x)) cy=(px(y(*secs))) r="4" {
-                title { "your trial: " (Fixed(*secs, 1)) " s" }
+                title { "your trial: " (Fixed(*secs, 1)) " " (report.measure.unit()) }
             }
         }
     };
     frame(
-        &format!("Completion time by {}", report.parameter_label.to_lowercase()),
-        "Box plot per group: box from the first to the third quartile, line at the median, whiskers to the fastest and slowest trial within the cutoff, diamond at the mean with its 95% confidence interval; your own trials as orange dots.",
+        &format!("{} by {}", report.measure.noun(), report.parameter_label.to_lowercase()),
+        "Box plot per group: box from the first to the third quartile, line at the median, whiskers to the lowest and highest result (of trials within the cutoff, for a time), diamond at the mean with its 95% confidence interval; your own trials as orange dots.",
         body,
     )
 }
 
-/// Scatter of completion time against a numeric parameter, with the linear and quadratic
+/// Scatter of the result against a numeric parameter, with the linear and quadratic
 /// least-squares fits; your trials in orange.
 pub fn scatter(report: &ResultsReport, x_range: (f64, f64), own: &[(f64, f64)]) -> Markup {
-    let axis = time_axis(report);
+    let axis = result_axis(report);
     let x_axis = Axis::nice(x_range.0, x_range.1, 6.0);
     let x = |v: f64| LAYOUT.x(&x_axis, v);
     let y = |s: f64| LAYOUT.y(&axis, s);
     let label = report.parameter_label.to_lowercase();
     let body = html! {
-        (LAYOUT.y_axis(&axis, TIME_TITLE))
+        (LAYOUT.y_axis(&axis, &result_title(report)))
         @for t in x_axis.ticks() {
             (LAYOUT.x_label(x(t), &x_axis.label(t)))
         }
@@ -152,13 +160,13 @@ pub fn scatter(report: &ResultsReport, x_range: (f64, f64), own: &[(f64, f64)]) 
         }
         @for (v, secs) in own {
             circle class="mine" cx=(px(x(*v))) cy=(px(y(*secs))) r="4" {
-                title { "your trial: " (Fixed(*secs, 1)) " s" }
+                title { "your trial: " (Fixed(*secs, 1)) " " (report.measure.unit()) }
             }
         }
     };
     frame(
-        &format!("Completion time against {label}"),
-        "Each trial within the cutoff (darker where many coincide), the linear trend as a solid line and the quadratic as a dashed line; your own trials in orange.",
+        &format!("{} against {label}", report.measure.noun()),
+        "Each trial analysed (darker where many coincide), the linear trend as a solid line and the quadratic as a dashed line; your own trials in orange.",
         body,
     )
 }

@@ -19,13 +19,13 @@ use crate::trials::export::download_sql;
 use crate::trials::sql::bind_all;
 
 /// The columns of a download, in order, with what they mean.
-pub const COLUMNS: [(&str, &str); 21] = [
+pub const COLUMNS: [(&str, &str); 22] = [
     ("trial_id", "The trial's id: a UUID (live trials, issued by the server at start; imported trials, derived from the original row)."),
     ("origin", "live: played on this site by a person; ai: played on this site by the automatic controller (/watch); imported: from another platform's export. source=all selects live and imported, never ai."),
     ("source", "Where the row comes from: live, ai, or the import's name (swarmcontrol-2013 for the original site's export of 2013-10-14)."),
     ("status", "Replay verification: verified (the server re-simulated the input log and got the same outcome and time); imported for imported rows, which cannot be replayed. Only these are analysed and downloaded by default; with status=all the download adds pending (acknowledged, not yet re-simulated) and rejected trials (never in results)."),
     ("participant", "Who played, as origin:value so no spreadsheet reads it as a number, date or formula, and ids of different origins never meet: live:<pseudonym>, ai:<the pseudonym of the participant who watched the run>, imported:<the original site's value, verbatim: an MD5 of the IP or a cookie>; empty (JSON null) for an imported trial whose participant is unknown, the original #NAME? or empty value that several people share, so that nothing counts them as one person. The pseudonym is the same for a participant in every download: 32 hex digits, the first half of SHA-256 of \"swarmcontrol participant pseudonym v1\", a zero byte and our participant id. Never the id itself, which is the participant cookie's value and would let anyone act as them."),
-    ("game", "The experiment: varying-number, varying-visualization, varying-noise, varying-control, robot-positioning or foraging; journal-maze for the automatic controller's world."),
+    ("game", "The experiment's name: varying-number, varying-visualization, varying-noise, varying-control, robot-positioning or foraging (built in), the name of an experiment file the server loaded (e.g. peg-in-hole, predator); journal-maze for the automatic controller's world."),
     ("variant", "The game's variant (varying-number: the force scaling, constant-total-force or diameter-force; journal-maze: the object's shape)."),
     ("definition_version", "The version of the game's definition the trial was assigned, played and verified under: the 16-hex-digit hash of its experiment file (docs/experiments.md); a new version when the file changes. Empty for imported trials and trials from before versions (played under the built-in games, whose files lay out the same scenes)."),
     ("parameter", "The value of the varied parameter assigned to the trial: robots, view, noise percent, controller (journal-maze: the noise W). AI trials: the value the viewer chose."),
@@ -33,6 +33,7 @@ pub const COLUMNS: [(&str, &str); 21] = [
     ("end_reason", "How an abandoned trial ended: time-limit (the game's length limit of 15 minutes passed; ai trials: the controller's timeout), idle (the pause after ten seconds without input ran out) or left (the page was closed, reloaded or left while the trial ran: the browser's own report, which the replay checks only for not contradicting the input log). Empty for won and imported trials, an ai trial its controller stopped, and trials verified before records stated an end reason. Pending and rejected trials (status=all): the record's claim."),
     ("completion_ticks", "Simulated ticks at 60 Hz from the first input to the win (or to the abandonment); imported: the original run time × 60, rounded."),
     ("completion_seconds", "completion_ticks / 60, in seconds."),
+    ("score", "The trial's result where its game measures something other than time (the game's measure, docs/experiments.md): for percent-saved games such as predator, the share of robots saved, in percent, as the server's replay found it when it verified the trial; set for trials that ran to their end (won: no robot left; or the time limit), empty for those left or idle, for pending and rejected trials, and in every game measured by completion time."),
     ("created_at", "When the trial was stored (imported: when the original site stored it), ISO 8601 UTC."),
     ("controller", "ai trials: the automatic controller's preset (vi, vi-pf, vi-or, bfs-pf-or, vi-pf-or); empty for human trials."),
     ("rejection_reason", "rejected trials: why the replay disagreed with the claim (e.g. the replay is won at tick 1200, not 900 as claimed); empty otherwise."),
@@ -123,6 +124,7 @@ struct Trial {
     outcome: String,
     end_reason: Option<String>,
     completion_ticks: i64,
+    score: Option<f64>,
     created_at: String,
     controller: Option<String>,
     rejection_reason: Option<String>,
@@ -148,6 +150,7 @@ impl Trial {
             outcome: row.try_get("outcome")?,
             end_reason: row.try_get("end_reason")?,
             completion_ticks: row.try_get("completion_ticks")?,
+            score: row.try_get("score")?,
             created_at: row.try_get("created_at")?,
             controller: row.try_get("controller")?,
             rejection_reason: row.try_get("rejection_reason")?,
@@ -201,6 +204,7 @@ impl Trial {
             self.end_reason.clone().unwrap_or_default(),
             self.completion_ticks.to_string(),
             format!("{:.3}", self.seconds()),
+            self.score.map(|s| format!("{s}")).unwrap_or_default(),
             self.created_at.clone(),
             self.controller.clone().unwrap_or_default(),
             self.rejection_reason.clone().unwrap_or_default(),
@@ -233,6 +237,7 @@ impl Trial {
             "end_reason": self.end_reason,
             "completion_ticks": self.completion_ticks,
             "completion_seconds": self.seconds(),
+            "score": self.score,
             "created_at": self.created_at,
             "controller": self.controller,
             "rejection_reason": self.rejection_reason,

@@ -5,21 +5,23 @@
 use std::collections::{BTreeMap, HashMap};
 
 use serde::Serialize;
-use swarm_core::game::{GameDefinition, ParameterValue};
+use swarm_core::game::{GameDefinition, Measure, ParameterValue};
 use swarm_core::stats::{self, Tally};
-use swarm_core::time::TICK_HZ;
 
 use super::attrition::AttritionReport;
 use super::cutoff::{self, CutoffCheck, GroupWins};
 use super::filters::ResultsFilter;
 use super::levels::Levels;
-use crate::trials::analysable::Counts;
+use crate::trials::analysable::{cutoff_key, Counts};
 
 #[derive(Debug, Serialize)]
 pub struct ResultsReport {
     pub game: &'static str,
     pub title: &'static str,
     pub parameter_label: &'static str,
+    /// What the results are (`completion-time` in seconds, `percent-saved` in percent):
+    /// every number below is in its unit.
+    pub measure: Measure,
     pub filter: FilterEcho,
     pub counts: CountsReport,
     /// One entry per group, in the game's order; groups without trials have n = 0.
@@ -29,12 +31,12 @@ pub struct ResultsReport {
     pub anova: Option<AnovaReport>,
     pub welch: Option<WelchReport>,
     pub kruskal_wallis: Option<KruskalReport>,
-    /// Numeric parameters: completion time against the parameter value.
+    /// Numeric parameters: the result against the parameter value.
     pub trend: Option<TrendReport>,
     /// Every trial people started here, per group, by how it ended, and whether finishing
     /// depends on the group; `None` for imported or the controller's trials (no starts).
     pub attrition: Option<AttritionReport>,
-    /// Won trials within the cutoff: (parameter value, seconds, how many) for numeric
+    /// Trials analysed: (parameter value, result, how many) for numeric
     /// parameters, for the scatter plot. Not serialised (the downloads have every trial).
     #[serde(skip)]
     pub points: Vec<(f64, f64, u64)>,
@@ -71,7 +73,7 @@ pub struct CountsReport {
 #[derive(Debug, Serialize)]
 pub struct LevelReport {
     pub label: String,
-    /// Won trials within the cutoff: the ones the statistics below describe.
+    /// Trials with a result within the cutoff: the ones the statistics below describe.
     pub n: u64,
     /// Won trials slower than the cutoff, and their share of the group's wins.
     pub excluded: u64,
@@ -123,7 +125,7 @@ pub struct KruskalReport {
 
 #[derive(Debug, Serialize)]
 pub struct FitReport {
-    /// Seconds = c0 + c1·x (+ c2·x²): constant term first.
+    /// Result = c0 + c1·x (+ c2·x²), in the measure's unit: constant term first.
     pub coefficients: Vec<f64>,
     pub r_squared: f64,
 }
@@ -134,12 +136,8 @@ pub struct TrendReport {
     pub quadratic: Option<FitReport>,
 }
 
-fn seconds(ticks: i64) -> f64 {
-    ticks as f64 / f64::from(TICK_HZ)
-}
-
-/// Builds the report from the counts, the won trials given as (parameter value, completion
-/// ticks, how many), those slower than the cutoff too, and the attrition table.
+/// Builds the report from the counts, the trials with a result given as (parameter value,
+/// result key, how many), wins slower than the cutoff too, and the attrition table.
 pub fn build<'a>(
     game: &'static GameDefinition,
     filter: &ResultsFilter,
@@ -148,7 +146,9 @@ pub fn build<'a>(
     attrition: Option<AttritionReport>,
 ) -> ResultsReport {
     let levels = Levels::of(game, filter.bins.as_deref());
-    let cutoff = filter.cutoff_ticks();
+    let measure = game.measure;
+    let cutoff = cutoff_key(measure, filter);
+    let result = |key: i64| measure.value_of(key);
     let mut per_level: Vec<HashMap<i64, u64>> = vec![HashMap::new(); levels.len()];
     let mut excluded = vec![0u64; levels.len()];
     let mut points = Vec::new();
@@ -163,13 +163,13 @@ pub fn build<'a>(
         }
         *per_level[index].entry(ticks).or_default() += n;
         if let ParameterValue::Integer(x) = value {
-            points.push((f64::from(*x), seconds(ticks), n));
+            points.push((f64::from(*x), result(ticks), n));
             per_x.entry(*x).or_default().add(ticks, n);
         }
     }
     let tallies: Vec<Tally> = per_level
         .into_iter()
-        .map(|counts| Tally::from_counts(counts.into_iter().map(|(ticks, n)| (seconds(ticks), n))))
+        .map(|counts| Tally::from_counts(counts.into_iter().map(|(key, n)| (result(key), n))))
         .collect();
     let level_reports: Vec<LevelReport> = tallies
         .iter()
@@ -187,13 +187,14 @@ pub fn build<'a>(
             .collect::<Vec<_>>(),
     );
     let trend = levels.is_numeric().then(|| TrendReport {
-        linear: fit(&per_x, 1),
-        quadratic: fit(&per_x, 2),
+        linear: fit(&per_x, 1, measure.key_scale()),
+        quadratic: fit(&per_x, 2, measure.key_scale()),
     });
     ResultsReport {
         game: game.name,
         title: game.title,
         parameter_label: game.parameter_label,
+        measure,
         filter: FilterEcho {
             cutoff_seconds: filter.cutoff_seconds,
             from: filter.from.clone(),
@@ -274,7 +275,7 @@ fn level_report(label: String, tally: &Tally, excluded: u64) -> LevelReport {
     }
 }
 
-/// Exact sums of the completion ticks of the won trials at one parameter value: the trend
+/// Exact sums of the result keys of the trials at one parameter value: the trend
 /// needs only these, and integer sums do not depend on the order trials come in (so the
 /// numbers are the same whichever path, cache or SQL, produced them).
 #[derive(Clone, Copy, Debug, Default)]
@@ -299,12 +300,13 @@ impl TickSums {
     }
 }
 
-/// The least-squares polynomial of completion time (s) against the parameter. The fit of
+/// The least-squares polynomial of the result against the parameter (keys divided by
+/// `scale`, keys per unit). The fit of
 /// the per-value means weighted by their counts has the same minimiser as the fit of every
 /// trial (the within-value scatter adds a constant to the residual sum), so it is fitted on
 /// those; R² is that of every trial: 1 − (within + Σ nₓ (ȳₓ − f(x))²) / total.
-fn fit(per_x: &BTreeMap<u32, TickSums>, degree: usize) -> Option<FitReport> {
-    let hz = f64::from(TICK_HZ);
+fn fit(per_x: &BTreeMap<u32, TickSums>, degree: usize, scale: f64) -> Option<FitReport> {
+    let hz = scale;
     let means: Vec<(f64, f64, u64)> = per_x
         .iter()
         .map(|(x, s)| (f64::from(*x), s.sum as f64 / s.n as f64 / hz, s.n))
@@ -347,7 +349,7 @@ mod tests {
             }
         }
         for degree in [1, 2] {
-            let ours = fit(&per_x, degree).unwrap();
+            let ours = fit(&per_x, degree, 60.0).unwrap();
             let reference = stats::fit_polynomial(&every, degree).unwrap();
             for (a, b) in ours.coefficients.iter().zip(&reference.coefficients) {
                 assert!((a - b).abs() <= 1e-9 * b.abs().max(1.0), "{a} vs {b}");

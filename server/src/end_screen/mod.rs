@@ -24,7 +24,8 @@ use crate::error::PageError;
 use crate::recruitment::completion::Progress;
 use crate::recruitment::referral::Service;
 use crate::state::AppState;
-use crate::trials::kinds::{Outcome, Status};
+use crate::trials::analysable::{cutoff_key, result_key};
+use crate::trials::kinds::Status;
 use crate::trials::{analysable, assignments, own};
 use crate::views::end_screen::{end_screen, EndScreen};
 
@@ -41,8 +42,10 @@ pub async fn fragment(state: &AppState, trial_id: &str, participant: &str) -> Re
         return Ok(None);
     };
     let game = games::find(&trial.record.game).ok_or(PageError::NotFound)?;
-    let cutoff = ResultsFilter::default().cutoff_ticks();
-    let own_wins = own::wins_of_variant(pool, game.name, trial.variant(), participant, OWN_MARKED).await?;
+    let measure = game.measure;
+    let cutoff = cutoff_key(measure, &ResultsFilter::default());
+    let own_results =
+        own::results_of_variant(pool, game.name, measure, trial.variant(), participant, OWN_MARKED).await?;
     let wins = own::wins_per_game(pool, participant)
         .await?
         .get(game.name)
@@ -53,7 +56,7 @@ pub async fn fragment(state: &AppState, trial_id: &str, participant: &str) -> Re
     // place in it (`holds`) decides what counts as everyone's.
     let table = state.results_cache.game(&state.store, game.name).await?;
     let levels = table.variant(trial.variant());
-    let marks: Vec<OwnMark> = own_wins
+    let marks: Vec<OwnMark> = own_results
         .iter()
         .filter(|w| w.status != Status::Rejected)
         .filter_map(|w| {
@@ -61,18 +64,30 @@ pub async fn fragment(state: &AppState, trial_id: &str, participant: &str) -> Re
                 id: w.id.clone(),
                 parameter: serde_json::from_str(&w.parameter).ok()?,
                 parameter_json: w.parameter.clone(),
-                ticks: w.ticks,
+                result: w.result,
                 status: w.status,
                 held: table.holds(w.verified_seq),
             })
         })
         .collect();
-    let ticks = i64::from(trial.record.completion_ticks);
-    let ranking = (trial.record.outcome == Outcome::Won && trial.status != Status::Rejected).then(|| {
+    let mine = result_key(
+        measure,
+        trial.record.outcome,
+        i64::from(trial.record.completion_ticks),
+        trial.score,
+    );
+    let ranking = mine.filter(|_| trial.status != Status::Rejected).map(|mine| {
         let parameter = crate::trials::rows::parameter_json(&trial.record.parameter);
-        rank(levels, &parameter, ticks, cutoff, table.holds(trial.verified_seq))
+        rank(
+            levels,
+            measure,
+            &parameter,
+            mine,
+            cutoff,
+            table.holds(trial.verified_seq),
+        )
     });
-    let plot = plot::completion_times(game, levels, cutoff, &marks, Some(&trial.id));
+    let plot = plot::results(game, levels, cutoff, &marks, Some(&trial.id));
     drop(table);
     Ok(Some(end_screen(&EndScreen {
         game,
@@ -80,7 +95,7 @@ pub async fn fragment(state: &AppState, trial_id: &str, participant: &str) -> Re
         completion,
         ranking,
         plot,
-        cutoff_seconds: cutoff / 60,
+        cutoff_seconds: measure.is_time().then_some(cutoff / 60),
         wins,
         next: next_game(game),
     })))

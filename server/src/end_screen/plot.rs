@@ -1,18 +1,18 @@
-//! The end screen's scatter of completion times as SVG: everyone's analysable wins of the
-//! trial's variant within the results page's default cutoff (people's here and the original
-//! site's players', in two colours), the player's own wins on top (those awaiting their
+//! The end screen's scatter of results as SVG (completion times, or shares saved):
+//! everyone's analysable results of the trial's variant within the results page's default
+//! cutoff (people's here and the original site's players', in two colours), the player's
+//! own on top (those awaiting their
 //! verdict hollow), this game ringed. Drawn from the in-memory tallies, and bounded in size
 //! whatever their number: a dot per distinct (level, time) up to [`MAX_DOTS`], above that a
 //! density grid of fixed cells, one path per shade. x is the parameter (a linear axis for
 //! counts, one column per name for choices, dots spread deterministically within it), y the
-//! completion time. The frame and axes are `crate::svg`'s.
+//! result. The frame and axes are `crate::svg`'s.
 
 use std::collections::HashMap;
 use std::fmt::Write;
 
 use maud::{html, Markup};
-use swarm_core::game::{GameDefinition, ParameterDomain, ParameterValue};
-use swarm_core::time::TICK_HZ;
+use swarm_core::game::{GameDefinition, Measure, ParameterDomain, ParameterValue};
 
 use crate::analysis::cache::{Levels, ParameterCounts};
 use crate::svg::{px, Axis, Fixed, Frame, Layout};
@@ -40,14 +40,15 @@ const ROWS: usize = 32;
 /// Shades of the grid (one path each), darker where more trials fall.
 const SHADES: usize = 5;
 
-/// One of the player's own wins.
+/// One of the player's own results.
 #[derive(Clone, Debug)]
 pub struct OwnMark {
     pub id: String,
     /// JSON, as stored.
     pub parameter_json: String,
     pub parameter: ParameterValue,
-    pub ticks: i64,
+    /// As the game's measure keys it.
+    pub result: i64,
     pub status: Status,
     /// Verified and in the table (so drawn as the player's, not among everyone's).
     pub held: bool,
@@ -59,13 +60,9 @@ struct Layer {
     class: &'static str,
     origin: Origin,
     trials: u64,
-    /// (x in px, seconds, how many).
+    /// (x in px, result, how many).
     dots: Vec<(f64, f64, u64)>,
     grid: Vec<u64>,
-}
-
-fn seconds(ticks: i64) -> f64 {
-    ticks as f64 / f64::from(TICK_HZ)
 }
 
 /// A number in [0, 1) from a key, the same on every run (splitmix64's finaliser): spreads
@@ -114,10 +111,12 @@ type Held<'a> = HashMap<&'a str, Vec<i64>>;
 /// million tallies costs a few nanoseconds: no hashing or allocation per tally, and as a
 /// grid no list of points; the grid's time scale comes from the table's slowest times, so
 /// it is filled in one pass.
-fn layers(domain: &ParameterDomain, levels: Option<&Levels>, cutoff: i64, own: &[OwnMark]) -> ([Layer; 2], f64) {
+fn layers(game: &GameDefinition, levels: Option<&Levels>, cutoff: i64, own: &[OwnMark]) -> ([Layer; 2], f64) {
+    let domain = &game.domain;
+    let seconds = |key: i64| game.measure.value_of(key);
     let mut held: Held<'_> = HashMap::new();
     for m in own.iter().filter(|m| m.held) {
-        held.entry(m.parameter_json.as_str()).or_default().push(m.ticks);
+        held.entry(m.parameter_json.as_str()).or_default().push(m.result);
     }
     let mut out = [("other", Origin::Live), ("original", Origin::Imported)].map(|(class, origin)| Layer {
         class,
@@ -129,21 +128,21 @@ fn layers(domain: &ParameterDomain, levels: Option<&Levels>, cutoff: i64, own: &
     let levels: Vec<(&String, &(ParameterValue, ParameterCounts))> = levels.into_iter().flatten().collect();
     let tallies: usize = levels
         .iter()
-        .map(|(_, (_, c))| c.of(Origin::Live).won.len() + c.of(Origin::Imported).won.len())
+        .map(|(_, (_, c))| c.of(Origin::Live).results.len() + c.of(Origin::Imported).results.len())
         .sum();
     let as_grid = tallies > MAX_DOTS;
-    let mut slowest = own.iter().map(|m| seconds(m.ticks)).fold(0.0, f64::max);
+    let mut slowest = own.iter().map(|m| seconds(m.result)).fold(0.0, f64::max);
     if as_grid {
         for (_, (_, c)) in &levels {
             for layer in &out {
-                let max = c.of(layer.origin).max_won_ticks;
+                let max = c.of(layer.origin).max_result;
                 if max > 0 {
                     slowest = slowest.max(seconds(max.min(cutoff)));
                 }
             }
         }
     }
-    let y_max = time_axis(slowest).hi;
+    let y_max = result_axis(game.measure, slowest).hi;
     for layer in &mut out {
         if as_grid {
             layer.grid = vec![0; COLUMNS * ROWS];
@@ -155,7 +154,7 @@ fn layers(domain: &ParameterDomain, levels: Option<&Levels>, cutoff: i64, own: &
                 _ => &[],
             };
             let column = x_of(domain, value, 0).map(column_of);
-            for (ticks, n) in counts.of(layer.origin).won.iter().filter(|(t, _)| **t <= cutoff) {
+            for (ticks, n) in counts.of(layer.origin).results.iter().filter(|(t, _)| **t <= cutoff) {
                 let n = n.saturating_sub(mine.iter().filter(|t| *t == ticks).count() as u64);
                 if n == 0 {
                     continue;
@@ -186,9 +185,12 @@ fn column_of(x: f64) -> usize {
     (((x - LEFT) / CELL) as usize).min(COLUMNS - 1)
 }
 
-/// The y axis for times up to `slowest` seconds (at least one).
-fn time_axis(slowest: f64) -> Axis {
-    Axis::nice(0.0, slowest.max(1.0), 5.0)
+/// The y axis: times up to `slowest` seconds (at least one), shares from 0 to 100 %.
+fn result_axis(measure: Measure, slowest: f64) -> Axis {
+    match measure {
+        Measure::CompletionTime => Axis::nice(0.0, slowest.max(1.0), 5.0),
+        Measure::PercentSaved => Axis::nice(0.0, 100.0, 5.0),
+    }
 }
 
 fn plural(n: u64, one: &str, many: &str) -> String {
@@ -199,20 +201,22 @@ fn plural(n: u64, one: &str, many: &str) -> String {
     }
 }
 
-/// The plot of `game`'s trials: everyone's analysable wins of one variant (`levels`) within
-/// `cutoff` ticks, and `own` (the player's wins); `this` is the trial to ring.
-pub fn completion_times(
+/// The plot of `game`'s trials: everyone's analysable results of one variant (`levels`)
+/// within `cutoff` (a key), and `own` (the player's); `this` is the trial to ring.
+pub fn results(
     game: &GameDefinition,
     levels: Option<&Levels>,
     cutoff: i64,
     own: &[OwnMark],
     this: Option<&str>,
 ) -> Markup {
-    let ([live, imported], slowest) = layers(&game.domain, levels, cutoff, own);
-    let axis = time_axis(slowest);
+    let measure = game.measure;
+    let ([live, imported], slowest) = layers(game, levels, cutoff, own);
+    let axis = result_axis(measure, slowest);
     let y_of = |s: f64| LAYOUT.y(&axis, s);
     let label = format!(
-        "Completion times of {}: {} played here, {} on the original site (2013), {} of yours; by {}",
+        "{} of {}: {} played here, {} on the original site (2013), {} of yours; by {}",
+        measure.noun(),
         game.title,
         plural(live.trials, "finished game", "finished games"),
         imported.trials,
@@ -222,7 +226,7 @@ pub fn completion_times(
     let this = this.and_then(|id| own.iter().find(|m| m.id == id));
     let body = html! {
         rect x=(LEFT) y=(TOP) width=(PLOT_W) height=(PLOT_H) fill="#ffffff" stroke="#888" {}
-        (LAYOUT.y_axis(&axis, "Completion time (s)"))
+        (LAYOUT.y_axis(&axis, &measure.label()))
         (x_axis(game))
         @if live.trials + imported.trials == 0 && own.is_empty() {
             text x=(px(LEFT + PLOT_W / 2.0)) y=(px(TOP + PLOT_H / 2.0)) text-anchor="middle" font-size="14" {
@@ -246,14 +250,14 @@ pub fn completion_times(
                     Status::Pending => ("mine pending", "yours, being checked"),
                     _ => ("mine", "yours"),
                 };
-                circle class=(class) cx=(px(x)) cy=(px(y_of(seconds(m.ticks)))) r="4" {
-                    title { (what) ": " (swarm_core::time::format_seconds(u32::try_from(m.ticks).unwrap_or(u32::MAX))) " s" }
+                circle class=(class) cx=(px(x)) cy=(px(y_of(measure.value_of(m.result)))) r="4" {
+                    title { (what) ": " (measure.format(m.result)) }
                 }
             }
         }
         @if let Some(m) = this {
             @if let Some(x) = x_of(&game.domain, &m.parameter, id_key(&m.id)) {
-                @let y = y_of(seconds(m.ticks));
+                @let y = y_of(measure.value_of(m.result));
                 circle class="this-game" cx=(px(x)) cy=(px(y)) r="8" fill="none" stroke="#b00000" stroke-width="2.5" {}
                 text x=(px(x + 10.0)) y=(px(y - 8.0)) font-size="12" fill="#b00000" { "you" }
             }
@@ -333,7 +337,7 @@ mod tests {
                 origin: *origin,
                 outcome: Outcome::Won,
                 end_reason: None,
-                ticks: *ticks,
+                result: Some(*ticks),
                 n: *n,
             });
         }
@@ -345,7 +349,7 @@ mod tests {
             id: id.into(),
             parameter_json: json.into(),
             parameter: serde_json::from_str(json).unwrap(),
-            ticks,
+            result: ticks,
             status,
             held,
         }
@@ -368,7 +372,7 @@ mod tests {
             mark("c", "\"mean\"", 1800, Status::Verified, true),
             mark("d", "\"mean\"", 1200, Status::Pending, false),
         ];
-        let svg = completion_times(game, t.variant(game.default_variant()), 18_000, &own, Some("c")).into_string();
+        let svg = results(game, t.variant(game.default_variant()), 18_000, &own, Some("c")).into_string();
         assert_eq!(svg.matches("class=\"other\"").count(), 2);
         assert_eq!(svg.matches("class=\"original\"").count(), 1);
         assert_eq!(svg.matches("class=\"mine\"").count(), 1);
@@ -388,7 +392,7 @@ mod tests {
     fn the_cutoff_leaves_slow_games_out_and_empty_plots_say_so() {
         let game = games::find("varying-number").unwrap();
         let t = table(game.name, &[("30", Origin::Live, 20_000, 1)]);
-        let svg = completion_times(game, t.variant(game.default_variant()), 18_000, &[], None).into_string();
+        let svg = results(game, t.variant(game.default_variant()), 18_000, &[], None).into_string();
         assert!(svg.contains("No finished games yet"));
         assert!(svg.contains(">100</text>") && svg.contains(">500</text>"));
         let low = x_of(&game.domain, &ParameterValue::Integer(1), 0).unwrap();
@@ -412,7 +416,7 @@ mod tests {
             .map(|(n, t)| (json[*n as usize - 1].as_str(), Origin::Live, *t, 10))
             .collect();
         let t = table(game.name, &rows);
-        let svg = completion_times(game, t.variant(game.default_variant()), 18_000, &[], None).into_string();
+        let svg = results(game, t.variant(game.default_variant()), 18_000, &[], None).into_string();
         assert!(svg.contains("1000000 finished games played here"), "{}", &svg[..300]);
         assert!(!svg.contains("<circle class=\"other\""), "a density grid, not dots");
         assert!(svg.contains("class=\"other density\""));

@@ -1,6 +1,9 @@
-//! "You were faster than X of the Y other finished games": exact, from the in-memory table
-//! of analysable trials (people's here, verified, and the original site's), at the trial's
-//! variant and level, within the results page's default cutoff.
+//! "You were faster than X of the Y other finished games" (or "saved more than"): exact,
+//! from the in-memory table of analysable trials (people's here, verified, and the
+//! original site's), at the trial's variant and level, within the results page's default
+//! cutoff for a time.
+
+use swarm_core::game::Measure;
 
 use crate::analysis::cache::Levels;
 use crate::trials::kinds::Origin;
@@ -12,30 +15,30 @@ pub struct Ranking {
     pub others: u64,
     /// Of those, the original site's players'.
     pub imported: u64,
-    /// Of those, strictly slower than this one.
-    pub slower: u64,
+    /// Of those, strictly worse than this one (slower; fewer saved).
+    pub worse: u64,
 }
 
-/// The ranking of a win in `ticks` at the level stored as `parameter` (JSON) among `levels`
-/// (one variant's), counting won trials of at most `cutoff` ticks. `held`: the trial itself
-/// is in the table (verified and read), so it is not one of the others.
-pub fn rank(levels: Option<&Levels>, parameter: &str, ticks: i64, cutoff: i64, held: bool) -> Ranking {
+/// The ranking of a result (key `mine`, by `measure`) at the level stored as `parameter`
+/// (JSON) among `levels` (one variant's), counting results of at most `cutoff`. `held`: the
+/// trial itself is in the table (verified and read), so it is not one of the others.
+pub fn rank(levels: Option<&Levels>, measure: Measure, parameter: &str, mine: i64, cutoff: i64, held: bool) -> Ranking {
     let mut ranking = Ranking::default();
     let Some((_, counts)) = levels.and_then(|l| l.get(parameter)) else {
         return ranking;
     };
     for origin in [Origin::Live, Origin::Imported] {
-        for (t, n) in counts.of(origin).won.iter().filter(|(t, _)| **t <= cutoff) {
+        for (t, n) in counts.of(origin).results.iter().filter(|(t, _)| **t <= cutoff) {
             ranking.others += n;
             if origin == Origin::Imported {
                 ranking.imported += n;
             }
-            if *t > ticks {
-                ranking.slower += n;
+            if measure.better(mine, *t) {
+                ranking.worse += n;
             }
         }
     }
-    if held && ticks <= cutoff {
+    if held && mine <= cutoff {
         ranking.others = ranking.others.saturating_sub(1);
     }
     ranking
@@ -57,7 +60,7 @@ mod tests {
                 origin: *origin,
                 outcome: *outcome,
                 end_reason: None,
-                ticks: *ticks,
+                result: (*outcome == Outcome::Won).then_some(*ticks),
                 n: 1,
             });
         }
@@ -78,18 +81,30 @@ mod tests {
         let levels = t.variant("v");
         // A time of 2000 ticks held in the table: the others are 1000 and 3000.
         assert_eq!(
-            rank(levels, "30", 2000, 18_000, true),
+            rank(levels, Measure::CompletionTime, "30", 2000, 18_000, true),
             Ranking {
                 others: 2,
                 imported: 1,
-                slower: 1
+                worse: 1
             }
         );
         // The same time not yet verified (not in the table): all three are others.
-        assert_eq!(rank(levels, "30", 2000, 18_000, false).others, 3);
-        // Ties are not "slower".
-        assert_eq!(rank(levels, "30", 1000, 18_000, false).slower, 2);
-        assert_eq!(rank(levels, "32", 1000, 18_000, false), Ranking::default());
-        assert_eq!(rank(None, "30", 1000, 18_000, false), Ranking::default());
+        assert_eq!(
+            rank(levels, Measure::CompletionTime, "30", 2000, 18_000, false).others,
+            3
+        );
+        // Ties are not "worse".
+        assert_eq!(
+            rank(levels, Measure::CompletionTime, "30", 1000, 18_000, false).worse,
+            2
+        );
+        assert_eq!(
+            rank(levels, Measure::CompletionTime, "32", 1000, 18_000, false),
+            Ranking::default()
+        );
+        assert_eq!(
+            rank(None, Measure::CompletionTime, "30", 1000, 18_000, false),
+            Ranking::default()
+        );
     }
 }

@@ -376,6 +376,10 @@ struct TrialView {
     end_reason: Option<&'static str>,
     completion_ticks: u32,
     completion_seconds: f64,
+    /// Where the game's measure is not a time: the share saved, once the replay found it;
+    /// absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    score: Option<f64>,
     input: Value,
     user_agent: Option<String>,
     source: String,
@@ -415,6 +419,7 @@ async fn get_trial(
         end_reason: record.end_reason.map(|r| r.as_str()),
         completion_ticks: record.completion_ticks,
         completion_seconds: ticks_to_seconds(record.completion_ticks),
+        score: trial.score,
         input: serde_json::to_value(&record.input).map_err(ApiError::internal)?,
         user_agent: trial.user_agent.clone(),
         source: trial.origin.as_str().to_owned(),

@@ -27,7 +27,7 @@ use crate::trials;
 use crate::trials::analysable::{self, Counts};
 use crate::trials::attrition::{Fate, FateCount};
 use crate::trials::kinds::{Origin, Status};
-use crate::trials::own::{self, OwnWin};
+use crate::trials::own::{self, OwnResult};
 use crate::views;
 use crate::views::results::IndexRow;
 
@@ -82,7 +82,7 @@ async fn report_for(
             let rest = u.iter().map(|(v, f, n)| (v, *f, *n));
             attrition::build(&levels, table.live_fates().chain(rest))
         });
-        let (counts, won) = cache::select(&table, filter);
+        let (counts, won) = cache::select(&table, game.measure, filter);
         let counts = Counts {
             pending,
             rejected,
@@ -99,9 +99,9 @@ async fn report_for(
     let counts = Counts {
         pending,
         rejected,
-        ..analysable::counts(&state.store.pool, game.name, filter, participant).await?
+        ..analysable::counts(&state.store.pool, game.name, game.measure, filter, participant).await?
     };
-    let tallies = analysable::won_tallies(&state.store.pool, game.name, filter, participant).await?;
+    let tallies = analysable::result_tallies(&state.store.pool, game.name, game.measure, filter, participant).await?;
     let parsed: Vec<(ParameterValue, i64, u64)> = tallies
         .into_iter()
         .filter_map(|(p, ticks, n)| Some((serde_json::from_str(&p).ok()?, ticks, n)))
@@ -164,7 +164,7 @@ async fn results_page(
     let report = report_for(&state, game, &filter, &id).await?;
     // The player's own wins are marked, those awaiting their verdict too (the statistics
     // count them once verified); rejected ones are in no results view.
-    let own: Vec<OwnWin> = own::wins(&state.store.pool, game.name, &filter, &id, OWN_MARKED)
+    let own: Vec<OwnResult> = own::results(&state.store.pool, game.name, game.measure, &filter, &id, OWN_MARKED)
         .await?
         .into_iter()
         .filter(|w| w.status != Status::Rejected)

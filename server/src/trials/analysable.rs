@@ -9,10 +9,11 @@
 //! a few thousand rows and never as a million values.
 
 use sqlx::{AnyPool, AssertSqlSafe, Row};
+use swarm_core::game::Measure;
 
 use super::kinds::{
     EndReason, Origin, Outcome, Status, AI_SOURCE, ANALYSABLE, HUMAN_SOURCE, NOT_LEFT, ORIGIN_OF_SOURCE, PENDING,
-    UNVERIFIED, VERIFIED,
+    UNVERIFIED, VERIFIED, WON,
 };
 use super::sql::{bind_all, Bind};
 use crate::analysis::filters::{ResultsFilter, SourceFilter};
@@ -31,7 +32,7 @@ fn from_clause(filter: &ResultsFilter, participant: &str) -> (String, Vec<Bind>)
         (
             format!(
                 "(SELECT {ORIGIN_OF_SOURCE} AS origin, status, participant_id AS participant, game, parameter, \
-                 outcome, completion_ticks, created_at FROM trials WHERE participant_id = ?) AS mine"
+                 outcome, completion_ticks, score, created_at FROM trials WHERE participant_id = ?) AS mine"
             ),
             vec![Bind::Text(participant.to_owned())],
         )
@@ -92,11 +93,13 @@ pub(super) fn trials_source(filter: &ResultsFilter) -> Option<&'static str> {
 /// How many trials the filter selects, by kind.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct Counts {
-    /// Won trials within the cutoff: the ones analysed.
+    /// Trials with a result within the cutoff: the ones analysed (wins, for a time; trials
+    /// that ran to their end, for a share saved).
     pub analysed: u64,
-    /// Won trials slower than the cutoff.
+    /// Wins slower than the cutoff (a time measure's only).
     pub excluded: u64,
-    /// Trials given up (paused too long, or left).
+    /// Trials without a result (given up: paused too long, or left; for a time measure
+    /// also the time limit).
     pub abandoned: u64,
     /// Of all of the above: played on this site, imported, and the automatic controller's.
     pub live: u64,
@@ -114,12 +117,12 @@ impl Counts {
         self.analysed + self.excluded
     }
 
-    /// Adds `n` trials of `origin` and `outcome`, slower than the cutoff or not.
-    pub fn add(&mut self, origin: Origin, outcome: Outcome, slow: bool, n: u64) {
-        match (outcome, slow) {
-            (Outcome::Won, false) => self.analysed += n,
-            (Outcome::Won, true) => self.excluded += n,
-            (Outcome::Abandoned, _) => self.abandoned += n,
+    /// Adds `n` trials of `origin`: with a result or not, beyond the cutoff or not.
+    pub fn add(&mut self, origin: Origin, has_result: bool, slow: bool, n: u64) {
+        match (has_result, slow) {
+            (true, false) => self.analysed += n,
+            (true, true) => self.excluded += n,
+            (false, _) => self.abandoned += n,
         }
         match origin {
             Origin::Live => self.live += n,
@@ -133,16 +136,58 @@ fn count(n: i64) -> u64 {
     u64::try_from(n).unwrap_or(0)
 }
 
+/// The SQL condition of a trial with a result under `measure` (see [`result_key`]).
+pub(super) fn has_result(measure: Measure) -> &'static str {
+    match measure {
+        Measure::CompletionTime => WON,
+        Measure::PercentSaved => "score IS NOT NULL",
+    }
+}
+
+/// A trial's result as `measure` keys it (`Measure::key_scale`), from its row's completion
+/// ticks and score; `None`: the trial has no result under it. The one place the two
+/// columns become a result, for the SQL paths and the in-memory tables alike.
+pub fn result_key(measure: Measure, outcome: Outcome, ticks: i64, score: Option<f64>) -> Option<i64> {
+    match measure {
+        Measure::CompletionTime => (outcome == Outcome::Won).then_some(ticks),
+        Measure::PercentSaved => score.map(Measure::key_of_score),
+    }
+}
+
+/// The largest key the filter's cutoff lets in: its time for a time measure, anything for
+/// a share (the cutoff is on time only).
+pub fn cutoff_key(measure: Measure, filter: &ResultsFilter) -> i64 {
+    if measure.is_time() {
+        filter.cutoff_ticks()
+    } else {
+        i64::MAX
+    }
+}
+
 /// The analysable trials of the filter, counted by kind.
-pub async fn counts(pool: &AnyPool, game: &str, filter: &ResultsFilter, participant: &str) -> sqlx::Result<Counts> {
+pub async fn counts(
+    pool: &AnyPool,
+    game: &str,
+    measure: Measure,
+    filter: &ResultsFilter,
+    participant: &str,
+) -> sqlx::Result<Counts> {
     let w = where_clause(ANALYSABLE, Some(game), filter, participant);
     let (from, from_binds) = from_clause(filter, participant);
+    // The cutoff is a time: a share saved is never beyond it.
+    let slow = if measure.is_time() {
+        "completion_ticks > ?"
+    } else {
+        "? < 0"
+    };
+    let has = has_result(measure);
     let sql = format!(
-        "SELECT origin, outcome, CASE WHEN completion_ticks > ? THEN 1 ELSE 0 END AS slow, COUNT(*) AS n \
-         FROM {from} WHERE {} GROUP BY origin, outcome, slow",
+        "SELECT origin, CASE WHEN {has} THEN 1 ELSE 0 END AS has_result, \
+         CASE WHEN {slow} THEN 1 ELSE 0 END AS slow, COUNT(*) AS n \
+         FROM {from} WHERE {} GROUP BY origin, has_result, slow",
         w.sql
     );
-    let mut binds = vec![Bind::Int(filter.cutoff_ticks())];
+    let mut binds = vec![Bind::Int(cutoff_key(measure, filter))];
     binds.extend(from_binds);
     binds.extend(w.binds);
     let rows = bind_all!(sqlx::query(AssertSqlSafe(crate::db::numbered(&sql))), binds)
@@ -151,13 +196,12 @@ pub async fn counts(pool: &AnyPool, game: &str, filter: &ResultsFilter, particip
     let mut counts = Counts::default();
     for row in rows {
         let origin: String = row.try_get("origin")?;
-        let outcome: String = row.try_get("outcome")?;
-        let (Some(origin), Some(outcome)) = (Origin::from_name(&origin), Outcome::from_name(&outcome)) else {
+        let Some(origin) = Origin::from_name(&origin) else {
             continue;
         };
         counts.add(
             origin,
-            outcome,
+            row.try_get::<i64, _>("has_result")? == 1,
             row.try_get::<i64, _>("slow")? == 1,
             count(row.try_get("n")?),
         );
@@ -165,30 +209,39 @@ pub async fn counts(pool: &AnyPool, game: &str, filter: &ResultsFilter, particip
     Ok(counts)
 }
 
-/// The analysable won trials of the filter, as (parameter JSON, completion ticks, how many):
-/// those slower than the cutoff too, which the report counts per group and leaves out. The
-/// range `completion_ticks >= 0` holds for every row (a CHECK of both tables) and is there
-/// for SQLite's planner: without a bound on the ticks it reads "only mine" from the game's
-/// index in parameter order, every trial of the game, instead of the participant's own.
-pub async fn won_tallies(
+/// The analysable trials of the filter with a result, as (parameter JSON, result key, how
+/// many): wins slower than the cutoff too, which the report counts per group and leaves
+/// out. The range `completion_ticks >= 0` holds for every row (a CHECK of both tables) and
+/// is there for SQLite's planner: without a bound on the ticks it reads "only mine" from
+/// the game's index in parameter order, every trial of the game, instead of the
+/// participant's own.
+pub async fn result_tallies(
     pool: &AnyPool,
     game: &str,
+    measure: Measure,
     filter: &ResultsFilter,
     participant: &str,
 ) -> sqlx::Result<Vec<(String, i64, u64)>> {
     let w = where_clause(ANALYSABLE, Some(game), filter, participant);
     let (from, mut binds) = from_clause(filter, participant);
     let sql = format!(
-        "SELECT parameter, completion_ticks, COUNT(*) FROM {from} \
-         WHERE {} AND outcome = ? AND completion_ticks >= 0 GROUP BY parameter, completion_ticks",
-        w.sql
+        "SELECT parameter, outcome, completion_ticks, score, COUNT(*) FROM {from} \
+         WHERE {} AND {} AND completion_ticks >= 0 GROUP BY parameter, outcome, completion_ticks, score",
+        w.sql,
+        has_result(measure)
     );
     binds.extend(w.binds);
-    binds.push(Bind::Text(Outcome::Won.as_str().to_owned()));
-    let rows: Vec<(String, i64, i64)> = bind_all!(sqlx::query_as(AssertSqlSafe(crate::db::numbered(&sql))), binds)
+    type Row = (String, String, i64, Option<f64>, i64);
+    let rows: Vec<Row> = bind_all!(sqlx::query_as(AssertSqlSafe(crate::db::numbered(&sql))), binds)
         .fetch_all(pool)
         .await?;
-    Ok(rows.into_iter().map(|(p, t, n)| (p, t, count(n))).collect())
+    Ok(rows
+        .into_iter()
+        .filter_map(|(p, outcome, ticks, score, n)| {
+            let key = result_key(measure, Outcome::from_name(&outcome)?, ticks, score)?;
+            Some((p, key, count(n)))
+        })
+        .collect())
 }
 
 /// How many of the filter's trials await verification and how many it rejected (counts
@@ -293,17 +346,24 @@ pub struct Tally {
     pub outcome: Outcome,
     /// How an abandoned trial ended (`None`: won, or verified before end reasons).
     pub end_reason: Option<EndReason>,
-    pub ticks: i64,
+    /// Its result under its game's measure ([`result_key`]).
+    pub result: Option<i64>,
     pub n: u64,
 }
 
 /// The trials of `game` verified after verification number `after` up to `upto`, tallied.
-pub async fn verified_between(store: &Store, game: &str, after: i64, upto: i64) -> sqlx::Result<Vec<Tally>> {
-    type Row = (String, String, String, String, Option<String>, i64, i64);
+pub async fn verified_between(
+    store: &Store,
+    game: &str,
+    measure: Measure,
+    after: i64,
+    upto: i64,
+) -> sqlx::Result<Vec<Tally>> {
+    type Row = (String, String, String, String, Option<String>, i64, Option<f64>, i64);
     let rows: Vec<Row> = sqlx::query_as(AssertSqlSafe(format!(
-        "SELECT variant, parameter, {ORIGIN_OF_SOURCE} AS origin, outcome, end_reason, completion_ticks, COUNT(*) \
-         FROM trials WHERE game = $1 AND {VERIFIED} AND verified_seq > $2 AND verified_seq <= $3 \
-         GROUP BY variant, parameter, origin, outcome, end_reason, completion_ticks"
+        "SELECT variant, parameter, {ORIGIN_OF_SOURCE} AS origin, outcome, end_reason, completion_ticks, score, \
+         COUNT(*) FROM trials WHERE game = $1 AND {VERIFIED} AND verified_seq > $2 AND verified_seq <= $3 \
+         GROUP BY variant, parameter, origin, outcome, end_reason, completion_ticks, score"
     )))
     .bind(game)
     .bind(after)
@@ -312,14 +372,15 @@ pub async fn verified_between(store: &Store, game: &str, after: i64, upto: i64) 
     .await?;
     Ok(rows
         .into_iter()
-        .filter_map(|(variant, parameter, origin, outcome, end_reason, ticks, n)| {
+        .filter_map(|(variant, parameter, origin, outcome, end_reason, ticks, score, n)| {
+            let outcome = Outcome::from_name(&outcome)?;
             Some(Tally {
                 variant,
                 parameter,
                 origin: Origin::from_name(&origin)?,
-                outcome: Outcome::from_name(&outcome)?,
+                outcome,
                 end_reason: end_reason.as_deref().and_then(EndReason::from_name),
-                ticks,
+                result: result_key(measure, outcome, ticks, score),
                 n: count(n),
             })
         })
@@ -347,7 +408,7 @@ pub async fn imported_between(store: &Store, game: &str, after: i64, upto: i64) 
             origin: Origin::Imported,
             outcome: Outcome::Won,
             end_reason: None,
-            ticks,
+            result: Some(ticks),
             n: count(n),
         })
         .collect())

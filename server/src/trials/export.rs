@@ -35,7 +35,7 @@ pub fn download_sql(
     // assignment and its recruitment by primary key.
     let sql = format!(
         "SELECT a.id, a.origin, a.source, a.status, a.participant, a.game, a.variant, ta.definition_version, a.parameter, a.outcome, \
-         a.end_reason, a.completion_ticks, a.created_at, a.controller, \
+         a.end_reason, a.completion_ticks, a.score, a.created_at, a.controller, \
          (SELECT rejection_reason FROM trials t WHERE t.id = a.id AND a.status = '{rejected}') AS rejection_reason, \
          r.service AS recruiter, {ids}, \
          {logs} AS input_log FROM (SELECT * FROM analysis_trials WHERE {}) a \

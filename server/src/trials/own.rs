@@ -6,8 +6,10 @@ use std::collections::HashMap;
 
 use sqlx::{AnyPool, AssertSqlSafe};
 
-use super::analysable::{push_days, trials_source};
-use super::kinds::{Status, HUMAN_SOURCE, WON};
+use swarm_core::game::Measure;
+
+use super::analysable::{cutoff_key, has_result, push_days, result_key, trials_source};
+use super::kinds::{Outcome, Status, HUMAN_SOURCE, WON};
 use super::rows::{StoredTrial, STORED_COLUMNS};
 use super::sql::{bind_all, Bind};
 use crate::analysis::filters::ResultsFilter;
@@ -26,48 +28,54 @@ pub async fn trial(pool: &AnyPool, id: &str, participant: &str) -> sqlx::Result<
         .transpose()
 }
 
-/// One of the participant's won trials.
+/// One of the participant's trials with a result (a win, for a time measure).
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct OwnWin {
+pub struct OwnResult {
     pub id: String,
     pub variant: String,
     /// JSON, as stored.
     pub parameter: String,
-    pub ticks: i64,
+    /// As the game's measure keys it (`analysable::result_key`).
+    pub result: i64,
     pub status: Status,
     /// Its number in the order of verifications, once verified.
     pub verified_seq: Option<i64>,
 }
 
-/// The participant's won trials of `game` within the filter (its origin, days and cutoff),
-/// newest first, at most `limit`, every status.
-pub async fn wins(
+/// The participant's trials of `game` with a result within the filter (its origin, days
+/// and cutoff), newest first, at most `limit`, every status.
+pub async fn results(
     pool: &AnyPool,
     game: &str,
+    measure: Measure,
     filter: &ResultsFilter,
     participant: &str,
     limit: i64,
-) -> sqlx::Result<Vec<OwnWin>> {
+) -> sqlx::Result<Vec<OwnResult>> {
     let Some(source) = trials_source(filter) else {
         return Ok(Vec::new());
     };
+    let has = has_result(measure);
+    let within = if measure.is_time() {
+        "completion_ticks <= ?"
+    } else {
+        "? >= 0"
+    };
     let mut sql = format!(
-        "SELECT id, variant, parameter, completion_ticks, status, verified_seq FROM trials WHERE participant_id = ? AND game = ? \
-         AND {WON} AND completion_ticks <= ? AND {source}"
+        "SELECT {OWN_COLUMNS} FROM trials WHERE participant_id = ? AND game = ? AND {has} AND {within} AND {source}"
     );
     let mut binds = vec![
         Bind::Text(participant.to_owned()),
         Bind::Text(game.to_owned()),
-        Bind::Int(filter.cutoff_ticks()),
+        Bind::Int(cutoff_key(measure, filter)),
     ];
     push_days(&mut sql, &mut binds, filter);
     sql.push_str(" ORDER BY created_at DESC, id LIMIT ?");
     binds.push(Bind::Int(limit));
-    let rows: Vec<(String, String, String, i64, String, Option<i64>)> =
-        bind_all!(sqlx::query_as(AssertSqlSafe(crate::db::numbered(&sql))), binds)
-            .fetch_all(pool)
-            .await?;
-    Ok(rows.into_iter().filter_map(own_win).collect())
+    let rows: Vec<OwnRow> = bind_all!(sqlx::query_as(AssertSqlSafe(crate::db::numbered(&sql))), binds)
+        .fetch_all(pool)
+        .await?;
+    Ok(rows.into_iter().filter_map(|r| own_result(measure, r)).collect())
 }
 
 /// A participant's won games, by verification: verified wins earn stars, pending ones are
@@ -103,18 +111,21 @@ pub async fn wins_per_game(pool: &AnyPool, participant: &str) -> sqlx::Result<Ha
     Ok(wins)
 }
 
-/// The participant's won trials of one variant of `game`, every status, newest first, at
-/// most `limit` (the end screen's marks: every time of theirs, whatever the cutoff).
-pub async fn wins_of_variant(
+/// The participant's trials with a result of one variant of `game`, every status, newest
+/// first, at most `limit` (the end screen's marks: every result of theirs, whatever the
+/// cutoff).
+pub async fn results_of_variant(
     pool: &AnyPool,
     game: &str,
+    measure: Measure,
     variant: &str,
     participant: &str,
     limit: i64,
-) -> sqlx::Result<Vec<OwnWin>> {
-    let rows: Vec<(String, String, String, i64, String, Option<i64>)> = sqlx::query_as(AssertSqlSafe(format!(
-        "SELECT id, variant, parameter, completion_ticks, status, verified_seq FROM trials \
-         WHERE participant_id = $1 AND game = $2 AND variant = $3 AND {WON} AND {HUMAN_SOURCE} \
+) -> sqlx::Result<Vec<OwnResult>> {
+    let has = has_result(measure);
+    let rows: Vec<OwnRow> = sqlx::query_as(AssertSqlSafe(format!(
+        "SELECT {OWN_COLUMNS} FROM trials \
+         WHERE participant_id = $1 AND game = $2 AND variant = $3 AND {has} AND {HUMAN_SOURCE} \
          ORDER BY created_at DESC, id LIMIT $4"
     )))
     .bind(participant)
@@ -123,17 +134,21 @@ pub async fn wins_of_variant(
     .bind(limit)
     .fetch_all(pool)
     .await?;
-    Ok(rows.into_iter().filter_map(own_win).collect())
+    Ok(rows.into_iter().filter_map(|r| own_result(measure, r)).collect())
 }
 
-fn own_win(
-    (id, variant, parameter, ticks, status, verified_seq): (String, String, String, i64, String, Option<i64>),
-) -> Option<OwnWin> {
-    Some(OwnWin {
+const OWN_COLUMNS: &str = "id, variant, parameter, outcome, completion_ticks, score, status, verified_seq";
+type OwnRow = (String, String, String, String, i64, Option<f64>, String, Option<i64>);
+
+fn own_result(
+    measure: Measure,
+    (id, variant, parameter, outcome, ticks, score, status, verified_seq): OwnRow,
+) -> Option<OwnResult> {
+    Some(OwnResult {
         id,
         variant,
         parameter,
-        ticks,
+        result: result_key(measure, Outcome::from_name(&outcome)?, ticks, score)?,
         status: Status::from_name(&status)?,
         verified_seq,
     })

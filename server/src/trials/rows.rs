@@ -99,7 +99,8 @@ pub fn record_of(row: &AnyRow) -> Result<TrialRecord, String> {
 
 /// The columns [`StoredTrial::from_row`] reads.
 pub const STORED_COLUMNS: &str = "id, participant_id, game, variant, parameter, seed, input_log, outcome, \
-     completion_ticks, end_reason, user_agent, source, controller, status, rejection_reason, verified_seq, created_at";
+     completion_ticks, end_reason, user_agent, source, controller, status, rejection_reason, verified_seq, score, \
+     created_at";
 
 /// A stored trial, whole.
 #[derive(Clone, Debug)]
@@ -115,6 +116,8 @@ pub struct StoredTrial {
     /// Its number in the order of verifications, once verified (the in-memory tables read
     /// trials by it: `crate::analysis::cache::GameCounts::holds`).
     pub verified_seq: Option<i64>,
+    /// Its result where the game's measure is not a time (the share saved), once verified.
+    pub score: Option<f64>,
     pub created_at: String,
 }
 
@@ -138,6 +141,9 @@ impl StoredTrial {
             verified_seq: row
                 .try_get::<Option<i64>, _>("verified_seq")
                 .map_err(|e| format!("verified_seq: {e}"))?,
+            score: row
+                .try_get::<Option<f64>, _>("score")
+                .map_err(|e| format!("score: {e}"))?,
             created_at: text("created_at")?,
         })
     }

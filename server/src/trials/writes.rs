@@ -27,6 +27,8 @@ pub struct TrialVerdict {
     pub reason: Option<String>,
     /// A verified abandoned trial's end, as the replay found it (kept as claimed if `None`).
     pub end_reason: Option<EndReason>,
+    /// A verified trial's result where its game's measure is not a time (percent saved).
+    pub score: Option<f64>,
 }
 
 /// A claim on pending trials for verification: who, until when (a lease), how many, and
@@ -94,13 +96,14 @@ pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::E
         sqlx::query(AssertSqlSafe(format!(
             "UPDATE trials SET status = $1, rejection_reason = $2, verified_seq = CASE WHEN $3 = 1 \
              THEN (SELECT COALESCE(MAX(verified_seq), 0) + 1 FROM trials WHERE verified_seq IS NOT NULL) END, \
-             end_reason = COALESCE($5, end_reason) WHERE id = $4 AND {PENDING}"
+             end_reason = COALESCE($5, end_reason), score = $6 WHERE id = $4 AND {PENDING}"
         )))
         .bind(v.status.as_str())
         .bind(&v.reason)
         .bind(i64::from(v.status == Status::Verified))
         .bind(&v.id)
         .bind(v.end_reason.map(EndReason::as_str))
+        .bind(v.score)
         .execute(&mut **tx)
         .await?;
     }

@@ -4,14 +4,14 @@
 //! `data-status` tells the client whether the verdict is still awaited.
 
 use maud::{html, Markup};
-use swarm_core::game::GameDefinition;
+use swarm_core::game::{GameDefinition, Measure};
 use swarm_core::time::format_seconds;
 
 use super::{completion, stars};
 use crate::end_screen::ranking::Ranking;
 use crate::recruitment::completion::Progress;
 use crate::recruitment::referral::Service;
-use crate::trials::kinds::{Outcome, Status};
+use crate::trials::kinds::{EndReason, Outcome, Status};
 use crate::trials::own::Wins;
 use crate::trials::rows::StoredTrial;
 
@@ -25,8 +25,8 @@ pub struct EndScreen<'a> {
     pub ranking: Option<Ranking>,
     /// Everyone's times and the player's (`crate::end_screen::plot`).
     pub plot: Markup,
-    /// The cutoff of the trials in the plot and the ranking.
-    pub cutoff_seconds: i64,
+    /// The cutoff of the trials in the plot and the ranking (a time measure's).
+    pub cutoff_seconds: Option<i64>,
     /// The player's wins of the game.
     pub wins: Wins,
     /// The game after this one ("Next experiment").
@@ -37,7 +37,7 @@ pub fn end_screen(e: &EndScreen) -> Markup {
     let game = e.game;
     html! {
         div class="end-screen-body" data-status=(e.trial.status.as_str()) {
-            (headline(e.trial))
+            (headline(game, e.trial))
             @if let Some((service, progress)) = &e.completion {
                 (completion::section(*service, progress))
             }
@@ -49,7 +49,8 @@ pub fn end_screen(e: &EndScreen) -> Markup {
                 figcaption {
                     "Everyone's finished games of " (game.title)
                     @if game.variants.len() > 1 { " (" (e.trial.variant()) ")" }
-                    " within " (e.cutoff_seconds) " s: "
+                    @if let Some(cutoff) = e.cutoff_seconds { " within " (cutoff) " s" }
+                    ": "
                     span class="key other" { "played here" } ", "
                     span class="key original" { "by the original site's players (2013)" } ", "
                     span class="key mine" { "yours" }
@@ -70,8 +71,9 @@ pub fn end_screen(e: &EndScreen) -> Markup {
     }
 }
 
-/// What became of the game: its time, and where it is in verification.
-fn headline(trial: &StoredTrial) -> Markup {
+/// What became of the game: its result (its time, or the share saved once the replay has
+/// found it), and where it is in verification.
+fn headline(game: &GameDefinition, trial: &StoredTrial) -> Markup {
     let seconds = format_seconds(trial.record.completion_ticks);
     if trial.status == Status::Rejected {
         let reason = trial.rejection_reason.as_deref().unwrap_or("no reason was recorded");
@@ -83,10 +85,18 @@ fn headline(trial: &StoredTrial) -> Markup {
             }
         };
     }
+    let saved = trial.score.map(|s| game.measure.format(Measure::key_of_score(s)));
+    let ran_to_its_end = trial.record.outcome == Outcome::Won || trial.record.end_reason == Some(EndReason::TimeLimit);
     html! {
-        @match trial.record.outcome {
-            Outcome::Won => { h2 { "You finished in " (seconds) " seconds!" } }
-            Outcome::Abandoned => {
+        @match (game.measure, trial.record.outcome) {
+            (Measure::CompletionTime, Outcome::Won) => { h2 { "You finished in " (seconds) " seconds!" } }
+            (Measure::PercentSaved, _) if ran_to_its_end => {
+                @match saved {
+                    Some(saved) => { h2 { "You saved " (saved) " of the robots in " (seconds) " seconds!" } }
+                    None => { h2 { "The game ended after " (seconds) " seconds." } }
+                }
+            }
+            (_, _) => {
                 h2 { "This game ended unfinished after " (seconds) " seconds; it is recorded too." }
             }
         }
@@ -99,8 +109,13 @@ fn headline(trial: &StoredTrial) -> Markup {
     }
 }
 
-/// "You were faster than X of the Y other finished games at …"; nothing without others.
+/// "You were faster than X of the Y other finished games at …" (or "saved more robots
+/// than"); nothing without others.
 fn comparison(game: &GameDefinition, trial: &StoredTrial, r: Ranking) -> Markup {
+    let verb = match game.measure {
+        Measure::CompletionTime => "You were faster than ",
+        Measure::PercentSaved => "You saved more robots than ",
+    };
     let games = if r.others == 1 {
         "other finished game"
     } else {
@@ -109,7 +124,7 @@ fn comparison(game: &GameDefinition, trial: &StoredTrial, r: Ranking) -> Markup 
     html! {
         @if r.others > 0 {
             p class="ranking" {
-                "You were faster than " (r.slower) " of the " (r.others) " " (games) " at "
+                (verb) (r.worse) " of the " (r.others) " " (games) " at "
                 (game.parameter_label.to_lowercase()) " " (trial.record.parameter.to_string())
                 @if r.imported > 0 {
                     " (" (r.imported) " of them by players of the original site in 2013)"

@@ -2,7 +2,9 @@
 //! layout stream in a fixed order: the robots, then the pieces in file order.
 
 use crate::dynamics::OBJECT_DAMPING_BOX2D;
-use crate::game::{Carriers, Goal, InputModel, Material, Materials, Robot, Scene, Shape, Wall, WinTest, Workpiece};
+use crate::game::{
+    Carriers, Goal, InputModel, Material, Materials, Predation, Robot, Scene, Shape, Wall, WinTest, Workpiece,
+};
 use crate::mouse::MouseController;
 use crate::rng::SimRng;
 use crate::visualization::Visualization;
@@ -10,6 +12,10 @@ use crate::Vec2;
 
 use super::format::{Input, Keepout, Placement, Region, Setup, ShapeSpec, Spawn, WallSpec, Win};
 use super::quantity::Quantity;
+
+/// How far the pursuer sees when the file does not say (farther than the field's diagonal,
+/// as in the original).
+const DEFAULT_REACH: f32 = 50.0;
 
 /// Draws for one point before a region is declared too crowded to place it.
 const MAX_DRAWS: u32 = 10_000;
@@ -59,6 +65,24 @@ pub fn shape(spec: &ShapeSpec) -> Shape {
         ShapeSpec::RegularPolygon { sides, radius } => Shape::regular_polygon(*sides, *radius),
         ShapeSpec::Compound { parts } => Shape::Compound {
             parts: parts.iter().map(|p| p.iter().copied().map(vec).collect()).collect(),
+        },
+    }
+}
+
+/// The largest factor a piece's `scale` may be.
+const MAX_SCALE: f32 = 100.0;
+
+/// `shape` with every length times `s` about the body's origin.
+fn scaled(shape: Shape, s: f32) -> Shape {
+    let times = |vertices: Vec<Vec2>| vertices.into_iter().map(|v| v * s).collect();
+    match shape {
+        Shape::Circle { radius } => Shape::Circle { radius: radius * s },
+        Shape::Rect { half } => Shape::Rect { half: half * s },
+        Shape::Polygon { vertices } => Shape::Polygon {
+            vertices: times(vertices),
+        },
+        Shape::Compound { parts } => Shape::Compound {
+            parts: parts.into_iter().map(times).collect(),
         },
     }
 }
@@ -115,25 +139,109 @@ fn win(w: &Win) -> WinTest {
             distance: *distance,
         },
         Win::AllOf { tests } => WinTest::AllOf(tests.iter().map(win).collect()),
+        Win::EveryRobotSavedOrCaught => WinTest::EveryRobotSavedOrCaught,
     }
 }
 
+/// A keep-out at one level, its numbers evaluated.
+enum Keptout {
+    Box { min: Vec2, max: Vec2 },
+    Disc { center: Vec2, radius: f32 },
+}
+
+/// The region's keep-outs at the level of `names`; `field` is the region's path.
+fn keepouts(region: &Region, names: &[(&str, f32)], field: &str) -> Result<Vec<Keptout>, SetupError> {
+    region
+        .clear_of
+        .iter()
+        .enumerate()
+        .map(|(k, keepout)| match keepout {
+            Keepout::Box { min, max } => Ok(Keptout::Box {
+                min: vec(*min),
+                max: vec(*max),
+            }),
+            Keepout::Disc { center, radius } => {
+                let at = format!("{field}.clear_of[{k}].disc");
+                Ok(Keptout::Disc {
+                    center: Vec2::new(
+                        eval(&center[0], &format!("{at}.center[0]"), names)?,
+                        eval(&center[1], &format!("{at}.center[1]"), names)?,
+                    ),
+                    radius: eval(radius, &format!("{at}.radius"), names)?,
+                })
+            }
+        })
+        .collect()
+}
+
+/// The static bodies a draw keeps `clear_of_walls` from: the boxes and the polygons.
+struct Statics<'a> {
+    boxes: &'a [Wall],
+    polygons: &'a [Vec<Vec2>],
+}
+
+impl Statics<'_> {
+    /// Whether `p` is within `margin` of a static body (inside one included).
+    fn near(&self, p: Vec2, margin: f32) -> bool {
+        self.boxes
+            .iter()
+            .any(|w| (p.x - w.center.x).abs() < w.half.x + margin && (p.y - w.center.y).abs() < w.half.y + margin)
+            || self.polygons.iter().any(|v| distance_to_convex(p, v) < margin)
+    }
+}
+
+/// Distance from `p` to a convex polygon (0 inside), whichever way its vertices turn.
+fn distance_to_convex(p: Vec2, vertices: &[Vec2]) -> f32 {
+    let (mut nearest, mut left, mut right) = (f32::INFINITY, true, true);
+    for (k, &a) in vertices.iter().enumerate() {
+        let b = vertices[(k + 1) % vertices.len()];
+        let (edge, to_p) = (b - a, p - a);
+        let t = (to_p.dot(edge) / edge.length_squared()).clamp(0.0, 1.0);
+        nearest = nearest.min((to_p - edge * t).length());
+        let side = edge.perp_dot(to_p);
+        left &= side >= 0.0;
+        right &= side <= 0.0;
+    }
+    if left || right {
+        0.0
+    } else {
+        nearest
+    }
+}
+
+/// `count` uniform draws over the region, each again while it falls in a keep-out.
+fn draws(
+    count: u32,
+    region: &Region,
+    walls: &Statics,
+    names: &[(&str, f32)],
+    layout: &mut SimRng,
+    field: &str,
+) -> Result<Vec<Vec2>, SetupError> {
+    let keepouts = keepouts(region, names, field)?;
+    (0..count)
+        .map(|_| draw(region, &keepouts, walls, layout, field))
+        .collect()
+}
+
 /// A uniform draw over the region, again while it falls in a keep-out.
-fn draw(region: &Region, walls: &[Wall], layout: &mut SimRng, field: &str) -> Result<Vec2, SetupError> {
+fn draw(
+    region: &Region,
+    keepouts: &[Keptout],
+    walls: &Statics,
+    layout: &mut SimRng,
+    field: &str,
+) -> Result<Vec2, SetupError> {
     for _ in 0..MAX_DRAWS {
         let p = Vec2::new(
             layout.range_f32(region.min[0], region.max[0]),
             layout.range_f32(region.min[1], region.max[1]),
         );
-        let kept_out = region.clear_of.iter().any(|k| match k {
-            Keepout::Box { min, max } => min[0] < p.x && p.x < max[0] && min[1] < p.y && p.y < max[1],
-            Keepout::Disc { center, radius } => (p - vec(*center)).length() < *radius,
+        let kept_out = keepouts.iter().any(|k| match *k {
+            Keptout::Box { min, max } => min.x < p.x && p.x < max.x && min.y < p.y && p.y < max.y,
+            Keptout::Disc { center, radius } => (p - center).length() < radius,
         });
-        let on_a_wall = region.clear_of_walls.is_some_and(|margin| {
-            walls
-                .iter()
-                .any(|w| (p.x - w.center.x).abs() < w.half.x + margin && (p.y - w.center.y).abs() < w.half.y + margin)
-        });
+        let on_a_wall = region.clear_of_walls.is_some_and(|margin| walls.near(p, margin));
         if !kept_out && !on_a_wall {
             return Ok(p);
         }
@@ -151,12 +259,18 @@ pub fn scene(setup: &Setup, level: Option<u32>, layout: &mut SimRng) -> Result<S
         names.push(("level", level as f32));
     }
     let walls = walls(setup);
+    let polygons = obstacles(setup);
+    let statics = Statics {
+        boxes: &walls,
+        polygons: &polygons,
+    };
     let robots = &setup.robots;
     let count = whole(&robots.count, "robots.count", &names)?;
     names.push(("n", count as f32));
     let radius = eval(&robots.radius, "robots.radius", &names)?;
     names.push(("r", radius));
     let force = eval(&robots.force, "robots.force", &names)?;
+    names.push(("force", force));
     let positions = match &robots.spawn {
         Spawn::Grid { per_row, x, y } => {
             let per_row = whole(per_row, "robots.spawn.grid.per_row", &names)?.max(1);
@@ -177,11 +291,8 @@ pub fn scene(setup: &Setup, level: Option<u32>, layout: &mut SimRng) -> Result<S
             names.truncate(base);
             out
         }
-        Spawn::Uniform(region) => (0..count)
-            .map(|_| draw(region, &walls, layout, "robots.spawn.uniform"))
-            .collect::<Result<_, _>>()?,
+        Spawn::Uniform(region) => draws(count, region, &statics, &names, layout, "robots.spawn.uniform")?,
     };
-    names.push(("force", force));
     let noise = match &setup.noise {
         Some(q) => eval(q, "noise", &names)?,
         None => 0.0,
@@ -193,15 +304,29 @@ pub fn scene(setup: &Setup, level: Option<u32>, layout: &mut SimRng) -> Result<S
         let points = match &piece.at {
             Placement::Point(p) => vec![vec(*p)],
             Placement::Points(ps) => ps.iter().copied().map(vec).collect(),
-            Placement::Uniform { count, region } => (0..*count)
-                .map(|_| draw(region, &walls, layout, &format!("{field}.at.uniform")))
-                .collect::<Result<_, _>>()?,
+            Placement::Uniform { count, region } => {
+                draws(*count, region, &statics, &names, layout, &format!("{field}.at.uniform"))?
+            }
+        };
+        let density = eval(&piece.density, &format!("{field}.density"), &names)?;
+        let form = match &piece.scale {
+            None => shape(&piece.shape),
+            Some(q) => {
+                let s = eval(q, &format!("{field}.scale"), &names)?;
+                if !(s > 0.0 && s <= MAX_SCALE) {
+                    return Err(err(
+                        &format!("{field}.scale"),
+                        format!("must be above 0 and at most {MAX_SCALE}, not {s}"),
+                    ));
+                }
+                scaled(shape(&piece.shape), s)
+            }
         };
         workpieces.extend(points.into_iter().map(|position| Workpiece {
-            shape: shape(&piece.shape),
+            shape: form.clone(),
             position,
             angle: piece.angle,
-            density: piece.density,
+            density,
             damping_box2d: piece.damping.unwrap_or(OBJECT_DAMPING_BOX2D),
         }));
     }
@@ -272,7 +397,7 @@ pub fn scene(setup: &Setup, level: Option<u32>, layout: &mut SimRng) -> Result<S
         }
     };
     Ok(Scene {
-        obstacles: obstacles(setup),
+        obstacles: polygons,
         walls,
         robots: positions
             .into_iter()
@@ -288,7 +413,43 @@ pub fn scene(setup: &Setup, level: Option<u32>, layout: &mut SimRng) -> Result<S
         noise_max_force: noise,
         win,
         carriers,
+        predation: setup.predation.as_ref().map(|p| Predation {
+            pursuer: p.pursuer,
+            force: p.force,
+            reach: p.reach.unwrap_or(DEFAULT_REACH),
+            home_center: vec(p.home),
+            home_radius: p.home_radius,
+        }),
         visualization,
         materials,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn draws_keep_clear_of_static_polygons_as_of_boxes() {
+        // A triangle, given clockwise on screen and counter-clockwise: both ways are convex.
+        let triangle = vec![Vec2::new(5.0, 5.0), Vec2::new(10.0, 5.0), Vec2::new(5.0, 10.0)];
+        let reversed: Vec<Vec2> = triangle.iter().rev().copied().collect();
+        for t in [&triangle, &reversed] {
+            assert_eq!(distance_to_convex(Vec2::new(6.0, 6.0), t), 0.0, "inside");
+            assert!(
+                (distance_to_convex(Vec2::new(7.0, 4.0), t) - 1.0).abs() < 1e-6,
+                "above an edge"
+            );
+            assert!(
+                (distance_to_convex(Vec2::new(4.0, 4.0), t) - 2f32.sqrt()).abs() < 1e-6,
+                "off a corner"
+            );
+        }
+        let statics = Statics {
+            boxes: &[],
+            polygons: &[triangle],
+        };
+        assert!(statics.near(Vec2::new(7.0, 4.5), 0.6));
+        assert!(!statics.near(Vec2::new(7.0, 4.0), 0.6));
+    }
 }

@@ -45,6 +45,10 @@ pub struct Experiment {
     /// Stars drawn on the landing card before any win (default 3).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub landing_stars: Option<u32>,
+    /// What a trial's result measures (default `completion-time`; `percent-saved` needs the
+    /// setup's `predation`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measure: Option<crate::game::Measure>,
     /// The world of a trial (kept as JSON so that variants and levels can patch it).
     #[cfg_attr(feature = "schema", schemars(with = "Setup"))]
     pub setup: serde_json::Value,
@@ -56,6 +60,13 @@ pub struct Experiment {
 pub struct AutomaticController {
     /// Most robots `/watch` may ask for.
     pub max_robots: u32,
+    /// Which of `/watch`'s settings is the level: `robots`, `view` or `noise` (none: the first
+    /// level, and every setting makes a custom world that is not stored).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub level: Option<crate::game::WatchLevel>,
+    /// The variants are `/watch`'s object shapes.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub shape_variants: bool,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -144,6 +155,9 @@ pub struct Setup {
     /// Foraging's carriers: every piece is food.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub foraging: Option<Foraging>,
+    /// The predator game's pursuer and the robots' home.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub predation: Option<PredationSpec>,
     /// Default: SwarmControl.net's one material (density 1, damping 10, friction 0.5,
     /// restitution 0.2).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -194,7 +208,7 @@ pub enum Spawn {
 }
 
 /// Uniform draws of (x, then y) over `[min, max]`, drawn again while the point lies strictly
-/// inside one of `clear_of` or closer than `clear_of_walls` to a wall's box.
+/// inside one of `clear_of` or closer than `clear_of_walls` to a wall (a box or a static polygon).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
@@ -211,8 +225,16 @@ pub struct Region {
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Keepout {
-    Box { min: Point, max: Point },
-    Disc { center: Point, radius: f32 },
+    Box {
+        min: Point,
+        max: Point,
+    },
+    /// A disc; its centre's coordinates and its radius may each name `level`, `n`, `r` and
+    /// `force` (the puzzle's discs grow with the level's shape size).
+    Disc {
+        center: [Quantity; 2],
+        radius: Quantity,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -249,10 +271,21 @@ pub struct Piece {
     pub at: Placement,
     #[serde(default)]
     pub angle: f32,
-    pub density: f32,
+    /// Mass per unit area; may name `level`, `n`, `r` and `force`.
+    pub density: Quantity,
+    /// Every length of the shape (vertices, radius, half extents) times this, about the
+    /// body's origin (default 1, the shape as written); may name `level`, `n`, `r` and
+    /// `force`; above 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<Quantity>,
     /// Linear and angular damping in Box2D's units (default 5, every original game's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping: Option<f32>,
+    /// The piece may start overlapping a wall (default false): the check of fixed starts
+    /// does not test it against the walls, and the physics pushes it out on the first ticks.
+    /// The journal maze's longer shapes start so on the lower bar, as in the authors' sweeps.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub may_overlap_walls: bool,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -309,6 +342,23 @@ pub enum Win {
     PieceNear { piece: usize, point: Point, distance: f32 },
     /// All of the tests at once.
     AllOf { tests: Vec<Win> },
+    /// No robot left in the field: each was saved or caught (needs `predation`).
+    EveryRobotSavedOrCaught,
+}
+
+/// Piece `pursuer` chases the robots: every tick a force of `force` toward the nearest robot
+/// in the field (if nearer than `reach`, default 50); a robot it touches is caught, one whose
+/// centre is inside the home circle is saved, and both leave the field.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(deny_unknown_fields)]
+pub struct PredationSpec {
+    pub pursuer: usize,
+    pub force: f32,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reach: Option<f32>,
+    pub home: Point,
+    pub home_radius: f32,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

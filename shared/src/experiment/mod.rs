@@ -15,7 +15,7 @@ pub mod validate;
 
 use std::fmt;
 
-use crate::game::{Build, GameDefinition, GameError, ParameterDomain, ParameterValue, Scene};
+use crate::game::{GameDefinition, GameError, ParameterDomain, ParameterValue, Scene};
 use crate::hash::StateHasher;
 use crate::rng::SimRng;
 use crate::time::TICK_HZ;
@@ -306,11 +306,14 @@ fn definition(compiled: Compiled, domain: ParameterDomain) -> GameDefinition {
         max_ticks: e.time_limit_s * TICK_HZ,
         listed: e.role == Role::Experiment,
         landing_stars: e.landing_stars.unwrap_or(3),
+        measure: e.measure.unwrap_or_default(),
         automatic_controller: e.automatic_controller.as_ref().map(|c| crate::game::ControllerLimits {
             max_robots: c.max_robots,
+            level: c.level,
+            shape_variants: c.shape_variants,
         }),
         source: Some(leak(canonical)),
         version: Some(leak(version)),
-        build: Build::Data(Box::leak(Box::new(compiled))),
+        build: Box::leak(Box::new(compiled)),
     }
 }

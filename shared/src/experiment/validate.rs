@@ -7,11 +7,11 @@ use rapier2d::parry::math::Pose;
 use rapier2d::parry::query::intersection_test;
 use rapier2d::prelude::SharedShape;
 
-use crate::game::{ParameterDomain, ParameterValue, Scene, Shape, WinTest};
+use crate::game::{Measure, ParameterDomain, ParameterValue, Scene, Shape, WatchLevel, WinTest};
 use crate::rng::{SimRng, Stream};
 use crate::Vec2;
 
-use super::format::{Domain, Experiment, Placement, Setup, Spawn};
+use super::format::{Domain, Experiment, Piece, Placement, Setup, Spawn};
 use super::{patch, Compiled, ExperimentError};
 
 pub const MAX_ROBOTS: u32 = 1000;
@@ -213,6 +213,20 @@ pub fn sampled_scenes(compiled: &Compiled, domain: &ParameterDomain) -> Result<(
                 format!("must be 1 to {MAX_ROBOTS}, not {}", c.max_robots),
             )?;
         }
+        let fits = match (c.level, domain) {
+            (None, _) => true,
+            (Some(WatchLevel::Robots | WatchLevel::Noise), ParameterDomain::Integer { .. }) => true,
+            (Some(WatchLevel::View), ParameterDomain::Choice(names)) => names
+                .iter()
+                .all(|n| crate::visualization::Visualization::from_name(n).is_some()),
+            _ => false,
+        };
+        if !fits {
+            fail(
+                "automatic_controller.level",
+                "robots and noise need integer levels, view needs levels that are views (full-state, convex-hull, mean, mean-variance)",
+            )?;
+        }
         let level = domain.levels()[0].clone();
         let mut layout = SimRng::new(1, Stream::Layout);
         let drivable = compiled
@@ -237,8 +251,15 @@ pub fn sampled_scenes(compiled: &Compiled, domain: &ParameterDomain) -> Result<(
                 let at = format!(" (variant {variant}, level {level}, seed {seed})");
                 let scene = super::build::scene(setup, at_level, &mut layout)
                     .map_err(|e| ExperimentError::new(format!("setup.{}{at}", e.field), e.message))?;
-                scene_bounds(&scene, &drawn_pieces(setup, &scene), robots_drawn(setup))
+                let in_walls = piece_flags(setup, &scene, |p| p.may_overlap_walls);
+                scene_bounds(&scene, &drawn_pieces(setup, &scene), &in_walls, robots_drawn(setup))
                     .map_err(|e| ExperimentError::new(format!("setup.{}{at}", e.field), e.message))?;
+                if e.measure == Some(Measure::PercentSaved) && scene.predation.is_none() {
+                    fail(
+                        format!("measure{at}"),
+                        "percent-saved needs a \"predation\" section (robots that can be saved)",
+                    )?;
+                }
                 if std::mem::discriminant(&scene.input) != input_kind {
                     fail(
                         format!("setup.input{at}"),
@@ -253,16 +274,21 @@ pub fn sampled_scenes(compiled: &Compiled, domain: &ParameterDomain) -> Result<(
 
 /// Which of a scene's pieces its setup draws at random (in the order the scene lists them).
 fn drawn_pieces(setup: &Setup, scene: &Scene) -> Vec<bool> {
-    let mut drawn = Vec::with_capacity(scene.workpieces.len());
+    piece_flags(setup, scene, |p| matches!(p.at, Placement::Uniform { .. }))
+}
+
+/// `flag` of each of a scene's pieces' setup piece (in the order the scene lists them).
+fn piece_flags(setup: &Setup, scene: &Scene, flag: impl Fn(&Piece) -> bool) -> Vec<bool> {
+    let mut flags = Vec::with_capacity(scene.workpieces.len());
     for piece in &setup.pieces {
-        let (count, random) = match &piece.at {
-            Placement::Point(_) => (1, false),
-            Placement::Points(ps) => (ps.len(), false),
-            Placement::Uniform { count, .. } => (*count as usize, true),
+        let count = match &piece.at {
+            Placement::Point(_) => 1,
+            Placement::Points(ps) => ps.len(),
+            Placement::Uniform { count, .. } => *count as usize,
         };
-        drawn.extend(std::iter::repeat_n(random, count));
+        flags.extend(std::iter::repeat_n(flag(piece), count));
     }
-    drawn
+    flags
 }
 
 fn robots_drawn(setup: &Setup) -> bool {
@@ -355,7 +381,13 @@ fn in_field(p: Vec2) -> bool {
 }
 
 /// The bounds and geometry of one laid-out scene.
-pub fn scene_bounds(scene: &Scene, drawn: &[bool], robots_drawn: bool) -> Result<(), ExperimentError> {
+/// `may_overlap_walls` marks the pieces whose start is not tested against the walls.
+pub fn scene_bounds(
+    scene: &Scene,
+    drawn: &[bool],
+    may_overlap_walls: &[bool],
+    robots_drawn: bool,
+) -> Result<(), ExperimentError> {
     let n = scene.robots.len();
     if !(1..=MAX_ROBOTS as usize).contains(&n) {
         fail(
@@ -436,7 +468,37 @@ pub fn scene_bounds(scene: &Scene, drawn: &[bool], robots_drawn: bool) -> Result
         }
     }
     win_refs(scene)?;
-    start_overlaps(scene, drawn, robots_drawn)
+    predation_refs(scene)?;
+    start_overlaps(scene, drawn, may_overlap_walls, robots_drawn)
+}
+
+fn predation_refs(scene: &Scene) -> Result<(), ExperimentError> {
+    let Some(p) = scene.predation else {
+        return Ok(());
+    };
+    if p.pursuer >= scene.workpieces.len() {
+        fail(
+            "predation.pursuer",
+            format!(
+                "piece {} does not exist (the setup has {})",
+                p.pursuer,
+                scene.workpieces.len()
+            ),
+        )?;
+    }
+    for (field, v) in [
+        ("predation.force", p.force),
+        ("predation.reach", p.reach),
+        ("predation.home_radius", p.home_radius),
+    ] {
+        if !(v > 0.0 && v.is_finite()) {
+            fail(field, format!("must be above 0, not {v}"))?;
+        }
+    }
+    if !in_field(p.home_center) {
+        fail("predation.home", format!("{} is off the field", p.home_center))?;
+    }
+    Ok(())
 }
 
 fn win_refs(scene: &Scene) -> Result<(), ExperimentError> {
@@ -513,6 +575,11 @@ fn win_test_refs(scene: &Scene, test: &WinTest) -> Result<(), ExperimentError> {
                 fail("win", format!("blocks-cover-goals needs at least one goal and a block for each; {goals} goals, {pieces} pieces"))?;
             }
         }
+        WinTest::EveryRobotSavedOrCaught => {
+            if scene.predation.is_none() {
+                fail("win", "every-robot-saved-or-caught needs a \"predation\" section")?;
+            }
+        }
         WinTest::FoodHome { needed } => {
             if scene.carriers.is_none() {
                 fail("win", "items-home needs a \"foraging\" section")?;
@@ -532,8 +599,14 @@ fn win_test_refs(scene: &Scene, test: &WinTest) -> Result<(), ExperimentError> {
 /// wall or a piece. Bodies drawn at random (`drawn` pieces, uniform robots) are kept clear by
 /// their region's keep-outs only, as the original's random spawns were (a robot drawn into a
 /// wall's edge is pushed out by the physics on the first tick): a check of some seeds cannot
-/// promise more. Robots may overlap each other.
-fn start_overlaps(scene: &Scene, drawn: &[bool], robots_drawn: bool) -> Result<(), ExperimentError> {
+/// promise more. Robots may overlap each other. A piece marked `may_overlap_walls` is not
+/// tested against the walls (the journal maze's longer shapes start on its lower bar).
+fn start_overlaps(
+    scene: &Scene,
+    drawn: &[bool],
+    may_overlap_walls: &[bool],
+    robots_drawn: bool,
+) -> Result<(), ExperimentError> {
     // Box walls first, then the static polygons: "wall k" counts the setup's walls so.
     let walls: Vec<(SharedShape, Vec2, f32)> = scene
         .walls
@@ -553,7 +626,10 @@ fn start_overlaps(scene: &Scene, drawn: &[bool], robots_drawn: bool) -> Result<(
         if drawn[i] {
             continue;
         }
-        if let Some(w) = walls.iter().position(|w| overlaps(view(p), view(w))) {
+        if let Some(w) = walls
+            .iter()
+            .position(|w| !may_overlap_walls[i] && overlaps(view(p), view(w)))
+        {
             fail(format!("pieces[{i}]"), format!("starts overlapping wall {w}"))?;
         }
         if let Some(j) = (0..i).find(|&j| overlaps(view(p), view(&pieces[j]))) {

@@ -4,7 +4,9 @@
 //! it. It is not a player experiment: [`crate::games::all`] does not list it, but
 //! [`crate::games::find`] knows it, so the automatic controller's trials in it are stored
 //! and replayed like any other. Its parameter is the noise W, its variants the object's
-//! shapes.
+//! shapes. Its definition is an experiment file with the role `scene`
+//! (`shared/experiments/journal-maze.json`, [`GAME`]); the scenes of other controller
+//! configurations (the sweeps, `/watch`'s custom worlds) are [`scene_for`]'s, in Rust.
 //!
 //! As in the original (`RegionBasedBlockPushing_Complete.html`, blob `69113b9`): the walls of
 //! C2.2 with their half-extents, frames included; 100 robots of radius 0.15 on the start grid
@@ -26,13 +28,10 @@
 //!   on a unit error); the controller's u is given as u / [`PUSH_FORCE`]
 //!   ([`crate::input::Force`]), unclamped as in the original.
 
-use crate::controller::config::{ControllerConfig, ObjectShape, Preset};
+use crate::controller::config::{ControllerConfig, Preset};
 use crate::game::{
-    robots_at, Build, GameDefinition, Goal, InputModel, Material, Materials, ParameterDomain, ParameterValue, Scene,
-    Shape, Wall, WinTest, Workpiece,
+    robots_at, GameDefinition, Goal, InputModel, Material, Materials, Scene, Shape, Wall, WinTest, Workpiece,
 };
-use crate::rng::SimRng;
-use crate::time::TICK_HZ;
 use crate::visualization::Visualization;
 use crate::Vec2;
 
@@ -65,30 +64,13 @@ pub const DEFAULT_NOISE: u32 = 5;
 /// control input gives each robot this force.
 pub const PUSH_FORCE: f32 = 10.0;
 
-pub static GAME: GameDefinition = GameDefinition {
-    name: "journal-maze",
-    title: "Journal maze (automatic controller)",
-    parameter_label: "Brownian noise W",
-    how_to_play: &[
-        "This world is driven by the automatic controller, not by a player.",
-        "The swarm pushes the hexagon through the S-maze into the square goal at the top right.",
-    ],
-    science: &[
-        "The world of the journal paper's simulations: 100 small robots, one hexagon, an S-shaped maze, random kicks of strength W.",
-    ],
-    // The sweeps' noise levels reach 200; the table's rows ran 5 to 25.
-    domain: ParameterDomain::Integer { min: 0, max: 200, step: 1 },
-    // The object's shape (C2.4), the hexagon of every table row first.
-    variants: ObjectShape::NAMES,
-    // The original's timeout: 1000 s.
-    max_ticks: 1000 * TICK_HZ,
-    listed: false,
-    landing_stars: 3,
-    automatic_controller: Some(crate::game::ControllerLimits { max_robots: 500 }),
-    source: None,
-    version: None,
-    build: Build::Code(build),
-};
+/// The world; its one source of truth is `shared/experiments/journal-maze.json` (a `scene`:
+/// not listed for players). Its scene at every noise W and shape is [`scene_for`] of
+/// VI+PF+OR with that noise and [`ControllerConfig::with_object`] the shape, bit for bit
+/// (`shared/tests/journal_maze_file.rs`); the sweeps and `/watch`'s custom worlds build
+/// theirs with [`scene_for`].
+pub static GAME: std::sync::LazyLock<GameDefinition> =
+    std::sync::LazyLock::new(|| crate::games::builtin(include_str!("../../experiments/journal-maze.json")));
 
 /// The static bodies of C2.2: four frames and the two maze bars, as `SetAsBox(hx, hy)`.
 pub fn walls() -> Vec<Wall> {
@@ -175,6 +157,7 @@ pub fn scene_for(cfg: &ControllerConfig) -> Scene {
         noise_max_force: cfg.noise_w,
         win: WinTest::ObjectCentreInGoal { object: 0, goal: 0 },
         carriers: None,
+        predation: None,
         visualization: Visualization::FullState,
         materials: Materials {
             robot_density: cfg.robot_density,
@@ -193,23 +176,10 @@ pub fn scene_for(cfg: &ControllerConfig) -> Scene {
     }
 }
 
-fn build(value: &ParameterValue, variant: &str, _layout: &mut SimRng) -> Scene {
-    let ParameterValue::Integer(noise) = *value else {
-        unreachable!("the domain check admits only integers")
-    };
-    let object = ObjectShape::from_name(variant).expect("the variant check admits only known shapes");
-    scene_for(
-        &ControllerConfig {
-            noise_w: noise as f32,
-            ..Preset::ViPfOr.config()
-        }
-        .with_object(object),
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::game::ParameterValue;
     use crate::input::{ControlInput, Keys};
     use crate::sim::Simulation;
 

@@ -1,6 +1,7 @@
 //! The registry of games. The six experiments are files of the experiment format
-//! (`shared/experiments/*.json`, compiled in; [`crate::experiment`]); the journal maze is
-//! Rust, its scene shaped by the controller's configurations. A server adds the experiments
+//! (`shared/experiments/*.json`, compiled in; [`crate::experiment`]), and so is the journal
+//! maze, a `scene` (not listed for players; the scenes of the controller's other
+//! configurations are [`journal_maze::scene_for`]'s, in Rust). A server adds the experiments
 //! it loads from a folder with [`register`] before it serves.
 
 pub mod foraging;
@@ -103,8 +104,8 @@ pub fn all() -> Vec<&'static GameDefinition> {
 /// Worlds that are not player experiments but whose trials are stored and replayed: the
 /// journal paper's maze, where the automatic controller runs, and registered scenes.
 pub fn controller_worlds() -> &'static [&'static GameDefinition] {
-    static WORLDS: [&GameDefinition; 1] = [&journal_maze::GAME];
-    &WORLDS
+    static WORLDS: std::sync::LazyLock<[&GameDefinition; 1]> = std::sync::LazyLock::new(|| [&*journal_maze::GAME]);
+    &*WORLDS
 }
 
 /// The game (or controller world) with this URL name.

@@ -10,7 +10,7 @@
 //!   80·√N, top speed ≈ 0.53·√N units/s.
 
 use crate::experiment::format::Setup;
-use crate::game::{Build, GameDefinition};
+use crate::game::GameDefinition;
 use crate::Vec2;
 
 pub const CONSTANT_TOTAL_FORCE: &str = "constant-total-force";
@@ -21,11 +21,9 @@ pub static GAME: std::sync::LazyLock<GameDefinition> =
     std::sync::LazyLock::new(|| crate::games::builtin(include_str!("../../experiments/varying-number.json")));
 
 fn setup(variant: &str) -> &'static Setup {
-    let compiled = match &GAME.build {
-        Build::Data(data) => data.as_any().downcast_ref::<crate::experiment::Compiled>(),
-        Build::Code(_) => None,
-    };
-    compiled
+    GAME.build
+        .as_any()
+        .downcast_ref::<crate::experiment::Compiled>()
         .expect("varying-number is an experiment file")
         .setup_of(variant)
         .expect("a variant of varying-number")

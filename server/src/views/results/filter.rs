@@ -16,8 +16,11 @@ pub fn filter_form(game: &GameDefinition, filter: &ResultsFilter) -> Markup {
     });
     html! {
         form class="results-filter" method="get" action={ "/results/" (game.name) } {
-            label { "Cutoff (s) " input name="cutoff" type="number" min="1" step="any" value=(filter.cutoff_seconds) size="6"; }
-            " "
+            // The cutoff is on completion times; a share saved has none.
+            @if game.measure.is_time() {
+                label { "Cutoff (s) " input name="cutoff" type="number" min="1" step="any" value=(filter.cutoff_seconds) size="6"; }
+                " "
+            }
             label { "From " input name="from" type="date" value=(filter.from.as_deref().unwrap_or("")); }
             " "
             label { "To " input name="to" type="date" value=(filter.to.as_deref().unwrap_or("")); }

@@ -15,7 +15,7 @@ use swarm_core::games;
 use crate::analysis::charts;
 use crate::analysis::filters::{ResultsFilter, SourceFilter};
 use crate::analysis::report::ResultsReport;
-use crate::trials::own::OwnWin;
+use crate::trials::own::OwnResult;
 
 pub use index::{columns_page, index_page, IndexRow};
 
@@ -25,7 +25,7 @@ pub fn game_page(
     game: &GameDefinition,
     filter: &ResultsFilter,
     report: &ResultsReport,
-    own: &[OwnWin],
+    own: &[OwnResult],
     drivable: bool,
 ) -> Markup {
     let c = &report.counts;
@@ -38,8 +38,12 @@ pub fn game_page(
             p class="results-nav" { a href="/results" { "All experiments" } " · " (play_links(game, drivable)) }
             (filter::filter_form(game, filter))
             p class="counts" {
-                "Trials: " strong { (c.completed) } " completed (" (c.analysed) " analysed, "
-                strong { (c.excluded) } " excluded as slower than " (filter.cutoff_seconds) " s), "
+                @if game.measure.is_time() {
+                    "Trials: " strong { (c.completed) } " completed (" (c.analysed) " analysed, "
+                    strong { (c.excluded) } " excluded as slower than " (filter.cutoff_seconds) " s), "
+                } @else {
+                    "Trials: " strong { (c.analysed) } " ran to their end (all analysed), "
+                }
                 (c.abandoned) " abandoned; " (origins_sentence(filter.origin, c.live, c.imported, c.ai)) "."
                 (unverified_sentence(c.pending, c.rejected))
             }

@@ -20,9 +20,9 @@ pub fn fmt_opt(v: Option<f64>) -> String {
     v.map_or_else(|| "–".into(), fmt_num)
 }
 
-/// Seconds in the per-level table: a tenth of a second is the precision that matters to a
-/// reader (the JSON has every digit).
-pub fn fmt_secs(v: Option<f64>) -> String {
+/// Results in the per-level table (seconds, or percent saved): a tenth is the precision
+/// that matters to a reader (the JSON has every digit).
+pub fn fmt_result(v: Option<f64>) -> String {
     v.map_or_else(|| "–".into(), |s| format!("{s:.1}"))
 }
 
@@ -51,7 +51,7 @@ mod tests {
         assert_eq!(fmt_num(0.00001234), "1.234e-5");
         assert_eq!(fmt_num(f64::NAN), "–");
         assert_eq!(fmt_opt(None), "–");
-        assert_eq!(fmt_secs(Some(51.66)), "51.7");
+        assert_eq!(fmt_result(Some(51.66)), "51.7");
         assert_eq!(fmt_p(0.01234), "= 0.0123");
         assert_eq!(fmt_p(4.2e-11), "< 0.0001 (4.20e-11)");
         assert_eq!(fmt_percent(213.0 / 819.0), "26.0 %");

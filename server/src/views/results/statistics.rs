@@ -1,10 +1,11 @@
-//! A results page's numbers: the per-level table of completion times, and whether the
+//! A results page's numbers: the per-level table of results (completion times, or shares
+//! saved), and whether the
 //! parameter changes them (the ANOVA table, Welch's ANOVA, Kruskal–Wallis, the trend).
 
 use maud::{html, Markup};
 
 use super::column_heads;
-use super::numbers::{fmt_num, fmt_opt, fmt_p, fmt_percent, fmt_secs};
+use super::numbers::{fmt_num, fmt_opt, fmt_p, fmt_percent, fmt_result};
 use crate::analysis::report::{FitReport, ResultsReport};
 
 pub fn levels_table(report: &ResultsReport) -> Markup {
@@ -12,7 +13,13 @@ pub fn levels_table(report: &ResultsReport) -> Markup {
     html! {
         div class="table-scroll" {
             table class="levels" {
-                caption { "Completion time (s) of won trials within the cutoff, per " (label) }
+                caption {
+                    @if report.measure.is_time() {
+                        (report.measure.label()) " of won trials within the cutoff, per " (label)
+                    } @else {
+                        (report.measure.label()) " of the trials that ran to their end, per " (label)
+                    }
+                }
                 thead {
                     (column_heads(&[
                         report.parameter_label, "n", "excluded by the cutoff", "mean", "SD", "median",
@@ -28,9 +35,9 @@ pub fn levels_table(report: &ResultsReport) -> Markup {
                                 (l.excluded)
                                 @if let Some(share) = l.excluded_share { " (" (fmt_percent(share)) ")" }
                             }
-                            td class="num" { (fmt_secs(l.mean)) }
-                            td class="num" { (fmt_secs(l.sd)) }
-                            td class="num" { (fmt_secs(l.median)) }
+                            td class="num" { (fmt_result(l.mean)) }
+                            td class="num" { (fmt_result(l.sd)) }
+                            td class="num" { (fmt_result(l.median)) }
                             td class="num" {
                                 @match l.ci95 {
                                     Some([lo, hi]) => { (format!("{lo:.1} – {hi:.1}")) }
@@ -87,7 +94,7 @@ fn cutoff_warning(report: &ResultsReport) -> Markup {
 
 pub fn tests_section(report: &ResultsReport) -> Markup {
     html! {
-        h2 { "Does the parameter change completion time?" }
+        h2 { "Does the parameter change " (report.measure.noun().to_lowercase()) "?" }
         @match &report.anova {
             Some(a) => {
                 div class="table-scroll" {
