@@ -280,11 +280,35 @@ impl InputLog {
             .iter()
             .flat_map(|r| std::iter::repeat_n(r.input(), r.n as usize))
     }
+
+    /// The log's first `ticks` ticks (all of it if it is shorter): a trial cut short.
+    pub fn first(&self, ticks: u64) -> Self {
+        let mut left = ticks;
+        let runs = self
+            .runs
+            .iter()
+            .map_while(|r| {
+                let n = u64::from(r.n).min(left) as u32;
+                left -= u64::from(n);
+                (n > 0).then_some(InputRun { n, ..*r })
+            })
+            .collect();
+        Self { runs }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_log_cut_short_keeps_its_first_ticks() {
+        let log = InputLog::from_runs(vec![InputRun::keys(10, 1), InputRun::keys(5, 2)]);
+        assert_eq!(log.first(12).runs(), [InputRun::keys(10, 1), InputRun::keys(2, 2)]);
+        assert_eq!(log.first(10).runs(), [InputRun::keys(10, 1)]);
+        assert_eq!(log.first(99), log);
+        assert_eq!(log.first(0).ticks(), 0);
+    }
 
     const EPS: f32 = 1e-6;
 

@@ -30,19 +30,8 @@ const PATH: [Vec2; 6] = [
 /// How far along PATH the point is (arc length of its closest point), minus its distance
 /// from the path.
 fn progress(p: Vec2) -> f32 {
-    let mut best = (f32::INFINITY, 0.0);
-    let mut along = 0.0;
-    for w in PATH.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let len = (b - a).length();
-        let t = ((p - a).dot(b - a) / (len * len)).clamp(0.0, 1.0);
-        let d = (a + (b - a) * t - p).length();
-        if d < best.0 {
-            best = (d, along + t * len);
-        }
-        along += len;
-    }
-    best.1 - best.0
+    let (along, off) = swarm_tests::planning::along(&PATH, p);
+    along - off
 }
 
 fn run(sim: &mut Simulation, keys: u8, ticks: u32) -> bool {

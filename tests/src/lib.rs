@@ -58,3 +58,55 @@ pub fn played_by(record: &TrialRecord) -> PlayedBy {
         PlayedBy::Person
     }
 }
+
+/// The 2017 games shipped as experiment files (`experiments/peg-in-hole.json`,
+/// `assembly.json`, `assembly-and-delivery.json`, `puzzle.json`, `predator.json`),
+/// registered beside the built-in games so that
+/// `record::replay` finds them by name. Loads and registers them on the first call only;
+/// every call returns the same definitions.
+pub fn register_2017_experiments() -> Vec<&'static swarm_core::game::GameDefinition> {
+    static REGISTERED: std::sync::OnceLock<Vec<&'static swarm_core::game::GameDefinition>> = std::sync::OnceLock::new();
+    REGISTERED
+        .get_or_init(|| {
+            let files = [
+                ("peg-in-hole.json", include_str!("../../experiments/peg-in-hole.json")),
+                ("assembly.json", include_str!("../../experiments/assembly.json")),
+                (
+                    "assembly-and-delivery.json",
+                    include_str!("../../experiments/assembly-and-delivery.json"),
+                ),
+                ("puzzle.json", include_str!("../../experiments/puzzle.json")),
+                ("predator.json", include_str!("../../experiments/predator.json")),
+            ];
+            let loaded = files
+                .into_iter()
+                .map(|(file, json)| {
+                    swarm_core::experiment::load(json).unwrap_or_else(|e| panic!("experiments/{file}: {e}"))
+                })
+                .collect();
+            games::register(loaded).expect("the 2017 games' names are free")
+        })
+        .clone()
+}
+
+/// Won trials of the 2017 games, each found by `examples/plan_2017.rs` (seed 1):
+/// peg-in-hole with 40 robots, assembly at noise 0, assembly-and-delivery at density
+/// 1000 g/m² and puzzle at size 200 %. Call [`register_2017_experiments`] before replaying.
+pub fn won_2017_records() -> Vec<TrialRecord> {
+    [
+        include_str!("../fixtures/won-peg-in-hole-n40.json"),
+        include_str!("../fixtures/won-assembly-noise-0.json"),
+        include_str!("../fixtures/won-assembly-and-delivery-density-1000.json"),
+        include_str!("../fixtures/won-puzzle-size-200.json"),
+    ]
+    .into_iter()
+    .map(|json| serde_json::from_str(json).expect("a won fixture parses"))
+    .collect()
+}
+
+/// An ended trial of predator, which has no position to win: the global controller's herding
+/// cycle of `examples/play_predator.rs` (seed 3) played until no robot was left, 41 % of
+/// them saved. Call [`register_2017_experiments`] before replaying.
+pub fn ended_predator_record() -> TrialRecord {
+    serde_json::from_str(include_str!("../fixtures/ended-predator-global.json")).expect("the predator fixture parses")
+}

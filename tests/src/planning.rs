@@ -69,3 +69,75 @@ pub fn print_won_record(
     println!("{}", serde_json::to_string(&record).expect("a record serialises"));
     record
 }
+
+/// Length of the shortest way from `a` to `b` that passes through the inside of none of the
+/// rectangles (`min`, `max`): straight if nothing is in the way, else over the rectangles'
+/// corners (a visibility graph). Touching a rectangle's side is allowed, so `b` may lie on
+/// one. A start inside a rectangle first leaves it by its nearest side. Infinite if there is
+/// no way.
+pub fn geodesic_around(rects: &[(Vec2, Vec2)], a: Vec2, b: Vec2) -> f32 {
+    let mut a = a;
+    let mut extra = 0.0;
+    for &(min, max) in rects {
+        if a.x > min.x && a.x < max.x && a.y > min.y && a.y < max.y {
+            let exits = [
+                (a.x - min.x, Vec2::new(min.x, a.y)),
+                (max.x - a.x, Vec2::new(max.x, a.y)),
+                (a.y - min.y, Vec2::new(a.x, min.y)),
+                (max.y - a.y, Vec2::new(a.x, max.y)),
+            ];
+            let (d, out) = exits
+                .into_iter()
+                .min_by(|p, q| p.0.total_cmp(&q.0))
+                .expect("four sides");
+            extra += d;
+            a = out;
+        }
+    }
+    let clear = |p: Vec2, q: Vec2| rects.iter().all(|&(min, max)| !segment_crosses_rect(p, q, min, max));
+    if clear(a, b) {
+        return extra + (b - a).length();
+    }
+    let mut nodes = vec![a, b];
+    nodes.extend(
+        rects
+            .iter()
+            .flat_map(|&(min, max)| [min, Vec2::new(max.x, min.y), max, Vec2::new(min.x, max.y)]),
+    );
+    let n = nodes.len();
+    let mut dist = vec![f32::INFINITY; n];
+    let mut done = vec![false; n];
+    dist[0] = 0.0;
+    while let Some(u) = (0..n)
+        .filter(|&i| !done[i] && dist[i].is_finite())
+        .min_by(|&i, &j| dist[i].total_cmp(&dist[j]))
+    {
+        if u == 1 {
+            break;
+        }
+        done[u] = true;
+        for w in 0..n {
+            if !done[w] && clear(nodes[u], nodes[w]) {
+                dist[w] = dist[w].min(dist[u] + (nodes[w] - nodes[u]).length());
+            }
+        }
+    }
+    extra + dist[1]
+}
+
+/// Arc length along `path` of the point's closest point, and its distance from the path.
+pub fn along(path: &[Vec2], p: Vec2) -> (f32, f32) {
+    let mut best = (f32::INFINITY, 0.0);
+    let mut s = 0.0;
+    for w in path.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = (b - a).length();
+        let t = ((p - a).dot(b - a) / (len * len)).clamp(0.0, 1.0);
+        let d = (a + (b - a) * t - p).length();
+        if d < best.0 {
+            best = (d, s + t * len);
+        }
+        s += len;
+    }
+    (best.1, best.0)
+}

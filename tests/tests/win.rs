@@ -37,11 +37,7 @@ fn the_winning_logs_win_on_their_last_tick() {
 fn the_same_logs_cut_short_do_not_win() {
     for mut record in won_records() {
         let cut = record.input.ticks() as usize - 30;
-        let mut shorter = InputLog::new();
-        for input in record.input.iter().take(cut) {
-            shorter.push(input);
-        }
-        record.input = shorter;
+        record.input = record.input.first(cut as u64);
         assert_eq!(replay(&record).unwrap().outcome, Outcome::Abandoned, "{}", record.game);
     }
 }
