@@ -175,10 +175,10 @@ pub async fn counts(
     let w = where_clause(ANALYSABLE, Some(game), filter, participant);
     let (from, from_binds) = from_clause(filter, participant);
     // The cutoff is a time: a share saved is never beyond it.
-    let slow = if measure.is_time() {
-        "completion_ticks > ?"
+    let (slow, mut binds) = if measure.is_time() {
+        ("completion_ticks > ?", vec![Bind::Int(filter.cutoff_ticks())])
     } else {
-        "? < 0"
+        ("1 = 0", Vec::new())
     };
     let has = has_result(measure);
     let sql = format!(
@@ -187,7 +187,6 @@ pub async fn counts(
          FROM {from} WHERE {} GROUP BY origin, has_result, slow",
         w.sql
     );
-    let mut binds = vec![Bind::Int(cutoff_key(measure, filter))];
     binds.extend(from_binds);
     binds.extend(w.binds);
     let rows = bind_all!(sqlx::query(AssertSqlSafe(crate::db::numbered(&sql))), binds)

@@ -8,7 +8,7 @@ use sqlx::{AnyPool, AssertSqlSafe};
 
 use swarm_core::game::Measure;
 
-use super::analysable::{cutoff_key, has_result, push_days, result_key, trials_source};
+use super::analysable::{has_result, push_days, result_key, trials_source};
 use super::kinds::{Outcome, Status, HUMAN_SOURCE, WON};
 use super::rows::{StoredTrial, STORED_COLUMNS};
 use super::sql::{bind_all, Bind};
@@ -56,19 +56,14 @@ pub async fn results(
         return Ok(Vec::new());
     };
     let has = has_result(measure);
-    let within = if measure.is_time() {
-        "completion_ticks <= ?"
-    } else {
-        "? >= 0"
-    };
-    let mut sql = format!(
-        "SELECT {OWN_COLUMNS} FROM trials WHERE participant_id = ? AND game = ? AND {has} AND {within} AND {source}"
-    );
-    let mut binds = vec![
-        Bind::Text(participant.to_owned()),
-        Bind::Text(game.to_owned()),
-        Bind::Int(cutoff_key(measure, filter)),
-    ];
+    let mut sql =
+        format!("SELECT {OWN_COLUMNS} FROM trials WHERE participant_id = ? AND game = ? AND {has} AND {source}");
+    let mut binds = vec![Bind::Text(participant.to_owned()), Bind::Text(game.to_owned())];
+    // The cutoff is a time: a share saved is never beyond it.
+    if measure.is_time() {
+        sql.push_str(" AND completion_ticks <= ?");
+        binds.push(Bind::Int(filter.cutoff_ticks()));
+    }
     push_days(&mut sql, &mut binds, filter);
     sql.push_str(" ORDER BY created_at DESC, id LIMIT ?");
     binds.push(Bind::Int(limit));
