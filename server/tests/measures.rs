@@ -182,8 +182,11 @@ async fn the_predator_game_is_served_and_its_trials_have_shares() {
         .post_json(&server, "/api/trials/start", &json!({"game": "predator"}))
         .await;
     let text = std::fs::read_to_string(folder.join("predator.json")).unwrap();
-    // Ten seconds of global control toward home, then the page left: verified, no share.
-    let (left, _) = record(&text, &a, Some(Vec2::new(0.0, 20.0)), 600);
+    // A second of the pointer held toward home, then the page left: verified, no share. (A
+    // second cannot end the game, whatever controller and seed were drawn: the robots start
+    // spread over the field, and not all hundred can reach home or the pursuer in it.)
+    let (left, _) = record(&text, &a, Some(Vec2::new(0.0, 20.0)), 60);
+    assert_eq!(left.end_reason, Some(EndReason::Left), "still running after a second");
     let id = submit_record(&browser, &server, &a, &serde_json::to_value(&left).unwrap()).await;
     assert_eq!(browser.await_verdict(&server, &id).await["status"], "verified");
     assert_eq!(stored_score(&server, &id).await, None);
