@@ -24,6 +24,7 @@ pub mod game;
 pub mod games;
 pub mod hash;
 pub mod input;
+pub mod lab;
 pub mod matching;
 pub mod mouse;
 pub mod outcome;
