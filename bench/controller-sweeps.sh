@@ -5,8 +5,15 @@
 # per level, as the authors' robot sweep), each a CSV, an SVG and a summary in
 # docs/controller/. Every trial is simulated ticks from a fixed seed, so a rerun on any
 # machine writes the same numbers; only the wall times differ.
+# The lab-* entries are the control-law lab (`swarmcontrol lab`, docs/controller.md "The
+# control-law lab"): the mean PD gain sweep (the code's 10 s half-period and the 200 frames
+# its browser ran), the variance law per W (20 s and the browser's 350 frames) and the three
+# hybrids, 10 seeds each, into docs/controller/lab-*.{csv,md,svg} and lab-*-series.csv.
 #   bench/controller-sweeps.sh            # everything (about 15 minutes on 2 cores)
 #   bench/controller-sweeps.sh table      # any of: table as-coded robots noise damping shape
+#                                         #   lab-mean lab-mean-recorded lab-variance
+#                                         #   lab-variance-recorded lab-hybrid
+#   SWARMCONTROL=target/debug/swarmcontrol bench/controller-sweeps.sh lab-mean   # a built binary
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN="${SWARMCONTROL:-target/release/swarmcontrol}"
@@ -20,6 +27,11 @@ sweep() {
   "$BIN" sweep "$@" --out "$OUT/$name.csv" --svg "$OUT/$name.svg" | tee "$OUT/$name.md"
 }
 
+lab() {
+  echo "==> swarmcontrol lab $*" >&2
+  "$BIN" lab "$@" --seeds 10 --seed 1 --out "$OUT" >/dev/null
+}
+
 run() {
   case "$1" in
     table)   sweep table   --preset all --trials 30 --seed 1 ;;
@@ -28,12 +40,18 @@ run() {
     noise)   sweep noise   --preset vi-pf-or --trials 20 --seed 1 --noise 5,25,50,100,200 ;;
     damping) sweep damping --preset vi-pf-or --trials 20 --seed 1 --damping 0.5,1,1.5,2,3 ;;
     shape)   sweep shape   --preset vi-pf-or --trials 20 --seed 1 --shape hexagon,square,short-rect,long-rect,circle,triangle ;;
-    *) echo "unknown sweep $1 (table, as-coded, robots, noise, damping, shape)" >&2; exit 2 ;;
+    lab-mean)              lab mean --half-period 600 --steps 4 --every 2 ;;
+    lab-mean-recorded)     lab mean --half-period 200 --steps 4 --every 2 --name lab-mean-recorded ;;
+    lab-variance)          lab variance --noise 0.5,1,2,5,10 --half-period 1200 --cycles 2 --every 4 ;;
+    lab-variance-recorded) lab variance --noise 0.5,1,2,5,10 --half-period 350 --cycles 3 --every 2 --name lab-variance-recorded ;;
+    lab-hybrid)
+      for v in coded demo paper; do lab hybrid --variant "$v" --half-period 200 --ticks 3600 --every 3; done ;;
+    *) echo "unknown sweep $1 (table, as-coded, robots, noise, damping, shape, lab-mean, lab-mean-recorded, lab-variance, lab-variance-recorded, lab-hybrid)" >&2; exit 2 ;;
   esac
 }
 
 if [ $# -eq 0 ]; then
-  for s in table as-coded robots noise damping shape; do run "$s"; done
+  for s in table as-coded robots noise damping shape lab-mean lab-mean-recorded lab-variance lab-variance-recorded lab-hybrid; do run "$s"; done
 else
   for s in "$@"; do run "$s"; done
 fi

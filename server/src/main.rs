@@ -10,6 +10,7 @@ mod db;
 mod end_screen;
 mod error;
 mod experiments;
+mod lab;
 mod legacy;
 mod participant;
 mod rate_limit;
@@ -58,6 +59,9 @@ enum Command {
     /// core: the paper's table (--preset all) and its parameter sweeps (comma-separated
     /// --robots, --noise, --damping, --shape). Writes a CSV per trial and prints a summary.
     Sweep(sweep::SweepArgs),
+    /// The paper's §VI control-law simulations in the open box (mean PD, the variance law,
+    /// the hybrid), seeded and on every core: CSVs, an SVG and a Markdown summary per run.
+    Lab(lab::LabArgs),
     /// Checks an experiment file as the server would at start (docs/experiments.md) and
     /// draws its start scene at sampled levels (the ends and some between) into an SVG.
     CheckExperiment(check_experiment::CheckArgs),
@@ -83,6 +87,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Command::Sweep(args) => {
             if let Err(e) = sweep::run(&args) {
                 eprintln!("swarmcontrol sweep: {e}");
+                std::process::exit(2);
+            }
+            Ok(())
+        }
+        Command::Lab(args) => {
+            if let Err(e) = lab::run(&args) {
+                eprintln!("swarmcontrol lab: {e}");
                 std::process::exit(2);
             }
             Ok(())

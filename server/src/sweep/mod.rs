@@ -8,7 +8,7 @@
 mod paper;
 mod plan;
 mod report;
-mod runner;
+pub(crate) mod runner;
 mod svg;
 
 use std::io::IsTerminal;
@@ -72,7 +72,7 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
         plan.trials,
         plan.total()
     );
-    let progress = runner::Progress::new(plan.total(), std::io::stderr().is_terminal());
+    let progress = runner::Progress::new(("sweep", "trials"), plan.total(), std::io::stderr().is_terminal());
     let started = std::time::Instant::now();
     let results = runner::run(&plan, threads, progress);
     let wall = started.elapsed().as_secs_f64();

@@ -1,6 +1,7 @@
 //! Runs a plan's trials on worker threads: each takes the next (group, trial) from a shared
 //! counter, so a slow trial (a timeout is 60,000 ticks) does not hold up the others, and
-//! the results are the same whatever the number of threads.
+//! the results are the same whatever the number of threads. [`parallel`] is that pool for
+//! any list of jobs (the lab's runs use it too).
 
 use std::io::Write;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -26,6 +27,8 @@ pub struct TrialResult {
 
 /// Progress on stderr: a line redrawn in place on a terminal, else a line per 10 %.
 pub struct Progress {
+    /// The command and what it counts: ("sweep", "trials"), ("lab", "runs").
+    label: (&'static str, &'static str),
     total: usize,
     terminal: bool,
     started: Instant,
@@ -34,8 +37,9 @@ pub struct Progress {
 }
 
 impl Progress {
-    pub fn new(total: usize, terminal: bool) -> Self {
+    pub fn new(label: (&'static str, &'static str), total: usize, terminal: bool) -> Self {
         Self {
+            label,
             total,
             terminal,
             started: Instant::now(),
@@ -48,8 +52,10 @@ impl Progress {
         let elapsed = self.started.elapsed().as_secs_f64();
         let eta = elapsed / done.max(1) as f64 * (self.total - done) as f64;
         let line = format!(
-            "sweep: {done}/{} trials ({:.0} %), {elapsed:.0} s elapsed, about {eta:.0} s to go",
+            "{}: {done}/{} {} ({:.0} %), {elapsed:.0} s elapsed, about {eta:.0} s to go",
+            self.label.0,
             self.total,
+            self.label.1,
             100.0 * done as f64 / self.total as f64
         );
         let mut err = std::io::stderr().lock();
@@ -72,47 +78,56 @@ impl Progress {
     }
 }
 
-/// Every trial of the plan, `results[group][trial]`.
-pub fn run(plan: &Plan, threads: usize, mut progress: Progress) -> Vec<Vec<TrialResult>> {
+/// `job(0)`, …, `job(total − 1)` on `threads` workers, in index order whatever finishes
+/// first.
+pub fn parallel<T: Send>(
+    total: usize,
+    threads: usize,
+    mut progress: Progress,
+    job: impl Fn(usize) -> T + Sync,
+) -> Vec<T> {
     let next = AtomicUsize::new(0);
-    let total = plan.total();
-    let trials = plan.trials as usize;
-    let mut slots: Vec<Option<TrialResult>> = vec![None; total];
+    let mut slots: Vec<Option<T>> = (0..total).map(|_| None).collect();
     std::thread::scope(|scope| {
         let (tx, rx) = mpsc::channel();
         for _ in 0..threads.min(total) {
             let tx = tx.clone();
-            let next = &next;
+            let (next, job) = (&next, &job);
             scope.spawn(move || loop {
-                let job = next.fetch_add(1, Ordering::Relaxed);
-                if job >= total {
-                    break;
-                }
-                let group = &plan.groups[job / trials];
-                let seed = plan.seed_of((job % trials) as u32);
-                let t = run_journal(&group.config, &group.planner, seed);
-                let result = TrialResult {
-                    seed,
-                    outcome: t.outcome,
-                    ticks: t.ticks,
-                    seconds: t.seconds(),
-                    push_ticks: t.push_ticks,
-                    variance_ticks: t.variance_ticks,
-                    regather_ticks: t.regather_ticks,
-                    stuck_ticks: t.stuck_ticks,
-                };
-                if tx.send((job, result)).is_err() {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                if i >= total || tx.send((i, job(i))).is_err() {
                     break;
                 }
             });
         }
         drop(tx);
-        for (done, (job, result)) in rx.iter().enumerate() {
-            slots[job] = Some(result);
+        for (done, (i, result)) in rx.iter().enumerate() {
+            slots[i] = Some(result);
             progress.update(done + 1);
         }
     });
-    let mut flat = slots.into_iter().map(|s| s.expect("every job ran"));
+    slots.into_iter().map(|s| s.expect("every job ran")).collect()
+}
+
+/// Every trial of the plan, `results[group][trial]`.
+pub fn run(plan: &Plan, threads: usize, progress: Progress) -> Vec<Vec<TrialResult>> {
+    let trials = plan.trials as usize;
+    let flat = parallel(plan.total(), threads, progress, |job| {
+        let group = &plan.groups[job / trials];
+        let seed = plan.seed_of((job % trials) as u32);
+        let t = run_journal(&group.config, &group.planner, seed);
+        TrialResult {
+            seed,
+            outcome: t.outcome,
+            ticks: t.ticks,
+            seconds: t.seconds(),
+            push_ticks: t.push_ticks,
+            variance_ticks: t.variance_ticks,
+            regather_ticks: t.regather_ticks,
+            stuck_ticks: t.stuck_ticks,
+        }
+    });
+    let mut flat = flat.into_iter();
     (0..plan.groups.len())
         .map(|_| flat.by_ref().take(trials).collect())
         .collect()
