@@ -144,6 +144,25 @@ pub fn summary(plan: &Plan, runs: &[&[Run]]) -> String {
         Kind::Variance => variance_summary(&mut out, plan, runs),
         Kind::Hybrid => hybrid_table(&mut out, plan, runs),
     }
+    // The control input clamps each component at 4 full forces: say how close the runs came.
+    let largest = runs
+        .iter()
+        .flat_map(|r| r.iter())
+        .flat_map(|r| &r.samples)
+        .map(|s| s.control.x.abs().max(s.control.y.abs()))
+        .fold(0.0f32, f32::max);
+    let layout = plan.configs[0].setup.layout;
+    let full = swarm_core::lab::world::scene(layout, 0.0).robots[0].max_force;
+    let clamp = full * swarm_core::input::Force::MAX as f32 / swarm_core::input::Force::UNIT;
+    let _ = writeln!(
+        out,
+        "\nLargest control component commanded: {largest:.1} N per robot (the input's clamp: {clamp:.0} N{}).",
+        if largest > clamp {
+            "; some ticks were clamped"
+        } else {
+            "; none was clamped"
+        }
+    );
     out
 }
 
