@@ -310,6 +310,33 @@ async fn the_watch_page_carries_its_settings_and_refuses_bad_ones() {
     for speed in [1, 4, 16] {
         assert!(html.contains(&format!("data-watch=\"speed-{speed}\"")));
     }
+    for lab in [
+        "lab-mean",
+        "lab-variance",
+        "lab-hybrid-coded",
+        "lab-hybrid-demo",
+        "lab-hybrid-paper",
+    ] {
+        assert!(html.contains(&format!("<option value=\"{lab}\"")), "{lab} is offered");
+    }
+    let (status, html) = browser
+        .get(&server, "/watch?world=lab-hybrid-coded&noise=2&seed=4&robots=300")
+        .await;
+    assert_eq!(status, StatusCode::OK, "a lab run ignores the maze's robot count");
+    assert!(
+        html.contains(r#"data-lab="lab-hybrid-coded" data-noise="2" data-seed="4""#),
+        "{html}"
+    );
+    assert!(
+        !html.contains("data-watch=\"hand-back\""),
+        "nobody takes a lab run over"
+    );
+    assert!(!html.contains("data-overlay=\"policy\""), "a lab run has no plan");
+    assert!(html.contains("data-overlay=\"statistics\" checked") && html.contains("data-overlay=\"control\" checked"));
+    let (status, html) = browser.get(&server, "/watch?world=lab-mean&noise=101").await;
+    assert_eq!(status, StatusCode::BAD_REQUEST);
+    assert!(html.contains("up to 100"), "{html}");
+
     let (status, _) = browser.get(&server, "/watch").await;
     assert_eq!(status, StatusCode::OK, "every setting has a default");
     let (status, _) = browser.get(&server, "/watch?clock=manual").await;

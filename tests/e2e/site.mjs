@@ -13,7 +13,8 @@
 //     on-screen arrows (shown) on a phone.
 //  3. A mouse game ("Varying control", attractive) played with real pointer events, a won
 //     record of the fixtures replayed in the sandbox, which takes its parameter and seed.
-//  4. /watch: the automatic controller pushes the hexagon to the goal.
+//  4. /watch: the automatic controller pushes the hexagon to the goal; a control-law lab
+//     run (the hybrid) steps with its overlays.
 //  4b. An experiment loaded from a file plays in its sandbox; a 2017 game (predator) is
 //     played on its recorded page to its end, and its share saved is verified and shown.
 //  5. The results page of an experiment (the original's 2013 data imported at start) shows
@@ -335,6 +336,25 @@ async function watchTheAi({ page }, kind) {
   await shot(page, `${kind}-watch-won`);
 }
 
+// A run of the control-law lab on /watch: the hybrid law steers the swarm in the open box,
+// its overlays drawn; Step pauses and runs one tick.
+async function watchTheLab({ page }, kind) {
+  await page.goto(`${server.base}/watch?world=lab-hybrid-coded&seed=2&clock=manual`);
+  await waitForPhase(page, ['running'], 30000, 'opening the lab run on /watch');
+  await page.evaluate(() => window.swarmControl.advance(600));
+  const s = await state(page);
+  check(s.lab === 'lab-hybrid-coded' && s.tick === 600 && s.robots === 100, `expected the hybrid lab run at tick 600 with 100 robots: ${JSON.stringify(s)}`);
+  const tracking = s.goal[0] === 7.5 && s.goal[1] === 10;
+  const gathering = s.goal[0] === 0 && s.flags[0];
+  check(tracking || gathering, `expected the goal (7.5, 10) while tracking or x = 0 while gathering: ${JSON.stringify(s)}`);
+  check(JSON.stringify(s.band) === '[4,2]', `expected the coded thresholds σ²max 4, σ²min 2: ${JSON.stringify(s.band)}`);
+  check(s.mean[0] > 0.2 && s.mean[0] < 19.8 && s.var[0] > 0, `expected a swarm inside the box: ${JSON.stringify(s)}`);
+  await shot(page, `${kind}-watch-lab`);
+  await page.locator('[data-watch="step"]').click();
+  const stepped = await state(page);
+  check(stepped.tick === 601 && stepped.phase === 'paused', `expected Step to pause and run one tick: ${JSON.stringify({ tick: stepped.tick, phase: stepped.phase })}`);
+}
+
 // An experiment the server loaded from a file (experiments/, no Rust of its own): its card
 // and preview on the landing page, and its sandbox plays from the definition the page hands
 // the client.
@@ -427,6 +447,9 @@ try {
       await step(`${on}: a trial left by a reload and one left by a link are stored as left`, visit, () => leftTrials(visit));
       await step(`${on}: a mouse game won with pointer events`, visit, () => mouseGame(visit, kind));
       await step(`${on}: /watch, the automatic controller wins`, visit, () => watchTheAi(visit, kind));
+      if (kind === 'desktop') {
+        await step(`${on}: /watch, a control-law lab run with its overlays`, visit, () => watchTheLab(visit, kind));
+      }
       await step(`${on}: an experiment loaded from a file plays`, visit, () => fileExperiment(visit, kind));
       if (kind === 'desktop') {
         await step(`${on}: a 2017 game (predator) played to its end, its share saved verified`, visit, () => predatorGame(visit, kind));

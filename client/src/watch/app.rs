@@ -10,11 +10,11 @@ use std::rc::Rc;
 use serde_json::json;
 use swarm_core::input::ControlInput;
 use swarm_core::record::TrialRecord;
-use swarm_core::watch_protocol::{Overlay, Speed, WatchAction};
+use swarm_core::watch_protocol::WatchAction;
 use wasm_bindgen::prelude::*;
-use wasm_bindgen::JsCast;
-use web_sys::{Element, HtmlCanvasElement, KeyboardEvent, Window};
+use web_sys::{HtmlCanvasElement, KeyboardEvent, Window};
 
+use super::buttons::{listen, read_toggles, run_key, sync_buttons, Buttons};
 use super::overlay::{self, Arrow, Toggles};
 use super::session::{Driver, Watch};
 use super::text;
@@ -22,9 +22,9 @@ use super::world::WatchSettings;
 use crate::api;
 use crate::canvas_fit;
 use crate::controls::Controls;
-use crate::keyboard::{game_takes_activation, game_takes_shortcut, Target};
+use crate::keyboard::Target;
 use crate::outbox;
-use crate::page::dom::{context_2d, on, reload, status_element, window};
+use crate::page::dom::{context_2d, reload, status_element, window};
 use crate::page::keys::{self, KeyPage};
 use crate::page::{drive, Page, PageApp, Settled};
 use crate::render::{Line, Renderer, FIELD_PX};
@@ -247,43 +247,22 @@ impl WatchApp {
     /// The buttons show the state: the speed pressed, Pause or Resume, Hand back only while
     /// a human steers, only Restart once the run is over.
     fn sync_buttons(&self) {
-        let Some(document) = &self.document else { return };
-        let Ok(buttons) = document.query_selector_all("[data-watch]") else {
-            return;
-        };
         let over = self.watch.is_finished();
-        for i in 0..buttons.length() {
-            let Some(el) = buttons.item(i).and_then(|n| n.dyn_into::<Element>().ok()) else {
-                continue;
-            };
-            let Some(action) = el.get_attribute("data-watch").and_then(|a| WatchAction::from_name(&a)) else {
-                continue;
-            };
-            let pressed = match action {
-                WatchAction::Speed(s) => Some(s.ticks() == self.watch.speed()),
-                WatchAction::Pause => Some(self.watch.is_paused()),
-                _ => None,
-            };
-            if let Some(p) = pressed {
-                let _ = el.set_attribute("aria-pressed", if p { "true" } else { "false" });
-            }
-            if action == WatchAction::Pause {
-                el.set_text_content(Some(if self.watch.is_paused() { "Resume" } else { "Pause" }));
-            }
-            // Restart stays: it is how to watch again.
-            let disabled = action != WatchAction::Restart
-                && (over || (action == WatchAction::HandBack && self.watch.driver() != Driver::Human));
-            let _ = if disabled {
-                el.set_attribute("disabled", "")
-            } else {
-                el.remove_attribute("disabled")
-            };
-        }
+        let human = self.watch.driver() == Driver::Human;
+        sync_buttons(
+            self.document.as_ref(),
+            self.watch.speed(),
+            self.watch.is_paused(),
+            |action| over || (action == WatchAction::HandBack && !human),
+        );
     }
 }
 
 /// Runs `/watch` on `canvas`. The error is also shown on the page.
 pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
+    if canvas.has_attribute("data-lab") {
+        return super::lab_app::start(canvas);
+    }
     let window = window()?;
     let status = status_element(&window);
     let built = WatchSettings::from_attributes(|name| canvas.get_attribute(name))
@@ -323,25 +302,6 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
     drive(&window, &canvas, page, save)
 }
 
-/// The overlay checkboxes' current state (a reload keeps the boxes the viewer ticked).
-fn read_toggles(document: &web_sys::Document, toggles: &mut Toggles) {
-    let Ok(boxes) = document.query_selector_all("[data-overlay]") else {
-        return;
-    };
-    for i in 0..boxes.length() {
-        let Some(el) = boxes.item(i).and_then(|n| n.dyn_into::<Element>().ok()) else {
-            continue;
-        };
-        let checked = js_sys::Reflect::get(&el, &"checked".into())
-            .ok()
-            .and_then(|v| v.as_bool());
-        let overlay = el.get_attribute("data-overlay").and_then(|n| Overlay::from_name(&n));
-        if let (Some(overlay), Some(on)) = (overlay, checked) {
-            toggles.set(overlay, on);
-        }
-    }
-}
-
 impl KeyPage for WatchApp {
     /// The run's while it runs (a direction key takes over).
     fn wants_direction_keys(&self) -> bool {
@@ -353,30 +313,17 @@ impl KeyPage for WatchApp {
     }
 
     fn other_key(&mut self, e: &KeyboardEvent, window: &Window, target: Target, field_on_screen: bool) -> bool {
-        let space = e.code() == "Space" || e.key() == " ";
-        let ours = if space {
-            game_takes_activation(true, target, field_on_screen)
-        } else {
-            game_takes_shortcut(target, field_on_screen)
-        };
-        if !ours {
-            return false;
-        }
-        let action = match (e.code().as_str(), e.key().as_str()) {
-            ("KeyH", _) | (_, "h" | "H") => WatchAction::HandBack,
-            _ if space => WatchAction::Pause,
-            ("KeyN", _) | (_, "n" | "N" | ".") => WatchAction::Step,
-            ("Digit1", _) => WatchAction::Speed(Speed::X1),
-            ("Digit2", _) => WatchAction::Speed(Speed::X4),
-            ("Digit3", _) => WatchAction::Speed(Speed::X16),
-            ("KeyR", _) | (_, "r" | "R") => {
+        match run_key(e, target, field_on_screen) {
+            None => false,
+            Some(WatchAction::Restart) => {
                 reload(window);
-                return true;
+                true
             }
-            _ => return false,
-        };
-        self.act(action);
-        true
+            Some(action) => {
+                self.act(action);
+                true
+            }
+        }
     }
 
     fn can_restart(&self) -> bool {
@@ -384,45 +331,14 @@ impl KeyPage for WatchApp {
     }
 }
 
-/// The page's buttons (`data-watch`) and overlay checkboxes (`data-overlay`).
-fn listen(window: &Window, page: &Rc<RefCell<WatchPage>>) -> Result<(), JsValue> {
-    let Some(document) = window.document() else {
-        return Ok(());
-    };
-    let buttons = document.query_selector_all("[data-watch]")?;
-    for i in 0..buttons.length() {
-        let Some(button) = buttons.item(i).and_then(|n| n.dyn_into::<Element>().ok()) else {
-            continue;
-        };
-        let Some(action) = button
-            .get_attribute("data-watch")
-            .and_then(|a| WatchAction::from_name(&a))
-        else {
-            continue;
-        };
-        let (button_page, button_window) = (Rc::clone(page), window.clone());
-        on(&button, "click", move |_| {
-            if action == WatchAction::Restart {
-                reload(&button_window);
-            } else if let Ok(mut page) = button_page.try_borrow_mut() {
-                page.dirty |= page.app.act(action);
-            }
-        })?;
+impl Buttons for WatchApp {
+    fn act(&mut self, action: WatchAction) -> bool {
+        WatchApp::act(self, action)
     }
-    let boxes = document.query_selector_all("[data-overlay]")?;
-    for i in 0..boxes.length() {
-        let Some(el) = boxes.item(i).and_then(|n| n.dyn_into::<Element>().ok()) else {
-            continue;
-        };
-        let (box_page, box_document) = (Rc::clone(page), document.clone());
-        on(&el, "change", move |_| {
-            if let Ok(mut page) = box_page.try_borrow_mut() {
-                read_toggles(&box_document, &mut page.app.toggles);
-                page.dirty = true;
-            }
-        })?;
+
+    fn toggles(&mut self) -> &mut Toggles {
+        &mut self.toggles
     }
-    Ok(())
 }
 
 /// Registers the run as an AI trial with its world (that call needs the server: a run

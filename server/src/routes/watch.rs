@@ -13,6 +13,7 @@ use maud::Markup;
 use serde::Deserialize;
 use swarm_core::controller::config::{ObjectShape, Preset};
 use swarm_core::games::journal_maze;
+use swarm_core::lab::scenes::LabScene;
 use swarm_core::rng::MAX_SEED;
 use swarm_core::visualization::Visualization;
 
@@ -23,6 +24,8 @@ use crate::views::watch::{watch_page, Limits, Settings};
 
 /// Largest noise W offered (the journal maze's domain, the sweeps' top).
 const MAX_NOISE: u32 = 200;
+/// Largest noise W of a lab run (the lab box's domain).
+const MAX_LAB_NOISE: u32 = 100;
 
 pub fn router() -> Router<AppState> {
     Router::new().route("/watch", get(watch))
@@ -80,22 +83,42 @@ fn max_robots(world: &str) -> u32 {
         .map_or(1, |c| c.max_robots)
 }
 
+/// The worlds offered: the controller's, then the lab's runs.
+fn worlds() -> Vec<&'static str> {
+    let games = ai_worlds::all().into_iter().map(|g| g.name);
+    games.chain(LabScene::ALL.map(LabScene::name)).collect()
+}
+
+/// Most noise the world takes.
+fn max_noise(lab: Option<LabScene>) -> u32 {
+    if lab.is_some() {
+        MAX_LAB_NOISE
+    } else {
+        MAX_NOISE
+    }
+}
+
 fn check(query: &WatchQuery) -> Result<Settings, PageError> {
-    let worlds: Vec<&'static str> = ai_worlds::all().iter().map(|g| g.name).collect();
-    let world = named(&query.world, journal_maze::GAME.name, "world", &worlds)?;
+    let world = named(&query.world, journal_maze::GAME.name, "world", &worlds())?;
+    let lab = LabScene::from_name(world);
     let max_robots = max_robots(world);
     let preset = named(&query.preset, Preset::ViPfOr.name(), "preset", Preset::NAMES)?;
     let shape = named(&query.shape, ObjectShape::Hexagon.name(), "shape", ObjectShape::NAMES)?;
     let view = named(&query.view, "", "view", &Visualization::NAMES)?;
-    let robots = number(&query.robots, "number of robots", u64::from(max_robots))?;
+    // A lab run keeps its demo's robots: the field is the maze worlds' and left as it was.
+    let robots = match lab {
+        Some(_) => None,
+        None => number(&query.robots, "number of robots", u64::from(max_robots))?,
+    };
     if robots == Some(0) {
         return Err(PageError::BadRequest("the number of robots must be at least 1".into()));
     }
-    let noise = number(&query.noise, "noise", u64::from(MAX_NOISE))?;
+    let noise = number(&query.noise, "noise", u64::from(max_noise(lab)))?;
     let seed = number(&query.seed, "seed", MAX_SEED)?.unwrap_or(1);
     let text = |n: Option<u64>| n.map(|n| n.to_string()).unwrap_or_default();
     Ok(Settings {
         world,
+        lab,
         preset,
         robots: text(robots),
         noise: text(noise),
@@ -107,10 +130,9 @@ fn check(query: &WatchQuery) -> Result<Settings, PageError> {
 
 async fn watch(Query(query): Query<WatchQuery>) -> Result<Markup, PageError> {
     let settings = check(&query)?;
-    let worlds: Vec<&str> = ai_worlds::all().iter().map(|g| g.name).collect();
     let limits = Limits {
         max_robots: max_robots(settings.world),
-        max_noise: MAX_NOISE,
+        max_noise: max_noise(settings.lab),
     };
-    Ok(watch_page(&settings, &worlds, &limits))
+    Ok(watch_page(&settings, &worlds(), &limits))
 }

@@ -3,6 +3,7 @@
 
 use maud::{html, Markup};
 use swarm_core::controller::config::{ObjectShape, Preset};
+use swarm_core::lab::scenes::LabScene;
 use swarm_core::rng::MAX_SEED;
 use swarm_core::visualization::Visualization;
 use swarm_core::watch_protocol::{Overlay, Speed, WatchAction};
@@ -13,6 +14,8 @@ use super::layout::page;
 /// The checked settings, as the canvas attributes carry them ("" = the world's own).
 pub struct Settings {
     pub world: &'static str,
+    /// The lab run `world` names, if it is one (then the controller's settings are unused).
+    pub lab: Option<LabScene>,
     pub preset: &'static str,
     pub robots: String,
     pub noise: String,
@@ -27,9 +30,13 @@ pub struct Limits {
     pub max_noise: u32,
 }
 
+/// The overlays a lab run draws: there is no plan, region or field.
+const LAB_OVERLAYS: [Overlay; 2] = [Overlay::Statistics, Overlay::Control];
+
 /// What each overlay's checkbox says.
-fn overlay_label(overlay: Overlay) -> &'static str {
+fn overlay_label(overlay: Overlay, lab: bool) -> &'static str {
     match overlay {
+        Overlay::Control if lab => "Goal, control vector and mode",
         Overlay::Policy => "Policy arrows",
         Overlay::Region => "Region",
         Overlay::Statistics => "Mean, variance, thresholds",
@@ -45,8 +52,13 @@ pub fn watch_page(s: &Settings, worlds: &[&str], limits: &Limits) -> Markup {
         html! {
             h1 { "Watch the AI play" }
             p class="intro" {
-                "The automatic controller of the journal paper steers every robot with one shared input, using only \
-                 the swarm's mean and variance and a plan of the maze. Press an arrow key (or WASD) to take over, H to hand back."
+                @if let Some(lab) = s.lab {
+                    (lab.title()) ". " (lab.about())
+                    " No keys steer here: the law alone drives every robot with one shared force."
+                } @else {
+                    "The automatic controller of the journal paper steers every robot with one shared input, using only \
+                     the swarm's mean and variance and a plan of the maze. Press an arrow key (or WASD) to take over, H to hand back."
+                }
             }
             (form(s, worlds, limits))
             div class="game watch" {
@@ -60,22 +72,29 @@ pub fn watch_page(s: &Settings, worlds: &[&str], limits: &Limits) -> Markup {
                                 aria-pressed=(if speed == Speed::X1 { "true" } else { "false" }) { (speed.ticks()) "x" }
                         }
                     }
-                    button type="button" data-watch=(WatchAction::HandBack.name()) disabled { "Hand back to the AI (H)" }
+                    @if s.lab.is_none() {
+                        button type="button" data-watch=(WatchAction::HandBack.name()) disabled { "Hand back to the AI (H)" }
+                    }
                     button type="button" data-watch=(WatchAction::Restart.name()) { "Restart" }
                 }
-                canvas id="game-canvas" width="600" height="600" data-world=(s.world) data-preset=(s.preset)
-                    data-robots=(s.robots) data-noise=(s.noise) data-shape=(s.shape) data-view=(s.view)
-                    data-seed=(s.seed) tabindex="0" {}
+                @if let Some(lab) = s.lab {
+                    canvas id="game-canvas" width="600" height="600" data-lab=(lab.name()) data-noise=(s.noise)
+                        data-seed=(s.seed) tabindex="0" aria-label=(lab.title()) {}
+                } @else {
+                    canvas id="game-canvas" width="600" height="600" data-world=(s.world) data-preset=(s.preset)
+                        data-robots=(s.robots) data-noise=(s.noise) data-shape=(s.shape) data-view=(s.view)
+                        data-seed=(s.seed) tabindex="0" {}
+                }
                 fieldset class="watch-overlays" {
                     legend { "Overlays" }
-                    @for overlay in Overlay::ALL {
-                        label { input type="checkbox" data-overlay=(overlay.name()) checked; " " (overlay_label(overlay)) }
+                    @for overlay in Overlay::ALL.into_iter().filter(|o| s.lab.is_none() || LAB_OVERLAYS.contains(o)) {
+                        label { input type="checkbox" data-overlay=(overlay.name()) checked; " " (overlay_label(overlay, s.lab.is_some())) }
                     }
                 }
                 div id="game-status" role="status" {}
                 section id="end-screen" class="end-screen" hidden aria-live="polite" {}
             }
-            (science())
+            @if s.lab.is_some() { (lab_science()) } @else { (science()) }
             (super::loaded_experiments())
             script type="module" src="/static/js/watch.js" {}
         },
@@ -106,6 +125,33 @@ fn form(s: &Settings, worlds: &[&str], limits: &Limits) -> Markup {
             input id="watch-seed" name="seed" type="number" min="0" max=(MAX_SEED) value=(s.seed);
             " "
             button type="submit" { "Watch" }
+        }
+    }
+}
+
+/// What a lab run's overlays show.
+fn lab_science() -> Markup {
+    html! {
+        section class="science" {
+            h2 { "What the overlays show" }
+            ul {
+                li {
+                    strong { "Statistics" }
+                    ": the blue dot is the swarm's mean and the blue ellipse has its standard deviations as \
+                     semi-axes. In the hybrid runs the dashed red circle is √σ²max (past it the swarm is gathered \
+                     against the wall) and the dashed green one √σ²min (inside it, tracking resumes); in the \
+                     variance run the green circle is the reference √σ²ref."
+                }
+                li {
+                    strong { "Control" }
+                    ": the orange dot is the goal the law steers the mean to, the black arrow from the mean the \
+                     force every robot gets (one unit per 10 N), and the label the mode."
+                }
+            }
+            p {
+                "These are the control-law simulations of the journal paper's §VI, seeded and in simulated time: \
+                 the same runs as " code { "swarmcontrol lab" } ". A lab run is not a trial and is not stored."
+            }
         }
     }
 }

@@ -6,6 +6,7 @@
 
 pub mod metrics;
 mod run;
+pub mod scenes;
 mod setup;
 pub mod world;
 
