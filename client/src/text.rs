@@ -77,10 +77,23 @@ fn controller_verb(controller: MouseController) -> &'static str {
     }
 }
 
-/// The overview in one sentence, for #game-status.
+/// The overview in one sentence, for #game-status; a mouse game's first names the
+/// controller the player was assigned.
 pub fn overview_status(n: usize, play: Play) -> String {
     let [a, b, c] = overview_lines(n, play);
-    format!("{a} {b} {c}.")
+    match play {
+        Play::Pointer(controller) => format!("{}. {a} {b} {c}.", controller_label(controller)),
+        _ => format!("{a} {b} {c}."),
+    }
+}
+
+/// The controller a mouse game runs, as its corner plate names it: "Attractive controller".
+pub fn controller_label(controller: MouseController) -> &'static str {
+    match controller {
+        MouseController::Attractive => "Attractive controller",
+        MouseController::Repulsive => "Repulsive controller",
+        MouseController::Global => "Global controller",
+    }
 }
 
 /// The sandbox's reminder that nothing is recorded.
@@ -92,10 +105,13 @@ pub fn seconds(ticks: u32) -> String {
     swarm_core::time::format_seconds(ticks)
 }
 
-/// The timer in the canvas corner and in #game-status: "Time: 12.3 s".
+/// The timer in the canvas corner: "Time: 12.3 s".
 pub fn timer(ticks: u32) -> String {
     format!("Time: {} s", seconds(ticks))
 }
+
+/// `#game-status` while a game runs (a live region: it changes with the phase only).
+pub const RUNNING_STATUS: &str = "The game is running; the time is shown on the field.";
 
 /// Headline of the win overlay.
 pub fn won_headline(ticks: u32) -> String {
@@ -109,8 +125,15 @@ pub fn saved_headline(percent: f64, ticks: u32) -> String {
     format!("You saved {saved} of the robots in {} seconds.", seconds(ticks))
 }
 
-/// Headline when the player left the game paused too long.
-pub const INACTIVE_HEADLINE: &str = "The trial ended: no input for 40 seconds.";
+/// Headline when the player left the game paused too long: the seconds of play the record
+/// has, and why it ended (the end screen says the same).
+pub fn inactive_headline(ticks: u32) -> String {
+    format!(
+        "The trial ended after {} seconds: {}.",
+        seconds(ticks),
+        swarm_core::trial_run::idle_end_clause()
+    )
+}
 
 /// How to leave a pause.
 fn resume_line(play: Play) -> &'static str {
@@ -229,6 +252,10 @@ mod tests {
         let lines = overview_lines(16, repulsive);
         assert_eq!(lines[0], "Hold the mouse button (or touch)");
         assert_eq!(lines[1], "to push away all 16 robots.");
+        assert_eq!(
+            overview_status(16, repulsive),
+            "Repulsive controller. Hold the mouse button (or touch) to push away all 16 robots. Press on the field to start."
+        );
         assert_eq!(pause_lines(9, repulsive)[1], "Press on the field to continue.");
         assert_eq!(pause_lines(9, KEYS)[1], "Press an arrow key to continue.");
         assert_eq!(hidden_pause_lines(repulsive)[1], "Press on the field to continue.");
@@ -255,6 +282,14 @@ mod tests {
         assert_eq!(robots_label(1), "1 robot");
         assert_eq!(robots_label(500), "500 robots");
         assert_eq!(overview_lines(1, KEYS)[1], "to move the robot.");
+    }
+
+    #[test]
+    fn the_idle_end_gives_the_seconds_of_play_and_why_without_contradiction() {
+        assert_eq!(
+            inactive_headline(630),
+            "The trial ended after 10.5 seconds: no input for 10 seconds, and nobody came back during the 30-second pause."
+        );
     }
 
     #[test]

@@ -34,7 +34,7 @@ pub enum Phase {
 pub use swarm_core::trial_run::IDLE_TICKS_BEFORE_PAUSE;
 /// Time in the pause before the trial is abandoned (30 s, as RX). Wall-clock time on purpose:
 /// nothing is simulated while paused, and the player's absence is a real-world matter.
-pub const PAUSE_MS_BEFORE_ABANDON: f64 = 30_000.0;
+pub const PAUSE_MS_BEFORE_ABANDON: f64 = swarm_core::trial_run::IDLE_PAUSE_SECONDS as f64 * 1000.0;
 
 /// Why a trial is paused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

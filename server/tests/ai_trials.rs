@@ -297,6 +297,10 @@ async fn the_watch_page_carries_its_settings_and_refuses_bad_ones() {
         r#"data-world="journal-maze" data-preset="vi-pf-or" data-robots="" data-noise="5" data-shape="hexagon" data-view="" data-seed="3""#
     ));
     assert!(html.contains(r#"<script type="module" src="/static/js/watch.js"></script>"#));
+    assert!(
+        html.contains(r#"role="img" aria-label="The field of journal-maze"#),
+        "the canvas has an accessible name"
+    );
     for world in ["journal-maze", "varying-number", "varying-visualization"] {
         assert!(html.contains(&format!("<option value=\"{world}\"")), "{world}");
     }
@@ -333,6 +337,12 @@ async fn the_watch_page_carries_its_settings_and_refuses_bad_ones() {
     );
     assert!(!html.contains("data-overlay=\"policy\""), "a lab run has no plan");
     assert!(html.contains("data-overlay=\"statistics\" checked") && html.contains("data-overlay=\"control\" checked"));
+    let (_, html) = browser.get(&server, "/watch?speed=16").await;
+    assert!(
+        html.contains(r#"data-watch="speed-16" aria-pressed="true""#)
+            && html.contains(r#"data-watch="speed-1" aria-pressed="false""#),
+        "a run watched again starts at the speed in its address"
+    );
     let (status, html) = browser.get(&server, "/watch?world=lab-mean&noise=101").await;
     assert_eq!(status, StatusCode::BAD_REQUEST);
     assert!(html.contains("up to 100"), "{html}");
@@ -354,6 +364,7 @@ async fn the_watch_page_carries_its_settings_and_refuses_bad_ones() {
         ("shape=star", "no shape"),
         ("view=blurry", "no view"),
         ("seed=abc", "seed"),
+        ("speed=3", "the speed must be 1, 4 or 16"),
     ] {
         let (status, html) = browser.get(&server, &format!("/watch?{query}")).await;
         assert_eq!(status, StatusCode::BAD_REQUEST, "{query}");

@@ -10,6 +10,7 @@ use serde_json::json;
 use swarm_core::game::InputModel;
 use swarm_core::games;
 use swarm_core::input::{InputRun, Keys};
+use swarm_core::record::{EndReason, TrialRecord};
 
 fn input_of(game: &swarm_core::game::GameDefinition) -> InputModel {
     game.scene(&game.domain.levels()[0], None, 1).unwrap().input
@@ -23,6 +24,11 @@ async fn every_game_has_a_play_page_with_its_instructions_and_science() {
         let (status, html) = browser.get(&server, &format!("/play/{}", game.name)).await;
         assert_eq!(status, StatusCode::OK, "{}", game.name);
         assert!(html.contains(&format!(r#"data-game="{}""#, game.name)), "{}", game.name);
+        assert!(
+            html.contains(r#"role="img" aria-label="The game field of "#),
+            "{}: the canvas has an accessible name",
+            game.name
+        );
         assert!(html.contains("<h2>How to play</h2>") && html.contains("<h2>The science</h2>"));
         assert!(!game.science.is_empty(), "{} has science text", game.name);
         // Text is HTML-escaped, so compare the first words only.
@@ -82,7 +88,10 @@ async fn abandon_one(browser: &Browser, server: &Server, game: &str) -> String {
     let started = browser
         .post_json(server, "/api/trials/start", &json!({ "game": game }))
         .await;
-    let record = common::abandoned_record(&started, vec![InputRun::keys(30, Keys::RIGHT)]);
+    let record = TrialRecord {
+        end_reason: Some(EndReason::Idle),
+        ..common::abandoned_record(&started, vec![InputRun::keys(30, Keys::RIGHT)])
+    };
     let id = common::submit_record(browser, server, &started, &serde_json::to_value(&record).unwrap()).await;
     assert_eq!(browser.await_verdict(server, &id).await["status"], "verified");
     id
@@ -126,7 +135,13 @@ async fn the_end_screen_shows_the_time_everyones_results_the_stars_and_the_next_
     // The last experiment's next one wraps around to the first.
     let id = abandon_one(&me, &server, "foraging").await;
     let (_, html) = me.get(&server, &format!("/trials/{id}/end")).await;
-    assert!(html.contains("This game ended unfinished after 10.5 seconds"), "{html}");
+    assert!(
+        html.contains(
+            "This game ended unfinished after 10.5 seconds: no input for 10 seconds, and nobody came back \
+             during the 30-second pause; it is recorded too."
+        ),
+        "the seconds of play and the idle seconds in one sentence that does not contradict itself: {html}"
+    );
     assert!(html.contains(r#"href="/play/varying-number">Next experiment: Varying number</a>"#));
 }
 

@@ -7,8 +7,7 @@ use reqwest::header::{CONTENT_TYPE, COOKIE, LOCATION};
 use reqwest::StatusCode;
 use uuid::Uuid;
 
-const CANVAS: &str =
-    r#"<canvas id="game-canvas" width="600" height="600" data-game="varying-number" tabindex="0"></canvas>"#;
+const CANVAS: &str = r#"<canvas id="game-canvas" width="600" height="600" data-game="varying-number" role="img" aria-label="The game field of Varying number: the robots, the walls and the goal" tabindex="0"></canvas>"#;
 
 #[tokio::test]
 async fn health_check_answers_ok() {

@@ -20,6 +20,20 @@ use crate::time::TICK_HZ;
 /// trial pauses: "Are you still there?" after 10 simulated seconds, as the original did.
 pub const IDLE_TICKS_BEFORE_PAUSE: u32 = 10 * TICK_HZ;
 
+/// Seconds the pause waits for the player before the trial ends (30, as the original did).
+/// Wall-clock on the page: nothing is simulated while paused.
+pub const IDLE_PAUSE_SECONDS: u32 = 30;
+
+/// Why an idle trial ended, in the words the page and the end screen both use: the record's
+/// time stops when the pause opens, so the seconds of play and the seconds without input
+/// differ, and the sentence says both without contradiction.
+pub fn idle_end_clause() -> String {
+    format!(
+        "no input for {} seconds, and nobody came back during the {IDLE_PAUSE_SECONDS}-second pause",
+        IDLE_TICKS_BEFORE_PAUSE / TICK_HZ
+    )
+}
+
 /// The rules a trial runs under.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct TrialRules {

@@ -353,6 +353,12 @@ async function watchTheLab({ page }, kind) {
   await page.locator('[data-watch="step"]').click();
   const stepped = await state(page);
   check(stepped.tick === 601 && stepped.phase === 'paused', `expected Step to pause and run one tick: ${JSON.stringify({ tick: stepped.tick, phase: stepped.phase })}`);
+  // Watching again keeps the speed chosen: the page keeps it in its address.
+  await page.locator('[data-watch="speed-4"]').click();
+  check(new URL(page.url()).searchParams.get('speed') === '4', `expected the address to keep the speed 4: ${page.url()}`);
+  await Promise.all([page.waitForNavigation({ timeout: 10000 }), page.locator('[data-watch="restart"]').click()]);
+  const again = await waitForPhase(page, ['running'], 30000, 'watching the lab run again');
+  check(again.tick === 0 && again.speed === 4, `expected the run watched again from tick 0 at 4x: ${JSON.stringify({ tick: again.tick, speed: again.speed })}`);
 }
 
 // An experiment the server loaded from a file (experiments/, no Rust of its own): its card

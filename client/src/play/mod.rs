@@ -74,6 +74,10 @@ impl PageApp for App {
         let sim = self.trial.sim();
         self.renderer.draw_scene(sim)?;
         self.renderer.draw_timer(sim.tick())?;
+        if let text::Play::Pointer(controller) = self.play() {
+            // The level of "Varying control": the player sees which one they were given.
+            self.renderer.draw_corner_label(text::controller_label(controller))?;
+        }
         match self.trial.phase() {
             Phase::Overview => self.renderer.draw_overview(sim, self.play())?,
             Phase::Running => {}
@@ -86,7 +90,9 @@ impl PageApp for App {
     fn status_text(&self) -> String {
         match self.trial.phase() {
             Phase::Overview => text::overview_status(self.trial.sim().robot_count(), self.play()),
-            Phase::Running => text::timer(self.trial.sim().tick()),
+            // Not the timer: #game-status is a live region, and a screen reader would read
+            // it out ten times a second. The time is on the field; this changes per phase.
+            Phase::Running => text::RUNNING_STATUS.to_owned(),
             Phase::Paused => self.pause_text().join(" "),
             Phase::Finished(_) => {
                 let mut s = format!("{} {}", self.headline(), self.save_line());
@@ -156,7 +162,7 @@ impl App {
         }
         match self.trial.phase() {
             Phase::Finished(Outcome::Abandoned) if self.trial.abandon_reason() == Some(EndReason::Idle) => {
-                text::INACTIVE_HEADLINE.to_owned()
+                text::inactive_headline(self.trial.sim().tick())
             }
             Phase::Finished(Outcome::Abandoned) => text::abandoned_headline(self.trial.max_ticks()),
             _ => text::won_headline(self.trial.sim().tick()),

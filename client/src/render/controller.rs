@@ -1,13 +1,13 @@
 //! The overlays of `/watch` (geometry from [`crate::watch::overlay`]): the policy arrows,
 //! the region, the swarm's statistics and thresholds, the potential field, the corner and
-//! the control vector, and the mode in the top-right corner. Translucent, so the swarm and
-//! the object stay readable under them.
+//! the control vector (the mode goes on the corner plate, `draw_corner_label`). Translucent,
+//! so the swarm and the object stay readable under them.
 
 use std::f64::consts::TAU;
 
 use swarm_core::Vec2;
 
-use super::{px, Draw, Renderer, INK};
+use super::{px, Draw, Renderer};
 use crate::watch::overlay::{Arrow, Ellipse, Marks};
 
 const POLICY: &str = "rgba(120,120,120,0.55)";
@@ -26,7 +26,6 @@ pub(super) const FIELD: &str = "rgba(100,0,100,0.9)";
 const FIELD_DASH: [f64; 2] = [6.0, 4.0];
 const CORNER: &str = "rgba(255,120,0,0.95)";
 const CONTROL: &str = "rgba(0,0,0,0.85)";
-const LABEL_BACKGROUND: &str = "rgba(255,255,255,0.85)";
 
 impl Renderer {
     /// The grid's policy, under everything else of the overlay.
@@ -81,20 +80,6 @@ impl Renderer {
             ctx.stroke();
         }
         Ok(())
-    }
-
-    /// The mode and speed, top right.
-    pub fn draw_mode(&self, text: &str) -> Draw {
-        let ctx = &self.ctx;
-        ctx.set_font("bold 18px sans-serif");
-        let w = ctx.measure_text(text)?.width();
-        let (x, y) = (self.width - 20.0, 30.0);
-        ctx.set_fill_style_str(LABEL_BACKGROUND);
-        ctx.fill_rect(x - w - 8.0, y - 13.0, w + 16.0, 26.0);
-        ctx.set_fill_style_str(INK);
-        ctx.set_text_align("right");
-        ctx.set_text_baseline("middle");
-        ctx.fill_text(text, x, y)
     }
 
     /// A shaft and a two-stroke head of `head` world units, added to the current path.

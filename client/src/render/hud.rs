@@ -37,27 +37,16 @@ impl Renderer {
         ctx.line_to(mark, y + h + 4.0);
         ctx.stroke();
         ctx.set_font("bold 16px sans-serif");
-        ctx.set_text_align("right");
-        ctx.set_text_baseline("middle");
-        ctx.set_fill_style_str(INK);
         let percent = (100.0 * collected / total).round();
-        ctx.fill_text(&format!("Food home: {percent} %"), x - 10.0, y + h / 2.0)
+        self.plated_text(&format!("Food home: {percent} %"), x - 14.0, y + h / 2.0, "right")
     }
 
     /// "Saved 12 · caught 3 · out 85" in the top right corner (predator).
     pub(super) fn draw_rescue_tally(&self, sim: &Simulation) -> Draw {
         let (saved, caught) = (sim.robots_saved(), sim.robots_caught());
         let out = sim.robot_count() as u32 - saved - caught;
-        let ctx = &self.ctx;
-        ctx.set_font("bold 16px sans-serif");
-        ctx.set_text_align("right");
-        ctx.set_text_baseline("middle");
+        self.ctx.set_font("bold 16px sans-serif");
         let text = format!("Saved {saved} · caught {caught} · out {out}");
-        let width = ctx.measure_text(&text)?.width();
-        let (x, y) = (self.width - 20.0, 30.0);
-        ctx.set_fill_style_str(BAR_BACKGROUND);
-        ctx.fill_rect(x - width - 8.0, y - 12.0, width + 16.0, 24.0);
-        ctx.set_fill_style_str(INK);
-        ctx.fill_text(&text, x, y)
+        self.plated_text(&text, self.width - 20.0, 30.0, "right")
     }
 }

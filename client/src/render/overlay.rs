@@ -12,14 +12,32 @@ pub(super) const CALL_TO_ACTION: &str = "#B00000";
 pub(super) const LABEL_BACKGROUND: &str = "rgba(255,255,255,0.85)";
 
 impl Renderer {
-    /// "Time: 12.3 s" in the top-left corner, inside the frame.
+    /// "Time: 12.3 s" in the top-left corner, inside the frame, on a plate (robots and food
+    /// pass under it).
     pub fn draw_timer(&self, ticks: u32) -> Draw {
+        self.ctx.set_font("bold 20px sans-serif");
+        self.plated_text(&text::timer(ticks), 20.0, 30.0, "left")
+    }
+
+    /// A plate in the top-right corner: a mouse game's controller, /watch's mode and speed.
+    pub fn draw_corner_label(&self, t: &str) -> Draw {
+        self.ctx.set_font("bold 18px sans-serif");
+        self.plated_text(t, self.width - 20.0, 30.0, "right")
+    }
+
+    /// The heads-up texts: `t` in the current font on a light plate, vertically centred on
+    /// `y`, starting at `x` (`align` "left") or ending there ("right"), so it reads over
+    /// whatever moves under it.
+    pub(super) fn plated_text(&self, t: &str, x: f64, y: f64, align: &str) -> Draw {
         let ctx = &self.ctx;
-        ctx.set_font("bold 20px sans-serif");
-        ctx.set_text_align("left");
-        ctx.set_text_baseline("top");
+        let w = ctx.measure_text(t)?.width();
+        let left = if align == "right" { x - w } else { x };
+        ctx.set_fill_style_str(LABEL_BACKGROUND);
+        ctx.fill_rect(left - 8.0, y - 13.0, w + 16.0, 26.0);
         ctx.set_fill_style_str(INK);
-        ctx.fill_text(&text::timer(ticks), 20.0, 20.0)
+        ctx.set_text_align(align);
+        ctx.set_text_baseline("middle");
+        ctx.fill_text(t, x, y)
     }
 
     /// The overview: labels by the object and the swarm, and the instructions (for `play`,

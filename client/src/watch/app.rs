@@ -14,7 +14,7 @@ use swarm_core::watch_protocol::WatchAction;
 use wasm_bindgen::prelude::*;
 use web_sys::{HtmlCanvasElement, KeyboardEvent, Window};
 
-use super::buttons::{listen, read_toggles, run_key, sync_buttons, Buttons};
+use super::buttons::{asked_speed, listen, read_toggles, remember_speed, run_key, sync_buttons, Buttons};
 use super::overlay::{self, Arrow, Toggles};
 use super::session::{Driver, Watch};
 use super::text;
@@ -147,7 +147,7 @@ impl WatchApp {
         }
         self.renderer.draw_timer(sim.tick())?;
         if self.toggles.control {
-            self.renderer.draw_mode(&self.mode_label())?;
+            self.renderer.draw_corner_label(&self.mode_label())?;
         }
         if self.watch.is_finished() {
             let lines = self.end_lines();
@@ -201,16 +201,13 @@ impl WatchApp {
             return self.end_lines().join(" ");
         }
         let preset = self.watch.preset();
-        format!(
-            "{} {}",
-            crate::text::timer(self.watch.sim().tick()),
-            text::status(
-                self.watch.driver(),
-                preset,
-                self.mode_name(),
-                self.watch.speed(),
-                self.watch.is_paused()
-            )
+        // No timer: the live region is read out at each change (the time is on the field).
+        text::status(
+            self.watch.driver(),
+            preset,
+            self.mode_name(),
+            self.watch.speed(),
+            self.watch.is_paused(),
         )
     }
 
@@ -234,7 +231,12 @@ impl WatchApp {
                 self.watch.hand_back()
             }
             WatchAction::TakeOver => self.watch.take_over(),
-            WatchAction::Speed(speed) => self.watch.set_speed(speed),
+            WatchAction::Speed(speed) => {
+                if let Some(window) = web_sys::window() {
+                    remember_speed(&window, speed);
+                }
+                self.watch.set_speed(speed)
+            }
             // A reload, by the listener that has the window.
             WatchAction::Restart => false,
         };
@@ -268,7 +270,7 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
     let built = WatchSettings::from_attributes(|name| canvas.get_attribute(name))
         .and_then(|s| s.prepare())
         .and_then(Watch::new);
-    let watch = match built {
+    let mut watch = match built {
         Ok(w) => w,
         Err(message) => {
             if let Some(el) = &status {
@@ -277,6 +279,9 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
             return Err(message);
         }
     };
+    if let Some(speed) = asked_speed(&window) {
+        watch.set_speed(speed);
+    }
     let ctx = context_2d(&canvas)?;
     canvas_fit::apply(&canvas, canvas_fit::measure(&window, &canvas));
     let policy = overlay::policy_arrows(watch.pilot());

@@ -47,6 +47,20 @@ pub(super) fn run_key(e: &KeyboardEvent, target: Target, field_on_screen: bool) 
     })
 }
 
+/// Keeps `speed` in the address bar (`history.replaceState`), so watching again keeps it.
+pub(super) fn remember_speed(window: &Window, speed: Speed) {
+    let search = window.location().search().unwrap_or_default();
+    let url = super::speed_url::with_speed(&search, speed);
+    if let Ok(history) = window.history() {
+        let _ = history.replace_state_with_url(&JsValue::NULL, "", Some(&url));
+    }
+}
+
+/// The speed the address asks for (a run watched again), if any.
+pub(super) fn asked_speed(window: &Window) -> Option<Speed> {
+    super::speed_url::speed_in(&window.location().search().unwrap_or_default())
+}
+
 /// Shows the run's state on the page's `data-watch` buttons: the speed pressed, Pause or
 /// Resume, and each button `disabled(action)` says (Restart never: it is how to watch again).
 pub(super) fn sync_buttons(

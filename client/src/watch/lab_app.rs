@@ -13,7 +13,7 @@ use swarm_core::record::TrialRecord;
 use swarm_core::watch_protocol::WatchAction;
 use web_sys::{HtmlCanvasElement, KeyboardEvent, Window};
 
-use super::buttons::{listen, read_toggles, run_key, sync_buttons, Buttons};
+use super::buttons::{asked_speed, listen, read_toggles, remember_speed, run_key, sync_buttons, Buttons};
 use super::lab::{self, LabWatch};
 use super::overlay::Toggles;
 use crate::api;
@@ -63,7 +63,7 @@ impl PageApp for LabApp {
         }
         self.renderer.draw_timer(self.watch.run().simulation().tick())?;
         if self.toggles.control {
-            self.renderer.draw_mode(&self.mode_label())?;
+            self.renderer.draw_corner_label(&self.mode_label())?;
         }
         if self.watch.is_finished() {
             let lines = [
@@ -154,7 +154,12 @@ impl Buttons for LabApp {
             WatchAction::Step => {
                 self.watch.step();
             }
-            WatchAction::Speed(speed) => self.watch.set_speed(speed),
+            WatchAction::Speed(speed) => {
+                if let Some(window) = web_sys::window() {
+                    remember_speed(&window, speed);
+                }
+                self.watch.set_speed(speed);
+            }
             WatchAction::TakeOver | WatchAction::HandBack | WatchAction::Restart => return false,
         }
         self.sync();
@@ -209,7 +214,7 @@ pub fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
             .unwrap_or(1);
         Ok::<_, String>(LabWatch::new(scene, noise, seed))
     })();
-    let watch = match built {
+    let mut watch = match built {
         Ok(w) => w,
         Err(message) => {
             if let Some(el) = status_element(&window) {
@@ -218,6 +223,9 @@ pub fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
             return Err(message);
         }
     };
+    if let Some(speed) = asked_speed(&window) {
+        watch.set_speed(speed);
+    }
     let ctx = context_2d(&canvas)?;
     canvas_fit::apply(&canvas, canvas_fit::measure(&window, &canvas));
     let document = window.document();

@@ -17,5 +17,6 @@ pub mod lab;
 pub mod lab_app;
 pub mod overlay;
 pub mod session;
+pub mod speed_url;
 pub mod text;
 pub mod world;

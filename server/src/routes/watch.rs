@@ -16,6 +16,7 @@ use swarm_core::games::journal_maze;
 use swarm_core::lab::scenes::LabScene;
 use swarm_core::rng::MAX_SEED;
 use swarm_core::visualization::Visualization;
+use swarm_core::watch_protocol::Speed;
 
 use crate::ai_worlds;
 use crate::error::PageError;
@@ -42,6 +43,9 @@ struct WatchQuery {
     shape: Option<String>,
     view: Option<String>,
     seed: Option<String>,
+    /// Kept in the address by the page when the viewer picks a speed, so watching again
+    /// keeps it.
+    speed: Option<String>,
 }
 
 fn non_empty(v: &Option<String>) -> Option<&str> {
@@ -115,6 +119,11 @@ fn check(query: &WatchQuery) -> Result<Settings, PageError> {
     }
     let noise = number(&query.noise, "noise", u64::from(max_noise(lab)))?;
     let seed = number(&query.seed, "seed", MAX_SEED)?.unwrap_or(1);
+    let speed = match number(&query.speed, "speed", u64::from(u32::MAX))? {
+        None => Speed::X1,
+        Some(n) => Speed::from_ticks(n as u32)
+            .ok_or_else(|| PageError::BadRequest(format!("the speed must be 1, 4 or 16 (ticks per frame), not {n}")))?,
+    };
     let text = |n: Option<u64>| n.map(|n| n.to_string()).unwrap_or_default();
     Ok(Settings {
         world,
@@ -125,6 +134,7 @@ fn check(query: &WatchQuery) -> Result<Settings, PageError> {
         shape,
         view,
         seed,
+        speed,
     })
 }
 

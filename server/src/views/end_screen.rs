@@ -6,6 +6,7 @@
 use maud::{html, Markup};
 use swarm_core::game::{GameDefinition, Measure};
 use swarm_core::time::format_seconds;
+use swarm_core::trial_run::idle_end_clause;
 
 use super::{completion, stars};
 use crate::end_screen::ranking::Ranking;
@@ -95,6 +96,9 @@ fn headline(game: &GameDefinition, trial: &StoredTrial) -> Markup {
                     Some(saved) => { h2 { "You saved " (saved) " of the robots in " (seconds) " seconds!" } }
                     None => { h2 { "The game ended after " (seconds) " seconds." } }
                 }
+            }
+            (_, _) if trial.record.end_reason == Some(EndReason::Idle) => {
+                h2 { "This game ended unfinished after " (seconds) " seconds: " (idle_end_clause()) "; it is recorded too." }
             }
             (_, _) => {
                 h2 { "This game ended unfinished after " (seconds) " seconds; it is recorded too." }

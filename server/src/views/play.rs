@@ -68,6 +68,7 @@ fn game_body(game: &GameDefinition, input: InputModel, sandbox: Option<&Sandbox>
                 data-parameter=[sandbox.map(|s| s.parameter_json)]
                 data-view=[sandbox.map(|s| s.view.map_or("", |v| v.name()))]
                 data-seed=[sandbox.map(|s| s.seed)]
+                role="img" aria-label=(format!("The game field of {}: the robots, the walls and the goal", game.title))
                 tabindex="0" {}
             @if keyboard {
                 (touch_arrows())

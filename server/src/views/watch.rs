@@ -22,6 +22,8 @@ pub struct Settings {
     pub shape: &'static str,
     pub view: &'static str,
     pub seed: u64,
+    /// The speed pressed at the start (a run watched again keeps its speed).
+    pub speed: Speed,
 }
 
 /// The ranges the form offers.
@@ -69,7 +71,7 @@ pub fn watch_page(s: &Settings, worlds: &[&str], limits: &Limits) -> Markup {
                         "Speed "
                         @for speed in Speed::ALL {
                             button type="button" data-watch=(WatchAction::Speed(speed).name())
-                                aria-pressed=(if speed == Speed::X1 { "true" } else { "false" }) { (speed.ticks()) "x" }
+                                aria-pressed=(if speed == s.speed { "true" } else { "false" }) { (speed.ticks()) "x" }
                         }
                     }
                     @if s.lab.is_none() {
@@ -79,11 +81,12 @@ pub fn watch_page(s: &Settings, worlds: &[&str], limits: &Limits) -> Markup {
                 }
                 @if let Some(lab) = s.lab {
                     canvas id="game-canvas" width="600" height="600" data-lab=(lab.name()) data-noise=(s.noise)
-                        data-seed=(s.seed) tabindex="0" aria-label=(lab.title()) {}
+                        data-seed=(s.seed) tabindex="0" role="img" aria-label=(format!("The field of the run {}", lab.title())) {}
                 } @else {
                     canvas id="game-canvas" width="600" height="600" data-world=(s.world) data-preset=(s.preset)
                         data-robots=(s.robots) data-noise=(s.noise) data-shape=(s.shape) data-view=(s.view)
-                        data-seed=(s.seed) tabindex="0" {}
+                        data-seed=(s.seed) tabindex="0" role="img"
+                        aria-label=(format!("The field of {}: the robots, the object, the maze and the controller's overlays", s.world)) {}
                 }
                 fieldset class="watch-overlays" {
                     legend { "Overlays" }
