@@ -10,11 +10,26 @@ use swarm_core::time::TICK_HZ;
 /// Length of one tick in milliseconds (the unit of `requestAnimationFrame` timestamps).
 pub const TICK_MS: f64 = 1000.0 / TICK_HZ as f64;
 
-/// Most ticks run in one frame. After a stall (a hidden tab, a GC pause, a slow machine) the
+/// Most ticks run in one frame (fewer when the frame's time budget runs out first:
+/// [`TICK_BUDGET_MS`]). After a stall (a hidden tab, a GC pause, a slow machine) the
 /// backlog is dropped instead of being caught up: catching up would make the next frames
 /// even slower (the "spiral of death") and would move the robots in a burst the player never
 /// saw. Simulated time, and so the completion time, simply pauses during the stall.
 pub const MAX_TICKS_PER_FRAME: u32 = 10;
+
+/// Wall time a frame may spend on its ticks before it stops and draws, in ms. A device too
+/// slow for real time (a low-end phone at 500 robots) then runs fewer ticks than the clock
+/// owes, drops the rest and draws: the game slows down smoothly instead of stalling for up
+/// to ten ticks between pictures. 40 ms of ticks and a frame's drawing keep it above 12
+/// frames a second wherever one tick and one drawing fit in 83 ms. The first tick of a frame
+/// always runs, so the game never stops.
+pub const TICK_BUDGET_MS: f64 = 40.0;
+
+/// Whether another tick may run in this frame: the first always (`ran` 0), later ones while
+/// the frame's ticks have taken less than [`TICK_BUDGET_MS`] (`spent_ms` since the first).
+pub fn within_budget(ran: u32, spent_ms: f64) -> bool {
+    ran == 0 || spent_ms < TICK_BUDGET_MS
+}
 
 /// How early a tick may run. Frame timestamps jitter by a fraction of a millisecond around
 /// 16.67 ms on a 60 Hz screen; without this slack that jitter would alternate 0 and 2 ticks
@@ -112,6 +127,13 @@ mod tests {
             t += TICK_MS + if i % 2 == 0 { 0.4 } else { -0.4 };
             assert_eq!(c.advance(t), 1, "frame {i}");
         }
+    }
+
+    #[test]
+    fn the_budget_always_allows_a_frames_first_tick_and_then_stops() {
+        assert!(within_budget(0, 1000.0), "the game never stops");
+        assert!(within_budget(5, TICK_BUDGET_MS - 0.1));
+        assert!(!within_budget(1, TICK_BUDGET_MS));
     }
 
     #[test]

@@ -202,12 +202,23 @@ impl Trial {
     /// One animation frame at `now_ms`: runs the ticks the clock grants, each with one
     /// `input()` sample. Returns the ticks run (0 outside the running phase).
     pub fn frame(&mut self, now_ms: f64, input: impl FnMut() -> ControlInput) -> u32 {
+        self.frame_within(now_ms, input, |_| true)
+    }
+
+    /// [`Self::frame`] within the frame's time budget: another tick runs while `more(ran)`
+    /// allows; the ticks it cuts are not owed later (the game slows down).
+    pub fn frame_within(
+        &mut self,
+        now_ms: f64,
+        input: impl FnMut() -> ControlInput,
+        more: impl FnMut(u32) -> bool,
+    ) -> u32 {
         self.check_pause(now_ms);
         if self.phase != Phase::Running {
             return 0;
         }
         let n = self.clock.advance(now_ms);
-        self.run_ticks(n, input)
+        self.run_ticks_while(n, input, more)
     }
 
     /// Ends an idle pause that has lasted PAUSE_MS_BEFORE_ABANDON (called every frame,
@@ -284,9 +295,19 @@ impl Trial {
 
     /// Runs up to `n` ticks, stopping early at the end of the trial or its idle pause.
     /// Returns the ticks run.
-    pub fn run_ticks(&mut self, n: u32, mut input: impl FnMut() -> ControlInput) -> u32 {
+    pub fn run_ticks(&mut self, n: u32, input: impl FnMut() -> ControlInput) -> u32 {
+        self.run_ticks_while(n, input, |_| true)
+    }
+
+    /// [`Self::run_ticks`], stopping early when `more(ran)` says no.
+    fn run_ticks_while(
+        &mut self,
+        n: u32,
+        mut input: impl FnMut() -> ControlInput,
+        mut more: impl FnMut(u32) -> bool,
+    ) -> u32 {
         let mut ran = 0;
-        while ran < n && self.phase == Phase::Running {
+        while ran < n && self.phase == Phase::Running && more(ran) {
             let state = self.run.step(input());
             ran += 1;
             match state {
@@ -624,6 +645,24 @@ mod tests {
         assert_eq!(t.sim().tick(), 0);
         assert_eq!(t.phase_name(), "overview");
         assert!(t.record().is_none());
+    }
+
+    #[test]
+    fn a_frame_over_its_budget_draws_and_the_ticks_it_cut_are_not_owed() {
+        // A device that manages one tick per frame (the budget spent after the first):
+        // every frame runs one tick, however late it comes, so the game slows down and
+        // keeps drawing instead of running ten ticks between pictures.
+        let mut t = Trial::new(start(20)).unwrap();
+        assert!(t.begin());
+        let one_per_frame = |ran: u32| crate::clock::within_budget(ran, if ran == 0 { 0.0 } else { 60.0 });
+        assert_eq!(t.frame_within(5000.0, right, one_per_frame), 1);
+        for i in 1..=5 {
+            let late = 5000.0 + f64::from(i) * 6.0 * TICK_MS;
+            assert_eq!(t.frame_within(late, right, one_per_frame), 1, "frame {i}");
+        }
+        assert_eq!(t.sim().tick(), 6, "slow motion: 6 ticks in 30 ticks' time");
+        // Back on a fast frame, only the time since the last frame is owed.
+        assert_eq!(t.frame(5000.0 + 32.0 * TICK_MS, right), 2);
     }
 
     #[test]

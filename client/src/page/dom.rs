@@ -31,6 +31,13 @@ pub(crate) fn on(target: &EventTarget, kind: &str, f: impl FnMut(web_sys::Event)
     Ok(())
 }
 
+/// The page's monotonic clock in ms (`performance.now()`), for the frame's tick budget.
+pub(crate) fn now_ms() -> f64 {
+    web_sys::window()
+        .and_then(|w| w.performance())
+        .map_or_else(js_sys::Date::now, |p| p.now())
+}
+
 pub(crate) fn reload(window: &Window) {
     if let Err(e) = window.location().reload() {
         web_sys::console::error_2(&"SwarmControl: reload failed:".into(), &e);

@@ -24,9 +24,14 @@ use crate::controls::Controls;
 
 /// What is a page's own: its run, its picture, its texts and its test-hook state.
 pub(crate) trait PageApp: 'static {
-    /// Runs the ticks the frame clock grants at `now_ms`, each with one `input()` sample;
-    /// the number run.
-    fn clock_ticks(&mut self, now_ms: f64, input: &mut dyn FnMut() -> ControlInput) -> u32;
+    /// Runs the ticks the frame clock grants at `now_ms`, each with one `input()` sample,
+    /// while `more(ran)` allows another (the frame's time budget); the number run.
+    fn clock_ticks(
+        &mut self,
+        now_ms: f64,
+        input: &mut dyn FnMut() -> ControlInput,
+        more: &mut dyn FnMut(u32) -> bool,
+    ) -> u32;
     /// Runs `n` ticks now (the manual clock's `advance(n)`); the number run.
     fn run_ticks(&mut self, n: u32, input: &mut dyn FnMut() -> ControlInput) -> u32;
     /// Once a frame after its ticks: a pause's countdown, the end.
@@ -84,7 +89,9 @@ impl<A: PageApp> Page<A> {
     pub(crate) fn frame(&mut self, now_ms: f64) -> Option<TrialRecord> {
         if !self.manual_clock {
             let controls = Rc::clone(&self.controls);
-            self.dirty |= self.app.clock_ticks(now_ms, &mut || controls.sample()) > 0;
+            let started = dom::now_ms();
+            let mut more = |ran| crate::clock::within_budget(ran, dom::now_ms() - started);
+            self.dirty |= self.app.clock_ticks(now_ms, &mut || controls.sample(), &mut more) > 0;
         }
         let settled = self.app.settle(now_ms);
         self.dirty |= settled.changed;

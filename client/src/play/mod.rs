@@ -46,8 +46,13 @@ pub(crate) struct App {
 pub(crate) type PlayPage = Page<App>;
 
 impl PageApp for App {
-    fn clock_ticks(&mut self, now_ms: f64, input: &mut dyn FnMut() -> ControlInput) -> u32 {
-        self.trial.frame(now_ms, input)
+    fn clock_ticks(
+        &mut self,
+        now_ms: f64,
+        input: &mut dyn FnMut() -> ControlInput,
+        more: &mut dyn FnMut(u32) -> bool,
+    ) -> u32 {
+        self.trial.frame_within(now_ms, input, more)
     }
 
     fn run_ticks(&mut self, n: u32, input: &mut dyn FnMut() -> ControlInput) -> u32 {

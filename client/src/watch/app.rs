@@ -45,8 +45,13 @@ struct WatchApp {
 type WatchPage = Page<WatchApp>;
 
 impl PageApp for WatchApp {
-    fn clock_ticks(&mut self, now_ms: f64, input: &mut dyn FnMut() -> ControlInput) -> u32 {
-        self.watch.frame(now_ms, input)
+    fn clock_ticks(
+        &mut self,
+        now_ms: f64,
+        input: &mut dyn FnMut() -> ControlInput,
+        more: &mut dyn FnMut(u32) -> bool,
+    ) -> u32 {
+        self.watch.frame_within(now_ms, input, more)
     }
 
     fn run_ticks(&mut self, n: u32, input: &mut dyn FnMut() -> ControlInput) -> u32 {

@@ -70,18 +70,23 @@ impl LabWatch {
     }
 
     /// One animation frame: the clock's ticks times the speed. Returns the ticks run.
-    pub fn frame(&mut self, now_ms: f64) -> u32 {
+    /// `more(ran)` is the frame's time budget, as on the controller's runs.
+    pub fn frame(&mut self, now_ms: f64, more: impl FnMut(u32) -> bool) -> u32 {
         if self.paused || self.hidden || self.is_finished() {
             return 0;
         }
         let n = self.clock.advance(now_ms) * self.speed.ticks();
-        self.run_ticks(n)
+        self.run_ticks_while(n, more)
     }
 
     /// Up to `n` ticks, stopping at the run's end.
     pub fn run_ticks(&mut self, n: u32) -> u32 {
+        self.run_ticks_while(n, |_| true)
+    }
+
+    fn run_ticks_while(&mut self, n: u32, mut more: impl FnMut(u32) -> bool) -> u32 {
         let mut ran = 0;
-        while ran < n && !self.is_finished() {
+        while ran < n && !self.is_finished() && more(ran) {
             self.last = Some(self.run.step());
             ran += 1;
         }
@@ -175,7 +180,7 @@ mod tests {
     fn paused_runs_nothing_and_a_step_runs_one_tick() {
         let mut w = LabWatch::new(LabScene::Mean, None, 1);
         w.toggle_pause();
-        assert_eq!(w.frame(0.0), 0);
+        assert_eq!(w.frame(0.0, |_| true), 0);
         assert!(w.step());
         assert_eq!(w.sample().unwrap().tick, 1);
         assert!(w.is_paused());

@@ -35,8 +35,13 @@ struct LabApp {
 }
 
 impl PageApp for LabApp {
-    fn clock_ticks(&mut self, now_ms: f64, _input: &mut dyn FnMut() -> ControlInput) -> u32 {
-        self.watch.frame(now_ms)
+    fn clock_ticks(
+        &mut self,
+        now_ms: f64,
+        _input: &mut dyn FnMut() -> ControlInput,
+        more: &mut dyn FnMut(u32) -> bool,
+    ) -> u32 {
+        self.watch.frame(now_ms, more)
     }
 
     fn run_ticks(&mut self, n: u32, _input: &mut dyn FnMut() -> ControlInput) -> u32 {

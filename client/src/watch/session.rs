@@ -128,17 +128,38 @@ impl Watch {
     /// One animation frame: the clock's ticks times the speed, with `keys()` sampled once
     /// per tick (used only while the human drives). Returns the ticks run.
     pub fn frame(&mut self, now_ms: f64, keys: impl FnMut() -> ControlInput) -> u32 {
+        self.frame_within(now_ms, keys, |_| true)
+    }
+
+    /// [`Self::frame`] within the frame's time budget (`more(ran)`): at 16x a slow device
+    /// runs what fits and draws.
+    pub fn frame_within(
+        &mut self,
+        now_ms: f64,
+        keys: impl FnMut() -> ControlInput,
+        more: impl FnMut(u32) -> bool,
+    ) -> u32 {
         if self.paused || self.hidden || self.is_finished() {
             return 0;
         }
         let n = self.clock.advance(now_ms) * self.speed.ticks();
-        self.run_ticks(n, keys)
+        self.run_ticks_while(n, keys, more)
     }
 
     /// Runs up to `n` ticks, stopping at the end. Returns the ticks run.
-    pub fn run_ticks(&mut self, n: u32, mut keys: impl FnMut() -> ControlInput) -> u32 {
+    pub fn run_ticks(&mut self, n: u32, keys: impl FnMut() -> ControlInput) -> u32 {
+        self.run_ticks_while(n, keys, |_| true)
+    }
+
+    /// [`Self::run_ticks`], stopping early when `more(ran)` says no.
+    fn run_ticks_while(
+        &mut self,
+        n: u32,
+        mut keys: impl FnMut() -> ControlInput,
+        mut more: impl FnMut(u32) -> bool,
+    ) -> u32 {
         let mut ran = 0;
-        while ran < n && !self.is_finished() {
+        while ran < n && !self.is_finished() && more(ran) {
             let human = keys();
             self.tick(human);
             ran += 1;
