@@ -213,7 +213,7 @@ async fn bad_ai_starts_are_refused_and_store_nothing() {
     };
     error(
         start(json!({ "game": "journal-maze", "controller": "vi-pf-or-turbo" })).await,
-        "unknown controller \"vi-pf-or-turbo\"; the controllers are vi, vi-pf, vi-or, bfs-pf-or, vi-pf-or",
+        "unknown controller \"vi-pf-or-turbo\"; the controllers are vi, vi-pf, vi-or, bfs-pf-or, vi-pf-or, ours",
     )
     .await;
     error(

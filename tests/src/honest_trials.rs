@@ -150,7 +150,8 @@ pub fn to_fixture(records: &[TrialRecord]) -> String {
 fn ai_record(round: usize, seed: u64, rng: &mut PlayerRng) -> TrialRecord {
     const NOISE: [u32; 4] = [journal_maze::DEFAULT_NOISE, 0, 15, 25];
     let game = &journal_maze::GAME;
-    let preset = Preset::ALL[round % Preset::ALL.len()];
+    // The paper's five only: the fixture was recorded before ours existed.
+    let preset = Preset::PAPER[round % Preset::PAPER.len()];
     let variant = game.variants[round % game.variants.len()];
     let parameter = ParameterValue::Integer(NOISE[round % NOISE.len()]);
     let scene = game

@@ -20,8 +20,8 @@ use plan::Plan;
 
 #[derive(Args, Debug, Clone)]
 pub struct SweepArgs {
-    /// Controller presets, comma-separated, or "all" for the table's five rows: vi, vi-pf,
-    /// vi-or, bfs-pf-or, vi-pf-or.
+    /// Controller presets, comma-separated, or "all" for the table's six rows: the paper's
+    /// vi, vi-pf, vi-or, bfs-pf-or, vi-pf-or, and ours.
     #[arg(long, default_value = "vi-pf-or")]
     pub preset: String,
     /// Trials per group.

@@ -46,7 +46,7 @@ pub fn recorded(group: &Group, shown: &[Dimension]) -> Option<Recorded> {
     let &[dimension] = shown else { return None };
     match dimension {
         Dimension::Preset => {
-            let (mean, sd) = group.preset.reported_seconds();
+            let (mean, sd) = group.preset.reported_seconds()?;
             let n = if group.preset == Preset::Vi { 8 } else { 10 };
             rec(mean, sd, n)
         }

@@ -97,7 +97,12 @@ pub fn summary_table(plan: &Plan, summaries: &[GroupSummary]) -> String {
             ),
             None => ("–".into(), "–".into(), "–".into()),
         };
-        let recorded = paper::recorded(group, shown).map_or("".into(), |r| r.describe());
+        // Our preset's row says so where the paper's rows give the authors' figure.
+        let recorded = match paper::recorded(group, shown) {
+            Some(r) => r.describe(),
+            None if group.preset.is_ours() => "ours, not the paper's".into(),
+            None => String::new(),
+        };
         let _ = writeln!(
             out,
             "| {} | {}/{} | {} | {} | {mean} | {median} | {quartiles} | {recorded} |",

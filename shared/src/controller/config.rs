@@ -1,5 +1,5 @@
 //! Every switch and constant of the automatic block-pushing controller in one type, with the
-//! five rows of the paper's table as named presets.
+//! five rows of the paper's table as named presets, and a sixth of ours.
 //!
 //! The rows were five hand-edited copies of one page, not one controller with flags
 //! (docs/original.md C0.3, C3.10): besides planner, PF and OR they differ in noise W, robot
@@ -180,6 +180,14 @@ pub struct ControllerConfig {
     pub regather_exit_count: u32,
     pub regather_exit_radius: f32,
 
+    // Our preset's additions (docs/controller/tail.md): off in the paper's five.
+    /// With no robot in the active region, steer on every robot's statistics (and let
+    /// re-gather run) instead of ending the trial as the NaN guard does.
+    pub empty_region_fallback: bool,
+    /// A re-gather episode lasts at most this many ticks and is followed by as many in
+    /// which none starts ([`super::regather_limit::EpisodeLimit`]); `None`: unlimited.
+    pub regather_limit_ticks: Option<u32>,
+
     // World (C2.3–C2.6).
     /// Brownian noise W: a force of magnitude U[0, W) per robot per tick.
     pub noise_w: f32,
@@ -221,12 +229,24 @@ pub enum Preset {
     /// "VI+PF+OR": `RegionBasedBlockPushing_Complete.html` at `c1b52e8` (blob `69113b9`)
     /// with n = 100 (C5.1): thresholds 0.9/0.5 (13.5/7.5). The one to ship (C5.3).
     ViPfOr,
+    /// Not the paper's: VI+PF+OR's world and controller with three changes aimed at the
+    /// causes of its slow and failed trials (docs/controller/tail.md).
+    Ours,
 }
 
 impl Preset {
     /// Names in the table's order.
-    pub const NAMES: &'static [&'static str] = &["vi", "vi-pf", "vi-or", "bfs-pf-or", "vi-pf-or"];
-    pub const ALL: [Self; 5] = [Self::Vi, Self::ViPf, Self::ViOr, Self::BfsPfOr, Self::ViPfOr];
+    pub const NAMES: &'static [&'static str] = &["vi", "vi-pf", "vi-or", "bfs-pf-or", "vi-pf-or", "ours"];
+    pub const ALL: [Self; 6] = [
+        Self::Vi,
+        Self::ViPf,
+        Self::ViOr,
+        Self::BfsPfOr,
+        Self::ViPfOr,
+        Self::Ours,
+    ];
+    /// The paper's five rows, without ours.
+    pub const PAPER: [Self; 5] = [Self::Vi, Self::ViPf, Self::ViOr, Self::BfsPfOr, Self::ViPfOr];
 
     pub fn from_name(name: &str) -> Option<Self> {
         Self::NAMES.iter().position(|n| *n == name).map(|i| Self::ALL[i])
@@ -236,15 +256,22 @@ impl Preset {
         Self::NAMES[self as usize]
     }
 
-    /// The row's published mean ± SD in seconds, recomputed from its data file (C0.2).
-    pub fn reported_seconds(self) -> (f64, f64) {
+    /// The row's published mean ± SD in seconds, recomputed from its data file (C0.2);
+    /// `None` for ours, which the authors never ran.
+    pub fn reported_seconds(self) -> Option<(f64, f64)> {
         match self {
-            Self::Vi => (367.29, 253.40),
-            Self::ViPf => (270.76, 267.10),
-            Self::ViOr => (245.81, 135.37),
-            Self::BfsPfOr => (183.37, 179.29),
-            Self::ViPfOr => (90.83, 35.70),
+            Self::Vi => Some((367.29, 253.40)),
+            Self::ViPf => Some((270.76, 267.10)),
+            Self::ViOr => Some((245.81, 135.37)),
+            Self::BfsPfOr => Some((183.37, 179.29)),
+            Self::ViPfOr => Some((90.83, 35.70)),
+            Self::Ours => None,
         }
+    }
+
+    /// Whether the row is ours rather than one of the paper's.
+    pub fn is_ours(self) -> bool {
+        self == Self::Ours
     }
 
     /// The configuration the row's file ran (C3.10).
@@ -288,6 +315,13 @@ impl Preset {
                 ..base
             },
             Self::ViPfOr => base,
+            // Each change and what it bought: docs/controller.md, "A controller of ours".
+            Self::Ours => ControllerConfig {
+                empty_region_fallback: true,
+                regather_limit_ticks: Some(10 * TICK_HZ),
+                rho0: 6.0,
+                ..base
+            },
         }
     }
 }
@@ -343,6 +377,8 @@ impl ControllerConfig {
             regather_fraction: 0.5,
             regather_exit_count: 60,
             regather_exit_radius: 4.0,
+            empty_region_fallback: false,
+            regather_limit_ticks: None,
             noise_w: 5.0,
             robot_count: 100,
             robot_radius: 0.15,
@@ -479,8 +515,24 @@ mod tests {
     }
 
     #[test]
+    fn ours_is_vi_pf_or_with_its_changes_only() {
+        let ours = Preset::Ours.config();
+        assert!(Preset::Ours.is_ours() && Preset::Ours.reported_seconds().is_none());
+        assert_eq!(
+            ControllerConfig {
+                empty_region_fallback: false,
+                regather_limit_ticks: None,
+                rho0: 3.0,
+                ..ours
+            },
+            Preset::ViPfOr.config()
+        );
+        assert_eq!(Preset::ALL[..5], Preset::PAPER);
+    }
+
+    #[test]
     fn every_preset_shares_the_common_constants() {
-        for p in Preset::ALL {
+        for p in Preset::PAPER {
             let c = p.config();
             assert_eq!(c.gains, PdGains { kp: 10.0, kd: 1.0 });
             assert_eq!((c.robot_count, c.robot_radius, c.robot_density), (100, 0.15, 10.0));
@@ -499,6 +551,10 @@ mod tests {
             assert_eq!(c.index_loop, IndexLoop::AsCoded);
         }
         assert_eq!(ControllerConfig::default(), Preset::ViPfOr.config());
+        for p in Preset::PAPER {
+            let c = p.config();
+            assert!(!c.empty_region_fallback && c.regather_limit_ticks.is_none());
+        }
         let band = Preset::ViPfOr.config().thresholds.band(100, 0.15, 5.0);
         assert!((band.max - 13.5).abs() < 1e-4 && (band.min - 7.5).abs() < 1e-4);
     }

@@ -210,6 +210,14 @@ impl HybridController {
             attractive: None,
             repulsion: false,
         };
+        // Our preset: an empty region steers on every robot instead of failing; re-gather
+        // still sees the region's count of zero.
+        let (stats, fell_back) = match stats {
+            None if cfg.empty_region_fallback => {
+                (swarm_stats(obs.positions, obs.velocities, None, cfg.index_loop), true)
+            }
+            s => (s, false),
+        };
         let Some(SwarmStats {
             count,
             moments,
@@ -237,7 +245,8 @@ impl HybridController {
         let mode = self.hysteresis.update(moments.var_x, moments.var_y, band);
 
         // 6. Re-gather (C3.8) overrides the switch while active.
-        let regather = self.regather.update(count, stuck, object, obs.positions, &cfg);
+        let n_reg = if fell_back { 0 } else { count };
+        let regather = self.regather.update(n_reg, stuck, object, obs.positions, &cfg);
 
         // 7. Goal (C3.5, C3.6, C3.8).
         let mut attractive = None;
@@ -418,6 +427,17 @@ mod tests {
         let d = step(&mut c, 0, &swarm);
         assert!(d.failed && d.mode == DecisionMode::Failed && d.count == 0, "{d:?}");
         assert_eq!(d.u, Vec2::ZERO);
+    }
+
+    #[test]
+    fn ours_steers_an_empty_region_on_every_robot_and_regathers() {
+        let mut c = controller(Preset::Ours);
+        // The swarm of the empty-region test: not a failure, every robot counts, and the
+        // region's count of zero starts re-gather toward corner 1 (object in main 0).
+        let swarm = block(Vec2::new(6.0, 2.0), 0.3, 0.3);
+        let d = step(&mut c, 0, &swarm);
+        assert!(!d.failed && d.count == 100 && finite(d.u), "{d:?}");
+        assert_eq!((d.mode, d.corner), (DecisionMode::Regather, Some(1)), "{d:?}");
     }
 
     #[test]

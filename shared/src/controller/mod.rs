@@ -13,6 +13,7 @@ pub mod keyboard;
 pub mod layout;
 pub mod pd;
 pub mod potential_field;
+pub mod regather_limit;
 pub mod regions;
 pub mod stats;
 pub mod stuck;

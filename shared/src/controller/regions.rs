@@ -15,6 +15,7 @@
 use super::config::{ControllerConfig, Regather};
 use super::hysteresis::{euclidean, nearest_corner, CornerStep, Region};
 use super::layout::MazeLayout;
+use super::regather_limit::EpisodeLimit;
 use super::stats::cell_of;
 use crate::Vec2;
 
@@ -141,6 +142,8 @@ pub enum RegatherStep {
 pub struct RegatherState {
     active: bool,
     corner_count: usize,
+    /// Our preset's episode cap ([`ControllerConfig::regather_limit_ticks`]).
+    limit: EpisodeLimit,
 }
 
 impl RegatherState {
@@ -178,6 +181,9 @@ impl RegatherState {
         }
         if self.corner_count >= cfg.regather_exit_count as usize || stuck {
             self.active = false;
+        }
+        if let Some(limit) = cfg.regather_limit_ticks {
+            self.active = self.limit.allow(self.active, limit);
         }
         if !self.active {
             return RegatherStep::Off;
