@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# Reproduces the automatic controller's figures in docs/controller.md: the paper's table
-# (all five presets, 30 trials each; again with the original's bugs unfixed) and the four
-# parameter sweeps of VI+PF+OR (20 trials
-# per level, as the authors' robot sweep), each a CSV, an SVG and a summary in
-# docs/controller/. Every trial is simulated ticks from a fixed seed, so a rerun on any
+# Reproduces the automatic controller's figures in docs/controller.md: the table (the
+# paper's five presets and ours, 30 trials each; again with the original's bugs unfixed),
+# the four parameter sweeps of VI+PF+OR (20 trials per level, as the authors' robot sweep),
+# and ours: seeds 1-100 beside VI+PF+OR's, and its robots, noise and shape sweeps on the
+# same seeds as VI+PF+OR's. Each is a CSV, an SVG and a summary in docs/controller/. Every trial is simulated ticks from a fixed seed, so a rerun on any
 # machine writes the same numbers; only the wall times differ.
 #   bench/controller-sweeps.sh            # everything (about 15 minutes on 2 cores)
 #   bench/controller-sweeps.sh table      # any of: table as-coded robots noise damping shape
+#                                         # vi-pf-or-100 ours-100 ours-robots ours-noise ours-shape
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN="${SWARMCONTROL:-target/release/swarmcontrol}"
@@ -28,12 +29,17 @@ run() {
     noise)   sweep noise   --preset vi-pf-or --trials 20 --seed 1 --noise 5,25,50,100,200 ;;
     damping) sweep damping --preset vi-pf-or --trials 20 --seed 1 --damping 0.5,1,1.5,2,3 ;;
     shape)   sweep shape   --preset vi-pf-or --trials 20 --seed 1 --shape hexagon,square,short-rect,long-rect,circle,triangle ;;
-    *) echo "unknown sweep $1 (table, as-coded, robots, noise, damping, shape)" >&2; exit 2 ;;
+    vi-pf-or-100) sweep vi-pf-or-100 --preset vi-pf-or --trials 100 --seed 1 ;;
+    ours-100)     sweep ours-100     --preset ours --trials 100 --seed 1 ;;
+    ours-robots)  sweep ours-robots  --preset ours --trials 20 --seed 1 --robots 20,35,50,75,100,125,150 ;;
+    ours-noise)   sweep ours-noise   --preset ours --trials 20 --seed 1 --noise 5,25,50,100,200 ;;
+    ours-shape)   sweep ours-shape   --preset ours --trials 20 --seed 1 --shape hexagon,square,short-rect,long-rect,circle,triangle ;;
+    *) echo "unknown sweep $1 (table, as-coded, robots, noise, damping, shape, vi-pf-or-100, ours-100, ours-robots, ours-noise, ours-shape)" >&2; exit 2 ;;
   esac
 }
 
 if [ $# -eq 0 ]; then
-  for s in table as-coded robots noise damping shape; do run "$s"; done
+  for s in table as-coded robots noise damping shape vi-pf-or-100 ours-100 ours-robots ours-noise ours-shape; do run "$s"; done
 else
   for s in "$@"; do run "$s"; done
 fi
