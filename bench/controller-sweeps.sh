@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
-# Reproduces the automatic controller's figures in docs/controller.md: the paper's table
-# (all five presets, 30 trials each; again with the original's bugs unfixed) and the four
-# parameter sweeps of VI+PF+OR (20 trials
-# per level, as the authors' robot sweep), each a CSV, an SVG and a summary in
-# docs/controller/. Every trial is simulated ticks from a fixed seed, so a rerun on any
-# machine writes the same numbers; only the wall times differ.
+# Reproduces the automatic controller's figures in docs/controller.md: the table (the
+# paper's five presets and ours, 30 trials each; again with the original's bugs unfixed),
+# the four parameter sweeps of VI+PF+OR (20 trials per level, as the authors' robot sweep),
+# and ours: seeds 1-100 beside VI+PF+OR's, and its robots, noise and shape sweeps on the
+# same seeds as VI+PF+OR's. Each is a CSV, an SVG and a summary in docs/controller/. Every
+# trial is simulated ticks from a fixed seed, so a rerun on any machine writes the same
+# numbers; only the wall times differ.
 # The lab-* entries are the control-law lab (`swarmcontrol lab`, docs/controller.md "The
 # control-law lab"): the mean PD gain sweep (the code's 10 s half-period and the 200 frames
 # its browser ran), the variance law per W (20 s and the browser's 350 frames) and the three
 # hybrids, 10 seeds each, into docs/controller/lab-*.{csv,md,svg} and lab-*-series.csv.
-#   bench/controller-sweeps.sh            # everything (about 15 minutes on 2 cores)
+#   bench/controller-sweeps.sh            # everything (about 30 minutes on 2 cores)
 #   bench/controller-sweeps.sh table      # any of: table as-coded robots noise damping shape
+#                                         #   vi-pf-or-100 ours-100 ours-robots ours-noise ours-shape
 #                                         #   lab-mean lab-mean-recorded lab-variance
 #                                         #   lab-variance-recorded lab-hybrid
 #   SWARMCONTROL=target/debug/swarmcontrol bench/controller-sweeps.sh lab-mean   # a built binary
@@ -40,18 +42,23 @@ run() {
     noise)   sweep noise   --preset vi-pf-or --trials 20 --seed 1 --noise 5,25,50,100,200 ;;
     damping) sweep damping --preset vi-pf-or --trials 20 --seed 1 --damping 0.5,1,1.5,2,3 ;;
     shape)   sweep shape   --preset vi-pf-or --trials 20 --seed 1 --shape hexagon,square,short-rect,long-rect,circle,triangle ;;
+    vi-pf-or-100) sweep vi-pf-or-100 --preset vi-pf-or --trials 100 --seed 1 ;;
+    ours-100)     sweep ours-100     --preset ours --trials 100 --seed 1 ;;
+    ours-robots)  sweep ours-robots  --preset ours --trials 20 --seed 1 --robots 20,35,50,75,100,125,150 ;;
+    ours-noise)   sweep ours-noise   --preset ours --trials 20 --seed 1 --noise 5,25,50,100,200 ;;
+    ours-shape)   sweep ours-shape   --preset ours --trials 20 --seed 1 --shape hexagon,square,short-rect,long-rect,circle,triangle ;;
     lab-mean)              lab mean --half-period 600 --steps 4 --every 2 ;;
     lab-mean-recorded)     lab mean --half-period 200 --steps 4 --every 2 --name lab-mean-recorded ;;
     lab-variance)          lab variance --noise 0.5,1,2,5,10 --half-period 1200 --cycles 2 --every 4 ;;
     lab-variance-recorded) lab variance --noise 0.5,1,2,5,10 --half-period 350 --cycles 3 --every 2 --name lab-variance-recorded ;;
     lab-hybrid)
       for v in coded demo paper; do lab hybrid --variant "$v" --half-period 200 --ticks 3600 --every 3; done ;;
-    *) echo "unknown sweep $1 (table, as-coded, robots, noise, damping, shape, lab-mean, lab-mean-recorded, lab-variance, lab-variance-recorded, lab-hybrid)" >&2; exit 2 ;;
+    *) echo "unknown sweep $1 (table, as-coded, robots, noise, damping, shape, vi-pf-or-100, ours-100, ours-robots, ours-noise, ours-shape, lab-mean, lab-mean-recorded, lab-variance, lab-variance-recorded, lab-hybrid)" >&2; exit 2 ;;
   esac
 }
 
 if [ $# -eq 0 ]; then
-  for s in table as-coded robots noise damping shape lab-mean lab-mean-recorded lab-variance lab-variance-recorded lab-hybrid; do run "$s"; done
+  for s in table as-coded robots noise damping shape vi-pf-or-100 ours-100 ours-robots ours-noise ours-shape lab-mean lab-mean-recorded lab-variance lab-variance-recorded lab-hybrid; do run "$s"; done
 else
   for s in "$@"; do run "$s"; done
 fi
