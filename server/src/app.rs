@@ -36,15 +36,23 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
             participant::ensure_participant,
         ));
 
-    Router::new()
-        .merge(with_participant)
-        .route("/healthz", axum::routing::get(routes::health::healthz))
-        // The wasm bundle's .br and .gz siblings (written by build_wasm_bundle) to browsers
-        // that accept them, with Vary: Accept-Encoding; every other file as it is.
+    // The wasm bundle's .br and .gz siblings (written by build_wasm_bundle) to browsers that
+    // accept them, with Vary: Accept-Encoding; every other file as it is. The module also
+    // says its decompressed size, for the load bar.
+    let statics = Router::new()
         .nest_service(
             "/static",
             ServeDir::new(static_dir).precompressed_br().precompressed_gzip(),
         )
+        .layer(middleware::from_fn_with_state(
+            std::sync::Arc::new(static_dir.to_path_buf()),
+            crate::decoded_length::add,
+        ));
+
+    Router::new()
+        .merge(with_participant)
+        .route("/healthz", axum::routing::get(routes::health::healthz))
+        .merge(statics)
         .layer(DefaultBodyLimit::max(BODY_LIMIT))
         .layer(middleware::from_fn_with_state(
             state.request_timeout,

@@ -7,6 +7,7 @@ mod check_experiment;
 mod config;
 mod consented;
 mod db;
+mod decoded_length;
 mod end_screen;
 mod error;
 mod experiments;

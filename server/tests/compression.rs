@@ -68,12 +68,19 @@ async fn the_bundle_goes_out_compressed_to_browsers_that_accept_it() {
         // WebAssembly.instantiateStreaming insists on this type.
         assert_eq!(header(&response, "content-type"), Some("application/wasm"), "{accept}");
         assert_eq!(header(&response, "vary"), Some("accept-encoding"), "{accept}");
+        let decoded = WASM.len().to_string();
+        assert_eq!(
+            header(&response, "x-decoded-length"),
+            Some(decoded.as_str()),
+            "{accept}: the module's size as the page's stream counts it"
+        );
         assert_eq!(response.bytes().await.unwrap(), body, "{accept}");
     }
 
     let glue = get(&server, "/static/pkg/swarm_client.js", Some("gzip, deflate, br")).await;
     assert_eq!(header(&glue, "content-encoding"), Some("br"));
     assert_eq!(header(&glue, "content-type"), Some("text/javascript"));
+    assert_eq!(header(&glue, "x-decoded-length"), None, "only the module needs it");
     assert_eq!(glue.bytes().await.unwrap(), GLUE_BR);
 }
 

@@ -1,11 +1,11 @@
 // The wasm client's download, shown while it lasts: a <progress> over the game field with
 // how much has arrived, then "Starting…" while the browser compiles it. Used by boot.js.
 //
-// The server sends the wasm precompressed (Content-Encoding br or gzip), and then
-// Content-Length is the compressed size while a stream yields decompressed bytes, so the
-// two cannot be divided; browsers do not expose the compressed count either. The bar is
-// determinate (percent) only for a response that is not content-encoded; otherwise it is
-// indeterminate (it moves without claiming a fraction) beside the megabytes received.
+// The server sends the wasm precompressed (Content-Encoding br or gzip): Content-Length is
+// then the compressed size while a stream yields decompressed bytes, so the server also
+// says the decompressed size (X-Decoded-Length). The bar divides decompressed by
+// decompressed, a true percentage, and names the size that crosses the network. Without
+// either size it is indeterminate (it moves without claiming a fraction).
 
 const WASM_URL = "/static/pkg/swarm_client_bg.wasm";
 
@@ -35,14 +35,16 @@ export function progressIndicator(canvas, noun) {
   place();
   addEventListener("resize", place);
   return {
-    // `total` is null when the size cannot be known (see above).
-    downloaded(loaded, total) {
+    // `loaded` and `total` in decompressed bytes, `wire` the bytes over the network; either
+    // size may be null when it cannot be known (see above).
+    downloaded(loaded, total, wire) {
       if (total) {
         bar.max = total;
         bar.value = Math.min(loaded, total);
-        amount.textContent = `${Math.floor((100 * Math.min(loaded, total)) / total)} % of ${megabytes(total)}`;
+        const percent = Math.floor((100 * Math.min(loaded, total)) / total);
+        amount.textContent = wire ? `${percent} % of ${megabytes(wire)}` : `${percent} %`;
       } else {
-        amount.textContent = `${megabytes(loaded)} downloaded`;
+        amount.textContent = "Downloading…";
       }
     },
     starting() {
@@ -57,16 +59,17 @@ export function progressIndicator(canvas, noun) {
 }
 
 // Fetches the wasm and returns a Response for wasm-bindgen's init that reports every chunk
-// to `downloaded(loaded, total)` as the browser compiles it (streaming compilation is kept),
-// and calls `finished()` after the last one.
+// to `downloaded(loaded, total, wire)` as the browser compiles it (streaming compilation is
+// kept), and calls `finished()` after the last one.
 export async function fetchWasm(downloaded, finished) {
   const response = await fetch(WASM_URL);
   if (!response.ok) {
     throw new Error(`the server answered HTTP ${response.status} for the game's code`);
   }
   const encoding = (response.headers.get("Content-Encoding") || "identity").toLowerCase();
-  const length = Number(response.headers.get("Content-Length"));
-  const total = encoding === "identity" && length > 0 ? length : null;
+  const length = Number(response.headers.get("Content-Length")) || null;
+  const decoded = Number(response.headers.get("X-Decoded-Length")) || null;
+  const total = encoding === "identity" ? length : decoded;
   if (!response.body || typeof TransformStream !== "function") {
     return response; // no streams: the bar stays indeterminate
   }
@@ -75,7 +78,7 @@ export async function fetchWasm(downloaded, finished) {
     new TransformStream({
       transform(chunk, controller) {
         loaded += chunk.byteLength;
-        downloaded(loaded, total);
+        downloaded(loaded, total, length);
         controller.enqueue(chunk);
       },
       flush() {

@@ -336,6 +336,38 @@ async function watchTheAi({ page }, kind) {
   await shot(page, `${kind}-watch-won`);
 }
 
+// Over a slow link (1.6 Mbit/s, 150 ms, no cache) the load bar shows a true percentage of
+// the compressed bundle's size: the server says the module's decompressed size, which is
+// what the page's stream counts.
+async function loadBar({ context }) {
+  const page = await context.newPage();
+  await watchPage(page);
+  const cdp = await context.newCDPSession(page);
+  await cdp.send('Network.enable');
+  await cdp.send('Network.setCacheDisabled', { cacheDisabled: true });
+  await cdp.send('Network.emulateNetworkConditions', {
+    offline: false,
+    latency: 150,
+    downloadThroughput: 1.6e6 / 8,
+    uploadThroughput: 0.75e6 / 8,
+  });
+  await page.goto(`${server.base}/sandbox/varying-number?clock=manual`);
+  const seen = [];
+  for (let i = 0; i < 400 && !seen.some((t) => /^([1-9]|[1-9][0-9]) % of 0\.[0-9] MB$/.test(t)); i++) {
+    const text = await page.locator('#game-loading span').textContent({ timeout: 100 }).catch(() => null);
+    if (text && !seen.includes(text)) seen.push(text);
+    if ((await state(page).catch(() => null))?.phase) break;
+    await page.waitForTimeout(25);
+  }
+  check(
+    seen.some((t) => /^([1-9]|[1-9][0-9]) % of 0\.[0-9] MB$/.test(t)),
+    `expected the load bar to show a percentage of the bundle's compressed size (under 1 MB) while it downloads, it showed ${JSON.stringify(seen)}`,
+  );
+  await waitForPhase(page, ['overview'], 60000, 'the sandbox starting after the slow download');
+  checkClean(page, 'loading over a slow link');
+  await page.close();
+}
+
 // A run of the control-law lab on /watch: the hybrid law steers the swarm in the open box,
 // its overlays drawn; Step pauses and runs one tick.
 async function watchTheLab({ page }, kind) {
@@ -455,6 +487,7 @@ try {
       await step(`${on}: /watch, the automatic controller wins`, visit, () => watchTheAi(visit, kind));
       if (kind === 'desktop') {
         await step(`${on}: /watch, a control-law lab run with its overlays`, visit, () => watchTheLab(visit, kind));
+        await step(`${on}: over a slow link the load bar shows a true percentage`, visit, () => loadBar(visit));
       }
       await step(`${on}: an experiment loaded from a file plays`, visit, () => fileExperiment(visit, kind));
       if (kind === 'desktop') {
