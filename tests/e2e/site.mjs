@@ -460,6 +460,10 @@ async function resultsPage({ page }, kind) {
   check(/One-way ANOVA/.test(caption), `expected the ANOVA table's caption "One-way ANOVA", got ${caption}`);
   const text = await anova.innerText();
   check(/\bF\b/.test(text) && /\bp\b/.test(text), `expected F and p in the ANOVA table: ${text.slice(0, 300)}`);
+  // On a phone too, the F and p columns are on the screen, not scrolled off its edge.
+  const width = page.viewportSize().width;
+  const lastColumn = await anova.locator('tr').first().locator('th, td').last().boundingBox();
+  check(lastColumn && lastColumn.x + lastColumn.width <= width, `expected the ANOVA table's last column (p) within the ${width} px screen, it ends at ${lastColumn && Math.round(lastColumn.x + lastColumn.width)} px`);
   const plots = await page.locator('svg.results-plot').count();
   check(plots >= 2, `expected the results plots (svg.results-plot), found ${plots}`);
   for (const plot of await page.locator('svg.results-plot').all()) {

@@ -108,7 +108,13 @@ pub fn tests_section(report: &ResultsReport) -> Markup {
                                 td class="num" { (a.between.df) }
                                 td class="num" { (fmt_opt(a.between.ms)) }
                                 td class="num" { (fmt_num(a.f)) }
-                                td class="num" { (fmt_p(a.p).trim_start_matches("= ")) }
+                                td class="num p-value" {
+                                    // Two unbreakable parts, so a phone may put the exact
+                                    // value under "< 0.0001" but never splits either.
+                                    @for part in fmt_p(a.p).trim_start_matches("= ").splitn(2, " (").enumerate() {
+                                        @if part.0 == 0 { span class="nowrap" { (part.1) } } @else { " " span class="nowrap" { "(" (part.1) } }
+                                    }
+                                }
                             }
                             tr {
                                 th scope="row" { "Within groups" }
