@@ -14,7 +14,9 @@ use swarm_core::watch_protocol::WatchAction;
 use wasm_bindgen::prelude::*;
 use web_sys::{HtmlCanvasElement, KeyboardEvent, Window};
 
-use super::buttons::{asked_speed, listen, read_toggles, remember_speed, run_key, sync_buttons, Buttons};
+use super::buttons::{
+    asked_speed, built_or_shown, listen, page_toggles, remember_speed, run_key, sync_buttons, Buttons,
+};
 use super::overlay::{self, Arrow, Toggles};
 use super::session::{Driver, Watch};
 use super::text;
@@ -24,7 +26,7 @@ use crate::canvas_fit;
 use crate::controls::Controls;
 use crate::keyboard::Target;
 use crate::outbox;
-use crate::page::dom::{context_2d, reload, status_element, window};
+use crate::page::dom::{context_2d, reload, window};
 use crate::page::keys::{self, KeyPage};
 use crate::page::{drive, Page, PageApp, Settled};
 use crate::render::{Line, Renderer, FIELD_PX};
@@ -271,30 +273,18 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
         return super::lab_app::start(canvas);
     }
     let window = window()?;
-    let status = status_element(&window);
     let built = WatchSettings::from_attributes(|name| canvas.get_attribute(name))
         .and_then(|s| s.prepare())
         .and_then(Watch::new);
-    let mut watch = match built {
-        Ok(w) => w,
-        Err(message) => {
-            if let Some(el) = &status {
-                el.set_text_content(Some(&format!("Cannot watch this: {message}.")));
-            }
-            return Err(message);
-        }
-    };
+    let mut watch = built_or_shown(&window, built)?;
     if let Some(speed) = asked_speed(&window) {
         watch.set_speed(speed);
     }
     let ctx = context_2d(&canvas)?;
     canvas_fit::apply(&canvas, canvas_fit::measure(&window, &canvas));
     let policy = overlay::policy_arrows(watch.pilot());
-    let mut toggles = Toggles::ALL_ON;
     let document = window.document();
-    if let Some(doc) = &document {
-        read_toggles(doc, &mut toggles);
-    }
+    let toggles = page_toggles(document.as_ref());
     let controls = Rc::new(Controls::default());
     let app = WatchApp {
         watch,

@@ -56,6 +56,26 @@ pub(super) fn remember_speed(window: &Window, speed: Speed) {
     }
 }
 
+/// A run that could be built, or its error shown in `#game-status` ("Cannot watch this:
+/// …") and returned.
+pub(super) fn built_or_shown<T>(window: &Window, built: Result<T, String>) -> Result<T, String> {
+    built.inspect_err(|message| {
+        if let Some(el) = crate::page::dom::status_element(window) {
+            el.set_text_content(Some(&format!("Cannot watch this: {message}.")));
+        }
+    })
+}
+
+/// The overlays as the page's checkboxes have them (all on without a document): a reload
+/// keeps the boxes the viewer ticked.
+pub(super) fn page_toggles(document: Option<&web_sys::Document>) -> Toggles {
+    let mut toggles = Toggles::ALL_ON;
+    if let Some(doc) = document {
+        read_toggles(doc, &mut toggles);
+    }
+    toggles
+}
+
 /// The speed the address asks for (a run watched again), if any.
 pub(super) fn asked_speed(window: &Window) -> Option<Speed> {
     super::speed_url::speed_in(&window.location().search().unwrap_or_default())
@@ -100,7 +120,7 @@ pub(super) fn sync_buttons(
 }
 
 /// The overlay checkboxes' current state (a reload keeps the boxes the viewer ticked).
-pub(super) fn read_toggles(document: &web_sys::Document, toggles: &mut Toggles) {
+fn read_toggles(document: &web_sys::Document, toggles: &mut Toggles) {
     let Ok(boxes) = document.query_selector_all("[data-overlay]") else {
         return;
     };

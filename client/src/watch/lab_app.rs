@@ -13,14 +13,16 @@ use swarm_core::record::TrialRecord;
 use swarm_core::watch_protocol::WatchAction;
 use web_sys::{HtmlCanvasElement, KeyboardEvent, Window};
 
-use super::buttons::{asked_speed, listen, read_toggles, remember_speed, run_key, sync_buttons, Buttons};
+use super::buttons::{
+    asked_speed, built_or_shown, listen, page_toggles, remember_speed, run_key, sync_buttons, Buttons,
+};
 use super::lab::{self, LabWatch};
 use super::overlay::Toggles;
 use crate::api;
 use crate::canvas_fit;
 use crate::controls::Controls;
 use crate::keyboard::Target;
-use crate::page::dom::{context_2d, reload, status_element, window};
+use crate::page::dom::{context_2d, reload, window};
 use crate::page::keys::{self, KeyPage};
 use crate::page::{drive, Page, PageApp, Settled};
 use crate::render::{Line, Renderer, FIELD_PX};
@@ -219,25 +221,14 @@ pub fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
             .unwrap_or(1);
         Ok::<_, String>(LabWatch::new(scene, noise, seed))
     })();
-    let mut watch = match built {
-        Ok(w) => w,
-        Err(message) => {
-            if let Some(el) = status_element(&window) {
-                el.set_text_content(Some(&format!("Cannot watch this: {message}.")));
-            }
-            return Err(message);
-        }
-    };
+    let mut watch = built_or_shown(&window, built)?;
     if let Some(speed) = asked_speed(&window) {
         watch.set_speed(speed);
     }
     let ctx = context_2d(&canvas)?;
     canvas_fit::apply(&canvas, canvas_fit::measure(&window, &canvas));
     let document = window.document();
-    let mut toggles = Toggles::ALL_ON;
-    if let Some(doc) = &document {
-        read_toggles(doc, &mut toggles);
-    }
+    let toggles = page_toggles(document.as_ref());
     let app = LabApp {
         watch,
         renderer: Renderer::new(ctx, FIELD_PX, FIELD_PX),
