@@ -2,31 +2,26 @@
 //! preset (or PRESET) with its added switches overridden from the environment, over seeds
 //! SEED.. (N of them, default 1..=100) on two threads; prints deliveries, mean ± SD and median
 //! of the delivered trials' seconds (as `swarmcontrol sweep` computes them) and the slow or
-//! failed seeds. Overrides: FALLBACK=0|1, RGLIMIT=ticks (0: none), RHO0=m.
+//! failed seeds. Overrides as `swarm_tests::config_overrides` reads them (FALLBACK, RGLIMIT,
+//! RHO0; ROBOTS, NOISE, SHAPE).
 //! `FALLBACK=1 RGLIMIT=0 RHO0=3 cargo run --release -p swarm-tests --example ours_steps`
 use std::sync::atomic::{AtomicU64, Ordering};
 use swarm_core::controller::ai_trial::{run_journal, AiOutcome};
 use swarm_core::controller::config::Preset;
 use swarm_core::controller::hybrid::SolvedPlanner;
 use swarm_core::games::journal_maze;
+use swarm_tests::config_overrides;
 
 fn env<T: std::str::FromStr>(k: &str) -> Option<T> {
     std::env::var(k).ok().and_then(|v| v.parse().ok())
 }
 
 fn main() {
-    let mut c = Preset::from_name(&std::env::var("PRESET").unwrap_or("ours".into()))
-        .unwrap()
-        .config();
-    if let Some(v) = env("RHO0") {
-        c.rho0 = v;
-    }
-    if let Some(v) = env::<u32>("RGLIMIT") {
-        c.regather_limit_ticks = if v == 0 { None } else { Some(v) };
-    }
-    if let Some(v) = env::<u8>("FALLBACK") {
-        c.empty_region_fallback = v == 1;
-    }
+    let c = config_overrides::from_env(
+        Preset::from_name(&std::env::var("PRESET").unwrap_or("ours".into()))
+            .expect("PRESET is a preset name")
+            .config(),
+    );
     let n: u64 = env("N").unwrap_or(100);
     let first: u64 = env("SEED").unwrap_or(1);
     let scene = journal_maze::scene_for(&c);

@@ -5,6 +5,8 @@
 //! time, the stall's span and place, and the modes the controller spent it in. Written to
 //! explain the slow and failed trials of docs/controller/tail.md.
 //! `cargo run --release -p swarm-tests --example tail_trace -- vi-pf-or docs/controller/tail 9 27 …`
+//! (the preset's switches and sweep level overridden as `swarm_tests::config_overrides` reads
+//! them, e.g. `SHAPE=long-rect`).
 
 use std::fmt::Write as _;
 
@@ -38,7 +40,7 @@ fn main() {
     let preset = Preset::from_name(args.first().map_or("vi-pf-or", String::as_str)).expect("a preset name");
     let dir = args.get(1).map_or("docs/controller/tail", String::as_str);
     std::fs::create_dir_all(dir).expect("the output directory");
-    let config = preset.config();
+    let config = swarm_tests::config_overrides::from_env(preset.config());
     let scene = journal_maze::scene_for(&config);
     let planner = SolvedPlanner::for_scene(&scene, &config).expect("the maze has a goal");
     for seed in args.iter().skip(2).map(|s| s.parse::<u64>().expect("a seed")) {

@@ -2,6 +2,7 @@
 //! the generator of honest trials.
 
 pub mod ai_fixtures;
+pub mod config_overrides;
 pub mod honest_trials;
 pub mod keyboard_search;
 pub mod maze_driver;

@@ -229,7 +229,7 @@ pub enum Preset {
     /// "VI+PF+OR": `RegionBasedBlockPushing_Complete.html` at `c1b52e8` (blob `69113b9`)
     /// with n = 100 (C5.1): thresholds 0.9/0.5 (13.5/7.5). The one to ship (C5.3).
     ViPfOr,
-    /// Not the paper's: VI+PF+OR's world and controller with three changes aimed at the
+    /// Not the paper's: VI+PF+OR's world and controller with two changes aimed at the
     /// causes of its slow and failed trials (docs/controller/tail.md).
     Ours,
 }
@@ -315,11 +315,11 @@ impl Preset {
                 ..base
             },
             Self::ViPfOr => base,
-            // Each change and what it bought: docs/controller.md, "A controller of ours".
+            // Each change and what it bought: docs/controller.md, "A controller of ours". A cap
+            // of 40 s (not 10 or 60) and the paper's ρ0 (not 6 m) held up on the sweeps too.
             Self::Ours => ControllerConfig {
                 empty_region_fallback: true,
-                regather_limit_ticks: Some(10 * TICK_HZ),
-                rho0: 6.0,
+                regather_limit_ticks: Some(40 * TICK_HZ),
                 ..base
             },
         }
