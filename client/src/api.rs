@@ -8,6 +8,8 @@ use serde::{Deserialize, Serialize};
 use swarm_core::game::ParameterValue;
 use swarm_core::record::TrialRecord;
 use wasm_bindgen::{JsCast, JsValue};
+
+use crate::frame_meter::FrameReport;
 use wasm_bindgen_futures::JsFuture;
 use web_sys::{AbortSignal, Request, RequestCredentials, RequestInit, Response};
 
@@ -47,6 +49,9 @@ struct AiStartBody<'a> {
 struct SubmitBody<'a> {
     trial_id: &'a str,
     record: &'a TrialRecord,
+    /// The page's frame report, outside the replayed record (absent when none was measured).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    diagnostics: Option<&'a FrameReport>,
 }
 
 /// The server's receipt for a submitted record.
@@ -111,8 +116,13 @@ pub fn ai_start_body(game: &str, controller: &str, variant: &str, parameter: &Pa
     serde_json::to_string(&body).expect("a struct of strings and numbers serialises")
 }
 
-pub fn submit_body(trial_id: &str, record: &TrialRecord) -> String {
-    serde_json::to_string(&SubmitBody { trial_id, record }).expect("a trial record serialises")
+pub fn submit_body(trial_id: &str, record: &TrialRecord, diagnostics: Option<&FrameReport>) -> String {
+    let body = SubmitBody {
+        trial_id,
+        record,
+        diagnostics,
+    };
+    serde_json::to_string(&body).expect("a trial record serialises")
 }
 
 /// Readable text of a JS exception or rejection value.
@@ -335,9 +345,20 @@ mod tests {
             completion_ticks: 3,
             end_reason: None,
         };
+        let record_json = r#"{"game":"varying-number","variant":"constant-total-force","parameter":137,"seed":5,"input":[{"n":3,"k":4}],"outcome":"won","completion_ticks":3}"#;
         assert_eq!(
-            submit_body("t-1", &record),
-            r#"{"trial_id":"t-1","record":{"game":"varying-number","variant":"constant-total-force","parameter":137,"seed":5,"input":[{"n":3,"k":4}],"outcome":"won","completion_ticks":3}}"#
+            submit_body("t-1", &record, None),
+            format!(r#"{{"trial_id":"t-1","record":{record_json}}}"#)
+        );
+        let report = FrameReport {
+            ticks_per_second: 59.5,
+            frames_per_second: 30.0,
+        };
+        assert_eq!(
+            submit_body("t-1", &record, Some(&report)),
+            format!(
+                r#"{{"trial_id":"t-1","record":{record_json},"diagnostics":{{"ticks_per_second":59.5,"frames_per_second":30.0}}}}"#
+            )
         );
         let receipt = parse_submitted(201, r#"{"id":"abc","status":"unverified"}"#).unwrap();
         assert_eq!(

@@ -33,6 +33,7 @@ pub mod controls;
 #[cfg(test)]
 mod css_contrast;
 pub mod end_screen;
+pub mod frame_meter;
 pub mod key_target;
 pub mod keyboard;
 pub mod outbox;

@@ -19,6 +19,7 @@ use swarm_core::visualization::Visualization;
 
 use crate::api::TrialStart;
 use crate::clock::FixedStep;
+use crate::frame_meter::{FrameMeter, FrameReport};
 use crate::outbox::Delivery;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -101,6 +102,8 @@ pub struct Trial {
     abandon_reason: Option<EndReason>,
     /// What the game's result measures (a time, or the share saved).
     measure: Measure,
+    /// How smoothly the running phase went, for the report sent beside the record.
+    meter: FrameMeter,
 }
 
 impl Trial {
@@ -149,6 +152,7 @@ impl Trial {
             last_frame_ms: 0.0,
             abandon_reason: None,
             measure: game.measure,
+            meter: FrameMeter::default(),
         }
     }
 
@@ -215,10 +219,19 @@ impl Trial {
     ) -> u32 {
         self.check_pause(now_ms);
         if self.phase != Phase::Running {
+            self.meter.stopped();
             return 0;
         }
         let n = self.clock.advance(now_ms);
-        self.run_ticks_while(n, input, more)
+        let ran = self.run_ticks_while(n, input, more);
+        self.meter.running(now_ms, ran);
+        ran
+    }
+
+    /// The page's own measure of the running phase's ticks and frames per wall second, sent
+    /// beside the record (`None` before two running frames).
+    pub fn frame_report(&self) -> Option<FrameReport> {
+        self.meter.report()
     }
 
     /// Ends an idle pause that has lasted PAUSE_MS_BEFORE_ABANDON (called every frame,
@@ -663,6 +676,25 @@ mod tests {
         assert_eq!(t.sim().tick(), 6, "slow motion: 6 ticks in 30 ticks' time");
         // Back on a fast frame, only the time since the last frame is owed.
         assert_eq!(t.frame(5000.0 + 32.0 * TICK_MS, right), 2);
+        // The report sent beside the record says so: 7 ticks in 32 ticks' wall time.
+        let report = t.frame_report().unwrap();
+        assert_eq!(report.ticks_per_second, (7.0 / 32.0 * 60.0_f64 * 10.0).round() / 10.0);
+        assert_eq!(report.frames_per_second, (6.0 / 32.0 * 60.0_f64 * 10.0).round() / 10.0);
+    }
+
+    #[test]
+    fn the_frame_report_leaves_the_overview_and_pauses_out() {
+        let mut t = Trial::new(start(20)).unwrap();
+        assert_eq!(t.frame(0.0, right), 0, "the overview runs nothing");
+        assert!(t.begin());
+        // Real time: a frame per tick from the first key, 60 ticks a second.
+        for i in 0..=60 {
+            t.frame(90_000.0 + f64::from(i) * TICK_MS, right);
+        }
+        assert!(t.page_hidden(), "a hidden page pauses");
+        t.frame(91_500.0, right);
+        assert_eq!(t.frame_report().unwrap().ticks_per_second, 60.0);
+        assert_eq!(t.frame_report().unwrap().frames_per_second, 60.0);
     }
 
     #[test]

@@ -31,6 +31,37 @@ async fn submit_won_trial(browser: &Browser, server: &Server) -> String {
         .await
 }
 
+/// The same win sent as the play page sends it, with the browser's frame report beside the
+/// record (a slow device: 47.5 simulated ticks and 23.8 frames per wall second).
+async fn submit_won_trial_with_report(browser: &Browser, server: &Server) -> String {
+    let mut record = common::won_fixture("varying-number-n30");
+    record["seed"] = json!(common::fresh_seed());
+    let a = server
+        .assign(
+            browser,
+            "varying-number",
+            &record["parameter"],
+            record["seed"].as_u64().unwrap(),
+        )
+        .await;
+    let body = json!({
+        "trial_id": a["trial_id"],
+        "record": record,
+        "diagnostics": { "ticks_per_second": 47.5, "frames_per_second": 23.8 },
+    });
+    let response = browser
+        .http
+        .post(server.url("/api/trials"))
+        .json(&body)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(response.status(), StatusCode::CREATED);
+    let id = a["trial_id"].as_str().unwrap().to_owned();
+    assert_eq!(browser.await_verdict(server, &id).await["status"], "verified");
+    id
+}
+
 #[tokio::test]
 async fn the_visualization_experiment_shows_its_four_views_the_anova_and_the_plots() {
     let server = server_with_2013_data();
@@ -293,7 +324,7 @@ async fn stored_trials(server: &Server) -> HashMap<String, Vec<String>> {
 async fn the_csv_download_gives_back_every_trial_exactly() {
     let server = server_with_2013_data();
     let browser = Browser::consented(&server).await;
-    let live_id = submit_won_trial(&browser, &server).await;
+    let live_id = submit_won_trial_with_report(&browser, &server).await;
     let participant = browser.cookie("participant").unwrap();
     let stored = stored_trials(&server).await;
     assert_eq!(stored.len(), 11_937, "11,936 imported and one live");
@@ -340,6 +371,8 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
             "recruiter_participant",
             "recruiter_study",
             "recruiter_session",
+            "client_ticks_per_second",
+            "client_frames_per_second",
             "input_log"
         ]
     );
@@ -359,12 +392,14 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
         assert_eq!(fields[14], "", "nothing rejected");
         assert_eq!(fields[15..19], ["", "", "", ""], "nobody was recruited");
         if fields[0] == live_id {
-            let log: InputLog = serde_json::from_str(&fields[19]).unwrap();
+            assert_eq!(fields[19..21], ["47.5", "23.8"], "the browser's frame report as sent");
+            let log: InputLog = serde_json::from_str(&fields[21]).unwrap();
             let fixture: TrialRecord =
                 serde_json::from_str(include_str!("../../tests/fixtures/won-varying-number-n30.json")).unwrap();
             assert_eq!(log, fixture.input, "the input log comes back exactly");
         } else {
-            assert_eq!(fields[19], "", "imported trials have no input log");
+            assert_eq!(fields[19..21], ["", ""], "imported trials have no frame report");
+            assert_eq!(fields[21], "", "imported trials have no input log");
         }
         // Identifiers no spreadsheet can take for a number, a date or a formula.
         // (Empty: an imported trial of unknown participant.)
@@ -416,6 +451,9 @@ async fn the_json_lines_download_and_only_mine_agree_with_the_database() {
     assert_eq!(live[0]["parameter"], 30);
     assert_eq!(live[0]["completion_ticks"], 3103);
     assert!(live[0].get("input_log").is_none(), "no logs unless asked");
+    // Sent without a frame report, as by pages from before it: accepted, and null.
+    assert_eq!(live[0]["client_ticks_per_second"], Value::Null);
+    assert_eq!(live[0]["client_frames_per_second"], Value::Null);
     let participant = browser.cookie("participant").unwrap();
     assert_eq!(
         live[0]["participant"],

@@ -315,6 +315,24 @@ async fn bad_submissions_are_refused_and_change_nothing() {
     )
     .await;
 
+    // The browser's frame report: a rate out of range, an unknown key in it.
+    let mut slow = good.clone();
+    slow["diagnostics"] = json!({ "ticks_per_second": -3.0, "frames_per_second": 20.0 });
+    expect_error(
+        submit(&browser, &server, &slow).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "diagnostics.ticks_per_second must be between 0 and 1000, not -3",
+    )
+    .await;
+    let mut odd = good.clone();
+    odd["diagnostics"] = json!({ "gpu": "none" });
+    expect_error(
+        submit(&browser, &server, &odd).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "unknown field `gpu`",
+    )
+    .await;
+
     // Missing record and malformed trial id.
     expect_error(
         submit(&browser, &server, &json!({ "trial_id": trial_id })).await,

@@ -306,6 +306,37 @@ async function leftTrials({ page }) {
   );
 }
 
+/**
+ * A trial played in real time (the frame clock, not the manual one) carries the page's
+ * own report of how it ran: left by a reload, it is in the download with its ticks and
+ * frames per wall second; the manual-clock trials before it, which ran no frames, have none.
+ */
+async function frameReport({ page }) {
+  await page.goto(`${server.base}/play/varying-number`);
+  await waitForPhase(page, ['overview'], 20000, 'starting a real-time trial of Varying number');
+  await page.locator('#game-canvas').focus();
+  await page.keyboard.down('ArrowRight');
+  await page.waitForFunction(() => window.swarmControl.state().tick >= 90, null, { timeout: 20000 });
+  await page.keyboard.up('ArrowRight');
+  const live = await state(page);
+  await page.reload();
+  await waitForPhase(page, ['overview'], 20000, 'starting a trial after leaving a real-time one');
+  check(await storedWithin(page, live.trial_id, 10000), `expected the real-time trial ${live.trial_id} to be stored`);
+  const download = await page.request.get(`${server.base}/results/varying-number/trials.jsonl?status=all&mine=true`);
+  const rows = (await download.text()).trim().split('\n').map((l) => JSON.parse(l));
+  const row = rows.find((r) => r.trial_id === live.trial_id);
+  check(
+    row && row.client_ticks_per_second > 0 && row.client_ticks_per_second <= 61 && row.client_frames_per_second > 0,
+    `expected the download to show the browser's report of ticks and frames per second, got ${JSON.stringify(row && { ...row, input_log: undefined })}`,
+  );
+  const manual = rows.filter((r) => r.trial_id !== live.trial_id && r.end_reason === 'left');
+  check(
+    manual.length > 0 && manual.every((r) => r.client_ticks_per_second === null && r.client_frames_per_second === null),
+    `expected the manual-clock trials to carry no report, got ${JSON.stringify(manual.map((r) => r.client_ticks_per_second))}`,
+  );
+  console.log(`   real time: ${row.client_ticks_per_second} ticks and ${row.client_frames_per_second} frames per wall second`);
+}
+
 async function mouseGame({ page }, kind) {
   const record = JSON.parse(fs.readFileSync(path.join(repo, 'tests/fixtures/won-varying-control-attractive.json'), 'utf8'));
   check(record.input.some((run) => run.p), 'expected the fixture to use the pointer');
@@ -487,6 +518,7 @@ try {
     });
     if (!storePass) {
       await step(`${on}: a trial left by a reload and one left by a link are stored as left`, visit, () => leftTrials(visit));
+      await step(`${on}: a real-time trial's download carries the browser's frame report`, visit, () => frameReport(visit));
       await step(`${on}: a mouse game won with pointer events`, visit, () => mouseGame(visit, kind));
       await step(`${on}: /watch, the automatic controller wins`, visit, () => watchTheAi(visit, kind));
       if (kind === 'desktop') {

@@ -64,7 +64,8 @@ fn leaving(window: &Window, page: &Rc<RefCell<PlayPage>>) -> Result<(), JsValue>
         };
         if let Some(record) = page.app.trial.page_left() {
             let trial_id = page.app.trial.trial_id().to_owned();
-            outbox::submit_on_leaving(&trial_id, api::submit_body(&trial_id, &record));
+            let report = page.app.trial.frame_report();
+            outbox::submit_on_leaving(&trial_id, api::submit_body(&trial_id, &record, report.as_ref()));
         }
     })
 }

@@ -339,11 +339,11 @@ async fn prepare(window: &Window, canvas: &HtmlCanvasElement) -> Result<(Trial, 
 /// acknowledges it; the end overlay follows every answer, and the end screen comes with the
 /// acknowledgement (at once, or after a retry on this page).
 async fn save(page: Rc<RefCell<PlayPage>>, record: TrialRecord) {
-    let (trial_id, start) = {
+    let (trial_id, start, report) = {
         let trial = &page.borrow().app.trial;
-        (trial.trial_id().to_owned(), trial.start().clone())
+        (trial.trial_id().to_owned(), trial.start().clone(), trial.frame_report())
     };
-    let body = api::submit_body(&trial_id, &record);
+    let body = api::submit_body(&trial_id, &record, report.as_ref());
     let id = trial_id.clone();
     outbox::submit(&trial_id, body, move |delivery| {
         {

@@ -358,7 +358,8 @@ async fn save(page: Rc<RefCell<WatchPage>>, record: TrialRecord) {
             return;
         }
     };
-    let body = api::submit_body(&start.trial_id, &record);
+    // No frame report: a run's speed is the viewer's choice (1x, 4x, 16x, steps).
+    let body = api::submit_body(&start.trial_id, &record, None);
     outbox::submit(&start.trial_id, body, move |delivery| saved(&page, delivery.into()));
 }
 

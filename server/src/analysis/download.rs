@@ -19,7 +19,7 @@ use crate::trials::export::download_sql;
 use crate::trials::sql::bind_all;
 
 /// The columns of a download, in order, with what they mean.
-pub const COLUMNS: [(&str, &str); 22] = [
+pub const COLUMNS: [(&str, &str); 24] = [
     ("trial_id", "The trial's id: a UUID (live trials, issued by the server at start; imported trials, derived from the original row)."),
     ("origin", "live: played on this site by a person; ai: played on this site by the automatic controller (/watch); imported: from another platform's export. source=all selects live and imported, never ai."),
     ("source", "Where the row comes from: live, ai, or the import's name (swarmcontrol-2013 for the original site's export of 2013-10-14)."),
@@ -41,6 +41,8 @@ pub const COLUMNS: [(&str, &str); 22] = [
     ("recruiter_participant", "The recruiting service's id of the participant, as service:id (prolific:<PROLIFIC_PID>, mturk:<workerId>). Only in downloads made with the researcher key (Authorization: Bearer, see --researcher-key); empty in every other download, since the services' ids are not to be published."),
     ("recruiter_study", "The study the trial was played for, as service:id (prolific:<STUDY_ID>, mturk:<hitId>); empty when the link carried none. Researcher key only, as recruiter_participant."),
     ("recruiter_session", "The participant's submission, as service:id (prolific:<SESSION_ID>, mturk:<assignmentId>); empty when the link carried none. Researcher key only, as recruiter_participant."),
+    ("client_ticks_per_second", "The browser's own report, not verified: simulated ticks per wall second over the trial's running phase (pauses left out). 60 is real time; below it the device could not keep up and the game ran in slow motion (the page cuts a frame's ticks to keep drawing), so the player had more wall time per simulated second than others. Empty for imported and ai trials and trials sent by pages from before the report."),
+    ("client_frames_per_second", "The browser's own report, not verified: animation frames per wall second over the running phase (each frame that ran ticks draws the new state; a 144 Hz screen gives frames without a tick). Empty where client_ticks_per_second is."),
     ("input_log", "Only with input_logs=true: the run-length input log as JSON ([{\"n\":ticks,\"k\":keys,\"p\":[x,y]}]; the controller's force as \"u\":[x,y] in ten-thousandths of full force), empty for imported trials."),
 ];
 
@@ -100,6 +102,11 @@ fn csv_record(fields: &[String]) -> String {
 }
 
 /// The header line of a CSV download.
+/// A nullable number as a CSV field: its shortest exact text, or empty.
+fn optional_number(value: Option<f64>) -> String {
+    value.map(|v| v.to_string()).unwrap_or_default()
+}
+
 fn csv_header(with_logs: bool) -> String {
     let names: Vec<String> = COLUMNS
         .iter()
@@ -132,6 +139,8 @@ struct Trial {
     recruiter_participant: Option<String>,
     recruiter_study: Option<String>,
     recruiter_session: Option<String>,
+    client_ticks_per_second: Option<f64>,
+    client_frames_per_second: Option<f64>,
     input_log: Option<String>,
 }
 
@@ -158,6 +167,8 @@ impl Trial {
             recruiter_participant: row.try_get("recruiter_participant")?,
             recruiter_study: row.try_get("recruiter_study")?,
             recruiter_session: row.try_get("recruiter_session")?,
+            client_ticks_per_second: row.try_get("client_ticks_per_second")?,
+            client_frames_per_second: row.try_get("client_frames_per_second")?,
             input_log: row.try_get("input_log")?,
         })
     }
@@ -204,7 +215,7 @@ impl Trial {
             self.end_reason.clone().unwrap_or_default(),
             self.completion_ticks.to_string(),
             format!("{:.3}", self.seconds()),
-            self.score.map(|s| format!("{s}")).unwrap_or_default(),
+            optional_number(self.score),
             self.created_at.clone(),
             self.controller.clone().unwrap_or_default(),
             self.rejection_reason.clone().unwrap_or_default(),
@@ -214,6 +225,8 @@ impl Trial {
             self.recruiting_id(self.recruiter_study.as_deref()).unwrap_or_default(),
             self.recruiting_id(self.recruiter_session.as_deref())
                 .unwrap_or_default(),
+            optional_number(self.client_ticks_per_second),
+            optional_number(self.client_frames_per_second),
         ];
         if with_logs {
             fields.push(self.input_log.clone().unwrap_or_default());
@@ -245,6 +258,8 @@ impl Trial {
             "recruiter_participant": self.recruiting_id(self.recruiter_participant.as_deref()),
             "recruiter_study": self.recruiting_id(self.recruiter_study.as_deref()),
             "recruiter_session": self.recruiting_id(self.recruiter_session.as_deref()),
+            "client_ticks_per_second": self.client_ticks_per_second,
+            "client_frames_per_second": self.client_frames_per_second,
         });
         if with_logs {
             let log = self

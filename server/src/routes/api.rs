@@ -30,6 +30,7 @@ use crate::ai_worlds::drivable;
 use crate::error::{ApiError, ApiJson};
 use crate::participant::Participant;
 use crate::state::AppState;
+use crate::trials::diagnostics::ClientDiagnostics;
 use crate::trials::kinds::{Origin, Status};
 use crate::trials::rows::NewTrial;
 use crate::trials::writes::Written;
@@ -241,6 +242,9 @@ async fn assigned_definition(
 struct SubmitRequest {
     trial_id: Uuid,
     record: TrialRecord,
+    /// The browser's report of how smoothly it ran (crate::trials::diagnostics); optional.
+    #[serde(default)]
+    diagnostics: ClientDiagnostics,
 }
 
 #[derive(Serialize)]
@@ -257,6 +261,7 @@ async fn submit_trial(
     ApiJson(request): ApiJson<SubmitRequest>,
 ) -> Result<(StatusCode, Json<Submitted>), ApiError> {
     let record = &request.record;
+    request.diagnostics.validate().map_err(ApiError::unprocessable)?;
     let trial_id = request.trial_id.hyphenated().to_string();
     let participant_id = participant.id.hyphenated().to_string();
     let game = match record.validate() {
@@ -306,6 +311,7 @@ async fn submit_trial(
         (game.name, variant),
         (origin, assigned.controller),
         user_agent,
+        request.diagnostics,
     );
     let written = state.trial_writer.insert(row).await?;
     if written == Written::AlreadyStored {

@@ -38,6 +38,8 @@ pub fn download_sql(
          a.end_reason, a.completion_ticks, a.score, a.created_at, a.controller, \
          (SELECT rejection_reason FROM trials t WHERE t.id = a.id AND a.status = '{rejected}') AS rejection_reason, \
          r.service AS recruiter, {ids}, \
+         (SELECT client_ticks_per_second FROM trials t WHERE t.id = a.id) AS client_ticks_per_second, \
+         (SELECT client_frames_per_second FROM trials t WHERE t.id = a.id) AS client_frames_per_second, \
          {logs} AS input_log FROM (SELECT * FROM analysis_trials WHERE {}) a \
          LEFT JOIN trial_assignments ta ON ta.trial_id = a.id AND a.origin <> '{imported}' \
          LEFT JOIN recruitments r ON r.id = ta.recruitment_id \

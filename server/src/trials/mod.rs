@@ -21,6 +21,7 @@
 pub mod analysable;
 pub mod assignments;
 pub mod attrition;
+pub mod diagnostics;
 pub mod export;
 pub mod holds;
 pub mod imported;

@@ -7,6 +7,7 @@ use sqlx::Row;
 use swarm_core::game::ParameterValue;
 use swarm_core::record::TrialRecord;
 
+use super::diagnostics::ClientDiagnostics;
 use super::kinds::{EndReason, Origin, Outcome, Status};
 
 /// A parameter value as stored: JSON, a bare number or a bare string.
@@ -34,6 +35,8 @@ pub struct NewTrial {
     /// JSON: the run-length input log.
     pub input_log: String,
     pub user_agent: Option<String>,
+    /// The browser's unverified report of how smoothly the trial ran.
+    pub diagnostics: ClientDiagnostics,
     pub origin: Origin,
     pub controller: Option<String>,
     pub created_at: String,
@@ -49,6 +52,7 @@ impl NewTrial {
         (game, variant): (&'static str, &'static str),
         (origin, controller): (Origin, Option<String>),
         user_agent: Option<String>,
+        diagnostics: ClientDiagnostics,
     ) -> Self {
         Self {
             id,
@@ -62,6 +66,7 @@ impl NewTrial {
             end_reason: record.end_reason,
             input_log: serde_json::to_string(&record.input).expect("an input log always serializes"),
             user_agent,
+            diagnostics,
             origin,
             controller,
             created_at: crate::timestamp::now(),

@@ -45,8 +45,9 @@ pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
     // racing submissions of one trial is stored; the other learns it is a repeat.
     let done = sqlx::query(
         "INSERT INTO trials (id, participant_id, game, variant, parameter, seed, outcome, completion_ticks, \
-         input_log, user_agent, source, controller, status, created_at, end_reason) \
-         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15) ON CONFLICT (id) DO NOTHING",
+         input_log, user_agent, source, controller, status, created_at, end_reason, client_ticks_per_second, \
+         client_frames_per_second) \
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17) ON CONFLICT (id) DO NOTHING",
     )
     .bind(&t.id)
     .bind(&t.participant_id)
@@ -63,6 +64,8 @@ pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
     .bind(Status::Pending.as_str())
     .bind(&t.created_at)
     .bind(t.end_reason.map(EndReason::as_str))
+    .bind(t.diagnostics.ticks_per_second)
+    .bind(t.diagnostics.frames_per_second)
     .execute(&mut **tx)
     .await?;
     if done.rows_affected() != 1 {
