@@ -1,6 +1,7 @@
 //! The landing page's previews: each `<canvas data-preview="GAME">` gets the game's opening
-//! scene (its first parameter level, seed 1, as the overview shows it), drawn by the game's
-//! renderer scaled down to the canvas, at the screen's resolution.
+//! scene (`GameDefinition::preview_level`, seed 1, as the overview shows it), drawn by the
+//! game's renderer scaled down to the canvas, at the screen's resolution. Until it is drawn
+//! the server's still picture of the same scene shows through it (`/preview/GAME.svg`).
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -14,16 +15,6 @@ use crate::api::js_error_text;
 use crate::canvas_fit;
 use crate::render::{Renderer, FIELD_PX};
 
-/// The parameter level a preview shows: mid-domain for counts (a swarm, not one robot),
-/// the first name for choices.
-fn preview_parameter(game: &swarm_core::game::GameDefinition) -> swarm_core::game::ParameterValue {
-    let levels = game.domain.levels();
-    match game.domain {
-        swarm_core::game::ParameterDomain::Integer { .. } => levels[levels.len() / 2].clone(),
-        swarm_core::game::ParameterDomain::Choice(_) => levels[0].clone(),
-    }
-}
-
 pub fn draw_all() -> Result<(), String> {
     let window = web_sys::window().ok_or("there is no window")?;
     let document = window.document().ok_or("there is no document")?;
@@ -36,7 +27,7 @@ pub fn draw_all() -> Result<(), String> {
         };
         let name = canvas.get_attribute("data-preview").unwrap_or_default();
         let game = games::find(&name).ok_or_else(|| format!("no game {name:?} to preview"))?;
-        let sim = Simulation::for_trial(game, &preview_parameter(game), None, 1).map_err(|e| e.to_string())?;
+        let sim = Simulation::for_trial(game, &game.preview_level(), None, 1).map_err(|e| e.to_string())?;
         let ctx: CanvasRenderingContext2d = canvas
             .get_context("2d")
             .ok()

@@ -23,8 +23,8 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
             participant::limit_api,
         ));
 
-    // Pages and API get a participant; health checks and static files do not, so probes and
-    // asset fetches never create participants.
+    // Pages and API get a participant; health checks, static files and the landing page's
+    // still pictures do not, so probes and asset fetches never create participants.
     let with_participant = routes::pages::router()
         .merge(routes::play::router())
         .merge(routes::results::router())
@@ -52,6 +52,7 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
     Router::new()
         .merge(with_participant)
         .route("/healthz", axum::routing::get(routes::health::healthz))
+        .route("/preview/{game}", axum::routing::get(routes::preview::still))
         .merge(statics)
         .layer(DefaultBodyLimit::max(BODY_LIMIT))
         .layer(middleware::from_fn_with_state(

@@ -6,8 +6,7 @@ use std::path::{Path, PathBuf};
 
 use maud::{html, Markup};
 use swarm_core::experiment::{self, validate};
-use swarm_core::game::{GameDefinition, Scene, Shape};
-use swarm_core::Vec2;
+use swarm_core::game::{GameDefinition, Scene};
 
 use crate::svg::px;
 
@@ -22,7 +21,7 @@ pub struct CheckArgs {
 
 /// Pixels per world unit of a panel, and the panel's size (the 20 × 20 field).
 const SCALE: f64 = 12.0;
-const PANEL: f64 = 20.0 * SCALE;
+const PANEL: f64 = swarm_core::look::FIELD_UNITS * SCALE;
 const GAP: f64 = 16.0;
 const CAPTION: f64 = 34.0;
 
@@ -97,57 +96,10 @@ fn picture_of(game: &GameDefinition, panels: &[(Caption, Scene)]) -> Markup {
     }
 }
 
-fn at(v: f32) -> crate::svg::Fixed {
-    px(f64::from(v) * SCALE)
-}
-
-fn shape(s: &Shape, position: Vec2, angle: f32, style: &str) -> Markup {
-    // Drawing only, not the simulation: the platform's trigonometry is fine here.
-    let (cos, sin) = (angle.cos(), angle.sin());
-    html! {
-        @match s {
-            Shape::Circle { radius } => { circle cx=(at(position.x)) cy=(at(position.y)) r=(at(*radius)) style=(style) {} }
-            Shape::Rect { half } => {
-                @let corners = [(-half.x, -half.y), (half.x, -half.y), (half.x, half.y), (-half.x, half.y)];
-                (polygon(&corners.map(|(x, y)| Vec2::new(x, y)), position, cos, sin, style))
-            }
-            Shape::Polygon { vertices } => { (polygon(vertices, position, cos, sin, style)) }
-            Shape::Compound { parts } => {
-                @for part in parts { (polygon(part, position, cos, sin, style)) }
-            }
-        }
-    }
-}
-
-fn polygon(vertices: &[Vec2], position: Vec2, cos: f32, sin: f32, style: &str) -> Markup {
-    let points: Vec<String> = vertices
-        .iter()
-        .map(|v| {
-            let p = position + Vec2::new(v.x * cos - v.y * sin, v.x * sin + v.y * cos);
-            format!("{:.1},{:.1}", f64::from(p.x) * SCALE, f64::from(p.y) * SCALE)
-        })
-        .collect();
-    html! { polygon points=(points.join(" ")) style=(style) {} }
-}
-
-/// One start scene in the colours of the game's full-state view.
+/// One start scene as the game's first frame draws it, framed.
 fn panel(scene: &Scene) -> Markup {
     html! {
-        rect x="0" y="0" width=(px(PANEL)) height=(px(PANEL)) fill="#f4f4f0" stroke="#999" {}
-        @for goal in &scene.goals {
-            (shape(&goal.shape, goal.position, 0.0, "fill:#c8f0c8;stroke:#2a8a2a;stroke-width:1"))
-        }
-        @for wall in &scene.walls {
-            (shape(&Shape::Rect { half: wall.half }, wall.center, 0.0, "fill:#444"))
-        }
-        @for obstacle in &scene.obstacles {
-            (polygon(obstacle, Vec2::ZERO, 1.0, 0.0, "fill:#444"))
-        }
-        @for piece in &scene.workpieces {
-            (shape(&piece.shape, piece.position, piece.angle, "fill:#3cb371;stroke:#1d6b3f;stroke-width:1"))
-        }
-        @for robot in &scene.robots {
-            circle cx=(at(robot.position.x)) cy=(at(robot.position.y)) r=(at(robot.radius)) fill="#1f5fbf" {}
-        }
+        (crate::scene_svg::field(scene, SCALE))
+        rect x="0" y="0" width=(px(PANEL)) height=(px(PANEL)) fill="none" stroke="#999" {}
     }
 }

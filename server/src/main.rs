@@ -19,6 +19,7 @@ mod recruitment;
 mod request_timeout;
 mod researcher;
 mod routes;
+mod scene_svg;
 mod security;
 mod shared_buckets;
 mod stars;

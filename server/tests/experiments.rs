@@ -308,7 +308,7 @@ fn check_experiment_checks_a_file_and_draws_its_start_scenes() {
         assert!(svg.contains(&format!("Number of robots = {level}<")), "panel {level}");
     }
     // 16 robots drawn in the last panel, with the six blocks and three goals of every panel.
-    assert_eq!(svg.matches("fill=\"#1f5fbf\"").count(), 1 + 4 + 8 + 12 + 16);
+    assert_eq!(svg.matches("class=\"robot\"").count(), 1 + 4 + 8 + 12 + 16);
 
     let bad = out_dir.path().join("bad.json");
     std::fs::write(

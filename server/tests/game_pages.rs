@@ -35,6 +35,13 @@ async fn every_game_has_a_play_page_with_its_instructions_and_science() {
         let first_words: String = game.science[0].chars().take(20).collect();
         assert!(html.contains(&first_words), "{}: {first_words}", game.name);
         assert!(html.contains(r#"id="end-screen""#));
+        assert!(
+            html.contains(
+                r#"<link rel="preload" href="/static/pkg/swarm_client_bg.wasm" as="fetch" crossorigin="anonymous">"#
+            ),
+            "{}: the module is asked for beside the HTML",
+            game.name
+        );
         assert!(html.contains(&format!(r#"href="/sandbox/{}""#, game.name)));
         match input_of(game) {
             InputModel::Keyboard { .. } => {
@@ -162,10 +169,53 @@ async fn the_landing_page_has_a_preview_per_game_and_the_players_stars() {
         );
     }
     assert!(html.contains(r#"src="/static/js/previews.js""#));
+    for game in games::all() {
+        assert!(
+            html.contains(&format!(r#"<img class="preview-still" src="/preview/{}""#, game.name)),
+            "{}: a still picture under the live preview",
+            game.name
+        );
+    }
     // Four verified wins of varying number: the row grows to four, all filled; the others
     // show three (four for varying visualization) empty stars.
     assert!(html.contains(r#"aria-label="4 games won""#));
     assert_eq!(html.matches("star filled").count(), 4);
     assert_eq!(html.matches(r#"class="star""#).count(), 3 * 4 + 4);
     assert!(!html.contains("being checked"), "{html}");
+}
+
+#[tokio::test]
+async fn each_game_has_a_still_picture_of_its_preview_scene_and_unknown_ones_a_json_404() {
+    let server = Server::start();
+    let http = reqwest::Client::new();
+    for game in games::all() {
+        let response = http
+            .get(server.url(&format!("/preview/{}", game.name)))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(response.status(), StatusCode::OK, "{}", game.name);
+        assert_eq!(response.headers()["content-type"], "image/svg+xml");
+        assert!(
+            response.headers().get("set-cookie").is_none(),
+            "an asset makes no participant"
+        );
+        let svg = response.text().await.unwrap();
+        let scene = game.scene(&game.preview_level(), None, 1).unwrap();
+        assert!(
+            svg.starts_with("<svg xmlns=\"http://www.w3.org/2000/svg\""),
+            "{}",
+            game.name
+        );
+        assert_eq!(
+            svg.matches("class=\"robot\"").count(),
+            scene.robots.len(),
+            "{}",
+            game.name
+        );
+    }
+    let response = http.get(server.url("/preview/no-such-game")).send().await.unwrap();
+    assert_eq!(response.status(), StatusCode::NOT_FOUND);
+    let body: serde_json::Value = serde_json::from_str(&response.text().await.unwrap()).unwrap();
+    assert_eq!(body["error"], "there is no experiment named \"no-such-game\"");
 }

@@ -122,6 +122,32 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// This shape grown by `factor` about its origin (for drawing only).
+    pub fn scaled(&self, factor: f32) -> Self {
+        match self {
+            Self::Circle { radius } => Self::Circle {
+                radius: radius * factor,
+            },
+            Self::Rect { half } => Self::Rect { half: *half * factor },
+            Self::Polygon { vertices } => Self::Polygon {
+                vertices: vertices.iter().map(|v| *v * factor).collect(),
+            },
+            Self::Compound { parts } => Self::Compound {
+                parts: parts.iter().map(|p| p.iter().map(|v| *v * factor).collect()).collect(),
+            },
+        }
+    }
+
+    /// The farthest extent of the shape from its origin, to place a label beside it.
+    pub fn reach(&self) -> f32 {
+        match self {
+            Self::Circle { radius } => *radius,
+            Self::Rect { half } => half.length(),
+            Self::Polygon { vertices } => vertices.iter().map(|v| v.length()).fold(0.0, f32::max),
+            Self::Compound { parts } => parts.iter().flatten().map(|v| v.length()).fold(0.0, f32::max),
+        }
+    }
+
     /// A regular polygon with `sides` vertices on a circle of `radius`, the first at angle 0
     /// (so a hexagon is pointy left and right, as the original's). Uses libm: deterministic.
     pub fn regular_polygon(sides: u32, radius: f32) -> Self {
@@ -522,6 +548,17 @@ pub trait DataGame: Send + Sync + fmt::Debug + std::any::Any {
 }
 
 impl GameDefinition {
+    /// The level the landing page pictures the game at (its canvas preview and the still
+    /// picture shown until that is drawn): mid-domain for counts (a swarm, not one robot),
+    /// the first name for choices; on seed 1 and the default variant.
+    pub fn preview_level(&self) -> ParameterValue {
+        let levels = self.domain.levels();
+        match self.domain {
+            ParameterDomain::Integer { .. } => levels[levels.len() / 2].clone(),
+            ParameterDomain::Choice(_) => levels[0].clone(),
+        }
+    }
+
     pub fn default_variant(&self) -> &'static str {
         self.variants[0]
     }

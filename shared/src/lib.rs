@@ -25,6 +25,7 @@ pub mod games;
 pub mod hash;
 pub mod input;
 pub mod lab;
+pub mod look;
 pub mod matching;
 pub mod mouse;
 pub mod outcome;

@@ -127,7 +127,30 @@ async function firstVisit({ context, page }, kind) {
   await accept(page);
   check(new URL(page.url()).pathname === '/play/varying-number', `expected to land on the game after accepting, got ${page.url()}`);
   check((await context.cookies()).find((c) => c.name === 'participant')?.value === cookie.value, 'expected the same participant after consent');
+  // The server's still pictures show before the wasm has arrived (held back here), and the
+  // live previews cover them once it has.
+  let releaseWasm;
+  const held = new Promise((resolve) => (releaseWasm = resolve));
+  await page.route('**/*.wasm', async (route) => {
+    await held;
+    await route.continue();
+  });
   await page.goto(`${server.base}/`);
+  await page.waitForFunction(
+    () => {
+      const stills = [...document.querySelectorAll('img.preview-still')];
+      return stills.length > 0 && stills.every((img) => img.complete && img.naturalWidth > 0);
+    },
+    null,
+    { timeout: 10000 },
+  );
+  check(await page.locator('canvas[data-preview][data-drawn]').count() === 0, 'expected no live preview before the wasm arrives');
+  await shot(page, `${kind}-landing-stills`);
+  releaseWasm();
+  await page.waitForFunction(() => [...document.querySelectorAll('canvas[data-preview]')].every((c) => c.hasAttribute('data-drawn')), null, {
+    timeout: 30000,
+  });
+  await page.unroute('**/*.wasm');
   const listed = await page.locator('.game-list .game-card h3 a').evaluateAll((links) => links.map((a) => a.getAttribute('href')));
   check(
     JSON.stringify(listed) === JSON.stringify(EXPERIMENTS.map((g) => `/play/${g}`)),

@@ -20,24 +20,17 @@ mod swarm;
 use std::f64::consts::TAU;
 
 use swarm_core::game::{Shape, WinTest};
-use swarm_core::games::pyramid::GOAL_DRAW_SCALE;
+use swarm_core::look::{self, BACKGROUND, GOAL, GOAL_TAKEN, OBJECT_EDGE, OBJECT_FILL, WALL};
 use swarm_core::sim::{Occupancy, Simulation};
 use swarm_core::Vec2;
 use wasm_bindgen::JsValue;
 use web_sys::CanvasRenderingContext2d;
 
 /// Drawing pixels per world unit.
-pub const PX_PER_UNIT: f64 = 30.0;
+pub const PX_PER_UNIT: f64 = look::FIELD_PX_PER_UNIT;
 /// The field's side in drawing pixels (20 world units).
 pub const FIELD_PX: u32 = 600;
 
-const BACKGROUND: &str = "#EEEEEE";
-const WALL: &str = "rgb(95,96,98)";
-const GOAL: &str = "green";
-/// A goal with a robot on it (robot positioning), a block covering a goal (pyramids).
-const GOAL_TAKEN: &str = "lightgreen";
-const OBJECT_FILL: &str = "green";
-const OBJECT_EDGE: &str = "darkgreen";
 const INK: &str = "#222222";
 
 type Draw = Result<(), JsValue>;
@@ -134,36 +127,26 @@ impl Renderer {
         Ok(())
     }
 
-    /// Goal outlines, light green once taken. The pyramids' small goal squares are drawn
-    /// 2.2× their size as the original did, so they show around a block; big goals get a
-    /// label ("Goal", or "Home" where food is brought).
+    /// Goal outlines, light green once taken, drawn `look::goal_draw_scale` their size;
+    /// big goals get a label ("Goal", or "Home" where food is brought).
     fn draw_goals(&self, sim: &Simulation, taken: Option<&Occupancy>) -> Draw {
         let ctx = &self.ctx;
         let scene = sim.scene();
-        let scale = if scene.win == WinTest::BlocksCoverGoals {
-            GOAL_DRAW_SCALE
-        } else {
-            1.0
-        };
-        ctx.set_line_width(2.0);
+        let scale = look::goal_draw_scale(scene);
+        ctx.set_line_width(look::LINE_PX);
         for (i, goal) in scene.goals.iter().enumerate() {
             let is_taken = taken.is_some_and(|o| o.goals[i]);
             ctx.set_stroke_style_str(if is_taken { GOAL_TAKEN } else { GOAL });
             ctx.begin_path();
-            self.shape_path(&scaled(&goal.shape, scale), goal.position, 0.0)?;
+            self.shape_path(&goal.shape.scaled(scale), goal.position, 0.0)?;
             ctx.stroke();
         }
         ctx.set_fill_style_str(GOAL);
-        ctx.set_font("bold 20px sans-serif");
+        ctx.set_font(&format!("bold {}px sans-serif", look::GOAL_LABEL_PX));
         ctx.set_text_align("center");
         ctx.set_text_baseline("middle");
-        let word = if scene.carriers.is_some() || scene.predation.is_some() {
-            "Home"
-        } else {
-            "Goal"
-        };
-        // Only goals big enough to hold the word are labelled (not robot positioning's dots).
-        for goal in scene.goals.iter().filter(|g| shape_reach(&g.shape) >= 1.5) {
+        let word = look::goal_label(scene);
+        for goal in scene.goals.iter().filter(|g| look::goal_is_labelled(g)) {
             ctx.fill_text(word, px(goal.position.x), px(goal.position.y))?;
         }
         Ok(())
@@ -174,7 +157,7 @@ impl Renderer {
     fn draw_workpieces(&self, sim: &Simulation, cover: Option<&Occupancy>) -> Draw {
         let ctx = &self.ctx;
         ctx.set_stroke_style_str(OBJECT_EDGE);
-        ctx.set_line_width(2.0);
+        ctx.set_line_width(look::LINE_PX);
         for (i, piece) in sim.scene().workpieces.iter().enumerate() {
             if !sim.workpiece_present(i) {
                 continue;
@@ -232,22 +215,6 @@ fn polygon_path(ctx: &CanvasRenderingContext2d, points: &[Vec2], position: Vec2,
     ctx.close_path();
 }
 
-/// A shape grown by `factor` about its origin (for drawing only).
-fn scaled(shape: &Shape, factor: f32) -> Shape {
-    match shape {
-        Shape::Circle { radius } => Shape::Circle {
-            radius: radius * factor,
-        },
-        Shape::Rect { half } => Shape::Rect { half: *half * factor },
-        Shape::Polygon { vertices } => Shape::Polygon {
-            vertices: vertices.iter().map(|v| *v * factor).collect(),
-        },
-        Shape::Compound { parts } => Shape::Compound {
-            parts: parts.iter().map(|p| p.iter().map(|v| *v * factor).collect()).collect(),
-        },
-    }
-}
-
 /// The square of half-side `reach` around `center`.
 fn reach_box(center: Vec2, reach: f32) -> (Vec2, Vec2) {
     (center - Vec2::splat(reach), center + Vec2::splat(reach))
@@ -255,14 +222,4 @@ fn reach_box(center: Vec2, reach: f32) -> (Vec2, Vec2) {
 
 fn font(size_px: u32) -> String {
     format!("bold {size_px}px sans-serif")
-}
-
-/// Farthest extent of a shape from its origin, to place a label beside it.
-fn shape_reach(shape: &Shape) -> f32 {
-    match shape {
-        Shape::Circle { radius } => *radius,
-        Shape::Rect { half } => half.length(),
-        Shape::Polygon { vertices } => vertices.iter().map(|v| v.length()).fold(0.0, f32::max),
-        Shape::Compound { parts } => parts.iter().flatten().map(|v| v.length()).fold(0.0, f32::max),
-    }
 }

@@ -4,7 +4,7 @@
 use swarm_core::sim::Simulation;
 use swarm_core::Vec2;
 
-use super::{font, px, reach_box, shape_reach, Draw, Line, Renderer, BACKGROUND, INK};
+use super::{font, px, reach_box, Draw, Line, Renderer, BACKGROUND, INK};
 use crate::text;
 
 pub(super) const OVERLAY: &str = "rgba(200,200,200,0.5)";
@@ -56,7 +56,7 @@ impl Renderer {
         };
         if let (Some(word), Some(piece)) = (object_word, scene.workpieces.first()) {
             let (p, _) = sim.workpiece_pose(0);
-            let reach = shape_reach(&piece.shape);
+            let reach = piece.shape.reach();
             self.label(word, px(p.x + reach) + 10.0, px(p.y), "left")?;
         }
         if let Some((min, max)) = self.swarm_bounds(sim) {
@@ -105,9 +105,9 @@ impl Renderer {
                 .iter()
                 .map(|wall| (wall.center - wall.half, wall.center + wall.half)),
         );
-        occupied.extend(scene.goals.iter().map(|g| reach_box(g.position, shape_reach(&g.shape))));
+        occupied.extend(scene.goals.iter().map(|g| reach_box(g.position, g.shape.reach())));
         for (i, piece) in scene.workpieces.iter().enumerate() {
-            occupied.push(reach_box(sim.workpiece_pose(i).0, shape_reach(&piece.shape)));
+            occupied.push(reach_box(sim.workpiece_pose(i).0, piece.shape.reach()));
         }
         for (xy, robot) in self.positions.chunks_exact(2).zip(&scene.robots) {
             occupied.push(reach_box(Vec2::new(xy[0], xy[1]), robot.radius));

@@ -14,8 +14,7 @@ use web_sys::CanvasRenderingContext2d;
 
 use super::{px, Draw, Renderer};
 
-pub(super) const ROBOT_FILL: &str = "blue";
-pub(super) const ROBOT_EDGE: &str = "rgb(50,50,255)";
+pub(super) use swarm_core::look::{ROBOT_EDGE, ROBOT_FILL};
 /// A robot on a goal (robot positioning), a robot carrying food (foraging).
 pub(super) const ROBOT_MARKED: &str = "lightblue";
 /// The food square drawn inside a carrier: the free food's own green. The original's
@@ -30,7 +29,7 @@ pub(super) const SWARM_SUMMARY: &str = "lightblue";
 pub(super) const SWARM_OUTLINE: &str = "#2f80ed";
 const MEAN_RADIUS_PX: f64 = 15.0;
 /// Half the width of a robot's edge (a 2 px line centred on its outline).
-const EDGE_HALF_PX: f64 = 1.0;
+const EDGE_HALF_PX: f64 = swarm_core::look::LINE_PX / 2.0;
 
 impl Renderer {
     /// The robots as the scene's visualisation shows them; `on_goal` marks robots to draw

@@ -4,5 +4,6 @@ pub mod api;
 pub mod health;
 pub mod pages;
 pub mod play;
+pub mod preview;
 pub mod results;
 pub mod watch;

@@ -55,6 +55,7 @@ fn card(game: &GameDefinition, wins: Wins) -> Markup {
     html! {
         li class="game-card" {
             a class="preview-link" href=(play) tabindex="-1" aria-hidden="true" {
+                img class="preview-still" src={ "/preview/" (game.name) } alt="" width="180" height="180" decoding="async";
                 canvas class="preview" data-preview=(game.name) width="180" height="180" {}
             }
             div class="game-card-text" {

@@ -4,6 +4,25 @@ use maud::{html, Markup, DOCTYPE};
 
 /// A complete page titled `title` (plain text) around `body`.
 pub fn page(title: &str, body: Markup) -> Markup {
+    shell(title, html! {}, body)
+}
+
+/// A page whose script loads the wasm client (play, sandbox, /watch). Its head asks for the
+/// scripts and the module at once, beside the HTML, where the scripts' imports would find
+/// them one after another: four round trips fewer on a slow link (docs/performance.md).
+/// The module's preload is what `static/js/load-progress.js` then fetches (same URL, CORS
+/// mode, same-origin credentials), so it is downloaded once.
+pub fn game_page(title: &str, body: Markup) -> Markup {
+    let head = html! {
+        @for script in ["/static/js/boot.js", "/static/js/load-progress.js", "/static/pkg/swarm_client.js"] {
+            link rel="modulepreload" href=(script);
+        }
+        link rel="preload" href="/static/pkg/swarm_client_bg.wasm" as="fetch" crossorigin="anonymous";
+    };
+    shell(title, head, body)
+}
+
+fn shell(title: &str, head: Markup, body: Markup) -> Markup {
     html! {
         (DOCTYPE)
         html lang="en" {
@@ -13,6 +32,7 @@ pub fn page(title: &str, body: Markup) -> Markup {
                 title { (title) " – SwarmControl" }
                 link rel="stylesheet" href="/static/css/site.css";
                 link rel="icon" href="/static/favicon.svg" type="image/svg+xml";
+                (head)
             }
             body {
                 header class="site-header" {

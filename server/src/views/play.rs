@@ -8,7 +8,7 @@ use swarm_core::rng::MAX_SEED;
 use swarm_core::visualization::Visualization;
 
 use super::form::options;
-use super::layout::page;
+use super::layout::game_page;
 
 /// The sandbox's checked settings.
 pub struct Sandbox<'a> {
@@ -28,7 +28,7 @@ pub fn play_page(game: &GameDefinition, input: InputModel) -> Markup {
             " (not recorded)."
         }
     };
-    page(game.title, game_body(game, input, None, intro))
+    game_page(game.title, game_body(game, input, None, intro))
 }
 
 /// The sandbox page of `game` with settings `s`.
@@ -41,7 +41,7 @@ pub fn sandbox_page(game: &GameDefinition, input: InputModel, s: &Sandbox) -> Ma
         }
         (sandbox_form(game, s))
     };
-    page(
+    game_page(
         &format!("{} sandbox", game.title),
         game_body(game, input, Some(s), intro),
     )

@@ -9,7 +9,7 @@ use swarm_core::visualization::Visualization;
 use swarm_core::watch_protocol::{Overlay, Speed, WatchAction};
 
 use super::form::options;
-use super::layout::page;
+use super::layout::game_page;
 
 /// The checked settings, as the canvas attributes carry them ("" = the world's own).
 pub struct Settings {
@@ -49,7 +49,7 @@ fn overlay_label(overlay: Overlay, lab: bool) -> &'static str {
 
 /// The page of a run with settings `s`; `worlds` are the worlds offered.
 pub fn watch_page(s: &Settings, worlds: &[&str], limits: &Limits) -> Markup {
-    page(
+    game_page(
         "Watch the AI play",
         html! {
             h1 { "Watch the AI play" }
