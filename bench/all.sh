@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every performance benchmark of docs/performance.md, one after the other (never two at
-# once: on two cores they would measure each other). About 77 minutes on this machine.
+# once: on two cores they would measure each other). About 87 minutes on this machine.
 #   bench/all.sh
 # Each step is also a command of its own (the sections of docs/performance.md say which).
 set -euo pipefail
@@ -9,7 +9,7 @@ cd "$REPO_ROOT"
 
 say "1. The physics step in Node, side by side"
 bench/physics.sh
-say "2 and 6. Frames in a real browser, page weight and first frame"
+say "2 and 6. Frames in a real browser, page weight and first frame, frames on a slow device"
 bench/browser.sh
 say "3. Headless AI trials (vi-pf-or, one core)"
 cargo build -q --release -p swarm-server

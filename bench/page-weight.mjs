@@ -13,6 +13,11 @@
 //
 //   source scripts/lib/toolchain.sh && build_wasm_bundle && cargo build -p swarm-server
 //   node bench/page-weight.mjs [--runs 5] [--wasm-opt] [--json out.json]
+//                              [--link slow] [--device desktop|phone]
+//
+// --link slow loads over DevTools' network emulation of a slow mobile link (1.6 Mbit/s
+// down, 0.75 up, 150 ms latency: Lighthouse's "slow 4G"), the link of issue 22; --device
+// phone in a 390 × 844 viewport at devicePixelRatio 3, with touch.
 //
 // bench/browser.sh builds what it needs and runs this and bench/browser-frames.mjs.
 import { execFileSync } from 'node:child_process';
@@ -30,10 +35,22 @@ const option = (name, fallback) => {
 const runs = Number(option('runs', '5'));
 const withWasmOpt = args.includes('--wasm-opt');
 const jsonOut = option('json', null);
+const link = option('link', 'local');
+const device = option('device', 'desktop');
+const LINKS = {
+  local: null,
+  slow: { offline: false, latency: 150, downloadThroughput: (1.6e6 / 8) | 0, uploadThroughput: (0.75e6 / 8) | 0 },
+};
+const DEVICES = {
+  desktop: { viewport: { width: 1280, height: 800 } },
+  phone: { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true },
+};
+if (!(link in LINKS) || !(device in DEVICES)) throw new Error(`--link is local or slow, --device desktop or phone`);
 const pkg = process.env.BENCH_STATIC_DIR ? path.join(process.env.BENCH_STATIC_DIR, 'pkg') : path.join(repo, 'static/pkg');
 const WASM = 'swarm_client_bg.wasm';
 const TARGET_COMPRESSED = 500 * 1000;
-const TARGET_FIRST_FRAME_MS = 1000;
+// Issue 7's target on localhost, issue 22's over the slow link.
+const TARGET_FIRST_FRAME_MS = { local: 1000, slow: 3000 };
 const kb = (bytes) => (Number.isFinite(bytes) ? `${(bytes / 1000).toFixed(1)} KB` : '–');
 
 const gzip = (bytes) => zlib.gzipSync(bytes, { level: 9 }).length;
@@ -88,7 +105,7 @@ function wasmOptVariants() {
 
 // 2. First frames.
 async function firstFrame(browser, base, pagePath) {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const context = await browser.newContext(DEVICES[device]);
   try {
     if (pagePath.startsWith('/play/')) {
       // Consent over HTTP (the context's cookie jar), so the page load is the first of ours.
@@ -99,11 +116,16 @@ async function firstFrame(browser, base, pagePath) {
     const page = await context.newPage();
     const errors = [];
     page.on('pageerror', (e) => errors.push(e.message));
+    if (LINKS[link]) {
+      const cdp = await context.newCDPSession(page);
+      await cdp.send('Network.enable');
+      await cdp.send('Network.emulateNetworkConditions', LINKS[link]);
+    }
     await page.goto(`${base}${pagePath}`);
     try {
-      await page.waitForFunction(() => performance.getEntriesByName('swarmcontrol:first-frame').length > 0, null, { timeout: 20000, polling: 20 });
+      await page.waitForFunction(() => performance.getEntriesByName('swarmcontrol:first-frame').length > 0, null, { timeout: 60000, polling: 20 });
     } catch {
-      throw new Error(`${pagePath}: no first frame within 20 s (${errors.join('; ') || 'no page error'})`);
+      throw new Error(`${pagePath}: no first frame within 60 s (${errors.join('; ') || 'no page error'})`);
     }
     return await page.evaluate((wasm) => {
       const nav = performance.getEntriesByType('navigation')[0];
@@ -116,6 +138,7 @@ async function firstFrame(browser, base, pagePath) {
         wasmEncoded: module ? module.encodedBodySize : NaN,
         wasmDecoded: module ? module.decodedBodySize : NaN,
         resources: performance.getEntriesByType('resource').length + 1,
+        wasmRequests: performance.getEntriesByType('resource').filter((r) => r.name.endsWith(`/${wasm}`)).length,
         bytes: performance.getEntriesByType('resource').reduce((sum, r) => sum + r.transferSize, nav.transferSize),
       };
     }, WASM);
@@ -149,13 +172,14 @@ try {
     console.log('|---|---:|---:|---:|');
     for (const v of variants) console.log(`| ${v.variant} | ${kb(v.raw)} | ${kb(v.gz)} | ${kb(v.br)} |`);
   }
-  console.log(`\nFirst frame, localhost, cold cache (fresh context), ${runs} loads each, Chromium ${env.chromium} headless, ${env.cpu}; ms from navigation start:\n`);
-  console.log('| page | first frame median | slowest | DOMContentLoaded median | wasm fetched (median) | wasm on the wire | requests | bytes on the wire |');
-  console.log('|---|---:|---:|---:|---:|---:|---:|---:|');
+  const over = link === 'slow' ? 'over the slow link (1.6 Mbit/s, 150 ms)' : 'localhost';
+  console.log(`\nFirst frame, ${over}, ${device}, cold cache (fresh context), ${runs} loads each, Chromium ${env.chromium} headless, ${env.cpu}; ms from navigation start:\n`);
+  console.log('| page | first frame median | slowest | DOMContentLoaded median | wasm fetched (median) | wasm on the wire | wasm requests | requests | bytes on the wire |');
+  console.log('|---|---:|---:|---:|---:|---:|---:|---:|---:|');
   for (const [pagePath, rows] of Object.entries(loads)) {
     const pick = (k) => rows.map((r) => r[k]);
     console.log(
-      `| ${pagePath} | ${ms(median(pick('firstFrame')), 0)} | ${ms(Math.max(...pick('firstFrame')), 0)} | ${ms(median(pick('domContentLoaded')), 0)} | ${ms(median(pick('wasmResponseEnd')), 0)} | ${kb(rows[0].wasmEncoded)} of ${kb(rows[0].wasmDecoded)} | ${rows[0].resources} | ${kb(rows[0].bytes)} |`,
+      `| ${pagePath} | ${ms(median(pick('firstFrame')), 0)} | ${ms(Math.max(...pick('firstFrame')), 0)} | ${ms(median(pick('domContentLoaded')), 0)} | ${ms(median(pick('wasmResponseEnd')), 0)} | ${kb(rows[0].wasmEncoded)} of ${kb(rows[0].wasmDecoded)} | ${rows[0].wasmRequests} | ${rows[0].resources} | ${kb(rows[0].bytes)} |`,
     );
   }
   const wasmBr = files.find((f) => f.file === WASM)?.br;
@@ -163,7 +187,7 @@ try {
   console.log(`- compressed wasm ${kb(wasmBr)} (brotli, as served) against ${kb(TARGET_COMPRESSED)}: ${wasmBr < TARGET_COMPRESSED ? 'met' : 'missed'}`);
   for (const [pagePath, rows] of Object.entries(loads)) {
     const slowest = Math.max(...rows.map((r) => r.firstFrame));
-    console.log(`- first frame of ${pagePath}: slowest of ${runs} ${ms(slowest, 0)} ms against ${TARGET_FIRST_FRAME_MS} ms: ${slowest < TARGET_FIRST_FRAME_MS ? 'met' : 'missed'}`);
+    console.log(`- first frame of ${pagePath}: slowest of ${runs} ${ms(slowest, 0)} ms against ${TARGET_FIRST_FRAME_MS[link]} ms: ${slowest < TARGET_FIRST_FRAME_MS[link] ? 'met' : 'missed'}`);
   }
   if (jsonOut) fs.writeFileSync(jsonOut, JSON.stringify({ env, files, variants, loads }, null, 1));
 } finally {
