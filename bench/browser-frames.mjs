@@ -9,6 +9,10 @@
 //   source scripts/lib/toolchain.sh && build_bench_bundle && cargo build -p swarm-server
 //   node bench/browser-frames.mjs [--frames 600] [--warmup 120] [--dpr 1,2] [--robots 500,5000]
 //                                 [--views full-state,convex-hull,mean,mean-variance] [--json out.json]
+//                                 [--throttle 1]
+//
+// --throttle N runs every page under DevTools' N-times CPU throttling
+// (Emulation.setCPUThrottlingRate), to see where a slow device's frame goes (issue 22).
 //
 // bench/browser.sh builds what it needs and runs this and bench/page-weight.mjs.
 import fs from 'node:fs';
@@ -27,6 +31,7 @@ const dprs = list('dpr', '1,2').map(Number);
 const robotCounts = list('robots', '500,5000').map(Number);
 const views = list('views', VIEWS.join(','));
 const jsonOut = option('json', null);
+const throttle = Number(option('throttle', '1'));
 // The targets of issue 7.
 const TARGET_P99_5000_FULL = 16.7;
 const TARGET_500 = 4;
@@ -46,6 +51,7 @@ try {
         const errors = [];
         page.on('pageerror', (e) => errors.push(e.message));
         page.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+        if (throttle !== 1) await (await context.newCDPSession(page)).send('Emulation.setCPUThrottlingRate', { rate: throttle });
         const url = `${server.base}/static/bench/frames.html?robots=${robots}&view=${view}&frames=${frames}&warmup=${warmup}`;
         await page.goto(url);
         const timeout = Math.max(60000, (frames + warmup) * 200);
@@ -69,7 +75,8 @@ try {
     }
   }
 
-  console.log(`\nChromium ${env.chromium} headless, --disable-gpu (software rasterising), ${env.cpu}, ${env.date}; ${frames} frames after ${warmup} of warm-up; milliseconds.\n`);
+  const throttled = throttle === 1 ? '' : `, CPU throttled ${throttle}x`;
+  console.log(`\nChromium ${env.chromium} headless, --disable-gpu (software rasterising)${throttled}, ${env.cpu}, ${env.date}; ${frames} frames after ${warmup} of warm-up; milliseconds.\n`);
   for (const dpr of dprs) {
     console.log(`devicePixelRatio ${dpr}, viewport 1280×800, canvas 600×600:\n`);
     console.log('| view | robots | frame median | frame p99 | sim median | sim p99 | draw median | draw p99 | raster median | raster p99 | rAF interval median | rAF p99 |');
