@@ -20,27 +20,24 @@ pub fn download_sql(
     let w = where_clause(statuses, game, filter, participant);
     let imported = Origin::Imported.as_str();
     let rejected = Status::Rejected.as_str();
-    let logs = if filter.input_logs {
-        format!("(SELECT input_log FROM trials t WHERE t.id = a.id AND a.origin <> '{imported}')")
-    } else {
-        "NULL".to_owned()
-    };
+    let logs = if filter.input_logs { "t.input_log" } else { "NULL" };
     let ids = if recruiting_ids {
         "r.external_id AS recruiter_participant, r.study_id AS recruiter_study, r.session_id AS recruiter_session"
     } else {
         "NULL AS recruiter_participant, NULL AS recruiter_study, NULL AS recruiter_session"
     };
     // The filter is applied inside the subquery, whose columns it names unqualified (the
-    // joined tables have columns of the same names); the joins find a live trial's
-    // assignment and its recruitment by primary key.
+    // joined tables have columns of the same names); the joins find a live or AI trial's
+    // stored row (its rejection reason, the browser's report, its input log), its
+    // assignment and its recruitment, each by primary key.
     let sql = format!(
         "SELECT a.id, a.origin, a.source, a.status, a.participant, a.game, a.variant, ta.definition_version, a.parameter, a.outcome, \
          a.end_reason, a.completion_ticks, a.score, a.created_at, a.controller, \
-         (SELECT rejection_reason FROM trials t WHERE t.id = a.id AND a.status = '{rejected}') AS rejection_reason, \
+         CASE WHEN a.status = '{rejected}' THEN t.rejection_reason END AS rejection_reason, \
          r.service AS recruiter, {ids}, \
-         (SELECT client_ticks_per_second FROM trials t WHERE t.id = a.id) AS client_ticks_per_second, \
-         (SELECT client_frames_per_second FROM trials t WHERE t.id = a.id) AS client_frames_per_second, \
+         t.client_ticks_per_second, t.client_frames_per_second, \
          {logs} AS input_log FROM (SELECT * FROM analysis_trials WHERE {}) a \
+         LEFT JOIN trials t ON t.id = a.id AND a.origin <> '{imported}' \
          LEFT JOIN trial_assignments ta ON ta.trial_id = a.id AND a.origin <> '{imported}' \
          LEFT JOIN recruitments r ON r.id = ta.recruitment_id \
          ORDER BY a.created_at, a.id",
