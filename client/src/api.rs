@@ -8,10 +8,10 @@ use serde::{Deserialize, Serialize};
 use swarm_core::game::ParameterValue;
 use swarm_core::record::TrialRecord;
 use wasm_bindgen::{JsCast, JsValue};
-
-use crate::frame_meter::FrameReport;
 use wasm_bindgen_futures::JsFuture;
 use web_sys::{AbortSignal, Request, RequestCredentials, RequestInit, Response};
+
+use crate::frame_meter::FrameReport;
 
 pub const START_URL: &str = "/api/trials/start";
 pub const SUBMIT_URL: &str = "/api/trials";

@@ -6,9 +6,8 @@
 
 use serde::Serialize;
 
-/// The highest rate reported: a screen may draw at 240 Hz, ticks run at 60 per second plus
-/// a frame's slack; anything above is a clock gone wrong and is cut to this.
-pub const MAX_RATE: f64 = 1000.0;
+/// The highest rate reported; a higher measure is cut to this.
+pub use swarm_core::record::MAX_REPORTED_RATE as MAX_RATE;
 
 /// The two rates, per wall second, to one decimal.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

@@ -1,7 +1,7 @@
 //! The landing page's previews: each `<canvas data-preview="GAME">` gets the game's opening
 //! scene (`GameDefinition::preview_level`, seed 1, as the overview shows it), drawn by the
 //! game's renderer scaled down to the canvas, at the screen's resolution. Until it is drawn
-//! the server's still picture of the same scene shows through it (`/preview/GAME.svg`).
+//! the server's still picture of the same scene shows through it (`/preview/GAME`).
 
 use std::cell::RefCell;
 use std::rc::Rc;

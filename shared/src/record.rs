@@ -13,6 +13,12 @@ use crate::rng::MAX_SEED;
 use crate::sim::Simulation;
 use crate::trial_run::{play_log, End, RuleBreach, TrialRules};
 
+/// The highest rate, per wall second, of the browser's frame report that a submission
+/// carries beside its record (ticks and frames per second): a screen may draw at 240 Hz and
+/// ticks run at 60 per second plus a frame's slack, so anything above is a clock gone wrong.
+/// The client caps what it measures at this, and the server refuses more.
+pub const MAX_REPORTED_RATE: f64 = 1000.0;
+
 pub use crate::outcome::{EndReason, Outcome};
 
 /// One trial as the client reports it. The input log starts at the first input (the

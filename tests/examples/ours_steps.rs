@@ -10,11 +10,7 @@ use swarm_core::controller::ai_trial::{run_journal, AiOutcome};
 use swarm_core::controller::config::Preset;
 use swarm_core::controller::hybrid::SolvedPlanner;
 use swarm_core::games::journal_maze;
-use swarm_tests::config_overrides;
-
-fn env<T: std::str::FromStr>(k: &str) -> Option<T> {
-    std::env::var(k).ok().and_then(|v| v.parse().ok())
-}
+use swarm_tests::config_overrides::{self, env};
 
 fn main() {
     let c = config_overrides::from_env(

@@ -4,7 +4,8 @@
 
 use swarm_core::controller::config::{ControllerConfig, ObjectShape};
 
-fn env<T: std::str::FromStr>(key: &str) -> Option<T> {
+/// The environment variable `key` parsed, if it is set and parses.
+pub fn env<T: std::str::FromStr>(key: &str) -> Option<T> {
     std::env::var(key).ok().and_then(|v| v.parse().ok())
 }
 

@@ -101,12 +101,12 @@ fn csv_record(fields: &[String]) -> String {
     line
 }
 
-/// The header line of a CSV download.
 /// A nullable number as a CSV field: its shortest exact text, or empty.
 fn optional_number(value: Option<f64>) -> String {
     value.map(|v| v.to_string()).unwrap_or_default()
 }
 
+/// The header line of a CSV download.
 fn csv_header(with_logs: bool) -> String {
     let names: Vec<String> = COLUMNS
         .iter()

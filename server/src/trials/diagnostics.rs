@@ -6,9 +6,9 @@
 
 use serde::Deserialize;
 
-/// The highest rate accepted: the client caps what it measures at this (its
-/// `frame_meter::MAX_RATE`), so a larger or negative one was not sent by our page.
-pub const MAX_RATE: f64 = 1000.0;
+/// The highest rate accepted: the client caps what it measures at this, so a larger or
+/// negative one was not sent by our page.
+pub use swarm_core::record::MAX_REPORTED_RATE as MAX_RATE;
 
 /// The optional `diagnostics` object of `POST /api/trials`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
