@@ -79,20 +79,15 @@ impl Renderer {
             ctx, positions, discs, ..
         } = self;
         for (fill, wanted) in [(ROBOT_FILL, false), (ROBOT_MARKED, true)] {
-            for (colour, grow) in [(ROBOT_EDGE, EDGE_HALF_PX), (fill, -EDGE_HALF_PX)] {
-                discs.clear();
-                for (i, xy) in positions.chunks_exact(2).enumerate() {
-                    let r = px(sim.robot_radius(i)) + grow;
-                    // Robots under 1 px are all edge (the 2 px line covers them whole).
-                    // Robots saved or caught have left the field (predator).
-                    if marked(i) == wanted && r > 0.0 && sim.robot_present(i) {
-                        discs.extend_from_slice(&[px(xy[0]), px(xy[1]), r]);
-                    }
+            discs.clear();
+            for (i, xy) in positions.chunks_exact(2).enumerate() {
+                // Robots saved or caught have left the field (predator).
+                if marked(i) == wanted && sim.robot_present(i) {
+                    discs.extend_from_slice(&[px(xy[0]), px(xy[1]), px(sim.robot_radius(i))]);
                 }
-                if !discs.is_empty() {
-                    ctx.set_fill_style_str(colour);
-                    fill_discs(ctx, discs)?;
-                }
+            }
+            if !discs.is_empty() {
+                draw_discs(ctx, ROBOT_EDGE, fill, EDGE_HALF_PX, discs)?;
             }
         }
         Ok(())
@@ -169,22 +164,91 @@ impl Renderer {
     }
 }
 
-// The loop over the discs runs in JavaScript, on a view of wasm memory: one call across the
-// JS/wasm boundary per path instead of two per robot (`moveTo` and `arc`). wasm-bindgen
-// writes it to static/pkg/snippets/, a module of our origin (no eval, so the CSP admits it).
+// The loop over the robots runs in JavaScript, on a view of wasm memory: one call across the
+// JS/wasm boundary per colour instead of several per robot. Each robot is a copy of a sprite
+// (its edge and fill rasterised once, anti-aliased, at its size in device pixels) placed on
+// whole device pixels: Chromium records and rasterises one small bitmap copy in far less
+// time than the two circle paths it replaces (docs/performance.md, "Cheaper frames"). Each
+// size has four sprites, drawn a half pixel apart in x and y, so a robot sits at most a
+// quarter of a device pixel from its true place (whole pixels alone showed a faint grid in
+// the start's lattice). Sprites are kept per colour
+// and size (quarter device pixels); the cache is dropped whole if foraging's growing
+// carriers ever fill it. Where the transform is not a plain scale, or there is no
+// OffscreenCanvas, the paths are filled as before. wasm-bindgen writes this module to
+// static/pkg/snippets/, of our origin (no eval, so the CSP admits it).
 #[wasm_bindgen(inline_js = r#"
-export function fill_discs(ctx, discs) {
-  ctx.beginPath();
-  for (let i = 0; i < discs.length; i += 3) {
-    const x = discs[i], y = discs[i + 1], r = discs[i + 2];
-    ctx.moveTo(x + r, y);
-    ctx.arc(x, y, r, 0, 2 * Math.PI);
+const sprites = new Map();
+function disc(g, x, y, r) {
+  g.moveTo(x + r, y);
+  g.arc(x, y, r, 0, 2 * Math.PI);
+}
+// The four half-pixel phases of one robot: its images, centred (c + ½·(k & 1), c + ½·(k >> 1)).
+function sprite(edge, fill, r, e) {
+  const key = `${edge} ${fill} ${r} ${e}`;
+  let s = sprites.get(key);
+  if (s === undefined) {
+    if (sprites.size >= 128) sprites.clear();
+    const c = Math.ceil(r + e) + 1;
+    const images = [0, 1, 2, 3].map((k) => {
+      const canvas = new OffscreenCanvas(2 * c + 1, 2 * c + 1);
+      const g = canvas.getContext('2d');
+      const x = c + (k & 1) / 2, y = c + (k >> 1) / 2;
+      g.fillStyle = edge;
+      g.beginPath();
+      disc(g, x, y, r + e);
+      g.fill();
+      if (r > e) {
+        g.fillStyle = fill;
+        g.beginPath();
+        disc(g, x, y, r - e);
+        g.fill();
+      }
+      return canvas.transferToImageBitmap();
+    });
+    s = { images, c };
+    sprites.set(key, s);
   }
-  ctx.fill();
+  return s;
+}
+function paths(ctx, edge, fill, e, discs) {
+  for (const [colour, grow] of [[edge, e], [fill, -e]]) {
+    ctx.fillStyle = colour;
+    ctx.beginPath();
+    for (let i = 0; i < discs.length; i += 3) {
+      const r = discs[i + 2] + grow;
+      if (r > 0) disc(ctx, discs[i], discs[i + 1], r);
+    }
+    ctx.fill();
+  }
+}
+export function draw_discs(ctx, edge, fill, e, discs) {
+  const m = ctx.getTransform();
+  if (typeof OffscreenCanvas !== 'function' || m.b !== 0 || m.c !== 0 || m.a !== m.d) {
+    paths(ctx, edge, fill, e, discs);
+    return;
+  }
+  const q = (v) => Math.round(v * m.a * 4) / 4;
+  const ed = q(e);
+  ctx.save();
+  ctx.setTransform(1, 0, 0, 1, 0, 0);
+  let r = NaN, s = null;
+  for (let i = 0; i < discs.length; i += 3) {
+    if (discs[i + 2] !== r) {
+      r = discs[i + 2];
+      s = sprite(edge, fill, q(r), ed);
+    }
+    // The centre in device pixels to the nearest half pixel: whole pixels and a phase.
+    const x = Math.round(2 * (discs[i] * m.a + m.e)), y = Math.round(2 * (discs[i + 1] * m.d + m.f));
+    ctx.drawImage(s.images[(x & 1) | ((y & 1) << 1)], (x >> 1) - s.c, (y >> 1) - s.c);
+  }
+  ctx.restore();
 }
 "#)]
 extern "C" {
-    /// Fills one path of discs, `[x, y, r]` in canvas pixels each.
+    /// Draws robots `[x, y, r]` (drawing pixels, under the context's transform: a scale
+    /// from the field to the backing store), each a disc of `fill` inside an edge of `edge`
+    /// from r − e to r + e; robots no bigger than e are all edge.
     #[wasm_bindgen(catch)]
-    fn fill_discs(ctx: &CanvasRenderingContext2d, discs: &[f64]) -> Result<(), JsValue>;
+    fn draw_discs(ctx: &CanvasRenderingContext2d, edge: &str, fill: &str, e: f64, discs: &[f64])
+        -> Result<(), JsValue>;
 }
