@@ -1,8 +1,9 @@
 // Issue 7, benchmark 6: page weight and the first frame.
 //
-//  1. The bundle in static/pkg as built (build_wasm_bundle): each file raw and as the .gz
+//  1. The bundles as built (build_wasm_bundle: static/pkg, the play pages', and
+//     static/watch-pkg, /watch's): each file raw and as the .gz
 //     and .br the server sends (ServeDir's precompressed files), and, with --wasm-opt, the
-//     module after `wasm-opt -O3` and `-Oz` (Debian's binaryen), compressed the same way
+//     play module after `wasm-opt -O3` and `-Oz` (Debian's binaryen), compressed the same way
 //     (gzip -9 and brotli -q 11 through Node's zlib, which the files are not made with, so
 //     their sizes may differ from the .gz/.br by a few hundred bytes).
 //  2. The time from navigation start to the first drawn frame (the client's
@@ -46,7 +47,9 @@ const DEVICES = {
   phone: { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true },
 };
 if (!(link in LINKS) || !(device in DEVICES)) throw new Error(`--link is local or slow, --device desktop or phone`);
-const pkg = process.env.BENCH_STATIC_DIR ? path.join(process.env.BENCH_STATIC_DIR, 'pkg') : path.join(repo, 'static/pkg');
+const staticDir = process.env.BENCH_STATIC_DIR || path.join(repo, 'static');
+const BUNDLES = ['pkg', 'watch-pkg'];
+const pkg = path.join(staticDir, 'pkg');
 const WASM = 'swarm_client_bg.wasm';
 const TARGET_COMPRESSED = 500 * 1000;
 // Issue 7's target on localhost, issue 22's over the slow link.
@@ -65,7 +68,8 @@ const brotli = (bytes) =>
 const size = (file) => (fs.existsSync(file) ? fs.statSync(file).size : NaN);
 
 // 1. The files as served.
-function bundleFiles() {
+function bundleFiles(bundle) {
+  const dir = path.join(staticDir, bundle);
   const files = [];
   const walk = (dir) => {
     for (const entry of fs.readdirSync(dir, { withFileTypes: true })) {
@@ -74,9 +78,9 @@ function bundleFiles() {
       else if (!/\.(br|gz)$/.test(entry.name)) files.push(full);
     }
   };
-  walk(pkg);
+  walk(dir);
   return files.sort().map((file) => ({
-    file: path.relative(pkg, file),
+    file: path.relative(staticDir, file),
     raw: size(file),
     gz: size(`${file}.gz`),
     br: size(`${file}.br`),
@@ -147,7 +151,7 @@ async function firstFrame(browser, base, pagePath) {
   }
 }
 
-const files = bundleFiles();
+const files = BUNDLES.flatMap(bundleFiles);
 const variants = withWasmOpt ? wasmOptVariants() : null;
 const server = await startServer();
 const browser = await launchBrowser();
@@ -160,7 +164,7 @@ try {
     for (let i = 0; i < runs; i++) loads[pagePath].push(await firstFrame(browser, server.base, pagePath));
   }
 
-  console.log(`\nPage weight, ${env.date} (static/pkg as built; the server sends the .br to browsers that accept brotli):\n`);
+  console.log(`\nPage weight, ${env.date} (static/pkg and static/watch-pkg as built; the server sends the .br to browsers that accept brotli):\n`);
   console.log('| file | raw | gzip -9 (.gz) | brotli -q 11 (.br) |');
   console.log('|---|---:|---:|---:|');
   for (const f of files) console.log(`| ${f.file} | ${kb(f.raw)} | ${kb(f.gz)} | ${kb(f.br)} |`);
@@ -182,9 +186,11 @@ try {
       `| ${pagePath} | ${ms(median(pick('firstFrame')), 0)} | ${ms(Math.max(...pick('firstFrame')), 0)} | ${ms(median(pick('domContentLoaded')), 0)} | ${ms(median(pick('wasmResponseEnd')), 0)} | ${kb(rows[0].wasmEncoded)} of ${kb(rows[0].wasmDecoded)} | ${rows[0].wasmRequests} | ${rows[0].resources} | ${kb(rows[0].bytes)} |`,
     );
   }
-  const wasmBr = files.find((f) => f.file === WASM)?.br;
   console.log('\nTargets:');
-  console.log(`- compressed wasm ${kb(wasmBr)} (brotli, as served) against ${kb(TARGET_COMPRESSED)}: ${wasmBr < TARGET_COMPRESSED ? 'met' : 'missed'}`);
+  for (const bundle of BUNDLES) {
+    const wasmBr = files.find((f) => f.file === `${bundle}/${WASM}`)?.br;
+    console.log(`- compressed wasm of ${bundle} ${kb(wasmBr)} (brotli, as served) against ${kb(TARGET_COMPRESSED)}: ${wasmBr < TARGET_COMPRESSED ? 'met' : 'missed'}`);
+  }
   for (const [pagePath, rows] of Object.entries(loads)) {
     const slowest = Math.max(...rows.map((r) => r.firstFrame));
     console.log(`- first frame of ${pagePath}: slowest of ${runs} ${ms(slowest, 0)} ms against ${TARGET_FIRST_FRAME_MS[link]} ms: ${slowest < TARGET_FIRST_FRAME_MS[link] ? 'met' : 'missed'}`);

@@ -29,11 +29,6 @@ pub struct TrialStart {
     pub seed: u64,
 }
 
-#[derive(Serialize)]
-struct StartBody<'a> {
-    game: &'a str,
-}
-
 /// An automatic controller's trial: the controller's preset and the world the viewer chose
 /// (the server stores it as `source = 'ai'`, apart from the human trials).
 #[derive(Serialize)]
@@ -99,10 +94,6 @@ pub fn parse_start(status: u16, body: &str) -> Result<TrialStart, String> {
 
 pub fn parse_submitted(status: u16, body: &str) -> Result<Submitted, String> {
     parse_success(status, body)
-}
-
-pub fn start_body(game: &str) -> String {
-    serde_json::to_string(&StartBody { game }).expect("a struct of strings serialises")
 }
 
 pub fn ai_start_body(game: &str, controller: &str, variant: &str, parameter: &ParameterValue, seed: u64) -> String {
@@ -277,10 +268,30 @@ async fn fetch_text(
     })
 }
 
-/// Asks the server for a new trial of `game`.
-pub async fn start_trial(game: &str) -> Result<TrialStart, String> {
-    let (status, body) = post_json(START_URL, &start_body(game)).await?;
-    parse_start(status, &body)
+/// The play page's answer to its trial request, which `static/js/trial-start.js` sends
+/// while the module downloads: `{status, body}`, or `{error}` where there was no answer.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub enum PageStart {
+    Answer { status: u16, body: String },
+    Unreachable { error: String },
+}
+
+/// The trial of the page's request (see [`PageStart`]), or the sentence why not.
+pub fn parse_page_start(answer: PageStart) -> Result<TrialStart, String> {
+    match answer {
+        PageStart::Answer { status, body } => parse_start(status, &body),
+        PageStart::Unreachable { error } => Err(format!("could not reach the server ({error})")),
+    }
+}
+
+/// Awaits the play page's trial request (the promise of `requestTrial`).
+pub async fn started_trial(request: js_sys::Promise) -> Result<TrialStart, String> {
+    let answer = JsFuture::from(request).await.map_err(|e| js_error_text(&e))?;
+    let text = js_sys::JSON::stringify(&answer).map_err(|e| js_error_text(&e))?;
+    let answer = serde_json::from_str(&String::from(text))
+        .map_err(|e| format!("the page's trial request gave no answer the game understands ({e})"))?;
+    parse_page_start(answer)
 }
 
 /// Registers an automatic controller's trial with the world it ran (see [`ai_start_body`]).
@@ -329,8 +340,23 @@ mod tests {
     }
 
     #[test]
+    fn the_pages_trial_request_is_read_as_the_start_answer_or_the_reason_there_was_none() {
+        let answer = |json: &str| parse_page_start(serde_json::from_str(json).unwrap());
+        let ok =
+            r#"{"status":201,"body":"{\"trial_id\":\"x\",\"game\":\"foraging\",\"parameter\":\"global\",\"seed\":4}"}"#;
+        assert_eq!(answer(ok).unwrap().game, "foraging");
+        assert_eq!(
+            answer(r#"{"status":403,"body":"{\"error\":\"accept the consent first\"}"}"#).unwrap_err(),
+            "accept the consent first"
+        );
+        assert_eq!(
+            answer(r#"{"error":"Failed to fetch"}"#).unwrap_err(),
+            "could not reach the server (Failed to fetch)"
+        );
+    }
+
+    #[test]
     fn request_bodies_have_the_documented_shape() {
-        assert_eq!(start_body("varying-number"), r#"{"game":"varying-number"}"#);
         assert_eq!(
             ai_start_body("journal-maze", "vi-pf-or", "hexagon", &ParameterValue::Integer(5), 3),
             r#"{"game":"journal-maze","controller":"vi-pf-or","variant":"hexagon","parameter":5,"seed":3}"#

@@ -50,16 +50,18 @@ pub mod watch;
 
 use wasm_bindgen::prelude::*;
 
-/// Starts a trial on `canvas` (the `<canvas data-game="…">` of the play page): asks the
-/// server for a trial, shows the overview, then runs it from browser callbacks until it is
-/// finished and saved. Resolves once the overview is shown; rejects with a readable `Error`
-/// if no trial could be started (the message is already on the canvas and in #game-status).
+/// Starts a trial on `canvas` (the `<canvas data-game="…">` of the play page): takes the
+/// server's answer to the trial request the page sent while the module loaded (`trial`,
+/// from `static/js/trial-start.js`; none on the sandbox page), shows the overview, then
+/// runs it from browser callbacks until it is finished and saved. Resolves once the
+/// overview is shown; rejects with a readable `Error` if no trial could be started (the
+/// message is already on the canvas and in #game-status).
 #[wasm_bindgen]
-pub async fn start_play(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+pub async fn start_play(canvas: web_sys::HtmlCanvasElement, trial: Option<js_sys::Promise>) -> Result<(), JsValue> {
     install_panic_hook();
     outbox::page_loaded();
     page::experiments::register_from_page().map_err(|m| js_sys::Error::new(&m))?;
-    play::start(canvas)
+    play::start(canvas, trial)
         .await
         .map_err(|message| js_sys::Error::new(&message).into())
 }
@@ -67,6 +69,7 @@ pub async fn start_play(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValu
 /// Runs "Watch the AI play" on `canvas` (the `<canvas data-world="…">` of `/watch`): the
 /// automatic controller steers the chosen world live. Rejects with a readable `Error` if the
 /// settings make no world (the reason is also in #game-status).
+#[cfg(feature = "watch")]
 #[wasm_bindgen]
 pub async fn start_watch(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
     install_panic_hook();

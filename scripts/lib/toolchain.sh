@@ -37,15 +37,21 @@ ensure_wasm_bindgen() {
   fi
 }
 
-# Builds the browser bundle into static/pkg (served at /static/pkg/), with a .br and a .gz
-# beside each file, which the server sends to browsers that accept them (docs/performance.md,
-# "Page weight and first frame"). The name section goes: it only names functions in stack
-# traces, and is a tenth of the module. The benchmarks' entry points are not in it
-# (build_bench_bundle).
+# Builds the browser's two bundles, each with a .br and a .gz beside each file, which the
+# server sends to browsers that accept them (docs/performance.md, "Page weight and first
+# frame"): static/pkg (served at /static/pkg/) for the play, sandbox and landing pages, the
+# client without its `watch` feature, so without the automatic controller and the lab; and
+# static/watch-pkg for /watch, the whole client. The name section goes: it only names
+# functions in stack traces, and is a tenth of the module. The benchmarks' entry points are
+# in neither (build_bench_bundle).
 build_wasm_bundle() {
-  say "Building the wasm bundle"
-  _build_bundle "" "$REPO_ROOT/static/pkg"
-  say "Bundle: $(du -h "$REPO_ROOT/static/pkg/swarm_client_bg.wasm" | cut -f1) of wasm in static/pkg$(bundle_compressed_note "$REPO_ROOT/static/pkg/swarm_client_bg.wasm")"
+  say "Building the wasm bundles"
+  _build_bundle --no-default-features "$REPO_ROOT/static/pkg"
+  _build_bundle "" "$REPO_ROOT/static/watch-pkg"
+  local dir
+  for dir in pkg watch-pkg; do
+    say "Bundle: $(du -h "$REPO_ROOT/static/$dir/swarm_client_bg.wasm" | cut -f1) of wasm in static/$dir$(bundle_compressed_note "$REPO_ROOT/static/$dir/swarm_client_bg.wasm")"
+  done
 }
 
 # The benchmarks' bundle: the site's client with the `bench` feature (the frame benchmark's
@@ -54,14 +60,16 @@ build_wasm_bundle() {
 # its own so the site's bundle is never rebuilt with it.
 build_bench_bundle() {
   say "Building the benchmarks' wasm bundle (--features bench)"
-  CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$REPO_ROOT/target}/bench-bundle" _build_bundle bench "$REPO_ROOT/static/bench/pkg"
+  CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$REPO_ROOT/target}/bench-bundle" _build_bundle "--features bench" "$REPO_ROOT/static/bench/pkg"
 }
 
-# _build_bundle FEATURES OUT_DIR: the client for wasm32 in release, bound into OUT_DIR.
+# _build_bundle "CARGO_FLAGS" OUT_DIR: the client for wasm32 in release with those feature
+# flags, bound into OUT_DIR.
 _build_bundle() {
-  local features="$1" out="$2"
+  local flags="$1" out="$2"
   local target_dir="${CARGO_TARGET_DIR:-$REPO_ROOT/target}"
-  (cd "$REPO_ROOT" && cargo build -p swarm-client --release --target wasm32-unknown-unknown ${features:+--features "$features"})
+  # shellcheck disable=SC2086 # the flags are words
+  (cd "$REPO_ROOT" && cargo build -p swarm-client --release --target wasm32-unknown-unknown $flags)
   rm -rf "$out"
   wasm-bindgen --target web --no-typescript --remove-name-section --remove-producers-section \
     --out-dir "$out" "$target_dir/wasm32-unknown-unknown/release/swarm_client.wasm"

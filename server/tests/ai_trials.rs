@@ -298,6 +298,11 @@ async fn the_watch_page_carries_its_settings_and_refuses_bad_ones() {
     ));
     assert!(html.contains(r#"<script type="module" src="/static/js/watch.js"></script>"#));
     assert!(
+        html.contains(r#"id="client-glue" href="/static/watch-pkg/swarm_client.js""#)
+            && html.contains(r#"id="client-module" href="/static/watch-pkg/swarm_client_bg.wasm""#),
+        "/watch runs the bundle with the controller"
+    );
+    assert!(
         html.contains(r#"role="img" aria-label="The field of journal-maze"#),
         "the canvas has an accessible name"
     );

@@ -37,9 +37,9 @@ async fn every_game_has_a_play_page_with_its_instructions_and_science() {
         assert!(html.contains(r#"id="end-screen""#));
         assert!(
             html.contains(
-                r#"<link rel="preload" href="/static/pkg/swarm_client_bg.wasm" as="fetch" crossorigin="anonymous">"#
-            ),
-            "{}: the module is asked for beside the HTML",
+                r#"<link rel="preload" id="client-module" href="/static/pkg/swarm_client_bg.wasm" as="fetch" crossorigin="anonymous">"#
+            ) && html.contains(r#"<link rel="modulepreload" id="client-glue" href="/static/pkg/swarm_client.js">"#),
+            "{}: the play bundle is asked for beside the HTML",
             game.name
         );
         assert!(html.contains(&format!(r#"href="/sandbox/{}""#, game.name)));

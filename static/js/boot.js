@@ -36,6 +36,15 @@ function isWasmRefusal(error) {
   );
 }
 
+// Which bundle the page runs (the play pages' static/pkg, /watch's static/watch-pkg) is
+// the server's to say: its head preloads the module and its glue (server/src/views/layout.rs),
+// and these are the files loaded here.
+function preloaded(id) {
+  const link = document.getElementById(id);
+  if (!link) throw new Error(`this page does not name its ${id}`);
+  return link.href;
+}
+
 // `start(client, canvas)` runs the page; `failed(message)` words a failure to start;
 // `noun` names what is loading ("game").
 export async function boot({ noun, start, failed }) {
@@ -57,10 +66,10 @@ export async function boot({ noun, start, failed }) {
   // failing the whole module silently.
   let client;
   try {
-    client = await import("/static/pkg/swarm_client.js");
+    client = await import(preloaded("client-glue"));
     // Compiling overlaps the download (streaming); after the last byte the bar says
     // "Starting…" for the rest of compiling and the start-up.
-    const wasm = await fetchWasm(progress.downloaded, () => {
+    const wasm = await fetchWasm(preloaded("client-module"), progress.downloaded, () => {
       progress.starting();
       show(`Starting the ${noun}…`);
     });

@@ -7,8 +7,6 @@
 // decompressed, a true percentage, and names the size that crosses the network. Without
 // either size it is indeterminate (it moves without claiming a fraction).
 
-const WASM_URL = "/static/pkg/swarm_client_bg.wasm";
-
 function megabytes(bytes) {
   return `${(bytes / 1e6).toFixed(1)} MB`;
 }
@@ -58,11 +56,11 @@ export function progressIndicator(canvas, noun) {
   };
 }
 
-// Fetches the wasm and returns a Response for wasm-bindgen's init that reports every chunk
+// Fetches the wasm at `url` and returns a Response for wasm-bindgen's init that reports every chunk
 // to `downloaded(loaded, total, wire)` as the browser compiles it (streaming compilation is
 // kept), and calls `finished()` after the last one.
-export async function fetchWasm(downloaded, finished) {
-  const response = await fetch(WASM_URL);
+export async function fetchWasm(url, downloaded, finished) {
+  const response = await fetch(url);
   if (!response.ok) {
     throw new Error(`the server answered HTTP ${response.status} for the game's code`);
   }

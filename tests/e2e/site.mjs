@@ -159,6 +159,59 @@ async function firstVisit({ context, page }, kind) {
   await shot(page, `${kind}-landing`);
 }
 
+// The play page asks for its trial while the module downloads (held back here): the
+// server's answer arrives before the module, and the client then runs that very trial.
+async function trialBesideModule({ page }) {
+  let releaseWasm;
+  const held = new Promise((resolve) => (releaseWasm = resolve));
+  let moduleAsked = false;
+  await page.route('**/*.wasm', async (route) => {
+    moduleAsked = true;
+    await held;
+    await route.continue();
+  });
+  const answered = page.waitForResponse((r) => r.url().endsWith('/api/trials/start') && r.request().method() === 'POST', { timeout: 20000 });
+  await page.goto(`${server.base}/play/varying-number?clock=manual`);
+  const answer = await answered;
+  check(answer.status() === 201, `expected the trial to be started while the module loads, the server answered ${answer.status()}`);
+  check(moduleAsked, 'expected the module to be on its way while the trial was asked for');
+  const trial = await answer.json();
+  releaseWasm();
+  const s = await waitForPhase(page, ['overview'], 20000, 'the trial starting once the module arrived');
+  await page.unroute('**/*.wasm');
+  check(s.trial_id === trial.trial_id, `expected the client to run the trial the page asked for (${trial.trial_id}), it runs ${s.trial_id}`);
+}
+
+// /watch on a touch screen: the field and the on-screen arrows in view together, arrows of
+// at least 44 px, a press takes the swarm over and "Hand back" gives it back.
+async function watchByTouch({ page }, kind) {
+  await page.goto(`${server.base}/watch?clock=manual`);
+  await waitForPhase(page, ['running'], 30000, 'opening /watch on a touch screen');
+  const viewport = page.viewportSize();
+  const field = await page.locator('#game-canvas').boundingBox();
+  const pad = await page.locator('.touch-arrows').boundingBox();
+  // Within a pixel: the page scrolls the least that shows the arrows, which may end a
+  // fraction of a pixel past the edge after layout rounding.
+  check(
+    field && pad && field.y >= -1 && pad.y + pad.height <= viewport.height + 1,
+    `expected the field and the arrows on screen together at ${viewport.width}×${viewport.height}, they span ${field && field.y.toFixed(1)}–${pad && (pad.y + pad.height).toFixed(1)} px`,
+  );
+  for (const arrow of await page.locator('[data-arrow]').all()) {
+    const box = await arrow.boundingBox();
+    check(box.width >= 44 && box.height >= 44, `expected touch targets of at least 44 px, an arrow is ${Math.round(box.width)}×${Math.round(box.height)}`);
+  }
+  const handBack = page.locator('[data-watch="hand-back"]');
+  check(await handBack.isDisabled(), 'expected "Hand back" to be off while the controller steers');
+  await page.locator('[data-arrow="right"]').tap();
+  let s = await state(page);
+  check(s.driver === 'human', `expected an arrow to take the swarm over, the driver is ${s.driver}`);
+  check(await handBack.isEnabled(), 'expected "Hand back" to be on once a human steers');
+  await page.screenshot({ path: path.join(shots, `${kind}-watch-touch.png`) });
+  await handBack.tap();
+  s = await state(page);
+  check(s.driver === 'ai', `expected "Hand back" to give the swarm back to the controller, the driver is ${s.driver}`);
+}
+
 async function waitForVerdict(page, id) {
   const t0 = Date.now();
   for (;;) {
@@ -535,6 +588,7 @@ try {
     const visit = await visitor(kind);
     const on = `${kind}${storePass ? `, on ${store}` : ''}`;
     await step(`${on}: first visit, consent, the landing lists every experiment`, visit, () => firstVisit(visit, kind));
+    await step(`${on}: the trial is asked for while the module downloads`, visit, () => trialBesideModule(visit));
     await step(`${on}: Varying number won with key events, saved and verified`, visit, async () => {
       const won = await winVaryingNumber(visit, kind);
       console.log(`   N = ${won.n}, won in ${won.ticks} ticks (participants tried: ${won.participants})`);
@@ -544,6 +598,9 @@ try {
       await step(`${on}: a real-time trial's download carries the browser's frame report`, visit, () => frameReport(visit));
       await step(`${on}: a mouse game won with pointer events`, visit, () => mouseGame(visit, kind));
       await step(`${on}: /watch, the automatic controller wins`, visit, () => watchTheAi(visit, kind));
+      if (kind === 'phone') {
+        await step(`${on}: /watch by touch, an arrow takes over and "Hand back" returns`, visit, () => watchByTouch(visit, kind));
+      }
       if (kind === 'desktop') {
         await step(`${on}: /watch, a control-law lab run with its overlays`, visit, () => watchTheLab(visit, kind));
         await step(`${on}: over a slow link the load bar shows a true percentage`, visit, () => loadBar(visit));

@@ -5,6 +5,7 @@
 //! its text changes, the canvas's backing store following its size, the hidden page, the
 //! `window.swarmControl` test hook, and the keys ([`keys`]).
 
+pub(crate) mod arrows;
 pub(crate) mod dom;
 pub(crate) mod experiments;
 pub(crate) mod keys;

@@ -1,6 +1,7 @@
 //! The browser events only the play page listens to: pointer events on the canvas (mouse
-//! games), device tilt (keyboard games on phones) and the on-screen arrow buttons (keyboard
-//! games on touch screens), and the page going away (a running trial is recorded as left).
+//! games), device tilt (keyboard games on phones), the on-screen arrow buttons (keyboard
+//! games on touch screens; [`crate::page::arrows`], where a press starts the trial) and the
+//! page going away (a running trial is recorded as left).
 //! The keys, the blur and the click that plays again are the page shell's
 //! ([`crate::page::keys`]). Every listener lives as long as the page, so their
 //! closures are leaked on purpose.
@@ -10,11 +11,10 @@ use std::rc::Rc;
 
 use swarm_core::game::InputModel;
 use wasm_bindgen::prelude::*;
-use wasm_bindgen::JsCast;
 use web_sys::{Element, Event, HtmlCanvasElement, Window};
 
 use super::PlayPage;
-use crate::keyboard::direction_bit;
+use crate::page::arrows;
 use crate::page::dom::on;
 use crate::page::keys::KeyPage;
 use crate::pointer::to_world;
@@ -43,7 +43,8 @@ pub(super) fn listen(window: &Window, canvas: &HtmlCanvasElement, page: &Rc<RefC
         InputModel::Mouse { .. } => pointer(canvas, page),
         InputModel::Keyboard { .. } => {
             tilt(window, page)?;
-            arrow_buttons(window, page)
+            let pressed = Rc::clone(page);
+            arrows::listen(window, &page.borrow().controls, move || begin(&pressed))
         }
     }
 }
@@ -134,51 +135,4 @@ fn screen_angle(window: &Window) -> i32 {
         .ok()
         .and_then(|o| number(&o, "angle"));
     screen_angle.or_else(|| number(window, "orientation")).unwrap_or(0.0) as i32
-}
-
-/// The on-screen arrows (`<button data-arrow="left">` …), shown on touch screens by the
-/// page's CSS: held like keys.
-fn arrow_buttons(window: &Window, page: &Rc<RefCell<PlayPage>>) -> Result<(), JsValue> {
-    let controls = &Rc::clone(&page.borrow().controls);
-    let Some(document) = window.document() else {
-        return Ok(());
-    };
-    let buttons = document.query_selector_all("[data-arrow]")?;
-    for i in 0..buttons.length() {
-        let Some(button) = buttons.item(i) else { continue };
-        let Some(element) = button.dyn_ref::<Element>() else {
-            continue;
-        };
-        let bit = match element.get_attribute("data-arrow").as_deref() {
-            Some(name) => direction_bit("", arrow_key(name)),
-            None => None,
-        };
-        let Some(bit) = bit else { continue };
-        let (down_page, down_controls, down_element) = (Rc::clone(page), Rc::clone(controls), element.clone());
-        on(&button, "pointerdown", move |e| {
-            e.prevent_default();
-            if let Some(id) = number(&e, "pointerId") {
-                let _ = down_element.set_pointer_capture(id as i32);
-            }
-            down_controls.keys.press(bit);
-            begin(&down_page);
-        })?;
-        for kind in ["pointerup", "pointercancel", "lostpointercapture"] {
-            let up_controls = Rc::clone(controls);
-            on(&button, kind, move |_| up_controls.keys.release(bit))?;
-        }
-        // No long-press menu or text selection on the arrows.
-        on(&button, "contextmenu", |e| e.prevent_default())?;
-    }
-    Ok(())
-}
-
-fn arrow_key(name: &str) -> &'static str {
-    match name {
-        "left" => "ArrowLeft",
-        "right" => "ArrowRight",
-        "up" => "ArrowUp",
-        "down" => "ArrowDown",
-        _ => "",
-    }
 }

@@ -23,6 +23,7 @@ use crate::end_screen;
 use crate::key_target::reveal;
 use crate::keyboard::{game_takes_activation, Target};
 use crate::outbox::{self, Delivery};
+use crate::page::arrows;
 use crate::page::dom::{context_2d, reload, status_element, window};
 use crate::page::keys::{self, KeyPage};
 use crate::page::{drive, install_test_hook, Page, PageApp, Settled};
@@ -234,22 +235,6 @@ impl App {
     }
 }
 
-/// Whether the page shows its on-screen arrows: the CSS shows `.touch-arrows` where the
-/// primary pointer is coarse (phones, tablets), so the same media query. Read once: a
-/// device does not change its primary pointer during a trial.
-fn on_screen_arrows_shown(window: &Window) -> bool {
-    let has_arrows = window
-        .document()
-        .and_then(|d| d.query_selector(".touch-arrows").ok().flatten())
-        .is_some();
-    has_arrows
-        && window
-            .match_media("(pointer: coarse)")
-            .ok()
-            .flatten()
-            .is_some_and(|m| m.matches())
-}
-
 /// Shows why no trial could be started, on the canvas and in #game-status, and exposes it to
 /// the test hook as phase "error".
 fn show_start_failure(window: &Window, canvas: &HtmlCanvasElement, message: &str) {
@@ -287,9 +272,9 @@ fn show_start_failure(window: &Window, canvas: &HtmlCanvasElement, message: &str
 /// Starts a trial of the game named by the canvas's `data-game` and runs it.
 /// Resolves once the overview is on screen; the rest runs from callbacks. The error is the
 /// sentence also shown on the canvas and in #game-status.
-pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
+pub async fn start(canvas: HtmlCanvasElement, requested: Option<js_sys::Promise>) -> Result<(), String> {
     let window = window()?;
-    let (trial, ctx) = match prepare(&window, &canvas).await {
+    let (trial, ctx) = match prepare(&window, &canvas, requested).await {
         Ok(ready) => ready,
         Err(message) => {
             show_start_failure(&window, &canvas, &message);
@@ -305,7 +290,7 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
     let app = App {
         trial,
         renderer: Renderer::new(ctx, FIELD_PX, FIELD_PX),
-        on_screen_arrows: on_screen_arrows_shown(&window),
+        on_screen_arrows: arrows::shown(&window).is_some(),
         now_ms: 0.0,
         ended: false,
     };
@@ -318,17 +303,23 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
     drive(&window, &canvas, page, save)
 }
 
-/// Everything that can fail before the overview: the page's mode, the server's trial (or
-/// the sandbox's), the simulation, the canvas context.
-async fn prepare(window: &Window, canvas: &HtmlCanvasElement) -> Result<(Trial, CanvasRenderingContext2d), String> {
+/// Everything that can fail before the overview: the page's mode, the server's trial (the
+/// page asked for it while the module loaded: `requested`) or the sandbox's, the
+/// simulation, the canvas context.
+async fn prepare(
+    window: &Window,
+    canvas: &HtmlCanvasElement,
+    requested: Option<js_sys::Promise>,
+) -> Result<(Trial, CanvasRenderingContext2d), String> {
     let mode = page_config::mode(|name| canvas.get_attribute(name))?;
     let ctx = context_2d(canvas)?;
     let trial = match mode {
-        Mode::Experiment { game } => {
+        Mode::Experiment { .. } => {
             if let Some(el) = status_element(window) {
                 el.set_text_content(Some("Starting a trial…"));
             }
-            Trial::new(api::start_trial(&game).await?)?
+            let requested = requested.ok_or("the page did not ask the server for a trial")?;
+            Trial::new(api::started_trial(requested).await?)?
         }
         Mode::Sandbox { start, view } => Trial::sandbox(start, view)?,
     };

@@ -24,8 +24,10 @@ use super::world::WatchSettings;
 use crate::api;
 use crate::canvas_fit;
 use crate::controls::Controls;
+use crate::key_target::reveal;
 use crate::keyboard::Target;
 use crate::outbox;
+use crate::page::arrows;
 use crate::page::dom::{context_2d, reload, window};
 use crate::page::keys::{self, KeyPage};
 use crate::page::{drive, Page, PageApp, Settled};
@@ -296,9 +298,24 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
         document,
     };
     app.sync_buttons();
-    let page = Rc::new(RefCell::new(Page::new(&window, app, controls)));
+    let page = Rc::new(RefCell::new(Page::new(&window, app, Rc::clone(&controls))));
     keys::listen(&window, &canvas, &page).map_err(|e| api::js_error_text(&e))?;
     listen(&window, &page).map_err(|e| api::js_error_text(&e))?;
+    // On a touch screen the field and the arrows under it are scrolled into view together
+    // (the settings and the intro come first on the page), as the play page's focus does.
+    if let Some(block) = arrows::shown(&window) {
+        reveal(&window, &block);
+    }
+    // An on-screen arrow takes over as a direction key does (touch screens).
+    let pressed = Rc::clone(&page);
+    arrows::listen(&window, &controls, move || {
+        if let Ok(mut page) = pressed.try_borrow_mut() {
+            if page.app.wants_direction_keys() {
+                page.dirty |= page.app.act(WatchAction::TakeOver);
+            }
+        }
+    })
+    .map_err(|e| api::js_error_text(&e))?;
     drive(&window, &canvas, page, save)
 }
 

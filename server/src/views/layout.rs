@@ -7,17 +7,47 @@ pub fn page(title: &str, body: Markup) -> Markup {
     shell(title, html! {}, body)
 }
 
+/// Which build of the wasm client a page runs (scripts/lib/toolchain.sh builds both).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Bundle {
+    /// The play, sandbox and landing pages': the client without the automatic controller
+    /// and the lab, a fifth smaller.
+    Play,
+    /// `/watch`'s: the whole client.
+    Watch,
+}
+
+impl Bundle {
+    fn dir(self) -> &'static str {
+        match self {
+            Bundle::Play => "/static/pkg",
+            Bundle::Watch => "/static/watch-pkg",
+        }
+    }
+}
+
 /// A page whose script loads the wasm client (play, sandbox, /watch). Its head asks for the
 /// scripts and the module at once, beside the HTML, where the scripts' imports would find
 /// them one after another: four round trips fewer on a slow link (docs/performance.md).
-/// The module's preload is what `static/js/load-progress.js` then fetches (same URL, CORS
-/// mode, same-origin credentials), so it is downloaded once.
-pub fn game_page(title: &str, body: Markup) -> Markup {
+/// `static/js/boot.js` loads the glue and the module these links name (`client-glue`,
+/// `client-module`), so the bundle is named here only; the module's preload matches its
+/// fetch (same URL, CORS mode, same-origin credentials), so it is downloaded once.
+pub fn game_page(title: &str, bundle: Bundle, body: Markup) -> Markup {
+    let dir = bundle.dir();
+    let scripts: &[&str] = match bundle {
+        Bundle::Play => &[
+            "/static/js/boot.js",
+            "/static/js/load-progress.js",
+            "/static/js/trial-start.js",
+        ],
+        Bundle::Watch => &["/static/js/boot.js", "/static/js/load-progress.js"],
+    };
     let head = html! {
-        @for script in ["/static/js/boot.js", "/static/js/load-progress.js", "/static/pkg/swarm_client.js"] {
+        @for script in scripts {
             link rel="modulepreload" href=(script);
         }
-        link rel="preload" href="/static/pkg/swarm_client_bg.wasm" as="fetch" crossorigin="anonymous";
+        link rel="modulepreload" id="client-glue" href={ (dir) "/swarm_client.js" };
+        link rel="preload" id="client-module" href={ (dir) "/swarm_client_bg.wasm" } as="fetch" crossorigin="anonymous";
     };
     shell(title, head, body)
 }

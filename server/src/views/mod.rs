@@ -16,6 +16,7 @@ pub mod layout;
 pub mod play;
 pub mod results;
 pub mod stars;
+mod touch_arrows;
 pub mod watch;
 
 /// The definitions of the experiments this server loaded from files, for the page's client

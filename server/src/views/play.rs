@@ -8,7 +8,8 @@ use swarm_core::rng::MAX_SEED;
 use swarm_core::visualization::Visualization;
 
 use super::form::options;
-use super::layout::game_page;
+use super::layout::{game_page, Bundle};
+use super::touch_arrows::touch_arrows;
 
 /// The sandbox's checked settings.
 pub struct Sandbox<'a> {
@@ -28,7 +29,7 @@ pub fn play_page(game: &GameDefinition, input: InputModel) -> Markup {
             " (not recorded)."
         }
     };
-    game_page(game.title, game_body(game, input, None, intro))
+    game_page(game.title, Bundle::Play, game_body(game, input, None, intro))
 }
 
 /// The sandbox page of `game` with settings `s`.
@@ -43,6 +44,7 @@ pub fn sandbox_page(game: &GameDefinition, input: InputModel, s: &Sandbox) -> Ma
     };
     game_page(
         &format!("{} sandbox", game.title),
+        Bundle::Play,
         game_body(game, input, Some(s), intro),
     )
 }
@@ -84,18 +86,6 @@ fn game_body(game: &GameDefinition, input: InputModel, sandbox: Option<&Sandbox>
         }
         (super::loaded_experiments())
         script type="module" src="/static/js/play.js" {}
-    }
-}
-
-/// On-screen arrows for keyboard games; the CSS shows them on touch screens only.
-fn touch_arrows() -> Markup {
-    html! {
-        div class="touch-arrows" aria-label="Direction buttons" {
-            button type="button" data-arrow="up" aria-label="Up" { "▲" }
-            button type="button" data-arrow="left" aria-label="Left" { "◀" }
-            button type="button" data-arrow="down" aria-label="Down" { "▼" }
-            button type="button" data-arrow="right" aria-label="Right" { "▶" }
-        }
     }
 }
 

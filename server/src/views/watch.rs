@@ -9,7 +9,8 @@ use swarm_core::visualization::Visualization;
 use swarm_core::watch_protocol::{Overlay, Speed, WatchAction};
 
 use super::form::options;
-use super::layout::game_page;
+use super::layout::{game_page, Bundle};
+use super::touch_arrows::touch_arrows;
 
 /// The checked settings, as the canvas attributes carry them ("" = the world's own).
 pub struct Settings {
@@ -51,6 +52,7 @@ fn overlay_label(overlay: Overlay, lab: bool) -> &'static str {
 pub fn watch_page(s: &Settings, worlds: &[&str], limits: &Limits) -> Markup {
     game_page(
         "Watch the AI play",
+        Bundle::Watch,
         html! {
             h1 { "Watch the AI play" }
             p class="intro" {
@@ -59,7 +61,8 @@ pub fn watch_page(s: &Settings, worlds: &[&str], limits: &Limits) -> Markup {
                     " No keys steer here: the law alone drives every robot with one shared force."
                 } @else {
                     "The automatic controller of the journal paper steers every robot with one shared input, using only \
-                     the swarm's mean and variance and a plan of the maze. Press an arrow key (or WASD) to take over, H to hand back."
+                     the swarm's mean and variance and a plan of the maze. Press an arrow key (or WASD, or an arrow under the field \
+                     on a touch screen) to take over, H or \"Hand back\" to hand back."
                 }
             }
             (form(s, worlds, limits))
@@ -87,6 +90,7 @@ pub fn watch_page(s: &Settings, worlds: &[&str], limits: &Limits) -> Markup {
                         data-robots=(s.robots) data-noise=(s.noise) data-shape=(s.shape) data-view=(s.view)
                         data-seed=(s.seed) tabindex="0" role="img"
                         aria-label=(format!("The field of {}: the robots, the object, the maze and the controller's overlays", s.world)) {}
+                    (touch_arrows())
                 }
                 fieldset class="watch-overlays" {
                     legend { "Overlays" }
