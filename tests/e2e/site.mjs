@@ -254,6 +254,14 @@ async function onScreenArrows(page, kind) {
   const status = await page.locator('#game-status').innerText();
   if (kind === 'phone') {
     check(await arrows.isVisible(), 'expected the on-screen arrows (.touch-arrows) under the field on a touch screen');
+    // In view together as the page opened them, within a pixel of layout rounding.
+    const viewport = page.viewportSize();
+    const field = await page.locator('#game-canvas').boundingBox();
+    const pad = await arrows.boundingBox();
+    check(
+      field.y >= -1 && pad.y + pad.height <= viewport.height + 1,
+      `expected the field and the arrows on screen together at ${viewport.width}×${viewport.height} without scrolling, they span ${field.y.toFixed(1)}–${(pad.y + pad.height).toFixed(1)} px`,
+    );
     check(/arrows below the field/.test(status), `expected the instructions to name the on-screen arrows on a touch screen; #game-status says: ${status}`);
     await arrows.scrollIntoViewIfNeeded();
     await page.screenshot({ path: path.join(shots, `${kind}-play-touch-arrows.png`) });

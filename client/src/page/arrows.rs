@@ -11,15 +11,30 @@ use web_sys::{Element, Window};
 
 use super::dom::on;
 use crate::controls::Controls;
+use crate::key_target::reveal;
 use crate::keyboard::direction_bit;
 
-/// The arrows' block if the page shows it: the CSS shows `.touch-arrows` where the primary
-/// pointer is coarse (phones, tablets), so the same media query. Read once: a device does
-/// not change its primary pointer while a page runs.
-pub(crate) fn shown(window: &Window) -> Option<Element> {
-    let block = window.document()?.query_selector(".touch-arrows").ok().flatten()?;
-    let coarse = window.match_media("(pointer: coarse)").ok().flatten()?.matches();
-    coarse.then_some(block)
+/// Whether the page shows its arrows, and if so scrolls the least that brings them into
+/// view, with the field right above them: on a phone the page's text and settings come
+/// first, and a player must see both to play. The CSS shows `.touch-arrows` where the
+/// primary pointer is coarse (phones, tablets), so the same media query. Called once at
+/// the start: a device does not change its primary pointer while a page runs.
+pub(crate) fn show(window: &Window) -> bool {
+    let Some(block) = window
+        .document()
+        .and_then(|d| d.query_selector(".touch-arrows").ok().flatten())
+    else {
+        return false;
+    };
+    let coarse = window
+        .match_media("(pointer: coarse)")
+        .ok()
+        .flatten()
+        .is_some_and(|m| m.matches());
+    if coarse {
+        reveal(window, &block);
+    }
+    coarse
 }
 
 /// Wires every arrow of the page to `controls`; `pressed` runs after each press.

@@ -284,13 +284,14 @@ pub async fn start(canvas: HtmlCanvasElement, requested: Option<js_sys::Promise>
     // Focus before the app exists: focus() can dispatch events synchronously. It also
     // scrolls the field into view.
     let _ = canvas.focus();
+    let on_screen_arrows = arrows::show(&window);
     // The backing store at the screen's resolution before the first picture.
     canvas_fit::apply(&canvas, canvas_fit::measure(&window, &canvas));
 
     let app = App {
         trial,
         renderer: Renderer::new(ctx, FIELD_PX, FIELD_PX),
-        on_screen_arrows: arrows::shown(&window).is_some(),
+        on_screen_arrows,
         now_ms: 0.0,
         ended: false,
     };

@@ -67,13 +67,11 @@ impl Renderer {
 
     /// The whole swarm, plain robots first, then marked ones: each a disc of its colour
     /// with a 2 px edge of [`ROBOT_EDGE`] centred on its outline, as the original's fill
-    /// and stroke drew it. Here two fills per colour draw it: the edge colour out to r + 1 px,
-    /// then the robot's colour inside r − 1 px. That is the same picture (pixel for pixel
-    /// where robots at most touch; only robots pressed into each other show less of their
-    /// edge), and Chromium's software rasteriser fills thousands of discs 3–5 times faster
-    /// than it strokes them (a stroke is outlined into a path first). One path per fill
-    /// however many robots there are, built in JavaScript from a buffer of wasm memory
-    /// ([`fill_discs`]), so no robot costs a call across the JS/wasm boundary.
+    /// and stroke drew it, robot after robot. [`draw_discs`] stamps a sprite of that picture
+    /// per robot (the edge colour out to r + 1 px, the robot's colour inside r − 1 px: no
+    /// stroke, which Skia outlines into a path first); robots under 1 px are all edge. One
+    /// call per colour however many robots there are, from a buffer of wasm memory, so no
+    /// robot costs a call across the JS/wasm boundary.
     fn draw_robots(&mut self, sim: &Simulation, marked: impl Fn(usize) -> bool) -> Draw {
         let Self {
             ctx, positions, discs, ..

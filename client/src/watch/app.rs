@@ -24,7 +24,6 @@ use super::world::WatchSettings;
 use crate::api;
 use crate::canvas_fit;
 use crate::controls::Controls;
-use crate::key_target::reveal;
 use crate::keyboard::Target;
 use crate::outbox;
 use crate::page::arrows;
@@ -301,11 +300,8 @@ pub async fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
     let page = Rc::new(RefCell::new(Page::new(&window, app, Rc::clone(&controls))));
     keys::listen(&window, &canvas, &page).map_err(|e| api::js_error_text(&e))?;
     listen(&window, &page).map_err(|e| api::js_error_text(&e))?;
-    // On a touch screen the field and the arrows under it are scrolled into view together
-    // (the settings and the intro come first on the page), as the play page's focus does.
-    if let Some(block) = arrows::shown(&window) {
-        reveal(&window, &block);
-    }
+    // On a touch screen the field and the arrows under it come into view together.
+    arrows::show(&window);
     // An on-screen arrow takes over as a direction key does (touch screens).
     let pressed = Rc::clone(&page);
     arrows::listen(&window, &controls, move || {

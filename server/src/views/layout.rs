@@ -11,7 +11,7 @@ pub fn page(title: &str, body: Markup) -> Markup {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Bundle {
     /// The play, sandbox and landing pages': the client without the automatic controller
-    /// and the lab, a fifth smaller.
+    /// and the lab, 5 % smaller.
     Play,
     /// `/watch`'s: the whole client.
     Watch,
