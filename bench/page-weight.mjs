@@ -134,9 +134,12 @@ async function firstFrame(browser, base, pagePath) {
     return await page.evaluate((wasm) => {
       const nav = performance.getEntriesByType('navigation')[0];
       const module = performance.getEntriesByType('resource').find((r) => r.name.endsWith(`/${wasm}`));
+      // The play page's still of its trial's start scene, behind the field until the client draws.
+      const still = performance.getEntriesByType('resource').find((r) => r.name.includes('/preview/'));
       return {
         firstFrame: performance.getEntriesByName('swarmcontrol:first-frame')[0].startTime,
         domContentLoaded: nav.domContentLoadedEventEnd,
+        stillEnd: still ? still.responseEnd : NaN,
         wasmResponseEnd: module ? module.responseEnd : NaN,
         wasmTransfer: module ? module.transferSize : NaN,
         wasmEncoded: module ? module.encodedBodySize : NaN,
@@ -178,12 +181,12 @@ try {
   }
   const over = link === 'slow' ? 'over the slow link (1.6 Mbit/s, 150 ms)' : 'localhost';
   console.log(`\nFirst frame, ${over}, ${device}, cold cache (fresh context), ${runs} loads each, Chromium ${env.chromium} headless, ${env.cpu}; ms from navigation start:\n`);
-  console.log('| page | first frame median | slowest | DOMContentLoaded median | wasm fetched (median) | wasm on the wire | wasm requests | requests | bytes on the wire |');
-  console.log('|---|---:|---:|---:|---:|---:|---:|---:|---:|');
+  console.log('| page | first frame median | slowest | DOMContentLoaded median | start scene still received (median) | wasm fetched (median) | wasm on the wire | wasm requests | requests | bytes on the wire |');
+  console.log('|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
   for (const [pagePath, rows] of Object.entries(loads)) {
     const pick = (k) => rows.map((r) => r[k]);
     console.log(
-      `| ${pagePath} | ${ms(median(pick('firstFrame')), 0)} | ${ms(Math.max(...pick('firstFrame')), 0)} | ${ms(median(pick('domContentLoaded')), 0)} | ${ms(median(pick('wasmResponseEnd')), 0)} | ${kb(rows[0].wasmEncoded)} of ${kb(rows[0].wasmDecoded)} | ${rows[0].wasmRequests} | ${rows[0].resources} | ${kb(rows[0].bytes)} |`,
+      `| ${pagePath} | ${ms(median(pick('firstFrame')), 0)} | ${ms(Math.max(...pick('firstFrame')), 0)} | ${ms(median(pick('domContentLoaded')), 0)} | ${ms(median(pick('stillEnd')), 0)} | ${ms(median(pick('wasmResponseEnd')), 0)} | ${kb(rows[0].wasmEncoded)} of ${kb(rows[0].wasmDecoded)} | ${rows[0].wasmRequests} | ${rows[0].resources} | ${kb(rows[0].bytes)} |`,
     );
   }
   console.log('\nTargets:');

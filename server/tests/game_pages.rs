@@ -219,3 +219,36 @@ async fn each_game_has_a_still_picture_of_its_preview_scene_and_unknown_ones_a_j
     let body: serde_json::Value = serde_json::from_str(&response.text().await.unwrap()).unwrap();
     assert_eq!(body["error"], "there is no experiment named \"no-such-game\"");
 }
+
+#[tokio::test]
+async fn a_still_picture_of_any_trials_start_scene_and_a_json_400_for_a_level_that_is_none() {
+    let server = Server::start();
+    let http = reqwest::Client::new();
+    let get = |query: &'static str| {
+        let request = http.get(server.url(&format!("/preview/varying-number?{query}")));
+        async move {
+            let response = request.send().await.unwrap();
+            (response.status(), response.text().await.unwrap())
+        }
+    };
+    let (status, svg) = get("parameter=7&seed=3&variant=constant-total-force").await;
+    assert_eq!(status, StatusCode::OK);
+    assert_eq!(svg.matches("class=\"robot\"").count(), 7, "the level's robots");
+    let (_, other_seed) = get("parameter=7&seed=4&variant=constant-total-force").await;
+    let (_, same_seed) = get("parameter=7&seed=3&variant=constant-total-force").await;
+    assert_eq!(same_seed, svg, "one level and seed, one picture");
+    // Another seed of the same level: as many robots.
+    assert_eq!(other_seed.matches("class=\"robot\"").count(), 7);
+    for (query, says) in [
+        ("parameter=0&seed=1", "0"),
+        ("parameter=seven&seed=1", "is not a whole number"),
+        ("parameter=7&seed=-1", "the seed must be a whole number"),
+        ("parameter=7&seed=1&variant=nope", "nope"),
+    ] {
+        let (status, body) = get(query).await;
+        assert_eq!(status, StatusCode::BAD_REQUEST, "{query}");
+        let body: serde_json::Value = serde_json::from_str(&body).unwrap();
+        let error = body["error"].as_str().unwrap();
+        assert!(error.contains(says), "{query}: {error}");
+    }
+}

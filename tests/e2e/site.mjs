@@ -160,7 +160,8 @@ async function firstVisit({ context, page }, kind) {
 }
 
 // The play page asks for its trial while the module downloads (held back here): the
-// server's answer arrives before the module, and the client then runs that very trial.
+// server's answer and the still of its start scene arrive before the module, and the
+// client then runs that very trial.
 async function trialBesideModule({ page }) {
   let releaseWasm;
   const held = new Promise((resolve) => (releaseWasm = resolve));
@@ -171,11 +172,23 @@ async function trialBesideModule({ page }) {
     await route.continue();
   });
   const answered = page.waitForResponse((r) => r.url().endsWith('/api/trials/start') && r.request().method() === 'POST', { timeout: 20000 });
+  const pictured = page.waitForResponse((r) => r.url().includes('/preview/varying-number?'), { timeout: 20000 });
   await page.goto(`${server.base}/play/varying-number?clock=manual`);
   const answer = await answered;
   check(answer.status() === 201, `expected the trial to be started while the module loads, the server answered ${answer.status()}`);
   check(moduleAsked, 'expected the module to be on its way while the trial was asked for');
   const trial = await answer.json();
+  // Its start scene shows behind the field before the module has arrived.
+  const still = await pictured;
+  const url = new URL(still.url());
+  check(
+    still.status() === 200 && url.searchParams.get('parameter') === String(trial.parameter) && url.searchParams.get('seed') === String(trial.seed),
+    `expected the still of the trial's start scene (N = ${trial.parameter}, seed ${trial.seed}), got ${still.status()} for ${still.url()}`,
+  );
+  check(
+    (await page.locator('#game-canvas').evaluate((c) => getComputedStyle(c).backgroundImage)).includes('/preview/varying-number?'),
+    'expected the still behind the field while the module loads',
+  );
   releaseWasm();
   const s = await waitForPhase(page, ['overview'], 20000, 'the trial starting once the module arrived');
   await page.unroute('**/*.wasm');
@@ -596,7 +609,7 @@ try {
     const visit = await visitor(kind);
     const on = `${kind}${storePass ? `, on ${store}` : ''}`;
     await step(`${on}: first visit, consent, the landing lists every experiment`, visit, () => firstVisit(visit, kind));
-    await step(`${on}: the trial is asked for while the module downloads`, visit, () => trialBesideModule(visit));
+    await step(`${on}: the trial is asked for, and its start scene shown, while the module downloads`, visit, () => trialBesideModule(visit));
     await step(`${on}: Varying number won with key events, saved and verified`, visit, async () => {
       const won = await winVaryingNumber(visit, kind);
       console.log(`   N = ${won.n}, won in ${won.ticks} ticks (participants tried: ${won.participants})`);

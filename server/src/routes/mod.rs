@@ -4,6 +4,7 @@ pub mod api;
 pub mod health;
 pub mod pages;
 pub mod play;
+mod level_query;
 pub mod preview;
 pub mod results;
 pub mod watch;

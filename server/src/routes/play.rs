@@ -8,12 +8,12 @@ use axum::routing::get;
 use axum::Router;
 use maud::Markup;
 use serde::Deserialize;
-use swarm_core::game::{GameDefinition, ParameterDomain, ParameterValue};
+use swarm_core::game::GameDefinition;
 use swarm_core::games;
-use swarm_core::rng::MAX_SEED;
 use swarm_core::visualization::Visualization;
 use uuid::Uuid;
 
+use super::level_query;
 use crate::error::PageError;
 use crate::participant::Participant;
 use crate::recruitment::referral::Arrival;
@@ -62,24 +62,10 @@ struct SandboxQuery {
     seed: Option<String>,
 }
 
-/// A query's parameter text as a value of the game's domain.
-fn parse_parameter(game: &GameDefinition, text: &str) -> Result<ParameterValue, String> {
-    let value = match game.domain {
-        ParameterDomain::Integer { .. } => text
-            .trim()
-            .parse::<u32>()
-            .map(ParameterValue::Integer)
-            .map_err(|_| format!("{text:?} is not a whole number"))?,
-        ParameterDomain::Choice(_) => ParameterValue::Choice(text.to_owned()),
-    };
-    game.check_parameter(&value).map_err(|e| e.to_string())?;
-    Ok(value)
-}
-
 async fn sandbox(Path(name): Path<String>, Query(query): Query<SandboxQuery>) -> Result<Response, PageError> {
     let game = game_or_404(&name)?;
     let parameter = match query.parameter.as_deref().filter(|p| !p.is_empty()) {
-        Some(text) => parse_parameter(game, text).map_err(PageError::BadRequest)?,
+        Some(text) => level_query::parameter(game, text).map_err(PageError::BadRequest)?,
         None => game.domain.levels()[0].clone(),
     };
     let view = match query.view.as_deref().filter(|v| !v.is_empty()) {
@@ -93,12 +79,7 @@ async fn sandbox(Path(name): Path<String>, Query(query): Query<SandboxQuery>) ->
     };
     let seed = match query.seed.as_deref().filter(|s| !s.is_empty()) {
         None => 1,
-        Some(s) => s
-            .trim()
-            .parse::<u64>()
-            .ok()
-            .filter(|s| *s <= MAX_SEED)
-            .ok_or_else(|| PageError::BadRequest(format!("the seed must be a whole number up to {MAX_SEED}")))?,
+        Some(s) => level_query::seed(s).map_err(PageError::BadRequest)?,
     };
     let parameter_json = serde_json::to_string(&parameter).map_err(PageError::internal)?;
     let settings = Sandbox {
