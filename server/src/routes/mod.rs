@@ -2,9 +2,9 @@
 
 pub mod api;
 pub mod health;
+mod level_query;
 pub mod pages;
 pub mod play;
-mod level_query;
 pub mod preview;
 pub mod results;
 pub mod watch;
