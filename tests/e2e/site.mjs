@@ -195,8 +195,8 @@ async function trialBesideModule({ page }) {
   check(s.trial_id === trial.trial_id, `expected the client to run the trial the page asked for (${trial.trial_id}), it runs ${s.trial_id}`);
 }
 
-// /watch on a touch screen: the field and the on-screen arrows in view together, arrows of
-// at least 44 px, a press takes the swarm over and "Hand back" gives it back.
+// /watch on a touch screen: the field and the on-screen arrows in view together, touch
+// targets of at least 44 px, a press takes the swarm over and "Hand back" gives it back.
 async function watchByTouch({ page }, kind) {
   await page.goto(`${server.base}/watch?clock=manual`);
   await waitForPhase(page, ['running'], 30000, 'opening /watch on a touch screen');
@@ -209,10 +209,16 @@ async function watchByTouch({ page }, kind) {
     field && pad && field.y >= -1 && pad.y + pad.height <= viewport.height + 1,
     `expected the field and the arrows on screen together at ${viewport.width}×${viewport.height}, they span ${field && field.y.toFixed(1)}–${pad && (pad.y + pad.height).toFixed(1)} px`,
   );
-  for (const arrow of await page.locator('[data-arrow]').all()) {
-    const box = await arrow.boundingBox();
-    check(box.width >= 44 && box.height >= 44, `expected touch targets of at least 44 px, an arrow is ${Math.round(box.width)}×${Math.round(box.height)}`);
-  }
+  // Every target a finger needs here: the arrows, the run's buttons, the settings' fields,
+  // the overlays' checkboxes (their labels) and the site's navigation.
+  const small = await page.evaluate(() =>
+    [...document.querySelectorAll('[data-arrow], button, select, input:not([type="checkbox"]), label:has(> input[type="checkbox"]), .site-nav a')]
+      .filter((e) => e.offsetParent)
+      .map((e) => ({ what: `${e.tagName.toLowerCase()} "${(e.textContent || e.name || '').trim().slice(0, 30)}"`, box: e.getBoundingClientRect() }))
+      .filter(({ box }) => box.width < 44 || box.height < 44)
+      .map(({ what, box }) => `${what} ${Math.round(box.width)}×${Math.round(box.height)}`),
+  );
+  check(small.length === 0, `expected touch targets of at least 44 × 44 px on /watch, these are smaller: ${small.join('; ')}`);
   const handBack = page.locator('[data-watch="hand-back"]');
   check(await handBack.isDisabled(), 'expected "Hand back" to be off while the controller steers');
   await page.locator('[data-arrow="right"]').tap();
