@@ -159,6 +159,19 @@ async function firstVisit({ context, page }, kind) {
   await shot(page, `${kind}-landing`);
 }
 
+// The field and the on-screen arrows on screen together, as the page scrolled them at its
+// start (the test does not scroll). Within a pixel: the page scrolls the least that shows
+// the arrows, which may end a fraction of a pixel past the edge after layout rounding.
+async function fieldAndArrowsInView(page, where) {
+  const viewport = page.viewportSize();
+  const field = await page.locator('#game-canvas').boundingBox();
+  const pad = await page.locator('.touch-arrows').boundingBox();
+  check(
+    field && pad && field.y >= -1 && pad.y + pad.height <= viewport.height + 1,
+    `expected the field and the arrows on screen together ${where} at ${viewport.width}×${viewport.height}, they span ${field && field.y.toFixed(1)}–${pad && (pad.y + pad.height).toFixed(1)} px`,
+  );
+}
+
 // The play page asks for its trial while the module downloads (held back here): the
 // server's answer and the still of its start scene arrive before the module, and the
 // client then runs that very trial.
@@ -200,15 +213,7 @@ async function trialBesideModule({ page }) {
 async function watchByTouch({ page }, kind) {
   await page.goto(`${server.base}/watch?clock=manual`);
   await waitForPhase(page, ['running'], 30000, 'opening /watch on a touch screen');
-  const viewport = page.viewportSize();
-  const field = await page.locator('#game-canvas').boundingBox();
-  const pad = await page.locator('.touch-arrows').boundingBox();
-  // Within a pixel: the page scrolls the least that shows the arrows, which may end a
-  // fraction of a pixel past the edge after layout rounding.
-  check(
-    field && pad && field.y >= -1 && pad.y + pad.height <= viewport.height + 1,
-    `expected the field and the arrows on screen together at ${viewport.width}×${viewport.height}, they span ${field && field.y.toFixed(1)}–${pad && (pad.y + pad.height).toFixed(1)} px`,
-  );
+  await fieldAndArrowsInView(page, 'on /watch');
   // Every target a finger needs here: the arrows, the run's buttons, the settings' fields,
   // the overlays' checkboxes (their labels) and the site's navigation.
   const small = await page.evaluate(() =>
@@ -221,14 +226,19 @@ async function watchByTouch({ page }, kind) {
   check(small.length === 0, `expected touch targets of at least 44 × 44 px on /watch, these are smaller: ${small.join('; ')}`);
   const handBack = page.locator('[data-watch="hand-back"]');
   check(await handBack.isDisabled(), 'expected "Hand back" to be off while the controller steers');
+  // The tap's events are the browser's to dispatch: wait (briefly) for the page to take them.
+  const driverBecomes = async (driver, what) => {
+    const took = await page
+      .waitForFunction((d) => window.swarmControl.state().driver === d, driver, { timeout: 5000, polling: 20 })
+      .then(() => true, () => false);
+    check(took, `expected ${what}, the driver is ${(await state(page)).driver}`);
+  };
   await page.locator('[data-arrow="right"]').tap();
-  let s = await state(page);
-  check(s.driver === 'human', `expected an arrow to take the swarm over, the driver is ${s.driver}`);
+  await driverBecomes('human', 'an arrow to take the swarm over');
   check(await handBack.isEnabled(), 'expected "Hand back" to be on once a human steers');
   await page.screenshot({ path: path.join(shots, `${kind}-watch-touch.png`) });
   await handBack.tap();
-  s = await state(page);
-  check(s.driver === 'ai', `expected "Hand back" to give the swarm back to the controller, the driver is ${s.driver}`);
+  await driverBecomes('ai', '"Hand back" to give the swarm back to the controller');
 }
 
 async function waitForVerdict(page, id) {
@@ -273,14 +283,7 @@ async function onScreenArrows(page, kind) {
   const status = await page.locator('#game-status').innerText();
   if (kind === 'phone') {
     check(await arrows.isVisible(), 'expected the on-screen arrows (.touch-arrows) under the field on a touch screen');
-    // In view together as the page opened them, within a pixel of layout rounding.
-    const viewport = page.viewportSize();
-    const field = await page.locator('#game-canvas').boundingBox();
-    const pad = await arrows.boundingBox();
-    check(
-      field.y >= -1 && pad.y + pad.height <= viewport.height + 1,
-      `expected the field and the arrows on screen together at ${viewport.width}×${viewport.height} without scrolling, they span ${field.y.toFixed(1)}–${(pad.y + pad.height).toFixed(1)} px`,
-    );
+    await fieldAndArrowsInView(page, 'on the play page');
     check(/arrows below the field/.test(status), `expected the instructions to name the on-screen arrows on a touch screen; #game-status says: ${status}`);
     await arrows.scrollIntoViewIfNeeded();
     await page.screenshot({ path: path.join(shots, `${kind}-play-touch-arrows.png`) });

@@ -52,7 +52,7 @@ pub struct Renderer {
     height: f64,
     /// Robot centres, reused every frame so drawing allocates nothing.
     positions: Vec<f32>,
-    /// The discs of one path of robots, `[x, y, r]` in pixels, reused every frame.
+    /// The robots of one colour, `[x, y, r]` in drawing pixels, reused every frame.
     discs: Vec<f64>,
     /// The robot centres as points for the summary views, reused every frame.
     points: Vec<Vec2>,
@@ -142,7 +142,7 @@ impl Renderer {
             ctx.stroke();
         }
         ctx.set_fill_style_str(GOAL);
-        ctx.set_font(&format!("bold {}px sans-serif", look::GOAL_LABEL_PX));
+        ctx.set_font(&font(look::GOAL_LABEL_PX as u32));
         ctx.set_text_align("center");
         ctx.set_text_baseline("middle");
         let word = look::goal_label(scene);

@@ -169,11 +169,11 @@ impl Renderer {
 // time than the two circle paths it replaces (docs/performance.md, "Cheaper frames"). Each
 // size has four sprites, drawn a half pixel apart in x and y, so a robot sits at most a
 // quarter of a device pixel from its true place (whole pixels alone showed a faint grid in
-// the start's lattice). Sprites are kept per colour
-// and size (quarter device pixels); the cache is dropped whole if foraging's growing
-// carriers ever fill it. Where the transform is not a plain scale, or there is no
-// OffscreenCanvas, the paths are filled as before. wasm-bindgen writes this module to
-// static/pkg/snippets/, of our origin (no eval, so the CSP admits it).
+// the start's lattice). Sprites are kept per colour and size (quarter device pixels); the
+// cache is dropped whole if foraging's growing carriers ever fill it. Where the transform
+// is not a plain scale, or there is no OffscreenCanvas, the paths are filled as before.
+// wasm-bindgen writes this module to the bundle's snippets/, of our origin (no eval, so
+// the CSP admits it).
 #[wasm_bindgen(inline_js = r#"
 const sprites = new Map();
 function disc(g, x, y, r) {
