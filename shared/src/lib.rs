@@ -35,6 +35,7 @@ pub mod sim;
 pub mod stats;
 pub mod swarm_stats;
 pub mod time;
+pub mod trial_protocol;
 pub mod trial_run;
 pub mod verify;
 pub mod visualization;
