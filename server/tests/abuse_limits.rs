@@ -1,6 +1,9 @@
-//! Rate limits and the request deadline against the real binary (issue 6): a participant or
-//! an address over its limit gets 429 with Retry-After and a JSON message, and nothing is
-//! stored; others are not affected; a client that never finishes its body is answered 408.
+//! Rate limits and the request deadline against the real binary: a participant or an
+//! address (new participants included) over its limit gets 429 with `Retry-After` and a
+//! JSON message, and nothing is stored; others are not affected; health checks and static
+//! files are never limited. A burst passes its size and at most the tokens refilled in the
+//! time the requests took, so a slow machine cannot fail the test. A client that never
+//! finishes its body is answered 408 at the deadline.
 
 mod common;
 

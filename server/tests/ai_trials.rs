@@ -1,7 +1,8 @@
 //! Trials of the automatic controller (`/watch`) against the real binary: started with a
-//! controller and the viewer's world, stored with source "ai" and the preset, and kept out
-//! of the human results, plays and stars unless asked for with `source=ai`; bad starts are
-//! 4xx JSON errors that store nothing. And the `/watch` page itself.
+//! controller and the viewer's world, stored with source "ai" and the preset, and left out
+//! of the default results, downloads, stars and the end screen, there alone with
+//! `source=ai`; bad AI starts are 422 JSON errors that store nothing. And the `/watch` page
+//! itself: it carries its settings and answers bad ones with a 400.
 
 mod common;
 

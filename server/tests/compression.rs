@@ -1,8 +1,8 @@
-//! The wasm bundle is served compressed (issue 7, page weight): `build_wasm_bundle` writes a
-//! `.br` and a `.gz` beside each file of `static/pkg`, and the static service sends the one
-//! the browser accepts, labelled with its `Content-Encoding` and the original file's
-//! `Content-Type`, and the file itself to a client that accepts neither. The bodies here are
-//! stand-ins with distinct bytes, so the test shows which file was sent.
+//! The wasm bundle is served compressed (page weight): `build_wasm_bundle` writes a `.br`
+//! and a `.gz` beside each file of `static/pkg`, and the static service sends the one the
+//! browser accepts, labelled with its `Content-Encoding` and the original file's
+//! `Content-Type`, and the file itself to a client that accepts neither. The bodies here
+//! are stand-ins with distinct bytes, so the test shows which file was sent.
 
 mod common;
 

@@ -1,8 +1,11 @@
-//! Faults under load against the real binary (issue 6): many clients submit trials at once;
-//! the server is killed with SIGKILL (or stopped with SIGTERM) in the middle; a new server
-//! on the same database must hold every trial that had been acknowledged, byte for byte, and
-//! verify every one of them. A trial whose answer never arrived may or may not be stored
-//! (the client retries it, and the retry is idempotent); an acknowledged one is never lost.
+//! Faults under load against the real binary: 32 clients submit trials at once; the server
+//! is killed with SIGKILL in the middle (and, separately, stopped with SIGTERM with a queue
+//! of verifications); a new server on the same database must hold every trial that had been
+//! acknowledged, byte for byte, and verify every one of them, none rejected. No 5xx but the
+//! overload answer (503 "busy", which clients retry; counted and reported). A trial whose
+//! answer never arrived may or may not be stored (the client retries it, and the retry is
+//! idempotent); an acknowledged one is never lost. The server runs with a 3 s verification
+//! lease, so the restarted one retakes the killed one's claims quickly.
 
 mod common;
 

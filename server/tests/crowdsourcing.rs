@@ -1,9 +1,12 @@
-//! Crowdsourcing (issue 9): a participant sent by Prolific or MTurk arrives with the
-//! service's ids in the study link; they are checked, stored with the participant, tied to
-//! every trial started afterwards, downloaded only with the researcher key (never on a
-//! public page or download), and the end screen gives the configured completion code and
-//! link once the study's trials are played. Bad ids are refused with a 400 page that stores
-//! nothing. Runs on SQLite and, with SWARM_TEST_POSTGRES_URL, on PostgreSQL.
+//! Crowdsourcing: a participant sent by Prolific or MTurk arrives with the service's ids in
+//! the study link; they are checked, stored with the participant, tied to every trial
+//! started afterwards, downloaded only with the researcher key (never on a public page or
+//! download), and the end screen gives the configured completion code and link once the
+//! study's trials are played (trials left while running earn none). Each study link has its
+//! own trials and progress. Bad ids are refused with a page saying why, and nothing is
+//! stored; without a recruitment or a configured completion the end screen shows none; link
+//! values and configured text are escaped; settings that cannot be right stop the server.
+//! Runs on SQLite and, with SWARM_TEST_POSTGRES_URL, on PostgreSQL.
 
 mod common;
 

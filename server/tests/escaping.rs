@@ -1,8 +1,10 @@
-//! Text a participant can send never reaches a page as markup (issue 6): a payload that
-//! would open a script, an element or an attribute is put into every value a request can
-//! carry — the user agent stored with a trial, every query parameter each page reads, path
-//! segments, the consent form's `next` — and every page that may show it (or an error
-//! about it) must carry it escaped, or not at all.
+//! Text a participant can send never reaches a page as markup: a payload that would open a
+//! script, an element or an attribute is put into every value a request can carry (the user
+//! agent stored with a trial, every query parameter each page reads, path segments, the
+//! recruiting services' ids, the consent form's `next`) and every page that may show it (or
+//! an error about it) must carry it escaped, or not at all: 134 pages, of which at least 20
+//! must quote it back as text, so the check is not vacuous. API errors that quote the input
+//! are JSON with `nosniff`.
 
 mod common;
 

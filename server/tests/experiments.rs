@@ -1,7 +1,10 @@
-//! Experiments as files: a file dropped into the `--experiments` folder, with no Rust change,
-//! is served, assigned, verified by replay and analysed like a built-in game; a bad file stops
-//! the start with a message naming the file and the field; a trial is verified under the
-//! version of the file it was assigned under.
+//! Experiments as files: a file dropped into the `--experiments` folder, with no Rust
+//! change, is served, assigned with its version, verified by replay (a forgery rejected),
+//! analysed and downloaded like a built-in game; a trial is verified under the version of
+//! the file it was assigned under after the file is edited. A bad file (or a misnamed one,
+//! or one with a built-in game's name) stops the start before the store opens, with a
+//! message naming the file and the field. `swarmcontrol check-experiment` draws a file's
+//! sampled start scenes and refuses a bad file.
 
 mod common;
 

@@ -1,6 +1,9 @@
-//! The game pages against the real binary: every game's play page, the sandbox with its
-//! settings and their validation, the end screen after a saved trial (plot, stars, next
-//! experiment) and the landing page's previews and stars.
+//! The game pages against the real binary: every game's play page with its instructions and
+//! science, the sandbox with its settings and their validation, the end screen after a
+//! saved trial (the time, everyone's results, the stars, the next experiment), the landing
+//! page's previews and the player's stars, and the still pictures of the server: each
+//! game's preview scene (an unknown game a JSON 404) and any trial's start scene (a JSON
+//! 400 for a level that is none).
 
 mod common;
 

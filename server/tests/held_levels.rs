@@ -1,6 +1,11 @@
 //! No rerolls: a participant's level in an experiment is held until a trial at it is won or
 //! reaches the time limit (verified by replay), or a day has passed since it was drawn.
-//! Reloading, a second tab, leaving or idling out start a new trial at the same level.
+//! Twenty starts of one experiment without finishing give one level (20 trials, 20 seeds);
+//! another experiment and another participant hold their own; a forged win, rejected,
+//! releases nothing, while a verified win draws afresh, and so do a verified trial at the
+//! time limit and a hold older than a day. Reloading, a second tab, leaving or idling out
+//! start a new trial at the same level. Runs on SQLite and, with SWARM_TEST_POSTGRES_URL,
+//! on PostgreSQL.
 
 mod common;
 

@@ -1,8 +1,9 @@
-//! Hostile input at the trial endpoints (issue 6): arbitrary bytes, and a valid submission
-//! mangled every way a client can mangle it (fields dropped, types swapped, numbers out of
-//! range, unknown fields, deep nesting, huge strings, wrong content types), sent to
-//! `POST /api/trials` and `POST /api/trials/start`. Every answer must be a 4xx with a JSON
-//! `{"error": "..."}` body, nothing may be stored, and the server must still be healthy.
+//! Hostile input at the trial endpoints: arbitrary bytes, a valid submission mangled every
+//! way a client can mangle it (fields dropped, types swapped, numbers out of range, unknown
+//! fields, bad input runs, deep nesting, huge strings, wrong content types), and an
+//! oversized body (413), sent to `POST /api/trials` and `POST /api/trials/start`. Every
+//! answer must be a 4xx with a JSON `{"error": "..."}` body, nothing may be stored, and the
+//! server must still be healthy.
 
 mod common;
 

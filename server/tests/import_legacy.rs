@@ -1,8 +1,10 @@
-//! `swarmcontrol import-legacy` (and `serve --import-legacy`) against the real export of the
-//! original site, datasets/swarmcontrol-2013/show_results1014.csv: every row read (bare CR line
-//! ends, a header naming fewer columns than the rows hold), the exact counts, idempotence,
-//! values read back from the database, and the unknown participants (`#NAME?`, empty) that
-//! the analysis gives no participant, also in a database that held the import before.
+//! `swarmcontrol import-legacy` (and `serve --import-legacy`) against the real export of
+//! the original site, datasets/swarmcontrol-2013/show_results1014.csv: every row read (bare
+//! CR line ends, a header naming fewer columns than the rows hold), the exact counts
+//! imported and rejected with their reasons and lines, idempotence, values read back from
+//! the database, and the unknown participants (`#NAME?`, empty) that the analysis gives no
+//! participant, also in a database that held the import before. Repeated and bad rows are
+//! counted, not imported; an unreadable or foreign file fails with a clear message.
 
 mod common;
 

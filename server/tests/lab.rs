@@ -1,7 +1,8 @@
-//! `swarmcontrol lab`: the same files whatever the thread count, and a summary whose figures
-//! this file's own code recomputes from the series CSV (the measures' definitions of
-//! docs/controller.md "The control-law lab", written again here rather than imported, so a
-//! slip in either shows). Small configurations: the file runs in seconds.
+//! `swarmcontrol lab`: the same files on 1 and 2 threads, and a summary whose rise,
+//! overshoot, settling and variance response this file's own code recomputes from the
+//! series CSV (the measures' definitions of docs/controller.md "The control-law lab",
+//! written again here rather than imported, so a slip in either shows); bad options exit
+//! with status 2. Small configurations: the file runs in seconds.
 
 use std::collections::BTreeMap;
 use std::path::Path;

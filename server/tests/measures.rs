@@ -1,8 +1,9 @@
 //! A game whose result is not a time (an experiment file with `"measure": "percent-saved"`,
 //! as the predator game): the share saved is found by the server's replay and stored, and
-//! everything downstream reads it — the results' statistics and their JSON, the end
-//! screen's headline and comparison, the download's `score` column — with no cutoff; a
-//! trial that ran to its time limit has a result, one left on the way has none.
+//! everything downstream reads it (the results' statistics and their JSON, with no cutoff;
+//! the end screen's headline and comparison, "saved more robots than"; the download's
+//! `score` column). A trial that ran to its time limit has a result, one left on the way
+//! has none.
 
 mod common;
 

@@ -1,4 +1,7 @@
-//! Pages, cookies, consent, static files and the health check, against the real binary.
+//! Pages, cookies, consent, static files and the health check, against the real binary: the
+//! first visit gets a participant cookie that is kept; playing needs consent, which is
+//! remembered, and a game link's query survives the consent page, which redirects to local
+//! paths only; unknown pages are HTML 404s; static files are served with their types.
 
 mod common;
 

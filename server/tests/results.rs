@@ -1,7 +1,11 @@
 //! The results pages, their JSON and the downloads, against the real server with the
-//! original 2013 data imported at start (`serve --import-legacy`) and a live won trial of our
-//! own: the numbers, the filters and their errors, and CSV / JSON Lines round trips that give
-//! back every stored trial exactly.
+//! original 2013 data imported at start (`serve --import-legacy`) and a live won trial of
+//! our own: the visualisation experiment's page (four views, the ANOVA, the plots, no
+//! script), the wins each group's cutoff excludes, the cutoff, date and source filters and
+//! the 4xx of bad ones, the index and the data dictionary, and CSV / JSON Lines downloads
+//! parsed back to every stored trial exactly (participants as the documented pseudonym,
+//! which the test computes itself; no participant id anywhere in a download). The in-memory
+//! counts equal SQL's and follow new trials.
 
 mod common;
 

@@ -1,12 +1,13 @@
-//! The players' "The science" texts (`science` of shared/src/games/*.rs) state figures of two
-//! sources: the original site's 2013 data (datasets/swarmcontrol-2013/show_results1014.csv)
-//! and the original team's paper, S. Shahrokhi, L. Lin, C. Ertel, M. Wan and A. T. Becker,
-//! "Steering a Swarm of Particles Using Global Inputs and Swarm Statistics", IEEE Transactions
-//! on Robotics 34(1), 2018 ([J] of docs/original.md). Each test reads every number out of a
-//! game's text (from `swarm_core::games`, so editing the text alone fails here) and checks it
-//! against the 2013 export imported by the real binary (`serve --import-legacy`) and read back
-//! from `/api/results/<game>?source=imported`: medians per level as the results page shows
-//! them (won trials within the default 300 s cutoff, the paper's rule), rounded as written.
+//! The players' "The science" texts (`science` of shared/experiments/*.json) state figures
+//! of two sources: the original site's 2013 data
+//! (datasets/swarmcontrol-2013/show_results1014.csv) and the original team's paper, S.
+//! Shahrokhi, L. Lin, C. Ertel, M. Wan and A. T. Becker, "Steering a Swarm of Particles
+//! Using Global Inputs and Swarm Statistics", IEEE Transactions on Robotics 34(1), 2018
+//! ([J] of docs/original.md). Each test reads every number out of a game's text (from
+//! `swarm_core::games`, so editing the text alone fails here) and checks it against the
+//! 2013 export imported by the real binary (`serve --import-legacy`) and read back from
+//! `/api/results/<game>?source=imported`: medians per level as the results page shows them
+//! (won trials within the default 300 s cutoff, the paper's rule), rounded as written.
 //! Figures of the paper, which this repository cannot recompute, are constants below naming
 //! the paper's section. docs/results.md ("The science texts and their sources") lists them.
 

@@ -1,5 +1,7 @@
-//! Every response carries the security headers (issue 6): pages, the API (errors included),
-//! static files and the health check; the policy admits our wasm and our own scripts only.
+//! Every response carries the security headers: pages, the API (errors included), static
+//! files and the health check, with a Content-Security-Policy admitting our own scripts and
+//! wasm only, `nosniff`, the referrer policy and the framing refusal. Cookies are HttpOnly
+//! and SameSite=Lax, and Secure only with `--secure-cookies`.
 
 mod common;
 

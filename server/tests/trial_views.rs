@@ -1,11 +1,15 @@
-//! Which trials each view counts (issue 17): every view but the sender's own reads the
-//! analysable trials (verified by replay, and imported), by one rule. A forged win, a
-//! record submitted for a trial the server handed out whose input log cannot win, is
-//! rejected by the replay and then earns nothing: no star, no place in anyone's plot or
-//! ranking, nothing on the landing page, the results, their JSON or the default downloads,
-//! nothing toward a completion code or the balanced assignment; its sender's end screen
-//! says it was rejected and why. A trial awaiting its verdict is in no one else's view
-//! until it is verified, and enters them after. The imported trials of 2013 are everyone's.
+//! Which trials each view counts: every view but the sender's own reads the analysable
+//! trials (verified by replay, and imported), by one rule. A forged win, a record submitted
+//! for a trial the server handed out whose input log cannot win, is rejected by the replay
+//! and then earns nothing: no star, no place in anyone's plot or "faster than" count,
+//! nothing on the landing page, the results, their JSON or the default downloads (only with
+//! `status=all`), nothing toward a completion code or the balanced assignment (three forged
+//! wins at a level leave it the least played); its sender's end screen says it was rejected
+//! and why. A trial awaiting its verdict (a server without verifiers) is marked hollow and
+//! "being checked" for its sender, is in no one else's view, and enters them (and earns its
+//! star) once the next server verifies it. The end screen shows the original site's 2013
+//! players as the results page counts them. Runs on SQLite and, with
+//! SWARM_TEST_POSTGRES_URL, on PostgreSQL.
 //!
 //! Genuine wins are the won fixtures, on levels handed out by the test-only assignment path
 //! (`Server::assign`): the public API draws every level itself.

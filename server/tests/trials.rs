@@ -1,5 +1,9 @@
-//! The trial API against the real binary: assignments, submissions, reading them back, and
-//! every kind of bad submission being refused without storing anything.
+//! The trial API against the real binary: assignments (a uniform parameter inside each
+//! game's domain, reaching every choice, and a fresh seed; balanced assignment filling the
+//! levels evenly, with left trials not making a level look played), submissions read back
+//! over HTTP and from the store, a trial readable by its own participant only, and every
+//! kind of bad submission refused with a JSON error without storing anything; unknown API
+//! routes answer JSON.
 
 mod common;
 

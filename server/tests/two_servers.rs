@@ -1,11 +1,15 @@
-//! Two server processes on one store (issue 8): what a request needs lives in the database,
-//! not in one process's memory. Many clients interleave their requests between the two
-//! servers (each client's trials are started on one and submitted to the other); then
-//! every trial is stored once, every drawn seed was issued once, every trial is verified
-//! exactly once between the two servers' verifiers, and both results pages agree. Run on
+//! Two server processes on one store: what a request needs lives in the database, not in
+//! one process's memory. 24 clients interleave their requests between the two servers (each
+//! client's 12 trials are started on one and submitted to the other: 288 trials); then
+//! every trial is stored once, every drawn seed was issued once, every trial is verified,
+//! the two servers' verification counts (`/healthz`) add up to exactly the trials and each
+//! trial is claimed by the server that verified it, and both results pages agree. Run on
 //! the store the suite runs on: PostgreSQL in CI's second pass (`SWARM_TEST_POSTGRES_URL`),
 //! and SQLite too, where two processes on one file are also safe (one writer at a time).
-//! The rate limits are shared through PostgreSQL; a SQLite store keeps them per process.
+//! The rate limits are shared through PostgreSQL and kept per process on SQLite: one
+//! participant's requests alternating between the servers pass 5 of 16 on PostgreSQL (one
+//! bucket) and 10 on SQLite (one per server), plus what refilled in the time the requests
+//! took.
 
 mod common;
 

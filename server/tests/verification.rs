@@ -1,9 +1,12 @@
-//! Replay verification through the server (issue 6): a submission is acknowledged at once as
-//! pending; the server then re-simulates it and marks it verified, or rejected with the
-//! reason when the claimed outcome or time is not what the log gives; rejected trials are
-//! not in the results. A record cannot be reused for another trial (each seed is issued for
-//! one), and a log claimed for another seed than it was played on is rejected. The queue is the database: trials left pending by a server that
-//! does not verify (or crashed) are verified by the next one at its start.
+//! Replay verification through the server: a submission is acknowledged at once as pending;
+//! the server then re-simulates it and marks it verified, or rejected with the reason when
+//! the claimed outcome or time is not what the log gives (a forged time; a win claimed for
+//! an idle log, rejected because the log stays idle through the pause). The results count
+//! only verified trials and say how many are pending or rejected; downloads list the
+//! rejected ones with `status=all`. A record cannot be reused for another trial (each seed
+//! is issued for one), and a log claimed for another seed than it was played on is
+//! rejected. The queue is the database: trials left pending by a server that does not
+//! verify survive a SIGKILL and are verified (and counted) by the next server at its start.
 
 mod common;
 

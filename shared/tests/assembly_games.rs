@@ -1,6 +1,9 @@
 //! The 2017 games written as experiment files (`experiments/peg-in-hole.json`,
-//! `assembly.json`): their compound pieces weigh what Box2D's fixtures did, the dished goal
-//! is a static body, and their win tests compare body origins.
+//! `assembly.json`): their compound pieces weigh what Box2D's overlapping fixtures did
+//! (6.755, 6.509), the dished goal is a static body, and their win tests compare body
+//! origins: peg-in-hole is won with the block seated in the notch and not 0.2 short,
+//! assembly with the origins 0.03 apart and not 0.15. Assembly labels its noise with the
+//! true ratio to its control force of 8 (625 %).
 
 mod common;
 

@@ -1,8 +1,11 @@
-//! Two more of the 2017 games as experiment files (`experiments/assembly-and-delivery.json`,
-//! `puzzle.json`; docs/notes/redux-2017-geometry.md §3, §4): their win tests hold at the
-//! assembled (and delivered) pose and not just outside it, their pieces weigh what Box2D's
-//! fixtures did at every level, the puzzle's scaled pieces start inside the walls, apart, and
-//! fit into one hexagon, and the robots spawn clear of the puzzle's keep-out discs.
+//! Two more of the 2017 games as experiment files
+//! (`experiments/assembly-and-delivery.json`, `puzzle.json`;
+//! docs/notes/redux-2017-geometry.md §3, §4). Assembly-and-delivery is won assembled within
+//! 0.7 of the goal, and not at 0.8 nor with its pieces apart; its pieces weigh 6.509 × the
+//! level's density. The puzzle's four pieces, scaled by the level, form one hexagon without
+//! overlap when their origins meet, and it is won then and not with one pair 0.15 apart;
+//! they weigh Box2D's fixture sums × s², start inside the walls and apart at every size,
+//! and the robots spawn clear of the puzzle's keep-out discs.
 
 mod common;
 

@@ -1,5 +1,9 @@
-//! The experiment format: the built-in files round-trip unchanged, and each kind of bad file
-//! gets its own message naming the field.
+//! The experiment format: every built-in file round-trips through the format unchanged and
+//! keeps its name, order, domain, version and capabilities, and a variant's patch changes
+//! only its variant. Each kind of bad file gets its own message naming the field: a missing
+//! field, an unknown win-test kind (listing the known ones), a level outside the domain, a
+//! non-convex polygon (with its vertex), overlapping start bodies, 0 or 100,000 robots, bad
+//! expressions, unknown views and laws, unknown fields, repeated variants.
 
 use serde_json::{json, Value};
 use swarm_core::experiment::{self, canonical_json, format::Experiment, version_of};

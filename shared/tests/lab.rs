@@ -1,9 +1,10 @@
-//! The control-law lab's core (`swarm_core::lab`). Without noise the mean PD step response
-//! is a point-mass response: exactly the one of our integrator (rapier 0.36: the force
-//! integrated over 4 substeps, the damping applied once per step), and within a stated
-//! tolerance the notes' Box2D one (docs/notes/sandbox-control-laws.md §3.3: Kp 4, Kd 1
-//! rises 10 → 90 % in 26.2 steps, overshoots 1.11 % and settles within 2 % in 40). A seed
-//! replays bit for bit, and the hybrids switch as their flags say.
+//! The control-law lab's core (`swarm_core::lab`, paper §VI). Without noise the mean PD
+//! step response (Kp 4, Kd 1) is a point-mass response: the one of our integrator (rapier
+//! 0.36: the force integrated over 4 substeps, the damping applied once per step) to 0.05
+//! step, and the notes' Box2D one (docs/notes/sandbox-control-laws.md §3.3: rises 10 → 90 %
+//! in 26.2 steps, overshoots 1.11 % and settles within 2 % in 40) within 1.1 steps, 0.5
+//! points and 1 step. A seed replays bit for bit, the hybrids switch as their flags and
+//! thresholds say, and `lab-box.json` loads with every check and lays out the demos' grids.
 
 use swarm_core::controller::pd::PdGains;
 use swarm_core::lab::metrics::{hybrid_summary, mean_steps, step_response, StepResponse};

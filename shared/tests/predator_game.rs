@@ -1,6 +1,9 @@
 //! The predator game (`experiments/predator.json`): a pursuer that chases the nearest robot
-//! on its own, robots caught on contact or saved at home and gone from the field either way,
-//! the end when none is left, and a result that is the share saved, not a time.
+//! on its own (mass 1.8, about 10 units a second); a robot it touches is caught and one at
+//! home saved, and either way it leaves the field (not drawn, pushed or counted in the
+//! mean); the trial ends when none is left or at the time limit, and its result is the
+//! share saved (`percent-saved`), not a time: measured as a time, a trial without a win has
+//! none.
 
 use swarm_core::experiment;
 use swarm_core::game::{GameDefinition, Measure, ParameterValue, Scene};

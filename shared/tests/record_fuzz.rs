@@ -1,6 +1,8 @@
-//! Hostile input at the trial decoder: whatever bytes or JSON arrive, decoding a
-//! `TrialRecord`, validating it and (when valid) replaying it returns a value or an error,
-//! never a panic. The server calls exactly these three on every submission.
+//! Hostile input at the trial decoder (proptest): arbitrary bytes and generated near-valid
+//! records (a test checks that at least a fifth of them are valid and so replayed), whole,
+//! truncated and mangled. Decoding a `TrialRecord`, validating it and (when valid)
+//! replaying it returns a value or an error, never a panic. The server calls exactly these
+//! three on every submission.
 
 use proptest::prelude::*;
 use swarm_core::game::ParameterValue;

@@ -21,7 +21,7 @@
 //! p ≈ 1e-150, one that is not testable once its zero row is dropped).
 //!
 //! Every value must agree to 6 significant digits: relative error ≤ 1e-6 (p-values too,
-//! however small), absolute below a tiny floor for values near 0.
+//! however small; in practice 1e-10), absolute below a tiny floor for values near 0.
 //!
 //! Regenerate (from the repository root):
 //!     python3 -m venv /tmp/statsvenv && /tmp/statsvenv/bin/pip install scipy numpy pingouin

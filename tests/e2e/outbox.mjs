@@ -1,4 +1,4 @@
-// Submissions that survive faults (issue 6), in a real browser against the real server:
+// Submissions that survive faults, in a real browser against the real server:
 //
 //  1. Two trials are started in two tabs, then the server is killed (SIGKILL) and both are
 //     finished: each page must say the trial is kept on this device, and localStorage must
@@ -17,7 +17,11 @@
 // It starts the server binary itself (target/debug/swarmcontrol, or $SWARMCONTROL_BIN) on a
 // temporary SQLite file (tests/e2e/lib/server.mjs), uses Debian's Chromium
 // (/usr/bin/chromium, or $CHROMIUM), saves screenshots to tests/e2e/screenshots/, and exits
-// non-zero with a message on any failure, stopping the server in every case.
+// non-zero with a message on any failure, stopping the server in every case. Any uncaught
+// page error, console error or Content-Security-Policy violation fails the step it happened
+// in, but for the failed requests to the server it killed. The server is restarted on the
+// port it first got, so the page's origin, and with it localStorage and the cookie, stay.
+// About 7 seconds.
 //   (cd tests/e2e && npm ci) && node tests/e2e/outbox.mjs
 import fs from 'node:fs';
 import path from 'node:path';

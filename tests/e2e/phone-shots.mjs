@@ -1,7 +1,7 @@
-// Development aid: the phone screenshots in docs/screenshots/ (issue 22's closing note), as
-// a player sees the window at 390 × 844, devicePixelRatio 3, touch: a game while it runs,
-// /watch after a human took over by touch, and a results page at its ANOVA table. Against a
-// fresh server with the 2013 data imported (so the results have something to show).
+// Development aid: the phone screenshots in docs/screenshots/, as a player sees the window
+// at 390 × 844, devicePixelRatio 3, touch: a game while it runs, /watch after a human took
+// over by touch, and a results page at its ANOVA table. Against a fresh server with the
+// 2013 data imported (so the results have something to show).
 //   (source scripts/lib/toolchain.sh && build_wasm_bundle) && cargo build -p swarm-server
 //   node tests/e2e/phone-shots.mjs
 import fs from 'node:fs';

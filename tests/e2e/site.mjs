@@ -1,36 +1,57 @@
 // What a person does on the site, in headless Chromium against the real server on 127.0.0.1
-// with a fresh database (issue 9). Each step saves screenshots (desktop and phone) to
-// tests/e2e/screenshots/; a failure says what it expected on the page, and the run exits
-// non-zero. The steps:
+// with a fresh database (the 2013 data imported, the repository's experiments/ loaded), at
+// desktop size (1280×800) and phone size (390×844 at 3×, touch). Each step saves
+// screenshots to tests/e2e/screenshots/; a failure says what it expected on the page, and
+// the run exits non-zero. The steps:
 //
-//  1. A first visit: the participant cookie is set; the consent appears before a game;
-//     after accepting, the landing lists every experiment.
-//  2. "Varying number" played with real key events until a win: the page's test hook gives
+//  1. A first visit: an HttpOnly participant cookie is set; the consent appears before a
+//     game; after accepting, the game, and the landing lists every experiment.
+//  2. The play page's trial is asked for while its module downloads (the module held back
+//     here): the start's answer and the still of its start scene arrive first, and the
+//     client then runs that very trial.
+//  3. "Varying number" played with real key events until a win: the page's test hook gives
 //     the assigned N and seed, the keyboard autopilot (tests/examples/keyboard_win.rs) plans
-//     a winning key log for them natively, and the page plays it through keyboard events,
-//     tick-exactly (`?clock=manual`); then the end screen, and the trial stored and verified
-//     on the server. Before it, the instructions: the arrow keys on a desktop, the
-//     on-screen arrows (shown) on a phone.
-//  3. A mouse game ("Varying control", attractive) played with real pointer events, a won
+//     a winning key log for them natively, and the page plays it through `keydown`/`keyup`,
+//     tick-exactly (`?clock=manual`); then the end screen with the time (the number shown
+//     must be the trial's ticks / 60 within half its last digit: the test compares what it
+//     means, not how JavaScript and Rust round a tie), and the trial stored and verified on
+//     the server. Before it, the instructions: the arrow keys on a desktop, the on-screen
+//     arrows (shown) on a phone; and a reload during the overview gives a new trial at the
+//     same N (held levels). An N the autopilot cannot win (it wins about 17 in 20) is left
+//     unplayed and a new participant (a new browser context) tried, at most 40: a reload
+//     would give the same N.
+//  4. A trial left by a reload and one left by following a link are stored as abandoned,
+//     `left`, with the ticks played, and verified (the one left by a link delivered while
+//     the next page, which runs no client, is open: by the keepalive request); the level
+//     stays.
+//  5. A trial played in real time carries the browser's frame report into the download; the
+//     manual-clock ones carry none.
+//  6. A mouse game ("Varying control", attractive) won with real pointer events: a won
 //     record of the fixtures replayed in the sandbox, which takes its parameter and seed.
-//  4. /watch: the automatic controller pushes the hexagon to the goal; a control-law lab
-//     run (the hybrid) steps with its overlays.
-//  4b. An experiment loaded from a file plays in its sandbox; a 2017 game (predator) is
-//     played on its recorded page to its end, and its share saved is verified and shown.
-//  5. The results page of an experiment (the original's 2013 data imported at start) shows
-//     its ANOVA table and its plots.
-//  6. Every page at desktop and phone size.
+//  7. /watch: the automatic controller pushes the hexagon to the goal. On the phone, /watch
+//     by touch: its field and on-screen arrows in view together, touch targets of at least
+//     44 px, a tapped arrow takes the swarm over and "Hand back" gives it back. On the
+//     desktop, a control-law lab run (the hybrid) steps with its overlays, and over a slow
+//     link (1.6 Mbit/s, 150 ms, no cache) the load bar shows a true percentage.
+//  8. An experiment loaded from a file: its card and preview on the landing page, and its
+//     sandbox plays. On the desktop, a 2017 game (predator) is played on its recorded page
+//     to its end, and its share saved is verified and shown.
+//  9. The results page of an experiment shows its ANOVA table (F, p; on the phone the p
+//     column ends within the screen) and its plots at a readable size.
 //
-// Any uncaught page error, console error or Content-Security-Policy violation fails the step
-// it happened in.
+// Any uncaught page error, console error or Content-Security-Policy violation fails the
+// step it happened in.
 //
-// With `--database-url URL` (a fresh PostgreSQL database; scripts/test makes one) the server
-// runs on that store, and `--pass store` runs the steps that touch it most (the first visit,
-// the keyboard win verified, the results page) at desktop size only: the second store's pass.
+// With `--database-url URL` (a fresh PostgreSQL database; scripts/test makes one) the
+// server runs on that store, and `--pass store` runs the steps that touch it most (the
+// first visit, the keyboard win verified, the results page) at desktop size only: the
+// second store's pass.
 //
 // Uses the server binary target/debug/swarmcontrol and target/debug/examples/keyboard_win
 // (both built by `cargo test --workspace --no-run`; $SWARMCONTROL_BIN, $KEYBOARD_WIN), and
-// Debian's Chromium (/usr/bin/chromium, or $CHROMIUM).
+// Debian's Chromium (/usr/bin/chromium, or $CHROMIUM). About 2 minutes, most of it the two
+// "Varying number" wins (the autopilot's plan, 5–30 s natively, and some 6,000–11,000 ticks
+// played in the page).
 //   (cd tests/e2e && npm ci) && node tests/e2e/site.mjs
 import { execFile } from 'node:child_process';
 import fs from 'node:fs';

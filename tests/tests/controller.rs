@@ -1,8 +1,10 @@
-//! The automatic controller end to end: VI+PF+OR delivers the hexagon on at least 9 of 10
-//! fixed seeds within the timeout, with exactly the outcomes, ticks and final states the
-//! native build recorded (tests/fixtures/ai-vi-pf-or.json). Runs natively and as wasm32
-//! under Node, so the two targets are proven to play the same trials; and a trial's input
-//! log, stored as a record, replays to the same end.
+//! The automatic controller end to end: VI+PF+OR delivers the hexagon in the journal maze
+//! on at least 9 of the seeds 1–10 within the timeout, with exactly the outcomes, ticks and
+//! final-state hashes the native build recorded (tests/fixtures/ai-vi-pf-or.json: 9
+//! delivered, seed 8 times out). Runs natively and as wasm32 under Node, so the two targets
+//! are proven to play the same trials; a trial's input log, stored as a record, replays to
+//! the same win; the controller delivers in our Varying number maze too; and the journal
+//! game driven through `for_scene` is the headless trial.
 
 use swarm_core::controller::ai_trial::{run_journal, AiOutcome};
 use swarm_core::controller::config::Preset;

@@ -1,9 +1,11 @@
-//! The keyboard autopilot wins "Varying number" with keys only (`swarm_tests::keyboard_search`
-//! behind `examples/keyboard_win.rs`, which the browser test of issue 9 calls): for a few N
-//! the won log holds nothing but key runs, ends on its winning tick within the game's limit,
-//! verifies, and is the same for another seed (the game has no randomness, so only the
-//! record's seed differs). Native only: the search simulates tens of thousands of ticks, and
-//! that the core replays a log bit-identically as wasm is `determinism.rs`'s job.
+//! The keyboard autopilot wins "Varying number" with keys only
+//! (`swarm_tests::keyboard_search` behind `examples/keyboard_win.rs`, which the browser
+//! test calls): for a few N the won log holds nothing but key runs, starts with a key,
+//! never idles 10 s (what the page needs to play it as it is), ends on its winning tick
+//! within the game's limit, verifies, and is the same for another seed (the game has no
+//! randomness, so only the record's seed differs). A log that starts idle or idles 10 s is
+//! told apart. Native only: the search simulates tens of thousands of ticks, and that the
+//! core replays a log bit-identically as wasm is `determinism.rs`'s job.
 #![cfg(not(target_arch = "wasm32"))]
 
 use swarm_core::controller::config::Preset;

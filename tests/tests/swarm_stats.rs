@@ -1,6 +1,7 @@
-//! The swarm statistics of the visualisation modes agree bit for bit between native and
-//! wasm: computed on the swarm of a replayed fixture, their hash must equal the one recorded
-//! natively (EXPECTED). Runs natively and as wasm under Node.
+//! The swarm statistics of the visualisation modes (mean, covariance ellipse, convex hull)
+//! agree bit for bit between native and wasm: computed on the swarm of a replayed fixture,
+//! their hash must equal the one recorded natively (EXPECTED). Runs natively and as wasm
+//! under Node.
 
 use swarm_core::games;
 use swarm_core::hash::{format_hash, StateHasher};

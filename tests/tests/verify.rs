@@ -1,7 +1,13 @@
 //! Replay verification, natively and as wasm: every won fixture (the six games) and an AI
 //! trial verify; a forged completion time, a forged outcome and the same log claimed for
-//! another seed are each rejected with the mismatch named; and a person's trial must end
-//! the way the page ends one (won, the length limit, or ten idle seconds and the pause).
+//! another seed are each rejected with the mismatch named. A person's trial must end the
+//! way the page ends one (won, the length limit, or ten idle seconds and the pause): each
+//! fixture cut short and left idle ten seconds verifies as abandoned, while one claimed
+//! abandoned mid-run, or idle past the pause, is rejected with the rule it breaks. End
+//! reasons: a fixture cut short and left (mid-run or during the pause's countdown) verifies
+//! as `left`, the browser's word; the idle pause is stated and replayed (a record without a
+//! reason gets the replay's); the time limit claimed for an idled-out log is rejected;
+//! `left` cannot hide a win; and a won record with a reason is invalid.
 
 use swarm_core::controller::ai_trial::run_journal;
 use swarm_core::controller::config::Preset;

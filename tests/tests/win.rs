@@ -1,5 +1,6 @@
-//! The win tests of every game are real: a known winning input log wins, on exactly its
-//! last tick, and nothing short of it does. Runs natively and as wasm under Node.
+//! The win tests of every game are real: a known winning input log of each of the six games
+//! wins on exactly its last tick; cut 30 ticks short, or replaced by as many idle ticks, it
+//! does not. Runs natively and as wasm under Node.
 
 use swarm_core::input::{InputLog, InputRun, Keys};
 use swarm_core::record::{replay, Outcome};

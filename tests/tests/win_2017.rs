@@ -1,10 +1,14 @@
-//! The win tests of the 2017 games shipped as experiment files (peg-in-hole, assembly,
-//! assembly-and-delivery, puzzle) are real: a known winning input log (found by
-//! `examples/plan_2017.rs`) wins, on exactly its last tick, and the same log cut short does
-//! not; and its replay ends in the final state the native build recorded, bit for bit.
-//! Predator, which has no position to win, has an ended trial: it ends when no robot is
-//! left, with its share saved. Runs natively and as wasm under Node, so a wasm simulation
-//! that drifts by one bit from the native one fails here.
+//! The win tests of the 2017 games shipped as experiment files are real: a known winning
+//! input log of each (found by the beam search of `examples/plan_2017.rs`: peg-in-hole with
+//! 40 robots, 42.5 s; assembly at noise 0, 33.9 s; assembly-and-delivery at 1000 g/m²,
+//! 279.0 s; puzzle at 200 %, 51.4 s; tests/fixtures/won-*.json) wins, on exactly its last
+//! tick, and neither the same log cut 30 ticks short nor doing nothing as long does; and
+//! its replay ends in the final state the native build recorded, bit for bit. Predator,
+//! which has no position to win, has an ended trial (`examples/play_predator.rs`, global,
+//! seed 3; tests/fixtures/ended-predator-global.json): it ends with no robot left on its
+//! last tick, 41 % saved and 59 caught, with its hash, and not 30 ticks sooner. Runs
+//! natively and as wasm under Node, so a wasm simulation that drifts by one bit from the
+//! native one fails here.
 
 use swarm_core::game::Measure;
 use swarm_core::hash::format_hash;

@@ -1,5 +1,11 @@
 //! Starts the real `swarmcontrol` binary on a free port with a fresh database, and stops it
-//! when the test ends, even when the test panics.
+//! when the test ends, even when the test panics. The database is a temporary SQLite file,
+//! or, with `SWARM_TEST_POSTGRES_URL` set (scripts/test's second pass, on a throwaway
+//! cluster of scripts/lib/postgres.sh), a fresh PostgreSQL database per test server with
+//! byte-wise collation, so every server test program holds the same assertions on both
+//! stores. `Server::assign` is the test-only assignment path: it writes an assignment into
+//! the test's database as the server does, so genuine wins come from the won fixtures on
+//! the levels they were played at.
 
 #![allow(dead_code)] // each test binary uses a different part of this module
 
