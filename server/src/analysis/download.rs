@@ -294,7 +294,7 @@ pub fn response(
     let with_logs = filter.input_logs;
     let (tx, rx) = mpsc::channel::<Result<String, std::io::Error>>(CHUNKS_BUFFERED);
     tokio::spawn(async move {
-        // Constant fragments and bound values only (see analysis::query).
+        // Constant fragments and bound values only (see trials::sql).
         let query = bind_all!(sqlx::query(sqlx::AssertSqlSafe(crate::db::numbered(&sql))), binds);
         let mut rows = query.fetch(&pool);
         let mut chunk = match format {
