@@ -3,18 +3,27 @@
 //!
 //! * [`time`]: simulated time (ticks at 60 Hz).
 //! * [`rng`]: the seeded random generator behind every random draw.
+//! * [`hash`]: the stable FNV-1a hash of final-state fingerprints and definition versions.
 //! * [`input`]: the control input of one tick, the keyboard model with its ramp, the input log.
 //! * [`mouse`]: the force laws of the mouse controllers (attractive, repulsive, global).
-//! * [`game`]: the game-definition model; [`games`]: the registry of concrete games.
-//! * [`sim`]: the rapier2d simulation of a scene.
+//! * [`game`]: the game-definition model; [`games`]: the registry of concrete games;
+//!   [`experiment`]: experiments as files, the format that becomes a game definition.
+//! * [`sim`]: the rapier2d simulation of a scene; [`dynamics`]: the original's Box2DWeb
+//!   damping translated into rapier's; [`contact_margins`]: rapier's contact margins for
+//!   swarms of small robots; [`matching`]: the bipartite matching of the win tests.
 //! * [`trial_run`]: one trial tick by tick under its rules (time limit, idle pause), for
 //!   every player and the replay; [`record`]: trial records and their replay ([`outcome`]:
 //!   how one ended); [`verify`]: a replay against its claims and the rules it was played by.
-//! * [`swarm_stats`]: mean, covariance ellipse and convex hull of a swarm.
+//! * [`swarm_stats`]: mean, covariance ellipse and convex hull of a swarm;
+//!   [`visualization`]: the four ways a swarm can be shown; [`look`]: the field's colours,
+//!   line widths and labels, for the canvas and the server's still pictures alike.
 //! * [`stats`]: the analysis statistics (summaries, ANOVA, Welch, Kruskal–Wallis, trends,
 //!   the chi-square test of independence).
 //! * [`controller`]: the journal paper's automatic controller and its headless trials;
-//!   [`watch_protocol`]: the words `/watch`'s page and the client share.
+//!   [`lab`]: the control-law lab, the paper's §VI simulations in the open box.
+//! * [`watch_protocol`]: the words `/watch`'s page and the client share;
+//!   [`trial_protocol`]: the trial API's messages, paths and page attributes, shared by
+//!   client and server.
 
 pub mod contact_margins;
 pub mod controller;
