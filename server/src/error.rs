@@ -2,6 +2,8 @@
 //!
 //! axum's own rejections answer in plain text; an API client should get the same
 //! `{"error": "..."}` shape for every failure, so they are all mapped to [`ApiError`].
+//! A [`PageError`] says what went wrong in words; `crate::views::error` renders it as a
+//! page, so this module has no markup.
 
 use axum::extract::rejection::JsonRejection;
 use axum::extract::{FromRequest, Request};
@@ -9,8 +11,6 @@ use axum::http::StatusCode;
 use axum::response::{IntoResponse, Response};
 use axum::Json;
 use serde::de::DeserializeOwned;
-
-use crate::views::error::error_page;
 
 /// Largest accepted request body. A 15-minute trial's input log is at most a few hundred
 /// KiB even with a key change on every tick.
@@ -121,7 +121,7 @@ pub async fn api_method_not_allowed() -> ApiError {
     )
 }
 
-/// A failed page request, rendered as an HTML page.
+/// A failed page request, answered with an HTML page (`crate::views::error`).
 #[derive(Debug)]
 pub enum PageError {
     NotFound,
@@ -137,17 +137,10 @@ impl PageError {
         tracing::error!("internal error: {cause}");
         Self::Internal
     }
-}
 
-impl From<sqlx::Error> for PageError {
-    fn from(e: sqlx::Error) -> Self {
-        Self::internal(e)
-    }
-}
-
-impl IntoResponse for PageError {
-    fn into_response(self) -> Response {
-        let (status, title, text) = match &self {
+    /// The status, the page's title and the sentence saying what went wrong.
+    pub fn described(&self) -> (StatusCode, &'static str, &str) {
+        match self {
             Self::NotFound => (StatusCode::NOT_FOUND, "Not found", "There is no page at this address."),
             Self::BadRequest(why) => (StatusCode::BAD_REQUEST, "Bad request", why.as_str()),
             Self::Forbidden(why) => (StatusCode::FORBIDDEN, "Forbidden", why.as_str()),
@@ -156,8 +149,13 @@ impl IntoResponse for PageError {
                 "Server error",
                 "Something went wrong on our side. Please try again later.",
             ),
-        };
-        (status, error_page(title, text)).into_response()
+        }
+    }
+}
+
+impl From<sqlx::Error> for PageError {
+    fn from(e: sqlx::Error) -> Self {
+        Self::internal(e)
     }
 }
 
