@@ -18,10 +18,10 @@ use std::sync::Arc;
 use swarm_core::game::{Measure, ParameterValue};
 use tokio::sync::Mutex;
 
-use super::filters::ResultsFilter;
 use crate::db::Store;
 use crate::trials::analysable::{self, cutoff_key, Counts, Tally, Versions};
 use crate::trials::attrition::Fate;
+use crate::trials::filters::ResultsFilter;
 use crate::trials::kinds::{EndReason, Origin, Outcome, Status};
 
 /// Trials of one origin at one parameter value: result key (`Measure::key_scale`: the

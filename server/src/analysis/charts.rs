@@ -8,10 +8,10 @@ use std::fmt::Write;
 use maud::{html, Markup};
 use swarm_core::game::{GameDefinition, Measure, ParameterDomain, ParameterValue};
 
-use super::filters::ResultsFilter;
 use super::levels::Levels;
 use super::report::ResultsReport;
 use crate::svg::{px, Axis, Fixed, Frame, Layout};
+use crate::trials::filters::ResultsFilter;
 use crate::trials::own::OwnResult;
 
 const LAYOUT: Layout = Layout {

@@ -13,9 +13,9 @@ use swarm_core::time::TICK_HZ;
 use tokio::sync::mpsc;
 use tokio_stream::wrappers::ReceiverStream;
 
-use super::filters::ResultsFilter;
 use super::pseudonym::published_participant;
 use crate::trials::export::download_sql;
+use crate::trials::filters::ResultsFilter;
 use crate::trials::sql::bind_all;
 
 /// The columns of a download, in order, with what they mean.

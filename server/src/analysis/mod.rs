@@ -1,14 +1,14 @@
-//! The analysis behind the results pages: which trials (filters), in which groups (levels),
-//! counted and tallied (in SQL by `crate::trials::analysable`, or in memory by cache), turned
-//! into statistics (report), drawn (charts) and downloaded (download, with participants as
-//! pseudonyms); how every start ended (attrition) and what the cutoff leaves out (cutoff).
+//! The analysis behind the results pages: which trials (`crate::trials::filters`), in which
+//! groups (levels), counted and tallied (in SQL by `crate::trials::analysable`, or in memory
+//! by cache), turned into statistics (report), drawn (charts) and downloaded (download, with
+//! participants as pseudonyms); how every start ended (attrition) and what the cutoff leaves
+//! out (cutoff).
 
 pub mod attrition;
 pub mod cache;
 pub mod charts;
 pub mod cutoff;
 pub mod download;
-pub mod filters;
 pub mod levels;
 pub mod pseudonym;
 pub mod report;

@@ -10,9 +10,9 @@ use swarm_core::stats::{self, Tally};
 
 use super::attrition::AttritionReport;
 use super::cutoff::{self, CutoffCheck, GroupWins};
-use super::filters::ResultsFilter;
 use super::levels::Levels;
 use crate::trials::analysable::{cutoff_key, Counts};
+use crate::trials::filters::ResultsFilter;
 
 #[derive(Debug, Serialize)]
 pub struct ResultsReport {

@@ -19,12 +19,12 @@ use maud::Markup;
 use swarm_core::game::GameDefinition;
 use swarm_core::games;
 
-use crate::analysis::filters::ResultsFilter;
 use crate::error::PageError;
 use crate::recruitment::completion::Progress;
 use crate::recruitment::referral::Service;
 use crate::state::AppState;
 use crate::trials::analysable::{cutoff_key, result_key};
+use crate::trials::filters::ResultsFilter;
 use crate::trials::kinds::Status;
 use crate::trials::{analysable, assignments, own};
 use crate::views::end_screen::{end_screen, EndScreen};

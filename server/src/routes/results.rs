@@ -15,7 +15,6 @@ use swarm_core::games;
 
 use crate::ai_worlds::drivable;
 use crate::analysis::download::{self, Format, COLUMNS};
-use crate::analysis::filters::{ResultsFilter, SourceFilter};
 use crate::analysis::levels::Levels;
 use crate::analysis::report::{self, ResultsReport};
 use crate::analysis::{attrition, cache};
@@ -26,6 +25,7 @@ use crate::state::AppState;
 use crate::trials;
 use crate::trials::analysable::{self, Counts};
 use crate::trials::attrition::{Fate, FateCount};
+use crate::trials::filters::{ResultsFilter, SourceFilter};
 use crate::trials::kinds::{Origin, Status};
 use crate::trials::own::{self, OwnResult};
 use crate::views;

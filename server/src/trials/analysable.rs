@@ -11,12 +11,12 @@
 use sqlx::{AnyPool, AssertSqlSafe, Row};
 use swarm_core::game::Measure;
 
+use super::filters::{ResultsFilter, SourceFilter};
 use super::kinds::{
     EndReason, Origin, Outcome, Status, AI_SOURCE, ANALYSABLE, HUMAN_SOURCE, NOT_LEFT, ORIGIN_OF_SOURCE, PENDING,
     UNVERIFIED, VERIFIED, WON,
 };
 use super::sql::{bind_all, Bind};
-use crate::analysis::filters::{ResultsFilter, SourceFilter};
 use crate::db::Store;
 
 /// The `WHERE` clause of a filter (over the `analysis_trials` view) and its values.

@@ -17,9 +17,9 @@ use sqlx::{AnyPool, AssertSqlSafe, Row};
 use time::OffsetDateTime;
 
 use super::analysable::push_days_of;
+use super::filters::ResultsFilter;
 use super::kinds::{EndReason, Outcome, Status, HUMAN_SOURCE, PEOPLES_START, UNREPORTED_START, UNVERIFIED};
 use super::sql::{bind_all, Bind};
-use crate::analysis::filters::ResultsFilter;
 
 /// A start without a record is "never reported" this long after it, "still running" before.
 /// A person's trial lasts at most 15 minutes of play (every game's length limit) plus its

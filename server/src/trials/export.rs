@@ -3,9 +3,9 @@
 //! `crate::analysis::download::COLUMNS`. Run as a stream by the caller, never all in memory.
 
 use super::analysable::where_clause;
+use super::filters::ResultsFilter;
 use super::kinds::{Origin, Status, ANALYSABLE};
 use super::sql::Bind;
-use crate::analysis::filters::ResultsFilter;
 
 /// The SQL and its values. Each trial's recruiting service comes with it; the service's ids
 /// only when `recruiting_ids` (the researcher key, see crate::researcher); the input log of

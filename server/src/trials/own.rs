@@ -9,10 +9,10 @@ use sqlx::{AnyPool, AssertSqlSafe};
 use swarm_core::game::Measure;
 
 use super::analysable::{has_result, push_days, result_key, trials_source};
+use super::filters::ResultsFilter;
 use super::kinds::{Outcome, Status, HUMAN_SOURCE, WON};
 use super::rows::{StoredTrial, STORED_COLUMNS};
 use super::sql::{bind_all, Bind};
-use crate::analysis::filters::ResultsFilter;
 
 /// The trial `id` if `participant` sent it (someone else's is as absent as a made-up id).
 pub async fn trial(pool: &AnyPool, id: &str, participant: &str) -> sqlx::Result<Option<StoredTrial>> {

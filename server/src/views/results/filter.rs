@@ -3,7 +3,7 @@
 use maud::{html, Markup};
 use swarm_core::game::{GameDefinition, ParameterDomain};
 
-use crate::analysis::filters::{ResultsFilter, SourceFilter};
+use crate::trials::filters::{ResultsFilter, SourceFilter};
 use crate::views::form::options;
 
 pub fn filter_form(game: &GameDefinition, filter: &ResultsFilter) -> Markup {

@@ -13,8 +13,8 @@ use swarm_core::game::GameDefinition;
 use swarm_core::games;
 
 use crate::analysis::charts;
-use crate::analysis::filters::{ResultsFilter, SourceFilter};
 use crate::analysis::report::ResultsReport;
+use crate::trials::filters::{ResultsFilter, SourceFilter};
 use crate::trials::own::OwnResult;
 
 pub use index::{columns_page, index_page, IndexRow};

@@ -4,7 +4,7 @@
 
 use swarm_core::game::{GameDefinition, ParameterDomain};
 
-use crate::trials::kinds::Origin;
+use super::kinds::Origin;
 
 /// Completion times above this many seconds are excluded unless the query says otherwise
 /// (the paper's rule).
