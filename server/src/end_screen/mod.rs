@@ -10,7 +10,8 @@
 //! marked. A trial awaiting its verdict says so (`data-status="pending"`, which the client
 //! fetches again), and a rejected one says why; neither is in anyone else's view.
 //!
-//! This module gathers what the end screen shows; `crate::views::end_screen` renders it.
+//! This module gathers what the end screen shows ([`EndScreen`]); `crate::views::end_screen`
+//! renders it.
 
 mod plot;
 pub mod ranking;
@@ -26,17 +27,40 @@ use crate::state::AppState;
 use crate::trials::analysable::{cutoff_key, result_key};
 use crate::trials::filters::ResultsFilter;
 use crate::trials::kinds::Status;
+use crate::trials::own::Wins;
+use crate::trials::rows::StoredTrial;
 use crate::trials::{analysable, assignments, own};
-use crate::views::end_screen::{end_screen, EndScreen};
 
 pub use plot::OwnMark;
-use ranking::rank;
+use ranking::{rank, Ranking};
 
 /// The player's own wins marked on the plot, at most (newest first).
 const OWN_MARKED: i64 = 200;
 
-/// The fragment of trial `trial_id`, if `participant` sent it.
-pub async fn fragment(state: &AppState, trial_id: &str, participant: &str) -> Result<Option<Markup>, PageError> {
+/// What the end screen of one trial shows.
+pub struct EndScreen<'s> {
+    pub game: &'static GameDefinition,
+    pub trial: StoredTrial,
+    /// The study's end, for a participant sent by a recruiting service.
+    pub completion: Option<(Service, Progress<'s>)>,
+    /// Where its time stands, for a counted win.
+    pub ranking: Option<Ranking>,
+    /// Everyone's times and the player's ([`plot`]).
+    pub plot: Markup,
+    /// The cutoff of the trials in the plot and the ranking (a time measure's).
+    pub cutoff_seconds: Option<i64>,
+    /// The player's wins of the game.
+    pub wins: Wins,
+    /// The game after this one ("Next experiment").
+    pub next: &'static GameDefinition,
+}
+
+/// The end screen of trial `trial_id`, if `participant` sent it.
+pub async fn of_trial<'s>(
+    state: &'s AppState,
+    trial_id: &str,
+    participant: &str,
+) -> Result<Option<EndScreen<'s>>, PageError> {
     let pool = &state.store.pool;
     let Some(trial) = own::trial(pool, trial_id, participant).await? else {
         return Ok(None);
@@ -89,16 +113,16 @@ pub async fn fragment(state: &AppState, trial_id: &str, participant: &str) -> Re
     });
     let plot = plot::results(game, levels, cutoff, &marks, Some(&trial.id));
     drop(table);
-    Ok(Some(end_screen(&EndScreen {
+    Ok(Some(EndScreen {
         game,
-        trial: &trial,
+        trial,
         completion,
         ranking,
         plot,
         cutoff_seconds: measure.is_time().then_some(cutoff / 60),
         wins,
         next: next_game(game),
-    })))
+    }))
 }
 
 /// The game after `game` in the landing page's order, wrapping around ("Next experiment").

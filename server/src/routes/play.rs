@@ -100,7 +100,8 @@ async fn end_screen(
         .map_err(|_| PageError::NotFound)?
         .hyphenated()
         .to_string();
-    crate::end_screen::fragment(&state, &id, &participant.id.hyphenated().to_string())
+    let screen = crate::end_screen::of_trial(&state, &id, &participant.id.hyphenated().to_string())
         .await?
-        .ok_or(PageError::NotFound)
+        .ok_or(PageError::NotFound)?;
+    Ok(views::end_screen::end_screen(&screen))
 }

@@ -10,40 +10,20 @@ use swarm_core::trial_run::idle_end_clause;
 
 use super::{completion, stars};
 use crate::end_screen::ranking::Ranking;
-use crate::recruitment::completion::Progress;
-use crate::recruitment::referral::Service;
+use crate::end_screen::EndScreen;
 use crate::trials::kinds::{EndReason, Outcome, Status};
-use crate::trials::own::Wins;
 use crate::trials::rows::StoredTrial;
-
-/// What the end screen of one trial shows.
-pub struct EndScreen<'a> {
-    pub game: &'a GameDefinition,
-    pub trial: &'a StoredTrial,
-    /// The study's end, for a participant sent by a recruiting service.
-    pub completion: Option<(Service, Progress<'a>)>,
-    /// Where its time stands, for a counted win.
-    pub ranking: Option<Ranking>,
-    /// Everyone's times and the player's (`crate::end_screen::plot`).
-    pub plot: Markup,
-    /// The cutoff of the trials in the plot and the ranking (a time measure's).
-    pub cutoff_seconds: Option<i64>,
-    /// The player's wins of the game.
-    pub wins: Wins,
-    /// The game after this one ("Next experiment").
-    pub next: &'a GameDefinition,
-}
 
 pub fn end_screen(e: &EndScreen) -> Markup {
     let game = e.game;
     html! {
         div class="end-screen-body" data-status=(e.trial.status.as_str()) {
-            (headline(game, e.trial))
+            (headline(game, &e.trial))
             @if let Some((service, progress)) = &e.completion {
                 (completion::section(*service, progress))
             }
             @if let Some(ranking) = e.ranking {
-                (comparison(game, e.trial, ranking))
+                (comparison(game, &e.trial, ranking))
             }
             figure {
                 (e.plot)
