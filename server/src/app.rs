@@ -32,7 +32,7 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
         .nest("/api", api)
         .fallback(error::page_not_found)
         .layer(middleware::from_fn_with_state(
-            state.clone(),
+            state.participants(),
             participant::ensure_participant,
         ));
 

@@ -1,6 +1,6 @@
 //! Participants known to have consented, kept in memory so their requests skip a database
-//! read. Its own module so the shared state (`state.rs`) holds it without importing the
-//! participant middleware, which reads that state.
+//! read. Its own module: the shared state (`state.rs`) keeps it and the participant
+//! middleware reads and fills it.
 
 use uuid::Uuid;
 

@@ -14,9 +14,9 @@ use axum::response::{IntoResponse, Response};
 use sqlx::AnyPool;
 use uuid::Uuid;
 
+use crate::consented::ConsentedParticipants;
 use crate::error::{ApiError, PageError};
 use crate::rate_limit::RateLimits;
-use crate::state::AppState;
 use crate::timestamp;
 
 pub const PARTICIPANT_COOKIE: &str = "participant";
@@ -34,6 +34,19 @@ pub struct Participant {
     pub id: Uuid,
     /// Accepted the consent form (recorded in the database or in the `consent` cookie).
     pub consented: bool,
+}
+
+/// What the participant middleware reads and keeps, handed to it by the router
+/// (`crate::state::AppState::participants`): this module needs no more of the server.
+#[derive(Clone)]
+pub struct ParticipantState {
+    pub pool: AnyPool,
+    /// Participants known to have consented (their requests skip the database read).
+    pub consented: Arc<ConsentedParticipants>,
+    /// A new participant counts against its address's allowance.
+    pub rate_limits: Arc<RateLimits>,
+    /// New cookies carry `Secure`.
+    pub secure_cookies: bool,
 }
 
 /// A `Set-Cookie` value with the attributes all our cookies share. HttpOnly: scripts never
@@ -68,7 +81,7 @@ fn parse_id(value: &str) -> Option<Uuid> {
 }
 
 /// Middleware: attaches a [`Participant`] to the request, creating one if needed.
-pub async fn ensure_participant(State(state): State<AppState>, mut req: Request, next: Next) -> Response {
+pub async fn ensure_participant(State(state): State<ParticipantState>, mut req: Request, next: Next) -> Response {
     let is_api = req.uri().path().starts_with("/api/");
     let from_cookie = cookie(req.headers(), PARTICIPANT_COOKIE).and_then(parse_id);
     let consent_cookie = cookie(req.headers(), CONSENT_COOKIE) == Some(CONSENT_VERSION);
@@ -83,7 +96,7 @@ pub async fn ensure_participant(State(state): State<AppState>, mut req: Request,
     }
     let result = match from_cookie {
         Some(id) if state.consented.contains(&id) => Ok((Participant { id, consented: true }, false)),
-        _ => load_or_create(&state.store.pool, from_cookie).await,
+        _ => load_or_create(&state.pool, from_cookie).await,
     };
     let (mut participant, is_new) = match result {
         Ok(found) => found,

@@ -7,6 +7,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use crate::config::ServeConfig;
+use crate::participant::ParticipantState;
 use crate::rate_limit::{RateLimiter, RateLimits};
 
 /// What the handlers share, cloned into each request (every field is a handle or small).
@@ -77,5 +78,15 @@ impl AppState {
             completion,
             researcher_key,
         })
+    }
+
+    /// The part the participant middleware needs.
+    pub fn participants(&self) -> ParticipantState {
+        ParticipantState {
+            pool: self.store.pool.clone(),
+            consented: self.consented.clone(),
+            rate_limits: self.rate_limits.clone(),
+            secure_cookies: self.secure_cookies,
+        }
     }
 }
