@@ -1,6 +1,6 @@
 //! How many device pixels a canvas's backing store gets, so the field is drawn at the
 //! screen's own resolution: CSS size × devicePixelRatio, rounded, within a cap. Pure, so it
-//! is tested natively; [`crate::canvas_fit`] measures the canvas and applies it.
+//! is tested natively; [`crate::page::canvas_fit`] measures the canvas and applies it.
 
 /// Largest backing store side. A 4K monitor at 200 % shows the game's square at about
 /// 1,600 device pixels; past this the compositor scales up rather than every frame

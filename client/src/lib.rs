@@ -9,8 +9,8 @@
 //! * [`api`]: the server calls; [`outbox`]: finished trials kept until the server
 //!   acknowledges them; [`trial`]: the trial state machine of the page (its ticks and rules
 //!   are the core's `TrialRun`); [`clock`]: frames → ticks; [`keyboard`]: key events → key
-//!   bits, and when keys are the game's; [`render`]: the canvas drawing; [`backing`] and
-//!   [`canvas_fit`]: the canvas's backing store at the screen's resolution; [`text`]:
+//!   bits, and when keys are the game's; [`render`]: the canvas drawing; [`backing`] (and
+//!   `page::canvas_fit`): the canvas's backing store at the screen's resolution; [`text`]:
 //!   every string the player reads.
 //! * [`bench_frames`] and [`bench_physics`]: the benchmarks' scenes; their entry points for
 //!   JavaScript exist with the `bench` feature only, built into a bundle of their own
@@ -25,7 +25,6 @@ pub mod bench_frames;
 pub mod bench_physics;
 #[cfg(all(feature = "bench", target_arch = "wasm32"))]
 pub mod bench_physics_js;
-pub mod canvas_fit;
 pub mod clock;
 #[cfg(test)]
 mod colour;

@@ -12,7 +12,7 @@ use wasm_bindgen::JsCast;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 use crate::api::js_error_text;
-use crate::canvas_fit;
+use crate::page::canvas_fit;
 use crate::render::{Renderer, FIELD_PX};
 
 pub fn draw_all() -> Result<(), String> {

@@ -2,10 +2,12 @@
 //! ([`crate::watch::app`]) each implement [`PageApp`] for what is theirs, and the shell does
 //! the rest the same way for both: the frame loop (the frame clock, or the manual clock of
 //! browser tests), drawing only when something changed, `#game-status` touched only when
-//! its text changes, the canvas's backing store following its size, the hidden page, the
-//! `window.swarmControl` test hook, and the keys ([`keys`]).
+//! its text changes, the canvas's backing store following its size ([`canvas_fit`]), the
+//! hidden page, the `window.swarmControl` test hook, and the keys ([`keys`]). [`dom`] is the
+//! few DOM calls every page makes, below everything else here.
 
 pub(crate) mod arrows;
+pub(crate) mod canvas_fit;
 pub(crate) mod dom;
 pub(crate) mod experiments;
 pub(crate) mod keys;
@@ -20,7 +22,6 @@ use wasm_bindgen::JsCast;
 use web_sys::{Element, HtmlCanvasElement, Window};
 
 use crate::api::js_error_text;
-use crate::canvas_fit;
 use crate::controls::Controls;
 
 /// What is a page's own: its run, its picture, its texts and its test-hook state.

@@ -17,13 +17,13 @@ use wasm_bindgen::prelude::*;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, KeyboardEvent, Window};
 
 use crate::api;
-use crate::canvas_fit;
 use crate::controls::Controls;
 use crate::end_screen;
 use crate::key_target::reveal;
 use crate::keyboard::{game_takes_activation, Target};
 use crate::outbox::{self, Delivery};
 use crate::page::arrows;
+use crate::page::canvas_fit;
 use crate::page::dom::{context_2d, reload, status_element, window};
 use crate::page::keys::{self, KeyPage};
 use crate::page::{drive, install_test_hook, Page, PageApp, Settled};

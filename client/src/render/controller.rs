@@ -1,14 +1,48 @@
-//! The overlays of `/watch` (geometry from [`crate::watch::overlay`]): the policy arrows,
-//! the region, the swarm's statistics and thresholds, the potential field, the corner and
-//! the control vector (the mode goes on the corner plate, `draw_corner_label`). Translucent,
-//! so the swarm and the object stay readable under them.
+//! The overlays of `/watch`: their shapes in world units ([`Marks`], which
+//! `crate::watch::overlay` computes from the controller's decision) and their drawing: the
+//! policy arrows, the region, the swarm's statistics and thresholds, the potential field, the
+//! corner and the control vector (the mode goes on the corner plate, `draw_corner_label`).
+//! Translucent, so the swarm and the object stay readable under them.
 
 use std::f64::consts::TAU;
 
 use swarm_core::Vec2;
 
 use super::{px, Draw, Renderer};
-use crate::watch::overlay::{Arrow, Ellipse, Marks};
+
+/// An arrow from `from` to `to`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Arrow {
+    pub from: Vec2,
+    pub to: Vec2,
+}
+
+/// An axis-aligned ellipse (a circle when the radii agree).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ellipse {
+    pub center: Vec2,
+    pub rx: f32,
+    pub ry: f32,
+}
+
+/// One tick's overlay; each part `None` when its overlay is off or it does not apply.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Marks {
+    pub region: Option<(Vec2, Vec2)>,
+    pub mean: Option<Vec2>,
+    /// Semi-axes √σx², √σy².
+    pub variance: Option<Ellipse>,
+    /// Circles of radius √σ²max and √σ²min around the mean: the swarm switches to gathering
+    /// when its variance ellipse grows past the outer one on either axis, and back to
+    /// pushing once it is inside the inner one on both.
+    pub band_max: Option<Ellipse>,
+    pub band_min: Option<Ellipse>,
+    pub attractive: Option<Vec2>,
+    /// The object's repulsion radius ρ0 while repulsion is active.
+    pub repulsion: Option<Ellipse>,
+    pub corner: Option<Vec2>,
+    pub control: Option<Arrow>,
+}
 
 const POLICY: &str = "rgba(120,120,120,0.55)";
 const REGION: &str = "rgba(255,200,0,0.13)";

@@ -1,7 +1,7 @@
 //! Drawing a simulation onto the canvas with the original's look: a field of 600 × 600
 //! px, 30 px per world unit, origin top-left, +y down (world and canvas axes agree, so no
 //! flips). Those are the drawing's own pixels: the canvas's backing store may have any
-//! size (its on-screen size in device pixels, [`crate::canvas_fit`]) and the field is
+//! size (its on-screen size in device pixels, [`crate::page::canvas_fit`]) and the field is
 //! scaled to fill it, so lines and text stay sharp on every screen.
 //!
 //! This file draws the world (goals, walls, workpieces); [`swarm`] the robots in the four
@@ -11,7 +11,7 @@
 
 #[cfg(test)]
 mod colour_check;
-mod controller;
+pub mod controller;
 mod hud;
 mod overlay;
 mod pointer;

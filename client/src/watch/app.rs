@@ -17,19 +17,20 @@ use web_sys::{HtmlCanvasElement, KeyboardEvent, Window};
 use super::buttons::{
     asked_speed, built_or_shown, listen, page_toggles, remember_speed, run_key, sync_buttons, Buttons,
 };
-use super::overlay::{self, Arrow, Toggles};
+use super::overlay::{self, Toggles};
 use super::session::{Driver, Watch};
 use super::text;
 use super::world::WatchSettings;
 use crate::api;
-use crate::canvas_fit;
 use crate::controls::Controls;
 use crate::keyboard::Target;
 use crate::outbox;
 use crate::page::arrows;
+use crate::page::canvas_fit;
 use crate::page::dom::{context_2d, reload, window};
 use crate::page::keys::{self, KeyPage};
 use crate::page::{drive, Page, PageApp, Settled};
+use crate::render::controller::Arrow;
 use crate::render::{Line, Renderer, FIELD_PX};
 use crate::trial::Save;
 

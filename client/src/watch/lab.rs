@@ -8,8 +8,9 @@ use swarm_core::lab::scenes::LabScene;
 use swarm_core::lab::{LabRun, LabSample};
 use swarm_core::watch_protocol::Speed;
 
-use super::overlay::{Arrow, Ellipse, Marks, Toggles};
+use super::overlay::Toggles;
 use crate::clock::FixedStep;
+use crate::render::controller::{Arrow, Ellipse, Marks};
 
 /// The control arrow's scale: the lab's u is in newtons per robot, about 20 at the start of a
 /// 5 m step with Kp = 4, so one world unit of arrow per 10 N keeps it on the field.

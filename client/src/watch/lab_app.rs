@@ -19,9 +19,9 @@ use super::buttons::{
 use super::lab::{self, LabWatch};
 use super::overlay::Toggles;
 use crate::api;
-use crate::canvas_fit;
 use crate::controls::Controls;
 use crate::keyboard::Target;
+use crate::page::canvas_fit;
 use crate::page::dom::{context_2d, reload, window};
 use crate::page::keys::{self, KeyPage};
 use crate::page::{drive, Page, PageApp, Settled};

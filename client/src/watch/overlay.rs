@@ -1,12 +1,14 @@
-//! What the overlays of `/watch` draw, as geometry in world units (+y down), computed from
-//! the autopilot's planner and its last decision; the renderer only strokes it. Pure, so
-//! the numbers are tested natively.
+//! What the overlays of `/watch` draw, as geometry in world units (+y down, the renderer's
+//! [`Marks`]), computed from the autopilot's planner and its last decision; the renderer
+//! only strokes it. Pure, so the numbers are tested natively.
 
 use swarm_core::controller::autopilot::Autopilot;
 use swarm_core::controller::hybrid::{Decision, DecisionMode};
 use swarm_core::games::journal_maze::PUSH_FORCE;
 use swarm_core::watch_protocol::Overlay;
 use swarm_core::Vec2;
+
+use crate::render::controller::{Arrow, Ellipse, Marks};
 
 /// Cells of the planner's grid per side (its 1 × 1 cells over the 20 × 20 field).
 pub const GRID_CELLS: u32 = 20;
@@ -50,40 +52,6 @@ impl Toggles {
         };
         *slot = on;
     }
-}
-
-/// An arrow from `from` to `to`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Arrow {
-    pub from: Vec2,
-    pub to: Vec2,
-}
-
-/// An axis-aligned ellipse (a circle when the radii agree).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ellipse {
-    pub center: Vec2,
-    pub rx: f32,
-    pub ry: f32,
-}
-
-/// One tick's overlay; each part `None` when its overlay is off or it does not apply.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Marks {
-    pub region: Option<(Vec2, Vec2)>,
-    pub mean: Option<Vec2>,
-    /// Semi-axes √σx², √σy².
-    pub variance: Option<Ellipse>,
-    /// Circles of radius √σ²max and √σ²min around the mean: the swarm switches to gathering
-    /// when its variance ellipse grows past the outer one on either axis, and back to
-    /// pushing once it is inside the inner one on both.
-    pub band_max: Option<Ellipse>,
-    pub band_min: Option<Ellipse>,
-    pub attractive: Option<Vec2>,
-    /// The object's repulsion radius ρ0 while repulsion is active.
-    pub repulsion: Option<Ellipse>,
-    pub corner: Option<Vec2>,
-    pub control: Option<Arrow>,
 }
 
 /// The policy arrows of the whole grid, one per cell with a direction (none in walls or

@@ -13,8 +13,8 @@ use web_sys::{
     AddEventListenerOptions, HtmlCanvasElement, ResizeObserver, ResizeObserverBoxOptions, ResizeObserverOptions, Window,
 };
 
+use super::dom::on;
 use crate::backing::{backing_size, capped};
-use crate::page::dom::on;
 
 /// The canvas's content box in CSS pixels times the pixel ratio, as it is laid out now.
 pub(crate) fn measure(window: &Window, canvas: &HtmlCanvasElement) -> (u32, u32) {
