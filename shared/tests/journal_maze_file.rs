@@ -1,12 +1,13 @@
 //! The journal maze is an experiment file with the role `scene`
 //! (`shared/experiments/journal-maze.json`): it round-trips and loads with every check like
 //! the built-in experiments, is not listed for players, and lays out, for every shape and
-//! noise W, the very scene (f32 bits and all) that [`journal_maze::scene_for`] builds from
+//! noise W, the very scene (f32 bits and all) that [`world::scene_for`] builds from
 //! the VI+PF+OR configuration with that noise and shape, the Rust the sweeps and `/watch`'s
 //! custom worlds keep using.
 
 use serde_json::{json, Value};
 use swarm_core::controller::config::{ControllerConfig, ObjectShape, Preset};
+use swarm_core::controller::world;
 use swarm_core::experiment::{self, canonical_json, format::Experiment, version_of};
 use swarm_core::game::{ControllerLimits, ParameterValue, WatchLevel};
 use swarm_core::games::{self, journal_maze};
@@ -16,7 +17,7 @@ const FILE: &str = include_str!("../experiments/journal-maze.json");
 /// The scene the journal maze's Rust builds for noise W and a shape.
 fn code_scene(noise: u32, shape: &str) -> swarm_core::game::Scene {
     let object = ObjectShape::from_name(shape).expect("a shape of the sweeps");
-    journal_maze::scene_for(
+    world::scene_for(
         &ControllerConfig {
             noise_w: noise as f32,
             ..Preset::ViPfOr.config()
@@ -91,7 +92,7 @@ fn every_shape_and_noise_lays_out_the_rust_scene_bit_for_bit() {
     assert_eq!(compared, 6 * (201 + 2 * 11));
     // The default variant is the hexagon, and `scene` is the VI+PF+OR one.
     let default = journal_maze::GAME.scene(&ParameterValue::Integer(5), None, 1).unwrap();
-    assert_eq!(default, journal_maze::scene(5));
+    assert_eq!(default, world::scene(5));
 }
 
 /// The shapes that start on the lower bar need the file's `may_overlap_walls`; without it

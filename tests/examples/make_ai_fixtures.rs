@@ -5,13 +5,13 @@
 use swarm_core::controller::ai_trial::run_journal;
 use swarm_core::controller::config::Preset;
 use swarm_core::controller::hybrid::SolvedPlanner;
-use swarm_core::games::journal_maze;
+use swarm_core::controller::world::scene_for;
 use swarm_core::hash::format_hash;
 use swarm_tests::ai_fixtures::{AiFixture, SEEDS};
 
 fn main() {
     let config = Preset::ViPfOr.config();
-    let planner = SolvedPlanner::for_scene(&journal_maze::scene_for(&config), &config).expect("the maze has a goal");
+    let planner = SolvedPlanner::for_scene(&scene_for(&config), &config).expect("the maze has a goal");
     let fixtures: Vec<AiFixture> = SEEDS
         .map(|seed| {
             let t = run_journal(&config, &planner, seed);

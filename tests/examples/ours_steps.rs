@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use swarm_core::controller::ai_trial::{run_journal, AiOutcome};
 use swarm_core::controller::config::Preset;
 use swarm_core::controller::hybrid::SolvedPlanner;
-use swarm_core::games::journal_maze;
+use swarm_core::controller::world::scene_for;
 use swarm_tests::config_overrides::{self, env};
 
 fn main() {
@@ -20,7 +20,7 @@ fn main() {
     );
     let n: u64 = env("N").unwrap_or(100);
     let first: u64 = env("SEED").unwrap_or(1);
-    let scene = journal_maze::scene_for(&c);
+    let scene = scene_for(&c);
     let planner = SolvedPlanner::for_scene(&scene, &c).unwrap();
     let next = AtomicU64::new(0);
     let res = std::sync::Mutex::new(Vec::new());

@@ -16,6 +16,7 @@ use swarm_core::controller::config::Preset;
 use swarm_core::controller::hybrid::{DecisionMode, SolvedPlanner};
 use swarm_core::controller::hysteresis::Region;
 use swarm_core::controller::layout::MazeLayout;
+use swarm_core::controller::world::scene_for;
 use swarm_core::games::journal_maze;
 use swarm_core::Vec2;
 
@@ -41,7 +42,7 @@ fn main() {
     let dir = args.get(1).map_or("docs/controller/tail", String::as_str);
     std::fs::create_dir_all(dir).expect("the output directory");
     let config = swarm_tests::config_overrides::from_env(preset.config());
-    let scene = journal_maze::scene_for(&config);
+    let scene = scene_for(&config);
     let planner = SolvedPlanner::for_scene(&scene, &config).expect("the maze has a goal");
     for seed in args.iter().skip(2).map(|s| s.parse::<u64>().expect("a seed")) {
         let pilot = Autopilot::with_planner(config.clone(), planner.clone());

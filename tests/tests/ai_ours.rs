@@ -8,7 +8,7 @@
 use swarm_core::controller::ai_trial::{run_journal, AiOutcome};
 use swarm_core::controller::config::Preset;
 use swarm_core::controller::hybrid::SolvedPlanner;
-use swarm_core::games::journal_maze;
+use swarm_core::controller::world::scene_for;
 use swarm_core::time::TICK_HZ;
 
 #[cfg(target_arch = "wasm32")]
@@ -17,7 +17,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[test]
 fn ours_delivers_where_vi_pf_or_fails_or_crawls() {
     let config = Preset::Ours.config();
-    let planner = SolvedPlanner::for_scene(&journal_maze::scene_for(&config), &config).expect("the maze has a goal");
+    let planner = SolvedPlanner::for_scene(&scene_for(&config), &config).expect("the maze has a goal");
     for (seed, within_s) in [(23, 110), (66, 90), (35, 105)] {
         let t = run_journal(&config, &planner, seed);
         assert_eq!(

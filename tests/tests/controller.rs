@@ -7,6 +7,7 @@
 use swarm_core::controller::ai_trial::{run_journal, AiOutcome};
 use swarm_core::controller::config::Preset;
 use swarm_core::controller::hybrid::SolvedPlanner;
+use swarm_core::controller::world::scene_for;
 use swarm_core::game::ParameterValue;
 use swarm_core::games::journal_maze;
 use swarm_core::hash::format_hash;
@@ -19,7 +20,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[test]
 fn vi_pf_or_delivers_on_nine_of_ten_seeds_as_recorded() {
     let config = Preset::ViPfOr.config();
-    let planner = SolvedPlanner::for_scene(&journal_maze::scene_for(&config), &config).expect("the maze has a goal");
+    let planner = SolvedPlanner::for_scene(&scene_for(&config), &config).expect("the maze has a goal");
     let fixtures = ai_fixtures();
     assert_eq!(
         fixtures.iter().map(|f| f.seed).collect::<Vec<_>>(),
@@ -47,7 +48,7 @@ fn vi_pf_or_delivers_on_nine_of_ten_seeds_as_recorded() {
 #[test]
 fn an_ai_trial_is_a_record_that_replays_to_the_same_win() {
     let config = Preset::ViPfOr.config();
-    let planner = SolvedPlanner::for_scene(&journal_maze::scene_for(&config), &config).expect("the maze has a goal");
+    let planner = SolvedPlanner::for_scene(&scene_for(&config), &config).expect("the maze has a goal");
     let seed = 3;
     let t = run_journal(&config, &planner, seed);
     assert_eq!(t.outcome, AiOutcome::Delivered);

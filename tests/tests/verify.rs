@@ -6,6 +6,7 @@
 use swarm_core::controller::ai_trial::run_journal;
 use swarm_core::controller::config::Preset;
 use swarm_core::controller::hybrid::SolvedPlanner;
+use swarm_core::controller::world::scene_for;
 use swarm_core::game::ParameterValue;
 use swarm_core::games::journal_maze;
 use swarm_core::input::{InputLog, InputRun};
@@ -24,7 +25,7 @@ fn honest_records_verify() {
         assert_eq!(verify(&r, PlayedBy::Person).unwrap(), Verdict::Verified, "{}", r.game);
     }
     let config = Preset::ViPfOr.config();
-    let planner = SolvedPlanner::for_scene(&journal_maze::scene_for(&config), &config).unwrap();
+    let planner = SolvedPlanner::for_scene(&scene_for(&config), &config).unwrap();
     let t = run_journal(&config, &planner, 4);
     let ai = t.to_record(&journal_maze::GAME, None, ParameterValue::Integer(5), 4);
     assert_eq!(verify(&ai, played_by(&ai)).unwrap(), Verdict::Verified);
@@ -68,7 +69,7 @@ fn forgeries_are_rejected_with_the_mismatch() {
     }
     // The controller's trial in noise W = 5, claimed for the next seed.
     let config = Preset::ViPfOr.config();
-    let planner = SolvedPlanner::for_scene(&journal_maze::scene_for(&config), &config).unwrap();
+    let planner = SolvedPlanner::for_scene(&scene_for(&config), &config).unwrap();
     let t = run_journal(&config, &planner, 4);
     let elsewhere = t.to_record(&journal_maze::GAME, None, ParameterValue::Integer(5), 5);
     assert!(matches!(

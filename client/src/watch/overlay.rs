@@ -4,7 +4,7 @@
 
 use swarm_core::controller::autopilot::Autopilot;
 use swarm_core::controller::hybrid::{Decision, DecisionMode};
-use swarm_core::games::journal_maze::PUSH_FORCE;
+use swarm_core::controller::world::PUSH_FORCE;
 use swarm_core::watch_protocol::Overlay;
 use swarm_core::Vec2;
 

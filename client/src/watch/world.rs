@@ -13,6 +13,7 @@
 //! row's own world.
 
 use swarm_core::controller::config::{ControllerConfig, ObjectShape, Preset};
+use swarm_core::controller::world::scene_for;
 use swarm_core::game::{ControllerLimits, GameDefinition, ParameterValue, Scene, WatchLevel};
 use swarm_core::games::{self, journal_maze};
 use swarm_core::visualization::Visualization;
@@ -146,7 +147,7 @@ impl WatchSettings {
             if let Some(n) = self.robots.filter(|n| *n as usize != scene.robots.len()) {
                 check_robots(n, world.max_robots())?;
                 let noise_w = scene.noise_max_force;
-                scene = journal_maze::scene_for(&ControllerConfig {
+                scene = scene_for(&ControllerConfig {
                     robot_count: n,
                     noise_w,
                     object: self.shape,

@@ -3,7 +3,7 @@
 
 use swarm_core::controller::config::{ControllerConfig, ObjectShape, Preset};
 use swarm_core::controller::hybrid::SolvedPlanner;
-use swarm_core::games::journal_maze;
+use swarm_core::controller::world::scene_for;
 
 use super::SweepArgs;
 
@@ -128,7 +128,7 @@ impl Plan {
                                 ..base.clone()
                             }
                             .with_object(shape);
-                            let planner = SolvedPlanner::for_scene(&journal_maze::scene_for(&config), &config)
+                            let planner = SolvedPlanner::for_scene(&scene_for(&config), &config)
                                 .expect("the journal maze has a goal");
                             groups.push(Group {
                                 preset,

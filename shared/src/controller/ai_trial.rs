@@ -4,7 +4,6 @@
 //! ticks, so a trial's outcome depends on its configuration and seed only.
 
 use crate::game::{GameDefinition, ParameterValue, Scene};
-use crate::games::journal_maze;
 use crate::input::{ControlInput, InputLog};
 use crate::record::{Outcome, TrialRecord};
 use crate::sim::Simulation;
@@ -14,6 +13,7 @@ use crate::trial_run::{End, State, TrialRules, TrialRun};
 use super::autopilot::Autopilot;
 use super::config::ControllerConfig;
 use super::hybrid::{DecisionMode, SolvedPlanner};
+use super::world::scene_for;
 
 /// How an automatic trial ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -88,7 +88,7 @@ impl AiTrial {
 /// Runs the configuration's own world (the journal maze as the configuration sets it up)
 /// with noise seed `seed`.
 pub fn run_journal(config: &ControllerConfig, planner: &SolvedPlanner, seed: u64) -> AiTrial {
-    let scene = journal_maze::scene_for(config);
+    let scene = scene_for(config);
     let pilot = Autopilot::with_planner(config.clone(), planner.clone());
     run(scene, pilot, seed, config.timeout_ticks)
 }

@@ -4,7 +4,6 @@
 //! (docs/original.md C2.6: u is built from the previous frame's decision).
 
 use crate::game::Scene;
-use crate::games::journal_maze::PUSH_FORCE;
 use crate::input::ControlInput;
 use crate::sim::Simulation;
 use crate::Vec2;
@@ -12,6 +11,7 @@ use crate::Vec2;
 use super::config::ControllerConfig;
 use super::hybrid::{Decision, HybridController, Observation, SolvedPlanner};
 use super::layout::MazeLayout;
+use super::world::PUSH_FORCE;
 
 /// The controller plus the buffers it reads the simulation into (no allocation per tick).
 #[derive(Clone, Debug)]

@@ -88,6 +88,7 @@ fn covers(wall: &Wall, p: Vec2) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::controller::world;
     use crate::games::{journal_maze, maze};
 
     /// The obstacle cells of docs/original.md C3.1: the border, row 13 for i = 0..14, row 6 for i =
@@ -105,7 +106,7 @@ mod tests {
                 assert_eq!(grid.is_obstacle((i, j)), spec_obstacle(i, j), "cell ({i}, {j})");
             }
         }
-        let scene = journal_maze::scene(journal_maze::DEFAULT_NOISE);
+        let scene = world::scene(journal_maze::DEFAULT_NOISE);
         assert_eq!(Grid::for_scene(&scene), Some(grid));
     }
 

@@ -338,10 +338,11 @@ impl HybridController {
 mod tests {
     use super::*;
     use crate::controller::config::Preset;
+    use crate::controller::world;
     use crate::games::journal_maze;
 
     fn grid() -> Grid {
-        Grid::for_scene(&journal_maze::scene(journal_maze::DEFAULT_NOISE)).expect("the maze has a goal")
+        Grid::for_scene(&world::scene(journal_maze::DEFAULT_NOISE)).expect("the maze has a goal")
     }
 
     fn controller(preset: Preset) -> HybridController {

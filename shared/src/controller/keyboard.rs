@@ -18,7 +18,6 @@
 use std::fmt;
 
 use crate::game::{GameDefinition, GameError, InputModel, ParameterValue, Scene};
-use crate::games::journal_maze::PUSH_FORCE;
 use crate::input::{ControlInput, KeyboardModel, Keys};
 use crate::sim::Simulation;
 use crate::trial_run::{End, State, TrialRules, TrialRun};
@@ -28,6 +27,7 @@ use super::ai_trial::{AiOutcome, AiTrial};
 use super::autopilot::Autopilot;
 use super::config::ControllerConfig;
 use super::hybrid::DecisionMode;
+use super::world::PUSH_FORCE;
 
 /// The key sets worth holding: none, the four arrows, the four diagonals. Opposite arrows
 /// together cancel or let the newer one win, which one of these already gives.

@@ -190,6 +190,7 @@ impl Default for MazeLayout {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::controller::world;
     use crate::games::{journal_maze, maze};
 
     #[test]
@@ -217,7 +218,7 @@ mod tests {
 
     #[test]
     fn a_coded_layout_is_kept_where_the_walls_give_it() {
-        let journal = journal_maze::scene(journal_maze::DEFAULT_NOISE);
+        let journal = world::scene(journal_maze::DEFAULT_NOISE);
         let kept = MazeLayout::for_scene_as_coded(&journal, &MazeLayout::JOURNAL).unwrap();
         assert_eq!(kept, MazeLayout::JOURNAL, "corner 3 stays the code's (1, 13)");
         let ours = crate::games::varying_number::GAME

@@ -18,3 +18,4 @@ pub mod regions;
 pub mod stats;
 pub mod stuck;
 pub mod value_iteration;
+pub mod world;

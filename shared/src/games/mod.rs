@@ -1,8 +1,8 @@
 //! The registry of games. The six experiments are files of the experiment format
 //! (`shared/experiments/*.json`, compiled in; [`crate::experiment`]), and so is the journal
 //! maze, a `scene` (not listed for players; the scenes of the controller's other
-//! configurations are [`journal_maze::scene_for`]'s, in Rust). A server adds the experiments
-//! it loads from a folder with [`register`] before it serves.
+//! configurations are [`crate::controller::world::scene_for`]'s, in Rust). A server adds the
+//! experiments it loads from a folder with [`register`] before it serves.
 
 pub mod foraging;
 pub mod journal_maze;
