@@ -31,6 +31,7 @@ pub mod mouse;
 pub mod outcome;
 pub mod record;
 pub mod rng;
+pub mod s_maze;
 pub mod sim;
 pub mod stats;
 pub mod swarm_stats;

@@ -3,9 +3,10 @@
 //! controller runs on our "Varying number" maze (bars 0.4 thick at y 6.66 and 13.33, field
 //! [0.4, 19.6]) as on the journal's (bars 1 thick at y 6.5 and 13.53, field [1, 19]).
 //!
-//! The rules, read off the journal's numbers: with the free field [x0, x1] × [y0, y1], the
-//! upper bar's bottom `u` and the lower bar's top `l`, and the openings x ≥ `xr` (bottom to
-//! middle, on the right) and x ≤ `xl` (middle to top, on the left):
+//! The rules, read off the journal's numbers: with the S-maze's measures ([`SMaze`]: the free
+//! field [x0, x1] × [y0, y1], the upper bar's bottom `u` and the lower bar's top `l`, and the
+//! openings x ≥ `xr` (bottom to middle, on the right) and x ≤ `xl` (middle to top, on the
+//! left)):
 //! * corners: (x0, y1), (x1, y1), (x1, u), (x0, l), (x0, y0), and the code's dummy far away;
 //! * main regions, cells (floor x, floor y) inclusive up to 20: rows floor(l)..=20,
 //!   ceil(u)..=floor(l) − 1, floor(y0)..=floor(upper bar's top); all from column floor(x0);
@@ -17,6 +18,7 @@
 //! [`MazeLayout::JOURNAL`].
 
 use crate::game::{Scene, Wall};
+use crate::s_maze::SMaze;
 use crate::Vec2;
 
 use super::hysteresis::Region;
@@ -77,53 +79,19 @@ impl MazeLayout {
         )
     }
 
-    /// The layout of walls that form an S-maze: a rectangular frame and two horizontal
-    /// bars, the upper one open on the left, the lower one open on the right.
+    /// The layout of walls that form an S-maze ([`SMaze`]).
     pub fn for_walls(walls: &[Wall]) -> Option<Self> {
-        let lo = |w: &Wall| w.center - w.half;
-        let hi = |w: &Wall| w.center + w.half;
-        // The frame: the free field is bounded by the walls that reach the field's edges.
-        let field = (Vec2::ZERO, Vec2::splat(20.0));
-        let x0 = walls
-            .iter()
-            .filter(|w| lo(w).x <= field.0.x && lo(w).y <= field.0.y + 1.0 && hi(w).y >= field.1.y - 1.0)
-            .map(|w| hi(w).x)
-            .fold(f32::NAN, f32::max);
-        let x1 = walls
-            .iter()
-            .filter(|w| hi(w).x >= field.1.x && lo(w).y <= field.0.y + 1.0 && hi(w).y >= field.1.y - 1.0)
-            .map(|w| lo(w).x)
-            .fold(f32::NAN, f32::min);
-        let y0 = walls
-            .iter()
-            .filter(|w| lo(w).y <= field.0.y && lo(w).x <= field.0.x + 1.0 && hi(w).x >= field.1.x - 1.0)
-            .map(|w| hi(w).y)
-            .fold(f32::NAN, f32::max);
-        let y1 = walls
-            .iter()
-            .filter(|w| hi(w).y >= field.1.y && lo(w).x <= field.0.x + 1.0 && hi(w).x >= field.1.x - 1.0)
-            .map(|w| lo(w).y)
-            .fold(f32::NAN, f32::min);
-        if ![x0, x1, y0, y1].iter().all(|v| v.is_finite()) || x0 >= x1 || y0 >= y1 {
-            return None;
-        }
-        // The bars: horizontal walls strictly inside the field's rows, touching one side.
-        let mut bars: Vec<&Wall> = walls
-            .iter()
-            .filter(|w| w.half.x > w.half.y && lo(w).y > y0 && hi(w).y < y1)
-            .collect();
-        if bars.len() != 2 {
-            return None;
-        }
-        bars.sort_by(|a, b| a.center.y.total_cmp(&b.center.y));
-        let (upper, lower) = (bars[0], bars[1]);
-        // Upper bar reaches the right wall, open on the left up to its left end; the lower
-        // bar reaches the left wall, open on the right from its right end.
-        let (xl, xr) = (lo(upper).x, hi(lower).x);
-        if !(hi(upper).x >= x1 && lo(lower).x <= x0 && x0 < xl && xr < x1) {
-            return None;
-        }
-        let (u, l, upper_top) = (hi(upper).y, lo(lower).y, lo(upper).y);
+        let SMaze {
+            x0,
+            x1,
+            y0,
+            y1,
+            upper_top,
+            u,
+            l,
+            xl,
+            xr,
+        } = SMaze::of_walls(walls)?;
         let f = |v: f32| libm::floorf(v) as i32;
         let c = |v: f32| libm::ceilf(v) as i32;
         let col0 = f(x0);

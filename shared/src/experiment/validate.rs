@@ -235,7 +235,7 @@ pub fn sampled_scenes(compiled: &Compiled, domain: &ParameterDomain) -> Result<(
                 compiled.variant_names().next().unwrap_or(super::DEFAULT_VARIANT),
                 &mut layout,
             )
-            .is_ok_and(|s| s.workpieces.len() == 1 && crate::controller::layout::MazeLayout::for_scene(&s).is_some());
+            .is_ok_and(|s| s.workpieces.len() == 1 && crate::s_maze::SMaze::of_walls(&s.walls).is_some());
         if !drivable {
             fail(
                 "automatic_controller",
