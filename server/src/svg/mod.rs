@@ -1,6 +1,6 @@
 //! The server's SVG plots share this: one frame, one kind of axis and one way of writing
 //! numbers, for the end screen's scatter (`end_screen/plot.rs`), the results pages' box
-//! plots and scatter (`analysis/charts.rs`) and the sweep's file (`sweep/svg.rs`).
+//! plots and scatter (`analysis/charts.rs`) and the sweep's file (`cli/sweep/svg.rs`).
 //!
 //! Plots are rendered with maud like the pages, so every text put into one (a game's
 //! title, a level's name, a group's label) is escaped by construction. Their elements are

@@ -25,7 +25,8 @@ const PANEL: f64 = swarm_core::look::FIELD_UNITS * SCALE;
 const GAP: f64 = 16.0;
 const CAPTION: f64 = 34.0;
 
-pub fn run(args: &CheckArgs) -> Result<String, String> {
+/// Checks the file, writes the picture and prints the summary.
+pub fn run(args: &CheckArgs) -> Result<(), String> {
     let text = std::fs::read_to_string(&args.file).map_err(|e| format!("{}: {e}", args.file.display()))?;
     let game = experiment::load(&text).map_err(|e| format!("{}: {e}", args.file.display()))?;
     let picture = args
@@ -35,7 +36,8 @@ pub fn run(args: &CheckArgs) -> Result<String, String> {
     let panels = panels(&game)?;
     std::fs::write(&picture, picture_of(&game, &panels).into_string())
         .map_err(|e| format!("{}: {e}", picture.display()))?;
-    Ok(summary(&game, &panels, &picture))
+    print!("{}", summary(&game, &panels, &picture));
+    Ok(())
 }
 
 /// Each sampled (variant, level) and its start scene on seed 1.

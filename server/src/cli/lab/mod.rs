@@ -125,9 +125,9 @@ pub fn run(args: &LabArgs) -> Result<(), String> {
         plan.configs.len(),
         common.seeds
     );
-    let progress = crate::sweep::runner::Progress::new(("lab", "runs"), total, std::io::stderr().is_terminal());
+    let progress = crate::cli::sweep::runner::Progress::new(("lab", "runs"), total, std::io::stderr().is_terminal());
     let started = std::time::Instant::now();
-    let runs = crate::sweep::runner::parallel(total, threads, progress, |job| plan.run(job));
+    let runs = crate::cli::sweep::runner::parallel(total, threads, progress, |job| plan.run(job));
     let wall = started.elapsed().as_secs_f64();
     let runs: Vec<&[plan::Run]> = runs.chunks(common.seeds as usize).collect();
     std::fs::create_dir_all(&common.out).map_err(|e| format!("cannot create {}: {e}", common.out.display()))?;

@@ -1,0 +1,66 @@
+//! The command line: one module per subcommand, each its flags (clap) and what it prints,
+//! over library functions that live with their domain (the server's modules, the core's
+//! controller and lab). `serve` is the web server; the others are the research tools.
+//!
+//! A new subcommand (replay, plan, withdraw, …) is a module here with its `Args` and a
+//! `run`, a variant of [`Command`] and its arm in [`run`].
+
+pub mod check_experiment;
+pub mod import_legacy;
+pub mod lab;
+pub mod serve;
+pub mod sweep;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(
+    name = "swarmcontrol",
+    version,
+    about = "SwarmControl: steer robot swarms in the browser"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Runs the web server.
+    Serve(crate::config::ServeConfig),
+    /// Imports the original SwarmControl.net's CSV export (show_results1014.csv) into the
+    /// database, skipping rows already imported, and prints a report.
+    ImportLegacy(import_legacy::ImportArgs),
+    /// Runs the automatic controller headless in the journal maze, many trials on every
+    /// core: the paper's table (--preset all) and its parameter sweeps (comma-separated
+    /// --robots, --noise, --damping, --shape). Writes a CSV per trial and prints a summary.
+    Sweep(sweep::SweepArgs),
+    /// The paper's §VI control-law simulations in the open box (mean PD, the variance law,
+    /// the hybrid), seeded and on every core: CSVs, an SVG and a Markdown summary per run.
+    Lab(lab::LabArgs),
+    /// Checks an experiment file as the server would at start (docs/experiments.md) and
+    /// draws its start scene at sampled levels (the ends and some between) into an SVG.
+    CheckExperiment(check_experiment::CheckArgs),
+}
+
+/// Runs a subcommand. A failure is printed as `swarmcontrol NAME: reason` and ends the
+/// process with the subcommand's exit code (2 for the simulations, 1 for the others).
+pub fn run(command: Command) -> Result<(), Box<dyn std::error::Error>> {
+    let runtime = tokio::runtime::Runtime::new()?;
+    match command {
+        Command::Serve(config) => exit_on_error("serve", 1, runtime.block_on(serve::run(config))),
+        Command::ImportLegacy(args) => exit_on_error("import-legacy", 1, runtime.block_on(import_legacy::run(&args))),
+        Command::Sweep(args) => exit_on_error("sweep", 2, sweep::run(&args)),
+        Command::Lab(args) => exit_on_error("lab", 2, lab::run(&args)),
+        Command::CheckExperiment(args) => exit_on_error("check-experiment", 1, check_experiment::run(&args)),
+    }
+    Ok(())
+}
+
+/// The reason in words (a bad experiment file names its file and field), not Debug.
+fn exit_on_error<E: std::fmt::Display>(name: &str, code: i32, result: Result<(), E>) {
+    if let Err(e) = result {
+        eprintln!("swarmcontrol {name}: {e}");
+        std::process::exit(code);
+    }
+}
