@@ -8,6 +8,7 @@
 pub mod check_experiment;
 pub mod import_legacy;
 pub mod lab;
+mod pool;
 pub mod serve;
 pub mod sweep;
 

@@ -1,9 +1,9 @@
 //! `swarmcontrol lab mean|variance|hybrid`: the paper's §VI control-law simulations
 //! (`swarm_core::lab`) headless, every configuration over the seeds `seed, seed + 1, …`
-//! on every core (the sweep's pool; the output does not depend on the thread count).
-//! Writes into `--out`: `<name>.csv` (the measures of every run), `<name>-series.csv` (the
-//! first seed's run of every configuration, tick by tick, for plotting), `<name>.svg` and
-//! `<name>.md` (the summary, also printed).
+//! on every core (the tools' pool, `super::pool`; the output does not depend on the thread
+//! count). Writes into `--out`: `<name>.csv` (the measures of every run), `<name>-series.csv`
+//! (the first seed's run of every configuration, tick by tick, for plotting), `<name>.svg`
+//! and `<name>.md` (the summary, also printed).
 
 mod paper;
 mod plan;
@@ -16,6 +16,8 @@ use std::path::PathBuf;
 use clap::{Args, Subcommand};
 
 use plan::Plan;
+
+use super::pool;
 
 #[derive(Args, Debug, Clone)]
 pub struct LabArgs {
@@ -115,19 +117,16 @@ pub fn run(args: &LabArgs) -> Result<(), String> {
     if common.seeds == 0 || common.every == 0 {
         return Err("--seeds and --every must be at least 1".into());
     }
-    let threads = common
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1);
+    let threads = pool::threads(common.threads);
     let total = plan.configs.len() * common.seeds as usize;
     eprintln!(
         "lab: {} configuration(s) × {} seeds = {total} runs on {threads} thread(s)",
         plan.configs.len(),
         common.seeds
     );
-    let progress = crate::cli::sweep::runner::Progress::new(("lab", "runs"), total, std::io::stderr().is_terminal());
+    let progress = pool::Progress::new(("lab", "runs"), total, std::io::stderr().is_terminal());
     let started = std::time::Instant::now();
-    let runs = crate::cli::sweep::runner::parallel(total, threads, progress, |job| plan.run(job));
+    let runs = pool::parallel(total, threads, progress, |job| plan.run(job));
     let wall = started.elapsed().as_secs_f64();
     let runs: Vec<&[plan::Run]> = runs.chunks(common.seeds as usize).collect();
     std::fs::create_dir_all(&common.out).map_err(|e| format!("cannot create {}: {e}", common.out.display()))?;

@@ -8,7 +8,7 @@
 mod paper;
 mod plan;
 mod report;
-pub(crate) mod runner;
+mod runner;
 mod svg;
 
 use std::io::IsTerminal;
@@ -17,6 +17,8 @@ use std::path::PathBuf;
 use clap::Args;
 
 use plan::Plan;
+
+use super::pool;
 
 #[derive(Args, Debug, Clone)]
 pub struct SweepArgs {
@@ -62,17 +64,14 @@ pub struct SweepArgs {
 /// Runs the sweep; an error is a message for the command line.
 pub fn run(args: &SweepArgs) -> Result<(), String> {
     let plan = Plan::from_args(args)?;
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1);
+    let threads = pool::threads(args.threads);
     eprintln!(
         "sweep: {} group(s) × {} trials = {} trials on {threads} thread(s)",
         plan.groups.len(),
         plan.trials,
         plan.total()
     );
-    let progress = runner::Progress::new(("sweep", "trials"), plan.total(), std::io::stderr().is_terminal());
+    let progress = pool::Progress::new(("sweep", "trials"), plan.total(), std::io::stderr().is_terminal());
     let started = std::time::Instant::now();
     let results = runner::run(&plan, threads, progress);
     let wall = started.elapsed().as_secs_f64();
