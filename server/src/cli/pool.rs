@@ -1,28 +1,17 @@
-//! Runs a plan's trials on worker threads: each takes the next (group, trial) from a shared
-//! counter, so a slow trial (a timeout is 60,000 ticks) does not hold up the others, and
-//! the results are the same whatever the number of threads. [`parallel`] is that pool for
-//! any list of jobs (the lab's runs use it too).
+//! The research tools' worker pool: jobs on every core (or `--threads`), each worker taking
+//! the next job from a shared counter, results in job order whatever finishes first, so the
+//! output does not depend on the thread count; and their progress on stderr.
 
 use std::io::Write;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-use swarm_core::controller::ai_trial::{run_journal, AiOutcome};
-
-use super::plan::Plan;
-
-/// What the CSV and the summary need of one trial (not its input log).
-#[derive(Clone, Debug, PartialEq)]
-pub struct TrialResult {
-    pub seed: u64,
-    pub outcome: AiOutcome,
-    pub ticks: u32,
-    pub seconds: f64,
-    pub push_ticks: u32,
-    pub variance_ticks: u32,
-    pub regather_ticks: u32,
-    pub stuck_ticks: u32,
+/// The worker threads: `requested` (`--threads`), else one per core; at least one.
+pub fn threads(requested: Option<usize>) -> usize {
+    requested
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1)
 }
 
 /// Progress on stderr: a line redrawn in place on a terminal, else a line per 10 %.
@@ -107,28 +96,4 @@ pub fn parallel<T: Send>(
         }
     });
     slots.into_iter().map(|s| s.expect("every job ran")).collect()
-}
-
-/// Every trial of the plan, `results[group][trial]`.
-pub fn run(plan: &Plan, threads: usize, progress: Progress) -> Vec<Vec<TrialResult>> {
-    let trials = plan.trials as usize;
-    let flat = parallel(plan.total(), threads, progress, |job| {
-        let group = &plan.groups[job / trials];
-        let seed = plan.seed_of((job % trials) as u32);
-        let t = run_journal(&group.config, &group.planner, seed);
-        TrialResult {
-            seed,
-            outcome: t.outcome,
-            ticks: t.ticks,
-            seconds: t.seconds(),
-            push_ticks: t.push_ticks,
-            variance_ticks: t.variance_ticks,
-            regather_ticks: t.regather_ticks,
-            stuck_ticks: t.stuck_ticks,
-        }
-    });
-    let mut flat = flat.into_iter();
-    (0..plan.groups.len())
-        .map(|_| flat.by_ref().take(trials).collect())
-        .collect()
 }
