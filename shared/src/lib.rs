@@ -19,8 +19,10 @@
 //!   line widths and labels, for the canvas and the server's still pictures alike.
 //! * [`stats`]: the analysis statistics (summaries, ANOVA, Welch, Kruskal–Wallis, trends,
 //!   the chi-square test of independence).
-//! * [`controller`]: the journal paper's automatic controller and its headless trials;
-//!   [`lab`]: the control-law lab, the paper's §VI simulations in the open box.
+//! * [`controller`]: the journal paper's automatic controller and its headless trials (its
+//!   world, the journal maze as the controller sees it, in `controller::world`); [`s_maze`]:
+//!   the S-maze's frame, bars and openings read off a scene's walls, which the experiment
+//!   format's checks and the controller's layout share; [`lab`]: the control-law lab, the paper's §VI simulations in the open box.
 //! * [`watch_protocol`]: the words `/watch`'s page and the client share;
 //!   [`trial_protocol`]: the trial API's messages, paths and page attributes, shared by
 //!   client and server.
