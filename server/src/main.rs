@@ -27,7 +27,6 @@ mod state;
 mod svg;
 mod sweep;
 mod timestamp;
-mod trial_writer;
 mod trials;
 mod verification;
 mod views;

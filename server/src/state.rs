@@ -28,7 +28,7 @@ pub struct AppState {
     /// Participants known to have consented (their requests skip the database read).
     pub consented: Arc<crate::consented::ConsentedParticipants>,
     /// Commits submitted trials in groups (one fsync for all waiting at once).
-    pub trial_writer: crate::trial_writer::TrialWriter,
+    pub trial_writer: crate::trials::writer::TrialWriter,
     /// How long a request may take (`--request-timeout-seconds`).
     pub request_timeout: Duration,
     /// The end of a crowdsourced study (`--completion-code`, `--completion-url`), if set.
@@ -59,7 +59,7 @@ impl AppState {
             crate::db::Backend::Sqlite => None,
         };
         Ok(Self {
-            trial_writer: crate::trial_writer::TrialWriter::spawn(store.clone()),
+            trial_writer: crate::trials::writer::TrialWriter::spawn(store.clone()),
             store,
             contact: config.contact.as_deref().map(Arc::from),
             balanced: balanced.into(),

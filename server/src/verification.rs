@@ -15,20 +15,15 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
-use sqlx::Row;
-use swarm_core::controller::config::Preset;
-use swarm_core::game::GameDefinition;
-use swarm_core::record::{EndReason, TrialRecord};
-use swarm_core::verify::{verify_ending_under, Checked, PlayedBy, Verdict};
+use sqlx::AnyPool;
 use tokio::sync::{watch, Notify, Semaphore};
 use tokio::task::JoinHandle;
 
-use crate::trial_writer::TrialWriter;
+use crate::timestamp;
+use crate::trials::judge;
 use crate::trials::kinds::Status;
-use crate::trials::rows::record_of;
-use crate::trials::writes::{Claim, TrialVerdict};
-use crate::{experiments, timestamp};
-use sqlx::AnyPool;
+use crate::trials::writer::TrialWriter;
+use crate::trials::writes::Claim;
 
 /// Trials claimed per round, per worker: enough to keep the workers busy while a round's
 /// verdicts are committed, few enough that a stopping server finishes its claim in seconds.
@@ -103,51 +98,6 @@ pub fn spawn(
     })
 }
 
-/// Who played a stored trial, from its `controller` column: the rules its replay applies
-/// (a person's: the length limit and the idle pause; the controller's: its timeout, and its
-/// NaN guard may stop it).
-fn played_by(controller: Option<&str>) -> Result<PlayedBy, String> {
-    match controller {
-        None => Ok(PlayedBy::Person),
-        Some(name) => Preset::from_name(name)
-            .map(|p| PlayedBy::Controller {
-                timeout_ticks: p.config().timeout_ticks,
-            })
-            .ok_or_else(|| format!("unknown controller {name:?}")),
-    }
-}
-
-/// The verdict on a stored trial: its status, when rejected why, when verified and
-/// abandoned how it ended, and its score where its game's measure is not a time.
-type Judged = (Status, Option<String>, Option<EndReason>, Option<f64>);
-
-/// The verdict on a stored trial (see [`Judged`]).
-fn judge(record: Result<(TrialRecord, PlayedBy, &'static GameDefinition), String>) -> Judged {
-    let (record, by, game) = match record {
-        Ok(r) => r,
-        Err(e) => {
-            return (
-                Status::Rejected,
-                Some(format!("the stored trial does not parse: {e}")),
-                None,
-                None,
-            )
-        }
-    };
-    match verify_ending_under(game, &record, by) {
-        Ok(Checked {
-            verdict: Verdict::Verified,
-            end_reason,
-            score,
-        }) => (Status::Verified, None, end_reason, score),
-        Ok(Checked {
-            verdict: Verdict::Rejected(mismatch),
-            ..
-        }) => (Status::Rejected, Some(mismatch.to_string()), None, None),
-        Err(e) => (Status::Rejected, Some(e.to_string()), None, None),
-    }
-}
-
 /// Claims up to [`CLAIM_PER_WORKER`] pending trials per worker, verifies them and stores
 /// the verdicts; returns how many it verified.
 async fn verify_batch(
@@ -159,62 +109,40 @@ async fn verify_batch(
     lease: Duration,
 ) -> Result<usize, sqlx::Error> {
     let now = time::OffsetDateTime::now_utc();
-    let rows = writer
-        .claim(Claim {
-            by: verifier.id.clone(),
-            until: timestamp::format(now + lease),
-            now: timestamp::format(now),
-            limit: i64::try_from(workers * CLAIM_PER_WORKER).unwrap_or(i64::MAX),
-        })
-        .await?;
-    let mut trials = Vec::with_capacity(rows.len());
-    for r in &rows {
-        let controller: Option<String> = r.try_get("controller")?;
-        let version: Option<String> = r.try_get("definition_version")?;
-        let stored = match record_of(r).and_then(|record| Ok((record, played_by(controller.as_deref())?))) {
-            // Verified under the definition the trial was assigned under.
-            Ok((record, by)) => experiments::definition_for(pool, &record.game, version.as_deref())
-                .await
-                .map(|game| (record, by, game)),
-            Err(e) => Err(e),
-        };
-        trials.push((r.try_get::<String, _>("id")?, stored));
-    }
-    let mut n = 0;
+    let claim = Claim {
+        by: verifier.id.clone(),
+        until: timestamp::format(now + lease),
+        now: timestamp::format(now),
+        limit: i64::try_from(workers * CLAIM_PER_WORKER).unwrap_or(i64::MAX),
+    };
+    let replays = judge::claim(pool, writer, claim).await?;
+    let n = replays.len();
     let mut running = tokio::task::JoinSet::new();
-    for (id, record) in trials {
+    for replay in replays {
         let permit = Arc::clone(permits)
             .acquire_owned()
             .await
             .expect("the semaphore is never closed");
-        n += 1;
         running.spawn_blocking(move || {
-            let verdict = judge(record);
+            let verdict = judge::judge(replay);
             drop(permit);
-            (id, verdict)
+            verdict
         });
     }
     let mut verdicts = Vec::with_capacity(n);
     while let Some(done) = running.join_next().await {
         verdicts.push(done.expect("a verification does not panic"));
     }
-    // The batch's verdicts go to the one writer, committed with whatever else is waiting.
-    let stored = verdicts
+    let rejected: Vec<String> = verdicts
         .iter()
-        .map(|(id, (status, reason, end_reason, score))| TrialVerdict {
-            id: id.clone(),
-            status: *status,
-            reason: reason.clone(),
-            end_reason: *end_reason,
-            score: *score,
-        })
+        .filter(|v| v.status() == Status::Rejected)
+        .map(|v| v.id.clone())
         .collect();
-    writer.record_verdicts(stored).await?;
-    verifier.verified.fetch_add(verdicts.len() as u64, Ordering::Relaxed);
-    for (id, (status, ..)) in &verdicts {
-        if *status == Status::Rejected {
-            tracing::warn!(trial = %id, "trial rejected by replay verification");
-        }
+    // The batch's verdicts go to the one writer, committed with whatever else is waiting.
+    writer.record_verdicts(verdicts).await?;
+    verifier.verified.fetch_add(n as u64, Ordering::Relaxed);
+    for id in &rejected {
+        tracing::warn!(trial = %id, "trial rejected by replay verification");
     }
     Ok(n)
 }

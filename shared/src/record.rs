@@ -124,19 +124,19 @@ impl From<GameError> for RecordError {
 impl TrialRecord {
     /// Checks everything that can be checked without simulating: the game and variant exist,
     /// the parameter is in the domain, the seed is in range, and the log is well formed and
-    /// no longer than the game allows. Returns the game.
-    pub fn validate(&self) -> Result<&'static GameDefinition, RecordError> {
+    /// no longer than the game allows. Returns the record as checked, with its game.
+    pub fn validate(&self) -> Result<CheckedRecord<'_>, RecordError> {
         let game = games::find(&self.game).ok_or_else(|| RecordError::UnknownGame(self.game.clone()))?;
         self.validate_for(game)
     }
 
     /// [`Self::validate`] against a given definition of the record's game (the version the
     /// trial was assigned under, which may no longer be the registered one).
-    pub fn validate_for<'g>(&self, game: &'g GameDefinition) -> Result<&'g GameDefinition, RecordError> {
+    pub fn validate_for<'a>(&'a self, game: &'a GameDefinition) -> Result<CheckedRecord<'a>, RecordError> {
         if game.name != self.game {
             return Err(RecordError::UnknownGame(self.game.clone()));
         }
-        game.variant(self.variant.as_deref())?;
+        let variant = game.variant(self.variant.as_deref())?;
         game.check_parameter(&self.parameter)?;
         if self.seed > MAX_SEED {
             return Err(RecordError::SeedTooLarge(self.seed));
@@ -171,7 +171,47 @@ impl TrialRecord {
         if let (Outcome::Won, Some(reason)) = (self.outcome, self.end_reason) {
             return Err(RecordError::EndReasonOfAWin(reason));
         }
-        Ok(game)
+        Ok(CheckedRecord {
+            record: self,
+            game,
+            variant,
+        })
+    }
+}
+
+/// A record that passed [`TrialRecord::validate`] against `game`: only validation makes
+/// one, so whatever takes it (the store's row, the replay) knows the record is well formed
+/// without checking again, and has its game and resolved variant at hand.
+#[derive(Clone, Copy)]
+pub struct CheckedRecord<'a> {
+    record: &'a TrialRecord,
+    game: &'a GameDefinition,
+    variant: &'static str,
+}
+
+impl<'a> CheckedRecord<'a> {
+    pub fn record(&self) -> &'a TrialRecord {
+        self.record
+    }
+
+    /// The definition it was checked against.
+    pub fn game(&self) -> &'a GameDefinition {
+        self.game
+    }
+
+    /// Its variant by name (the game's default when the record names none).
+    pub fn variant(&self) -> &'static str {
+        self.variant
+    }
+}
+
+impl fmt::Debug for CheckedRecord<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("CheckedRecord")
+            .field("record", self.record)
+            .field("game", &self.game.name)
+            .field("variant", &self.variant)
+            .finish()
     }
 }
 
@@ -190,8 +230,8 @@ pub struct ReplayResult {
 /// determinism fixtures' replay; verification replays under the player's rules,
 /// [`crate::verify`]).
 pub fn replay(record: &TrialRecord) -> Result<ReplayResult, RecordError> {
-    let game = record.validate()?;
-    let sim = Simulation::for_trial(game, &record.parameter, record.variant.as_deref(), record.seed)?;
+    let checked = record.validate()?;
+    let sim = Simulation::for_trial(checked.game(), &record.parameter, Some(checked.variant()), record.seed)?;
     let (run, end) = play_log(sim, TrialRules::win_test_only(), &record.input);
     let won = matches!(end, Ok(End::Won) | Err(RuleBreach::GoesOnAfter { end: End::Won, .. }));
     Ok(ReplayResult {

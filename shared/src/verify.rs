@@ -8,8 +8,7 @@
 
 use std::fmt;
 
-use crate::game::GameDefinition;
-use crate::record::{EndReason, Outcome, RecordError, TrialRecord};
+use crate::record::{CheckedRecord, EndReason, Outcome, RecordError, TrialRecord};
 use crate::sim::Simulation;
 use crate::trial_run::{play_log, End, RuleBreach, TrialRules};
 
@@ -105,14 +104,16 @@ pub fn verify(record: &TrialRecord, by: PlayedBy) -> Result<Verdict, RecordError
 /// it is believed when the log does not contradict it (it ends while the trial runs or its
 /// pause is open, never after a win or the time limit).
 pub fn verify_ending(record: &TrialRecord, by: PlayedBy) -> Result<Checked, RecordError> {
-    verify_ending_under(record.validate()?, record, by)
+    verify_checked(&record.validate()?, by)
 }
 
-/// [`verify_ending`] under a given definition of the record's game: the version its trial
-/// was assigned under, so editing an experiment file never changes a stored verdict.
-pub fn verify_ending_under(game: &GameDefinition, record: &TrialRecord, by: PlayedBy) -> Result<Checked, RecordError> {
-    let game = record.validate_for(game)?;
-    let sim = Simulation::for_trial(game, &record.parameter, record.variant.as_deref(), record.seed)?;
+/// [`verify_ending`] of a record already checked, against the definition of its game it
+/// was checked under (the server's: the version its trial was assigned under, so editing an
+/// experiment file never changes a stored verdict). An error only where the game cannot
+/// build the record's scene.
+pub fn verify_checked(checked: &CheckedRecord<'_>, by: PlayedBy) -> Result<Checked, RecordError> {
+    let (record, game) = (checked.record(), checked.game());
+    let sim = Simulation::for_trial(game, &record.parameter, Some(checked.variant()), record.seed)?;
     let (run, end) = play_log(sim, by.rules(game), &record.input);
     let rejected = |m| {
         Ok(Checked {

@@ -15,7 +15,8 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use swarm_core::game::{Measure, ParameterValue};
+use swarm_core::game::{GameDefinition, Measure, ParameterValue};
+use swarm_core::rng::SimRng;
 use tokio::sync::Mutex;
 
 use super::filters::ResultsFilter;
@@ -23,6 +24,7 @@ use crate::db::Store;
 use crate::trials::analysable::{self, cutoff_key, Counts, Tally, Versions};
 use crate::trials::attrition::Fate;
 use crate::trials::kinds::{EndReason, Origin, Outcome, Status};
+use crate::trials::start::PlayedLevels;
 
 /// Trials of one origin at one parameter value: result key (`Measure::key_scale`: the
 /// completion ticks of a win, or the share saved) → how many, how many won, how many
@@ -71,9 +73,8 @@ impl ParameterCounts {
     }
 }
 
-/// One variant's trials, keyed by the parameter as stored (JSON text); values that do not
-/// parse are left out.
-pub type Levels = HashMap<String, (ParameterValue, ParameterCounts)>;
+/// One variant's trials, by parameter value (values that do not parse are in no tally).
+pub type Levels = HashMap<ParameterValue, ParameterCounts>;
 
 /// One game's table, as of the versions it has read.
 #[derive(Debug, Default)]
@@ -87,16 +88,7 @@ impl GameCounts {
     /// Counts a tally in (the table's reads, and tests building a table).
     pub(crate) fn add(&mut self, t: Tally) {
         let levels = self.by_variant.entry(t.variant).or_default();
-        let entry = match levels.get_mut(&t.parameter) {
-            Some(e) => e,
-            None => {
-                let Ok(value) = serde_json::from_str::<ParameterValue>(&t.parameter) else {
-                    return;
-                };
-                levels.entry(t.parameter).or_insert((value, ParameterCounts::default()))
-            }
-        };
-        let counts = entry.1.of_mut(t.origin);
+        let counts = levels.entry(t.parameter).or_default().of_mut(t.origin);
         if let Some(key) = t.result {
             *counts.results.entry(key).or_default() += t.n;
             counts.max_result = counts.max_result.max(key);
@@ -112,8 +104,8 @@ impl GameCounts {
     }
 
     /// Every level of every variant.
-    pub fn levels(&self) -> impl Iterator<Item = &(ParameterValue, ParameterCounts)> {
-        self.by_variant.values().flat_map(HashMap::values)
+    pub fn levels(&self) -> impl Iterator<Item = (&ParameterValue, &ParameterCounts)> {
+        self.by_variant.values().flat_map(HashMap::iter)
     }
 
     /// The levels of one variant.
@@ -132,7 +124,7 @@ impl GameCounts {
     /// they ran do not count: a level that players leave must not look played.
     pub fn live_trials_at(&self, level: &ParameterValue) -> u64 {
         self.levels()
-            .filter(|(value, _)| value == level)
+            .filter(|(value, _)| *value == level)
             .map(|(_, c)| {
                 let live = c.of(Origin::Live);
                 live.trials - live.left()
@@ -201,6 +193,21 @@ impl ResultsCache {
             counts.read.imported_seq = now.imported_seq;
         }
         Ok(counts)
+    }
+}
+
+/// The balanced assignment's draw (`crate::trials::start`): the analysable trials people
+/// played here at each level (the controller's trials, those awaiting or failing
+/// verification and those left while running do not steer the assignment).
+impl PlayedLevels for ResultsCache {
+    async fn draw_balanced(
+        &self,
+        store: &Store,
+        game: &'static GameDefinition,
+        rng: &mut SimRng,
+    ) -> sqlx::Result<ParameterValue> {
+        let table = self.game(store, game.name).await?;
+        Ok(game.domain.draw_balanced(|level| table.live_trials_at(level), rng))
     }
 }
 

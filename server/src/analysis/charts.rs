@@ -32,12 +32,7 @@ const GRID_ROWS: usize = 50;
 pub fn plots(game: &GameDefinition, filter: &ResultsFilter, report: &ResultsReport, own: &[OwnResult]) -> Markup {
     let own_values: Vec<(ParameterValue, f64)> = own
         .iter()
-        .filter_map(|w| {
-            Some((
-                serde_json::from_str(&w.parameter).ok()?,
-                game.measure.value_of(w.result),
-            ))
-        })
+        .map(|w| (w.parameter.clone(), game.measure.value_of(w.result)))
         .collect();
     let levels = Levels::of(game, filter.bins.as_deref());
     let own_levels: Vec<(usize, f64)> = own_values

@@ -1,6 +1,6 @@
 //! The participant as the public downloads show them: a pseudonym, never our participant id.
 //! The id is the value of the participant cookie, all it takes to act as that participant
-//! (play as them, read their trials, see their stars: the trial view in `routes::api` is
+//! (play as them, read their trials, see their stars: the trial view of `crate::trials::read` is
 //! shown to its own participant for this reason), so a download that anyone may fetch must
 //! not carry it.
 //!

@@ -59,15 +59,12 @@ pub async fn fragment(state: &AppState, trial_id: &str, participant: &str) -> Re
     let marks: Vec<OwnMark> = own_results
         .iter()
         .filter(|w| w.status != Status::Rejected)
-        .filter_map(|w| {
-            Some(OwnMark {
-                id: w.id.clone(),
-                parameter: serde_json::from_str(&w.parameter).ok()?,
-                parameter_json: w.parameter.clone(),
-                result: w.result,
-                status: w.status,
-                held: table.holds(w.verified_seq),
-            })
+        .map(|w| OwnMark {
+            id: w.id.clone(),
+            parameter: w.parameter.clone(),
+            result: w.result,
+            status: w.status,
+            held: table.holds(w.verified_seq),
         })
         .collect();
     let mine = result_key(
@@ -77,11 +74,10 @@ pub async fn fragment(state: &AppState, trial_id: &str, participant: &str) -> Re
         trial.score,
     );
     let ranking = mine.filter(|_| trial.status != Status::Rejected).map(|mine| {
-        let parameter = crate::trials::rows::parameter_json(&trial.record.parameter);
         rank(
             levels,
             measure,
-            &parameter,
+            &trial.record.parameter,
             mine,
             cutoff,
             table.holds(trial.verified_seq),

@@ -44,8 +44,6 @@ const SHADES: usize = 5;
 #[derive(Clone, Debug)]
 pub struct OwnMark {
     pub id: String,
-    /// JSON, as stored.
-    pub parameter_json: String,
     pub parameter: ParameterValue,
     /// As the game's measure keys it.
     pub result: i64,
@@ -101,9 +99,9 @@ fn x_of(domain: &ParameterDomain, value: &ParameterValue, key: u64) -> Option<f6
     }
 }
 
-/// The player's own wins held in the table, by level (JSON) and time: drawn as theirs, so
-/// left out of everyone's.
-type Held<'a> = HashMap<&'a str, Vec<i64>>;
+/// The player's own wins held in the table, by level and time: drawn as theirs, so left
+/// out of everyone's.
+type Held<'a> = HashMap<&'a ParameterValue, Vec<i64>>;
 
 /// Everyone's wins within `cutoff` as a layer per origin (people here, the original site's
 /// players), the player's held wins left out, and the slowest time among them and `own`
@@ -116,7 +114,7 @@ fn layers(game: &GameDefinition, levels: Option<&Levels>, cutoff: i64, own: &[Ow
     let seconds = |key: i64| game.measure.value_of(key);
     let mut held: Held<'_> = HashMap::new();
     for m in own.iter().filter(|m| m.held) {
-        held.entry(m.parameter_json.as_str()).or_default().push(m.result);
+        held.entry(&m.parameter).or_default().push(m.result);
     }
     let mut out = [("other", Origin::Live), ("original", Origin::Imported)].map(|(class, origin)| Layer {
         class,
@@ -125,15 +123,15 @@ fn layers(game: &GameDefinition, levels: Option<&Levels>, cutoff: i64, own: &[Ow
         dots: Vec::new(),
         grid: Vec::new(),
     });
-    let levels: Vec<(&String, &(ParameterValue, ParameterCounts))> = levels.into_iter().flatten().collect();
+    let levels: Vec<(&ParameterValue, &ParameterCounts)> = levels.into_iter().flatten().collect();
     let tallies: usize = levels
         .iter()
-        .map(|(_, (_, c))| c.of(Origin::Live).results.len() + c.of(Origin::Imported).results.len())
+        .map(|(_, c)| c.of(Origin::Live).results.len() + c.of(Origin::Imported).results.len())
         .sum();
     let as_grid = tallies > MAX_DOTS;
     let mut slowest = own.iter().map(|m| seconds(m.result)).fold(0.0, f64::max);
     if as_grid {
-        for (_, (_, c)) in &levels {
+        for (_, c) in &levels {
             for layer in &out {
                 let max = c.of(layer.origin).max_result;
                 if max > 0 {
@@ -148,9 +146,9 @@ fn layers(game: &GameDefinition, levels: Option<&Levels>, cutoff: i64, own: &[Ow
             layer.grid = vec![0; COLUMNS * ROWS];
         }
         let salt = if layer.origin == Origin::Live { 0 } else { 1 << 40 };
-        for (json, (value, counts)) in &levels {
+        for (value, counts) in &levels {
             let mine: &[i64] = match layer.origin {
-                Origin::Live => held.get(json.as_str()).map_or(&[], Vec::as_slice),
+                Origin::Live => held.get(value).map_or(&[], Vec::as_slice),
                 _ => &[],
             };
             let column = x_of(domain, value, 0).map(column_of);
@@ -333,7 +331,7 @@ mod tests {
         for (parameter, origin, ticks, n) in rows {
             t.add(Tally {
                 variant: variant.to_owned(),
-                parameter: (*parameter).to_owned(),
+                parameter: serde_json::from_str(parameter).unwrap(),
                 origin: *origin,
                 outcome: Outcome::Won,
                 end_reason: None,
@@ -347,7 +345,6 @@ mod tests {
     fn mark(id: &str, json: &str, ticks: i64, status: Status, held: bool) -> OwnMark {
         OwnMark {
             id: id.into(),
-            parameter_json: json.into(),
             parameter: serde_json::from_str(json).unwrap(),
             result: ticks,
             status,

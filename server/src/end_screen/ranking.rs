@@ -3,7 +3,7 @@
 //! original site's), at the trial's variant and level, within the results page's default
 //! cutoff for a time.
 
-use swarm_core::game::Measure;
+use swarm_core::game::{Measure, ParameterValue};
 
 use crate::analysis::cache::Levels;
 use crate::trials::kinds::Origin;
@@ -19,12 +19,19 @@ pub struct Ranking {
     pub worse: u64,
 }
 
-/// The ranking of a result (key `mine`, by `measure`) at the level stored as `parameter`
-/// (JSON) among `levels` (one variant's), counting results of at most `cutoff`. `held`: the
+/// The ranking of a result (key `mine`, by `measure`) at the level `parameter` among
+/// `levels` (one variant's), counting results of at most `cutoff`. `held`: the
 /// trial itself is in the table (verified and read), so it is not one of the others.
-pub fn rank(levels: Option<&Levels>, measure: Measure, parameter: &str, mine: i64, cutoff: i64, held: bool) -> Ranking {
+pub fn rank(
+    levels: Option<&Levels>,
+    measure: Measure,
+    parameter: &ParameterValue,
+    mine: i64,
+    cutoff: i64,
+    held: bool,
+) -> Ranking {
     let mut ranking = Ranking::default();
-    let Some((_, counts)) = levels.and_then(|l| l.get(parameter)) else {
+    let Some(counts) = levels.and_then(|l| l.get(parameter)) else {
         return ranking;
     };
     for origin in [Origin::Live, Origin::Imported] {
@@ -51,12 +58,12 @@ mod tests {
     use crate::trials::analysable::Tally;
     use crate::trials::kinds::Outcome;
 
-    fn table(rows: &[(&str, Origin, Outcome, i64)]) -> GameCounts {
+    fn table(rows: &[(u32, Origin, Outcome, i64)]) -> GameCounts {
         let mut t = GameCounts::default();
         for (parameter, origin, outcome, ticks) in rows {
             t.add(Tally {
                 variant: "v".into(),
-                parameter: (*parameter).into(),
+                parameter: ParameterValue::Integer(*parameter),
                 origin: *origin,
                 outcome: *outcome,
                 end_reason: None,
@@ -70,18 +77,28 @@ mod tests {
     #[test]
     fn counts_the_level_within_the_cutoff_and_leaves_the_trial_itself_out() {
         let t = table(&[
-            ("30", Origin::Live, Outcome::Won, 1000),
-            ("30", Origin::Live, Outcome::Won, 2000),
-            ("30", Origin::Imported, Outcome::Won, 3000),
-            ("30", Origin::Live, Outcome::Won, 20_000), // above the cutoff
-            ("30", Origin::Ai, Outcome::Won, 5000),     // the controller's: not people's
-            ("30", Origin::Live, Outcome::Abandoned, 4000),
-            ("31", Origin::Live, Outcome::Won, 9000), // another level
+            (30, Origin::Live, Outcome::Won, 1000),
+            (30, Origin::Live, Outcome::Won, 2000),
+            (30, Origin::Imported, Outcome::Won, 3000),
+            (30, Origin::Live, Outcome::Won, 20_000), // above the cutoff
+            (30, Origin::Ai, Outcome::Won, 5000),     // the controller's: not people's
+            (30, Origin::Live, Outcome::Abandoned, 4000),
+            (31, Origin::Live, Outcome::Won, 9000), // another level
         ]);
         let levels = t.variant("v");
+        let at = |level: u32, mine: i64, held: bool| {
+            rank(
+                levels,
+                Measure::CompletionTime,
+                &ParameterValue::Integer(level),
+                mine,
+                18_000,
+                held,
+            )
+        };
         // A time of 2000 ticks held in the table: the others are 1000 and 3000.
         assert_eq!(
-            rank(levels, Measure::CompletionTime, "30", 2000, 18_000, true),
+            at(30, 2000, true),
             Ranking {
                 others: 2,
                 imported: 1,
@@ -89,21 +106,19 @@ mod tests {
             }
         );
         // The same time not yet verified (not in the table): all three are others.
-        assert_eq!(
-            rank(levels, Measure::CompletionTime, "30", 2000, 18_000, false).others,
-            3
-        );
+        assert_eq!(at(30, 2000, false).others, 3);
         // Ties are not "worse".
+        assert_eq!(at(30, 1000, false).worse, 2);
+        assert_eq!(at(32, 1000, false), Ranking::default());
         assert_eq!(
-            rank(levels, Measure::CompletionTime, "30", 1000, 18_000, false).worse,
-            2
-        );
-        assert_eq!(
-            rank(levels, Measure::CompletionTime, "32", 1000, 18_000, false),
-            Ranking::default()
-        );
-        assert_eq!(
-            rank(None, Measure::CompletionTime, "30", 1000, 18_000, false),
+            rank(
+                None,
+                Measure::CompletionTime,
+                &ParameterValue::Integer(30),
+                1000,
+                18_000,
+                false
+            ),
             Ranking::default()
         );
     }

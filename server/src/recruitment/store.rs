@@ -1,6 +1,6 @@
 //! The `recruitments` table: which recruiting service's ids a participant arrived with (how
 //! many trials were played under each is `crate::trials::analysable`'s to count). A trial is tied to its recruitment when it is
-//! started (`trial_assignments.recruitment_id`, see routes/api.rs), so a person who takes
+//! started (`trial_assignments.recruitment_id`, see crate::trials::assignments), so a person who takes
 //! part in two studies from one browser has each study's trials apart.
 
 use sqlx::AnyPool;

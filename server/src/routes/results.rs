@@ -73,15 +73,12 @@ async fn report_for(
     if filter.from.is_none() && filter.to.is_none() && !filter.mine {
         // Read before the table is locked: the starts not (yet) verified, which are few.
         let unfinished = if with_starts {
-            Some(parsed_fates(trials::attrition::unfinished(pool, game.name, now).await?))
+            Some(trials::attrition::unfinished(pool, game.name, now).await?)
         } else {
             None
         };
         let table = state.results_cache.game(&state.store, game.name).await?;
-        let attrition = unfinished.map(|u| {
-            let rest = u.iter().map(|(v, f, n)| (v, *f, *n));
-            attrition::build(&levels, table.live_fates().chain(rest))
-        });
+        let attrition = unfinished.map(|u| attrition::build(&levels, table.live_fates().chain(fate_counts(&u))));
         let (counts, won) = cache::select(&table, game.measure, filter);
         let counts = Counts {
             pending,
@@ -91,8 +88,8 @@ async fn report_for(
         return Ok(report::build(game, filter, counts, won, attrition));
     }
     let attrition = if with_starts {
-        let starts = parsed_fates(trials::attrition::of_starts(pool, game.name, filter, participant, now).await?);
-        Some(attrition::build(&levels, starts.iter().map(|(v, f, n)| (v, *f, *n))))
+        let starts = trials::attrition::of_starts(pool, game.name, filter, participant, now).await?;
+        Some(attrition::build(&levels, fate_counts(&starts)))
     } else {
         None
     };
@@ -102,26 +99,18 @@ async fn report_for(
         ..analysable::counts(&state.store.pool, game.name, game.measure, filter, participant).await?
     };
     let tallies = analysable::result_tallies(&state.store.pool, game.name, game.measure, filter, participant).await?;
-    let parsed: Vec<(ParameterValue, i64, u64)> = tallies
-        .into_iter()
-        .filter_map(|(p, ticks, n)| Some((serde_json::from_str(&p).ok()?, ticks, n)))
-        .collect();
     Ok(report::build(
         game,
         filter,
         counts,
-        parsed.iter().map(|(v, t, n)| (v, *t, *n)),
+        tallies.iter().map(|(v, t, n)| (v, *t, *n)),
         attrition,
     ))
 }
 
-/// Starts counted by fate, with their parameter values read (values that do not parse are
-/// left out, as everywhere in the results).
-fn parsed_fates(fates: Vec<FateCount>) -> Vec<(ParameterValue, Fate, u64)> {
-    fates
-        .into_iter()
-        .filter_map(|c| Some((serde_json::from_str(&c.parameter).ok()?, c.fate, c.n)))
-        .collect()
+/// Starts counted by fate, as (value, fate, how many).
+fn fate_counts(fates: &[FateCount]) -> impl Iterator<Item = (&ParameterValue, Fate, u64)> {
+    fates.iter().map(|c| (&c.parameter, c.fate, c.n))
 }
 
 async fn results_json(

@@ -9,12 +9,13 @@
 //! a few thousand rows and never as a million values.
 
 use sqlx::{AnyPool, AssertSqlSafe, Row};
-use swarm_core::game::Measure;
+use swarm_core::game::{Measure, ParameterValue};
 
 use super::kinds::{
     EndReason, Origin, Outcome, Status, AI_SOURCE, ANALYSABLE, HUMAN_SOURCE, NOT_LEFT, ORIGIN_OF_SOURCE, PENDING,
     UNVERIFIED, VERIFIED, WON,
 };
+use super::rows::JsonText;
 use super::sql::{bind_all, Bind};
 use crate::analysis::filters::{ResultsFilter, SourceFilter};
 use crate::db::Store;
@@ -208,8 +209,8 @@ pub async fn counts(
     Ok(counts)
 }
 
-/// The analysable trials of the filter with a result, as (parameter JSON, result key, how
-/// many): wins slower than the cutoff too, which the report counts per group and leaves
+/// The analysable trials of the filter with a result, as (parameter, result key, how
+/// many; values that do not parse are left out): wins slower than the cutoff too, which the report counts per group and leaves
 /// out. The range `completion_ticks >= 0` holds for every row (a CHECK of both tables) and
 /// is there for SQLite's planner: without a bound on the ticks it reads "only mine" from
 /// the game's index in parameter order, every trial of the game, instead of the
@@ -220,7 +221,7 @@ pub async fn result_tallies(
     measure: Measure,
     filter: &ResultsFilter,
     participant: &str,
-) -> sqlx::Result<Vec<(String, i64, u64)>> {
+) -> sqlx::Result<Vec<(ParameterValue, i64, u64)>> {
     let w = where_clause(ANALYSABLE, Some(game), filter, participant);
     let (from, mut binds) = from_clause(filter, participant);
     let sql = format!(
@@ -238,7 +239,7 @@ pub async fn result_tallies(
         .into_iter()
         .filter_map(|(p, outcome, ticks, score, n)| {
             let key = result_key(measure, Outcome::from_name(&outcome)?, ticks, score)?;
-            Some((p, key, count(n)))
+            Some((JsonText::parse(&p).ok()?, key, count(n)))
         })
         .collect())
 }
@@ -335,12 +336,12 @@ pub async fn versions(store: &Store) -> sqlx::Result<Versions> {
     })
 }
 
-/// Analysable trials of one kind at one completion time: how many.
+/// Analysable trials of one kind at one completion time: how many (the trials whose
+/// parameter does not parse are in none).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Tally {
     pub variant: String,
-    /// JSON, as stored.
-    pub parameter: String,
+    pub parameter: ParameterValue,
     pub origin: Origin,
     pub outcome: Outcome,
     /// How an abandoned trial ended (`None`: won, or verified before end reasons).
@@ -375,7 +376,7 @@ pub async fn verified_between(
             let outcome = Outcome::from_name(&outcome)?;
             Some(Tally {
                 variant,
-                parameter,
+                parameter: JsonText::parse(&parameter).ok()?,
                 origin: Origin::from_name(&origin)?,
                 outcome,
                 end_reason: end_reason.as_deref().and_then(EndReason::from_name),
@@ -401,14 +402,16 @@ pub async fn imported_between(store: &Store, game: &str, after: i64, upto: i64) 
     .await?;
     Ok(rows
         .into_iter()
-        .map(|(variant, parameter, ticks, n)| Tally {
-            variant,
-            parameter,
-            origin: Origin::Imported,
-            outcome: Outcome::Won,
-            end_reason: None,
-            result: Some(ticks),
-            n: count(n),
+        .filter_map(|(variant, parameter, ticks, n)| {
+            Some(Tally {
+                variant,
+                parameter: JsonText::parse(&parameter).ok()?,
+                origin: Origin::Imported,
+                outcome: Outcome::Won,
+                end_reason: None,
+                result: Some(ticks),
+                n: count(n),
+            })
         })
         .collect())
 }

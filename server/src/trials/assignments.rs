@@ -4,7 +4,7 @@
 use sqlx::{AnyPool, Row};
 use swarm_core::game::ParameterValue;
 
-use super::rows::{parameter_json, seed_i64};
+use super::rows::{seed_i64, JsonText};
 
 /// A trial handed out.
 #[derive(Clone, Debug, PartialEq)]
@@ -39,7 +39,7 @@ pub async fn insert(pool: &AnyPool, a: &Assignment) -> sqlx::Result<()> {
     .bind(&a.participant_id)
     .bind(&a.game)
     .bind(&a.variant)
-    .bind(parameter_json(&a.parameter))
+    .bind(JsonText(&a.parameter))
     .bind(seed_i64(a.seed))
     .bind(&a.controller)
     .bind(crate::timestamp::now())
@@ -71,8 +71,7 @@ pub async fn find(pool: &AnyPool, trial_id: &str, participant: &str) -> sqlx::Re
         participant_id: participant.to_owned(),
         game: row.try_get("game")?,
         variant: row.try_get("variant")?,
-        parameter: serde_json::from_str(&row.try_get::<String, _>("parameter")?)
-            .map_err(|e| decode(format!("parameter: {e}")))?,
+        parameter: row.try_get::<JsonText<ParameterValue>, _>("parameter")?.0,
         seed: u64::try_from(row.try_get::<i64, _>("seed")?).map_err(|e| decode(format!("seed: {e}")))?,
         controller: row.try_get("controller")?,
         hold: match (row.try_get("hold_id")?, row.try_get("held_since")?) {

@@ -14,10 +14,12 @@
 //! one query over those starts joined with their records.
 
 use sqlx::{AnyPool, AssertSqlSafe, Row};
+use swarm_core::game::ParameterValue;
 use time::OffsetDateTime;
 
 use super::analysable::push_days_of;
 use super::kinds::{EndReason, Outcome, Status, HUMAN_SOURCE, PEOPLES_START, UNREPORTED_START, UNVERIFIED};
+use super::rows::JsonText;
 use super::sql::{bind_all, Bind};
 use crate::analysis::filters::ResultsFilter;
 
@@ -69,10 +71,11 @@ impl Fate {
     }
 }
 
-/// Starts at one parameter value (JSON, as stored) that met one fate: how many.
+/// Starts at one parameter value that met one fate: how many (starts whose parameter does
+/// not parse are left out, as everywhere in the results).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FateCount {
-    pub parameter: String,
+    pub parameter: ParameterValue,
     pub fate: Fate,
     pub n: u64,
 }
@@ -108,7 +111,9 @@ pub async fn unfinished(pool: &AnyPool, game: &str, now: OffsetDateTime) -> sqlx
         .await?;
     let mut out = Vec::with_capacity(rows.len() + 8);
     for row in rows {
-        let parameter: String = row.try_get("parameter")?;
+        let Ok(parameter) = JsonText::<ParameterValue>::parse(&row.try_get::<String, _>("parameter")?) else {
+            continue;
+        };
         let n = count(row.try_get("n")?);
         let mut push = |fate, n| {
             if n > 0 {
@@ -178,8 +183,11 @@ pub async fn of_starts(
                 fate
             }
         };
+        let Ok(parameter) = JsonText::parse(&row.try_get::<String, _>("parameter")?) else {
+            continue;
+        };
         out.push(FateCount {
-            parameter: row.try_get("parameter")?,
+            parameter,
             fate,
             n: count(row.try_get("n")?),
         });

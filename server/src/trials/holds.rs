@@ -10,6 +10,7 @@ use swarm_core::game::ParameterValue;
 use time::OffsetDateTime;
 
 use super::kinds::{EndReason, VERIFIED, WON};
+use super::rows::JsonText;
 
 /// How long a drawn level is held at most.
 pub const HOLD_HOURS: i64 = 24;
@@ -51,9 +52,8 @@ pub async fn current(
     if hold.since <= expiry || released(pool, &hold.id).await? {
         return Ok(None);
     }
-    let parameter = serde_json::from_str(&row.try_get::<String, _>("parameter")?)
-        .map_err(|e| sqlx::Error::Decode(format!("parameter: {e}").into()))?;
-    Ok(Some((hold, parameter)))
+    let parameter: JsonText<ParameterValue> = row.try_get("parameter")?;
+    Ok(Some((hold, parameter.0)))
 }
 
 /// Whether a verified trial of the hold was won or reached the time limit.

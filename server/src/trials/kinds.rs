@@ -4,6 +4,7 @@
 //! once, in the macros below, and both the enums and the SQL take it from there.
 
 pub use swarm_core::record::{EndReason, Outcome};
+use swarm_core::trial_protocol::TrialStatus;
 
 /// The stored names of the statuses, origins and outcomes.
 macro_rules! name {
@@ -55,6 +56,12 @@ impl Status {
 
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|s| s.as_str() == name)
+    }
+
+    /// A stored trial's status as the API shows it; `None` for an imported trial, which
+    /// the API never shows (it is not in `trials`).
+    pub fn shown(self) -> Option<TrialStatus> {
+        TrialStatus::from_name(self.as_str())
     }
 }
 
@@ -142,6 +149,10 @@ mod tests {
             assert_eq!(Origin::from_name(o.as_str()), Some(o));
         }
         assert_eq!(Status::from_name("unverified"), None);
+        for s in TrialStatus::ALL {
+            assert_eq!(Status::from_name(s.as_str()).and_then(Status::shown), Some(s));
+        }
+        assert_eq!(Status::Imported.shown(), None);
         assert_eq!(Origin::of_trials_source("ai"), Origin::Ai);
         assert_eq!(Origin::of_trials_source("live"), Origin::Live);
     }

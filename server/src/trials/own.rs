@@ -6,11 +6,11 @@ use std::collections::HashMap;
 
 use sqlx::{AnyPool, AssertSqlSafe};
 
-use swarm_core::game::Measure;
+use swarm_core::game::{Measure, ParameterValue};
 
 use super::analysable::{has_result, push_days, result_key, trials_source};
 use super::kinds::{Outcome, Status, HUMAN_SOURCE, WON};
-use super::rows::{StoredTrial, STORED_COLUMNS};
+use super::rows::{JsonText, StoredTrial, STORED_COLUMNS};
 use super::sql::{bind_all, Bind};
 use crate::analysis::filters::ResultsFilter;
 
@@ -28,13 +28,30 @@ pub async fn trial(pool: &AnyPool, id: &str, participant: &str) -> sqlx::Result<
         .transpose()
 }
 
+/// Where the trial `id` of `participant` is in its verification, and why it was rejected
+/// if it was (the end screen asks this while its verdict is pending; a read of three
+/// columns, not the record).
+pub async fn status(pool: &AnyPool, id: &str, participant: &str) -> sqlx::Result<Option<(Status, Option<String>)>> {
+    let row: Option<(String, Option<String>)> =
+        sqlx::query_as("SELECT status, rejection_reason FROM trials WHERE id = $1 AND participant_id = $2")
+            .bind(id)
+            .bind(participant)
+            .fetch_optional(pool)
+            .await?;
+    row.map(|(status, reason)| {
+        let status = Status::from_name(&status)
+            .ok_or_else(|| sqlx::Error::Decode(format!("unknown status {status:?}").into()))?;
+        Ok((status, reason))
+    })
+    .transpose()
+}
+
 /// One of the participant's trials with a result (a win, for a time measure).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct OwnResult {
     pub id: String,
     pub variant: String,
-    /// JSON, as stored.
-    pub parameter: String,
+    pub parameter: ParameterValue,
     /// As the game's measure keys it (`analysable::result_key`).
     pub result: i64,
     pub status: Status,
@@ -43,7 +60,8 @@ pub struct OwnResult {
 }
 
 /// The participant's trials of `game` with a result within the filter (its origin, days
-/// and cutoff), newest first, at most `limit`, every status.
+/// and cutoff), newest first, at most `limit`, every status (those whose parameter does
+/// not read are left out, as everywhere in the results).
 pub async fn results(
     pool: &AnyPool,
     game: &str,
@@ -142,7 +160,7 @@ fn own_result(
     Some(OwnResult {
         id,
         variant,
-        parameter,
+        parameter: JsonText::parse(&parameter).ok()?,
         result: result_key(measure, Outcome::from_name(&outcome)?, ticks, score)?,
         status: Status::from_name(&status)?,
         verified_seq,

@@ -1,18 +1,51 @@
 //! A trial's record as a row of `trials` and back: the one mapping each way. The record is
 //! what the client reports (`swarm_core::record::TrialRecord`); the row adds who sent it,
-//! when, from which browser, its origin and its verification.
+//! when, from which browser, its origin and its verification. The JSON columns (a
+//! parameter, an input log) are written and read as [`JsonText`], so their text is made
+//! and parsed here only and every reader gets typed values.
 
-use sqlx::any::AnyRow;
-use sqlx::Row;
-use swarm_core::game::ParameterValue;
-use swarm_core::record::TrialRecord;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+use sqlx::any::{Any, AnyRow, AnyTypeInfo};
+use sqlx::encode::IsNull;
+use sqlx::error::BoxDynError;
+use sqlx::{Decode, Encode, Row, Type};
+use swarm_core::record::{CheckedRecord, TrialRecord};
+use swarm_core::trial_protocol::FrameReport;
 
-use super::diagnostics::ClientDiagnostics;
+use super::assignments::Assignment;
 use super::kinds::{EndReason, Origin, Outcome, Status};
 
-/// A parameter value as stored: JSON, a bare number or a bare string.
-pub fn parameter_json(value: &ParameterValue) -> String {
-    serde_json::to_string(value).expect("a parameter value always serializes")
+/// A value stored as JSON text (`trials.parameter` and `trials.input_log`, the assignments'
+/// and the imported rows' parameters: a bare number or a bare string). Bound and decoded
+/// as such, so a column reads back as the type it was written from.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct JsonText<T>(pub T);
+
+impl<T: DeserializeOwned> JsonText<T> {
+    /// The value of a column's text (the readers that leave out a value that does not
+    /// parse, as the results do, read the text and call this).
+    pub fn parse(text: &str) -> Result<T, serde_json::Error> {
+        serde_json::from_str(text)
+    }
+}
+
+impl<T> Type<Any> for JsonText<T> {
+    fn type_info() -> AnyTypeInfo {
+        <String as Type<Any>>::type_info()
+    }
+}
+
+impl<T: Serialize> Encode<'_, Any> for JsonText<T> {
+    fn encode_by_ref(&self, buf: &mut <Any as sqlx::Database>::ArgumentBuffer) -> Result<IsNull, BoxDynError> {
+        <String as Encode<'_, Any>>::encode(serde_json::to_string(&self.0)?, buf)
+    }
+}
+
+impl<'r, T: DeserializeOwned> Decode<'r, Any> for JsonText<T> {
+    fn decode(value: <Any as sqlx::Database>::ValueRef<'r>) -> Result<Self, BoxDynError> {
+        Ok(JsonText(Self::parse(<&str as Decode<'r, Any>>::decode(value)?)?))
+    }
 }
 
 /// Seeds are at most `MAX_SEED` (2^53 - 1), so they fit the stores' signed 64-bit integers.
@@ -26,49 +59,42 @@ pub struct NewTrial {
     pub participant_id: String,
     pub game: &'static str,
     pub variant: &'static str,
-    pub parameter: String,
-    pub seed: i64,
-    pub outcome: Outcome,
-    pub completion_ticks: i64,
-    /// The record's claim (confirmed, or filled in, by the verdict).
-    pub end_reason: Option<EndReason>,
-    /// JSON: the run-length input log.
-    pub input_log: String,
+    /// Its outcome and end reason are the record's claim (confirmed, or the end reason
+    /// filled in, by the verdict).
+    pub record: TrialRecord,
     pub user_agent: Option<String>,
     /// The browser's unverified report of how smoothly the trial ran.
-    pub diagnostics: ClientDiagnostics,
+    pub diagnostics: FrameReport,
     pub origin: Origin,
     pub controller: Option<String>,
+    /// The version of the game's definition it is verified under: its assignment's.
+    pub definition_version: Option<String>,
     pub created_at: String,
 }
 
 impl NewTrial {
-    /// The row of a validated `record` of the game `game`, variant `variant` (resolved, never
-    /// absent), sent by `participant_id` for the trial `id`.
-    pub fn of_record(
-        id: String,
-        participant_id: String,
-        record: &TrialRecord,
-        (game, variant): (&'static str, &'static str),
-        (origin, controller): (Origin, Option<String>),
+    /// The row of `record`, checked, submitted for the trial `assigned`.
+    pub fn submitted(
+        record: &CheckedRecord<'_>,
+        assigned: &Assignment,
         user_agent: Option<String>,
-        diagnostics: ClientDiagnostics,
+        diagnostics: FrameReport,
     ) -> Self {
         Self {
-            id,
-            participant_id,
-            game,
-            variant,
-            parameter: parameter_json(&record.parameter),
-            seed: seed_i64(record.seed),
-            outcome: record.outcome,
-            completion_ticks: i64::from(record.completion_ticks),
-            end_reason: record.end_reason,
-            input_log: serde_json::to_string(&record.input).expect("an input log always serializes"),
+            id: assigned.trial_id.clone(),
+            participant_id: assigned.participant_id.clone(),
+            game: record.game().name,
+            variant: record.variant(),
+            record: record.record().clone(),
             user_agent,
             diagnostics,
-            origin,
-            controller,
+            origin: if assigned.controller.is_some() {
+                Origin::Ai
+            } else {
+                Origin::Live
+            },
+            controller: assigned.controller.clone(),
+            definition_version: assigned.definition_version.clone(),
             created_at: crate::timestamp::now(),
         }
     }
@@ -77,7 +103,7 @@ impl NewTrial {
 /// The columns [`record_of`] reads.
 pub const RECORD_COLUMNS: &str = "game, variant, parameter, seed, input_log, outcome, completion_ticks, end_reason";
 
-/// The record a stored row holds (the server wrote it from a validated record, so an error
+/// The record a stored row holds (the server wrote it from a checked record, so an error
 /// here means the row was changed behind its back).
 pub fn record_of(row: &AnyRow) -> Result<TrialRecord, String> {
     let text = |column: &str| row.try_get::<String, _>(column).map_err(|e| e.to_string());
@@ -93,13 +119,39 @@ pub fn record_of(row: &AnyRow) -> Result<TrialRecord, String> {
     Ok(TrialRecord {
         game: text("game")?,
         variant: Some(text("variant")?),
-        parameter: serde_json::from_str(&text("parameter")?).map_err(|e| format!("parameter: {e}"))?,
+        parameter: JsonText::parse(&text("parameter")?).map_err(|e| format!("parameter: {e}"))?,
         seed: u64::try_from(number("seed")?).map_err(|e| format!("seed: {e}"))?,
-        input: serde_json::from_str(&text("input_log")?).map_err(|e| format!("input log: {e}"))?,
+        input: JsonText::parse(&text("input_log")?).map_err(|e| format!("input log: {e}"))?,
         outcome: Outcome::from_name(&outcome).ok_or_else(|| format!("unknown outcome {outcome:?}"))?,
         completion_ticks: u32::try_from(number("completion_ticks")?).map_err(|e| format!("completion_ticks: {e}"))?,
         end_reason,
     })
+}
+
+/// A pending trial claimed for verification: its record (or why the row does not read
+/// back as one, which rejects it), the controller that played it, if one did (the rules it
+/// is replayed by), and the version of its game's definition it was assigned under.
+#[derive(Debug)]
+pub struct ClaimedTrial {
+    pub id: String,
+    pub controller: Option<String>,
+    pub definition_version: Option<String>,
+    pub record: Result<TrialRecord, String>,
+}
+
+impl ClaimedTrial {
+    /// The columns [`Self::from_row`] reads.
+    pub const COLUMNS: &str = "id, controller, definition_version";
+
+    /// A claimed row; an error only where the claim's own columns do not read.
+    pub fn from_row(row: &AnyRow) -> sqlx::Result<Self> {
+        Ok(Self {
+            id: row.try_get("id")?,
+            controller: row.try_get("controller")?,
+            definition_version: row.try_get("definition_version")?,
+            record: record_of(row),
+        })
+    }
 }
 
 /// The columns [`StoredTrial::from_row`] reads.

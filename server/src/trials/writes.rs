@@ -1,12 +1,12 @@
 //! The statements that change `trials`: a submission's insert, a claim of pending trials
 //! for verification, and the verdicts. Run inside the group commit of
-//! [`crate::trial_writer`], which decides what shares a transaction.
+//! [`super::writer`], which decides what shares a transaction.
 
-use sqlx::any::AnyRow;
 use sqlx::AssertSqlSafe;
+use swarm_core::verify::{Checked, Verdict};
 
 use super::kinds::{EndReason, Status, PENDING};
-use super::rows::{NewTrial, RECORD_COLUMNS};
+use super::rows::{seed_i64, ClaimedTrial, JsonText, NewTrial, RECORD_COLUMNS};
 use crate::db::Backend;
 
 pub type Tx = sqlx::Transaction<'static, sqlx::Any>;
@@ -20,15 +20,49 @@ pub enum Written {
     AlreadyStored,
 }
 
-/// A verification's verdict on a pending trial: its id, verified or rejected, and why.
+/// A verification's verdict on a pending trial: what its replay found, stored as it is
+/// (`Err`: why it could not be replayed at all, which rejects it).
+#[derive(Debug)]
 pub struct TrialVerdict {
     pub id: String,
-    pub status: Status,
-    pub reason: Option<String>,
-    /// A verified abandoned trial's end, as the replay found it (kept as claimed if `None`).
-    pub end_reason: Option<EndReason>,
-    /// A verified trial's result where its game's measure is not a time (percent saved).
-    pub score: Option<f64>,
+    pub verdict: Result<Checked, String>,
+}
+
+impl TrialVerdict {
+    pub fn status(&self) -> Status {
+        match self.verdict {
+            Ok(Checked {
+                verdict: Verdict::Verified,
+                ..
+            }) => Status::Verified,
+            _ => Status::Rejected,
+        }
+    }
+
+    /// Why it was rejected; `None` when verified.
+    pub fn rejection_reason(&self) -> Option<String> {
+        match &self.verdict {
+            Ok(Checked {
+                verdict: Verdict::Verified,
+                ..
+            }) => None,
+            Ok(Checked {
+                verdict: Verdict::Rejected(mismatch),
+                ..
+            }) => Some(mismatch.to_string()),
+            Err(why) => Some(why.clone()),
+        }
+    }
+
+    /// What the replay found beside the verdict (a rejected trial's: nothing): a verified
+    /// abandoned trial's end (kept as claimed if `None`), and its score where its game's
+    /// measure is not a time.
+    fn findings(&self) -> (Option<EndReason>, Option<f64>) {
+        match &self.verdict {
+            Ok(c) => (c.end_reason, c.score),
+            Err(_) => (None, None),
+        }
+    }
 }
 
 /// A claim on pending trials for verification: who, until when (a lease), how many, and
@@ -46,26 +80,28 @@ pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
     let done = sqlx::query(
         "INSERT INTO trials (id, participant_id, game, variant, parameter, seed, outcome, completion_ticks, \
          input_log, user_agent, source, controller, status, created_at, end_reason, client_ticks_per_second, \
-         client_frames_per_second) \
-         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17) ON CONFLICT (id) DO NOTHING",
+         client_frames_per_second, definition_version) \
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18) \
+         ON CONFLICT (id) DO NOTHING",
     )
     .bind(&t.id)
     .bind(&t.participant_id)
     .bind(t.game)
     .bind(t.variant)
-    .bind(&t.parameter)
-    .bind(t.seed)
-    .bind(t.outcome.as_str())
-    .bind(t.completion_ticks)
-    .bind(&t.input_log)
+    .bind(JsonText(&t.record.parameter))
+    .bind(seed_i64(t.record.seed))
+    .bind(t.record.outcome.as_str())
+    .bind(i64::from(t.record.completion_ticks))
+    .bind(JsonText(&t.record.input))
     .bind(&t.user_agent)
     .bind(t.origin.as_str())
     .bind(&t.controller)
     .bind(Status::Pending.as_str())
     .bind(&t.created_at)
-    .bind(t.end_reason.map(EndReason::as_str))
+    .bind(t.record.end_reason.map(EndReason::as_str))
     .bind(t.diagnostics.ticks_per_second)
     .bind(t.diagnostics.frames_per_second)
+    .bind(&t.definition_version)
     .execute(&mut **tx)
     .await?;
     if done.rows_affected() != 1 {
@@ -78,19 +114,13 @@ pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
         .bind(&t.id)
         .execute(&mut **tx)
         .await?;
-    // The definition it is verified under: the one it was assigned under.
-    sqlx::query(
-        "UPDATE trials SET definition_version = (SELECT definition_version FROM trial_assignments WHERE trial_id = $1) \
-         WHERE id = $1",
-    )
-    .bind(&t.id)
-    .execute(&mut **tx)
-    .await?;
     Ok(Written::Inserted)
 }
 
 pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::Error> {
     for v in verdicts {
+        let status = v.status();
+        let (end_reason, score) = v.findings();
         // Only a pending row changes: a verdict is given once. A verified trial takes the
         // next `verified_seq`, by which the results pick it up; the numbers follow the commits
         // (SQLite's one writer; on PostgreSQL the advisory lock the writer takes, held to the
@@ -101,12 +131,12 @@ pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::E
              THEN (SELECT COALESCE(MAX(verified_seq), 0) + 1 FROM trials WHERE verified_seq IS NOT NULL) END, \
              end_reason = COALESCE($5, end_reason), score = $6 WHERE id = $4 AND {PENDING}"
         )))
-        .bind(v.status.as_str())
-        .bind(&v.reason)
-        .bind(i64::from(v.status == Status::Verified))
+        .bind(status.as_str())
+        .bind(v.rejection_reason())
+        .bind(i64::from(status == Status::Verified))
         .bind(&v.id)
-        .bind(v.end_reason.map(EndReason::as_str))
-        .bind(v.score)
+        .bind(end_reason.map(EndReason::as_str))
+        .bind(score)
         .execute(&mut **tx)
         .await?;
     }
@@ -114,18 +144,18 @@ pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::E
 }
 
 /// The claim's statement: pending trials nobody holds, oldest first, marked as this
-/// server's until the lease ends; their records (and the controller that played each, if
-/// one did: the rules it is replayed by) come back. On PostgreSQL the rows another
+/// server's until the lease ends; they come back as [`ClaimedTrial`]s. On PostgreSQL the rows another
 /// server's claim has locked in a transaction not yet committed are skipped (`FOR UPDATE
 /// SKIP LOCKED`), so two servers never claim one trial; the outer condition rechecks what
 /// the lock found.
-pub async fn take_claim(tx: &mut Tx, backend: Backend, claim: &Claim) -> Result<Vec<AnyRow>, sqlx::Error> {
+pub async fn take_claim(tx: &mut Tx, backend: Backend, claim: &Claim) -> Result<Vec<ClaimedTrial>, sqlx::Error> {
     let sql = format!(
         "UPDATE trials SET claimed_by = $1, claim_expires_at = $2 WHERE {PENDING} AND id IN \
          (SELECT id FROM trials WHERE {PENDING} AND (claim_expires_at IS NULL OR claim_expires_at < $3) \
          ORDER BY created_at, id LIMIT $4{}) \
-         RETURNING id, controller, definition_version, {RECORD_COLUMNS}",
-        backend.skip_locked()
+         RETURNING {}, {RECORD_COLUMNS}",
+        backend.skip_locked(),
+        ClaimedTrial::COLUMNS,
     );
     sqlx::query(AssertSqlSafe(sql))
         .bind(&claim.by)
@@ -133,5 +163,8 @@ pub async fn take_claim(tx: &mut Tx, backend: Backend, claim: &Claim) -> Result<
         .bind(&claim.now)
         .bind(claim.limit)
         .fetch_all(&mut **tx)
-        .await
+        .await?
+        .iter()
+        .map(ClaimedTrial::from_row)
+        .collect()
 }

@@ -86,15 +86,23 @@ impl FrameReport {
     }
 }
 
-/// `POST /api/trials`: a finished trial's record and the page's frame report.
+/// `POST /api/trials`: a finished trial's record and the page's frame report. The trial id
+/// is text on the wire; a reader may take it as a stricter type (the server reads a UUID,
+/// so a malformed id is refused where the body is read, naming the field).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Submission {
-    pub trial_id: String,
+pub struct Submission<Id = String> {
+    pub trial_id: Id,
     pub record: TrialRecord,
-    /// Absent when none was measured (and in submissions from before it existed).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Absent when none was measured (and in submissions from before it existed); `null` is
+    /// not a report, and is refused like any other malformed one.
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "present")]
     pub diagnostics: Option<FrameReport>,
+}
+
+/// An optional field that, when present, must be a value (not `null`).
+fn present<'de, T: Deserialize<'de>, D: serde::Deserializer<'de>>(deserializer: D) -> Result<Option<T>, D::Error> {
+    T::deserialize(deserializer).map(Some)
 }
 
 /// Where a trial is in replay verification, as the API shows it.

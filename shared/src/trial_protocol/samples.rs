@@ -57,6 +57,10 @@ fn submissions() {
     same_bytes::<FrameReport>(r#"{"frames_per_second":12.5}"#);
     let unknown = serde_json::from_str::<Submission>(&format!(r#"{{"trial_id":"t","record":{RECORD},"x":1}}"#));
     assert!(unknown.is_err());
+    // A report that is `null` is no report (the server has always refused it).
+    let null =
+        serde_json::from_str::<Submission>(&format!(r#"{{"trial_id":"t","record":{RECORD},"diagnostics":null}}"#));
+    assert!(null.unwrap_err().to_string().contains("invalid type: null"));
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! Group commit of submitted trials and of verification verdicts (the statements are
-//! `crate::trials::writes`). SQLite has one writer and,
+//! [`super::writes`]). SQLite has one writer and,
 //! with `synchronous=FULL`, one fsync per commit, so a transaction per submission caps the
 //! site at the disk's fsyncs per second (about a thousand here), and writers that wait for
 //! each other's lock sleep in SQLite's busy handler (up to 100 ms a time). Instead one task
@@ -11,23 +11,22 @@
 
 use tokio::sync::{mpsc, oneshot};
 
-use sqlx::any::AnyRow;
-
+use super::rows::{ClaimedTrial, NewTrial};
+use super::writes::{self, Claim, TrialVerdict, Written};
 use crate::db::{Backend, Store};
-use crate::trials::rows::NewTrial;
-use crate::trials::writes::{self, Claim, TrialVerdict, Written};
 
 /// Jobs committed together at most (a bound on one transaction's work and latency).
 const MAX_BATCH: usize = 512;
 /// Submissions waiting for the writer before new ones wait for room.
 const QUEUE: usize = 4096;
 
-type Reply = oneshot::Sender<Result<Written, sqlx::Error>>;
+/// Where a job's result goes.
+type Answer<T> = oneshot::Sender<Result<T, sqlx::Error>>;
 
 enum Job {
-    Insert(Box<NewTrial>, Reply),
-    Verdicts(Vec<TrialVerdict>, oneshot::Sender<Result<(), sqlx::Error>>),
-    Claim(Claim, oneshot::Sender<Result<Vec<AnyRow>, sqlx::Error>>),
+    Insert(Box<NewTrial>, Answer<Written>),
+    Verdicts(Vec<TrialVerdict>, Answer<()>),
+    Claim(Claim, Answer<Vec<ClaimedTrial>>),
 }
 
 /// The handle the submissions and the verification hold.
@@ -47,34 +46,26 @@ impl TrialWriter {
 
     /// Stores `trial`; returns once it is committed (or found already stored).
     pub async fn insert(&self, trial: NewTrial) -> Result<Written, sqlx::Error> {
-        let (reply, answer) = oneshot::channel();
-        self.queue
-            .send(Job::Insert(Box::new(trial), reply))
-            .await
-            .map_err(|_| sqlx::Error::PoolClosed)?;
-        answer.await.map_err(|_| sqlx::Error::PoolClosed)?
+        self.ask(|reply| Job::Insert(Box::new(trial), reply)).await
     }
 
     /// Claims up to `claim.limit` pending trials that no server holds (in submission order)
-    /// and returns them, with the columns a verification reads. Through the writer, so that
-    /// SQLite still has one writing connection.
-    pub async fn claim(&self, claim: Claim) -> Result<Vec<AnyRow>, sqlx::Error> {
-        let (reply, answer) = oneshot::channel();
-        self.queue
-            .send(Job::Claim(claim, reply))
-            .await
-            .map_err(|_| sqlx::Error::PoolClosed)?;
-        answer.await.map_err(|_| sqlx::Error::PoolClosed)?
+    /// and returns them, typed. Through the writer, so that SQLite still has one writing
+    /// connection.
+    pub async fn claim(&self, claim: Claim) -> Result<Vec<ClaimedTrial>, sqlx::Error> {
+        self.ask(|reply| Job::Claim(claim, reply)).await
     }
 
     /// Stores verdicts on pending trials (a trial already judged keeps its verdict); returns
     /// once they are committed.
     pub async fn record_verdicts(&self, verdicts: Vec<TrialVerdict>) -> Result<(), sqlx::Error> {
+        self.ask(|reply| Job::Verdicts(verdicts, reply)).await
+    }
+
+    /// Queues the job `job` makes of its reply and waits for the reply.
+    async fn ask<T>(&self, job: impl FnOnce(Answer<T>) -> Job) -> Result<T, sqlx::Error> {
         let (reply, answer) = oneshot::channel();
-        self.queue
-            .send(Job::Verdicts(verdicts, reply))
-            .await
-            .map_err(|_| sqlx::Error::PoolClosed)?;
+        self.queue.send(job(reply)).await.map_err(|_| sqlx::Error::PoolClosed)?;
         answer.await.map_err(|_| sqlx::Error::PoolClosed)?
     }
 }
@@ -83,7 +74,7 @@ impl TrialWriter {
 enum Done {
     Insert(Result<Written, sqlx::Error>),
     Verdicts(Result<(), sqlx::Error>),
-    Claim(Result<Vec<AnyRow>, sqlx::Error>),
+    Claim(Result<Vec<ClaimedTrial>, sqlx::Error>),
 }
 
 async fn write_batches(store: Store, mut jobs: mpsc::Receiver<Job>) {
