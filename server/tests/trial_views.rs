@@ -236,6 +236,52 @@ async fn a_pending_trial_is_in_no_one_elses_view_until_verified() {
 }
 
 #[tokio::test]
+async fn a_trials_status_is_shown_to_its_participant_alone() {
+    // A server that does not verify: the trial stays pending.
+    let server = Server::start_with_args(&["--verify-workers", "0"]);
+    let player = Browser::consented(&server).await;
+    let a = server
+        .assign(&player, "varying-number", &json!(30), common::fresh_seed())
+        .await;
+    let record = common::abandoned_record(&a, vec![swarm_core::input::InputRun::keys(30, 2)]);
+    let id = common::submit_record(&player, &server, &a, &serde_json::to_value(&record).unwrap()).await;
+    let status = |b: &Browser, id: String| b.http.get(server.url(&format!("/api/trials/{id}/status"))).send();
+
+    let pending = status(&player, id.clone()).await.unwrap();
+    assert_eq!(pending.status(), StatusCode::OK);
+    assert_eq!(
+        pending.text().await.unwrap(),
+        format!(r#"{{"id":"{id}","status":"pending"}}"#)
+    );
+    let other = Browser::consented(&server).await;
+    let theirs = status(&other, id.clone()).await.unwrap();
+    assert_eq!(theirs.status(), StatusCode::NOT_FOUND);
+    assert_eq!(
+        theirs.json::<Value>().await.unwrap(),
+        json!({ "error": format!("no trial {id} of this participant") })
+    );
+    let malformed = status(&player, "not-a-uuid".into()).await.unwrap();
+    assert_eq!(malformed.status(), StatusCode::BAD_REQUEST);
+    assert_eq!(
+        malformed.json::<Value>().await.unwrap(),
+        json!({ "error": "trial id \"not-a-uuid\" is not a UUID" })
+    );
+
+    // A server that verifies takes it at its start; a forged win is rejected, saying why.
+    let server = server.restart_with_args(&[]);
+    assert_eq!(player.await_verdict(&server, &id).await["status"], "verified");
+    let verified = player.get_json(&server, &format!("/api/trials/{id}/status")).await;
+    assert_eq!(verified, json!({ "id": id, "status": "verified" }));
+    let forged = forge_win(&server, &player, "varying-number", json!(30), common::fresh_seed()).await;
+    let view = player.get_json(&server, &format!("/api/trials/{forged}")).await;
+    let rejected = player.get_json(&server, &format!("/api/trials/{forged}/status")).await;
+    assert_eq!(
+        rejected,
+        json!({ "id": forged, "status": "rejected", "rejection_reason": view["rejection_reason"] })
+    );
+}
+
+#[tokio::test]
 async fn the_end_screen_shows_the_original_sites_players() {
     let file = common::legacy_file();
     let server = Server::start_with_args(&["--import-legacy", file.to_str().unwrap()]);
