@@ -35,7 +35,6 @@ mod legacy;
 mod scene_svg;
 mod svg;
 mod timestamp;
-mod trial_writer;
 mod trials;
 mod verification;
 
