@@ -3,8 +3,9 @@
 //! * the web: the router and its layers ([`app`]), the handlers ([`routes`]), the pages
 //!   ([`views`], [`end_screen`]), participants, consent and recruitment;
 //! * the domain and its store: the trials ([`trials`], written through their group-commit
-//!   writer, `trials::writer`), their replay verification ([`verification`]) and analysis ([`analysis`]), the
-//!   experiments, the imported data of 2013 ([`legacy`]), the database ([`db`]);
+//!   writer, `trials::writer`), their replay verification ([`verification`]) and analysis
+//!   ([`analysis`]), the experiments, the imported data of 2013 ([`legacy`]), the database
+//!   ([`db`]);
 //! * the tools: [`cli`], one module per subcommand (`serve` among them) over the two above.
 
 // The web.
