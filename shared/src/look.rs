@@ -24,6 +24,9 @@ pub const LINE_PX: f64 = 2.0;
 pub const FIELD_PX_PER_UNIT: f64 = 30.0;
 /// The field's side in world units (600 px at 30 per unit).
 pub const FIELD_UNITS: f64 = 20.0;
+/// The field's side in drawing pixels: the canvas's own size, which the pages give it and
+/// the renderer draws in.
+pub const FIELD_PX: u32 = (FIELD_UNITS * FIELD_PX_PER_UNIT) as u32;
 
 /// The goals' label, bold, this many drawing pixels high.
 pub const GOAL_LABEL_PX: f64 = 20.0;

@@ -8,6 +8,8 @@
 //! wall clock and the pause's countdown, the controller's decisions). See
 //! docs/decisions.md, "One trial stepper".
 
+pub mod headline;
+
 use std::fmt;
 
 use crate::game::{GameDefinition, Measure};
@@ -24,9 +26,9 @@ pub const IDLE_TICKS_BEFORE_PAUSE: u32 = 10 * TICK_HZ;
 /// Wall-clock on the page: nothing is simulated while paused.
 pub const IDLE_PAUSE_SECONDS: u32 = 30;
 
-/// Why an idle trial ended, in the words the page and the end screen both use: the record's
-/// time stops when the pause opens, so the seconds of play and the seconds without input
-/// differ, and the sentence says both without contradiction.
+/// Why an idle trial ended, in the words the page and the end screen both use (its
+/// [`headline`]): the record's time stops when the pause opens, so the seconds of play and
+/// the seconds without input differ, and the sentence says both without contradiction.
 pub fn idle_end_clause() -> String {
     format!(
         "no input for {} seconds, and nobody came back during the {IDLE_PAUSE_SECONDS}-second pause",
