@@ -145,7 +145,7 @@ async fn the_end_screen_shows_the_time_everyones_results_the_stars_and_the_next_
     assert!(
         html.contains(
             "This game ended unfinished after 10.5 seconds: no input for 10 seconds, and nobody came back \
-             during the 30-second pause; it is recorded too."
+             during the 30-second pause."
         ),
         "the seconds of play and the idle seconds in one sentence that does not contradict itself: {html}"
     );

@@ -7,8 +7,9 @@
 //! players' of 2013) of the trial's variant within the results page's default cutoff, read
 //! from the same in-memory tables as the results pages, so an end screen costs the same over
 //! a thousand trials or a million; the player's own are theirs whatever their status, each
-//! marked. A trial awaiting its verdict says so (`data-status="pending"`, which the client
-//! fetches again), and a rejected one says why; neither is in anyone else's view.
+//! marked. A trial awaiting its verdict says so (`data-status="pending"`; the client asks
+//! for its status until the verdict is in, then for this again), and a rejected one says
+//! why; neither is in anyone else's view.
 //!
 //! This module gathers what the end screen shows; `crate::views::end_screen` renders it.
 

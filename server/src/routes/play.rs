@@ -10,6 +10,7 @@ use maud::Markup;
 use serde::Deserialize;
 use swarm_core::game::GameDefinition;
 use swarm_core::games;
+use swarm_core::trial_protocol::paths;
 use swarm_core::visualization::Visualization;
 use uuid::Uuid;
 
@@ -25,7 +26,7 @@ pub fn router() -> Router<AppState> {
     Router::new()
         .route("/play/{name}", get(play))
         .route("/sandbox/{name}", get(sandbox))
-        .route("/trials/{id}/end", get(end_screen))
+        .route(paths::END_SCREEN_ROUTE, get(end_screen))
 }
 
 fn game_or_404(name: &str) -> Result<&'static GameDefinition, PageError> {

@@ -1,18 +1,18 @@
 //! The end screen after a saved trial (`/trials/{id}/end`), an HTML fragment the client puts
 //! under the field: what became of the game, the study's progress for a recruited
 //! participant, where the time stands, the plot, the stars and where to go next. Its
-//! `data-status` tells the client whether the verdict is still awaited.
+//! `data-status` says where the verdict is (the client asks `GET /api/trials/{id}/status`,
+//! and fetches the fragment anew once it is in).
 
 use maud::{html, Markup};
 use swarm_core::game::{GameDefinition, Measure};
-use swarm_core::time::format_seconds;
-use swarm_core::trial_run::idle_end_clause;
+use swarm_core::trial_run::{self, headline::Ending};
 
 use super::{completion, stars};
 use crate::end_screen::ranking::Ranking;
 use crate::recruitment::completion::Progress;
 use crate::recruitment::referral::Service;
-use crate::trials::kinds::{EndReason, Outcome, Status};
+use crate::trials::kinds::Status;
 use crate::trials::own::Wins;
 use crate::trials::rows::StoredTrial;
 
@@ -73,9 +73,8 @@ pub fn end_screen(e: &EndScreen) -> Markup {
 }
 
 /// What became of the game: its result (its time, or the share saved once the replay has
-/// found it), and where it is in verification.
+/// found it) in the page's words (`trial_run::headline`), and where it is in verification.
 fn headline(game: &GameDefinition, trial: &StoredTrial) -> Markup {
-    let seconds = format_seconds(trial.record.completion_ticks);
     if trial.status == Status::Rejected {
         let reason = trial.rejection_reason.as_deref().unwrap_or("no reason was recorded");
         return html! {
@@ -86,24 +85,16 @@ fn headline(game: &GameDefinition, trial: &StoredTrial) -> Markup {
             }
         };
     }
-    let saved = trial.score.map(|s| game.measure.format(Measure::key_of_score(s)));
-    let ran_to_its_end = trial.record.outcome == Outcome::Won || trial.record.end_reason == Some(EndReason::TimeLimit);
+    let ending = Ending {
+        measure: game.measure,
+        outcome: trial.record.outcome,
+        end_reason: trial.record.end_reason,
+        ticks: trial.record.completion_ticks,
+        time_limit: game.max_ticks,
+        share_saved: trial.score,
+    };
     html! {
-        @match (game.measure, trial.record.outcome) {
-            (Measure::CompletionTime, Outcome::Won) => { h2 { "You finished in " (seconds) " seconds!" } }
-            (Measure::PercentSaved, _) if ran_to_its_end => {
-                @match saved {
-                    Some(saved) => { h2 { "You saved " (saved) " of the robots in " (seconds) " seconds!" } }
-                    None => { h2 { "The game ended after " (seconds) " seconds." } }
-                }
-            }
-            (_, _) if trial.record.end_reason == Some(EndReason::Idle) => {
-                h2 { "This game ended unfinished after " (seconds) " seconds: " (idle_end_clause()) "; it is recorded too." }
-            }
-            (_, _) => {
-                h2 { "This game ended unfinished after " (seconds) " seconds; it is recorded too." }
-            }
-        }
+        h2 { (trial_run::headline::headline(&ending)) }
         @if trial.status == Status::Pending {
             p class="checking" {
                 "Being checked: the server replays every game from its inputs before it counts it \

@@ -27,11 +27,17 @@ pub fn loaded_experiments() -> maud::Markup {
         .iter()
         .filter_map(|g| g.source)
         .collect();
-    // `</` cannot end the element early: JSON allows `<\/` for `</`.
-    let json = serde_json::to_string(&sources)
-        .expect("strings serialise")
+    json_script("experiment-definitions", &sources)
+}
+
+/// `value` as JSON in a `<script type="application/json" id=ID>`, a data block the page's
+/// scripts read (no code: the Content-Security-Policy allows it). `</` cannot end the
+/// element early: JSON allows `<\/` for `</`.
+pub fn json_script(id: &str, value: &impl serde::Serialize) -> maud::Markup {
+    let json = serde_json::to_string(value)
+        .expect("the pages' data serialises")
         .replace("</", "<\\/");
     maud::html! {
-        script type="application/json" id="experiment-definitions" { (maud::PreEscaped(json)) }
+        script type="application/json" id=(id) { (maud::PreEscaped(json)) }
     }
 }

@@ -1,10 +1,14 @@
 //! The game pages: `/play/{name}` (a recorded trial) and `/sandbox/{name}` (free play, with
 //! its settings form). Both are the same page around the canvas; the canvas' data
-//! attributes tell the client which game, and in the sandbox which settings.
+//! attributes (`trial_protocol::page::attribute`) tell the client which game, and in the
+//! sandbox which settings. The play page also carries the start script's settings
+//! (`StartScript`), which ask for its trial while the module downloads.
 
 use maud::{html, Markup};
 use swarm_core::game::{GameDefinition, InputModel, ParameterDomain, ParameterValue};
+use swarm_core::look::FIELD_PX;
 use swarm_core::rng::MAX_SEED;
+use swarm_core::trial_protocol::page::{StartScript, START_SCRIPT_ID};
 use swarm_core::visualization::Visualization;
 
 use super::form::options;
@@ -65,7 +69,9 @@ fn game_body(game: &GameDefinition, input: InputModel, sandbox: Option<&Sandbox>
             }
         }
         div class={ "game" @if mouse { " mouse-game" } } {
-            canvas id="game-canvas" width="600" height="600" data-game=(game.name)
+            // The attributes' names are `trial_protocol::page::attribute`'s (maud takes them
+            // literally; the tests hold them to the constants).
+            canvas id="game-canvas" width=(FIELD_PX) height=(FIELD_PX) data-game=(game.name)
                 data-sandbox[sandbox.is_some()]
                 data-parameter=[sandbox.map(|s| s.parameter_json)]
                 data-view=[sandbox.map(|s| s.view.map_or("", |v| v.name()))]
@@ -85,6 +91,10 @@ fn game_body(game: &GameDefinition, input: InputModel, sandbox: Option<&Sandbox>
             }
         }
         (super::loaded_experiments())
+        // The play page's start script asks for its trial with these; the sandbox has none.
+        @if sandbox.is_none() {
+            (super::json_script(START_SCRIPT_ID, &StartScript::for_game(game.name)))
+        }
         script type="module" src="/static/js/play.js" {}
     }
 }
@@ -119,5 +129,76 @@ fn sandbox_form(game: &GameDefinition, s: &Sandbox) -> Markup {
             " "
             button type="submit" { "Start" }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use swarm_core::games;
+    use swarm_core::trial_protocol::page::attribute;
+
+    fn game() -> &'static GameDefinition {
+        games::find("varying-number").unwrap()
+    }
+
+    fn sandbox() -> String {
+        let settings = Sandbox {
+            parameter: &ParameterValue::Integer(137),
+            parameter_json: "137",
+            view: Some(Visualization::ConvexHull),
+            seed: 42,
+        };
+        sandbox_page(game(), game().input(), &settings).into_string()
+    }
+
+    #[test]
+    fn the_canvas_carries_the_attributes_the_client_reads_at_the_renderers_size() {
+        let play = play_page(game(), game().input()).into_string();
+        assert!(
+            play.contains(&format!(r#"{}="varying-number""#, attribute::GAME)),
+            "{play}"
+        );
+        assert!(!play.contains(attribute::SANDBOX));
+        let sandbox = sandbox();
+        for (name, value) in [
+            (attribute::GAME, "varying-number"),
+            (attribute::PARAMETER, "137"),
+            (attribute::VIEW, "convex-hull"),
+            (attribute::SEED, "42"),
+        ] {
+            assert!(sandbox.contains(&format!(r#" {name}="{value}""#)), "{name}: {sandbox}");
+        }
+        assert!(sandbox.contains(&format!(" {} ", attribute::SANDBOX)), "{sandbox}");
+        for page in [play, sandbox] {
+            assert!(page.contains(&format!(r#"width="{FIELD_PX}" height="{FIELD_PX}""#)));
+        }
+        assert_eq!(FIELD_PX, 600, "the original's field");
+    }
+
+    #[test]
+    fn only_the_play_page_carries_the_start_scripts_settings() {
+        let play = play_page(game(), game().input()).into_string();
+        assert!(
+            play.contains(
+                r#"<script type="application/json" id="trial-start-settings">{"url":"/api/trials/start","request":{"game":"varying-number"},"preview":"/preview/varying-number","preview_query":["parameter","seed","variant"]}</script>"#
+            ),
+            "{play}"
+        );
+        assert!(
+            !sandbox().contains(START_SCRIPT_ID),
+            "the sandbox asks the server for nothing"
+        );
+    }
+
+    #[test]
+    fn a_value_cannot_end_the_settings_element_early() {
+        let html = super::super::json_script(START_SCRIPT_ID, &"</script><b>").into_string();
+        assert!(html.ends_with(r#">"<\/script><b>"</script>"#), "{html}");
+        assert_eq!(
+            serde_json::from_str::<String>(r#""<\/script><b>""#).unwrap(),
+            "</script><b>",
+            "JSON reads it back as it was"
+        );
     }
 }

@@ -4,6 +4,7 @@
 use maud::{html, Markup};
 use swarm_core::controller::config::{ObjectShape, Preset};
 use swarm_core::lab::scenes::LabScene;
+use swarm_core::look::FIELD_PX;
 use swarm_core::rng::MAX_SEED;
 use swarm_core::visualization::Visualization;
 use swarm_core::watch_protocol::{Overlay, Speed, WatchAction};
@@ -83,10 +84,10 @@ pub fn watch_page(s: &Settings, worlds: &[&str], limits: &Limits) -> Markup {
                     button type="button" data-watch=(WatchAction::Restart.name()) { "Restart" }
                 }
                 @if let Some(lab) = s.lab {
-                    canvas id="game-canvas" width="600" height="600" data-lab=(lab.name()) data-noise=(s.noise)
+                    canvas id="game-canvas" width=(FIELD_PX) height=(FIELD_PX) data-lab=(lab.name()) data-noise=(s.noise)
                         data-seed=(s.seed) tabindex="0" role="img" aria-label=(format!("The field of the run {}", lab.title())) {}
                 } @else {
-                    canvas id="game-canvas" width="600" height="600" data-world=(s.world) data-preset=(s.preset)
+                    canvas id="game-canvas" width=(FIELD_PX) height=(FIELD_PX) data-world=(s.world) data-preset=(s.preset)
                         data-robots=(s.robots) data-noise=(s.noise) data-shape=(s.shape) data-view=(s.view)
                         data-seed=(s.seed) tabindex="0" role="img"
                         aria-label=(format!("The field of {}: the robots, the object, the maze and the controller's overlays", s.world)) {}
