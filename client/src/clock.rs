@@ -1,10 +1,12 @@
-//! The fixed-step accumulator that turns animation-frame timestamps into simulation ticks.
+//! The fixed-step accumulator that turns animation-frame timestamps into simulation ticks,
+//! the frame's time budget, and the one loop that forwards a frame's ticks to a run.
 //!
 //! The simulation always advances in whole 1/60 s ticks (the record is replayed tick by tick
 //! on the server), so the browser's frame rate must only decide *when* ticks run, never how
 //! long they are: a 144 Hz screen runs a tick on some frames and none on others, a 30 Hz one
 //! runs two per frame. This struct is pure (no clocks of its own) so it is tested natively.
 
+use swarm_core::input::ControlInput;
 use swarm_core::time::TICK_HZ;
 
 /// Length of one tick in milliseconds (the unit of `requestAnimationFrame` timestamps).
@@ -29,6 +31,33 @@ pub const TICK_BUDGET_MS: f64 = 40.0;
 /// the frame's ticks have taken less than [`TICK_BUDGET_MS`] (`spent_ms` since the first).
 pub fn within_budget(ran: u32, spent_ms: f64) -> bool {
     ran == 0 || spent_ms < TICK_BUDGET_MS
+}
+
+/// A run that the page's frames drive tick by tick: the play page's trial, `/watch`'s
+/// controller run and a lab run.
+pub trait Ticked {
+    /// Whether the next tick may run (the run has neither ended nor paused).
+    fn ticking(&self) -> bool;
+    /// One tick, with the input sampled for it (a run without a player ignores it).
+    fn tick(&mut self, input: ControlInput);
+}
+
+/// Forwards up to `n` ticks to `run`, each with one `input()` sample, while it ticks and
+/// `more(ran)` allows another (the frame's budget, [`within_budget`]; always true for the
+/// manual clock's ticks). The ticks `more` cuts are not owed later: the run slows down.
+/// Returns the ticks run.
+pub fn forward(
+    run: &mut impl Ticked,
+    n: u32,
+    mut input: impl FnMut() -> ControlInput,
+    mut more: impl FnMut(u32) -> bool,
+) -> u32 {
+    let mut ran = 0;
+    while ran < n && run.ticking() && more(ran) {
+        run.tick(input());
+        ran += 1;
+    }
+    ran
 }
 
 /// How early a tick may run. Frame timestamps jitter by a fraction of a millisecond around
@@ -134,6 +163,44 @@ mod tests {
         assert!(within_budget(0, 1000.0), "the game never stops");
         assert!(within_budget(5, TICK_BUDGET_MS - 0.1));
         assert!(!within_budget(1, TICK_BUDGET_MS));
+    }
+
+    /// A run that ends after `left` ticks, logging each tick's input.
+    struct Countdown {
+        left: u32,
+        inputs: Vec<ControlInput>,
+    }
+
+    impl Ticked for Countdown {
+        fn ticking(&self) -> bool {
+            self.left > 0
+        }
+        fn tick(&mut self, input: ControlInput) {
+            self.left -= 1;
+            self.inputs.push(input);
+        }
+    }
+
+    #[test]
+    fn forwarding_stops_at_n_at_the_runs_end_or_where_the_budget_says() {
+        let mut run = Countdown {
+            left: 5,
+            inputs: Vec::new(),
+        };
+        let mut samples: u8 = 0;
+        let mut input = || {
+            samples += 1;
+            ControlInput::keys(samples)
+        };
+        assert_eq!(forward(&mut run, 2, &mut input, |_| true), 2);
+        assert_eq!(forward(&mut run, 10, &mut input, |ran| ran < 1), 1, "the budget");
+        assert_eq!(forward(&mut run, 10, &mut input, |_| true), 2, "the run's end");
+        assert_eq!(forward(&mut run, 10, &mut input, |_| true), 0);
+        assert_eq!(
+            run.inputs,
+            (1..=5u8).map(ControlInput::keys).collect::<Vec<_>>(),
+            "one sample per tick run, none more"
+        );
     }
 
     #[test]

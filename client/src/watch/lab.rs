@@ -4,12 +4,13 @@
 //! laws have no keys to hand the swarm back to. What the overlays draw comes from the last
 //! [`LabSample`].
 
+use swarm_core::input::ControlInput;
 use swarm_core::lab::scenes::LabScene;
 use swarm_core::lab::{LabRun, LabSample};
 use swarm_core::watch_protocol::Speed;
 
 use super::overlay::{Arrow, Ellipse, Marks, Toggles};
-use crate::clock::FixedStep;
+use crate::clock::{self, FixedStep, Ticked};
 
 /// The control arrow's scale: the lab's u is in newtons per robot, about 20 at the start of a
 /// 5 m step with Kp = 4, so one world unit of arrow per 10 N keeps it on the field.
@@ -76,21 +77,12 @@ impl LabWatch {
             return 0;
         }
         let n = self.clock.advance(now_ms) * self.speed.ticks();
-        self.run_ticks_while(n, more)
+        clock::forward(self, n, ControlInput::default, more)
     }
 
     /// Up to `n` ticks, stopping at the run's end.
     pub fn run_ticks(&mut self, n: u32) -> u32 {
-        self.run_ticks_while(n, |_| true)
-    }
-
-    fn run_ticks_while(&mut self, n: u32, mut more: impl FnMut(u32) -> bool) -> u32 {
-        let mut ran = 0;
-        while ran < n && !self.is_finished() && more(ran) {
-            self.last = Some(self.run.step());
-            ran += 1;
-        }
-        ran
+        clock::forward(self, n, ControlInput::default, |_| true)
     }
 
     pub fn toggle_pause(&mut self) {
@@ -129,6 +121,17 @@ impl LabWatch {
             (true, true, false) => "Gathering x",
             (true, false, true) => "Gathering y",
         }
+    }
+}
+
+impl Ticked for LabWatch {
+    fn ticking(&self) -> bool {
+        !self.is_finished()
+    }
+
+    /// The law alone steers: a lab run takes no input.
+    fn tick(&mut self, _input: ControlInput) {
+        self.last = Some(self.run.step());
     }
 }
 

@@ -16,7 +16,7 @@ use swarm_core::sim::Simulation;
 use swarm_core::watch_protocol::Speed;
 
 use super::world::{Prepared, RecordKey};
-use crate::clock::FixedStep;
+use crate::clock::{self, FixedStep, Ticked};
 
 /// Who gives the input.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -143,38 +143,17 @@ impl Watch {
             return 0;
         }
         let n = self.clock.advance(now_ms) * self.speed.ticks();
-        self.run_ticks_while(n, keys, more)
+        clock::forward(self, n, keys, more)
     }
 
     /// Runs up to `n` ticks, stopping at the end. Returns the ticks run.
     pub fn run_ticks(&mut self, n: u32, keys: impl FnMut() -> ControlInput) -> u32 {
-        self.run_ticks_while(n, keys, |_| true)
-    }
-
-    /// [`Self::run_ticks`], stopping early when `more(ran)` says no.
-    fn run_ticks_while(
-        &mut self,
-        n: u32,
-        mut keys: impl FnMut() -> ControlInput,
-        mut more: impl FnMut(u32) -> bool,
-    ) -> u32 {
-        let mut ran = 0;
-        while ran < n && !self.is_finished() && more(ran) {
-            let human = keys();
-            self.tick(human);
-            ran += 1;
-        }
-        ran
+        clock::forward(self, n, keys, |_| true)
     }
 
     /// One tick while paused (or running); false at the end.
     pub fn step(&mut self, keys: impl FnMut() -> ControlInput) -> bool {
         self.run_ticks(1, keys) == 1
-    }
-
-    /// One tick of the shared stepper, with the keys when the human drives.
-    fn tick(&mut self, human: ControlInput) {
-        self.run.step((self.driver == Driver::Human).then_some(human));
     }
 
     pub fn toggle_pause(&mut self) {
@@ -263,6 +242,18 @@ impl Watch {
         } else {
             None
         }
+    }
+}
+
+impl Ticked for Watch {
+    fn ticking(&self) -> bool {
+        !self.is_finished()
+    }
+
+    /// One tick of the shared stepper, with the keys when the human drives (sampled every
+    /// tick all the same).
+    fn tick(&mut self, human: ControlInput) {
+        self.run.step((self.driver == Driver::Human).then_some(human));
     }
 }
 
