@@ -1,65 +1,19 @@
-//! The two server calls of a trial: `POST /api/trials/start` and `POST /api/trials` (the
-//! latter only through [`crate::outbox`], which keeps a record until it is acknowledged).
+//! The server calls of a trial: `POST /api/trials/start`, `POST /api/trials` (only through
+//! [`crate::outbox`], which keeps a record until it is acknowledged) and
+//! `GET /api/trials/{id}/status`, in the core's messages (`swarm_core::trial_protocol`) at
+//! its paths.
 //!
 //! The fetch plumbing is thin; parsing answers (and turning failures into a sentence the
 //! player can read) is pure and tested natively.
 
-use serde::{Deserialize, Serialize};
+use serde::de::DeserializeOwned;
+use serde::Deserialize;
+use serde_json::Value;
 use swarm_core::game::ParameterValue;
-use swarm_core::record::TrialRecord;
+use swarm_core::trial_protocol::{paths, ErrorBody, Receipt, StartRequest, Started, StatusView, Submission};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_futures::JsFuture;
 use web_sys::{AbortSignal, Request, RequestCredentials, RequestInit, Response};
-
-use crate::frame_meter::FrameReport;
-
-pub const START_URL: &str = "/api/trials/start";
-pub const SUBMIT_URL: &str = "/api/trials";
-
-/// What the server assigned to a new trial. Unknown fields are ignored so the server may
-/// add some without breaking deployed clients.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-pub struct TrialStart {
-    pub trial_id: String,
-    pub game: String,
-    /// Absent or null means the game's default variant.
-    #[serde(default)]
-    pub variant: Option<String>,
-    pub parameter: ParameterValue,
-    pub seed: u64,
-}
-
-/// An automatic controller's trial: the controller's preset and the world the viewer chose
-/// (the server stores it as `source = 'ai'`, apart from the human trials).
-#[derive(Serialize)]
-struct AiStartBody<'a> {
-    game: &'a str,
-    controller: &'a str,
-    variant: &'a str,
-    parameter: &'a ParameterValue,
-    seed: u64,
-}
-
-#[derive(Serialize)]
-struct SubmitBody<'a> {
-    trial_id: &'a str,
-    record: &'a TrialRecord,
-    /// The page's frame report, outside the replayed record (absent when none was measured).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    diagnostics: Option<&'a FrameReport>,
-}
-
-/// The server's receipt for a submitted record.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-pub struct Submitted {
-    pub id: String,
-    pub status: String,
-}
-
-#[derive(Deserialize)]
-struct ErrorBody {
-    error: String,
-}
 
 /// The message of the API's own error answer (`{"error": …}`), if the body is one.
 pub fn server_error(body: &str) -> Option<String> {
@@ -81,39 +35,47 @@ pub fn error_text(status: u16, body: &str) -> String {
     }
 }
 
-fn parse_success<T: for<'de> Deserialize<'de>>(status: u16, body: &str) -> Result<T, String> {
+/// Why an answer's body is not the message it should be.
+fn not_understood(e: impl std::fmt::Display) -> String {
+    format!("the server's answer was not understood ({e})")
+}
+
+fn parse_success<T: DeserializeOwned>(status: u16, body: &str) -> Result<T, String> {
     if !(200..300).contains(&status) {
         return Err(error_text(status, body));
     }
-    serde_json::from_str(body).map_err(|e| format!("the server's answer was not understood ({e})"))
+    serde_json::from_str(body).map_err(not_understood)
 }
 
-pub fn parse_start(status: u16, body: &str) -> Result<TrialStart, String> {
+pub fn parse_start(status: u16, body: &str) -> Result<Started, String> {
     parse_success(status, body)
 }
 
-pub fn parse_submitted(status: u16, body: &str) -> Result<Submitted, String> {
+pub fn parse_receipt(status: u16, body: &str) -> Result<Receipt, String> {
     parse_success(status, body)
 }
 
+/// The answer to `GET /api/trials/{id}/status`.
+pub fn parse_status(status: u16, body: &str) -> Result<StatusView, String> {
+    parse_success(status, body)
+}
+
+/// An automatic controller's trial: the controller's preset and the world the viewer chose
+/// (the server stores it as `source = 'ai'`, apart from the human trials).
 pub fn ai_start_body(game: &str, controller: &str, variant: &str, parameter: &ParameterValue, seed: u64) -> String {
-    let body = AiStartBody {
-        game,
-        controller,
-        variant,
-        parameter,
-        seed,
+    let body = StartRequest {
+        game: game.to_owned(),
+        controller: Some(controller.to_owned()),
+        variant: Some(variant.to_owned()),
+        parameter: Some(parameter.clone()),
+        seed: Some(seed),
     };
     serde_json::to_string(&body).expect("a struct of strings and numbers serialises")
 }
 
-pub fn submit_body(trial_id: &str, record: &TrialRecord, diagnostics: Option<&FrameReport>) -> String {
-    let body = SubmitBody {
-        trial_id,
-        record,
-        diagnostics,
-    };
-    serde_json::to_string(&body).expect("a trial record serialises")
+/// The body of `POST /api/trials`.
+pub fn submit_body(submission: &Submission) -> String {
+    serde_json::to_string(submission).expect("a trial record serialises")
 }
 
 /// Readable text of a JS exception or rejection value.
@@ -170,7 +132,7 @@ pub async fn get_text(url: &str, accept: &str) -> Result<(u16, String), String> 
 pub async fn post_submission(body: &str) -> Result<Reply, String> {
     fetch_text(
         "POST",
-        SUBMIT_URL,
+        paths::SUBMIT,
         Some(body),
         "application/json",
         Some(SUBMIT_TIMEOUT_MS),
@@ -202,7 +164,7 @@ pub fn post_submission_keepalive(body: &str) -> bool {
     if js_sys::Reflect::set(&init, &"keepalive".into(), &JsValue::TRUE).is_err() {
         return false;
     }
-    let Ok(request) = Request::new_with_str_and_init(SUBMIT_URL, &init) else {
+    let Ok(request) = Request::new_with_str_and_init(paths::SUBMIT, &init) else {
         return false;
     };
     if request.headers().set("Content-Type", "application/json").is_err() {
@@ -269,42 +231,60 @@ async fn fetch_text(
 }
 
 /// The play page's answer to its trial request, which `static/js/trial-start.js` sends
-/// while the module downloads: `{status, body}`, or `{error}` where there was no answer.
+/// while the module downloads and reads once: `{status, body}`, the body as the JSON it
+/// parsed (or as its text, where it is none), or `{error}` where there was no answer.
 #[derive(Debug, Deserialize)]
 #[serde(untagged)]
 pub enum PageStart {
-    Answer { status: u16, body: String },
+    Answer { status: u16, body: Value },
     Unreachable { error: String },
 }
 
-/// The trial of the page's request (see [`PageStart`]), or the sentence why not.
-pub fn parse_page_start(answer: PageStart) -> Result<TrialStart, String> {
+/// The trial of the page's request (see [`PageStart`]), or the sentence why not: what
+/// [`parse_start`] says of the same answer as text.
+pub fn parse_page_start(answer: PageStart) -> Result<Started, String> {
     match answer {
-        PageStart::Answer { status, body } => parse_start(status, &body),
+        PageStart::Answer { status, body } if (200..300).contains(&status) => {
+            Started::deserialize(body).map_err(not_understood)
+        }
+        PageStart::Answer {
+            status,
+            body: Value::String(text),
+        } => Err(error_text(status, &text)),
+        PageStart::Answer { status, body } => Err(ErrorBody::deserialize(&body)
+            .map(|b| b.error)
+            .unwrap_or_else(|_| error_text(status, &body.to_string()))),
         PageStart::Unreachable { error } => Err(format!("could not reach the server ({error})")),
     }
 }
 
-/// Awaits the play page's trial request (the promise of `requestTrial`).
-pub async fn started_trial(request: js_sys::Promise) -> Result<TrialStart, String> {
+/// Awaits the play page's trial request (the promise of `requestTrial`) and takes its
+/// answer over as the object the script parsed: converted, not parsed again.
+pub async fn started_trial(request: js_sys::Promise) -> Result<Started, String> {
     let answer = JsFuture::from(request).await.map_err(|e| js_error_text(&e))?;
-    let text = js_sys::JSON::stringify(&answer).map_err(|e| js_error_text(&e))?;
-    let answer = serde_json::from_str(&String::from(text))
+    let answer = serde_wasm_bindgen::from_value(answer)
         .map_err(|e| format!("the page's trial request gave no answer the game understands ({e})"))?;
     parse_page_start(answer)
 }
 
 /// Registers an automatic controller's trial with the world it ran (see [`ai_start_body`]).
-pub async fn start_ai_trial(body: &str) -> Result<TrialStart, String> {
-    let (status, body) = post_json(START_URL, body).await?;
+pub async fn start_ai_trial(body: &str) -> Result<Started, String> {
+    let (status, body) = post_json(paths::START, body).await?;
     parse_start(status, &body)
+}
+
+/// Where the verification of the asking participant's trial `trial_id` is.
+pub async fn trial_status(trial_id: &str) -> Result<StatusView, String> {
+    let (status, body) = get_text(&paths::status(trial_id), "application/json").await?;
+    parse_status(status, &body)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use swarm_core::input::{InputLog, InputRun, Keys};
-    use swarm_core::record::Outcome;
+    use swarm_core::record::{Outcome, TrialRecord};
+    use swarm_core::trial_protocol::{FrameReport, TrialStatus};
 
     #[test]
     fn parses_the_start_answer() {
@@ -339,20 +319,48 @@ mod tests {
             .starts_with("the server's answer was not understood"));
     }
 
+    /// What `requestTrial` resolves to, as the JSON of the object it hands over.
+    fn page_answer(json: &str) -> Result<Started, String> {
+        parse_page_start(serde_json::from_str(json).unwrap())
+    }
+
     #[test]
     fn the_pages_trial_request_is_read_as_the_start_answer_or_the_reason_there_was_none() {
-        let answer = |json: &str| parse_page_start(serde_json::from_str(json).unwrap());
-        let ok =
-            r#"{"status":201,"body":"{\"trial_id\":\"x\",\"game\":\"foraging\",\"parameter\":\"global\",\"seed\":4}"}"#;
-        assert_eq!(answer(ok).unwrap().game, "foraging");
+        let ok = r#"{"status":201,"body":{"trial_id":"x","game":"foraging","parameter":"global","seed":4}}"#;
+        let start = page_answer(ok).unwrap();
+        assert_eq!((start.game.as_str(), start.seed), ("foraging", 4));
+        assert_eq!(start.parameter, ParameterValue::Choice("global".into()));
         assert_eq!(
-            answer(r#"{"status":403,"body":"{\"error\":\"accept the consent first\"}"}"#).unwrap_err(),
+            page_answer(r#"{"status":403,"body":{"error":"accept the consent first"}}"#).unwrap_err(),
             "accept the consent first"
         );
         assert_eq!(
-            answer(r#"{"error":"Failed to fetch"}"#).unwrap_err(),
+            page_answer(r#"{"error":"Failed to fetch"}"#).unwrap_err(),
             "could not reach the server (Failed to fetch)"
         );
+    }
+
+    #[test]
+    fn the_pages_trial_request_words_failures_as_the_answer_as_text_would_be() {
+        // A body that was not JSON comes as its text.
+        for (status, text) in [(502, "<html>Bad gateway</html>"), (500, "oops"), (503, "")] {
+            let json = serde_json::json!({ "status": status, "body": text }).to_string();
+            assert_eq!(page_answer(&json).unwrap_err(), error_text(status, text));
+        }
+        // JSON that is not the API's error, and a success that is no trial.
+        assert_eq!(
+            page_answer(r#"{"status":500,"body":{"oops":1}}"#).unwrap_err(),
+            error_text(500, r#"{"oops":1}"#)
+        );
+        for body in ["{}", r#""<html>Sign in</html>""#, "null"] {
+            let json = format!(r#"{{"status":201,"body":{body}}}"#);
+            assert!(
+                page_answer(&json)
+                    .unwrap_err()
+                    .starts_with("the server's answer was not understood"),
+                "{body}"
+            );
+        }
     }
 
     #[test]
@@ -372,27 +380,49 @@ mod tests {
             end_reason: None,
         };
         let record_json = r#"{"game":"varying-number","variant":"constant-total-force","parameter":137,"seed":5,"input":[{"n":3,"k":4}],"outcome":"won","completion_ticks":3}"#;
-        assert_eq!(
-            submit_body("t-1", &record, None),
-            format!(r#"{{"trial_id":"t-1","record":{record_json}}}"#)
-        );
-        let report = FrameReport {
-            ticks_per_second: 59.5,
-            frames_per_second: 30.0,
+        let mut submission = Submission {
+            trial_id: "t-1".into(),
+            record,
+            diagnostics: None,
         };
         assert_eq!(
-            submit_body("t-1", &record, Some(&report)),
+            submit_body(&submission),
+            format!(r#"{{"trial_id":"t-1","record":{record_json}}}"#)
+        );
+        submission.diagnostics = Some(FrameReport {
+            ticks_per_second: Some(59.5),
+            frames_per_second: Some(30.0),
+        });
+        assert_eq!(
+            submit_body(&submission),
             format!(
                 r#"{{"trial_id":"t-1","record":{record_json},"diagnostics":{{"ticks_per_second":59.5,"frames_per_second":30.0}}}}"#
             )
         );
-        let receipt = parse_submitted(201, r#"{"id":"abc","status":"unverified"}"#).unwrap();
+        let receipt = parse_receipt(201, r#"{"id":"abc","status":"pending"}"#).unwrap();
         assert_eq!(
             receipt,
-            Submitted {
+            Receipt {
                 id: "abc".into(),
-                status: "unverified".into()
+                status: TrialStatus::Pending
             }
         );
+    }
+
+    #[test]
+    fn a_trials_status_is_read_from_its_json() {
+        let view = parse_status(200, r#"{"id":"abc","status":"pending"}"#).unwrap();
+        assert_eq!(view.status, TrialStatus::Pending);
+        let rejected = parse_status(
+            200,
+            r#"{"id":"abc","status":"rejected","rejection_reason":"the replay ended at tick 90"}"#,
+        )
+        .unwrap();
+        assert_eq!(rejected.status, TrialStatus::Rejected);
+        assert_eq!(
+            parse_status(404, r#"{"error":"no such trial"}"#).unwrap_err(),
+            "no such trial"
+        );
+        assert!(parse_status(200, r#"{"id":"abc","status":"unverified"}"#).is_err());
     }
 }

@@ -4,18 +4,17 @@
 //! its completion code and link) as an HTML fragment at `/trials/{id}/end`; this puts it
 //! into the page's `#end-screen` and shows it. On the maze games it adds "Watch the AI play
 //! this maze", a link to `/watch` with the same level. A trial the server has not verified
-//! yet comes back "being checked" (`data-status="pending"`): the fragment is fetched again a
-//! little later, until the verdict is in (its star, its place among everyone's).
+//! yet is "being checked": its status (`GET /api/trials/{id}/status`) is asked again a
+//! little later, until the verdict is in, and then the fragment is fetched anew (its star,
+//! its place among everyone's).
 
 use swarm_core::game::ParameterValue;
+use swarm_core::trial_protocol::{paths, StatusView, TrialStatus};
+use wasm_bindgen::JsValue;
+use web_sys::{Document, Element};
 
 use crate::api;
 use crate::watch::world::World;
-
-/// Where the fragment of a trial's end screen is.
-pub fn url(trial_id: &str) -> String {
-    format!("/trials/{trial_id}/end")
-}
 
 /// `/watch` on the world and level of a finished trial, if the controller can drive it.
 pub fn watch_url(game: &str, parameter: &ParameterValue) -> Option<String> {
@@ -27,18 +26,16 @@ pub fn watch_url(game: &str, parameter: &ParameterValue) -> Option<String> {
     Some(format!("/watch?world={game}{level}"))
 }
 
-/// Waits before asking again for the end screen of a trial awaiting its verdict: soon at
-/// first (verification takes well under a second), then less often, about a minute in all.
+/// Waits before asking again for the status of a trial awaiting its verdict: soon at first
+/// (verification takes well under a second), then less often, about a minute in all.
 const RECHECK_MS: [i32; 8] = [500, 1000, 1500, 2000, 4000, 8000, 15_000, 30_000];
 
-/// Whether the fragment is of a trial awaiting its verdict.
-fn awaits_verdict(html: &str) -> bool {
-    html.contains("data-status=\"pending\"")
-}
+/// The button under the server's end screen on the maze games.
+const WATCH_BUTTON: &str = "Watch the AI play this maze";
 
-/// The button under the server's end screen.
-fn watch_button(url: &str) -> String {
-    format!("<p class=\"end-actions\"><a class=\"button\" href=\"{url}\">Watch the AI play this maze</a></p>")
+/// Whether the trial still awaits its verdict (so its end screen will change).
+fn awaits_verdict(view: &StatusView) -> bool {
+    view.status == TrialStatus::Pending
 }
 
 pub async fn show(trial_id: &str, game: &str, parameter: &ParameterValue) {
@@ -48,36 +45,79 @@ pub async fn show(trial_id: &str, game: &str, parameter: &ParameterValue) {
     let Some(section) = document.get_element_by_id("end-screen") else {
         return;
     };
-    let waits = std::iter::once(0).chain(RECHECK_MS);
-    for (round, wait) in waits.enumerate() {
-        if wait > 0 && api::sleep_ms(wait).await.is_err() {
+    let watch = watch_url(game, parameter);
+    let screen = EndScreen {
+        document: &document,
+        section: &section,
+        trial_id,
+        watch: watch.as_deref(),
+    };
+    if !screen.fetch().await {
+        return;
+    }
+    let _ = section.remove_attribute("hidden");
+    section.scroll_into_view();
+    for wait in RECHECK_MS {
+        if api::sleep_ms(wait).await.is_err() {
             return;
         }
-        match api::get_text(&url(trial_id), "text/html").await {
-            Ok((200, mut html)) => {
-                let pending = awaits_verdict(&html);
-                if let Some(url) = watch_url(game, parameter) {
-                    html.push_str(&watch_button(&url));
-                }
-                section.set_inner_html(&html);
-                if round == 0 {
-                    let _ = section.remove_attribute("hidden");
-                    section.scroll_into_view();
-                }
-                if !pending {
-                    return;
-                }
-            }
-            Ok((status, body)) => {
-                let message = api::error_text(status, &body);
-                web_sys::console::error_1(&format!("SwarmControl: no end screen: {message}").into());
+        match api::trial_status(trial_id).await {
+            Ok(view) if awaits_verdict(&view) => {}
+            // The verdict is in (the fragment shown may be of before it): the screen anew.
+            Ok(_) => {
+                screen.fetch().await;
                 return;
             }
             Err(message) => {
-                web_sys::console::error_1(&format!("SwarmControl: no end screen: {message}").into());
+                web_sys::console::error_1(&format!("SwarmControl: no status of the trial: {message}").into());
                 return;
             }
         }
+    }
+}
+
+/// The page's end screen of one trial.
+struct EndScreen<'a> {
+    document: &'a Document,
+    section: &'a Element,
+    trial_id: &'a str,
+    /// Where "Watch the AI play this maze" leads, on the maze games.
+    watch: Option<&'a str>,
+}
+
+impl EndScreen<'_> {
+    /// Fetches the server's fragment and puts it in the section (with the button);
+    /// whether there was one.
+    async fn fetch(&self) -> bool {
+        let failed = match api::get_text(&paths::end_screen(self.trial_id), "text/html").await {
+            Ok((200, html)) => {
+                self.section.set_inner_html(&html);
+                if let Some(url) = self.watch {
+                    if let Err(e) = self.add_watch_button(url) {
+                        web_sys::console::error_2(&"SwarmControl: no watch button:".into(), &e);
+                    }
+                }
+                return true;
+            }
+            Ok((status, body)) => api::error_text(status, &body),
+            Err(message) => message,
+        };
+        web_sys::console::error_1(&format!("SwarmControl: no end screen: {failed}").into());
+        false
+    }
+
+    /// `<p class="end-actions"><a class="button" href=URL>Watch the AI play this maze</a></p>`
+    /// under the fragment.
+    fn add_watch_button(&self, url: &str) -> Result<(), JsValue> {
+        let actions = self.document.create_element("p")?;
+        actions.set_class_name("end-actions");
+        let button = self.document.create_element("a")?;
+        button.set_class_name("button");
+        button.set_attribute("href", url)?;
+        button.set_text_content(Some(WATCH_BUTTON));
+        actions.append_child(&button)?;
+        self.section.append_child(&actions)?;
+        Ok(())
     }
 }
 
@@ -101,20 +141,14 @@ mod tests {
             "the pyramid"
         );
         assert_eq!(watch_url("foraging", &ParameterValue::Choice("global".into())), None);
-        assert!(watch_button("/watch?world=varying-number").contains("Watch the AI play this maze"));
     }
 
     #[test]
     fn only_a_trial_awaiting_its_verdict_is_asked_for_again() {
-        assert!(awaits_verdict(
-            "<div class=\"end-screen-body\" data-status=\"pending\">"
-        ));
-        assert!(!awaits_verdict(
-            "<div class=\"end-screen-body\" data-status=\"verified\">"
-        ));
-        assert!(!awaits_verdict(
-            "<div class=\"end-screen-body\" data-status=\"rejected\">"
-        ));
+        let status = |json: &str| awaits_verdict(&api::parse_status(200, json).unwrap());
+        assert!(status(r#"{"id":"t","status":"pending"}"#));
+        assert!(!status(r#"{"id":"t","status":"verified"}"#));
+        assert!(!status(r#"{"id":"t","status":"rejected","rejection_reason":"why"}"#));
         assert!(RECHECK_MS.iter().map(|ms| i64::from(*ms)).sum::<i64>() >= 60_000);
     }
 }

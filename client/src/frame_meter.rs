@@ -4,17 +4,11 @@
 //! real time (the frame's time budget, `clock::TICK_BUDGET_MS`, cuts ticks there). Nothing
 //! checks it: it is what the page measured, stated as such in the data dictionary.
 
-use serde::Serialize;
-
 /// The highest rate reported; a higher measure is cut to this.
 pub use swarm_core::record::MAX_REPORTED_RATE as MAX_RATE;
-
-/// The two rates, per wall second, to one decimal.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct FrameReport {
-    pub ticks_per_second: f64,
-    pub frames_per_second: f64,
-}
+/// The report sent: the two rates, per wall second, to one decimal (this page measures
+/// both, or neither yet).
+pub use swarm_core::trial_protocol::FrameReport;
 
 /// Counts running frames, the ticks they ran and the wall time between them. A frame outside
 /// the running phase (the overview, a pause, a hidden page) breaks the count, so the time
@@ -59,8 +53,8 @@ impl FrameMeter {
         let per_second = |n: u32| (f64::from(n) * 1000.0 / self.measured_ms).min(MAX_RATE);
         let tenth = |x: f64| (x * 10.0).round() / 10.0;
         Some(FrameReport {
-            ticks_per_second: tenth(per_second(self.ticks)),
-            frames_per_second: tenth(per_second(self.frames)),
+            ticks_per_second: Some(tenth(per_second(self.ticks))),
+            frames_per_second: Some(tenth(per_second(self.frames))),
         })
     }
 }
@@ -80,8 +74,8 @@ mod tests {
         assert_eq!(
             m.report(),
             Some(FrameReport {
-                ticks_per_second: 60.0,
-                frames_per_second: 30.0
+                ticks_per_second: Some(60.0),
+                frames_per_second: Some(30.0)
             })
         );
     }
@@ -99,7 +93,7 @@ mod tests {
             m.running(61_000.0 + f64::from(i) * 125.0, 1);
         }
         let r = m.report().unwrap();
-        assert_eq!((r.ticks_per_second, r.frames_per_second), (8.0, 8.0));
+        assert_eq!((r.ticks_per_second, r.frames_per_second), (Some(8.0), Some(8.0)));
     }
 
     #[test]
@@ -111,6 +105,6 @@ mod tests {
         m.running(f64::NAN, 5);
         assert_eq!(m.report(), None);
         m.running(100.01, 50);
-        assert_eq!(m.report().unwrap().ticks_per_second, MAX_RATE);
+        assert_eq!(m.report().unwrap().ticks_per_second, Some(MAX_RATE));
     }
 }

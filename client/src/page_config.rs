@@ -1,12 +1,13 @@
-//! What the page asks for, read from the game canvas's data attributes (set by the server):
-//! `data-game` always; on the sandbox page also `data-sandbox`, `data-parameter` (the value
-//! as JSON), `data-view` (a visualisation name, or empty for the game's own) and
-//! `data-seed`. Parsing is pure and tested natively.
+//! What the page asks for, read from the game canvas's data attributes (written by the
+//! server, named in `swarm_core::trial_protocol::page::attribute`): the game always; on the
+//! sandbox page also the sandbox mark, the parameter (the value as JSON), the view (a
+//! visualisation name, or empty for the game's own) and the seed. Parsing is pure and
+//! tested natively.
 
 use swarm_core::game::ParameterValue;
+use swarm_core::trial_protocol::page::attribute;
+use swarm_core::trial_protocol::Started;
 use swarm_core::visualization::Visualization;
-
-use crate::api::TrialStart;
 
 /// How the page runs its trial.
 #[derive(Clone, Debug, PartialEq)]
@@ -15,37 +16,39 @@ pub enum Mode {
     Experiment { game: String },
     /// Free play: parameter, seed and view chosen on the page, nothing recorded.
     Sandbox {
-        start: TrialStart,
+        start: Started,
         view: Option<Visualization>,
     },
 }
 
 /// The mode from the canvas attributes (`get` returns an attribute's value if present).
 pub fn mode(get: impl Fn(&str) -> Option<String>) -> Result<Mode, String> {
-    let game = get("data-game")
+    let game = get(attribute::GAME)
         .filter(|g| !g.is_empty())
-        .ok_or("the game canvas has no data-game attribute")?;
-    if get("data-sandbox").is_none() {
+        .ok_or_else(|| format!("the game canvas has no {} attribute", attribute::GAME))?;
+    if get(attribute::SANDBOX).is_none() {
         return Ok(Mode::Experiment { game });
     }
-    let parameter_text = get("data-parameter").ok_or("the sandbox canvas has no data-parameter")?;
+    let parameter_text =
+        get(attribute::PARAMETER).ok_or_else(|| format!("the sandbox canvas has no {}", attribute::PARAMETER))?;
     let parameter: ParameterValue = serde_json::from_str(&parameter_text)
         .map_err(|e| format!("the sandbox parameter {parameter_text:?} is not a value ({e})"))?;
-    let seed = get("data-seed")
+    let seed = get(attribute::SEED)
         .unwrap_or_else(|| "1".to_owned())
         .parse::<u64>()
         .map_err(|e| format!("the sandbox seed is not a whole number ({e})"))?;
-    let view = match get("data-view").filter(|v| !v.is_empty()) {
+    let view = match get(attribute::VIEW).filter(|v| !v.is_empty()) {
         None => None,
         Some(name) => Some(Visualization::from_name(&name).ok_or_else(|| format!("unknown view {name:?}"))?),
     };
     Ok(Mode::Sandbox {
-        start: TrialStart {
+        start: Started {
             trial_id: "sandbox".to_owned(),
             game,
             variant: None,
             parameter,
             seed,
+            controller: None,
         },
         view,
     })

@@ -1,9 +1,9 @@
 //! Every string the player reads, as pure functions so they are tested natively and the
-//! canvas code only places them.
+//! canvas code only places them. The headline of a finished trial is the core's
+//! (`swarm_core::trial_run::headline`), in the words of the server's end screen.
 
-use swarm_core::game::{InputModel, Measure};
+use swarm_core::game::InputModel;
 use swarm_core::mouse::MouseController;
-use swarm_core::time::ticks_to_seconds;
 
 /// "137 robots", "1 robot".
 pub fn robots_label(n: usize) -> String {
@@ -113,28 +113,6 @@ pub fn timer(ticks: u32) -> String {
 /// `#game-status` while a game runs (a live region: it changes with the phase only).
 pub const RUNNING_STATUS: &str = "The game is running; the time is shown on the field.";
 
-/// Headline of the win overlay.
-pub fn won_headline(ticks: u32) -> String {
-    format!("You finished in {} seconds!", seconds(ticks))
-}
-
-/// Headline of a game whose result is the share of robots saved: "You saved 87 % of the
-/// robots in 63.2 seconds." (the core's formatter, as the end screen shows it).
-pub fn saved_headline(percent: f64, ticks: u32) -> String {
-    let saved = Measure::PercentSaved.format(Measure::key_of_score(percent));
-    format!("You saved {saved} of the robots in {} seconds.", seconds(ticks))
-}
-
-/// Headline when the player left the game paused too long: the seconds of play the record
-/// has, and why it ended (the end screen says the same).
-pub fn inactive_headline(ticks: u32) -> String {
-    format!(
-        "The trial ended after {} seconds: {}.",
-        seconds(ticks),
-        swarm_core::trial_run::idle_end_clause()
-    )
-}
-
 /// How to leave a pause.
 fn resume_line(play: Play) -> &'static str {
     match play {
@@ -159,17 +137,6 @@ pub fn hidden_pause_lines(play: Play) -> [String; 2] {
         "Paused while the page was hidden.".to_owned(),
         resume_line(play).to_owned(),
     ]
-}
-
-/// Headline when the game's length limit ended the trial.
-pub fn abandoned_headline(max_ticks: u32) -> String {
-    let secs = ticks_to_seconds(max_ticks);
-    let minutes = secs / 60.0;
-    if secs >= 60.0 && minutes.fract() == 0.0 {
-        format!("Time is up: the limit is {minutes} minutes.")
-    } else {
-        format!("Time is up: the limit is {secs} seconds.")
-    }
 }
 
 pub const SAVING: &str = "Saving…";
@@ -285,29 +252,10 @@ mod tests {
     }
 
     #[test]
-    fn the_idle_end_gives_the_seconds_of_play_and_why_without_contradiction() {
-        assert_eq!(
-            inactive_headline(630),
-            "The trial ended after 10.5 seconds: no input for 10 seconds, and nobody came back during the 30-second pause."
-        );
-    }
-
-    #[test]
     fn timer_shows_simulated_tenths() {
         assert_eq!(timer(0), "Time: 0.0 s");
         assert_eq!(timer(738), "Time: 12.3 s");
         assert_eq!(timer(59), "Time: 1.0 s");
-        assert_eq!(won_headline(2541), "You finished in 42.4 seconds!");
-        assert_eq!(
-            saved_headline(87.0, 2541),
-            "You saved 87 % of the robots in 42.4 seconds."
-        );
-    }
-
-    #[test]
-    fn abandoned_names_the_limit() {
-        assert_eq!(abandoned_headline(15 * 60 * 60), "Time is up: the limit is 15 minutes.");
-        assert_eq!(abandoned_headline(30 * 60), "Time is up: the limit is 30 seconds.");
     }
 
     #[test]

@@ -4,9 +4,9 @@
 //! the game's length limit or after 30 s in the pause) → saved, queued (not acknowledged
 //! yet, kept by [`crate::outbox`] and sent again) or refused. A tick of the trial and its
 //! rules (the log, the win test, the time limit, the idle pause) are the core's
-//! `TrialRun`, the same the server's replay checks the record by; what is the page's own is
-//! here: the overview, the frame clock, the hidden page, the pause's wall-clock countdown,
-//! saving.
+//! `TrialRun`, the same the server's replay checks the record by, and the phase is read
+//! from its state; what is the page's own is here: the overview, the frame clock, the
+//! hidden page, the pause's wall-clock countdown, saving.
 
 use serde_json::{json, Value};
 use swarm_core::game::{GameDefinition, Measure};
@@ -14,11 +14,12 @@ use swarm_core::games;
 use swarm_core::input::ControlInput;
 use swarm_core::record::{EndReason, Outcome, TrialRecord};
 use swarm_core::sim::Simulation;
-use swarm_core::trial_run::{End, State, TrialRules, TrialRun};
+use swarm_core::trial_protocol::{Started, Submission};
+use swarm_core::trial_run::headline::Ending;
+use swarm_core::trial_run::{State, TrialRules, TrialRun};
 use swarm_core::visualization::Visualization;
 
-use crate::api::TrialStart;
-use crate::clock::FixedStep;
+use crate::clock::{self, FixedStep, Ticked};
 use crate::frame_meter::{FrameMeter, FrameReport};
 use crate::outbox::Delivery;
 
@@ -83,15 +84,19 @@ impl From<&Delivery> for Save {
 }
 
 pub struct Trial {
-    start: TrialStart,
+    start: Started,
     /// The resolved variant (the server's, or the game's default if it sent none).
     variant: &'static str,
-    /// The simulation, the log and the rules' counters.
+    /// The simulation, the log, the rules' counters and where the trial is by the rules:
+    /// running, in the idle pause or ended (and how).
     run: TrialRun,
-    phase: Phase,
+    /// The first direction key has been pressed: the overview is over.
+    begun: bool,
+    /// Paused because the page was hidden while the trial ran (the rules' run goes on
+    /// from where it stood when a key resumes it).
+    hidden_pause: bool,
     clock: FixedStep,
     save: Save,
-    pause_reason: PauseReason,
     /// When the visible stretch of the pause began (frame time), once a frame has seen it.
     paused_since_ms: Option<f64>,
     /// Pause time from earlier visible stretches: an idle pause's countdown stops while the
@@ -99,7 +104,6 @@ pub struct Trial {
     paused_before_ms: f64,
     /// The latest frame's time: when the page is hidden, the last moment the player saw it.
     last_frame_ms: f64,
-    abandon_reason: Option<EndReason>,
     /// What the game's result measures (a time, or the share saved).
     measure: Measure,
     /// How smoothly the running phase went, for the report sent beside the record.
@@ -108,7 +112,7 @@ pub struct Trial {
 
 impl Trial {
     /// The trial the server started: looks the game up and builds its simulation.
-    pub fn new(start: TrialStart) -> Result<Self, String> {
+    pub fn new(start: Started) -> Result<Self, String> {
         let game =
             games::find(&start.game).ok_or_else(|| format!("this page does not know the game {:?}", start.game))?;
         let variant = game.variant(start.variant.as_deref()).map_err(|e| e.to_string())?;
@@ -118,7 +122,7 @@ impl Trial {
     }
 
     /// A sandbox trial: built here (no server), shown in `view` if given, never recorded.
-    pub fn sandbox(start: TrialStart, view: Option<Visualization>) -> Result<Self, String> {
+    pub fn sandbox(start: Started, view: Option<Visualization>) -> Result<Self, String> {
         let game =
             games::find(&start.game).ok_or_else(|| format!("this page does not know the game {:?}", start.game))?;
         let variant = game.variant(start.variant.as_deref()).map_err(|e| e.to_string())?;
@@ -138,19 +142,18 @@ impl Trial {
         self.save == Save::NotRecorded
     }
 
-    fn from_parts(start: TrialStart, game: &GameDefinition, variant: &'static str, sim: Simulation) -> Self {
+    fn from_parts(start: Started, game: &GameDefinition, variant: &'static str, sim: Simulation) -> Self {
         Self {
             start,
             variant,
             run: TrialRun::new(sim, TrialRules::for_people(game)),
-            phase: Phase::Overview,
+            begun: false,
+            hidden_pause: false,
             clock: FixedStep::new(),
             save: Save::NotYet,
-            pause_reason: PauseReason::Idle,
             paused_since_ms: None,
             paused_before_ms: 0.0,
             last_frame_ms: 0.0,
-            abandon_reason: None,
             measure: game.measure,
             meter: FrameMeter::default(),
         }
@@ -160,8 +163,16 @@ impl Trial {
         self.run.sim()
     }
 
+    /// The phase: the overview until the first key, then the rules' state, in which a
+    /// running trial may stand paused because the page was hidden.
     pub fn phase(&self) -> Phase {
-        self.phase
+        match self.run.state() {
+            _ if !self.begun => Phase::Overview,
+            State::Ended(end) => Phase::Finished(end.outcome()),
+            State::IdlePaused => Phase::Paused,
+            State::Running if self.hidden_pause => Phase::Paused,
+            State::Running => Phase::Running,
+        }
     }
 
     pub fn save(&self) -> &Save {
@@ -178,23 +189,15 @@ impl Trial {
         self.run.rules().time_limit
     }
 
-    /// What the server (or the sandbox) started: game, parameter, seed.
-    pub fn start(&self) -> &TrialStart {
-        &self.start
-    }
-
-    pub fn trial_id(&self) -> &str {
-        &self.start.trial_id
-    }
-
     /// The first direction key: leaves the overview and starts the clock. Returns whether
     /// this call started the trial.
     pub fn begin(&mut self) -> bool {
-        if !matches!(self.phase, Phase::Overview | Phase::Paused) {
+        if !matches!(self.phase(), Phase::Overview | Phase::Paused) {
             return false;
         }
         // Also the way out of the pause (the key's tick is the next input: taps are latched).
-        self.phase = Phase::Running;
+        self.begun = true;
+        self.hidden_pause = false;
         self.run.resume();
         self.paused_since_ms = None;
         self.paused_before_ms = 0.0;
@@ -218,12 +221,12 @@ impl Trial {
         more: impl FnMut(u32) -> bool,
     ) -> u32 {
         self.check_pause(now_ms);
-        if self.phase != Phase::Running {
+        if !self.ticking() {
             self.meter.stopped();
             return 0;
         }
         let n = self.clock.advance(now_ms);
-        let ran = self.run_ticks_while(n, input, more);
+        let ran = clock::forward(self, n, input, more);
         self.meter.running(now_ms, ran);
         ran
     }
@@ -234,24 +237,27 @@ impl Trial {
         self.meter.report()
     }
 
+    /// In the idle pause, the rules' own (not a hidden page's).
+    fn idle_paused(&self) -> bool {
+        self.begun && self.run.state() == State::IdlePaused
+    }
+
     /// Ends an idle pause that has lasted PAUSE_MS_BEFORE_ABANDON (called every frame,
     /// whatever drives the ticks).
     pub fn check_pause(&mut self, now_ms: f64) {
         self.last_frame_ms = now_ms;
-        if self.phase != Phase::Paused || self.pause_reason != PauseReason::Idle {
+        if !self.idle_paused() {
             return;
         }
         self.paused_since_ms.get_or_insert(now_ms);
         if self.pause_left_ms(now_ms) <= 0.0 {
             self.run.leave();
-            self.phase = Phase::Finished(Outcome::Abandoned);
-            self.abandon_reason = Some(EndReason::Idle);
         }
     }
 
     /// Milliseconds left before an idle pause ends the trial (0 outside one).
     pub fn pause_left_ms(&self, now_ms: f64) -> f64 {
-        if self.phase != Phase::Paused || self.pause_reason != PauseReason::Idle {
+        if !self.idle_paused() {
             return 0.0;
         }
         let this_stretch = self.paused_since_ms.map_or(0.0, |since| now_ms - since);
@@ -260,7 +266,11 @@ impl Trial {
 
     /// Why the trial is paused (meaningful in [`Phase::Paused`] only).
     pub fn pause_reason(&self) -> PauseReason {
-        self.pause_reason
+        if self.hidden_pause {
+            PauseReason::Hidden
+        } else {
+            PauseReason::Idle
+        }
     }
 
     /// The page was hidden. Hidden time is neither play nor inactivity: a running trial
@@ -270,15 +280,14 @@ impl Trial {
     /// maximum ticks at once and an idle pause could end at once. Returns whether the trial
     /// changed.
     pub fn page_hidden(&mut self) -> bool {
-        match (self.phase, self.pause_reason) {
-            (Phase::Running, _) => {
-                self.phase = Phase::Paused;
-                self.pause_reason = PauseReason::Hidden;
+        match self.phase() {
+            Phase::Running => {
+                self.hidden_pause = true;
                 self.paused_since_ms = None;
                 self.paused_before_ms = 0.0;
                 true
             }
-            (Phase::Paused, PauseReason::Idle) => {
+            Phase::Paused if self.idle_paused() => {
                 if let Some(since) = self.paused_since_ms.take() {
                     self.paused_before_ms += (self.last_frame_ms - since).max(0.0);
                 }
@@ -288,62 +297,33 @@ impl Trial {
         }
     }
 
+    /// Why the trial ended abandoned, as its record states it (none while it runs, or won).
     pub fn abandon_reason(&self) -> Option<EndReason> {
-        self.abandon_reason
+        self.run.end().and_then(|end| end.reason())
     }
 
     /// The page goes away (closed, reloaded, navigated from) while the trial runs or is
-    /// paused: it ends abandoned, for the reason `left`, and its record is returned to be
-    /// saved at once (the first save, as [`Trial::start_saving`]). The overview is no trial
-    /// yet, a finished trial is saved already, a sandbox trial is never recorded: `None`.
-    pub fn page_left(&mut self) -> Option<TrialRecord> {
-        if !matches!(self.phase, Phase::Running | Phase::Paused) || self.save == Save::NotRecorded {
+    /// paused: it ends abandoned, for the reason `left`, and its submission is returned to
+    /// be sent at once (the first save, as [`Trial::start_saving`]). The overview is no
+    /// trial yet, a finished trial is saved already, a sandbox trial is never recorded:
+    /// `None`.
+    pub fn page_left(&mut self) -> Option<Submission> {
+        if !matches!(self.phase(), Phase::Running | Phase::Paused) || self.save == Save::NotRecorded {
             return None;
         }
         self.run.page_left();
-        self.phase = Phase::Finished(Outcome::Abandoned);
-        self.abandon_reason = Some(EndReason::Left);
         self.start_saving()
     }
 
     /// Runs up to `n` ticks, stopping early at the end of the trial or its idle pause.
     /// Returns the ticks run.
     pub fn run_ticks(&mut self, n: u32, input: impl FnMut() -> ControlInput) -> u32 {
-        self.run_ticks_while(n, input, |_| true)
-    }
-
-    /// [`Self::run_ticks`], stopping early when `more(ran)` says no.
-    fn run_ticks_while(
-        &mut self,
-        n: u32,
-        mut input: impl FnMut() -> ControlInput,
-        mut more: impl FnMut(u32) -> bool,
-    ) -> u32 {
-        let mut ran = 0;
-        while ran < n && self.phase == Phase::Running && more(ran) {
-            let state = self.run.step(input());
-            ran += 1;
-            match state {
-                State::Running => {}
-                State::Ended(End::Won) => self.phase = Phase::Finished(Outcome::Won),
-                State::Ended(end) => {
-                    self.phase = Phase::Finished(Outcome::Abandoned);
-                    self.abandon_reason = end.reason();
-                }
-                State::IdlePaused => {
-                    self.phase = Phase::Paused;
-                    self.pause_reason = PauseReason::Idle;
-                    self.paused_since_ms = None;
-                    self.paused_before_ms = 0.0;
-                }
-            }
-        }
-        ran
+        clock::forward(self, n, input, |_| true)
     }
 
     /// The record of the trial, once it is finished.
     pub fn record(&self) -> Option<TrialRecord> {
-        let Phase::Finished(outcome) = self.phase else {
+        let Phase::Finished(outcome) = self.phase() else {
             return None;
         };
         Some(TrialRecord {
@@ -354,19 +334,42 @@ impl Trial {
             input: self.run.log().clone(),
             outcome,
             completion_ticks: self.run.tick(),
-            end_reason: self.abandon_reason,
+            end_reason: self.abandon_reason(),
         })
     }
 
-    /// Marks the record as being sent and returns it; `None` if the trial is not finished
-    /// or a save has already been started (so it is sent once).
-    pub fn start_saving(&mut self) -> Option<TrialRecord> {
+    /// How the finished trial ended, for its headline (`None` before its end).
+    pub fn ending(&self) -> Option<Ending> {
+        let Phase::Finished(outcome) = self.phase() else {
+            return None;
+        };
+        Some(Ending {
+            measure: self.measure,
+            outcome,
+            end_reason: self.abandon_reason(),
+            ticks: self.run.tick(),
+            time_limit: self.max_ticks(),
+            share_saved: self
+                .result()
+                .filter(|(measure, _)| *measure == Measure::PercentSaved)
+                .map(|(_, share)| share),
+        })
+    }
+
+    /// Marks the trial as being sent and returns its submission (the record under its trial
+    /// id, with the page's frame report); `None` if the trial is not finished or a save has
+    /// already been started (so it is sent once).
+    pub fn start_saving(&mut self) -> Option<Submission> {
         if self.save != Save::NotYet {
             return None;
         }
         let record = self.record()?;
         self.save = Save::Saving;
-        Some(record)
+        Some(Submission {
+            trial_id: self.start.trial_id.clone(),
+            record,
+            diagnostics: self.frame_report(),
+        })
     }
 
     /// The answer to an attempt of the outbox: saved, kept to be sent again, or refused.
@@ -376,7 +379,7 @@ impl Trial {
 
     /// The phase as the test hook names it.
     pub fn phase_name(&self) -> &'static str {
-        match (&self.phase, &self.save) {
+        match (self.phase(), &self.save) {
             (Phase::Overview, _) => "overview",
             (Phase::Running, _) => "running",
             (Phase::Paused, _) => "paused",
@@ -406,7 +409,7 @@ impl Trial {
             Save::Failed(message) => (None, Some(message.as_str())),
             _ => (None, None),
         };
-        let outcome = match self.phase {
+        let outcome = match self.phase() {
             Phase::Finished(o) => Some(o.as_str()),
             _ => None,
         };
@@ -414,7 +417,7 @@ impl Trial {
             Save::Queued { reason, on_device } => json!({"reason": reason, "on_device": on_device}),
             _ => Value::Null,
         };
-        let pause_reason = match (self.phase, self.pause_reason) {
+        let pause_reason = match (self.phase(), self.pause_reason()) {
             (Phase::Paused, PauseReason::Idle) => Some("idle"),
             (Phase::Paused, PauseReason::Hidden) => Some("hidden"),
             _ => None,
@@ -467,6 +470,18 @@ impl Trial {
     }
 }
 
+/// A tick of the trial is the rules' own: it runs only while they say the trial runs (and
+/// the page shows it: neither the overview nor a hidden page's pause).
+impl Ticked for Trial {
+    fn ticking(&self) -> bool {
+        self.phase() == Phase::Running
+    }
+
+    fn tick(&mut self, input: ControlInput) {
+        self.run.step(input);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -475,15 +490,17 @@ mod tests {
     use swarm_core::games::varying_number;
     use swarm_core::input::Keys;
     use swarm_core::record::replay;
+    use swarm_core::trial_protocol::{Receipt, TrialStatus};
     use swarm_core::verify::{verify, PlayedBy, Verdict};
 
-    fn start(n: u32) -> TrialStart {
-        TrialStart {
+    fn start(n: u32) -> Started {
+        Started {
             trial_id: "trial-1".into(),
             game: "varying-number".into(),
             variant: Some("constant-total-force".into()),
             parameter: ParameterValue::Integer(n),
             seed: 123_456_789,
+            controller: None,
         }
     }
 
@@ -565,7 +582,9 @@ mod tests {
             t.begin();
             t.run_ticks(90, right);
             t.run_ticks(idle_after, idle);
-            let record = t.page_left().expect("a running or paused trial is recorded");
+            let submission = t.page_left().expect("a running or paused trial is recorded");
+            assert_eq!(submission.trial_id, "trial-1");
+            let record = submission.record;
             assert_eq!(
                 (record.outcome, record.end_reason, record.completion_ticks),
                 (Outcome::Abandoned, Some(EndReason::Left), 90 + idle_after)
@@ -678,8 +697,14 @@ mod tests {
         assert_eq!(t.frame(5000.0 + 32.0 * TICK_MS, right), 2);
         // The report sent beside the record says so: 7 ticks in 32 ticks' wall time.
         let report = t.frame_report().unwrap();
-        assert_eq!(report.ticks_per_second, (7.0 / 32.0 * 60.0_f64 * 10.0).round() / 10.0);
-        assert_eq!(report.frames_per_second, (6.0 / 32.0 * 60.0_f64 * 10.0).round() / 10.0);
+        assert_eq!(
+            report.ticks_per_second,
+            Some((7.0 / 32.0 * 60.0_f64 * 10.0).round() / 10.0)
+        );
+        assert_eq!(
+            report.frames_per_second,
+            Some((6.0 / 32.0 * 60.0_f64 * 10.0).round() / 10.0)
+        );
     }
 
     #[test]
@@ -693,8 +718,8 @@ mod tests {
         }
         assert!(t.page_hidden(), "a hidden page pauses");
         t.frame(91_500.0, right);
-        assert_eq!(t.frame_report().unwrap().ticks_per_second, 60.0);
-        assert_eq!(t.frame_report().unwrap().frames_per_second, 60.0);
+        assert_eq!(t.frame_report().unwrap().ticks_per_second, Some(60.0));
+        assert_eq!(t.frame_report().unwrap().frames_per_second, Some(60.0));
     }
 
     #[test]
@@ -763,18 +788,46 @@ mod tests {
         assert_eq!(t.phase_name(), "won");
         assert_eq!(t.frame(1e6, right), 0);
 
-        let record = t.start_saving().unwrap();
-        assert_eq!(record.outcome, Outcome::Won);
-        assert_eq!(record.completion_ticks, 1);
+        let submission = t.start_saving().unwrap();
+        assert_eq!(submission.trial_id, "trial-1", "the whole submission, under its trial");
+        assert_eq!(Some(&submission.record), t.record().as_ref());
+        assert_eq!(submission.record.outcome, Outcome::Won);
+        assert_eq!(submission.record.completion_ticks, 1);
+        assert_eq!(submission.diagnostics, None, "no running frame was measured");
         assert!(t.start_saving().is_none(), "sent once");
         assert_eq!(t.phase_name(), "won", "still won while saving");
-        t.delivered(&Delivery::Stored(crate::api::Submitted {
+        t.delivered(&Delivery::Stored(Receipt {
             id: "rec-9".into(),
-            status: "pending".into(),
+            status: TrialStatus::Pending,
         }));
         assert_eq!(t.phase_name(), "saved");
         assert_eq!(t.state_json()["saved_id"], "rec-9");
         assert_eq!(t.state_json()["outcome"], "won");
+    }
+
+    #[test]
+    fn the_submission_carries_the_frame_report_and_the_ending_is_told_in_the_cores_words() {
+        let mut t = Trial::new(start(20)).unwrap();
+        t.set_max_ticks(30);
+        assert_eq!(t.ending(), None);
+        t.begin();
+        let mut now = 0.0;
+        while t.phase() == Phase::Running {
+            t.frame(now, right);
+            now += TICK_MS;
+        }
+        let submission = t.start_saving().unwrap();
+        assert!(submission.diagnostics.is_some());
+        assert_eq!(submission.diagnostics, t.frame_report());
+        let ending = t.ending().unwrap();
+        assert_eq!(
+            (ending.outcome, ending.end_reason),
+            (Outcome::Abandoned, Some(EndReason::TimeLimit))
+        );
+        assert_eq!(
+            swarm_core::trial_run::headline::headline(&ending),
+            "Time is up: the limit is 0.5 seconds."
+        );
     }
 
     /// A trial ended at a two-tick limit, its record handed over for saving.
@@ -800,9 +853,9 @@ mod tests {
         assert_eq!(s["queued"]["on_device"], true);
         assert!(s["error"].is_null() && s["saved_id"].is_null());
         assert!(t.start_saving().is_none(), "queued is not sent again by the page loop");
-        t.delivered(&Delivery::Stored(crate::api::Submitted {
+        t.delivered(&Delivery::Stored(Receipt {
             id: "trial-1".into(),
-            status: "pending".into(),
+            status: TrialStatus::Pending,
         }));
         assert_eq!(t.phase_name(), "saved");
         assert_eq!(t.state_json()["saved_id"], "trial-1");
@@ -832,12 +885,13 @@ mod tests {
 
     #[test]
     fn a_held_pointer_is_input_and_keeps_the_game_from_pausing() {
-        let mouse = TrialStart {
+        let mouse = Started {
             trial_id: "t".into(),
             game: "varying-control".into(),
             variant: None,
             parameter: ParameterValue::Choice("attractive".into()),
             seed: 1,
+            controller: None,
         };
         let mut t = Trial::new(mouse).unwrap();
         t.begin();

@@ -5,6 +5,7 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 use std::rc::Rc;
 
+use swarm_core::trial_protocol::Submission;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
@@ -113,12 +114,13 @@ fn forget(trial_id: &str) {
     PAGE.with(|p| p.borrow_mut().memory.remove(trial_id));
 }
 
-/// Queues a finished trial (`body`: [`api::submit_body`]) and sends it at once; `watcher`
-/// hears the answer of every attempt until one is final (stored or refused). The entry is
-/// stored before the request leaves.
-pub fn submit(trial_id: &str, body: String, watcher: impl Fn(&Delivery) + 'static) {
+/// Queues a finished trial's submission and sends it at once; `watcher` hears the answer of
+/// every attempt until one is final (stored or refused). The entry is stored before the
+/// request leaves.
+pub fn submit(submission: &Submission, watcher: impl Fn(&Delivery) + 'static) {
+    let trial_id = submission.trial_id.as_str();
     if !load().iter().any(|e| e.trial_id == trial_id) {
-        store(&Entry::new(trial_id, body, now_ms()));
+        store(&Entry::new(trial_id, api::submit_body(submission), now_ms()));
     }
     PAGE.with(|p| {
         let mut page = p.borrow_mut();
@@ -133,8 +135,9 @@ pub fn submit(trial_id: &str, body: String, watcher: impl Fn(&Delivery) + 'stati
 /// entry stays stored, and the next page load sends it again (the same body is answered
 /// 200 with its receipt if this one arrived), so it is delivered even when the browser
 /// dropped the request or the body was too large for it.
-pub fn submit_on_leaving(trial_id: &str, body: String) {
-    store(&Entry::new(trial_id, body.clone(), now_ms()));
+pub fn submit_on_leaving(submission: &Submission) {
+    let body = api::submit_body(submission);
+    store(&Entry::new(&submission.trial_id, body.clone(), now_ms()));
     api::post_submission_keepalive(&body);
 }
 

@@ -5,7 +5,9 @@ use std::collections::BTreeSet;
 
 use serde::{Deserialize, Serialize};
 
-use crate::api::{self, Reply, Submitted};
+use swarm_core::trial_protocol::Receipt;
+
+use crate::api::{self, Reply};
 
 /// The start of every outbox key in `localStorage`; the trial id follows. The version is for
 /// a future change of the entry's shape.
@@ -132,7 +134,7 @@ pub fn retry_after_ms(header: Option<&str>) -> Option<f64> {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Verdict {
     /// The server has it (201 stored now, 200 stored before): off the queue.
-    Acknowledged(Submitted),
+    Acknowledged(Receipt),
     /// Not now: kept for a later attempt.
     Retry {
         reason: String,
@@ -157,7 +159,7 @@ pub fn classify(trial_id: &str, reply: &Result<Reply, String>) -> Verdict {
     match status {
         // Only the server's receipt for this very trial counts: a 200 page of something in
         // between (a captive portal, a proxy) is no proof that the trial is stored.
-        200..=299 => match api::parse_submitted(status, body) {
+        200..=299 => match api::parse_receipt(status, body) {
             Ok(receipt) if receipt.id.eq_ignore_ascii_case(trial_id) => Verdict::Acknowledged(receipt),
             Ok(receipt) => retry(format!("the server acknowledged trial {} instead", receipt.id), None),
             Err(reason) => retry(reason, None),
@@ -178,7 +180,7 @@ pub fn classify(trial_id: &str, reply: &Result<Reply, String>) -> Verdict {
 /// What the page waiting for a trial is told after each attempt.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Delivery {
-    Stored(Submitted),
+    Stored(Receipt),
     /// Not acknowledged yet; `on_device`: kept in `localStorage` (false: in this page only).
     Queued {
         reason: String,
@@ -342,9 +344,9 @@ mod tests {
         for status in [200, 201] {
             assert_eq!(
                 classify(ID, &reply(status, &receipt(ID, "pending"))),
-                Verdict::Acknowledged(Submitted {
+                Verdict::Acknowledged(Receipt {
                     id: ID.into(),
-                    status: "pending".into()
+                    status: swarm_core::trial_protocol::TrialStatus::Pending
                 })
             );
         }

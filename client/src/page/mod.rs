@@ -14,7 +14,6 @@ use std::cell::RefCell;
 use std::rc::Rc;
 
 use swarm_core::input::ControlInput;
-use swarm_core::record::TrialRecord;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{Element, HtmlCanvasElement, Window};
@@ -25,6 +24,9 @@ use crate::controls::Controls;
 
 /// What is a page's own: its run, its picture, its texts and its test-hook state.
 pub(crate) trait PageApp: 'static {
+    /// What a finished run hands over to be stored: the play page's submission, `/watch`'s
+    /// record (its trial is registered only then).
+    type Finished: 'static;
     /// Runs the ticks the frame clock grants at `now_ms`, each with one `input()` sample,
     /// while `more(ran)` allows another (the frame's time budget); the number run.
     fn clock_ticks(
@@ -36,7 +38,7 @@ pub(crate) trait PageApp: 'static {
     /// Runs `n` ticks now (the manual clock's `advance(n)`); the number run.
     fn run_ticks(&mut self, n: u32, input: &mut dyn FnMut() -> ControlInput) -> u32;
     /// Once a frame after its ticks: a pause's countdown, the end.
-    fn settle(&mut self, now_ms: f64) -> Settled;
+    fn settle(&mut self, now_ms: f64) -> Settled<Self::Finished>;
     /// Draws the picture.
     fn render(&mut self) -> Result<(), JsValue>;
     /// The text of `#game-status`.
@@ -48,14 +50,23 @@ pub(crate) trait PageApp: 'static {
 }
 
 /// What a frame's [`PageApp::settle`] found.
-#[derive(Default)]
-pub(crate) struct Settled {
+pub(crate) struct Settled<F> {
     /// The picture changed.
     pub(crate) changed: bool,
     /// The run has just ended (a key held now must not act on what comes next).
     pub(crate) ended: bool,
-    /// Its record, to store (none for a run that is not recorded).
-    pub(crate) record: Option<TrialRecord>,
+    /// What it hands over to store (none for a run that is not recorded).
+    pub(crate) record: Option<F>,
+}
+
+impl<F> Default for Settled<F> {
+    fn default() -> Self {
+        Self {
+            changed: false,
+            ended: false,
+            record: None,
+        }
+    }
 }
 
 /// A page: its app and what the shell keeps for it.
@@ -86,8 +97,8 @@ impl<A: PageApp> Page<A> {
         }
     }
 
-    /// One animation frame; the record when the run has just ended and is to be stored.
-    pub(crate) fn frame(&mut self, now_ms: f64) -> Option<TrialRecord> {
+    /// One animation frame; what to store when the run has just ended.
+    pub(crate) fn frame(&mut self, now_ms: f64) -> Option<A::Finished> {
         if !self.manual_clock {
             let controls = Rc::clone(&self.controls);
             let started = dom::now_ms();
@@ -138,14 +149,17 @@ impl<A: PageApp> Page<A> {
     }
 }
 
+/// Stores what a page's finished run hands over.
+type Save<A, F> = fn(Rc<RefCell<Page<A>>>, <A as PageApp>::Finished) -> F;
+
 /// Installs the `window.swarmControl` test hook on `page`, keeps `canvas` sized to the
 /// screen, tells the page when it is hidden or shown, and runs its frames for the page's
-/// lifetime; a finished record goes to `save`.
+/// lifetime; what a finished run hands over goes to `save`.
 pub(crate) fn drive<A: PageApp, F: std::future::Future<Output = ()> + 'static>(
     window: &Window,
     canvas: &HtmlCanvasElement,
     page: Rc<RefCell<Page<A>>>,
-    save: fn(Rc<RefCell<Page<A>>>, TrialRecord) -> F,
+    save: Save<A, F>,
 ) -> Result<(), String> {
     // Redrawn at once, in the same task: waiting for the next frame would show the cleared
     // canvas for a frame at every step of a window resize.

@@ -14,12 +14,12 @@ use wasm_bindgen::prelude::*;
 use web_sys::{Element, Event, HtmlCanvasElement, Window};
 
 use super::PlayPage;
+use crate::outbox;
 use crate::page::arrows;
 use crate::page::dom::on;
 use crate::page::keys::KeyPage;
 use crate::pointer::to_world;
 use crate::trial::Phase;
-use crate::{api, outbox};
 
 /// A number field of a JS object (`clientX`, `beta`…): read generically so fractional
 /// pointer positions survive (web-sys gives integer `clientX`).
@@ -63,10 +63,8 @@ fn leaving(window: &Window, page: &Rc<RefCell<PlayPage>>) -> Result<(), JsValue>
         let Ok(mut page) = leaving_page.try_borrow_mut() else {
             return;
         };
-        if let Some(record) = page.app.trial.page_left() {
-            let trial_id = page.app.trial.trial_id().to_owned();
-            let report = page.app.trial.frame_report();
-            outbox::submit_on_leaving(&trial_id, api::submit_body(&trial_id, &record, report.as_ref()));
+        if let Some(submission) = page.app.trial.page_left() {
+            outbox::submit_on_leaving(&submission);
         }
     })
 }

@@ -9,10 +9,9 @@ mod listeners;
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use swarm_core::game::Measure;
 use swarm_core::input::ControlInput;
-use swarm_core::record::TrialRecord;
-use swarm_core::record::{EndReason, Outcome};
+use swarm_core::trial_protocol::Submission;
+use swarm_core::trial_run::headline::headline;
 use wasm_bindgen::prelude::*;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, KeyboardEvent, Window};
 
@@ -47,6 +46,8 @@ pub(crate) struct App {
 pub(crate) type PlayPage = Page<App>;
 
 impl PageApp for App {
+    type Finished = Submission;
+
     fn clock_ticks(
         &mut self,
         now_ms: f64,
@@ -60,19 +61,19 @@ impl PageApp for App {
         self.trial.run_ticks(n, input)
     }
 
-    fn settle(&mut self, now_ms: f64) -> Settled {
+    fn settle(&mut self, now_ms: f64) -> Settled<Submission> {
         self.now_ms = now_ms;
         let was = self.trial.phase();
         // The idle pause times out in real time, whatever drives the ticks.
         self.trial.check_pause(now_ms);
-        let record = self.trial.start_saving();
+        let submission = self.trial.start_saving();
         let finished = matches!(self.trial.phase(), Phase::Finished(_));
         let ended = finished && !std::mem::replace(&mut self.ended, finished);
         Settled {
             // The pause shows a countdown; a phase change always needs a new picture.
-            changed: was != self.trial.phase() || self.trial.phase() == Phase::Paused || record.is_some(),
+            changed: was != self.trial.phase() || self.trial.phase() == Phase::Paused || submission.is_some(),
             ended,
-            record,
+            record: submission,
         }
     }
 
@@ -161,18 +162,9 @@ impl KeyPage for App {
 }
 
 impl App {
+    /// What became of the finished trial, as its end screen says it too.
     fn headline(&self) -> String {
-        // A share saved is the result, however the game ran to its end.
-        if let Some((Measure::PercentSaved, percent)) = self.trial.result() {
-            return text::saved_headline(percent, self.trial.sim().tick());
-        }
-        match self.trial.phase() {
-            Phase::Finished(Outcome::Abandoned) if self.trial.abandon_reason() == Some(EndReason::Idle) => {
-                text::inactive_headline(self.trial.sim().tick())
-            }
-            Phase::Finished(Outcome::Abandoned) => text::abandoned_headline(self.trial.max_ticks()),
-            _ => text::won_headline(self.trial.sim().tick()),
-        }
+        self.trial.ending().map(|e| headline(&e)).unwrap_or_default()
     }
 
     fn save_line(&self) -> String {
@@ -327,24 +319,20 @@ async fn prepare(
     Ok((trial, ctx))
 }
 
-/// Hands the record to the outbox, which stores it and sends it until the server
+/// Hands the submission to the outbox, which stores it and sends it until the server
 /// acknowledges it; the end overlay follows every answer, and the end screen comes with the
 /// acknowledgement (at once, or after a retry on this page).
-async fn save(page: Rc<RefCell<PlayPage>>, record: TrialRecord) {
-    let (trial_id, start, report) = {
-        let trial = &page.borrow().app.trial;
-        (trial.trial_id().to_owned(), trial.start().clone(), trial.frame_report())
-    };
-    let body = api::submit_body(&trial_id, &record, report.as_ref());
-    let id = trial_id.clone();
-    outbox::submit(&trial_id, body, move |delivery| {
+async fn save(page: Rc<RefCell<PlayPage>>, submission: Submission) {
+    let (id, record) = (submission.trial_id.clone(), &submission.record);
+    let (game, parameter) = (record.game.clone(), record.parameter.clone());
+    outbox::submit(&submission, move |delivery| {
         {
             let mut page = page.borrow_mut();
             page.app.trial.delivered(delivery);
             page.dirty = true;
         }
         if matches!(delivery, Delivery::Stored(_)) {
-            let (id, game, parameter) = (id.clone(), start.game.clone(), start.parameter.clone());
+            let (id, game, parameter) = (id.clone(), game.clone(), parameter.clone());
             wasm_bindgen_futures::spawn_local(async move { end_screen::show(&id, &game, &parameter).await });
         }
     });

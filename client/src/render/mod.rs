@@ -28,8 +28,8 @@ use web_sys::CanvasRenderingContext2d;
 
 /// Drawing pixels per world unit.
 pub const PX_PER_UNIT: f64 = look::FIELD_PX_PER_UNIT;
-/// The field's side in drawing pixels (20 world units).
-pub const FIELD_PX: u32 = (look::FIELD_UNITS * look::FIELD_PX_PER_UNIT) as u32;
+/// The field's side in drawing pixels (20 world units), the canvas's size on every page.
+pub const FIELD_PX: u32 = look::FIELD_PX;
 
 const INK: &str = "#222222";
 

@@ -10,6 +10,7 @@ use std::rc::Rc;
 use serde_json::json;
 use swarm_core::input::ControlInput;
 use swarm_core::record::TrialRecord;
+use swarm_core::trial_protocol::Submission;
 use swarm_core::watch_protocol::WatchAction;
 use wasm_bindgen::prelude::*;
 use web_sys::{HtmlCanvasElement, KeyboardEvent, Window};
@@ -48,6 +49,8 @@ struct WatchApp {
 type WatchPage = Page<WatchApp>;
 
 impl PageApp for WatchApp {
+    type Finished = TrialRecord;
+
     fn clock_ticks(
         &mut self,
         now_ms: f64,
@@ -61,7 +64,7 @@ impl PageApp for WatchApp {
         self.watch.run_ticks(n, input)
     }
 
-    fn settle(&mut self, _now_ms: f64) -> Settled {
+    fn settle(&mut self, _now_ms: f64) -> Settled<TrialRecord> {
         self.end_if_finished()
     }
 
@@ -124,7 +127,7 @@ impl PageApp for WatchApp {
 
 impl WatchApp {
     /// The first frame after the run ended: its record to store, unless it is not one.
-    fn end_if_finished(&mut self) -> Settled {
+    fn end_if_finished(&mut self) -> Settled<TrialRecord> {
         if !self.watch.is_finished() || self.save != Save::NotYet {
             return Settled::default();
         }
@@ -371,9 +374,13 @@ async fn save(page: Rc<RefCell<WatchPage>>, record: TrialRecord) {
             return;
         }
     };
-    // No frame report: a run's speed is the viewer's choice (1x, 4x, 16x, steps).
-    let body = api::submit_body(&start.trial_id, &record, None);
-    outbox::submit(&start.trial_id, body, move |delivery| saved(&page, delivery.into()));
+    let submission = Submission {
+        trial_id: start.trial_id,
+        record,
+        // No frame report: a run's speed is the viewer's choice (1x, 4x, 16x, steps).
+        diagnostics: None,
+    };
+    outbox::submit(&submission, move |delivery| saved(&page, delivery.into()));
 }
 
 /// Shows where the run's record is, on the field and in the links under it.

@@ -4,12 +4,12 @@
 //! mode top right. Nothing is stored: a lab run is not a trial.
 
 use std::cell::RefCell;
+use std::convert::Infallible;
 use std::rc::Rc;
 
 use serde_json::json;
 use swarm_core::input::ControlInput;
 use swarm_core::lab::scenes::LabScene;
-use swarm_core::record::TrialRecord;
 use swarm_core::watch_protocol::WatchAction;
 use web_sys::{HtmlCanvasElement, KeyboardEvent, Window};
 
@@ -37,6 +37,9 @@ struct LabApp {
 }
 
 impl PageApp for LabApp {
+    /// Nothing, ever: a lab run is not a trial.
+    type Finished = Infallible;
+
     fn clock_ticks(
         &mut self,
         now_ms: f64,
@@ -50,7 +53,7 @@ impl PageApp for LabApp {
         self.watch.run_ticks(n)
     }
 
-    fn settle(&mut self, _now_ms: f64) -> Settled {
+    fn settle(&mut self, _now_ms: f64) -> Settled<Infallible> {
         let ended = self.watch.is_finished() && !self.ended;
         if ended {
             self.ended = true;
@@ -245,4 +248,6 @@ pub fn start(canvas: HtmlCanvasElement) -> Result<(), String> {
 }
 
 /// A lab run has no record; the shell's saving step is never reached.
-async fn never_saved(_page: Rc<RefCell<Page<LabApp>>>, _record: TrialRecord) {}
+async fn never_saved(_page: Rc<RefCell<Page<LabApp>>>, never: Infallible) {
+    match never {}
+}

@@ -2,15 +2,16 @@
 //! the AI's outcome reads like a human trial's.
 
 use swarm_core::controller::ai_trial::AiOutcome;
+use swarm_core::trial_run::headline::time_is_up;
 
 use super::session::Driver;
-use crate::text::{abandoned_headline, seconds};
+use crate::text::seconds;
 
 /// The end overlay's headline.
 pub fn headline(outcome: AiOutcome, ticks: u32, timeout_ticks: u32) -> String {
     match outcome {
         AiOutcome::Delivered => format!("The AI finished in {} seconds!", seconds(ticks)),
-        AiOutcome::Timeout => abandoned_headline(timeout_ticks),
+        AiOutcome::Timeout => time_is_up(timeout_ticks),
         AiOutcome::Failed => format!(
             "The controller lost its swarm after {} seconds (no robot in its region).",
             seconds(ticks)

@@ -192,6 +192,20 @@ mod tests {
     }
 
     #[test]
+    fn the_start_script_reads_the_settings_and_spells_no_path_or_attribute() {
+        for (name, script) in [
+            ("trial-start.js", include_str!("../../../static/js/trial-start.js")),
+            ("play.js", include_str!("../../../static/js/play.js")),
+        ] {
+            for spelled in ["/api/", "/preview", "/trials/", "data-", "dataset"] {
+                assert!(!script.contains(spelled), "{name} spells {spelled}");
+            }
+        }
+        let start = include_str!("../../../static/js/trial-start.js");
+        assert!(start.contains(&format!(r#""{START_SCRIPT_ID}""#)));
+    }
+
+    #[test]
     fn a_value_cannot_end_the_settings_element_early() {
         let html = super::super::json_script(START_SCRIPT_ID, &"</script><b>").into_string();
         assert!(html.ends_with(r#">"<\/script><b>"</script>"#), "{html}");
