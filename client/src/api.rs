@@ -7,8 +7,7 @@
 //! player can read) is pure and tested natively.
 
 use serde::de::DeserializeOwned;
-use serde::Deserialize;
-use serde_json::Value;
+use serde::{Deserialize, Deserializer};
 use swarm_core::game::ParameterValue;
 use swarm_core::trial_protocol::{paths, ErrorBody, Receipt, StartRequest, Started, StatusView, Submission};
 use wasm_bindgen::{JsCast, JsValue};
@@ -231,39 +230,62 @@ async fn fetch_text(
 }
 
 /// The play page's answer to its trial request, which `static/js/trial-start.js` sends
-/// while the module downloads and reads once: `{status, body}`, the body as the JSON it
-/// parsed (or as its text, where it is none), or `{error}` where there was no answer.
-#[derive(Debug, Deserialize)]
-#[serde(untagged)]
-pub enum PageStart {
-    Answer { status: u16, body: Value },
-    Unreachable { error: String },
+/// while the module downloads and reads once: `{status, body}` (the body as the JSON it
+/// parsed, or its text where it is none), or `{error}` where there was no answer.
+pub enum PageStart<J> {
+    Answer { status: u16, body: Body<J> },
+    Unreachable(String),
+}
+
+/// An answer's body as the script read it.
+pub enum Body<J> {
+    /// Its JSON, deserialized from `J`: the browser's object as the script parsed it (a
+    /// serde-wasm-bindgen deserializer), or in the tests serde_json's value.
+    Json(J),
+    /// Its text: no JSON (a proxy's HTML page), or a JSON string.
+    Text(String),
 }
 
 /// The trial of the page's request (see [`PageStart`]), or the sentence why not: what
 /// [`parse_start`] says of the same answer as text.
-pub fn parse_page_start(answer: PageStart) -> Result<Started, String> {
-    match answer {
-        PageStart::Answer { status, body } if (200..300).contains(&status) => {
-            Started::deserialize(body).map_err(not_understood)
-        }
-        PageStart::Answer {
-            status,
-            body: Value::String(text),
-        } => Err(error_text(status, &text)),
-        PageStart::Answer { status, body } => Err(ErrorBody::deserialize(&body)
+pub fn parse_page_start<'de, J: Deserializer<'de>>(answer: PageStart<J>) -> Result<Started, String> {
+    let (status, body) = match answer {
+        PageStart::Answer { status, body } => (status, body),
+        PageStart::Unreachable(error) => return Err(format!("could not reach the server ({error})")),
+    };
+    let success = (200..300).contains(&status);
+    match body {
+        Body::Json(json) if success => Started::deserialize(json).map_err(not_understood),
+        Body::Text(_) if success => Err(not_understood("it is not JSON")),
+        Body::Json(json) => Err(ErrorBody::deserialize(json)
             .map(|b| b.error)
-            .unwrap_or_else(|_| error_text(status, &body.to_string()))),
-        PageStart::Unreachable { error } => Err(format!("could not reach the server ({error})")),
+            .unwrap_or_else(|_| error_text(status, ""))),
+        Body::Text(text) => Err(error_text(status, &text)),
     }
 }
 
 /// Awaits the play page's trial request (the promise of `requestTrial`) and takes its
-/// answer over as the object the script parsed: converted, not parsed again.
+/// answer over as the object the script parsed: read from it, not parsed again.
 pub async fn started_trial(request: js_sys::Promise) -> Result<Started, String> {
     let answer = JsFuture::from(request).await.map_err(|e| js_error_text(&e))?;
-    let answer = serde_wasm_bindgen::from_value(answer)
-        .map_err(|e| format!("the page's trial request gave no answer the game understands ({e})"))?;
+    let field = |name: &str| js_sys::Reflect::get(&answer, &name.into()).unwrap_or(JsValue::UNDEFINED);
+    let answer = if let Some(error) = field("error").as_string() {
+        PageStart::Unreachable(error)
+    } else {
+        let status = field("status")
+            .as_f64()
+            .filter(|s| (0.0..=999.0).contains(s))
+            .ok_or("the page's trial request gave no answer the game understands (no status)")?;
+        let body = field("body");
+        let body = match body.as_string() {
+            Some(text) => Body::Text(text),
+            None => Body::Json(serde_wasm_bindgen::Deserializer::from(body)),
+        };
+        PageStart::Answer {
+            status: status as u16,
+            body,
+        }
+    };
     parse_page_start(answer)
 }
 
@@ -319,9 +341,22 @@ mod tests {
             .starts_with("the server's answer was not understood"));
     }
 
-    /// What `requestTrial` resolves to, as the JSON of the object it hands over.
+    /// What `requestTrial` resolves to, from the JSON of the object it hands over: a body
+    /// that is a string is its text.
     fn page_answer(json: &str) -> Result<Started, String> {
-        parse_page_start(serde_json::from_str(json).unwrap())
+        let answer: serde_json::Value = serde_json::from_str(json).unwrap();
+        let answer = match (answer.get("error"), answer.get("status"), answer.get("body")) {
+            (Some(error), _, _) => PageStart::Unreachable(error.as_str().unwrap().to_owned()),
+            (None, Some(status), Some(body)) => PageStart::Answer {
+                status: status.as_u64().unwrap() as u16,
+                body: match body {
+                    serde_json::Value::String(text) => Body::Text(text.clone()),
+                    json => Body::Json(json.clone()),
+                },
+            },
+            _ => panic!("no answer: {json}"),
+        };
+        parse_page_start(answer)
     }
 
     #[test]
@@ -347,12 +382,13 @@ mod tests {
             let json = serde_json::json!({ "status": status, "body": text }).to_string();
             assert_eq!(page_answer(&json).unwrap_err(), error_text(status, text));
         }
-        // JSON that is not the API's error, and a success that is no trial.
         assert_eq!(
             page_answer(r#"{"status":500,"body":{"oops":1}}"#).unwrap_err(),
-            error_text(500, r#"{"oops":1}"#)
+            "the server answered HTTP 500",
+            "JSON that is not the API's error"
         );
-        for body in ["{}", r#""<html>Sign in</html>""#, "null"] {
+        // A success that is no trial.
+        for body in ["{}", r#""<html>Sign in</html>""#, "null", "[1]"] {
             let json = format!(r#"{{"status":201,"body":{body}}}"#);
             assert!(
                 page_answer(&json)
