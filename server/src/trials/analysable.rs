@@ -11,12 +11,12 @@
 use sqlx::{AnyPool, AssertSqlSafe, Row};
 use swarm_core::game::{Measure, ParameterValue};
 
+use super::columns::JsonText;
 use super::filters::{ResultsFilter, SourceFilter};
 use super::kinds::{
     EndReason, Origin, Outcome, Status, AI_SOURCE, ANALYSABLE, HUMAN_SOURCE, NOT_LEFT, ORIGIN_OF_SOURCE, PENDING,
     UNVERIFIED, VERIFIED, WON,
 };
-use super::rows::JsonText;
 use super::sql::{bind_all, Bind};
 use crate::db::Store;
 

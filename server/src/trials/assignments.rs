@@ -4,7 +4,7 @@
 use sqlx::{AnyPool, Row};
 use swarm_core::game::ParameterValue;
 
-use super::rows::{seed_i64, JsonText};
+use super::columns::{seed_i64, JsonText};
 
 /// A trial handed out.
 #[derive(Clone, Debug, PartialEq)]

@@ -18,9 +18,9 @@ use swarm_core::game::ParameterValue;
 use time::OffsetDateTime;
 
 use super::analysable::push_days_of;
+use super::columns::JsonText;
 use super::filters::ResultsFilter;
 use super::kinds::{EndReason, Outcome, Status, HUMAN_SOURCE, PEOPLES_START, UNREPORTED_START, UNVERIFIED};
-use super::rows::JsonText;
 use super::sql::{bind_all, Bind};
 
 /// A start without a record is "never reported" this long after it, "still running" before.

@@ -9,8 +9,8 @@ use sqlx::{AnyPool, AssertSqlSafe, Row};
 use swarm_core::game::ParameterValue;
 use time::OffsetDateTime;
 
+use super::columns::JsonText;
 use super::kinds::{EndReason, VERIFIED, WON};
-use super::rows::JsonText;
 
 /// How long a drawn level is held at most.
 pub const HOLD_HOURS: i64 = 24;

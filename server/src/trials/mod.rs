@@ -22,14 +22,15 @@
 //! * [`attrition`]: every start by people and how it ended, records or none (the results'
 //!   attrition table; its verified records come from `crate::analysis::cache`).
 //!
-//! Status, origin and outcome are typed ([`kinds`]), the record ↔ row mapping is [`rows`];
-//! [`filters`] is what a results request selects (its query, checked), which every reader
-//! above takes.
+//! Status, origin and outcome are typed ([`kinds`]), the record ↔ row mapping is [`rows`]
+//! (its typed columns: [`columns`]); [`filters`] is what a results request selects (its
+//! query, checked), which every reader above takes.
 //! docs/decisions.md ("One rule for which trials a view counts") says why.
 
 pub mod analysable;
 pub mod assignments;
 pub mod attrition;
+pub mod columns;
 pub mod error;
 pub mod export;
 pub mod filters;

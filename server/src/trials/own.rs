@@ -9,9 +9,10 @@ use sqlx::{AnyPool, AssertSqlSafe};
 use swarm_core::game::{Measure, ParameterValue};
 
 use super::analysable::{has_result, push_days, result_key, trials_source};
+use super::columns::JsonText;
 use super::filters::ResultsFilter;
 use super::kinds::{Outcome, Status, HUMAN_SOURCE, WON};
-use super::rows::{JsonText, StoredTrial, STORED_COLUMNS};
+use super::rows::{StoredTrial, STORED_COLUMNS};
 use super::sql::{bind_all, Bind};
 
 /// The trial `id` if `participant` sent it (someone else's is as absent as a made-up id).

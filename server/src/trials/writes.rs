@@ -5,8 +5,9 @@
 use sqlx::AssertSqlSafe;
 use swarm_core::verify::{Checked, Verdict};
 
+use super::columns::{seed_i64, JsonText};
 use super::kinds::{EndReason, Status, PENDING};
-use super::rows::{seed_i64, ClaimedTrial, JsonText, NewTrial, RECORD_COLUMNS};
+use super::rows::{ClaimedTrial, NewTrial, RECORD_COLUMNS};
 use crate::db::Backend;
 
 pub type Tx = sqlx::Transaction<'static, sqlx::Any>;
