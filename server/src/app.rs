@@ -51,6 +51,10 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
 
     Router::new()
         .merge(with_participant)
+        .route(
+            "/results/completions.csv",
+            axum::routing::get(routes::completions::download),
+        )
         .route("/healthz", axum::routing::get(routes::health::healthz))
         .route("/preview/{game}", axum::routing::get(routes::preview::still))
         .merge(statics)

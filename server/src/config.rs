@@ -98,6 +98,28 @@ pub struct ServeConfig {
     #[arg(long, env = "SWARMCONTROL_COMPLETION_TRIALS", default_value_t = 1)]
     pub completion_trials: u32,
 
+    /// Crowdsourcing: a study secret (16 characters or more) from which each recruited
+    /// participant's own completion code is derived (HMAC-SHA256 of the recruiter's
+    /// participant id, 10 base32 characters); the end screen shows that code, and
+    /// `swarmcontrol check-code` or the researcher's `/downloads/completions.csv` check it.
+    /// Without it the end screen shows `--completion-code`. Prefer the environment variable.
+    #[arg(long, env = "SWARMCONTROL_COMPLETION_SECRET", hide_env_values = true)]
+    pub completion_secret: Option<String>,
+
+    /// Crowdsourcing: a trial counts toward the completion only with input, and an
+    /// abandoned one only with at least this many simulated seconds between its first and
+    /// its last tick of input (a win is control enough). 0 keeps only "some input".
+    #[arg(long, env = "SWARMCONTROL_COMPLETION_MIN_CONTROL_SECONDS", default_value_t = 3)]
+    pub completion_min_control_seconds: u32,
+
+    /// How much sooner than it could have been played a person's trial may arrive: its
+    /// simulated time (ticks / 60) must fit between its start and its submission, give or
+    /// take this (servers' clocks, the first frame's tick). A trial that arrives sooner is
+    /// stored rejected. A huge value turns the rule off, for test and development servers
+    /// whose scripted players run faster than real time; never on a study's server.
+    #[arg(long, env = "SWARMCONTROL_PLAUSIBILITY_SLACK_SECONDS", default_value_t = 3)]
+    pub plausibility_slack_seconds: u64,
+
     /// A secret (16 characters or more) that opens the recruiting services' ids in the trial
     /// downloads: a request with `Authorization: Bearer KEY` gets them, every other download
     /// leaves those columns empty. Prefer the environment variable (flags show in `ps`).

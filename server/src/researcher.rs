@@ -13,13 +13,31 @@ pub const MIN_KEY_CHARS: usize = 16;
 
 /// The configured key, checked at start.
 pub fn check_key(key: Option<&str>) -> Result<Option<String>, String> {
-    match key.filter(|k| !k.is_empty()) {
+    check_secret("--researcher-key", key)
+}
+
+/// A secret setting (`flag`: the researcher key, the completion secret) checked at start:
+/// unset or empty is none; otherwise at least [`MIN_KEY_CHARS`] printable ASCII characters.
+pub fn check_secret(flag: &str, secret: Option<&str>) -> Result<Option<String>, String> {
+    match secret.filter(|k| !k.is_empty()) {
         None => Ok(None),
         Some(k) if k.len() >= MIN_KEY_CHARS && k.bytes().all(|b| b.is_ascii_graphic()) => Ok(Some(k.to_owned())),
         Some(_) => Err(format!(
-            "--researcher-key must be at least {MIN_KEY_CHARS} printable ASCII characters without spaces \
+            "{flag} must be at least {MIN_KEY_CHARS} printable ASCII characters without spaces \
              (e.g. the output of `openssl rand -hex 24`)"
         )),
+    }
+}
+
+/// Whether the request carries the researcher key (a download only researchers have, the
+/// completions list): refused without it, or on a server without one.
+pub fn require_key(key: Option<&str>, headers: &HeaderMap) -> Result<(), PageError> {
+    if may_see_recruiting_ids(key, headers)? {
+        Ok(())
+    } else {
+        Err(PageError::Forbidden(
+            "This download is the researchers': send Authorization: Bearer <researcher key>.".to_owned(),
+        ))
     }
 }
 

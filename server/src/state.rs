@@ -34,6 +34,8 @@ pub struct AppState {
     pub request_timeout: Duration,
     /// The end of a crowdsourced study (`--completion-code`, `--completion-url`), if set.
     pub completion: Option<Arc<crate::recruitment::completion::Completion>>,
+    /// `--plausibility-slack-seconds`: see `crate::trials::submit`'s real-time rule.
+    pub plausibility_slack: Duration,
     /// Opens the recruiting services' ids in downloads (`--researcher-key`).
     pub researcher_key: Option<Arc<str>>,
 }
@@ -76,6 +78,7 @@ impl AppState {
             }),
             request_timeout: Duration::from_secs(config.request_timeout_seconds.max(1)),
             completion,
+            plausibility_slack: Duration::from_secs(config.plausibility_slack_seconds),
             researcher_key,
         })
     }

@@ -10,7 +10,7 @@
 
 mod common;
 
-use common::{Browser, Server};
+use common::{end_screen, Browser, Server};
 use reqwest::header::{AUTHORIZATION, CONTENT_TYPE, LOCATION};
 use reqwest::StatusCode;
 use serde_json::{json, Value};
@@ -63,12 +63,6 @@ async fn play_trial(browser: &Browser, server: &Server) -> String {
     // A trial counts toward the study once verified (an honest abandoned one always is).
     assert_eq!(browser.await_verdict(server, &id).await["status"], "verified");
     id
-}
-
-async fn end_screen(browser: &Browser, server: &Server, id: &str) -> String {
-    let (status, html) = browser.get(server, &format!("/trials/{id}/end")).await;
-    assert_eq!(status, StatusCode::OK, "{html}");
-    html
 }
 
 type RecruitmentRow = (String, String, String, String, String);

@@ -16,7 +16,7 @@
 
 mod common;
 
-use common::{Browser, Server};
+use common::{analysed_n, end_screen, Browser, Server};
 use reqwest::StatusCode;
 use serde_json::{json, Value};
 
@@ -45,21 +45,6 @@ async fn abandon(server: &Server, browser: &Browser, game: &str, parameter: Valu
     let id = common::submit_record(browser, server, &a, &serde_json::to_value(&record).unwrap()).await;
     assert_eq!(browser.await_verdict(server, &id).await["status"], "verified");
     id
-}
-
-async fn end_screen(browser: &Browser, server: &Server, id: &str) -> String {
-    let (status, html) = browser.get(server, &format!("/trials/{id}/end")).await;
-    assert_eq!(status, StatusCode::OK, "{html}");
-    html
-}
-
-fn analysed_n(results: &Value) -> u64 {
-    results["levels"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|l| l["n"].as_u64().unwrap())
-        .sum()
 }
 
 #[tokio::test]

@@ -5,6 +5,7 @@
 //! A new subcommand (replay, plan, withdraw, …) is a module here with its `Args` and a
 //! `run`, a variant of [`Command`] and its arm in [`run`].
 
+pub mod check_code;
 pub mod check_experiment;
 pub mod import_legacy;
 pub mod lab;
@@ -42,6 +43,9 @@ pub enum Command {
     /// Checks an experiment file as the server would at start (docs/experiments.md) and
     /// draws its start scene at sampled levels (the ends and some between) into an SVG.
     CheckExperiment(check_experiment::CheckArgs),
+    /// Checks a participant's completion code against the study's --completion-secret
+    /// (exit 0: it is theirs; 1: it is not).
+    CheckCode(check_code::CheckCodeArgs),
 }
 
 /// Runs a subcommand. A failure is printed as `swarmcontrol NAME: reason` and ends the
@@ -54,6 +58,7 @@ pub fn run(command: Command) -> Result<(), Box<dyn std::error::Error>> {
         Command::Sweep(args) => exit_on_error("sweep", 2, sweep::run(&args)),
         Command::Lab(args) => exit_on_error("lab", 2, lab::run(&args)),
         Command::CheckExperiment(args) => exit_on_error("check-experiment", 1, check_experiment::run(&args)),
+        Command::CheckCode(args) => exit_on_error("check-code", 1, check_code::run(&args)),
     }
     Ok(())
 }

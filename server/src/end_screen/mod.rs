@@ -137,12 +137,14 @@ async fn completion<'s>(state: &'s AppState, trial_id: &str) -> Result<Option<(S
     let Some(completion) = &state.completion else {
         return Ok(None);
     };
-    let Some((recruitment_id, service)) = assignments::recruitment(&state.store.pool, trial_id).await? else {
+    let Some((recruitment_id, service, recruited_as)) = assignments::recruitment(&state.store.pool, trial_id).await?
+    else {
         return Ok(None);
     };
     let Some(service) = Service::from_name(&service) else {
         return Ok(None);
     };
-    let (played, checking) = analysable::played_under_recruitment(&state.store.pool, &recruitment_id).await?;
-    Ok(Some((service, completion.progress(played, checking))))
+    let trials = analysable::recruited_trials(&state.store.pool, Some(&recruitment_id)).await?;
+    let (played, checking) = completion.tally(&trials);
+    Ok(Some((service, completion.progress(played, checking, &recruited_as))))
 }

@@ -5,6 +5,7 @@
 //! them to researchers only, see `crate::researcher`), and the end screen gives the
 //! recruiter's completion code or link once the study's trials are played ([`completion`]).
 
+pub mod code;
 pub mod completion;
 pub mod referral;
 pub mod store;

@@ -80,3 +80,39 @@ pub async fn current_service(pool: &AnyPool, participant: Uuid) -> sqlx::Result<
     .await?;
     Ok(row.and_then(|(s,)| Service::from_name(&s)))
 }
+
+/// A stored recruitment, as the researcher's completions list shows it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Recruitment {
+    pub id: String,
+    pub service: String,
+    /// The service's participant id (PROLIFIC_PID, workerId).
+    pub participant: String,
+    /// The study's and the submission's ids ('' when the link had none).
+    pub study: String,
+    pub session: String,
+    pub first_seen_at: String,
+}
+
+/// Every recruitment, first arrivals first.
+pub async fn all(pool: &AnyPool) -> sqlx::Result<Vec<Recruitment>> {
+    let rows: Vec<(String, String, String, String, String, String)> = sqlx::query_as(
+        "SELECT id, service, external_id, study_id, session_id, first_seen_at FROM recruitments \
+         ORDER BY first_seen_at, id",
+    )
+    .fetch_all(pool)
+    .await?;
+    Ok(rows
+        .into_iter()
+        .map(
+            |(id, service, participant, study, session, first_seen_at)| Recruitment {
+                id,
+                service,
+                participant,
+                study,
+                session,
+                first_seen_at,
+            },
+        )
+        .collect())
+}

@@ -72,6 +72,7 @@ async fn submit_trial(
         &id_of(&participant),
         submission,
         user_agent.as_deref(),
+        state.plausibility_slack,
     )
     .await?;
     match submitted {

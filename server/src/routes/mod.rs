@@ -1,6 +1,7 @@
 //! Request handlers, by kind of response.
 
 pub mod api;
+pub mod completions;
 pub mod health;
 mod level_query;
 pub mod pages;

@@ -1,8 +1,8 @@
 //! The analysable trials: verified by replay (live, and the automatic controller's under
 //! `source=ai`) and imported. What anyone but a trial's sender sees of the site's trials
 //! goes through here: the results pages and their JSON (by SQL for a filter the in-memory
-//! tables do not keep, and the tables' own reads), the results index, the completion code's
-//! count. Pending trials wait for their verdict; rejected ones never count.
+//! tables do not keep, and the tables' own reads), the results index, the trials toward a
+//! completion code. Pending trials wait for their verdict; rejected ones never count.
 //!
 //! Everything is aggregated in the database (counts per outcome, and per parameter value
 //! the number of trials at each completion time), so a million trials come back as at most
@@ -10,6 +10,7 @@
 
 use sqlx::{AnyPool, AssertSqlSafe, Row};
 use swarm_core::game::{Measure, ParameterValue};
+use swarm_core::input::InputLog;
 
 use super::columns::JsonText;
 use super::filters::{ResultsFilter, SourceFilter};
@@ -289,22 +290,51 @@ pub async fn trials_per_game(pool: &AnyPool) -> sqlx::Result<Vec<(String, Origin
         .collect())
 }
 
-/// Trials played under a recruitment (won or abandoned), toward its completion code:
-/// (verified, pending). Verified ones count, so a forged record earns nothing; a pending
-/// one counts once its verdict is in (its sender is told it is being checked). A trial whose
-/// page went away while it ran counts for nothing: leaving at once, again and again, must
-/// not earn the code.
-pub async fn played_under_recruitment(pool: &AnyPool, recruitment_id: &str) -> sqlx::Result<(u64, u64)> {
-    // `end_reason` is the trial's: assignments have none.
-    let (verified, pending): (i64, i64) = sqlx::query_as(AssertSqlSafe(format!(
-        "SELECT COALESCE(SUM(CASE WHEN t.{VERIFIED} THEN 1 ELSE 0 END), 0), \
-         COALESCE(SUM(CASE WHEN t.{PENDING} THEN 1 ELSE 0 END), 0) \
-         FROM trial_assignments a JOIN trials t ON t.id = a.trial_id WHERE a.recruitment_id = $1 AND {NOT_LEFT}"
-    )))
-    .bind(recruitment_id)
-    .fetch_one(pool)
-    .await?;
-    Ok((count(verified), count(pending)))
+/// A trial played under a recruitment, toward its completion code
+/// (`crate::recruitment::completion` decides whether it counts).
+#[derive(Clone, Debug)]
+pub struct RecruitedTrial {
+    pub recruitment_id: String,
+    /// Verified or pending: a verified one counts, so a forged or implausible record earns
+    /// nothing; a pending one counts once its verdict is in (its sender is told it is being
+    /// checked).
+    pub status: Status,
+    pub outcome: Outcome,
+    pub input: InputLog,
+}
+
+/// The trials played under the recruitment `recruitment_id` (every recruitment's for
+/// `None`: the researcher's completions list), verified or pending, won or abandoned. A
+/// trial whose page went away while it ran is not among them: leaving at once, again and
+/// again, must not earn the code. Rows whose log does not read are left out.
+pub async fn recruited_trials(pool: &AnyPool, recruitment_id: Option<&str>) -> sqlx::Result<Vec<RecruitedTrial>> {
+    // `end_reason` is the trial's: assignments have none. One recruitment's through its
+    // index; the statement is literal either way.
+    let which = match recruitment_id {
+        Some(_) => "a.recruitment_id = $1",
+        None => "a.recruitment_id IS NOT NULL",
+    };
+    let sql = format!(
+        "SELECT a.recruitment_id, t.status, t.outcome, t.input_log \
+         FROM trial_assignments a JOIN trials t ON t.id = a.trial_id \
+         WHERE {which} AND (t.{VERIFIED} OR t.{PENDING}) AND {NOT_LEFT}"
+    );
+    let mut query = sqlx::query_as(AssertSqlSafe(sql));
+    if let Some(id) = recruitment_id {
+        query = query.bind(id);
+    }
+    let rows: Vec<(String, String, String, String)> = query.fetch_all(pool).await?;
+    Ok(rows
+        .into_iter()
+        .filter_map(|(recruitment_id, status, outcome, input)| {
+            Some(RecruitedTrial {
+                recruitment_id,
+                status: Status::from_name(&status)?,
+                outcome: Outcome::from_name(&outcome)?,
+                input: JsonText::parse(&input).ok()?,
+            })
+        })
+        .collect())
 }
 
 /// Where the stored trials stand, for the in-memory tables (`crate::analysis::cache`): the

@@ -3,6 +3,8 @@
 
 use sqlx::{AnyPool, Row};
 use swarm_core::game::ParameterValue;
+use time::format_description::well_known::Rfc3339;
+use time::OffsetDateTime;
 
 use super::columns::{seed_i64, JsonText};
 
@@ -52,11 +54,24 @@ pub async fn insert(pool: &AnyPool, a: &Assignment) -> sqlx::Result<()> {
 }
 
 /// The trial `trial_id` handed out to `participant`, if it was (someone else's trial is as
-/// absent as a made-up id: existence is not revealed).
+/// absent as a made-up id: existence is not revealed). The server reads it with its issue
+/// time ([`find_issued`]); the tests read it alone.
+#[cfg(test)]
 pub async fn find(pool: &AnyPool, trial_id: &str, participant: &str) -> sqlx::Result<Option<Assignment>> {
+    Ok(find_issued(pool, trial_id, participant).await?.map(|(a, _)| a))
+}
+
+/// [`find`], with the time the server handed the trial out (`None` if the stored time does
+/// not read as one): a submission's record must fit between it and its arrival
+/// (`super::submit`'s real-time rule).
+pub async fn find_issued(
+    pool: &AnyPool,
+    trial_id: &str,
+    participant: &str,
+) -> sqlx::Result<Option<(Assignment, Option<OffsetDateTime>)>> {
     let Some(row) = sqlx::query(
-        "SELECT game, variant, parameter, seed, controller, hold_id, held_since, definition_version FROM trial_assignments \
-         WHERE trial_id = $1 AND participant_id = $2",
+        "SELECT game, variant, parameter, seed, controller, hold_id, held_since, definition_version, created_at \
+         FROM trial_assignments WHERE trial_id = $1 AND participant_id = $2",
     )
     .bind(trial_id)
     .bind(participant)
@@ -66,7 +81,8 @@ pub async fn find(pool: &AnyPool, trial_id: &str, participant: &str) -> sqlx::Re
         return Ok(None);
     };
     let decode = |e: String| sqlx::Error::Decode(e.into());
-    Ok(Some(Assignment {
+    let issued_at = OffsetDateTime::parse(&row.try_get::<String, _>("created_at")?, &Rfc3339).ok();
+    let assignment = Assignment {
         trial_id: trial_id.to_owned(),
         participant_id: participant.to_owned(),
         game: row.try_get("game")?,
@@ -79,13 +95,15 @@ pub async fn find(pool: &AnyPool, trial_id: &str, participant: &str) -> sqlx::Re
             _ => None,
         },
         definition_version: row.try_get("definition_version")?,
-    }))
+    };
+    Ok(Some((assignment, issued_at)))
 }
 
-/// The recruitment a trial was started under: its id and service name, if any.
-pub async fn recruitment(pool: &AnyPool, trial_id: &str) -> sqlx::Result<Option<(String, String)>> {
+/// The recruitment a trial was started under: its id, service name and the service's
+/// participant id, if any.
+pub async fn recruitment(pool: &AnyPool, trial_id: &str) -> sqlx::Result<Option<(String, String, String)>> {
     sqlx::query_as(
-        "SELECT r.id, r.service FROM trial_assignments a JOIN recruitments r ON r.id = a.recruitment_id \
+        "SELECT r.id, r.service, r.external_id FROM trial_assignments a JOIN recruitments r ON r.id = a.recruitment_id \
          WHERE a.trial_id = $1",
     )
     .bind(trial_id)

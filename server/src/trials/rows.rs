@@ -30,6 +30,9 @@ pub struct NewTrial {
     /// The version of the game's definition it is verified under: its assignment's.
     pub definition_version: Option<String>,
     pub created_at: String,
+    /// Why it is stored rejected without a replay (it could not have been played in the
+    /// time it took: `super::submit`); `None`: stored pending.
+    pub rejected: Option<String>,
 }
 
 impl NewTrial {
@@ -56,6 +59,16 @@ impl NewTrial {
             controller: assigned.controller.clone(),
             definition_version: assigned.definition_version.clone(),
             created_at: crate::timestamp::now(),
+            rejected: None,
+        }
+    }
+
+    /// The status it is stored with.
+    pub fn status(&self) -> Status {
+        if self.rejected.is_some() {
+            Status::Rejected
+        } else {
+            Status::Pending
         }
     }
 }

@@ -3,10 +3,25 @@
 //! seed), and is stored pending its replay (`crate::verification`). A trial has one record:
 //! the same one sent again gets its receipt, so retrying is always safe; another one is a
 //! conflict.
+//!
+//! The real-time rule: a person's trial must have been playable in the time it took. Its
+//! simulated time (its ticks at 60 a second) must fit between the trial's start (when the
+//! server handed it out) and its arrival here, give or take the slack
+//! (`--plausibility-slack-seconds`). The client's clock only ever runs ticks the wall clock
+//! has paid for (and the pause and a hidden page stop it), so a real player's trial always
+//! fits; one that arrives sooner was not played by a person in real time. It is stored
+//! rejected at once, with the reason, costing the verifier no replay, and shown to its
+//! sender like any rejected trial. One delivered later (the outbox) is fine. Checked here,
+//! where both times are the server's own, rather than from the browser's frame report,
+//! which is the client's word and only ever evidence beside it.
+
+use std::time::Duration;
 
 use swarm_core::game::GameDefinition;
 use swarm_core::record::{CheckedRecord, TrialRecord};
+use swarm_core::time::TICK_HZ;
 use swarm_core::trial_protocol::{Receipt, Submission, TrialStatus};
+use time::OffsetDateTime;
 use uuid::Uuid;
 
 use super::assignments::{self, Assignment};
@@ -20,6 +35,11 @@ use crate::db::Store;
 /// Longest user-agent string stored, in characters; real ones are far shorter.
 const USER_AGENT_MAX_CHARS: usize = 512;
 
+/// A slack that turns the real-time rule off: for the unit tests' benches, which submit at
+/// once (the test servers' flag does the same: `--plausibility-slack-seconds`).
+#[cfg(test)]
+pub const UNCHECKED: Duration = Duration::MAX;
+
 /// What a submission came to.
 #[derive(Debug, PartialEq)]
 pub enum Submitted {
@@ -29,14 +49,16 @@ pub enum Submitted {
     Again(Receipt),
 }
 
-/// Stores `submission` for `participant`, sent from a browser naming itself `user_agent`.
-/// Returns once the trial is committed: an acknowledged trial is on disk.
+/// Stores `submission` for `participant`, sent from a browser naming itself `user_agent`;
+/// a person's trial that arrived more than `slack` sooner than it could have been played is
+/// stored rejected. Returns once the trial is committed: an acknowledged trial is on disk.
 pub async fn submit(
     store: &Store,
     writer: &TrialWriter,
     participant: &str,
     submission: Submission<Uuid>,
     user_agent: Option<&str>,
+    slack: Duration,
 ) -> Result<Submitted, TrialError> {
     let Submission {
         trial_id,
@@ -46,7 +68,9 @@ pub async fn submit(
     let diagnostics = diagnostics.unwrap_or_default();
     diagnostics.validate().map_err(TrialError::Refused)?;
     let trial_id = trial_id.hyphenated().to_string();
-    let assigned = assignments::find(&store.pool, &trial_id, participant).await;
+    let found = assignments::find_issued(&store.pool, &trial_id, participant).await;
+    let issued_at = found.as_ref().ok().and_then(|f| f.as_ref()).and_then(|(_, at)| *at);
+    let assigned = found.map(|f| f.map(|(a, _)| a));
     let checked = match record.validate() {
         Ok(checked) => checked,
         // The current definition refuses it; the version it was assigned under may not (its
@@ -64,19 +88,57 @@ pub async fn submit(
         .ok_or_else(|| TrialError::NotFound(format!("no trial {trial_id} was started by this participant")))?;
     matches_assignment(&checked, &assigned)?;
     let user_agent = user_agent.map(|ua| ua.chars().take(USER_AGENT_MAX_CHARS).collect());
-    let row = NewTrial::submitted(&checked, &assigned, user_agent, diagnostics);
+    let mut row = NewTrial::submitted(&checked, &assigned, user_agent, diagnostics);
+    if let (None, Some(issued_at)) = (&assigned.controller, issued_at) {
+        let took = (OffsetDateTime::now_utc() - issued_at)
+            .try_into()
+            .unwrap_or(Duration::ZERO);
+        let played = played(checked.record());
+        row.rejected = too_soon(played, took, slack);
+        if row.rejected.is_some() {
+            // Evidence for the researcher: a participant's repeated attempts show in the log.
+            tracing::warn!(
+                trial = %trial_id,
+                played_s = played.as_secs_f64(),
+                took_s = took.as_secs_f64(),
+                "trial rejected as implausible"
+            );
+        }
+    }
+    let stored_as = row.status().shown().unwrap_or(TrialStatus::Pending);
     let receipt = |status| Receipt {
         id: trial_id.clone(),
         status,
     };
     match writer.insert(row).await? {
-        Written::Inserted => Ok(Submitted::New(receipt(TrialStatus::Pending))),
+        Written::Inserted => Ok(Submitted::New(receipt(stored_as))),
         // A client that did not hear the first answer (a dropped connection, a page closed)
         // sends the same record again.
         Written::AlreadyStored => Ok(Submitted::Again(receipt(
             resubmitted(store, &trial_id, participant, &record).await?,
         ))),
     }
+}
+
+/// The simulated time `record` covers: its ticks (its log's, or its end's if later) at 60 a
+/// second.
+fn played(record: &TrialRecord) -> Duration {
+    let ticks = record.input.ticks().max(u64::from(record.completion_ticks));
+    Duration::from_millis(ticks.saturating_mul(1000) / u64::from(TICK_HZ))
+}
+
+/// Why a trial of `played` simulated time that arrived `took` after its start could not
+/// have been played in real time; `None` when it could (within `slack`).
+fn too_soon(played: Duration, took: Duration, slack: Duration) -> Option<String> {
+    (played > took.saturating_add(slack)).then(|| {
+        format!(
+            "implausible: the record covers {:.1} s of play but arrived {:.1} s after the trial's start \
+             (a trial cannot be played faster than real time; slack {} s)",
+            played.as_secs_f64(),
+            took.as_secs_f64(),
+            slack.as_secs()
+        )
+    })
 }
 
 /// The definition `assigned` was assigned under, when it is another version than the
@@ -160,7 +222,9 @@ mod tests {
             ticks_per_second: Some(59.5),
             frames_per_second: None,
         });
-        let submitted = submit(&t.store, &t.writer, &t.me, sent, Some("UA")).await.unwrap();
+        let submitted = submit(&t.store, &t.writer, &t.me, sent, Some("UA"), UNCHECKED)
+            .await
+            .unwrap();
         assert_eq!(
             submitted,
             Submitted::New(Receipt {
@@ -245,13 +309,54 @@ mod tests {
             frames_per_second: None,
         });
         assert_eq!(
-            refusal(submit(&t.store, &t.writer, &t.me, slow, None).await),
+            refusal(submit(&t.store, &t.writer, &t.me, slow, None, UNCHECKED).await),
             "diagnostics.ticks_per_second must be between 0 and 1000, not -3"
         );
         // Someone else's trial is as absent as a made-up one.
         let other = testing::participant(&t.store).await;
-        let stolen = submit(&t.store, &t.writer, &other, submission(&started, honest), None).await;
+        let stolen = submit(
+            &t.store,
+            &t.writer,
+            &other,
+            submission(&started, honest),
+            None,
+            UNCHECKED,
+        )
+        .await;
         assert!(matches!(stolen, Err(TrialError::NotFound(why)) if why.starts_with("no trial")));
+    }
+
+    #[test]
+    fn a_trial_arriving_sooner_than_it_could_be_played_is_implausible() {
+        let s = Duration::from_secs;
+        assert_eq!(too_soon(s(50), s(60), s(3)), None, "delivered later: fine");
+        assert_eq!(too_soon(s(50), s(48), s(3)), None, "within the slack");
+        let why = too_soon(s(50), Duration::from_millis(100), s(3)).unwrap();
+        assert_eq!(
+            why,
+            "implausible: the record covers 50.0 s of play but arrived 0.1 s after the trial's start \
+             (a trial cannot be played faster than real time; slack 3 s)"
+        );
+        assert_eq!(too_soon(s(50), s(0), UNCHECKED), None);
+        let record = TrialRecord {
+            completion_ticks: 90,
+            input: InputLog::from_runs(vec![InputRun::keys(60, 1)]),
+            ..testing_record()
+        };
+        assert_eq!(played(&record), Duration::from_millis(1500));
+    }
+
+    fn testing_record() -> TrialRecord {
+        TrialRecord {
+            game: "varying-number".into(),
+            variant: None,
+            parameter: ParameterValue::Integer(1),
+            seed: 1,
+            input: InputLog::new(),
+            outcome: swarm_core::record::Outcome::Abandoned,
+            completion_ticks: 0,
+            end_reason: None,
+        }
     }
 
     #[tokio::test]

@@ -83,7 +83,15 @@ impl Bench {
 
     /// Submits `record` for `started`, as [`Self::me`].
     pub async fn submit(&self, started: &Started, record: TrialRecord) -> Result<Submitted, TrialError> {
-        submit(&self.store, &self.writer, &self.me, submission(started, record), None).await
+        submit(
+            &self.store,
+            &self.writer,
+            &self.me,
+            submission(started, record),
+            None,
+            super::submit::UNCHECKED,
+        )
+        .await
     }
 }
 

@@ -1,4 +1,4 @@
-//! The statements that change `trials`: a submission's insert, a claim of pending trials
+//! The statements that change `trials`: a submission's insert (pending, or rejected at once), a claim of pending trials
 //! for verification, and the verdicts. Run inside the group commit of
 //! [`super::writer`], which decides what shares a transaction.
 
@@ -81,8 +81,8 @@ pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
     let done = sqlx::query(
         "INSERT INTO trials (id, participant_id, game, variant, parameter, seed, outcome, completion_ticks, \
          input_log, user_agent, source, controller, status, created_at, end_reason, client_ticks_per_second, \
-         client_frames_per_second, definition_version) \
-         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18) \
+         client_frames_per_second, definition_version, rejection_reason) \
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18, $19) \
          ON CONFLICT (id) DO NOTHING",
     )
     .bind(&t.id)
@@ -97,12 +97,13 @@ pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
     .bind(&t.user_agent)
     .bind(t.origin.as_str())
     .bind(&t.controller)
-    .bind(Status::Pending.as_str())
+    .bind(t.status().as_str())
     .bind(&t.created_at)
     .bind(t.record.end_reason.map(EndReason::as_str))
     .bind(t.diagnostics.ticks_per_second)
     .bind(t.diagnostics.frames_per_second)
     .bind(&t.definition_version)
+    .bind(&t.rejected)
     .execute(&mut **tx)
     .await?;
     if done.rows_affected() != 1 {

@@ -37,7 +37,7 @@ pub fn section(service: Service, progress: &Progress) -> Markup {
                 }
             }
         }
-        Progress::Complete { code, link } => html! {
+        Progress::Complete { ref code, ref link } => html! {
             section class="completion notice" aria-labelledby="completion-title" {
                 h2 id="completion-title" { "You have completed the study. Thank you!" }
                 @if let Some(code) = code {
@@ -107,8 +107,8 @@ mod tests {
     #[test]
     fn the_code_and_the_link_back() {
         let done = Progress::Complete {
-            code: Some("C1A2B3C4"),
-            link: Some("https://example.org/done?a=1&b=2&c=\"'><b>"),
+            code: Some("C1A2B3C4".into()),
+            link: Some("https://example.org/done?a=1&b=2&c=\"'><b>".into()),
         };
         let html = section(Service::Prolific, &done).into_string();
         assert!(
@@ -123,7 +123,7 @@ mod tests {
         );
         let link_only = Progress::Complete {
             code: None,
-            link: Some("https://example.org/"),
+            link: Some("https://example.org/".into()),
         };
         assert!(!section(Service::Prolific, &link_only)
             .into_string()

@@ -60,8 +60,9 @@ fn headline(game: &GameDefinition, trial: &StoredTrial) -> Markup {
         return html! {
             h2 { "This game was not counted" }
             p class="rejected" {
-                "The server replays every game from its inputs before it counts it, and the replay of this one \
-                 did not match what was sent: " (reason) ". It is in no results and earns no star."
+                "The server checks every game before it counts it (it replays it from its inputs, and a game \
+                 cannot arrive sooner than it could be played), and this one did not pass: " (reason) ". \
+                 It is in no results and earns no star."
             }
         };
     }

@@ -106,12 +106,21 @@ pub fn repo_static_dir() -> PathBuf {
 }
 
 /// Tests fire hundreds of requests from one address and participant: the rate limits are
-/// off unless a test sets them (tests/rate_limits.rs does).
+/// off unless a test sets them (tests/rate_limits.rs does). They also submit each trial at
+/// once after its start, faster than it could be played, and earn completion codes with a
+/// few ticks of input: the real-time rule's slack is a century and the completion's
+/// minimum of control 0 s (some input is still needed) unless a test sets them
+/// (tests/played_for_real.rs does).
 fn unlimited_unless_asked(extra: &[&str]) -> Vec<&'static str> {
     let mut args = Vec::new();
-    for flag in ["--rate-limit-address", "--rate-limit-participant"] {
+    for (flag, off) in [
+        ("--rate-limit-address", "0"),
+        ("--rate-limit-participant", "0"),
+        ("--plausibility-slack-seconds", "3155760000"),
+        ("--completion-min-control-seconds", "0"),
+    ] {
         if !extra.iter().any(|a| a.starts_with(flag)) {
-            args.extend([flag, "0"]);
+            args.extend([flag, off]);
         }
     }
     args
@@ -491,6 +500,23 @@ impl Browser {
 pub fn fresh_seed() -> u64 {
     static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1_000_000);
     NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
+/// The end screen of trial `id` as `browser` sees it (200 expected).
+pub async fn end_screen(browser: &Browser, server: &Server, id: &str) -> String {
+    let (status, html) = browser.get(server, &format!("/trials/{id}/end")).await;
+    assert_eq!(status, reqwest::StatusCode::OK, "{html}");
+    html
+}
+
+/// The trials the results JSON of a game (`/api/results/GAME`) analyses, over its levels.
+pub fn analysed_n(results: &serde_json::Value) -> u64 {
+    results["levels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["n"].as_u64().unwrap())
+        .sum()
 }
 
 /// The won fixture tests/fixtures/won-NAME.json (a record made by the planners of
