@@ -82,7 +82,9 @@ pub struct ServeConfig {
     /// Crowdsourcing: the completion code the recruiting service expects (Prolific's, or one
     /// an MTurk HIT asks for), shown on the end screen of participants who arrived with a
     /// service's id (`?PROLIFIC_PID=`, `?workerId=`) once they have played
-    /// `--completion-trials` trials. Letters, digits, '-' and '_'.
+    /// `--completion-trials` trials. Letters, digits, '-' and '_'. With
+    /// `--completion-secret` the page shows the participant's own code instead, and this one
+    /// goes only into the URL's `{code}`.
     #[arg(long, env = "SWARMCONTROL_COMPLETION_CODE")]
     pub completion_code: Option<String>,
 
@@ -92,9 +94,9 @@ pub struct ServeConfig {
     #[arg(long, env = "SWARMCONTROL_COMPLETION_URL")]
     pub completion_url: Option<String>,
 
-    /// Crowdsourcing: trials (won or abandoned, in any game) a recruited participant plays
-    /// before the end screen shows the completion code and button; until then it shows how
-    /// many are left.
+    /// Crowdsourcing: trials (won or abandoned, in any game, verified, played with input:
+    /// `--completion-min-control-seconds`) a recruited participant plays before the end
+    /// screen shows the completion code and button; until then it shows how many are left.
     #[arg(long, env = "SWARMCONTROL_COMPLETION_TRIALS", default_value_t = 1)]
     pub completion_trials: u32,
 
