@@ -17,7 +17,12 @@ pub struct ServeConfig {
 
     /// The store: `sqlite://FILE` (the file and its directory are created if missing) or
     /// `postgres://USER@HOST:PORT/DATABASE`, shared by several servers (docs/deploy.md).
-    #[arg(long, env = "DATABASE_URL", default_value = "sqlite://data/swarmcontrol.db")]
+    #[arg(
+        long,
+        env = "DATABASE_URL",
+        default_value = "sqlite://data/swarmcontrol.db",
+        hide_env_values = true
+    )]
     pub database_url: String,
 
     /// Directory served under /static/ (css/, js/, the wasm client).
@@ -78,6 +83,21 @@ pub struct ServeConfig {
     /// query); also the longest a shutdown waits for requests in flight.
     #[arg(long, env = "SWARMCONTROL_REQUEST_TIMEOUT_SECONDS", default_value_t = 30)]
     pub request_timeout_seconds: u64,
+
+    /// Longest time a connection may take to send a request's headers before it is closed
+    /// (a client that sends them a byte at a time would otherwise hold it for ever).
+    #[arg(long, env = "SWARMCONTROL_HEADER_READ_TIMEOUT_SECONDS", default_value_t = 10)]
+    pub header_read_timeout_seconds: u64,
+
+    /// Trial downloads streamed at once (each holds one of the database pool's 8
+    /// connections while it runs); one more is answered 429 with Retry-After. At least 1.
+    #[arg(long, env = "SWARMCONTROL_DOWNLOAD_STREAMS", default_value_t = 2)]
+    pub download_streams: usize,
+
+    /// A download whose client has not taken its next piece within this many seconds is
+    /// ended, and its database connection goes back to the pool.
+    #[arg(long, env = "SWARMCONTROL_DOWNLOAD_SEND_TIMEOUT_SECONDS", default_value_t = 15)]
+    pub download_send_timeout_seconds: u64,
 
     /// Crowdsourcing: the completion code the recruiting service expects (Prolific's, or one
     /// an MTurk HIT asks for), shown on the end screen of participants who arrived with a

@@ -36,6 +36,8 @@ pub struct AppState {
     pub completion: Option<Arc<crate::recruitment::completion::Completion>>,
     /// Opens the recruiting services' ids in downloads (`--researcher-key`).
     pub researcher_key: Option<Arc<str>>,
+    /// Downloads streamed at once and how long each waits for its client.
+    pub downloads: Arc<crate::analysis::download_limit::DownloadLimit>,
 }
 
 impl AppState {
@@ -77,6 +79,10 @@ impl AppState {
             request_timeout: Duration::from_secs(config.request_timeout_seconds.max(1)),
             completion,
             researcher_key,
+            downloads: Arc::new(crate::analysis::download_limit::DownloadLimit::new(
+                config.download_streams,
+                Duration::from_secs(config.download_send_timeout_seconds.max(1)),
+            )),
         })
     }
 

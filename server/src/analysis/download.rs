@@ -5,7 +5,7 @@
 
 use axum::body::Body;
 use axum::http::header;
-use axum::response::Response;
+use axum::response::{IntoResponse, Response};
 use futures_util::TryStreamExt;
 use serde_json::{json, Value};
 use sqlx::{AnyPool, Row};
@@ -13,6 +13,7 @@ use swarm_core::time::TICK_HZ;
 use tokio::sync::mpsc;
 use tokio_stream::wrappers::ReceiverStream;
 
+use super::download_limit::{DownloadLimit, Ended};
 use super::pseudonym::published_participant;
 use crate::trials::export::download_sql;
 use crate::trials::filters::ResultsFilter;
@@ -281,15 +282,21 @@ const ROWS_PER_CHUNK: usize = 256;
 const CHUNKS_BUFFERED: usize = 4;
 
 /// The streamed response of a download of `game` (all games when `None`), with the
-/// recruiting services' ids when `recruiting_ids` (the researcher key was given).
+/// recruiting services' ids when `recruiting_ids` (the researcher key was given); 429 when
+/// `limit`'s streams are all taken.
 pub fn response(
     pool: AnyPool,
+    limit: &DownloadLimit,
     game: Option<&str>,
     filter: &ResultsFilter,
     participant: &str,
     format: Format,
     recruiting_ids: bool,
 ) -> Response {
+    let stream = match limit.start() {
+        Ok(stream) => stream,
+        Err(too_many) => return too_many.into_response(),
+    };
     let (sql, binds) = download_sql(game, filter, participant, recruiting_ids);
     let with_logs = filter.input_logs;
     let (tx, rx) = mpsc::channel::<Result<String, std::io::Error>>(CHUNKS_BUFFERED);
@@ -312,7 +319,7 @@ pub fn response(
                         },
                         Err(e) => {
                             tracing::error!("download: unreadable row: {e}");
-                            let _ = tx.send(Err(std::io::Error::other("unreadable row"))).await;
+                            let _ = stream.send(&tx, Err(std::io::Error::other("unreadable row"))).await;
                             return;
                         }
                     };
@@ -320,8 +327,14 @@ pub fn response(
                     in_chunk += 1;
                     if in_chunk == ROWS_PER_CHUNK {
                         in_chunk = 0;
-                        if tx.send(Ok(std::mem::take(&mut chunk))).await.is_err() {
-                            return; // the client went away
+                        match stream.send(&tx, Ok(std::mem::take(&mut chunk))).await {
+                            Ok(()) => {}
+                            Err(Ended::Gone) => return,
+                            Err(Ended::Stalled) => {
+                                // Returning drops the rows and the connection with them.
+                                tracing::info!("download ended: its client stopped reading");
+                                return;
+                            }
                         }
                     }
                 }
@@ -330,19 +343,24 @@ pub fn response(
                     // The status line is already sent: end the body early, so the client
                     // sees a broken transfer rather than a silently short file.
                     tracing::error!("download failed: {e}");
-                    let _ = tx.send(Err(std::io::Error::other("download failed"))).await;
+                    let _ = stream.send(&tx, Err(std::io::Error::other("download failed"))).await;
                     return;
                 }
             }
         }
         if !chunk.is_empty() {
-            let _ = tx.send(Ok(chunk)).await;
+            let _ = stream.send(&tx, Ok(chunk)).await;
         }
     });
     let name = format!("swarmcontrol-{}-trials.{}", game.unwrap_or("all"), format.extension());
-    Response::builder()
+    let mut response = Response::builder()
         .header(header::CONTENT_TYPE, format.content_type())
-        .header(header::CONTENT_DISPOSITION, format!("attachment; filename=\"{name}\""))
+        .header(header::CONTENT_DISPOSITION, format!("attachment; filename=\"{name}\""));
+    if recruiting_ids {
+        // The services' ids are personal data: no cache (a browser's, a proxy's) keeps them.
+        response = response.header(header::CACHE_CONTROL, "no-store");
+    }
+    response
         .body(Body::from_stream(ReceiverStream::new(rx)))
         .expect("static headers are valid")
 }

@@ -9,6 +9,7 @@ pub mod cache;
 pub mod charts;
 pub mod cutoff;
 pub mod download;
+pub mod download_limit;
 pub mod levels;
 pub mod pseudonym;
 pub mod report;

@@ -141,6 +141,7 @@ async fn results_page(
         let recruiting_ids = researcher::may_see_recruiting_ids(state.researcher_key.as_deref(), &headers)?;
         return Ok(download::response(
             state.store.pool.clone(),
+            &state.downloads,
             None,
             &filter,
             &id,
@@ -180,6 +181,7 @@ async fn game_download(
     let id = participant.id.hyphenated().to_string();
     Ok(download::response(
         state.store.pool.clone(),
+        &state.downloads,
         Some(game.name),
         &filter,
         &id,

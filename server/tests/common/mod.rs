@@ -106,12 +106,17 @@ pub fn repo_static_dir() -> PathBuf {
 }
 
 /// Tests fire hundreds of requests from one address and participant: the rate limits are
-/// off unless a test sets them (tests/rate_limits.rs does).
+/// off, and downloads may use the whole pool, unless a test sets them
+/// (tests/abuse_limits.rs does).
 fn unlimited_unless_asked(extra: &[&str]) -> Vec<&'static str> {
     let mut args = Vec::new();
-    for flag in ["--rate-limit-address", "--rate-limit-participant"] {
+    for (flag, unlimited) in [
+        ("--rate-limit-address", "0"),
+        ("--rate-limit-participant", "0"),
+        ("--download-streams", "8"),
+    ] {
         if !extra.iter().any(|a| a.starts_with(flag)) {
-            args.extend([flag, "0"]);
+            args.extend([flag, unlimited]);
         }
     }
     args
