@@ -6,6 +6,7 @@
 //! `run`, a variant of [`Command`] and its arm in [`run`].
 
 pub mod check_experiment;
+mod connections;
 pub mod import_legacy;
 pub mod lab;
 mod pool;

@@ -51,12 +51,8 @@ pub async fn run(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> 
 
     // On SIGTERM: stop accepting, let the requests in flight finish (each is bounded by the
     // request timeout), then let the verifications running store their verdicts.
-    axum::serve(
-        listener,
-        app.into_make_service_with_connect_info::<std::net::SocketAddr>(),
-    )
-    .with_graceful_shutdown(shutdown_signal())
-    .await?;
+    let header_read_timeout = std::time::Duration::from_secs(config.header_read_timeout_seconds.max(1));
+    super::connections::serve(listener, app, header_read_timeout, shutdown_signal()).await;
     let _ = stop_verifying.send(true);
     if let Err(e) = verifying.await {
         tracing::error!("verification task: {e}");
