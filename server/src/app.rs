@@ -17,14 +17,12 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
     let api = routes::api::router()
         .merge(routes::results::api_router())
         .fallback(error::api_not_found)
-        .method_not_allowed_fallback(error::api_method_not_allowed)
-        .layer(middleware::from_fn_with_state(
-            state.rate_limits.clone(),
-            participant::limit_api,
-        ));
+        .method_not_allowed_fallback(error::api_method_not_allowed);
 
-    // Pages and API get a participant; health checks, static files and the landing page's
-    // still pictures do not, so probes and asset fetches never create participants.
+    // Pages, downloads and API get a participant and count against the rate limits; health
+    // checks, static files and the landing page's still pictures do neither, so probes and
+    // asset fetches never create participants or spend anyone's allowance. A state-changing
+    // request from another site is refused before it gets a participant.
     let with_participant = routes::pages::router()
         .merge(routes::play::router())
         .merge(routes::results::router())
@@ -32,9 +30,14 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
         .nest("/api", api)
         .fallback(error::page_not_found)
         .layer(middleware::from_fn_with_state(
+            state.rate_limits.clone(),
+            participant::limit_requests,
+        ))
+        .layer(middleware::from_fn_with_state(
             state.participants(),
             participant::ensure_participant,
-        ));
+        ))
+        .layer(middleware::from_fn(crate::security::refuse_cross_site));
 
     // The wasm bundle's .br and .gz siblings (written by build_wasm_bundle) to browsers that
     // accept them, with Vary: Accept-Encoding; every other file as it is. The module also
@@ -59,7 +62,10 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
             state.request_timeout,
             crate::request_timeout::deadline,
         ))
-        .layer(middleware::from_fn(crate::security::headers))
+        .layer(middleware::from_fn_with_state(
+            state.secure_cookies,
+            crate::security::headers,
+        ))
         .layer(TraceLayer::new_for_http())
         .with_state(state)
 }

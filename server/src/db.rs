@@ -31,7 +31,8 @@ impl Backend {
             Some("sqlite") => Ok(Backend::Sqlite),
             Some("postgres" | "postgresql") => Ok(Backend::Postgres),
             _ => Err(format!(
-                "DATABASE_URL {url:?}: expected sqlite://FILE or postgres://USER@HOST/DATABASE"
+                "DATABASE_URL {:?}: expected sqlite://FILE or postgres://USER@HOST/DATABASE",
+                redacted(url)
             )),
         }
     }
@@ -106,9 +107,18 @@ pub struct Store {
 /// to date. Several servers starting at once on one PostgreSQL are safe: sqlx takes an
 /// advisory lock around the migrations.
 pub async fn connect(url: &str) -> Result<Store, Box<dyn std::error::Error>> {
+    connect_unredacted(url)
+        .await
+        .map_err(|e| redacted_in(&e.to_string(), url).into())
+}
+
+async fn connect_unredacted(url: &str) -> Result<Store, Box<dyn std::error::Error>> {
     sqlx::any::install_default_drivers();
     let backend = Backend::of_url(url)?;
-    let mut options: AnyConnectOptions = url.parse().map_err(|e| format!("invalid DATABASE_URL {url:?}: {e}"))?;
+    let shown = redacted(url);
+    let mut options: AnyConnectOptions = url
+        .parse()
+        .map_err(|e| format!("invalid DATABASE_URL {shown:?}: {e}"))?;
     if backend == Backend::Sqlite {
         options = sqlite_options(url, options)?;
     }
@@ -126,7 +136,7 @@ pub async fn connect(url: &str) -> Result<Store, Box<dyn std::error::Error>> {
         })
         .connect_with(options)
         .await
-        .map_err(|e| format!("cannot open database {url:?}: {e}"))?;
+        .map_err(|e| format!("cannot open database {shown:?}: {e}"))?;
     let migrator = match backend {
         Backend::Sqlite => &SQLITE_MIGRATOR,
         Backend::Postgres => &POSTGRES_MIGRATOR,
@@ -134,8 +144,37 @@ pub async fn connect(url: &str) -> Result<Store, Box<dyn std::error::Error>> {
     migrator
         .run(&pool)
         .await
-        .map_err(|e| format!("cannot migrate database {url:?}: {e}"))?;
+        .map_err(|e| format!("cannot migrate database {shown:?}: {e}"))?;
     Ok(Store { pool, backend })
+}
+
+/// The password of a PostgreSQL URL (`postgres://user:PASSWORD@host/db` or
+/// `?password=PASSWORD`), if it has one.
+fn password(url: &str) -> Option<&str> {
+    let (_, rest) = url.split_once("://")?;
+    let authority = rest.split(['/', '?']).next().unwrap_or(rest);
+    let in_userinfo = authority
+        .rsplit_once('@')
+        .and_then(|(userinfo, _)| userinfo.split_once(':'))
+        .map(|(_, password)| password);
+    let in_query = rest
+        .split_once('?')
+        .and_then(|(_, query)| query.split('&').find_map(|pair| pair.strip_prefix("password=")));
+    in_userinfo.or(in_query).filter(|p| !p.is_empty())
+}
+
+/// `url` as it may be shown in a message or log: its password, if any, replaced by `***`.
+pub fn redacted(url: &str) -> String {
+    redacted_in(url, url)
+}
+
+/// `text` with the password of `url` replaced by `***` wherever it occurs (an error from
+/// the driver may quote the URL, or the password, again).
+pub fn redacted_in(text: &str, url: &str) -> String {
+    match password(url) {
+        Some(password) => text.replace(password, "***"),
+        None => text.to_owned(),
+    }
 }
 
 /// Every SQLite connection's settings (sqlx's `Any` driver takes only what the URL says).
@@ -180,6 +219,32 @@ mod tests {
             numbered("SELECT 'a?' FROM t WHERE x = ? AND y IN (?, ?)"),
             "SELECT 'a?' FROM t WHERE x = $1 AND y IN ($2, $3)"
         );
+    }
+
+    #[test]
+    fn passwords_are_redacted_wherever_they_are_quoted() {
+        assert_eq!(
+            redacted("postgres://swarm:s3cr%40t@db.example:5432/x"),
+            "postgres://swarm:***@db.example:5432/x"
+        );
+        assert_eq!(
+            redacted("postgres://swarm@db.example/x?sslmode=require&password=hunter2"),
+            "postgres://swarm@db.example/x?sslmode=require&password=***"
+        );
+        assert_eq!(
+            redacted("postgres://swarm@db.example/x"),
+            "postgres://swarm@db.example/x"
+        );
+        assert_eq!(redacted("sqlite://data/x.db"), "sqlite://data/x.db");
+        assert_eq!(
+            redacted_in(
+                "auth failed: hunter2 at postgres://u:hunter2@h/x",
+                "postgres://u:hunter2@h/x"
+            ),
+            "auth failed: *** at postgres://u:***@h/x"
+        );
+        let err = Backend::of_url("mysql://u:hunter2@h/x").unwrap_err();
+        assert!(!err.contains("hunter2"), "{err}");
     }
 
     #[test]

@@ -5,7 +5,7 @@
 
 use std::sync::Arc;
 
-use axum::extract::{FromRequestParts, Request, State};
+use axum::extract::{FromRequestParts, Query, Request, State};
 use axum::http::header::{COOKIE, SET_COOKIE};
 use axum::http::request::Parts;
 use axum::http::{HeaderMap, HeaderValue};
@@ -17,6 +17,8 @@ use uuid::Uuid;
 use crate::consented::ConsentedParticipants;
 use crate::error::{ApiError, PageError};
 use crate::rate_limit::RateLimits;
+use crate::recruitment::referral::Referral;
+use crate::recruitment::store as recruitments;
 use crate::timestamp;
 
 pub const PARTICIPANT_COOKIE: &str = "participant";
@@ -60,6 +62,14 @@ pub fn cookie_header(name: &str, value: &str, secure: bool) -> HeaderValue {
     .expect("cookie names and values are ASCII tokens")
 }
 
+/// A `Set-Cookie` value that deletes cookie `name` (same attributes, so it is the same
+/// cookie to the browser).
+pub fn expired_cookie_header(name: &str, secure: bool) -> HeaderValue {
+    let secure = if secure { "; Secure" } else { "" };
+    HeaderValue::try_from(format!("{name}=; Path=/; Max-Age=0; HttpOnly; SameSite=Lax{secure}"))
+        .expect("cookie names are ASCII tokens")
+}
+
 /// The value of cookie `name` in the request's `Cookie` headers, if any.
 pub fn cookie<'h>(headers: &'h HeaderMap, name: &str) -> Option<&'h str> {
     headers
@@ -83,25 +93,56 @@ fn parse_id(value: &str) -> Option<Uuid> {
 /// Middleware: attaches a [`Participant`] to the request, creating one if needed.
 pub async fn ensure_participant(State(state): State<ParticipantState>, mut req: Request, next: Next) -> Response {
     let is_api = req.uri().path().starts_with("/api/");
-    let from_cookie = cookie(req.headers(), PARTICIPANT_COOKIE).and_then(parse_id);
-    let consent_cookie = cookie(req.headers(), CONSENT_COOKIE) == Some(CONSENT_VERSION);
-    if from_cookie.is_none() {
-        // A new participant is a row in the database: a client that never keeps its cookie
-        // spends its address's allowance with every request.
-        let limits = &state.rate_limits;
-        let address = limits.client_address(req.headers(), crate::rate_limit::peer(&req));
-        if let Err(too_many) = limits.check_address(address).await {
-            return too_many.into_response();
+    let failed = |e: sqlx::Error| {
+        if is_api {
+            ApiError::from(e).into_response()
+        } else {
+            PageError::from(e).into_response()
+        }
+    };
+    let mut from_cookie = cookie(req.headers(), PARTICIPANT_COOKIE).and_then(parse_id);
+    let mut consent_cookie = cookie(req.headers(), CONSENT_COOKIE) == Some(CONSENT_VERSION);
+    // A study link naming another recruiter's participant than this browser's is another
+    // person at the same browser (a lab's computer): they get a participant of their own,
+    // and consent of their own, rather than the first one's later trials.
+    let mut another_person = false;
+    if let (Some(id), Some(referral)) = (from_cookie, (!is_api).then(|| referral_in(&req)).flatten()) {
+        match recruitments::names_someone_else(&state.pool, id, &referral).await {
+            Ok(true) => {
+                (from_cookie, consent_cookie, another_person) = (None, false, true);
+            }
+            Ok(false) => {}
+            Err(e) => return failed(e),
         }
     }
-    let result = match from_cookie {
-        Some(id) if state.consented.contains(&id) => Ok((Participant { id, consented: true }, false)),
-        _ => load_or_create(&state.pool, from_cookie).await,
+    let known = match from_cookie {
+        Some(id) if state.consented.contains(&id) => Some(Participant { id, consented: true }),
+        Some(id) => match load(&state.pool, id).await {
+            Ok(found) => found,
+            Err(e) => return failed(e),
+        },
+        None => None,
     };
-    let (mut participant, is_new) = match result {
-        Ok(found) => found,
-        Err(e) if is_api => return ApiError::from(e).into_response(),
-        Err(e) => return PageError::from(e).into_response(),
+    let (mut participant, is_new) = match known {
+        Some(participant) => (participant, false),
+        None => {
+            // A new participant is a row in the database: a client that never keeps its
+            // cookie, or makes up a new id for every request, spends its address's
+            // allowance with every request (on top of the request's own share, see
+            // [`limit_requests`]).
+            let limits = &state.rate_limits;
+            let address = limits.client_address(req.headers(), crate::rate_limit::peer(&req));
+            if let Err(too_many) = limits.check_address(address).await {
+                return too_many.into_response();
+            }
+            // A well-formed id unknown to the database (say, after a database reset) is
+            // adopted rather than replaced, so the browser keeps one id.
+            let id = from_cookie.unwrap_or_else(Uuid::new_v4);
+            if let Err(e) = insert(&state.pool, id).await {
+                return failed(e);
+            }
+            (Participant { id, consented: false }, from_cookie.is_none())
+        }
     };
     participant.consented |= consent_cookie;
     if participant.consented {
@@ -116,12 +157,24 @@ pub async fn ensure_participant(State(state): State<ParticipantState>, mut req: 
             cookie_header(PARTICIPANT_COOKIE, &id.hyphenated().to_string(), state.secure_cookies),
         );
     }
+    if another_person {
+        response
+            .headers_mut()
+            .append(SET_COOKIE, expired_cookie_header(CONSENT_COOKIE, state.secure_cookies));
+    }
     response
 }
 
-/// Middleware of the API (inside the participant middleware): every API request counts
-/// against its address and its participant.
-pub async fn limit_api(State(limits): State<Arc<RateLimits>>, req: Request, next: Next) -> Response {
+/// The study link in a page request's query, if it carries one that passes; one that does
+/// not is the page's to refuse (`crate::recruitment::referral::Arrival`).
+fn referral_in(req: &Request) -> Option<Referral> {
+    let pairs = Query::<Vec<(String, String)>>::try_from_uri(req.uri()).ok()?.0;
+    Referral::from_pairs(&pairs).ok().flatten()
+}
+
+/// Middleware of the pages, downloads and API (inside the participant middleware): every
+/// request counts against its address and its participant.
+pub async fn limit_requests(State(limits): State<Arc<RateLimits>>, req: Request, next: Next) -> Response {
     let address = limits.client_address(req.headers(), crate::rate_limit::peer(&req));
     if let Err(too_many) = limits.check_address(address).await {
         return too_many.into_response();
@@ -134,30 +187,16 @@ pub async fn limit_api(State(limits): State<Arc<RateLimits>>, req: Request, next
     next.run(req).await
 }
 
-/// Finds the participant of a cookie id, or makes a new one. Returns whether a new cookie
-/// must be sent. A well-formed id unknown to the database (say, after a database reset) is
-/// adopted rather than replaced, so the browser keeps one id.
-async fn load_or_create(pool: &AnyPool, id: Option<Uuid>) -> Result<(Participant, bool), sqlx::Error> {
-    if let Some(id) = id {
-        let row: Option<(Option<String>,)> = sqlx::query_as("SELECT consented_at FROM participants WHERE id = $1")
-            .bind(id.hyphenated().to_string())
-            .fetch_optional(pool)
-            .await?;
-        if let Some((consented_at,)) = row {
-            return Ok((
-                Participant {
-                    id,
-                    consented: consented_at.is_some(),
-                },
-                false,
-            ));
-        }
-        insert(pool, id).await?;
-        return Ok((Participant { id, consented: false }, false));
-    }
-    let id = Uuid::new_v4();
-    insert(pool, id).await?;
-    Ok((Participant { id, consented: false }, true))
+/// The participant of a cookie id, if the database knows it.
+async fn load(pool: &AnyPool, id: Uuid) -> Result<Option<Participant>, sqlx::Error> {
+    let row: Option<(Option<String>,)> = sqlx::query_as("SELECT consented_at FROM participants WHERE id = $1")
+        .bind(id.hyphenated().to_string())
+        .fetch_optional(pool)
+        .await?;
+    Ok(row.map(|(consented_at,)| Participant {
+        id,
+        consented: consented_at.is_some(),
+    }))
 }
 
 async fn insert(pool: &AnyPool, id: Uuid) -> Result<(), sqlx::Error> {

@@ -16,7 +16,12 @@ pub struct ImportArgs {
 
     /// The store (the same default as `serve`): sqlite://FILE, created if missing, or
     /// postgres://…; migrated if behind.
-    #[arg(long, env = "DATABASE_URL", default_value = "sqlite://data/swarmcontrol.db")]
+    #[arg(
+        long,
+        env = "DATABASE_URL",
+        default_value = "sqlite://data/swarmcontrol.db",
+        hide_env_values = true
+    )]
     pub database_url: String,
 }
 

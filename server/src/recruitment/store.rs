@@ -70,6 +70,21 @@ pub async fn record(pool: &AnyPool, participant: Uuid, referral: &Referral) -> s
     Ok(Recorded::Stored)
 }
 
+/// Whether `participant` arrived before with another recruiter participant id than
+/// `referral`'s (another service, or another id at the service): then the link is another
+/// person's. Another study or session of the same id is the same person.
+pub async fn names_someone_else(pool: &AnyPool, participant: Uuid, referral: &Referral) -> sqlx::Result<bool> {
+    let row: Option<(i64,)> = sqlx::query_as(
+        "SELECT 1 FROM recruitments WHERE participant_id = $1 AND NOT (service = $2 AND external_id = $3) LIMIT 1",
+    )
+    .bind(participant.hyphenated().to_string())
+    .bind(referral.service.name())
+    .bind(&referral.participant)
+    .fetch_optional(pool)
+    .await?;
+    Ok(row.is_some())
+}
+
 /// The service of the participant's current recruitment (the one seen last), if any.
 pub async fn current_service(pool: &AnyPool, participant: Uuid) -> sqlx::Result<Option<Service>> {
     let row: Option<(String,)> = sqlx::query_as(
