@@ -6,6 +6,8 @@
 //! own trials and progress. Bad ids are refused with a page saying why, and nothing is
 //! stored; without a recruitment or a configured completion the end screen shows none; link
 //! values and configured text are escaped; settings that cannot be right stop the server.
+//! A study link naming another recruiter participant than the browser's is a new
+//! participant (with consent of its own); downloads with the ids are never cached.
 //! Runs on SQLite and, with SWARM_TEST_POSTGRES_URL, on PostgreSQL.
 
 mod common;
@@ -163,15 +165,7 @@ async fn a_prolific_participant_is_attributed_and_gets_the_code_after_the_studys
     let (_, consent) = browser.get(&server, "/consent").await;
     assert!(consent.contains("Recruited through Prolific"), "{consent}");
     assert!(!consent.contains(PID), "{consent}");
-    let accepted = browser
-        .http
-        .post(server.url("/consent"))
-        .header(CONTENT_TYPE, "application/x-www-form-urlencoded")
-        .body("next=%2F")
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(accepted.status(), StatusCode::SEE_OTHER);
+    accept_consent(&browser, &server).await;
     let (status, play) = browser.get(&server, &prolific_link("robot-positioning")).await;
     assert_eq!(status, StatusCode::OK, "{play}");
     assert_eq!(
@@ -396,6 +390,116 @@ async fn each_study_link_has_its_own_trials_and_progress() {
     assert_eq!(trial_recruitment(&server, ai_id).await, None);
 }
 
+/// Accepts the consent form as the browser's current participant.
+async fn accept_consent(browser: &Browser, server: &Server) {
+    let accepted = browser
+        .http
+        .post(server.url("/consent"))
+        .header(CONTENT_TYPE, "application/x-www-form-urlencoded")
+        .body("next=%2F")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(accepted.status(), StatusCode::SEE_OTHER);
+}
+
+/// The participant who started a trial.
+async fn trial_participant(server: &Server, trial_id: &str) -> String {
+    let pool = server.db().await;
+    let (participant,): (String,) = sqlx::query_as("SELECT participant_id FROM trial_assignments WHERE trial_id = $1")
+        .bind(trial_id)
+        .fetch_one(&pool)
+        .await
+        .unwrap();
+    pool.close().await;
+    participant
+}
+
+#[tokio::test]
+async fn another_recruiter_participant_at_the_same_browser_is_a_new_participant() {
+    const OTHER: &str = "6a0b1c2d3e4f5a6b7c8d9e0f";
+    let server = study_server("1");
+    let browser = Browser::consented(&server).await;
+    let (status, _) = browser
+        .get(&server, &format!("/?PROLIFIC_PID={PID}&STUDY_ID={STUDY}"))
+        .await;
+    assert_eq!(status, StatusCode::OK);
+    let first_participant = browser.cookie("participant").unwrap();
+    let first = play_trial(&browser, &server).await;
+
+    // The same person in another session of the study: the same participant.
+    let (status, _) = browser
+        .get(
+            &server,
+            &format!("/?PROLIFIC_PID={PID}&STUDY_ID={STUDY}&SESSION_ID={SESSION}"),
+        )
+        .await;
+    assert_eq!(status, StatusCode::OK);
+    assert_eq!(browser.cookie("participant").unwrap(), first_participant);
+    assert!(browser.cookie("consent").is_some());
+
+    // Another Prolific participant at this browser: a participant of their own, who has
+    // not consented yet, and whose trials are theirs alone.
+    let arrived = browser
+        .http
+        .get(server.url(&format!("/?PROLIFIC_PID={OTHER}&STUDY_ID={STUDY}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(arrived.status(), StatusCode::OK);
+    let cleared = common::set_cookie(&arrived, "consent").expect("the consent cookie is cleared");
+    assert!(cleared.contains("Max-Age=0"), "{cleared}");
+    let second_participant = browser.cookie("participant").unwrap();
+    assert_ne!(second_participant, first_participant);
+    assert_eq!(browser.cookie("consent"), None);
+    let (status, _) = browser.get(&server, "/play/robot-positioning").await;
+    assert_eq!(status, StatusCode::SEE_OTHER, "to the consent page");
+    accept_consent(&browser, &server).await;
+    let second = play_trial(&browser, &server).await;
+    assert_eq!(trial_participant(&server, &second).await, second_participant);
+    assert_eq!(
+        trial_recruitment(&server, &second).await,
+        Some((OTHER.to_owned(), STUDY.to_owned()))
+    );
+    assert_eq!(trial_participant(&server, &first).await, first_participant);
+    assert_eq!(
+        trial_recruitment(&server, &first).await,
+        Some((PID.to_owned(), STUDY.to_owned()))
+    );
+    let owners: Vec<(String, String)> = recruitments(&server)
+        .await
+        .into_iter()
+        .map(|(participant, _, id, _, _)| (participant, id))
+        .collect();
+    assert_eq!(
+        owners,
+        [
+            (first_participant.clone(), PID.to_owned()),
+            (first_participant, PID.to_owned()),
+            (second_participant, OTHER.to_owned())
+        ]
+    );
+}
+
+#[tokio::test]
+async fn downloads_with_the_recruiters_ids_are_never_cached() {
+    let server = study_server("1");
+    let browser = Browser::consented(&server).await;
+    for path in ["/results/trials.csv", "/results/robot-positioning/trials.jsonl"] {
+        let mut request = browser.http.get(server.url(path));
+        let plain = request.try_clone().unwrap().send().await.unwrap();
+        assert_eq!(plain.status(), StatusCode::OK);
+        assert_eq!(plain.headers().get("cache-control"), None, "{path}: no ids in it");
+        // Read to the end: a download holds one of the few streams until it is sent.
+        plain.text().await.unwrap();
+        request = request.header(AUTHORIZATION, format!("Bearer {KEY}"));
+        let with_ids = request.send().await.unwrap();
+        assert_eq!(with_ids.status(), StatusCode::OK);
+        assert_eq!(with_ids.headers()["cache-control"], "no-store", "{path}");
+        with_ids.text().await.unwrap();
+    }
+}
+
 #[tokio::test]
 async fn bad_ids_are_refused_with_a_page_that_says_why_and_store_nothing() {
     let server = study_server("1");
@@ -440,15 +544,16 @@ async fn bad_ids_are_refused_with_a_page_that_says_why_and_store_nothing() {
     assert_eq!(status, StatusCode::OK);
     assert!(recruitments(&server).await.is_empty());
 
-    // One browser cannot grow the table without bound.
+    // One browser cannot grow the table without bound (another participant id would be
+    // another participant: the bound is on one id's studies).
     for i in 0..20 {
-        let (status, _) = browser.get(&server, &format!("/?PROLIFIC_PID=p{i}")).await;
+        let (status, _) = browser.get(&server, &format!("/?PROLIFIC_PID=p&STUDY_ID=s{i}")).await;
         assert_eq!(status, StatusCode::OK);
     }
-    let (status, body) = browser.get(&server, "/?PROLIFIC_PID=p20").await;
+    let (status, body) = browser.get(&server, "/?PROLIFIC_PID=p&STUDY_ID=s20").await;
     assert_eq!(status, StatusCode::BAD_REQUEST);
     assert!(body.contains("20 different study links"), "{body}");
-    let (status, _) = browser.get(&server, "/?PROLIFIC_PID=p3").await;
+    let (status, _) = browser.get(&server, "/?PROLIFIC_PID=p&STUDY_ID=s3").await;
     assert_eq!(status, StatusCode::OK, "a known link is always welcome");
     assert_eq!(recruitments(&server).await.len(), 20);
 }
