@@ -62,14 +62,15 @@ pub struct ServeConfig {
     #[arg(long, env = "SWARMCONTROL_VERIFY_LEASE_SECONDS", default_value_t = 120)]
     pub verify_lease_seconds: u64,
 
-    /// API requests a client address may make per minute (in bursts of up to a quarter of
-    /// that), counting new participants too; 0: no limit. Generous, for classrooms and
+    /// Requests (pages, downloads, API; never health checks or static files) a client
+    /// address may make per minute (in bursts of up to a quarter of that), counting new
+    /// participants too; 0: no limit. Generous, for classrooms and
     /// offices behind one address.
     #[arg(long, env = "SWARMCONTROL_RATE_LIMIT_ADDRESS", default_value_t = 600)]
     pub rate_limit_address: u32,
 
-    /// API requests a participant may make per minute (in bursts of up to a quarter of
-    /// that); 0: no limit. A trial takes two (start and submit).
+    /// Requests (pages, downloads, API) a participant may make per minute (in bursts of up
+    /// to a quarter of that); 0: no limit. A trial takes two (start and submit).
     #[arg(long, env = "SWARMCONTROL_RATE_LIMIT_PARTICIPANT", default_value_t = 120)]
     pub rate_limit_participant: u32,
 
