@@ -189,8 +189,9 @@ async fn two_servers_on_one_store_store_assign_and_verify_each_trial_once() {
 }
 
 /// One participant's requests alternate between the servers. PostgreSQL: the two share
-/// one bucket (a burst of 5 for 20 a minute), so about 5 of 16 pass; SQLite: each server
-/// keeps its own, so about 10 pass (documented: a SQLite store is one server's).
+/// one bucket (a burst of 5 for 20 a minute, one spent on the consent form), so about 4 of
+/// 16 pass; SQLite: each server keeps its own, so about 9 pass (documented: a SQLite store
+/// is one server's).
 #[tokio::test]
 async fn rate_limits_are_shared_on_postgres_and_per_server_on_sqlite() {
     let limit = ["--rate-limit-participant", "20"];
@@ -214,16 +215,17 @@ async fn rate_limits_are_shared_on_postgres_and_per_server_on_sqlite() {
             other => panic!("unexpected {other}"),
         }
     }
-    // 20 a minute: bursts of 5, one more every 3 s (a slow machine may see refills).
+    // 20 a minute: bursts of 5, one more every 3 s (a slow machine may see refills). The
+    // consent form, a request to the first server, took one of its bucket's.
     let refills = (t0.elapsed().as_secs_f64() / 3.0).floor() as usize;
     if common::store_name() == "postgres" {
         assert!(
-            (5..=5 + refills).contains(&passed),
+            (4..=4 + refills).contains(&passed),
             "one shared bucket of 5: {passed} passed"
         );
     } else {
         assert!(
-            (10..=10 + 2 * refills).contains(&passed),
+            (9..=9 + 2 * refills).contains(&passed),
             "a bucket of 5 per server: {passed} passed"
         );
     }
