@@ -38,6 +38,8 @@ pub struct AppState {
     pub plausibility_slack: Duration,
     /// Opens the recruiting services' ids in downloads (`--researcher-key`).
     pub researcher_key: Option<Arc<str>>,
+    /// Downloads streamed at once and how long each waits for its client.
+    pub downloads: Arc<crate::analysis::download_limit::DownloadLimit>,
 }
 
 impl AppState {
@@ -80,6 +82,10 @@ impl AppState {
             completion,
             plausibility_slack: Duration::from_secs(config.plausibility_slack_seconds),
             researcher_key,
+            downloads: Arc::new(crate::analysis::download_limit::DownloadLimit::new(
+                config.download_streams,
+                Duration::from_secs(config.download_send_timeout_seconds.max(1)),
+            )),
         })
     }
 

@@ -7,6 +7,7 @@
 
 pub mod check_code;
 pub mod check_experiment;
+mod connections;
 pub mod import_legacy;
 pub mod lab;
 mod pool;

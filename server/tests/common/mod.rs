@@ -106,16 +106,17 @@ pub fn repo_static_dir() -> PathBuf {
 }
 
 /// Tests fire hundreds of requests from one address and participant: the rate limits are
-/// off unless a test sets them (tests/rate_limits.rs does). They also submit each trial at
-/// once after its start, faster than it could be played, and earn completion codes with a
-/// few ticks of input: the real-time rule's slack is a century and the completion's
-/// minimum of control 0 s (some input is still needed) unless a test sets them
-/// (tests/played_for_real.rs does).
+/// off, and downloads may use the whole pool, unless a test sets them
+/// (tests/abuse_limits.rs does). They also submit each trial at once after its start,
+/// faster than it could be played, and earn completion codes with a few ticks of input:
+/// the real-time rule's slack is a century and the completion's minimum of control 0 s
+/// (some input is still needed) unless a test sets them (tests/played_for_real.rs does).
 fn unlimited_unless_asked(extra: &[&str]) -> Vec<&'static str> {
     let mut args = Vec::new();
     for (flag, off) in [
         ("--rate-limit-address", "0"),
         ("--rate-limit-participant", "0"),
+        ("--download-streams", "8"),
         ("--plausibility-slack-seconds", "3155760000"),
         ("--completion-min-control-seconds", "0"),
     ] {
