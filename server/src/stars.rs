@@ -1,6 +1,8 @@
-//! The original's "merit badges": a star per verified win (a win awaiting its replay
+//! The original's "merit badges": a star per verified win, counted as the results count
+//! trials by default: a star per level whose first verified trial the player won (winning a
+//! level again adds none; `crate::trials::filters::Counted`). A win awaiting its replay
 //! verification is shown as being checked and earns its star once verified; a rejected one
-//! earns nothing). How many stars to draw, and how many filled; `crate::views::stars`
+//! earns nothing. How many stars to draw, and how many filled; `crate::views::stars`
 //! draws them.
 //! - End of a game: more than five wins show one star "×N"; otherwise five stars, as many
 //!   filled as wins.

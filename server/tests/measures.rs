@@ -95,15 +95,27 @@ async fn a_share_saved_is_replayed_stored_analysed_compared_and_downloaded() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("shepherd.json"), &text).unwrap();
     let server = Server::start_with_args(&["--experiments", dir.path().to_str().unwrap()]);
+    // Three players, one trial each: the results count a participant's first trial at a
+    // level, and each of these is compared with the others'.
     let browser = Browser::consented(&server).await;
-    let start = || async {
-        browser
-            .post_json(&server, "/api/trials/start", &json!({"game": "shepherd"}))
-            .await
+    let second = Browser::consented(&server).await;
+    let third = Browser::consented(&server).await;
+    let start_by = |who: &'static str| {
+        let player = match who {
+            "first" => &browser,
+            "second" => &second,
+            _ => &third,
+        };
+        let server = &server;
+        async move {
+            player
+                .post_json(server, "/api/trials/start", &json!({"game": "shepherd"}))
+                .await
+        }
     };
 
     // Run to its end: the outer two robots home, the middle one caught.
-    let a = start().await;
+    let a = start_by("first").await;
     let (herded, herded_share) = record(&text, &a, Some(Vec2::new(20.0, 10.0)), 300);
     assert_eq!(herded.outcome, Outcome::Won, "no robot left before the time limit");
     assert!((herded_share - 200.0 / 3.0).abs() < 1e-9, "{herded_share}");
@@ -112,20 +124,20 @@ async fn a_share_saved_is_replayed_stored_analysed_compared_and_downloaded() {
     assert_eq!(stored_score(&server, &herded_id).await, Some(herded_share));
 
     // Nobody steers until the time limit: a result too, whatever the pursuer left.
-    let b = start().await;
+    let b = start_by("second").await;
     let (idle, idle_share) = record(&text, &b, None, 300);
     assert_eq!(idle.end_reason, Some(EndReason::TimeLimit));
     assert!(idle_share < herded_share);
-    let idle_id = submit_record(&browser, &server, &b, &serde_json::to_value(&idle).unwrap()).await;
-    assert_eq!(browser.await_verdict(&server, &idle_id).await["status"], "verified");
+    let idle_id = submit_record(&second, &server, &b, &serde_json::to_value(&idle).unwrap()).await;
+    assert_eq!(second.await_verdict(&server, &idle_id).await["status"], "verified");
     assert_eq!(stored_score(&server, &idle_id).await, Some(idle_share));
 
     // Left after a sixth of a second: no result.
-    let c = start().await;
+    let c = start_by("third").await;
     let (left, _) = record(&text, &c, Some(Vec2::new(20.0, 10.0)), 10);
     assert_eq!(left.end_reason, Some(EndReason::Left));
-    let left_id = submit_record(&browser, &server, &c, &serde_json::to_value(&left).unwrap()).await;
-    assert_eq!(browser.await_verdict(&server, &left_id).await["status"], "verified");
+    let left_id = submit_record(&third, &server, &c, &serde_json::to_value(&left).unwrap()).await;
+    assert_eq!(third.await_verdict(&server, &left_id).await["status"], "verified");
     assert_eq!(stored_score(&server, &left_id).await, None);
 
     // The statistics are of the shares, with no cutoff.
@@ -155,7 +167,7 @@ async fn a_share_saved_is_replayed_stored_analysed_compared_and_downloaded() {
         end.contains("You saved more robots than 1 of the 1 other finished game"),
         "{end}"
     );
-    let (_, end) = browser.get(&server, &format!("/trials/{left_id}/end")).await;
+    let (_, end) = third.get(&server, &format!("/trials/{left_id}/end")).await;
     assert!(end.contains("ended unfinished"), "{end}");
 
     // The download's score column.

@@ -70,7 +70,8 @@ async fn submit_won_trial_with_report(browser: &Browser, server: &Server) -> Str
 async fn the_visualization_experiment_shows_its_four_views_the_anova_and_the_plots() {
     let server = server_with_2013_data();
     let browser = Browser::consented(&server).await;
-    let (status, page) = browser.get(&server, "/results/varying-visualization").await;
+    // Every trial of the file (trials=all): the default counts a participant's first per view.
+    let (status, page) = browser.get(&server, "/results/varying-visualization?trials=all").await;
     assert_eq!(status, StatusCode::OK);
     for view in ["full-state", "convex-hull", "mean-variance", "mean"] {
         assert!(
@@ -88,9 +89,12 @@ async fn the_visualization_experiment_shows_its_four_views_the_anova_and_the_plo
     assert!(page.contains("<svg class=\"results-plot\""), "a server-drawn plot");
     assert!(!page.contains("<script"), "the page needs no JavaScript");
 
-    let (status, report) = json_of(&browser, &server, "/api/results/varying-visualization").await;
+    let (status, report) = json_of(&browser, &server, "/api/results/varying-visualization?trials=all").await;
     assert_eq!(status, StatusCode::OK);
     assert_eq!(report["counts"]["analysed"], 1517);
+    // By default each 2013 participant counts once per view: 1357 of those wins.
+    let (_, firsts) = json_of(&browser, &server, "/api/results/varying-visualization").await;
+    assert_eq!(firsts["counts"]["analysed"], 1357);
     let levels = report["levels"].as_array().unwrap();
     assert_eq!(levels.len(), 4);
     let n: u64 = levels.iter().map(|l| l["n"].as_u64().unwrap()).sum();
@@ -119,7 +123,7 @@ async fn the_visualization_experiment_shows_its_four_views_the_anova_and_the_plo
 async fn each_group_says_how_many_wins_the_cutoff_excludes_and_uneven_cuts_are_flagged() {
     let server = server_with_2013_data();
     let browser = Browser::consented(&server).await;
-    let (_, report) = json_of(&browser, &server, "/api/results/varying-noise").await;
+    let (_, report) = json_of(&browser, &server, "/api/results/varying-noise?trials=all").await;
     let levels = report["levels"].as_array().unwrap();
     let excluded: Vec<u64> = levels.iter().map(|l| l["excluded"].as_u64().unwrap()).collect();
     // The 2013 data: 213 of the 819 wins of Varying noise are slower than 300 s, from 17 of
@@ -166,7 +170,7 @@ async fn each_group_says_how_many_wins_the_cutoff_excludes_and_uneven_cuts_are_f
     let (_, page) = browser.get(&server, "/results/varying-noise?cutoff=86400").await;
     assert!(!page.contains("Mind the cutoff"));
     // Named levels too: the visualization's 107 excluded wins, view by view.
-    let (_, views) = json_of(&browser, &server, "/api/results/varying-visualization").await;
+    let (_, views) = json_of(&browser, &server, "/api/results/varying-visualization?trials=all").await;
     let lost: u64 = views["levels"]
         .as_array()
         .unwrap()
@@ -188,23 +192,24 @@ async fn the_cutoff_date_and_source_filters_change_what_is_counted() {
                 .1
         }
     };
-    let at_300 = get("").await;
-    let at_350 = get("?cutoff=350").await;
+    // Every trial of the file (trials=all), whose totals the assertions know.
+    let at_300 = get("?trials=all").await;
+    let at_350 = get("?cutoff=350&trials=all").await;
     let counts = |r: &Value, k: &str| r["counts"][k].as_u64().unwrap();
     assert!(counts(&at_350, "excluded") < counts(&at_300, "excluded"));
     assert_eq!(counts(&at_350, "completed"), counts(&at_300, "completed"));
     assert_eq!(counts(&at_350, "analysed") + counts(&at_350, "excluded"), 1624);
     assert_eq!(at_350["filter"]["cutoff_seconds"], 350.0);
 
-    let live = get("?source=live").await;
+    let live = get("?source=live&trials=all").await;
     assert_eq!(counts(&live, "completed"), 0, "nothing was played here yet");
     assert!(live["anova"].is_null());
-    let imported = get("?source=imported").await;
+    let imported = get("?source=imported&trials=all").await;
     assert_eq!(counts(&imported, "imported"), 1624);
 
-    let august = get("?from=2013-08-01&to=2013-08-31").await;
-    let autumn = get("?from=2013-09-01&to=2013-12-31").await;
-    let before = get("?to=2013-07-31").await;
+    let august = get("?from=2013-08-01&to=2013-08-31&trials=all").await;
+    let autumn = get("?from=2013-09-01&to=2013-12-31&trials=all").await;
+    let before = get("?to=2013-07-31&trials=all").await;
     assert_eq!(
         counts(&august, "completed") + counts(&autumn, "completed") + counts(&before, "completed"),
         1624,
@@ -369,6 +374,8 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
             "completion_seconds",
             "score",
             "created_at",
+            "participant_trial_index",
+            "first_at_level",
             "controller",
             "rejection_reason",
             "recruiter",
@@ -391,6 +398,14 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
         assert_eq!(fields.remove(12), "", "no score: Varying number measures time");
         let expected = &stored[&fields[0]];
         assert_eq!(&fields[..13], &expected[..], "trial {}", fields[0]);
+        // Each trial's place among its participant's (none for an unknown participant).
+        let (index, first) = (fields.remove(13), fields.remove(13));
+        assert_eq!(index.is_empty(), fields[4].is_empty(), "trial {}", fields[0]);
+        assert!(index.is_empty() || index.parse::<u64>().unwrap() >= 1);
+        assert!(
+            first == "true" || (first == "false" && index != "1"),
+            "{first} at {index}"
+        );
         assert_eq!(fields[9], "", "no end reason: every trial here was won");
         assert_eq!(fields[13], "", "no controller: people's trials");
         assert_eq!(fields[14], "", "nothing rejected");

@@ -172,7 +172,7 @@ async fn two_servers_on_one_store_store_assign_and_verify_each_trial_once() {
         let servers = Arc::clone(&servers);
         async move {
             browser
-                .get_json(&servers[s], "/api/results/varying-number?source=live")
+                .get_json(&servers[s], "/api/results/varying-number?source=live&trials=all")
                 .await["counts"]
                 .clone()
         }

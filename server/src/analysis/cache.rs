@@ -9,6 +9,16 @@
 //! database each stay exact. Trials pending or rejected by replay verification never enter.
 //! The reads are `crate::trials::analysable`'s.
 //!
+//! Each table is kept twice: every verified trial, and each participant's first verified
+//! trial per level (`trials=first`, the default; `crate::trials::filters::Counted`).
+//! "First" is by start, not by verdict: a trial verified after a later one of the same
+//! participant at the same level replaces it. So each read of new verdicts also reads the
+//! verified trials of the participants they belong to (a few each), finds per level which
+//! trial was first before and which is first now, and moves the count from the one to the
+//! other where they differ ([`first_changes`]). A rebuild ranks in the database and reads
+//! the firsts' tallies; imported trials, inserted only by an import, are ranked again
+//! whenever one adds rows.
+//!
 //! Requests with a date range or "only mine" select subsets the table does not keep; they
 //! are answered by SQL directly.
 
@@ -20,9 +30,9 @@ use swarm_core::rng::SimRng;
 use tokio::sync::Mutex;
 
 use crate::db::Store;
-use crate::trials::analysable::{self, cutoff_key, Counts, Tally, Versions};
+use crate::trials::analysable::{self, cutoff_key, Counts, Firsts, Played, Tally, Versions};
 use crate::trials::attrition::Fate;
-use crate::trials::filters::ResultsFilter;
+use crate::trials::filters::{Counted, ResultsFilter};
 use crate::trials::kinds::{EndReason, Origin, Outcome, Status};
 use crate::trials::start::PlayedLevels;
 
@@ -41,6 +51,29 @@ pub struct OriginCounts {
 }
 
 impl OriginCounts {
+    /// Counts `t` in, or out again when `remove` (the largest result stays: a bound).
+    fn count(&mut self, t: &Tally, remove: bool) {
+        fn step(n: &mut u64, by: u64, remove: bool) {
+            *n = if remove { n.saturating_sub(by) } else { *n + by };
+        }
+        if let Some(key) = t.result {
+            let at = self.results.entry(key).or_default();
+            step(at, t.n, remove);
+            if *at == 0 {
+                self.results.remove(&key);
+            }
+            self.max_result = self.max_result.max(key);
+        }
+        match t.outcome {
+            Outcome::Won => step(&mut self.won, t.n, remove),
+            Outcome::Abandoned => {
+                step(&mut self.abandoned, t.n, remove);
+                step(self.abandoned_by.entry(t.end_reason).or_default(), t.n, remove);
+            }
+        }
+        step(&mut self.trials, t.n, remove);
+    }
+
     /// Trials whose page went away while they ran.
     pub fn left(&self) -> u64 {
         self.abandoned_by.get(&Some(EndReason::Left)).copied().unwrap_or(0)
@@ -76,41 +109,60 @@ impl ParameterCounts {
 /// One variant's trials, by parameter value (values that do not parse are in no tally).
 pub type Levels = HashMap<ParameterValue, ParameterCounts>;
 
+/// Trials by variant (the force scaling of "Varying number"; the others have one).
+pub type Variants = HashMap<String, Levels>;
+
 /// One game's table, as of the versions it has read.
 #[derive(Debug, Default)]
 pub struct GameCounts {
     read: Versions,
-    /// Keyed by the game's variant (the force scaling of "Varying number"; the others have one).
-    pub by_variant: HashMap<String, Levels>,
+    /// Every verified (and imported) trial.
+    pub by_variant: Variants,
+    /// Each participant's first verified (or imported) trial per level.
+    pub first_by_variant: Variants,
+}
+
+fn count_in(variants: &mut Variants, t: &Tally, remove: bool) {
+    let levels = variants.entry(t.variant.clone()).or_default();
+    levels
+        .entry(t.parameter.clone())
+        .or_default()
+        .of_mut(t.origin)
+        .count(t, remove);
 }
 
 impl GameCounts {
     /// Counts a tally in (the table's reads, and tests building a table).
     pub(crate) fn add(&mut self, t: Tally) {
-        let levels = self.by_variant.entry(t.variant).or_default();
-        let counts = levels.entry(t.parameter).or_default().of_mut(t.origin);
-        if let Some(key) = t.result {
-            *counts.results.entry(key).or_default() += t.n;
-            counts.max_result = counts.max_result.max(key);
+        count_in(&mut self.by_variant, &t, false);
+    }
+
+    /// Counts a participant's first trial at a level in, or out again.
+    pub(crate) fn count_first(&mut self, t: &Tally, remove: bool) {
+        count_in(&mut self.first_by_variant, t, remove);
+    }
+
+    /// The trials `counted` selects, by variant.
+    pub fn counted(&self, counted: Counted) -> &Variants {
+        match counted {
+            Counted::All => &self.by_variant,
+            Counted::FirstPerParticipant => &self.first_by_variant,
         }
-        match t.outcome {
-            Outcome::Won => counts.won += t.n,
-            Outcome::Abandoned => {
-                counts.abandoned += t.n;
-                *counts.abandoned_by.entry(t.end_reason).or_default() += t.n;
-            }
-        }
-        counts.trials += t.n;
+    }
+
+    /// The levels of one variant among the trials `counted` selects.
+    pub fn variant_of(&self, counted: Counted, variant: &str) -> Option<&Levels> {
+        self.counted(counted).get(variant)
+    }
+
+    /// The verification number the table has read up to.
+    pub fn verified_upto(&self) -> i64 {
+        self.read.verified_seq
     }
 
     /// Every level of every variant.
     pub fn levels(&self) -> impl Iterator<Item = (&ParameterValue, &ParameterCounts)> {
         self.by_variant.values().flat_map(HashMap::iter)
-    }
-
-    /// The levels of one variant.
-    pub fn variant(&self, variant: &str) -> Option<&Levels> {
-        self.by_variant.get(variant)
     }
 
     /// Whether the table holds the trial verified as number `verified_seq` (`None`: not
@@ -150,6 +202,34 @@ impl GameCounts {
     }
 }
 
+/// How the first trials change with the verdicts after number `after`, given every verified
+/// trial of the participants those belong to: per level, the first trial before them is
+/// counted out (`true`) and the first now counted in (`false`), where the two differ.
+fn first_changes(played: &[Played], after: i64) -> Vec<(&Tally, bool)> {
+    let mut firsts: HashMap<&(String, String, String, String), (Option<&Played>, &Played)> = HashMap::new();
+    for p in played {
+        let earlier = |other: &Played| p.order < other.order;
+        let entry = firsts.entry(&p.level).or_insert((None, p));
+        if p.order < entry.1.order {
+            entry.1 = p;
+        }
+        if p.verified_seq <= after && entry.0.is_none_or(earlier) {
+            entry.0 = Some(p);
+        }
+    }
+    let mut changes = Vec::new();
+    for (before, now) in firsts.into_values() {
+        if before.is_some_and(|b| b.order == now.order) {
+            continue;
+        }
+        if let Some(before) = before {
+            changes.push((&before.tally, true));
+        }
+        changes.push((&now.tally, false));
+    }
+    changes
+}
+
 /// The tables of every game, shared by the requests of one server.
 #[derive(Default)]
 pub struct ResultsCache {
@@ -178,17 +258,37 @@ impl ResultsCache {
                 ..GameCounts::default()
             };
         }
-        if counts.read.verified_seq < now.verified_seq {
-            for tally in
-                analysable::verified_between(store, game, measure, counts.read.verified_seq, now.verified_seq).await?
-            {
+        let after = counts.read.verified_seq;
+        if after < now.verified_seq {
+            for tally in analysable::verified_between(store, game, measure, after, now.verified_seq).await? {
                 counts.add(tally);
+            }
+            if after == 0 {
+                let which = Firsts::Verified { upto: now.verified_seq };
+                for tally in analysable::first_tallies(store, game, measure, which).await? {
+                    counts.count_first(&tally, false);
+                }
+            } else {
+                let played =
+                    analysable::verified_of_new_participants(store, game, measure, after, now.verified_seq).await?;
+                for (tally, remove) in first_changes(&played, after) {
+                    counts.count_first(tally, remove);
+                }
             }
             counts.read.verified_seq = now.verified_seq;
         }
         if counts.read.imported_seq < now.imported_seq {
             for tally in analysable::imported_between(store, game, counts.read.imported_seq, now.imported_seq).await? {
                 counts.add(tally);
+            }
+            for levels in counts.first_by_variant.values_mut() {
+                for c in levels.values_mut() {
+                    c.imported = OriginCounts::default();
+                }
+            }
+            let which = Firsts::Imported { upto: now.imported_seq };
+            for tally in analysable::first_tallies(store, game, measure, which).await? {
+                counts.count_first(&tally, false);
             }
             counts.read.imported_seq = now.imported_seq;
         }
@@ -227,7 +327,7 @@ pub fn warm(cache: Arc<ResultsCache>, store: Store) {
     });
 }
 
-/// The counts of `filter` (its origin and cutoff; no dates, not "mine") and its trials with
+/// The counts of `filter` (its origin, cutoff and trials counted; no dates, not "mine") and its trials with
 /// a result as (value, result key, how many), wins slower than the cutoff too (the report
 /// counts them per group and leaves them out).
 pub fn select<'a>(
@@ -238,7 +338,9 @@ pub fn select<'a>(
     let cutoff = cutoff_key(measure, filter);
     let origins: Vec<Origin> = Origin::ALL.into_iter().filter(|o| filter.origin.selects(*o)).collect();
     let mut counts = Counts::default();
-    for (_, c) in table.levels() {
+    let variants = table.counted(filter.counted);
+    let levels = move || variants.values().flat_map(HashMap::iter);
+    for (_, c) in levels() {
         for origin in &origins {
             let of = c.of(*origin);
             let mut with_result = 0;
@@ -249,11 +351,86 @@ pub fn select<'a>(
             counts.add(*origin, false, false, of.trials - with_result);
         }
     }
-    let results = table.levels().flat_map(move |(value, c)| {
+    let results = levels().flat_map(move |(value, c)| {
         let origins = origins.clone();
         origins
             .into_iter()
             .flat_map(move |origin| c.of(origin).results.iter().map(move |(key, n)| (value, *key, *n)))
     });
     (counts, results)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn played(participant: &str, parameter: u32, start: &str, seq: i64, ticks: i64) -> Played {
+        Played {
+            level: ("live".into(), participant.into(), "v".into(), parameter.to_string()),
+            order: (Some(start.into()), start.into(), format!("{participant}-{start}")),
+            verified_seq: seq,
+            tally: Tally {
+                variant: "v".into(),
+                parameter: ParameterValue::Integer(parameter),
+                origin: Origin::Live,
+                outcome: Outcome::Won,
+                end_reason: None,
+                result: Some(ticks),
+                n: 1,
+            },
+        }
+    }
+
+    fn first_results(table: &GameCounts) -> Vec<i64> {
+        let mut keys: Vec<i64> = table
+            .counted(Counted::FirstPerParticipant)
+            .values()
+            .flat_map(|l| l.values())
+            .flat_map(|c| {
+                c.of(Origin::Live)
+                    .results
+                    .iter()
+                    .flat_map(|(k, n)| std::iter::repeat_n(*k, *n as usize))
+            })
+            .collect();
+        keys.sort_unstable();
+        keys
+    }
+
+    #[test]
+    fn a_later_verdict_on_an_earlier_start_replaces_the_first() {
+        let mut table = GameCounts::default();
+        // Verdict 1: a's trial started at 2, the first a has at level 30.
+        let read1 = [played("a", 30, "2", 1, 200)];
+        for (t, remove) in first_changes(&read1, 0) {
+            table.count_first(t, remove);
+        }
+        assert_eq!(first_results(&table), [200]);
+        // Verdicts 2 and 3: a's trial started at 1 (earlier, verified later), another of a's
+        // started at 3, and b's first.
+        let read2 = [
+            played("a", 30, "2", 1, 200),
+            played("a", 30, "1", 2, 100),
+            played("a", 30, "3", 3, 300),
+            played("b", 30, "5", 3, 500),
+        ];
+        for (t, remove) in first_changes(&read2, 1) {
+            table.count_first(t, remove);
+        }
+        assert_eq!(first_results(&table), [100, 500], "a once (the earliest start), b once");
+        // Verdict 4: a later trial of a at another level is a first there; level 30 is unchanged.
+        let read3 = [
+            played("a", 30, "2", 1, 200),
+            played("a", 30, "1", 2, 100),
+            played("a", 30, "3", 3, 300),
+            played("a", 31, "4", 4, 400),
+        ];
+        assert_eq!(first_changes(&read3, 3).len(), 1);
+        for (t, remove) in first_changes(&read3, 3) {
+            table.count_first(t, remove);
+        }
+        assert_eq!(first_results(&table), [100, 400, 500]);
+        let level30 = &table.first_by_variant["v"][&ParameterValue::Integer(30)];
+        assert_eq!((level30.of(Origin::Live).won, level30.of(Origin::Live).trials), (2, 2));
+    }
 }

@@ -19,7 +19,7 @@ use crate::trials::filters::ResultsFilter;
 use crate::trials::sql::bind_all;
 
 /// The columns of a download, in order, with what they mean.
-pub const COLUMNS: [(&str, &str); 24] = [
+pub const COLUMNS: [(&str, &str); 26] = [
     ("trial_id", "The trial's id: a UUID (live trials, issued by the server at start; imported trials, derived from the original row)."),
     ("origin", "live: played on this site by a person; ai: played on this site by the automatic controller (/watch); imported: from another platform's export. source=all selects live and imported, never ai."),
     ("source", "Where the row comes from: live, ai, or the import's name (swarmcontrol-2013 for the original site's export of 2013-10-14)."),
@@ -35,6 +35,8 @@ pub const COLUMNS: [(&str, &str); 24] = [
     ("completion_seconds", "completion_ticks / 60, in seconds."),
     ("score", "The trial's result where its game measures something other than time (the game's measure, docs/experiments.md): for percent-saved games such as predator, the share of robots saved, in percent, as the server's replay found it when it verified the trial; set for trials that ran to their end (won: no robot left; or the time limit), empty for those left or idle, for pending and rejected trials, and in every game measured by completion time."),
     ("created_at", "When the trial was stored (imported: when the original site stored it), ISO 8601 UTC."),
+    ("participant_trial_index", "The trial's place among its participant's trials of this experiment, 1 for the first they played, by start time (the server's time at the trial's start; imported trials: when the original site stored them), counting every stored trial of theirs whatever its status; empty (JSON null) for an imported trial whose participant is unknown."),
+    ("first_at_level", "true for the participant's first verified (or imported) trial at this variant and parameter by start time, the one the results count by default (trials=first); false for their later ones there and for pending and rejected trials. A trial whose participant is unknown is a first: it cannot be matched with anyone's."),
     ("controller", "ai trials: the automatic controller's preset (vi, vi-pf, vi-or, bfs-pf-or, vi-pf-or); empty for human trials."),
     ("rejection_reason", "rejected trials: why the replay disagreed with the claim (e.g. the replay is won at tick 1200, not 900 as claimed); empty otherwise."),
     ("recruiter", "The recruiting service the participant came from, for trials started after arriving with its study link: prolific (?PROLIFIC_PID=) or mturk (?workerId=); empty otherwise (they came on their own, or an ai or imported trial)."),
@@ -133,6 +135,8 @@ struct Trial {
     completion_ticks: i64,
     score: Option<f64>,
     created_at: String,
+    participant_trial_index: Option<i64>,
+    first_at_level: bool,
     controller: Option<String>,
     rejection_reason: Option<String>,
     recruiter: Option<String>,
@@ -161,6 +165,8 @@ impl Trial {
             completion_ticks: row.try_get("completion_ticks")?,
             score: row.try_get("score")?,
             created_at: row.try_get("created_at")?,
+            participant_trial_index: row.try_get("participant_trial_index")?,
+            first_at_level: row.try_get::<i64, _>("first_at_level")? == 1,
             controller: row.try_get("controller")?,
             rejection_reason: row.try_get("rejection_reason")?,
             recruiter: row.try_get("recruiter")?,
@@ -217,6 +223,8 @@ impl Trial {
             format!("{:.3}", self.seconds()),
             optional_number(self.score),
             self.created_at.clone(),
+            self.participant_trial_index.map(|i| i.to_string()).unwrap_or_default(),
+            self.first_at_level.to_string(),
             self.controller.clone().unwrap_or_default(),
             self.rejection_reason.clone().unwrap_or_default(),
             self.recruiter.clone().unwrap_or_default(),
@@ -252,6 +260,8 @@ impl Trial {
             "completion_seconds": self.seconds(),
             "score": self.score,
             "created_at": self.created_at,
+            "participant_trial_index": self.participant_trial_index,
+            "first_at_level": self.first_at_level,
             "controller": self.controller,
             "rejection_reason": self.rejection_reason,
             "recruiter": self.recruiter,

@@ -50,6 +50,8 @@ pub struct FilterEcho {
     pub to: Option<String>,
     pub source: &'static str,
     pub mine: bool,
+    /// `first`: each participant's first verified trial per level; `all`: every one.
+    pub trials: &'static str,
     pub bins: Option<Vec<u32>>,
 }
 
@@ -201,6 +203,7 @@ pub fn build<'a>(
             to: filter.to.clone(),
             source: filter.origin.name(),
             mine: filter.mine,
+            trials: filter.counted.name(),
             bins: match &levels {
                 Levels::Bins(edges) => Some(edges.clone()),
                 _ => None,

@@ -4,7 +4,8 @@
 //! service the study's progress or its completion code.
 //!
 //! Everyone's trials are the analysable ones (verified here, and the original site's
-//! players' of 2013) of the trial's variant within the results page's default cutoff, read
+//! players' of 2013) of the trial's variant within the results page's default cutoff and
+//! as it counts them (each participant's first trial per level), read
 //! from the same in-memory tables as the results pages, so an end screen costs the same over
 //! a thousand trials or a million; the player's own are theirs whatever their status, each
 //! marked. A trial awaiting its verdict says so (`data-status="pending"`; the client asks
@@ -80,7 +81,12 @@ pub async fn of_trial<'s>(
     // The table last: it is locked while held, and it must be read after the trials whose
     // place in it (`holds`) decides what counts as everyone's.
     let table = state.results_cache.game(&state.store, game.name).await?;
-    let levels = table.variant(trial.variant());
+    // The table's trials are each participant's first per level (the results pages'
+    // default): which of the player's are among them.
+    let counted = ResultsFilter::default().counted;
+    let levels = table.variant_of(counted, trial.variant());
+    let firsts = analysable::firsts_of_participant(pool, participant, game.name, table.verified_upto()).await?;
+    let held = |id: &str, verified_seq: Option<i64>| table.holds(verified_seq) && firsts.contains(id);
     let marks: Vec<OwnMark> = own_results
         .iter()
         .filter(|w| w.status != Status::Rejected)
@@ -89,7 +95,7 @@ pub async fn of_trial<'s>(
             parameter: w.parameter.clone(),
             result: w.result,
             status: w.status,
-            held: table.holds(w.verified_seq),
+            held: held(&w.id, w.verified_seq),
         })
         .collect();
     let mine = result_key(
@@ -105,7 +111,7 @@ pub async fn of_trial<'s>(
             &trial.record.parameter,
             mine,
             cutoff,
-            table.holds(trial.verified_seq),
+            held(&trial.id, trial.verified_seq),
         )
     });
     let plot = plot::results(game, levels, cutoff, &marks, Some(&trial.id));

@@ -322,8 +322,14 @@ mod tests {
     use super::*;
     use crate::analysis::cache::GameCounts;
     use crate::trials::analysable::Tally;
+    use crate::trials::filters::Counted;
     use crate::trials::kinds::Outcome;
     use swarm_core::games;
+
+    /// Every trial of the table's default variant.
+    fn everyone<'t>(t: &'t GameCounts, game: &GameDefinition) -> Option<&'t Levels> {
+        t.variant_of(Counted::All, game.default_variant())
+    }
 
     fn table(game: &str, rows: &[(&str, Origin, i64, u64)]) -> GameCounts {
         let mut t = GameCounts::default();
@@ -369,7 +375,7 @@ mod tests {
             mark("c", "\"mean\"", 1800, Status::Verified, true),
             mark("d", "\"mean\"", 1200, Status::Pending, false),
         ];
-        let svg = results(game, t.variant(game.default_variant()), 18_000, &own, Some("c")).into_string();
+        let svg = results(game, everyone(&t, game), 18_000, &own, Some("c")).into_string();
         assert_eq!(svg.matches("class=\"other\"").count(), 2);
         assert_eq!(svg.matches("class=\"original\"").count(), 1);
         assert_eq!(svg.matches("class=\"mine\"").count(), 1);
@@ -389,7 +395,7 @@ mod tests {
     fn the_cutoff_leaves_slow_games_out_and_empty_plots_say_so() {
         let game = games::find("varying-number").unwrap();
         let t = table(game.name, &[("30", Origin::Live, 20_000, 1)]);
-        let svg = results(game, t.variant(game.default_variant()), 18_000, &[], None).into_string();
+        let svg = results(game, everyone(&t, game), 18_000, &[], None).into_string();
         assert!(svg.contains("No finished games yet"));
         assert!(svg.contains(">100</text>") && svg.contains(">500</text>"));
         let low = x_of(&game.domain, &ParameterValue::Integer(1), 0).unwrap();
@@ -413,7 +419,7 @@ mod tests {
             .map(|(n, t)| (json[*n as usize - 1].as_str(), Origin::Live, *t, 10))
             .collect();
         let t = table(game.name, &rows);
-        let svg = results(game, t.variant(game.default_variant()), 18_000, &[], None).into_string();
+        let svg = results(game, everyone(&t, game), 18_000, &[], None).into_string();
         assert!(svg.contains("1000000 finished games played here"), "{}", &svg[..300]);
         assert!(!svg.contains("<circle class=\"other\""), "a density grid, not dots");
         assert!(svg.contains("class=\"other density\""));

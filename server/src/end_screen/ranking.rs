@@ -56,6 +56,7 @@ mod tests {
     use super::*;
     use crate::analysis::cache::GameCounts;
     use crate::trials::analysable::Tally;
+    use crate::trials::filters::Counted;
     use crate::trials::kinds::Outcome;
 
     fn table(rows: &[(u32, Origin, Outcome, i64)]) -> GameCounts {
@@ -85,7 +86,7 @@ mod tests {
             (30, Origin::Live, Outcome::Abandoned, 4000),
             (31, Origin::Live, Outcome::Won, 9000), // another level
         ]);
-        let levels = t.variant("v");
+        let levels = t.variant_of(Counted::All, "v");
         let at = |level: u32, mine: i64, held: bool| {
             rank(
                 levels,

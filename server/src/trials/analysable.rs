@@ -12,7 +12,7 @@ use sqlx::{AnyPool, AssertSqlSafe, Row};
 use swarm_core::game::{Measure, ParameterValue};
 
 use super::columns::JsonText;
-use super::filters::{ResultsFilter, SourceFilter};
+use super::filters::{Counted, ResultsFilter, SourceFilter};
 use super::kinds::{
     EndReason, Origin, Outcome, Status, AI_SOURCE, ANALYSABLE, HUMAN_SOURCE, NOT_LEFT, ORIGIN_OF_SOURCE, PENDING,
     UNVERIFIED, VERIFIED, WON,
@@ -27,19 +27,76 @@ pub(super) struct Where {
 }
 
 /// What the statistics read: every trial (`analysis_trials`), or for "only mine" the
-/// participant's own live trials, through the participant index (a participant has few).
-fn from_clause(filter: &ResultsFilter, participant: &str) -> (String, Vec<Bind>) {
-    if filter.mine {
+/// participant's own live trials, through the participant index (a participant has few);
+/// with `trials=first` those of `game` ranked per participant ([`ranked`]), of which the
+/// `WHERE` clause ([`counted`]) keeps each participant's first per level.
+fn from_clause(filter: &ResultsFilter, game: &str, participant: &str) -> (String, Vec<Bind>) {
+    let (base, mut binds) = if filter.mine {
         (
-            format!(
-                "(SELECT {ORIGIN_OF_SOURCE} AS origin, status, participant_id AS participant, game, parameter, \
-                 outcome, completion_ticks, score, created_at FROM trials WHERE participant_id = ?) AS mine"
-            ),
+            format!("{} AS mine", own_trials("?")),
             vec![Bind::Text(participant.to_owned())],
         )
     } else {
         ("analysis_trials".to_owned(), Vec::new())
+    };
+    match filter.counted {
+        Counted::All => (base, binds),
+        Counted::FirstPerParticipant => {
+            binds.push(Bind::Text(game.to_owned()));
+            (
+                format!(
+                    "({}) AS ranked",
+                    ranked(&format!("SELECT * FROM {base} WHERE game = ?"))
+                ),
+                binds,
+            )
+        }
     }
+}
+
+/// One participant's trials (live and AI, the participant named by `placeholder`) in the
+/// columns of `analysis_trials` that the statistics and [`ranked`] read, through the
+/// participant index.
+fn own_trials(placeholder: &str) -> String {
+    format!(
+        "(SELECT id, {ORIGIN_OF_SOURCE} AS origin, status, participant_id AS participant, game, variant, \
+         parameter, outcome, completion_ticks, score, created_at FROM trials WHERE participant_id = {placeholder})"
+    )
+}
+
+/// The condition that keeps the trials `filter` counts (after [`where_clause`]'s).
+fn counted(filter: &ResultsFilter) -> &'static str {
+    match filter.counted {
+        Counted::All => "",
+        Counted::FirstPerParticipant => " AND first_at_level = 1",
+    }
+}
+
+/// The rows of `source` (a query over `analysis_trials`'s columns) with each trial's place
+/// among its participant's: `participant_trial_index`, its 1-based order among the
+/// participant's trials of its game (any status), and `first_at_level`, 1 for the first
+/// analysable one at its variant and parameter, else 0. Ordered by the trial's start (its
+/// assignment's `created_at`; an imported trial has only its stored time), then id: "first"
+/// is the first played, however late its verdict came. A trial with no participant (an
+/// imported one whose participant is unknown) has no index and is a first: it cannot be
+/// matched with anyone's. The partitions are per participant and game, so `source` may be
+/// narrowed to one game or one participant before the ranking without changing it, never
+/// by date or status. (The start and the stored time are two keys, not one COALESCE: their
+/// columns have different collations in PostgreSQL.)
+pub(super) fn ranked(source: &str) -> String {
+    let imported = Origin::Imported.as_str();
+    let order = "ORDER BY r.started_at, r.created_at, r.id";
+    format!(
+        "SELECT r.*, \
+         CASE WHEN r.participant IS NULL THEN NULL ELSE \
+         ROW_NUMBER() OVER (PARTITION BY r.origin, r.participant, r.game {order}) END AS participant_trial_index, \
+         CAST(CASE WHEN r.analysable = 0 THEN 0 WHEN r.participant IS NULL THEN 1 \
+         WHEN ROW_NUMBER() OVER (PARTITION BY r.origin, r.participant, r.game, r.variant, r.parameter, r.analysable \
+         {order}) = 1 THEN 1 ELSE 0 END AS BIGINT) AS first_at_level \
+         FROM (SELECT v.*, ta.started_at, CASE WHEN v.{ANALYSABLE} THEN 1 ELSE 0 END AS analysable FROM ({source}) v \
+         LEFT JOIN (SELECT trial_id, created_at AS started_at FROM trial_assignments) ta \
+         ON ta.trial_id = v.id AND v.origin <> '{imported}') r"
+    )
 }
 
 /// The filter's days, on `created_at` (the same column in `trials` and `analysis_trials`).
@@ -174,7 +231,7 @@ pub async fn counts(
     participant: &str,
 ) -> sqlx::Result<Counts> {
     let w = where_clause(ANALYSABLE, Some(game), filter, participant);
-    let (from, from_binds) = from_clause(filter, participant);
+    let (from, from_binds) = from_clause(filter, game, participant);
     // The cutoff is a time: a share saved is never beyond it.
     let (slow, mut binds) = if measure.is_time() {
         ("completion_ticks > ?", vec![Bind::Int(filter.cutoff_ticks())])
@@ -185,8 +242,9 @@ pub async fn counts(
     let sql = format!(
         "SELECT origin, CASE WHEN {has} THEN 1 ELSE 0 END AS has_result, \
          CASE WHEN {slow} THEN 1 ELSE 0 END AS slow, COUNT(*) AS n \
-         FROM {from} WHERE {} GROUP BY origin, has_result, slow",
-        w.sql
+         FROM {from} WHERE {}{} GROUP BY origin, has_result, slow",
+        w.sql,
+        counted(filter)
     );
     binds.extend(from_binds);
     binds.extend(w.binds);
@@ -223,11 +281,12 @@ pub async fn result_tallies(
     participant: &str,
 ) -> sqlx::Result<Vec<(ParameterValue, i64, u64)>> {
     let w = where_clause(ANALYSABLE, Some(game), filter, participant);
-    let (from, mut binds) = from_clause(filter, participant);
+    let (from, mut binds) = from_clause(filter, game, participant);
     let sql = format!(
         "SELECT parameter, outcome, completion_ticks, score, COUNT(*) FROM {from} \
-         WHERE {} AND {} AND completion_ticks >= 0 GROUP BY parameter, outcome, completion_ticks, score",
+         WHERE {}{} AND {} AND completion_ticks >= 0 GROUP BY parameter, outcome, completion_ticks, score",
         w.sql,
+        counted(filter),
         has_result(measure)
     );
     binds.extend(w.binds);
@@ -359,8 +418,7 @@ pub async fn verified_between(
     after: i64,
     upto: i64,
 ) -> sqlx::Result<Vec<Tally>> {
-    type Row = (String, String, String, String, Option<String>, i64, Option<f64>, i64);
-    let rows: Vec<Row> = sqlx::query_as(AssertSqlSafe(format!(
+    let rows: Vec<TallyRow> = sqlx::query_as(AssertSqlSafe(format!(
         "SELECT variant, parameter, {ORIGIN_OF_SOURCE} AS origin, outcome, end_reason, completion_ticks, score, \
          COUNT(*) FROM trials WHERE game = $1 AND {VERIFIED} AND verified_seq > $2 AND verified_seq <= $3 \
          GROUP BY variant, parameter, origin, outcome, end_reason, completion_ticks, score"
@@ -370,20 +428,181 @@ pub async fn verified_between(
     .bind(upto)
     .fetch_all(&store.pool)
     .await?;
+    Ok(tallies(rows, measure))
+}
+
+/// A tally's row: variant, parameter, origin, outcome, end reason, ticks, score, how many.
+type TallyRow = (String, String, String, String, Option<String>, i64, Option<f64>, i64);
+
+fn tallies(rows: Vec<TallyRow>, measure: Measure) -> Vec<Tally> {
+    rows.into_iter().filter_map(|row| tally_of(row, measure)).collect()
+}
+
+/// A tally's row read (`None`: a name or parameter that does not parse).
+fn tally_of(row: TallyRow, measure: Measure) -> Option<Tally> {
+    let (variant, parameter, origin, outcome, end_reason, ticks, score, n) = row;
+    let outcome = Outcome::from_name(&outcome)?;
+    Some(Tally {
+        variant,
+        parameter: JsonText::parse(&parameter).ok()?,
+        origin: Origin::from_name(&origin)?,
+        outcome,
+        end_reason: end_reason.as_deref().and_then(EndReason::from_name),
+        result: result_key(measure, outcome, ticks, score),
+        n: count(n),
+    })
+}
+
+/// Which analysable trials of `game` to rank for the in-memory tables' first trials.
+#[derive(Clone, Copy, Debug)]
+pub enum Firsts {
+    /// The verified ones up to verification number `upto`.
+    Verified { upto: i64 },
+    /// The imported ones up to insertion number `upto`.
+    Imported { upto: i64 },
+}
+
+/// Each participant's first analysable trial per level among `which`, tallied ([`ranked`]).
+pub async fn first_tallies(store: &Store, game: &str, measure: Measure, which: Firsts) -> sqlx::Result<Vec<Tally>> {
+    let (table, status, seq, upto) = match which {
+        Firsts::Verified { upto } => ("trials", VERIFIED, "verified_seq".to_owned(), upto),
+        Firsts::Imported { upto } => (
+            "imported_trials",
+            "1 = 1",
+            store.backend.imported_seq().to_owned(),
+            upto,
+        ),
+    };
+    let source = format!(
+        "SELECT * FROM analysis_trials WHERE game = $1 AND {status} AND id IN \
+         (SELECT id FROM {table} WHERE game = $1 AND {seq} IS NOT NULL AND {seq} <= $2)"
+    );
+    let rows: Vec<TallyRow> = sqlx::query_as(AssertSqlSafe(format!(
+        "SELECT variant, parameter, origin, outcome, end_reason, completion_ticks, score, COUNT(*) \
+         FROM ({}) f WHERE first_at_level = 1 \
+         GROUP BY variant, parameter, origin, outcome, end_reason, completion_ticks, score",
+        ranked(&source)
+    )))
+    .bind(game)
+    .bind(upto)
+    .fetch_all(&store.pool)
+    .await?;
+    Ok(tallies(rows, measure))
+}
+
+/// The ids of `participant`'s trials of `game` that are their first at a level among those
+/// verified up to number `upto`: theirs in a table that has read that far
+/// (`crate::analysis::cache`), for the end screen.
+pub async fn firsts_of_participant(
+    pool: &AnyPool,
+    participant: &str,
+    game: &str,
+    upto: i64,
+) -> sqlx::Result<std::collections::HashSet<String>> {
+    let source = format!(
+        "SELECT * FROM {} o WHERE game = $2 AND id IN \
+         (SELECT id FROM trials WHERE participant_id = $1 AND game = $2 AND {VERIFIED} AND verified_seq <= $3)",
+        own_trials("$1")
+    );
+    let ids: Vec<(String,)> = sqlx::query_as(AssertSqlSafe(format!(
+        "SELECT id FROM ({}) f WHERE first_at_level = 1",
+        ranked(&source)
+    )))
+    .bind(participant)
+    .bind(game)
+    .bind(upto)
+    .fetch_all(pool)
+    .await?;
+    Ok(ids.into_iter().map(|(id,)| id).collect())
+}
+
+/// How many of `participant`'s levels of each game their first verified trial there won:
+/// their stars, which follow the results' default (`crate::stars`).
+pub async fn first_wins_per_game(pool: &AnyPool, participant: &str) -> sqlx::Result<Vec<(String, u64)>> {
+    let source = format!(
+        "SELECT * FROM {} o WHERE origin = '{}'",
+        own_trials("$1"),
+        Origin::Live.as_str()
+    );
+    let rows: Vec<(String, i64)> = sqlx::query_as(AssertSqlSafe(format!(
+        "SELECT game, COUNT(*) FROM ({}) f WHERE first_at_level = 1 AND {WON} GROUP BY game",
+        ranked(&source)
+    )))
+    .bind(participant)
+    .fetch_all(pool)
+    .await?;
+    Ok(rows.into_iter().map(|(game, n)| (game, count(n))).collect())
+}
+
+/// A verified trial with what orders it among its participant's ([`ranked`]'s order).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Played {
+    /// Origin name, participant, variant, parameter: the trials one "first" is chosen among.
+    pub level: (String, String, String, String),
+    /// The start (its assignment's), stored time and id.
+    pub order: (Option<String>, String, String),
+    pub verified_seq: i64,
+    pub tally: Tally,
+}
+
+/// Every trial of `game` verified up to number `upto` by the participants with one verified
+/// after `after`: the trials among which a first per level may have changed.
+pub async fn verified_of_new_participants(
+    store: &Store,
+    game: &str,
+    measure: Measure,
+    after: i64,
+    upto: i64,
+) -> sqlx::Result<Vec<Played>> {
+    type Row = (
+        String,
+        String,
+        String,
+        String,
+        String,
+        String,
+        Option<String>,
+        i64,
+        Option<f64>,
+        Option<String>,
+        String,
+        i64,
+    );
+    let rows: Vec<Row> = sqlx::query_as(AssertSqlSafe(format!(
+        "SELECT t.id, t.participant_id, t.variant, t.parameter, {ORIGIN_OF_SOURCE} AS origin, t.outcome, t.end_reason, \
+         t.completion_ticks, t.score, a.created_at, t.created_at, t.verified_seq \
+         FROM trials t LEFT JOIN trial_assignments a ON a.trial_id = t.id \
+         WHERE t.game = $1 AND t.{VERIFIED} AND t.verified_seq <= $3 AND t.participant_id IN \
+         (SELECT participant_id FROM trials WHERE game = $1 AND {VERIFIED} AND verified_seq > $2 AND verified_seq <= $3)"
+    )))
+    .bind(game)
+    .bind(after)
+    .bind(upto)
+    .fetch_all(&store.pool)
+    .await?;
     Ok(rows
         .into_iter()
-        .filter_map(|(variant, parameter, origin, outcome, end_reason, ticks, score, n)| {
-            let outcome = Outcome::from_name(&outcome)?;
-            Some(Tally {
-                variant,
-                parameter: JsonText::parse(&parameter).ok()?,
-                origin: Origin::from_name(&origin)?,
-                outcome,
-                end_reason: end_reason.as_deref().and_then(EndReason::from_name),
-                result: result_key(measure, outcome, ticks, score),
-                n: count(n),
-            })
-        })
+        .filter_map(
+            |(id, participant, variant, parameter, origin, outcome, end_reason, ticks, score, started, stored, seq)| {
+                let row = (
+                    variant.clone(),
+                    parameter.clone(),
+                    origin.clone(),
+                    outcome,
+                    end_reason,
+                    ticks,
+                    score,
+                    1,
+                );
+                let tally = tally_of(row, measure)?;
+                Some(Played {
+                    level: (origin, participant, variant, parameter),
+                    order: (started, stored, id),
+                    verified_seq: seq,
+                    tally,
+                })
+            },
+        )
         .collect())
 }
 

@@ -1,8 +1,9 @@
 //! The query of a download: the analysable trials of a filter (or with `status=all` every
-//! stored one, with its rejection reason), oldest first, in the columns of
+//! stored one, with its rejection reason), oldest first, each with its place among its
+//! participant's trials (`crate::trials::analysable::ranked`), in the columns of
 //! `crate::analysis::download::COLUMNS`. Run as a stream by the caller, never all in memory.
 
-use super::analysable::where_clause;
+use super::analysable::{ranked, where_clause};
 use super::filters::ResultsFilter;
 use super::kinds::{Origin, Status, ANALYSABLE};
 use super::sql::Bind;
@@ -18,6 +19,16 @@ pub fn download_sql(
 ) -> (String, Vec<Bind>) {
     let statuses = if filter.all_statuses { "1 = 1" } else { ANALYSABLE };
     let w = where_clause(statuses, game, filter, participant);
+    // Each trial's place among its participant's is ranked before the filter narrows the
+    // trials by day or status (by game only, which the ranking's partitions respect).
+    let (ranked_source, mut binds) = match game {
+        Some(game) => (
+            ranked("SELECT * FROM analysis_trials WHERE game = ?"),
+            vec![Bind::Text(game.to_owned())],
+        ),
+        None => (ranked("SELECT * FROM analysis_trials"), Vec::new()),
+    };
+    binds.extend(w.binds);
     let imported = Origin::Imported.as_str();
     let rejected = Status::Rejected.as_str();
     let logs = if filter.input_logs { "t.input_log" } else { "NULL" };
@@ -32,16 +43,16 @@ pub fn download_sql(
     // assignment and its recruitment, each by primary key.
     let sql = format!(
         "SELECT a.id, a.origin, a.source, a.status, a.participant, a.game, a.variant, ta.definition_version, a.parameter, a.outcome, \
-         a.end_reason, a.completion_ticks, a.score, a.created_at, a.controller, \
+         a.end_reason, a.completion_ticks, a.score, a.created_at, a.participant_trial_index, a.first_at_level, a.controller, \
          CASE WHEN a.status = '{rejected}' THEN t.rejection_reason END AS rejection_reason, \
          r.service AS recruiter, {ids}, \
          t.client_ticks_per_second, t.client_frames_per_second, \
-         {logs} AS input_log FROM (SELECT * FROM analysis_trials WHERE {}) a \
+         {logs} AS input_log FROM (SELECT * FROM ({ranked_source}) ranked WHERE {}) a \
          LEFT JOIN trials t ON t.id = a.id AND a.origin <> '{imported}' \
          LEFT JOIN trial_assignments ta ON ta.trial_id = a.id AND a.origin <> '{imported}' \
          LEFT JOIN recruitments r ON r.id = ta.recruitment_id \
          ORDER BY a.created_at, a.id",
         w.sql
     );
-    (sql, w.binds)
+    (sql, binds)
 }

@@ -61,6 +61,36 @@ impl SourceFilter {
     }
 }
 
+/// Which of a participant's trials the results count (`trials=` in the query): at each
+/// level only the first they played there of those verified (the default: one participant,
+/// one observation per group, as a between-subjects analysis assumes), or every verified
+/// trial. "First" is by the trial's start, whatever order the verdicts came in. Downloads
+/// always hold every trial, with each one's order (`participant_trial_index`,
+/// `first_at_level`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Counted {
+    #[default]
+    FirstPerParticipant,
+    All,
+}
+
+impl Counted {
+    pub const NAMES: [&'static str; 2] = ["first", "all"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::FirstPerParticipant => "first",
+            Self::All => "all",
+        }
+    }
+
+    fn from_name(name: &str) -> Option<Self> {
+        [Self::FirstPerParticipant, Self::All]
+            .into_iter()
+            .find(|c| c.name() == name)
+    }
+}
+
 /// The filters of one results request, valid for its game.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ResultsFilter {
@@ -73,6 +103,8 @@ pub struct ResultsFilter {
     pub origin: SourceFilter,
     /// Only the asking participant's own trials.
     pub mine: bool,
+    /// Each participant's first verified trial per level, or every one.
+    pub counted: Counted,
     /// Bin edges for a numeric parameter (each bin is `[edge, next edge)`, the last one
     /// closed); `None`: the game's default bins.
     pub bins: Option<Vec<u32>>,
@@ -91,6 +123,7 @@ impl Default for ResultsFilter {
             to: None,
             origin: SourceFilter::All,
             mine: false,
+            counted: Counted::FirstPerParticipant,
             bins: None,
             input_logs: false,
             all_statuses: false,
@@ -98,7 +131,17 @@ impl Default for ResultsFilter {
     }
 }
 
-const KNOWN: [&str; 8] = ["cutoff", "from", "to", "source", "mine", "bins", "input_logs", "status"];
+const KNOWN: [&str; 9] = [
+    "cutoff",
+    "from",
+    "to",
+    "source",
+    "mine",
+    "trials",
+    "bins",
+    "input_logs",
+    "status",
+];
 
 impl ResultsFilter {
     /// Reads the query pairs of a request for `game` (`None`: every game, as the download of
@@ -134,6 +177,10 @@ impl ResultsFilter {
                     })?
                 }
                 "mine" => filter.mine = parse_flag(value, "mine")?,
+                "trials" => {
+                    filter.counted = Counted::from_name(value)
+                        .ok_or_else(|| format!("trials must be one of {}, not {value:?}", Counted::NAMES.join(", ")))?
+                }
                 "input_logs" => filter.input_logs = parse_flag(value, "input_logs")?,
                 "bins" => filter.bins = Some(parse_bins(value, game)?),
                 "status" => {
@@ -173,6 +220,9 @@ impl ResultsFilter {
         }
         if self.mine {
             parts.push("mine=true".into());
+        }
+        if self.counted != Counted::default() {
+            parts.push(format!("trials={}", self.counted.name()));
         }
         if let Some(bins) = &self.bins {
             let edges: Vec<String> = bins.iter().map(u32::to_string).collect();
@@ -264,10 +314,12 @@ mod tests {
             ("to", "2013-10-14"),
             ("source", "imported"),
             ("mine", "true"),
+            ("trials", "all"),
             ("bins", "1,10,100,500"),
         ]);
         let f = ResultsFilter::parse(&q, Some(&varying_number::GAME)).unwrap();
         assert_eq!(f.cutoff_seconds, 350.0);
+        assert_eq!(f.counted, Counted::All);
         assert_eq!(f.bins, Some(vec![1, 10, 100, 500]));
         let again: Vec<(String, String)> = f
             .query_string()
@@ -292,6 +344,7 @@ mod tests {
         assert!(err(&[("from", "2013-09-01"), ("to", "2013-08-01")]).contains("after"));
         assert!(err(&[("source", "mars")]).contains("source"));
         assert!(err(&[("source", "human")]).contains("all, live, imported, ai"));
+        assert!(err(&[("trials", "last")]).contains("first, all"));
         assert!(err(&[("bins", "10,5,500")]).contains("ascending"));
         assert!(err(&[("bins", "5,500")]).contains("cover"));
         let choice = ResultsFilter::parse(&pairs(&[("bins", "1,2")]), Some(&varying_visualization::GAME));

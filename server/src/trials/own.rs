@@ -102,7 +102,8 @@ pub struct Wins {
 }
 
 /// How many games of each kind `participant` has won, by status (the original's stars
-/// counted finished games, its only records); watching the AI win earns no stars.
+/// counted finished games, its only records); watching the AI win earns no stars. Verified:
+/// the levels whose first verified trial they won, as the results count by default.
 pub async fn wins_per_game(pool: &AnyPool, participant: &str) -> sqlx::Result<HashMap<String, Wins>> {
     let rows: Vec<(String, String, i64)> = sqlx::query_as(AssertSqlSafe(format!(
         "SELECT game, status, COUNT(*) FROM trials WHERE participant_id = $1 AND {WON} AND {HUMAN_SOURCE} \
@@ -116,11 +117,14 @@ pub async fn wins_per_game(pool: &AnyPool, participant: &str) -> sqlx::Result<Ha
         let n = u64::try_from(n).unwrap_or(0);
         let entry = wins.entry(game).or_default();
         match Status::from_name(&status) {
-            Some(Status::Verified) => entry.verified += n,
             Some(Status::Pending) => entry.pending += n,
             Some(Status::Rejected) => entry.rejected += n,
-            Some(Status::Imported) | None => {}
+            // Verified wins earn stars as the results count them (below).
+            Some(Status::Verified | Status::Imported) | None => {}
         }
+    }
+    for (game, n) in super::analysable::first_wins_per_game(pool, participant).await? {
+        wins.entry(game).or_default().verified = n;
     }
     Ok(wins)
 }

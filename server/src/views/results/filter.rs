@@ -3,7 +3,7 @@
 use maud::{html, Markup};
 use swarm_core::game::{GameDefinition, ParameterDomain};
 
-use crate::trials::filters::{ResultsFilter, SourceFilter};
+use crate::trials::filters::{Counted, ResultsFilter, SourceFilter};
 use crate::views::form::options;
 
 pub fn filter_form(game: &GameDefinition, filter: &ResultsFilter) -> Markup {
@@ -31,6 +31,12 @@ pub fn filter_form(game: &GameDefinition, filter: &ResultsFilter) -> Markup {
             }
             " "
             label { input name="mine" type="checkbox" value="true" checked[filter.mine]; " Only my trials" }
+            " "
+            // Which of a participant's trials count: the first per level (the default) or all.
+            label {
+                "Trials per participant "
+                select name="trials" { (options(&Counted::NAMES, filter.counted.name(), None)) }
+            }
             @if let Some(bins) = bins {
                 " "
                 label { "Bin edges " input name="bins" value=(bins) placeholder="default" size="18"; }
