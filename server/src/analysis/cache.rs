@@ -30,7 +30,7 @@ use swarm_core::rng::SimRng;
 use tokio::sync::Mutex;
 
 use crate::db::Store;
-use crate::trials::analysable::{self, cutoff_key, Counts, Firsts, Played, Tally, Versions};
+use crate::trials::analysable::{self, cutoff_key, Counts, Firsts, ParticipantLevel, Played, Tally, Versions};
 use crate::trials::attrition::Fate;
 use crate::trials::filters::{Counted, ResultsFilter};
 use crate::trials::kinds::{EndReason, Origin, Outcome, Status};
@@ -206,7 +206,8 @@ impl GameCounts {
 /// trial of the participants those belong to: per level, the first trial before them is
 /// counted out (`true`) and the first now counted in (`false`), where the two differ.
 fn first_changes(played: &[Played], after: i64) -> Vec<(&Tally, bool)> {
-    let mut firsts: HashMap<&(String, String, String, String), (Option<&Played>, &Played)> = HashMap::new();
+    // Per level: the first among the trials read before, and the first of all.
+    let mut firsts: HashMap<&ParticipantLevel, (Option<&Played>, &Played)> = HashMap::new();
     for p in played {
         let earlier = |other: &Played| p.order < other.order;
         let entry = firsts.entry(&p.level).or_insert((None, p));

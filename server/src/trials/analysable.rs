@@ -534,11 +534,14 @@ pub async fn first_wins_per_game(pool: &AnyPool, participant: &str) -> sqlx::Res
     Ok(rows.into_iter().map(|(game, n)| (game, count(n))).collect())
 }
 
+/// Origin name, participant, variant and parameter (as stored): one participant's level.
+pub type ParticipantLevel = (String, String, String, String);
+
 /// A verified trial with what orders it among its participant's ([`ranked`]'s order).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Played {
-    /// Origin name, participant, variant, parameter: the trials one "first" is chosen among.
-    pub level: (String, String, String, String),
+    /// The trials one "first" is chosen among.
+    pub level: ParticipantLevel,
     /// The start (its assignment's), stored time and id.
     pub order: (Option<String>, String, String),
     pub verified_seq: i64,

@@ -304,6 +304,8 @@ mod tests {
         let f = ResultsFilter::parse(&[], Some(&varying_number::GAME)).unwrap();
         assert_eq!(f, ResultsFilter::default());
         assert_eq!(f.cutoff_ticks(), 18_000);
+        assert_eq!(f.counted, Counted::FirstPerParticipant, "one participant, one voice");
+        assert!(!f.query_string().contains("trials="), "the default needs no parameter");
     }
 
     #[test]

@@ -14,7 +14,7 @@ use swarm_core::games;
 
 use crate::analysis::charts;
 use crate::analysis::report::ResultsReport;
-use crate::trials::filters::{ResultsFilter, SourceFilter};
+use crate::trials::filters::{Counted, ResultsFilter, SourceFilter};
 use crate::trials::own::OwnResult;
 
 pub use index::{columns_page, index_page, IndexRow};
@@ -46,6 +46,7 @@ pub fn game_page(
                 }
                 (c.abandoned) " abandoned; " (origins_sentence(filter.origin, c.live, c.imported, c.ai)) "."
                 (unverified_sentence(c.pending, c.rejected))
+                (counted_sentence(filter.counted))
             }
             (statistics::levels_table(report))
             div class="plots" { (charts::plots(game, filter, report, own)) }
@@ -62,6 +63,17 @@ pub fn game_page(
             }
         },
     )
+}
+
+/// Which of a participant's trials the numbers count.
+fn counted_sentence(counted: Counted) -> &'static str {
+    match counted {
+        Counted::FirstPerParticipant => {
+            " Each participant counts once per level: their first verified trial there \
+             (the downloads hold every trial, with its order per participant)."
+        }
+        Counted::All => " Every verified trial counts, several of one participant's where they played a level again.",
+    }
 }
 
 /// A table's header row: a column head per name.
