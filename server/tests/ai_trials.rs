@@ -183,7 +183,7 @@ async fn ai_trials_are_stored_as_ai_and_kept_out_of_the_human_results() {
     // Downloads: the same split, with the origin and the controller in the columns.
     let (_, csv) = browser.get(&server, "/results/varying-number/trials.csv").await;
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    assert_eq!(header[15..17], ["controller", "rejection_reason"]);
+    assert_eq!(header[17..19], ["controller", "rejection_reason"]);
     assert_eq!(csv.lines().count(), 2, "the header and the human trial: {csv}");
     assert!(csv.contains(&human_id) && !csv.contains(&ai_id));
     let (_, jsonl) = browser.get(&server, "/results/trials.jsonl?source=ai").await;

@@ -112,9 +112,11 @@ async fn the_end_screen_shows_the_time_everyones_results_the_stars_and_the_next_
     let server = Server::start();
     let me = Browser::consented(&server).await;
     let other = Browser::consented(&server).await;
-    // Genuine wins (the won fixture at N = 30, which wins on any seed), verified.
+    let another = Browser::consented(&server).await;
+    // Genuine wins (the won fixture at N = 30, which wins on any seed), verified, by two
+    // other players (one participant's wins at a level count once).
     server.genuine_win(&other, "varying-number-n30", Some(101)).await;
-    server.genuine_win(&other, "varying-number-n30", Some(102)).await;
+    server.genuine_win(&another, "varying-number-n30", Some(102)).await;
     abandon_one(&me, &server, "varying-number").await;
     let id = server.genuine_win(&me, "varying-number-n30", Some(103)).await;
 
@@ -124,7 +126,7 @@ async fn the_end_screen_shows_the_time_everyones_results_the_stars_and_the_next_
     assert!(html.contains(r#"data-status="verified""#), "{html}");
     assert!(
         html.contains("2 finished games played here, 0 on the original site (2013), 1 of yours"),
-        "the other player's two wins, this one (abandoned games are not plotted): {html}"
+        "the other players' two wins, this one (abandoned games are not plotted): {html}"
     );
     assert!(
         html.contains("You were faster than 0 of the 2 other finished games at number of robots 30."),
@@ -179,11 +181,13 @@ async fn the_landing_page_has_a_preview_per_game_and_the_players_stars() {
             game.name
         );
     }
-    // Four verified wins of varying number: the row grows to four, all filled; the others
-    // show three (four for varying visualization) empty stars.
-    assert!(html.contains(r#"aria-label="4 games won""#));
-    assert_eq!(html.matches("star filled").count(), 4);
-    assert_eq!(html.matches(r#"class="star""#).count(), 3 * 4 + 4);
+    // Four verified wins of varying number, all at N = 30: one level won, one star (stars
+    // count as the results do, a participant's first trial per level); the others show
+    // three (four for varying visualization) empty stars. (Rows longer than three:
+    // `crate::stars`'s tests.)
+    assert!(html.contains(r#"aria-label="1 game won""#));
+    assert_eq!(html.matches("star filled").count(), 1);
+    assert_eq!(html.matches(r#"class="star""#).count(), 2 + 3 * 4 + 4);
     assert!(!html.contains("being checked"), "{html}");
 }
 

@@ -123,9 +123,13 @@ fn server_with_2013_data() -> Server {
     Server::start_with_args(&["--import-legacy", &common::legacy_file().display().to_string()])
 }
 
+/// The results of the 2013 data, every trial: the texts quote the original data as a whole.
 async fn imported_results(browser: &Browser, server: &Server, game: &str, filter: &str) -> Value {
     let report = browser
-        .get_json(server, &format!("/api/results/{game}?source=imported{filter}"))
+        .get_json(
+            server,
+            &format!("/api/results/{game}?source=imported&trials=all{filter}"),
+        )
         .await;
     assert!(report["levels"].is_array(), "{game}: {report}");
     assert_eq!(report["counts"]["live"], 0, "{game}: only the 2013 data");
