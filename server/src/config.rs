@@ -68,6 +68,20 @@ pub struct ServeConfig {
     #[arg(long, env = "SWARMCONTROL_RATE_LIMIT_PARTICIPANT", default_value_t = 120)]
     pub rate_limit_participant: u32,
 
+    /// Trials a participant may have pending verification at once; a submission beyond it
+    /// is answered 429 and not stored (0: no bound). A person's trials are verified in
+    /// seconds, so only a flood fills it.
+    #[arg(long, env = "SWARMCONTROL_PENDING_PER_PARTICIPANT", default_value_t = 10)]
+    pub pending_per_participant: u32,
+
+    /// Simulated ticks of submitted trials a client address may give the replay
+    /// verification per minute (60 a simulated second; a trial at its time limit counts
+    /// whole even above the budget), in bursts of up to a minute's worth; beyond it a
+    /// submission is answered 429 and not stored (0: no budget). The default is 60 people
+    /// playing without pause behind one address.
+    #[arg(long, env = "SWARMCONTROL_REPLAY_TICKS_PER_ADDRESS", default_value_t = 216_000)]
+    pub replay_ticks_per_address: u32,
+
     /// Behind a reverse proxy: the header it puts the client's address in (e.g.
     /// X-Forwarded-For; its last entry counts). Set it only when the proxy overwrites or
     /// appends to the header, or clients could choose their own address.

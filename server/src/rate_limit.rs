@@ -9,12 +9,12 @@
 
 use std::collections::HashMap;
 use std::hash::Hash;
-use std::net::{IpAddr, SocketAddr};
+use std::net::{IpAddr, Ipv6Addr, SocketAddr};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use axum::extract::{ConnectInfo, Request};
-use axum::http::{HeaderMap, HeaderValue, StatusCode};
+use axum::http::{Extensions, HeaderMap, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use uuid::Uuid;
 
@@ -24,7 +24,8 @@ use crate::shared_buckets::SharedBuckets;
 /// Buckets kept before full ones (idle clients) are dropped.
 const PRUNE_AT: usize = 10_000;
 
-/// One limit: `per_minute` requests of a key, in bursts of up to a quarter of that.
+/// One limit: `per_minute` requests (or units of cost) of a key, in bursts of up to a
+/// quarter of that (or of a chosen size: [`RateLimiter::with_burst`]).
 pub struct RateLimiter<K> {
     per_minute: u32,
     capacity: f64,
@@ -47,6 +48,14 @@ impl<K: Hash + Eq + Copy> RateLimiter<K> {
         })
     }
 
+    /// `per_minute` units in bursts of up to `burst` (at least one unit); `None` for 0.
+    pub fn with_burst(per_minute: u32, burst: u32) -> Option<Self> {
+        Self::new(per_minute).map(|limit| Self {
+            capacity: f64::from(burst.max(1)),
+            ..limit
+        })
+    }
+
     fn refill_per_second(&self) -> f64 {
         f64::from(self.per_minute) / 60.0
     }
@@ -54,6 +63,13 @@ impl<K: Hash + Eq + Copy> RateLimiter<K> {
     /// Takes one request of `key` at `now`; `Err` with the wait until the next one is
     /// allowed when the bucket is empty.
     pub fn take(&self, key: K, now: Instant) -> Result<(), Duration> {
+        self.take_cost(key, 1.0, now)
+    }
+
+    /// Takes `cost` units of `key` at `now` (a cost above the burst size takes a whole
+    /// burst: the bucket must be full); `Err` with the wait until they are there.
+    pub fn take_cost(&self, key: K, cost: f64, now: Instant) -> Result<(), Duration> {
+        let cost = cost.clamp(0.0, self.capacity);
         let rate = self.refill_per_second();
         let mut buckets = self.buckets.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         if buckets.len() >= PRUNE_AT {
@@ -66,12 +82,12 @@ impl<K: Hash + Eq + Copy> RateLimiter<K> {
         });
         let tokens = (bucket.tokens + now.duration_since(bucket.at).as_secs_f64() * rate).min(self.capacity);
         bucket.at = now;
-        if tokens >= 1.0 {
-            bucket.tokens = tokens - 1.0;
+        if tokens >= cost {
+            bucket.tokens = tokens - cost;
             Ok(())
         } else {
             bucket.tokens = tokens;
-            Err(Duration::from_secs_f64((1.0 - tokens) / rate))
+            Err(Duration::from_secs_f64((cost - tokens) / rate))
         }
     }
 
@@ -81,8 +97,9 @@ impl<K: Hash + Eq + Copy> RateLimiter<K> {
 
     /// Takes one request of `key` from the database's bucket of the same size and rate.
     /// The database failing lets the request through (it would fail at its own query).
-    async fn take_shared(&self, shared: &SharedBuckets, key: &str) -> Result<(), Duration> {
-        match shared.take(key, self.capacity, self.refill_per_second()).await {
+    async fn take_shared(&self, shared: &SharedBuckets, key: &str, cost: f64) -> Result<(), Duration> {
+        let cost = cost.clamp(0.0, self.capacity);
+        match shared.take(key, cost, self.capacity, self.refill_per_second()).await {
             Ok(taken) => taken,
             Err(e) => {
                 tracing::warn!("shared rate limit unavailable, request let through: {e}");
@@ -94,6 +111,7 @@ impl<K: Hash + Eq + Copy> RateLimiter<K> {
 
 /// The limits of one server.
 pub struct RateLimits {
+    /// Keyed by [`address_key`], as every limit on addresses is.
     pub per_address: Option<RateLimiter<IpAddr>>,
     pub per_participant: Option<RateLimiter<Uuid>>,
     /// The header a trusted reverse proxy puts the client's address in (its last entry
@@ -101,9 +119,42 @@ pub struct RateLimits {
     pub forwarded_header: Option<String>,
     /// The buckets in the database when servers share it (PostgreSQL); `None`: in memory.
     pub shared: Option<SharedBuckets>,
+    /// The replay verification's share of an address: ticks of submitted trials a minute
+    /// (`--replay-ticks-per-address`), in bursts of up to a minute's worth.
+    pub replay_ticks_per_address: Option<RateLimiter<IpAddr>>,
+    /// Trials a participant may have pending verification (`--pending-per-participant`).
+    pub pending_per_participant: Option<u32>,
+}
+
+/// How a client address is counted by every limit: an IPv4 address as itself, an IPv6
+/// address by its /64 (one subscriber's network: a host picks any address in it at will,
+/// so a /128 costs nothing new), an IPv4-mapped IPv6 address as the IPv4 one.
+pub fn address_key(address: IpAddr) -> IpAddr {
+    match address {
+        IpAddr::V4(_) => address,
+        IpAddr::V6(v6) => match v6.to_ipv4_mapped() {
+            Some(v4) => IpAddr::V4(v4),
+            None => IpAddr::V6(Ipv6Addr::from(u128::from(v6) & !u128::from(u64::MAX))),
+        },
+    }
 }
 
 impl RateLimits {
+    /// The limits `config` sets, counted in `shared` when servers share the store.
+    pub fn from_config(config: &crate::config::ServeConfig, shared: Option<SharedBuckets>) -> Self {
+        Self {
+            per_address: RateLimiter::new(config.rate_limit_address),
+            per_participant: RateLimiter::new(config.rate_limit_participant),
+            forwarded_header: config.forwarded_header.clone(),
+            shared,
+            replay_ticks_per_address: RateLimiter::with_burst(
+                config.replay_ticks_per_address,
+                config.replay_ticks_per_address,
+            ),
+            pending_per_participant: (config.pending_per_participant > 0).then_some(config.pending_per_participant),
+        }
+    }
+
     /// The client's address of a request, as far as this server can know it.
     pub fn client_address(&self, headers: &HeaderMap, peer: Option<SocketAddr>) -> Option<IpAddr> {
         if let Some(name) = &self.forwarded_header {
@@ -126,8 +177,9 @@ impl RateLimits {
         let (Some(limit), Some(address)) = (&self.per_address, address) else {
             return Ok(());
         };
+        let address = address_key(address);
         let taken = match &self.shared {
-            Some(shared) => limit.take_shared(shared, &format!("address:{address}")).await,
+            Some(shared) => limit.take_shared(shared, &format!("address:{address}"), 1.0).await,
             None => limit.take(address, Instant::now()),
         };
         taken.map_err(|wait| TooMany {
@@ -136,12 +188,41 @@ impl RateLimits {
         })
     }
 
+    /// Counts a submitted trial's `ticks` against its address's replay budget; the 429 to
+    /// answer when the address has sent more replay work than its budget allows.
+    pub async fn check_replay_ticks(&self, address: Option<IpAddr>, ticks: u64) -> Result<(), TooMany> {
+        let (Some(limit), Some(address)) = (&self.replay_ticks_per_address, address) else {
+            return Ok(());
+        };
+        let address = address_key(address);
+        let cost = ticks as f64;
+        let taken = match &self.shared {
+            Some(shared) => {
+                limit
+                    .take_shared(shared, &format!("replay-ticks:{address}"), cost)
+                    .await
+            }
+            None => limit.take_cost(address, cost, Instant::now()),
+        };
+        taken.map_err(|wait| TooMany {
+            wait,
+            what: format!(
+                "to verify from this address (at most {} simulated ticks of trials a minute)",
+                limit.per_minute()
+            ),
+        })
+    }
+
     pub async fn check_participant(&self, participant: Uuid) -> Result<(), TooMany> {
         let Some(limit) = &self.per_participant else {
             return Ok(());
         };
         let taken = match &self.shared {
-            Some(shared) => limit.take_shared(shared, &format!("participant:{participant}")).await,
+            Some(shared) => {
+                limit
+                    .take_shared(shared, &format!("participant:{participant}"), 1.0)
+                    .await
+            }
             None => limit.take(participant, Instant::now()),
         };
         taken.map_err(|wait| TooMany {
@@ -159,6 +240,12 @@ pub struct TooMany {
 }
 
 impl TooMany {
+    /// Over a limit `what` names ("pending verification from this participant ..."),
+    /// with the wait until a retry may pass.
+    pub fn new(wait: Duration, what: String) -> Self {
+        Self { wait, what }
+    }
+
     fn retry_after_seconds(&self) -> u64 {
         self.wait.as_secs() + u64::from(self.wait.subsec_nanos() > 0)
     }
@@ -176,7 +263,12 @@ impl IntoResponse for TooMany {
 
 /// The peer address axum recorded for the connection, if it was served with connect info.
 pub fn peer(req: &Request) -> Option<SocketAddr> {
-    req.extensions().get::<ConnectInfo<SocketAddr>>().map(|c| c.0)
+    peer_in(req.extensions())
+}
+
+/// [`peer`] from a request's extensions (a handler's `Extensions` extractor).
+pub fn peer_in(extensions: &Extensions) -> Option<SocketAddr> {
+    extensions.get::<ConnectInfo<SocketAddr>>().map(|c| c.0)
 }
 
 #[cfg(test)]
@@ -215,6 +307,8 @@ mod tests {
             per_participant: None,
             forwarded_header: None,
             shared: None,
+            replay_ticks_per_address: None,
+            pending_per_participant: None,
         };
         assert_eq!(limits.client_address(&headers, Some(peer)), Some(peer.ip()));
         limits.forwarded_header = Some("x-forwarded-for".into());
@@ -224,6 +318,31 @@ mod tests {
             "the entry the proxy appended"
         );
         assert_eq!(limits.client_address(&HeaderMap::new(), Some(peer)), Some(peer.ip()));
+    }
+
+    #[test]
+    fn an_ipv6_address_counts_by_its_64_and_an_ipv4_one_by_itself() {
+        let key = |a: &str| address_key(a.parse().unwrap());
+        assert_eq!(key("2001:db8:1:2:aaaa::1"), key("2001:db8:1:2:ffff:1:2:3"));
+        assert_eq!(key("2001:db8:1:2:aaaa::1"), "2001:db8:1:2::".parse::<IpAddr>().unwrap());
+        assert_ne!(key("2001:db8:1:2::1"), key("2001:db8:1:3::1"));
+        assert_ne!(key("203.0.113.9"), key("203.0.113.10"));
+        assert_eq!(key("::ffff:203.0.113.9"), key("203.0.113.9"));
+    }
+
+    #[test]
+    fn a_cost_takes_that_many_units_and_one_above_the_burst_takes_a_full_bucket() {
+        let limit = RateLimiter::with_burst(60_000, 60_000).unwrap(); // 1000 a second
+        let t0 = Instant::now();
+        assert!(limit.take_cost(1u8, 54_000.0, t0).is_ok());
+        let wait = limit.take_cost(1u8, 54_000.0, t0).unwrap_err();
+        assert!((wait.as_secs_f64() - 48.0).abs() < 1e-6, "{wait:?}");
+        assert!(limit.take_cost(1u8, 6_000.0, t0).is_ok(), "what is left");
+        assert!(
+            limit.take_cost(2u8, 1e9, t0).is_ok(),
+            "a full bucket pays for any one cost"
+        );
+        assert!(limit.take_cost(2u8, 1.0, t0).is_err());
     }
 
     #[test]

@@ -44,9 +44,15 @@ impl SharedBuckets {
         })
     }
 
-    /// Takes one request from `key`'s bucket (capacity `capacity`, refilled at
-    /// `per_second`); `Ok(Err(wait))` when it is empty.
-    pub async fn take(&self, key: &str, capacity: f64, per_second: f64) -> sqlx::Result<Result<(), Duration>> {
+    /// Takes `cost` units (at most `capacity`) from `key`'s bucket (capacity `capacity`,
+    /// refilled at `per_second`); `Ok(Err(wait))` when it holds fewer.
+    pub async fn take(
+        &self,
+        key: &str,
+        cost: f64,
+        capacity: f64,
+        per_second: f64,
+    ) -> sqlx::Result<Result<(), Duration>> {
         let now_ms = i64::try_from(
             std::time::SystemTime::now()
                 .duration_since(std::time::UNIX_EPOCH)
@@ -65,10 +71,10 @@ impl SharedBuckets {
         let refilled = "CASE WHEN b.tokens + (CASE WHEN $3 > b.at_ms THEN $3 - b.at_ms ELSE 0 END) * $4 < $2 \
                         THEN b.tokens + (CASE WHEN $3 > b.at_ms THEN $3 - b.at_ms ELSE 0 END) * $4 ELSE $2 END";
         let sql = format!(
-            "INSERT INTO rate_limit_buckets AS b (bucket, tokens, at_ms, allowed) VALUES ($1, $2 - 1, $3, 1) \
+            "INSERT INTO rate_limit_buckets AS b (bucket, tokens, at_ms, allowed) VALUES ($1, $2 - $5, $3, 1) \
              ON CONFLICT (bucket) DO UPDATE SET \
-             tokens = CASE WHEN {refilled} >= 1 THEN {refilled} - 1 ELSE {refilled} END, \
-             allowed = CASE WHEN {refilled} >= 1 THEN 1 ELSE 0 END, \
+             tokens = CASE WHEN {refilled} >= $5 THEN {refilled} - $5 ELSE {refilled} END, \
+             allowed = CASE WHEN {refilled} >= $5 THEN 1 ELSE 0 END, \
              at_ms = CASE WHEN $3 > b.at_ms THEN $3 ELSE b.at_ms END \
              RETURNING tokens, allowed"
         );
@@ -77,12 +83,13 @@ impl SharedBuckets {
             .bind(capacity)
             .bind(now_ms)
             .bind(per_second / 1000.0)
+            .bind(cost)
             .fetch_one(&self.pool)
             .await?;
         Ok(if allowed == 1 {
             Ok(())
         } else {
-            Err(Duration::from_secs_f64(((1.0 - tokens) / per_second).max(0.001)))
+            Err(Duration::from_secs_f64(((cost - tokens) / per_second).max(0.001)))
         })
     }
 }

@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use crate::config::ServeConfig;
 use crate::participant::ParticipantState;
-use crate::rate_limit::{RateLimiter, RateLimits};
+use crate::rate_limit::RateLimits;
 
 /// What the handlers share, cloned into each request (every field is a handle or small).
 #[derive(Clone)]
@@ -68,12 +68,7 @@ impl AppState {
             consented: Arc::default(),
             secure_cookies: config.secure_cookies,
             verifier: Arc::default(),
-            rate_limits: Arc::new(RateLimits {
-                per_address: RateLimiter::new(config.rate_limit_address),
-                per_participant: RateLimiter::new(config.rate_limit_participant),
-                forwarded_header: config.forwarded_header.clone(),
-                shared: shared_buckets,
-            }),
+            rate_limits: Arc::new(RateLimits::from_config(config, shared_buckets)),
             request_timeout: Duration::from_secs(config.request_timeout_seconds.max(1)),
             completion,
             researcher_key,

@@ -4,7 +4,8 @@
 
 use axum::extract::{Path, State};
 use axum::http::header::USER_AGENT;
-use axum::http::{HeaderMap, StatusCode};
+use axum::http::{Extensions, HeaderMap, StatusCode};
+use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use axum::{Json, Router};
 use swarm_core::trial_protocol::paths::{self, within_api};
@@ -61,8 +62,16 @@ async fn submit_trial(
     State(state): State<AppState>,
     participant: Participant,
     headers: HeaderMap,
+    extensions: Extensions,
     ApiJson(submission): ApiJson<Submission<Uuid>>,
-) -> Result<(StatusCode, Json<Receipt>), ApiError> {
+) -> Result<(StatusCode, Json<Receipt>), Response> {
+    // Room in the verification queue first: beyond it nothing is stored.
+    let limits = &state.rate_limits;
+    let address = limits.client_address(&headers, crate::rate_limit::peer_in(&extensions));
+    let ticks = submission.record.input.ticks();
+    crate::trials::pending::admit(&state.store.pool, limits, &id_of(&participant), address, ticks)
+        .await
+        .map_err(IntoResponse::into_response)?;
     let user_agent = headers
         .get(USER_AGENT)
         .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned());
@@ -73,7 +82,8 @@ async fn submit_trial(
         submission,
         user_agent.as_deref(),
     )
-    .await?;
+    .await
+    .map_err(|e| ApiError::from(e).into_response())?;
     match submitted {
         // Committed before the answer: an acknowledged trial is on disk. Its verification
         // runs off the request path; `GET /api/trials/{id}` shows the verdict.

@@ -39,6 +39,7 @@ pub mod imported;
 pub mod judge;
 pub mod kinds;
 pub mod own;
+pub mod pending;
 pub mod read;
 pub mod rows;
 pub mod sql;

@@ -105,11 +105,17 @@ pub fn repo_static_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../static")
 }
 
-/// Tests fire hundreds of requests from one address and participant: the rate limits are
-/// off unless a test sets them (tests/rate_limits.rs does).
+/// Tests fire hundreds of requests from one address and participant: the rate limits and
+/// the verification queue's bounds are off unless a test sets them (tests/rate_limits.rs,
+/// tests/fair_verifier.rs do).
 fn unlimited_unless_asked(extra: &[&str]) -> Vec<&'static str> {
     let mut args = Vec::new();
-    for flag in ["--rate-limit-address", "--rate-limit-participant"] {
+    for flag in [
+        "--rate-limit-address",
+        "--rate-limit-participant",
+        "--pending-per-participant",
+        "--replay-ticks-per-address",
+    ] {
         if !extra.iter().any(|a| a.starts_with(flag)) {
             args.extend([flag, "0"]);
         }
