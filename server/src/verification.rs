@@ -1,33 +1,36 @@
 //! Replay verification off the request path: a task claims pending trials from the
-//! database in submission order, a few per worker at a time, re-simulates each with
-//! `swarm_core::verify` on the blocking pool (at most `workers` at once, the cores by
-//! default), and stores the verdict. The database is the queue, so nothing is lost on a
-//! crash or restart: whatever is still pending at start is verified then. Several servers
-//! on one store share the queue: a claim marks trials as one server's for a lease
-//! (`--verify-lease-seconds`), no other server takes them meanwhile, and the claims of a
-//! server that died are taken again when their lease has passed. Claims and verdicts are
-//! written through the one writer ([`TrialWriter`]). Submissions wake the task; a periodic
-//! look covers a wake-up that raced with an empty queue (and another server's submissions).
-//! At shutdown the task claims nothing more, verifies what it holds and stores those
-//! verdicts, and stops; the rest stay pending, on disk.
+//! database one at a time, whenever one of its `workers` (the cores by default) is free,
+//! re-simulates each with `swarm_core::verify` on the blocking pool, and stores the verdict.
+//! People's trials are claimed before AI trials, and AI trials get at most all workers but
+//! one, so a flood of long AI replays leaves a worker for the next person's trial. The
+//! database is the queue, so nothing is lost on a crash or restart: whatever is still
+//! pending at start is verified then. Several servers on one store share the queue: a claim
+//! marks a trial as one server's for a lease (`--verify-lease-seconds`), no other server
+//! takes it meanwhile, and the claims of a server that died are taken again when their
+//! lease has passed. A claim is one trial, whose replay (at most its game's time limit,
+//! under half a minute in a release build) ends well inside the lease, so no trial is
+//! verified twice by a live server. Claims and verdicts are written through the one writer
+//! ([`TrialWriter`]). Submissions and finished replays wake the task; a periodic look
+//! covers a wake-up that raced with an empty queue (and another server's submissions).
+//! A replay that panics rejects its trial, saying so, and the task goes on. At shutdown the
+//! task claims nothing more, lets the replays running finish and store their verdicts, and
+//! stops; the rest stay pending, on disk.
 
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
 use sqlx::AnyPool;
-use tokio::sync::{watch, Notify, Semaphore};
-use tokio::task::JoinHandle;
+use tokio::sync::{watch, Notify, OwnedSemaphorePermit, Semaphore};
+use tokio::task::{JoinHandle, JoinSet};
 
 use crate::timestamp;
-use crate::trials::judge;
+use crate::trials::judge::{self, Replay};
 use crate::trials::kinds::Status;
 use crate::trials::writer::TrialWriter;
-use crate::trials::writes::Claim;
+use crate::trials::writes::{Claim, TrialVerdict};
 
-/// Trials claimed per round, per worker: enough to keep the workers busy while a round's
-/// verdicts are committed, few enough that a stopping server finishes its claim in seconds.
-const CLAIM_PER_WORKER: usize = 4;
 /// Longest sleep with an empty queue before looking again.
 const IDLE_LOOK: Duration = Duration::from_secs(2);
 
@@ -38,6 +41,8 @@ pub struct Verifier {
     pub id: String,
     /// Verifications this process has run (its verdicts stored), for /healthz.
     pub verified: AtomicU64,
+    /// Whether the verification task is running (it stops only at shutdown), for /healthz.
+    running: AtomicBool,
 }
 
 impl Default for Verifier {
@@ -48,6 +53,7 @@ impl Default for Verifier {
             wake: Notify::new(),
             id: format!("{}:{}:{}", host.trim(), std::process::id(), &random[..8]),
             verified: AtomicU64::new(0),
+            running: AtomicBool::new(false),
         }
     }
 }
@@ -57,12 +63,31 @@ impl Verifier {
     pub fn wake(&self) {
         self.wake.notify_one();
     }
+
+    /// Whether this server is verifying trials now.
+    pub fn alive(&self) -> bool {
+        self.running.load(Ordering::Relaxed)
+    }
+}
+
+/// Marks the task running while it lives, however it ends.
+struct Running<'a>(&'a AtomicBool);
+
+impl Drop for Running<'_> {
+    fn drop(&mut self) {
+        self.0.store(false, Ordering::Relaxed);
+    }
+}
+
+/// Workers AI trials may take at once: all but one, so a person's trial always finds one.
+fn ai_share(workers: usize) -> usize {
+    workers.saturating_sub(1).max(1)
 }
 
 /// Starts the worker with `workers` concurrent verifications (0: none, trials stay pending,
 /// for a server that leaves verification to others or for tests), claiming trials for
-/// `lease`. It stops when `stop` turns true, after verifying what it has claimed; await the
-/// handle to know its last verdict is stored.
+/// `lease`. It stops when `stop` turns true, after the replays it runs have stored their
+/// verdicts; await the handle to know its last verdict is stored.
 pub fn spawn(
     pool: AnyPool,
     writer: TrialWriter,
@@ -75,17 +100,33 @@ pub fn spawn(
         if workers == 0 {
             return;
         }
-        let permits = Arc::new(Semaphore::new(workers));
+        verifier.running.store(true, Ordering::Relaxed);
+        let _running = Running(&verifier.running);
+        let free = Arc::new(Semaphore::new(workers));
+        let ai_free = Arc::new(Semaphore::new(ai_share(workers)));
+        let mut replays = JoinSet::new();
         while !*stop.borrow() {
-            match verify_batch(&pool, &writer, &verifier, &permits, workers, lease).await {
-                Ok(0) => {
+            while replays.try_join_next().is_some() {}
+            let worker = tokio::select! {
+                permit = Arc::clone(&free).acquire_owned() => permit.expect("the semaphore is never closed"),
+                _ = stop.changed() => break,
+            };
+            // With every AI share taken, only a person's trial is claimed.
+            let ai = Arc::clone(&ai_free).try_acquire_owned().ok();
+            match claim_one(&pool, &writer, &verifier, lease, ai.is_none()).await {
+                Ok(Some(replay)) => {
+                    let ai = if replay.by_controller() { ai } else { None };
+                    replays.spawn(verify(writer.clone(), Arc::clone(&verifier), replay, worker, ai));
+                }
+                Ok(None) => {
+                    drop((worker, ai));
                     tokio::select! {
                         _ = tokio::time::timeout(IDLE_LOOK, verifier.wake.notified()) => {}
                         _ = stop.changed() => {}
                     }
                 }
-                Ok(_) => {}
                 Err(e) => {
+                    drop((worker, ai));
                     tracing::error!("verification: {e}");
                     tokio::select! {
                         () = tokio::time::sleep(IDLE_LOOK) => {}
@@ -94,55 +135,112 @@ pub fn spawn(
                 }
             }
         }
+        while replays.join_next().await.is_some() {}
         tracing::info!("verification stopped; trials not yet verified stay pending");
     })
 }
 
-/// Claims up to [`CLAIM_PER_WORKER`] pending trials per worker, verifies them and stores
-/// the verdicts; returns how many it verified.
-async fn verify_batch(
+/// Claims the oldest pending trial (a person's first; only a person's if `people_only`).
+async fn claim_one(
     pool: &AnyPool,
     writer: &TrialWriter,
     verifier: &Verifier,
-    permits: &Arc<Semaphore>,
-    workers: usize,
     lease: Duration,
-) -> Result<usize, sqlx::Error> {
+    people_only: bool,
+) -> Result<Option<Replay>, sqlx::Error> {
     let now = time::OffsetDateTime::now_utc();
     let claim = Claim {
         by: verifier.id.clone(),
         until: timestamp::format(now + lease),
         now: timestamp::format(now),
-        limit: i64::try_from(workers * CLAIM_PER_WORKER).unwrap_or(i64::MAX),
+        limit: 1,
+        people_only,
     };
-    let replays = judge::claim(pool, writer, claim).await?;
-    let n = replays.len();
-    let mut running = tokio::task::JoinSet::new();
-    for replay in replays {
-        let permit = Arc::clone(permits)
-            .acquire_owned()
-            .await
-            .expect("the semaphore is never closed");
-        running.spawn_blocking(move || {
-            let verdict = judge::judge(replay);
-            drop(permit);
-            verdict
+    Ok(judge::claim(pool, writer, claim).await?.pop())
+}
+
+/// Replays one claimed trial on the blocking pool, holding its worker (and AI share) until
+/// the replay ends, and stores its verdict.
+async fn verify(
+    writer: TrialWriter,
+    verifier: Arc<Verifier>,
+    replay: Replay,
+    worker: OwnedSemaphorePermit,
+    ai: Option<OwnedSemaphorePermit>,
+) {
+    let id = replay.id.clone();
+    let verdict = tokio::task::spawn_blocking(move || caught(id, || judge::judge(replay))).await;
+    drop((worker, ai));
+    verifier.wake();
+    let verdict = match verdict {
+        Ok(verdict) => verdict,
+        // Only a panic outside the replay itself; the trial's claim runs out and it is
+        // claimed again.
+        Err(e) => return tracing::error!("verification task failed: {e}"),
+    };
+    let (id, rejected) = (verdict.id.clone(), verdict.status() == Status::Rejected);
+    match writer.record_verdicts(vec![verdict]).await {
+        Ok(()) => {
+            verifier.verified.fetch_add(1, Ordering::Relaxed);
+            if rejected {
+                tracing::warn!(trial = %id, "trial rejected by replay verification");
+            }
+        }
+        // It stays pending: claimed again when the lease has passed.
+        Err(e) => tracing::error!(trial = %id, "verification: the verdict was not stored: {e}"),
+    }
+}
+
+/// The verdict `judge` gives on trial `id`, or, if it panics, a rejection saying so (the
+/// panic is logged): one trial's failing replay costs that trial, not the verifier.
+fn caught(id: String, judge: impl FnOnce() -> TrialVerdict) -> TrialVerdict {
+    match catch_unwind(AssertUnwindSafe(judge)) {
+        Ok(verdict) => verdict,
+        Err(panic) => {
+            let message = panic
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "no message".to_owned());
+            tracing::error!(trial = %id, "the replay panicked: {message}");
+            TrialVerdict {
+                id,
+                verdict: Err(format!(
+                    "the replay failed (the server's error, not the record's): {message}"
+                )),
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_replay_that_panics_rejects_its_trial_saying_so() {
+        let verdict = caught("t".into(), || panic!("index out of bounds"));
+        assert_eq!(verdict.id, "t");
+        assert_eq!(verdict.status(), Status::Rejected);
+        assert_eq!(
+            verdict.rejection_reason().as_deref(),
+            Some("the replay failed (the server's error, not the record's): index out of bounds")
+        );
+        let formatted = caught("u".into(), || panic!("{} robots", 3));
+        assert!(formatted.rejection_reason().unwrap().ends_with(": 3 robots"));
+    }
+
+    #[test]
+    fn a_replay_that_returns_keeps_its_verdict() {
+        let verdict = caught("t".into(), || TrialVerdict {
+            id: "t".into(),
+            verdict: Err("unknown controller".into()),
         });
+        assert_eq!(verdict.rejection_reason().as_deref(), Some("unknown controller"));
     }
-    let mut verdicts = Vec::with_capacity(n);
-    while let Some(done) = running.join_next().await {
-        verdicts.push(done.expect("a verification does not panic"));
+
+    #[test]
+    fn ai_trials_leave_a_worker_for_people_when_there_are_two() {
+        assert_eq!([1, 2, 4, 8].map(ai_share), [1, 1, 3, 7]);
     }
-    let rejected: Vec<String> = verdicts
-        .iter()
-        .filter(|v| v.status() == Status::Rejected)
-        .map(|v| v.id.clone())
-        .collect();
-    // The batch's verdicts go to the one writer, committed with whatever else is waiting.
-    writer.record_verdicts(verdicts).await?;
-    verifier.verified.fetch_add(n as u64, Ordering::Relaxed);
-    for id in &rejected {
-        tracing::warn!(trial = %id, "trial rejected by replay verification");
-    }
-    Ok(n)
 }

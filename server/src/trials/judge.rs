@@ -22,6 +22,13 @@ pub struct Replay {
     pub input: Result<(TrialRecord, PlayedBy, &'static GameDefinition), String>,
 }
 
+impl Replay {
+    /// Whether it is an AI trial (the automatic controller played it).
+    pub fn by_controller(&self) -> bool {
+        matches!(self.input, Ok((_, PlayedBy::Controller { .. }, _)))
+    }
+}
+
 /// Claims pending trials as `claim` says and readies them for their replay.
 pub async fn claim(pool: &AnyPool, writer: &TrialWriter, claim: Claim) -> sqlx::Result<Vec<Replay>> {
     let claimed = writer.claim(claim).await?;
@@ -88,6 +95,7 @@ mod tests {
             until: crate::timestamp::format(now + time::Duration::minutes(5)),
             now: crate::timestamp::format(now),
             limit: 10,
+            people_only: false,
         }
     }
 

@@ -21,7 +21,7 @@ use uuid::Uuid;
 use super::assignments::{self, Assignment};
 use super::error::TrialError;
 use super::holds::{self, Hold};
-use crate::ai_worlds::drivable;
+use crate::ai_worlds::{check_world, drivable};
 use crate::db::Store;
 
 /// How often people played each level of a game, which the balanced assignment evens out
@@ -69,6 +69,7 @@ pub async fn start(
     }
     if let Some(parameter) = &request.parameter {
         game.check_parameter(parameter).map_err(TrialError::refused)?;
+        check_world(game, parameter).map_err(TrialError::refused)?;
     }
     // A person's level is held until a trial at it is won or reaches the time limit
     // (super::holds): starting again, in any tab, gives a new trial at the same level.

@@ -67,12 +67,14 @@ impl TrialVerdict {
 }
 
 /// A claim on pending trials for verification: who, until when (a lease), how many, and
-/// the time now (claims that expired before it are taken again).
+/// the time now (claims that expired before it are taken again); people's trials only, or
+/// AI trials too.
 pub struct Claim {
     pub by: String,
     pub until: String,
     pub now: String,
     pub limit: i64,
+    pub people_only: bool,
 }
 
 pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
@@ -144,7 +146,9 @@ pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::E
     Ok(())
 }
 
-/// The claim's statement: pending trials nobody holds, oldest first, marked as this
+/// The claim's statement: pending trials nobody holds, people's before AI trials (a
+/// person waits for a verdict, a held level and a completion code; an AI trial's viewer
+/// has seen its run), oldest first, marked as this
 /// server's until the lease ends; they come back as [`ClaimedTrial`]s. On PostgreSQL the rows another
 /// server's claim has locked in a transaction not yet committed are skipped (`FOR UPDATE
 /// SKIP LOCKED`), so two servers never claim one trial; the outer condition rechecks what
@@ -152,9 +156,14 @@ pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::E
 pub async fn take_claim(tx: &mut Tx, backend: Backend, claim: &Claim) -> Result<Vec<ClaimedTrial>, sqlx::Error> {
     let sql = format!(
         "UPDATE trials SET claimed_by = $1, claim_expires_at = $2 WHERE {PENDING} AND id IN \
-         (SELECT id FROM trials WHERE {PENDING} AND (claim_expires_at IS NULL OR claim_expires_at < $3) \
-         ORDER BY created_at, id LIMIT $4{}) \
+         (SELECT id FROM trials WHERE {PENDING} AND (claim_expires_at IS NULL OR claim_expires_at < $3){} \
+         ORDER BY CASE WHEN controller IS NULL THEN 0 ELSE 1 END, created_at, id LIMIT $4{}) \
          RETURNING {}, {RECORD_COLUMNS}",
+        if claim.people_only {
+            " AND controller IS NULL"
+        } else {
+            ""
+        },
         backend.skip_locked(),
         ClaimedTrial::COLUMNS,
     );
