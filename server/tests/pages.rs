@@ -25,12 +25,45 @@ async fn health_check_answers_ok() {
     assert_eq!(body["status"], "ok", "{body}");
     assert_eq!(body["store"], common::store_name(), "{body}");
     assert_eq!(body["verifications"], 0, "nothing submitted, nothing verified: {body}");
+    assert_eq!(
+        body["verification"],
+        serde_json::json!({ "alive": true, "pending": 0 }),
+        "{body}"
+    );
+    assert!(
+        body.get("server").is_none(),
+        "no host name or process id in public: {body}"
+    );
+    assert!(!body.to_string().contains(&server.pid().to_string()), "{body}");
+}
+
+#[tokio::test]
+async fn health_check_names_the_server_to_the_researcher_key_only() {
+    const KEY: &str = "health-researcher-key-0123";
+    let server = Server::start_with_args(&["--researcher-key", KEY]);
+    let client = reqwest::Client::new();
+    let health = |key: Option<&'static str>| {
+        let request = client.get(server.url("/healthz"));
+        async move {
+            let response = key.map_or(request, |k| request.bearer_auth(k)).send().await.unwrap();
+            (response.status(), response.text().await.unwrap())
+        }
+    };
+    let (status, body) = health(Some(KEY)).await;
+    assert_eq!(status, StatusCode::OK);
+    let body: serde_json::Value = serde_json::from_str(&body).unwrap();
     assert!(
         body["server"]
             .as_str()
             .is_some_and(|id| id.contains(&format!(":{}:", server.pid()))),
         "the server's claim id names its process: {body}"
     );
+    let (status, body) = health(None).await;
+    assert_eq!(status, StatusCode::OK);
+    assert!(!body.contains("\"server\""), "{body}");
+    let (status, body) = health(Some("not-the-key-at-all-0000")).await;
+    assert_eq!(status, StatusCode::FORBIDDEN, "{body}");
+    assert!(!body.contains(&server.pid().to_string()), "{body}");
 }
 
 #[tokio::test]

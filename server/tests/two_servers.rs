@@ -81,8 +81,14 @@ async fn client(servers: Arc<[Server; 2]>, c: usize) -> Vec<(String, u64)> {
     done
 }
 
+/// Started with it, so /healthz names the server in its claims.
+const RESEARCHER_KEY: &str = "two-servers-researcher-key";
+
 async fn health(server: &Server) -> Value {
-    reqwest::get(server.url("/healthz"))
+    reqwest::Client::new()
+        .get(server.url("/healthz"))
+        .bearer_auth(RESEARCHER_KEY)
+        .send()
         .await
         .unwrap()
         .json()
@@ -92,8 +98,9 @@ async fn health(server: &Server) -> Value {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 4)]
 async fn two_servers_on_one_store_store_assign_and_verify_each_trial_once() {
-    let first = Server::start();
-    let second = Server::start_on_database(&first.database_url, &[]);
+    let key = ["--researcher-key", RESEARCHER_KEY];
+    let first = Server::start_with_args(&key);
+    let second = Server::start_on_database(&first.database_url, &key);
     let servers = Arc::new([first, second]);
     let started = Instant::now();
     let tasks: Vec<_> = (0..CLIENTS)
