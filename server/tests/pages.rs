@@ -45,7 +45,11 @@ async fn health_check_names_the_server_to_the_researcher_key_only() {
     let health = |key: Option<&'static str>| {
         let request = client.get(server.url("/healthz"));
         async move {
-            let response = key.map_or(request, |k| request.bearer_auth(k)).send().await.unwrap();
+            let request = match key {
+                Some(k) => request.bearer_auth(k),
+                None => request,
+            };
+            let response = request.send().await.unwrap();
             (response.status(), response.text().await.unwrap())
         }
     };
