@@ -1,15 +1,15 @@
 //! Replay verification off the request path: a task claims pending trials from the
-//! database one at a time, whenever one of its `workers` (the cores by default) is free,
-//! re-simulates each with `swarm_core::verify` on the blocking pool, and stores the verdict.
+//! database whenever one of its `workers` (the cores by default) is free, a worker's share
+//! at a time (a few trials, bounded by their ticks), re-simulates each with `swarm_core::verify` on the blocking pool, and stores the verdict.
 //! People's trials are claimed before AI trials, and AI trials get at most all workers but
 //! one, so a flood of long AI replays leaves a worker for the next person's trial. The
 //! database is the queue, so nothing is lost on a crash or restart: whatever is still
 //! pending at start is verified then. Several servers on one store share the queue: a claim
 //! marks a trial as one server's for a lease (`--verify-lease-seconds`), no other server
 //! takes it meanwhile, and the claims of a server that died are taken again when their
-//! lease has passed. A claim is one trial, whose replay (at most its game's time limit,
-//! under half a minute in a release build) ends well inside the lease, so no trial is
-//! verified twice by a live server. Claims and verdicts are written through the one writer
+//! lease has passed. A claim holds at most about one time-limit trial's ticks (a longer
+//! trial alone), whose replays end well inside the lease, so no trial is verified twice by
+//! a live server. Claims and verdicts are written through the one writer
 //! ([`TrialWriter`]). Submissions and finished replays wake the task; a periodic look
 //! covers a wake-up that raced with an empty queue (and another server's submissions).
 //! A replay that panics rejects its trial, saying so, and the task goes on. At shutdown the
@@ -31,6 +31,13 @@ use crate::trials::kinds::Status;
 use crate::trials::writer::TrialWriter;
 use crate::trials::writes::{Claim, TrialVerdict};
 
+/// Most trials a worker claims at once.
+const CLAIM_TRIALS: i64 = 16;
+/// Most simulated ticks a worker claims at once (a longer trial is claimed alone): about one
+/// trial at a 900 s time limit, which replays in under 30 s at 500 robots in a release build
+/// (45 s in a test build), well inside the 120 s lease, while a person's short trials are
+/// claimed many at a time (a claim is a commit).
+const CLAIM_TICKS: u64 = 60_000;
 /// Longest sleep with an empty queue before looking again.
 const IDLE_LOOK: Duration = Duration::from_secs(2);
 
@@ -113,12 +120,16 @@ pub fn spawn(
             };
             // With every AI share taken, only a person's trial is claimed.
             let ai = Arc::clone(&ai_free).try_acquire_owned().ok();
-            match claim_one(&pool, &writer, &verifier, lease, ai.is_none()).await {
-                Ok(Some(replay)) => {
-                    let ai = if replay.by_controller() { ai } else { None };
-                    replays.spawn(verify(writer.clone(), Arc::clone(&verifier), replay, worker, ai));
+            match claim(&pool, &writer, &verifier, lease, ai.is_none()).await {
+                Ok(batch) if !batch.is_empty() => {
+                    let ai = if batch.iter().any(Replay::by_controller) {
+                        ai
+                    } else {
+                        None
+                    };
+                    replays.spawn(verify(writer.clone(), Arc::clone(&verifier), batch, worker, ai));
                 }
-                Ok(None) => {
+                Ok(_) => {
                     drop((worker, ai));
                     tokio::select! {
                         _ = tokio::time::timeout(IDLE_LOOK, verifier.wake.notified()) => {}
@@ -140,44 +151,55 @@ pub fn spawn(
     })
 }
 
-/// Claims the oldest pending trial (a person's first; only a person's if `people_only`).
-async fn claim_one(
+/// Claims one worker's share of the oldest pending trials (people's first; only people's
+/// if `people_only`): up to [`CLAIM_TRIALS`] trials of [`CLAIM_TICKS`] ticks in all.
+async fn claim(
     pool: &AnyPool,
     writer: &TrialWriter,
     verifier: &Verifier,
     lease: Duration,
     people_only: bool,
-) -> Result<Option<Replay>, sqlx::Error> {
+) -> Result<Vec<Replay>, sqlx::Error> {
     let now = time::OffsetDateTime::now_utc();
     let claim = Claim {
         by: verifier.id.clone(),
         until: timestamp::format(now + lease),
         now: timestamp::format(now),
-        limit: 1,
+        limit: CLAIM_TRIALS,
+        max_ticks: CLAIM_TICKS,
         people_only,
     };
-    Ok(judge::claim(pool, writer, claim).await?.pop())
+    judge::claim(pool, writer, claim).await
 }
 
-/// Replays one claimed trial on the blocking pool, holding its worker (and AI share) until
-/// the replay ends, and stores its verdict.
+/// Replays one worker's claimed trials in turn on the blocking pool, holding the worker
+/// (and the AI share) until the last replay ends; each verdict is stored as it comes (a
+/// person's first trial does not wait for the rest), all of them before this returns.
 async fn verify(
     writer: TrialWriter,
     verifier: Arc<Verifier>,
-    replay: Replay,
+    batch: Vec<Replay>,
     worker: OwnedSemaphorePermit,
     ai: Option<OwnedSemaphorePermit>,
 ) {
-    let id = replay.id.clone();
-    let verdict = tokio::task::spawn_blocking(move || caught(id, || judge::judge(replay))).await;
+    let mut stored = JoinSet::new();
+    for replay in batch {
+        let id = replay.id.clone();
+        match tokio::task::spawn_blocking(move || caught(id, || judge::judge(replay))).await {
+            Ok(verdict) => {
+                stored.spawn(store(writer.clone(), Arc::clone(&verifier), verdict));
+            }
+            // Only a panic outside the replay itself; the trial's claim runs out and it is
+            // claimed again.
+            Err(e) => tracing::error!("verification task failed: {e}"),
+        }
+    }
     drop((worker, ai));
     verifier.wake();
-    let verdict = match verdict {
-        Ok(verdict) => verdict,
-        // Only a panic outside the replay itself; the trial's claim runs out and it is
-        // claimed again.
-        Err(e) => return tracing::error!("verification task failed: {e}"),
-    };
+    while stored.join_next().await.is_some() {}
+}
+
+async fn store(writer: TrialWriter, verifier: Arc<Verifier>, verdict: TrialVerdict) {
     let (id, rejected) = (verdict.id.clone(), verdict.status() == Status::Rejected);
     match writer.record_verdicts(vec![verdict]).await {
         Ok(()) => {

@@ -95,6 +95,7 @@ mod tests {
             until: crate::timestamp::format(now + time::Duration::minutes(5)),
             now: crate::timestamp::format(now),
             limit: 10,
+            max_ticks: u64::MAX,
             people_only: false,
         }
     }

@@ -3,6 +3,7 @@
 //! [`super::writer`], which decides what shares a transaction.
 
 use sqlx::AssertSqlSafe;
+use swarm_core::input::InputLog;
 use swarm_core::verify::{Checked, Verdict};
 
 use super::columns::{seed_i64, JsonText};
@@ -74,6 +75,9 @@ pub struct Claim {
     pub until: String,
     pub now: String,
     pub limit: i64,
+    /// Most simulated ticks the claimed trials' logs may add up to (the first trial is
+    /// taken whatever its length), so a claim's replays end inside its lease.
+    pub max_ticks: u64,
     pub people_only: bool,
 }
 
@@ -146,35 +150,77 @@ pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::E
     Ok(())
 }
 
-/// The claim's statement: pending trials nobody holds, people's before AI trials (a
+/// The claim's statements: pending trials nobody holds, people's before AI trials (a
 /// person waits for a verdict, a held level and a completion code; an AI trial's viewer
-/// has seen its run), oldest first, marked as this
-/// server's until the lease ends; they come back as [`ClaimedTrial`]s. On PostgreSQL the rows another
-/// server's claim has locked in a transaction not yet committed are skipped (`FOR UPDATE
-/// SKIP LOCKED`), so two servers never claim one trial; the outer condition rechecks what
-/// the lock found.
+/// has seen its run), oldest first, as many as fit the claim's ticks, marked as this
+/// server's until the lease ends; they come back as [`ClaimedTrial`]s. On PostgreSQL the
+/// rows another server's claim has locked in a transaction not yet committed are skipped
+/// (`FOR UPDATE SKIP LOCKED`), so two servers never claim one trial; the update rechecks
+/// what the lock found.
 pub async fn take_claim(tx: &mut Tx, backend: Backend, claim: &Claim) -> Result<Vec<ClaimedTrial>, sqlx::Error> {
-    let sql = format!(
-        "UPDATE trials SET claimed_by = $1, claim_expires_at = $2 WHERE {PENDING} AND id IN \
-         (SELECT id FROM trials WHERE {PENDING} AND (claim_expires_at IS NULL OR claim_expires_at < $3){} \
-         ORDER BY CASE WHEN controller IS NULL THEN 0 ELSE 1 END, created_at, id LIMIT $4{}) \
-         RETURNING {}, {RECORD_COLUMNS}",
-        if claim.people_only {
-            " AND controller IS NULL"
-        } else {
-            ""
-        },
+    let candidates: Vec<(String, String)> =
+        sqlx::query_as(AssertSqlSafe(format!(
+        "SELECT id, input_log FROM trials WHERE {PENDING} AND (claim_expires_at IS NULL OR claim_expires_at < $1){} \
+         ORDER BY CASE WHEN controller IS NULL THEN 0 ELSE 1 END, created_at, id LIMIT $2{}",
+        if claim.people_only { " AND controller IS NULL" } else { "" },
         backend.skip_locked(),
-        ClaimedTrial::COLUMNS,
-    );
-    sqlx::query(AssertSqlSafe(sql))
-        .bind(&claim.by)
-        .bind(&claim.until)
+    )))
         .bind(&claim.now)
         .bind(claim.limit)
+        .fetch_all(&mut **tx)
+        .await?;
+    let ids = within_ticks(&candidates, claim.max_ticks);
+    if ids.is_empty() {
+        return Ok(Vec::new());
+    }
+    let placeholders: Vec<String> = (0..ids.len()).map(|i| format!("${}", i + 3)).collect();
+    let sql = format!(
+        "UPDATE trials SET claimed_by = $1, claim_expires_at = $2 WHERE {PENDING} AND id IN ({}) \
+         RETURNING {}, {RECORD_COLUMNS}",
+        placeholders.join(", "),
+        ClaimedTrial::COLUMNS,
+    );
+    let mut query = sqlx::query(AssertSqlSafe(sql)).bind(&claim.by).bind(&claim.until);
+    for id in ids {
+        query = query.bind(id);
+    }
+    query
         .fetch_all(&mut **tx)
         .await?
         .iter()
         .map(ClaimedTrial::from_row)
         .collect()
+}
+
+/// The ids of the first `candidates` (id, input log) whose logs add up to at most
+/// `max_ticks`, the first whatever its length (a log that does not parse costs nothing: its
+/// trial is rejected unreplayed).
+fn within_ticks(candidates: &[(String, String)], max_ticks: u64) -> Vec<&str> {
+    let mut total = 0u64;
+    let mut ids = Vec::new();
+    for (id, log) in candidates {
+        total += JsonText::<InputLog>::parse(log).map_or(0, |l| l.ticks());
+        if total > max_ticks && !ids.is_empty() {
+            break;
+        }
+        ids.push(id.as_str());
+    }
+    ids
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_claim_takes_trials_up_to_its_ticks_and_always_one() {
+        let log = |n: u32| format!("[{{\"n\":{n},\"k\":0}}]");
+        let c = |id: &str, n: u32| (id.to_owned(), log(n));
+        let candidates = [c("a", 600), c("b", 54_000), c("c", 600)];
+        assert_eq!(within_ticks(&candidates, 55_000), ["a", "b"]);
+        assert_eq!(within_ticks(&candidates, 1_000), ["a"]);
+        assert_eq!(within_ticks(&candidates[1..], 1_000), ["b"], "a long first trial alone");
+        assert_eq!(within_ticks(&candidates, 1_000_000), ["a", "b", "c"]);
+        assert!(within_ticks(&[], 1).is_empty());
+    }
 }
