@@ -2,8 +2,7 @@
 //! for verification, and the verdicts. Run inside the group commit of
 //! [`super::writer`], which decides what shares a transaction.
 
-use sqlx::AssertSqlSafe;
-use swarm_core::input::InputLog;
+use sqlx::{AssertSqlSafe, Row};
 use swarm_core::verify::{Checked, Verdict};
 
 use super::columns::{seed_i64, JsonText};
@@ -152,60 +151,74 @@ pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::E
 
 /// The claim's statements: pending trials nobody holds, people's before AI trials (a
 /// person waits for a verdict, a held level and a completion code; an AI trial's viewer
-/// has seen its run), oldest first, as many as fit the claim's ticks, marked as this
-/// server's until the lease ends; they come back as [`ClaimedTrial`]s. On PostgreSQL the
-/// rows another server's claim has locked in a transaction not yet committed are skipped
-/// (`FOR UPDATE SKIP LOCKED`), so two servers never claim one trial; the update rechecks
-/// what the lock found.
+/// has seen its run), oldest first, marked as this server's until the lease ends; those
+/// beyond the claim's ticks are let go again in the same transaction. They come back as
+/// [`ClaimedTrial`]s. On PostgreSQL the rows another server's claim has locked in a
+/// transaction not yet committed are skipped (`FOR UPDATE SKIP LOCKED`), so two servers
+/// never claim one trial; the outer condition rechecks what the lock found. The first
+/// statement writes: a SQLite transaction that read first could not then write after
+/// another connection's commit.
 pub async fn take_claim(tx: &mut Tx, backend: Backend, claim: &Claim) -> Result<Vec<ClaimedTrial>, sqlx::Error> {
-    let candidates: Vec<(String, String)> =
-        sqlx::query_as(AssertSqlSafe(format!(
-        "SELECT id, input_log FROM trials WHERE {PENDING} AND (claim_expires_at IS NULL OR claim_expires_at < $1){} \
-         ORDER BY CASE WHEN controller IS NULL THEN 0 ELSE 1 END, created_at, id LIMIT $2{}",
-        if claim.people_only { " AND controller IS NULL" } else { "" },
+    let sql = format!(
+        "UPDATE trials SET claimed_by = $1, claim_expires_at = $2 WHERE {PENDING} AND id IN \
+         (SELECT id FROM trials WHERE {PENDING} AND (claim_expires_at IS NULL OR claim_expires_at < $3){} \
+         ORDER BY CASE WHEN controller IS NULL THEN 0 ELSE 1 END, created_at, id LIMIT $4{}) \
+         RETURNING {}, created_at, {RECORD_COLUMNS}",
+        if claim.people_only {
+            " AND controller IS NULL"
+        } else {
+            ""
+        },
         backend.skip_locked(),
-    )))
+        ClaimedTrial::COLUMNS,
+    );
+    let rows = sqlx::query(AssertSqlSafe(sql))
+        .bind(&claim.by)
+        .bind(&claim.until)
         .bind(&claim.now)
         .bind(claim.limit)
         .fetch_all(&mut **tx)
         .await?;
-    let ids = within_ticks(&candidates, claim.max_ticks);
-    if ids.is_empty() {
-        return Ok(Vec::new());
+    let mut claimed = Vec::with_capacity(rows.len());
+    for row in &rows {
+        claimed.push((row.try_get::<String, _>("created_at")?, ClaimedTrial::from_row(row)?));
     }
-    let placeholders: Vec<String> = (0..ids.len()).map(|i| format!("${}", i + 3)).collect();
-    let sql = format!(
-        "UPDATE trials SET claimed_by = $1, claim_expires_at = $2 WHERE {PENDING} AND id IN ({}) \
-         RETURNING {}, {RECORD_COLUMNS}",
-        placeholders.join(", "),
-        ClaimedTrial::COLUMNS,
-    );
-    let mut query = sqlx::query(AssertSqlSafe(sql)).bind(&claim.by).bind(&claim.until);
-    for id in ids {
-        query = query.bind(id);
-    }
-    query
-        .fetch_all(&mut **tx)
-        .await?
+    // RETURNING keeps no order: the claim's order again, people first.
+    claimed.sort_by(|(a_at, a), (b_at, b)| {
+        (a.controller.is_some(), a_at, &a.id).cmp(&(b.controller.is_some(), b_at, &b.id))
+    });
+    let ticks: Vec<u64> = claimed
         .iter()
-        .map(ClaimedTrial::from_row)
-        .collect()
+        .map(|(_, t)| t.record.as_ref().map_or(0, |r| r.input.ticks()))
+        .collect();
+    let kept = within_ticks(&ticks, claim.max_ticks);
+    let released: Vec<String> = claimed.drain(kept..).map(|(_, t)| t.id).collect();
+    if !released.is_empty() {
+        let placeholders: Vec<String> = (1..=released.len()).map(|i| format!("${i}")).collect();
+        let mut query = sqlx::query(AssertSqlSafe(format!(
+            "UPDATE trials SET claimed_by = NULL, claim_expires_at = NULL WHERE id IN ({})",
+            placeholders.join(", ")
+        )));
+        for id in &released {
+            query = query.bind(id);
+        }
+        query.execute(&mut **tx).await?;
+    }
+    Ok(claimed.into_iter().map(|(_, t)| t).collect())
 }
 
-/// The ids of the first `candidates` (id, input log) whose logs add up to at most
-/// `max_ticks`, the first whatever its length (a log that does not parse costs nothing: its
-/// trial is rejected unreplayed).
-fn within_ticks(candidates: &[(String, String)], max_ticks: u64) -> Vec<&str> {
+/// How many of the first trials (of these log lengths) add up to at most `max_ticks`: the
+/// first whatever its length (a row that does not read costs nothing: its trial is
+/// rejected unreplayed).
+fn within_ticks(ticks: &[u64], max_ticks: u64) -> usize {
     let mut total = 0u64;
-    let mut ids = Vec::new();
-    for (id, log) in candidates {
-        total += JsonText::<InputLog>::parse(log).map_or(0, |l| l.ticks());
-        if total > max_ticks && !ids.is_empty() {
-            break;
+    for (kept, t) in ticks.iter().enumerate() {
+        total = total.saturating_add(*t);
+        if total > max_ticks && kept > 0 {
+            return kept;
         }
-        ids.push(id.as_str());
     }
-    ids
+    ticks.len()
 }
 
 #[cfg(test)]
@@ -214,13 +227,11 @@ mod tests {
 
     #[test]
     fn a_claim_takes_trials_up_to_its_ticks_and_always_one() {
-        let log = |n: u32| format!("[{{\"n\":{n},\"k\":0}}]");
-        let c = |id: &str, n: u32| (id.to_owned(), log(n));
-        let candidates = [c("a", 600), c("b", 54_000), c("c", 600)];
-        assert_eq!(within_ticks(&candidates, 55_000), ["a", "b"]);
-        assert_eq!(within_ticks(&candidates, 1_000), ["a"]);
-        assert_eq!(within_ticks(&candidates[1..], 1_000), ["b"], "a long first trial alone");
-        assert_eq!(within_ticks(&candidates, 1_000_000), ["a", "b", "c"]);
-        assert!(within_ticks(&[], 1).is_empty());
+        let ticks = [600, 54_000, 600];
+        assert_eq!(within_ticks(&ticks, 55_000), 2);
+        assert_eq!(within_ticks(&ticks, 1_000), 1);
+        assert_eq!(within_ticks(&ticks[1..], 1_000), 1, "a long first trial alone");
+        assert_eq!(within_ticks(&ticks, 1_000_000), 3);
+        assert_eq!(within_ticks(&[], 1), 0);
     }
 }
