@@ -59,12 +59,12 @@ assert status == 201, (status, receipt)
 submitted = time.monotonic()
 while True:
     status, view = call(person, "GET", f"/api/trials/{mine['trial_id']}")
-    if view.get("status") != "pending":
+    if status == 200 and view.get("status") != "pending":
         break
     if time.monotonic() - submitted > 900:
         view = {"status": "still pending after 900 s"}
         break
-    time.sleep(0.2)
+    time.sleep(0.5)  # within the participant's rate limit (120 requests a minute)
 print(f"AI trials: {flood} sent, answers {answers}, {stored} stored")
 print(f"the person's verdict ({view['status']}) came {time.monotonic() - submitted:.1f} s after its submission")
 PY
