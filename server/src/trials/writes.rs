@@ -2,7 +2,7 @@
 //! for verification, and the verdicts. Run inside the group commit of
 //! [`super::writer`], which decides what shares a transaction.
 
-use sqlx::AssertSqlSafe;
+use sqlx::{AssertSqlSafe, Row};
 use swarm_core::verify::{Checked, Verdict};
 
 use super::columns::{seed_i64, JsonText};
@@ -67,12 +67,17 @@ impl TrialVerdict {
 }
 
 /// A claim on pending trials for verification: who, until when (a lease), how many, and
-/// the time now (claims that expired before it are taken again).
+/// the time now (claims that expired before it are taken again); people's trials only, or
+/// AI trials too.
 pub struct Claim {
     pub by: String,
     pub until: String,
     pub now: String,
     pub limit: i64,
+    /// Most simulated ticks the claimed trials' logs may add up to (the first trial is
+    /// taken whatever its length), so a claim's replays end inside its lease.
+    pub max_ticks: u64,
+    pub people_only: bool,
 }
 
 pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
@@ -145,28 +150,89 @@ pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::E
     Ok(())
 }
 
-/// The claim's statement: pending trials nobody holds, oldest first, marked as this
-/// server's until the lease ends; they come back as [`ClaimedTrial`]s. On PostgreSQL the rows another
-/// server's claim has locked in a transaction not yet committed are skipped (`FOR UPDATE
-/// SKIP LOCKED`), so two servers never claim one trial; the outer condition rechecks what
-/// the lock found.
+/// The claim's statements: pending trials nobody holds, people's before AI trials (a
+/// person waits for a verdict, a held level and a completion code; an AI trial's viewer
+/// has seen its run), oldest first, marked as this server's until the lease ends; those
+/// beyond the claim's ticks are let go again in the same transaction. They come back as
+/// [`ClaimedTrial`]s. On PostgreSQL the rows another server's claim has locked in a
+/// transaction not yet committed are skipped (`FOR UPDATE SKIP LOCKED`), so two servers
+/// never claim one trial; the outer condition rechecks what the lock found. The first
+/// statement writes: a SQLite transaction that read first could not then write after
+/// another connection's commit.
 pub async fn take_claim(tx: &mut Tx, backend: Backend, claim: &Claim) -> Result<Vec<ClaimedTrial>, sqlx::Error> {
     let sql = format!(
         "UPDATE trials SET claimed_by = $1, claim_expires_at = $2 WHERE {PENDING} AND id IN \
-         (SELECT id FROM trials WHERE {PENDING} AND (claim_expires_at IS NULL OR claim_expires_at < $3) \
-         ORDER BY created_at, id LIMIT $4{}) \
-         RETURNING {}, {RECORD_COLUMNS}",
+         (SELECT id FROM trials WHERE {PENDING} AND (claim_expires_at IS NULL OR claim_expires_at < $3){} \
+         ORDER BY CASE WHEN controller IS NULL THEN 0 ELSE 1 END, created_at, id LIMIT $4{}) \
+         RETURNING {}, created_at, {RECORD_COLUMNS}",
+        if claim.people_only {
+            " AND controller IS NULL"
+        } else {
+            ""
+        },
         backend.skip_locked(),
         ClaimedTrial::COLUMNS,
     );
-    sqlx::query(AssertSqlSafe(sql))
+    let rows = sqlx::query(AssertSqlSafe(sql))
         .bind(&claim.by)
         .bind(&claim.until)
         .bind(&claim.now)
         .bind(claim.limit)
         .fetch_all(&mut **tx)
-        .await?
+        .await?;
+    let mut claimed = Vec::with_capacity(rows.len());
+    for row in &rows {
+        claimed.push((row.try_get::<String, _>("created_at")?, ClaimedTrial::from_row(row)?));
+    }
+    // RETURNING keeps no order: the claim's order again, people first.
+    claimed.sort_by(|(a_at, a), (b_at, b)| {
+        (a.controller.is_some(), a_at, &a.id).cmp(&(b.controller.is_some(), b_at, &b.id))
+    });
+    let ticks: Vec<u64> = claimed
         .iter()
-        .map(ClaimedTrial::from_row)
-        .collect()
+        .map(|(_, t)| t.record.as_ref().map_or(0, |r| r.input.ticks()))
+        .collect();
+    let kept = within_ticks(&ticks, claim.max_ticks);
+    let released: Vec<String> = claimed.drain(kept..).map(|(_, t)| t.id).collect();
+    if !released.is_empty() {
+        let placeholders: Vec<String> = (1..=released.len()).map(|i| format!("${i}")).collect();
+        let mut query = sqlx::query(AssertSqlSafe(format!(
+            "UPDATE trials SET claimed_by = NULL, claim_expires_at = NULL WHERE id IN ({})",
+            placeholders.join(", ")
+        )));
+        for id in &released {
+            query = query.bind(id);
+        }
+        query.execute(&mut **tx).await?;
+    }
+    Ok(claimed.into_iter().map(|(_, t)| t).collect())
+}
+
+/// How many of the first trials (of these log lengths) add up to at most `max_ticks`: the
+/// first whatever its length (a row that does not read costs nothing: its trial is
+/// rejected unreplayed).
+fn within_ticks(ticks: &[u64], max_ticks: u64) -> usize {
+    let mut total = 0u64;
+    for (kept, t) in ticks.iter().enumerate() {
+        total = total.saturating_add(*t);
+        if total > max_ticks && kept > 0 {
+            return kept;
+        }
+    }
+    ticks.len()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_claim_takes_trials_up_to_its_ticks_and_always_one() {
+        let ticks = [600, 54_000, 600];
+        assert_eq!(within_ticks(&ticks, 55_000), 2);
+        assert_eq!(within_ticks(&ticks, 1_000), 1);
+        assert_eq!(within_ticks(&ticks[1..], 1_000), 1, "a long first trial alone");
+        assert_eq!(within_ticks(&ticks, 1_000_000), 3);
+        assert_eq!(within_ticks(&[], 1), 0);
+    }
 }

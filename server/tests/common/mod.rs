@@ -105,17 +105,20 @@ pub fn repo_static_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../static")
 }
 
-/// Tests fire hundreds of requests from one address and participant: the rate limits are
-/// off, and downloads may use the whole pool, unless a test sets them
-/// (tests/abuse_limits.rs does). They also submit each trial at once after its start,
-/// faster than it could be played, and earn completion codes with a few ticks of input:
-/// the real-time rule's slack is a century and the completion's minimum of control 0 s
-/// (some input is still needed) unless a test sets them (tests/played_for_real.rs does).
+/// Tests fire hundreds of requests from one address and participant: the rate limits and
+/// the verification queue's bounds are off, and downloads may use the whole pool, unless a
+/// test sets them (tests/abuse_limits.rs, tests/fair_verifier.rs do). They also submit each
+/// trial at once after its start, faster than it could be played, and earn completion
+/// codes with a few ticks of input: the real-time rule's slack is a century and the
+/// completion's minimum of control 0 s (some input is still needed) unless a test sets
+/// them (tests/played_for_real.rs does).
 fn unlimited_unless_asked(extra: &[&str]) -> Vec<&'static str> {
     let mut args = Vec::new();
     for (flag, off) in [
         ("--rate-limit-address", "0"),
         ("--rate-limit-participant", "0"),
+        ("--pending-per-participant", "0"),
+        ("--replay-ticks-per-address", "0"),
         ("--download-streams", "8"),
         ("--plausibility-slack-seconds", "3155760000"),
         ("--completion-min-control-seconds", "0"),
