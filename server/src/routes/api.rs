@@ -69,9 +69,16 @@ async fn submit_trial(
     let limits = &state.rate_limits;
     let address = limits.client_address(&headers, crate::rate_limit::peer_in(&extensions));
     let ticks = submission.record.input.ticks();
-    crate::trials::pending::admit(&state.store.pool, limits, &id_of(&participant), address, ticks)
-        .await
-        .map_err(IntoResponse::into_response)?;
+    let trial_id = submission.trial_id.hyphenated().to_string();
+    crate::trials::pending::admit(
+        &state.store.pool,
+        limits,
+        (&trial_id, &id_of(&participant)),
+        address,
+        ticks,
+    )
+    .await
+    .map_err(IntoResponse::into_response)?;
     let user_agent = headers
         .get(USER_AGENT)
         .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned());

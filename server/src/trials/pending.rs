@@ -26,17 +26,22 @@ async fn count_of(pool: &AnyPool, participant: &str) -> sqlx::Result<i64> {
     .await
 }
 
-/// Whether a submission of `ticks` simulated ticks from `participant` at `address` may be
-/// stored for verification: the participant has fewer pending trials than the bound, and
-/// the address has replay budget left (taken only when the first passes). The 429 to
-/// answer when not; the store failing lets it through (the insert would fail itself).
+/// Whether a submission of trial `trial_id`, `ticks` simulated ticks from `participant` at
+/// `address`, may be stored for verification: the participant has fewer pending trials than
+/// the bound, and the address has replay budget left (taken only when the first passes).
+/// A trial already stored is always let through: its retry (an acknowledgement lost on the
+/// way) adds nothing to the queue and must get its receipt. The 429 to answer when not; the
+/// store failing lets it through (the insert would fail itself).
 pub async fn admit(
     pool: &AnyPool,
     limits: &RateLimits,
-    participant: &str,
+    (trial_id, participant): (&str, &str),
     address: Option<IpAddr>,
     ticks: u64,
 ) -> Result<(), TooMany> {
+    if let Ok(Some(_)) = super::own::status(pool, trial_id, participant).await {
+        return Ok(());
+    }
     if let Some(bound) = limits.pending_per_participant {
         match count_of(pool, participant).await {
             Ok(pending) if pending >= i64::from(bound) => {

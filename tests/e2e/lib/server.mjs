@@ -1,8 +1,9 @@
 // The real server binary for the browser tests and the browser benchmarks: started on
-// 127.0.0.1 with a SQLite file, no rate limits, the real-time rule's slack a century (the
-// tests play with a manual clock, minutes of simulated time in seconds, and submit at once:
-// `--plausibility-slack-seconds` is the documented flag for test and development servers),
-// and stopped however this process ends.
+// 127.0.0.1 with a SQLite file, no rate limits, the real-time rule's slack a century and no
+// budget of replayed ticks per address (the tests play with a manual clock, minutes of
+// simulated time in seconds, and submit at once, which no person does:
+// `--plausibility-slack-seconds` and `--replay-ticks-per-address` are the documented flags
+// for test and development servers), and stopped however this process ends.
 // No playwright here, so bench/ (which has no node_modules of its own) can import it.
 import { spawn } from 'node:child_process';
 import path from 'node:path';
@@ -52,6 +53,7 @@ export async function startServer({
       '--rate-limit-address', '0',
       '--rate-limit-participant', '0',
       '--plausibility-slack-seconds', '3155760000',
+      '--replay-ticks-per-address', '0',
       ...flags,
     ],
     { stdio: ['ignore', 'pipe', 'pipe'] },
