@@ -212,3 +212,32 @@ async fn health_shows_whether_verification_runs_and_how_many_trials_wait() {
         tokio::time::sleep(Duration::from_millis(200)).await;
     }
 }
+
+#[tokio::test]
+async fn a_stored_trial_sent_again_gets_its_receipt_whatever_the_bounds() {
+    // No workers: the first trial stays pending, filling both bounds (one pending trial, one
+    // trial's worth of ticks). Its retry (an acknowledgement lost on the way) adds nothing
+    // to the queue: it gets its receipt, while a new trial is refused.
+    let limit = time_limit_ticks().to_string();
+    let server = Server::start_with_args(&[
+        "--verify-workers",
+        "0",
+        "--pending-per-participant",
+        "1",
+        "--replay-ticks-per-address",
+        &limit,
+    ]);
+    let browser = Browser::new(&server);
+    let a = ai_start(&browser, &server).await;
+    let record = idle_log(&a, time_limit_ticks());
+    assert_eq!(submit(&browser, &server, &a, &record).await.status(), StatusCode::CREATED);
+    for _ in 0..2 {
+        let again = submit(&browser, &server, &a, &record).await;
+        assert_eq!(again.status(), StatusCode::OK, "the retry gets the stored receipt");
+        let receipt: Value = again.json().await.unwrap();
+        assert_eq!(receipt["status"], "pending");
+    }
+    let b = ai_start(&browser, &server).await;
+    let refused = submit(&browser, &server, &b, &idle_log(&b, 60)).await;
+    assert_too_many(refused, "awaiting verification (at most 1)").await;
+}
