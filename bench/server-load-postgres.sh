@@ -36,7 +36,7 @@ start() {
   local i="$1"
   shift
   "$BIN" serve --addr 127.0.0.1:0 --database-url "$DB_URL" --static-dir static \
-    --rate-limit-address 0 --rate-limit-participant 0 --plausibility-slack-seconds 3155760000 --pending-per-participant 0 --replay-ticks-per-address 0 "$@" >"$DIR/out$i" 2>"$DIR/err$i" &
+    --rate-limit-address 0 --rate-limit-participant 0 --plausibility-slack-seconds 3155760000 --pending-per-participant 0 --pending-per-address 0 --replay-ticks-per-address 0 "$@" >"$DIR/out$i" 2>"$DIR/err$i" &
   PIDS+=($!)
   for _ in $(seq 100); do
     local url

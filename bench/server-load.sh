@@ -22,7 +22,7 @@ trap '[ -z "${PID:-}" ] || kill "$PID" 2>/dev/null || true; grep -m5 -i "error\|
 DB="$DIR/bench.db"
 
 source bench/lib/server.sh
-start() { start_server --rate-limit-address 0 --rate-limit-participant 0 --plausibility-slack-seconds 3155760000 --pending-per-participant 0 --replay-ticks-per-address 0 "$@"; }
+start() { start_server --rate-limit-address 0 --rate-limit-participant 0 --plausibility-slack-seconds 3155760000 --pending-per-participant 0 --pending-per-address 0 --replay-ticks-per-address 0 "$@"; }
 
 start # creates the schema
 stop_server

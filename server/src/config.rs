@@ -80,6 +80,13 @@ pub struct ServeConfig {
     #[arg(long, env = "SWARMCONTROL_PENDING_PER_PARTICIPANT", default_value_t = 10)]
     pub pending_per_participant: u32,
 
+    /// Trials a client address (an IPv6 one by its /64) may have pending verification at
+    /// once, counted by each server in its memory; beyond it a submission is answered 429
+    /// and not stored (0: no bound). The default leaves room for a classroom behind one
+    /// address, each person's trial verified in seconds.
+    #[arg(long, env = "SWARMCONTROL_PENDING_PER_ADDRESS", default_value_t = 50)]
+    pub pending_per_address: u32,
+
     /// Simulated ticks of submitted trials a client address may give the replay
     /// verification per minute (60 a simulated second; a trial at its time limit counts
     /// whole even above the budget), in bursts of up to a minute's worth; beyond it a

@@ -20,6 +20,7 @@ use uuid::Uuid;
 
 use crate::error::ApiError;
 use crate::shared_buckets::SharedBuckets;
+use crate::trials::pending_addresses::PendingByAddress;
 
 /// Buckets kept before full ones (idle clients) are dropped.
 const PRUNE_AT: usize = 10_000;
@@ -124,6 +125,8 @@ pub struct RateLimits {
     pub replay_ticks_per_address: Option<RateLimiter<IpAddr>>,
     /// Trials a participant may have pending verification (`--pending-per-participant`).
     pub pending_per_participant: Option<u32>,
+    /// Trials an address may have pending verification (`--pending-per-address`).
+    pub pending_per_address: Option<PendingByAddress>,
 }
 
 /// How a client address is counted by every limit: an IPv4 address as itself, an IPv6
@@ -152,6 +155,7 @@ impl RateLimits {
                 config.replay_ticks_per_address,
             ),
             pending_per_participant: (config.pending_per_participant > 0).then_some(config.pending_per_participant),
+            pending_per_address: PendingByAddress::new(config.pending_per_address),
         }
     }
 
@@ -309,6 +313,7 @@ mod tests {
             shared: None,
             replay_ticks_per_address: None,
             pending_per_participant: None,
+            pending_per_address: None,
         };
         assert_eq!(limits.client_address(&headers, Some(peer)), Some(peer.ip()));
         limits.forwarded_header = Some("x-forwarded-for".into());

@@ -185,7 +185,12 @@ async fn verify(
     let mut stored = JoinSet::new();
     for replay in batch {
         let id = replay.id.clone();
-        match tokio::task::spawn_blocking(move || caught(id, || judge::judge(replay))).await {
+        let judged = move || {
+            #[cfg(debug_assertions)]
+            failpoint(&replay);
+            judge::judge(replay)
+        };
+        match tokio::task::spawn_blocking(move || caught(id, judged)).await {
             Ok(verdict) => {
                 stored.spawn(store(writer.clone(), Arc::clone(&verifier), verdict));
             }
@@ -231,6 +236,22 @@ fn caught(id: String, judge: impl FnOnce() -> TrialVerdict) -> TrialVerdict {
                     "the replay failed (the server's error, not the record's): {message}"
                 )),
             }
+        }
+    }
+}
+
+/// Debug builds only (the ones `cargo test` runs): the replay of a trial whose seed
+/// `SWARMCONTROL_TEST_PANIC_ON_SEED` names panics, so a test can show against the real
+/// binary that a panicking replay costs its trial alone (docs/testing.md). A release build,
+/// the one `scripts/serve` and a deployment run, has no such switch.
+#[cfg(debug_assertions)]
+fn failpoint(replay: &Replay) {
+    let Ok(seed) = std::env::var("SWARMCONTROL_TEST_PANIC_ON_SEED") else {
+        return;
+    };
+    if let Ok((record, ..)) = &replay.input {
+        if seed.parse() == Ok(record.seed) {
+            panic!("SWARMCONTROL_TEST_PANIC_ON_SEED={seed}");
         }
     }
 }

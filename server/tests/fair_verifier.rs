@@ -4,7 +4,9 @@
 //! and a JSON message, nothing stored; a person's trial submitted after a flood of long AI
 //! trials has its verdict in seconds (people first, a worker kept for them); a log longer
 //! than its game's time limit is refused before it is stored; `/healthz` says whether
-//! verification runs and how many trials wait.
+//! verification runs and how many trials wait; an address's pending trials are bounded
+//! whichever participants send them; a replay that panics rejects its trial and the
+//! verifier goes on.
 
 mod common;
 
@@ -240,4 +242,73 @@ async fn a_stored_trial_sent_again_gets_its_receipt_whatever_the_bounds() {
     let b = ai_start(&browser, &server).await;
     let refused = submit(&browser, &server, &b, &idle_log(&b, 60)).await;
     assert_too_many(refused, "awaiting verification (at most 1)").await;
+}
+
+#[tokio::test]
+async fn an_address_has_a_bound_on_its_pending_trials_whoever_sends_them() {
+    // No workers: what is submitted stays pending. Three participants behind one address
+    // (a script's fresh cookies): the third trial is beyond the address's bound, although
+    // each participant has only one.
+    let server = Server::start_with_args(&["--verify-workers", "0", "--pending-per-address", "2"]);
+    let mut sent = Vec::new();
+    for i in 0..3 {
+        let browser = Browser::new(&server);
+        let a = ai_start(&browser, &server).await;
+        let response = submit(&browser, &server, &a, &idle_log(&a, 600)).await;
+        if i < 2 {
+            assert_eq!(response.status(), StatusCode::CREATED, "trial {i} within the bound");
+        } else {
+            assert_too_many(response, "from this address: 2 trials are awaiting verification (at most 2)").await;
+            assert_eq!(trial(&browser, &server, &a["trial_id"]).await.0, StatusCode::NOT_FOUND);
+        }
+        sent.push(a["trial_id"].as_str().unwrap().to_owned());
+    }
+    // Verdicts make room: another server's verifier (servers sharing a store) judged the two.
+    let db = server.db_writer().await;
+    for (seq, id) in sent[..2].iter().enumerate() {
+        sqlx::query("UPDATE trials SET status = 'verified', verified_seq = $1 WHERE id = $2")
+            .bind(seq as i64 + 1)
+            .bind(id)
+            .execute(&db)
+            .await
+            .unwrap();
+    }
+    let browser = Browser::new(&server);
+    let a = ai_start(&browser, &server).await;
+    let response = submit(&browser, &server, &a, &idle_log(&a, 600)).await;
+    assert_eq!(response.status(), StatusCode::CREATED, "room again once judged");
+}
+
+#[tokio::test]
+async fn a_replay_that_panics_rejects_its_trial_and_the_next_is_verified() {
+    // The test build's failpoint (docs/testing.md): the replay of the trial with this seed
+    // panics.
+    let seed = common::fresh_seed();
+    let server = Server::start_with_env(&[], &[("SWARMCONTROL_TEST_PANIC_ON_SEED", &seed.to_string())]);
+    let browser = Browser::new(&server);
+    let body = json!({"game": "varying-number", "controller": Preset::NAMES[0], "parameter": 10, "seed": seed});
+    let a: Value = post(&browser, &server, "/api/trials/start", &body).await.json().await.unwrap();
+    let response = submit(&browser, &server, &a, &idle_log(&a, 600)).await;
+    assert_eq!(response.status(), StatusCode::CREATED);
+    let id = a["trial_id"].as_str().unwrap();
+    let view = browser.await_verdict(&server, id).await;
+    assert_eq!(view["status"], "rejected", "{view}");
+    let reason = view["rejection_reason"].as_str().unwrap_or_default();
+    assert!(
+        reason.starts_with("the replay failed (the server's error, not the record's): SWARMCONTROL_TEST_PANIC_ON_SEED="),
+        "{view}"
+    );
+
+    // The verifier goes on: a person's trial after it is verified, and it says it is alive.
+    let person = Browser::new(&server);
+    let b: Value = post(&person, &server, "/api/trials/start", &json!({"game": "varying-number"}))
+        .await
+        .json()
+        .await
+        .unwrap();
+    let response = submit(&person, &server, &b, &abandoned_record(&b, vec![])).await;
+    assert_eq!(response.status(), StatusCode::CREATED);
+    let view = person.await_verdict(&server, b["trial_id"].as_str().unwrap()).await;
+    assert_eq!(view["status"], "verified", "{view}");
+    assert_eq!(health(&server).await["verification"]["alive"], true);
 }

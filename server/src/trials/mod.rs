@@ -40,6 +40,7 @@ pub mod judge;
 pub mod kinds;
 pub mod own;
 pub mod pending;
+pub mod pending_addresses;
 pub mod read;
 pub mod rows;
 pub mod sql;

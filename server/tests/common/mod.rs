@@ -118,6 +118,7 @@ fn unlimited_unless_asked(extra: &[&str]) -> Vec<&'static str> {
         ("--rate-limit-address", "0"),
         ("--rate-limit-participant", "0"),
         ("--pending-per-participant", "0"),
+        ("--pending-per-address", "0"),
         ("--replay-ticks-per-address", "0"),
         ("--download-streams", "8"),
         ("--plausibility-slack-seconds", "3155760000"),
@@ -149,6 +150,14 @@ impl Server {
     /// The server with extra `serve` flags.
     pub fn start_with_args(extra: &[&str]) -> Self {
         Self::start_full(&repo_static_dir(), extra)
+    }
+
+    /// The server with extra `serve` flags and environment variables (the test builds'
+    /// failpoints, docs/testing.md).
+    pub fn start_with_env(extra: &[&str], env: &[(&str, &str)]) -> Self {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let database_url = fresh_database_url(dir.path(), "data/t.db");
+        Self::start_on_env(dir, &database_url, &repo_static_dir(), extra, env)
     }
 
     pub fn start_with_static(static_dir: &Path) -> Self {
@@ -208,6 +217,16 @@ impl Server {
     }
 
     fn start_on(dir: tempfile::TempDir, database_url: &str, static_dir: &Path, extra: &[&str]) -> Self {
+        Self::start_on_env(dir, database_url, static_dir, extra, &[])
+    }
+
+    fn start_on_env(
+        dir: tempfile::TempDir,
+        database_url: &str,
+        static_dir: &Path,
+        extra: &[&str],
+        env: &[(&str, &str)],
+    ) -> Self {
         let database_url = database_url.to_owned();
         let mut child = Command::new(env!("CARGO_BIN_EXE_swarmcontrol"))
             .args([
@@ -226,6 +245,8 @@ impl Server {
             .env_remove("DATABASE_URL")
             .env_remove("SWARMCONTROL_STATIC_DIR")
             .env_remove("SWARMCONTROL_BALANCED")
+            .env_remove("SWARMCONTROL_TEST_PANIC_ON_SEED")
+            .envs(env.iter().copied())
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
