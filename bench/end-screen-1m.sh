@@ -21,10 +21,12 @@ DIR="$(mktemp -d)"
 trap '[ -z "${PID:-}" ] || kill "$PID" 2>/dev/null || true; rm -rf "$DIR"' EXIT
 DB="$DIR/bench.db"
 
-start_server # creates the schema
+# The rate limits off: the timed requests come faster than a participant may ask (429).
+start() { start_server --rate-limit-address 0 --rate-limit-participant 0 "$@"; }
+start # creates the schema
 stop_server
 fill_won_trials "$TRIALS"
-start_server
+start
 
 # The player: a participant cookie, the consent, one trial at N = 30 on a seed no filled
 # trial has (they have 1..TRIALS).

@@ -4,9 +4,11 @@
 #   BIN=path/to/swarmcontrol bench/results-1m.sh   (another build, e.g. an older commit's)
 # Builds the release server, lets it create a fresh database, fills it with TRIALS won
 # "Varying number" trials (N uniform on 1..500, times uniform on 20..353 s, so about 16 %
-# fall above the 300 s cutoff) through plain SQL, restarts the server on it, times the first
+# fall above the 300 s cutoff) of 250,000 participants, four each at one N (bench/lib/fill.sh), through
+# plain SQL, restarts the server on it, times the first
 # view (which builds the server's in-memory counts from the database), then 20 requests of
-# each URL with curl after 3 warm-ups: the median and the slowest. The date-filtered URL is
+# each URL with curl after 3 warm-ups: the median and the slowest, counting each
+# participant's first trial per level (the default) and all of them (trials=all). The date-filtered URL is
 # answered by SQL on every request (the in-memory counts keep no dates).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,7 +19,8 @@ release_server
 DIR="$(mktemp -d)"
 trap '[ -z "${PID:-}" ] || kill "$PID" 2>/dev/null || true; rm -rf "$DIR"' EXIT
 DB="$DIR/bench.db"
-start() { start_server "$@"; }
+# The rate limits off: one client asks hundreds of times a minute, which would be refused (429).
+start() { start_server --rate-limit-address 0 --rate-limit-participant 0 "$@"; }
 
 start # creates the schema
 stop_server
@@ -35,7 +38,9 @@ time_url() {
     sort -n | awk -v p="$path" '{t[NR] = $1} END {printf "%-45s median %6.1f ms, slowest %6.1f ms\n", p, 1000 * (t[10] + t[11]) / 2, 1000 * t[NR]}'
 }
 time_url /results/varying-number
+time_url "/results/varying-number?trials=all"
 time_url /api/results/varying-number
+time_url "/api/results/varying-number?trials=all"
 time_url "/api/results/varying-number?cutoff=350"
 time_url "/results/varying-number?bins=1,10,100,500"
 time_url "/results/varying-number?mine=true"

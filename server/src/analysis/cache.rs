@@ -137,6 +137,19 @@ impl GameCounts {
         count_in(&mut self.by_variant, &t, false);
     }
 
+    /// A table of `tallies` alone, counted as trials `counted` selects: a filter's the
+    /// in-memory tables cannot answer (dates, "only mine"), which `select` counts alike.
+    pub fn of_tallies(tallies: Vec<Tally>, counted: Counted) -> Self {
+        let mut table = Self::default();
+        for t in tallies {
+            match counted {
+                Counted::All => table.add(t),
+                Counted::FirstPerParticipant => table.count_first(&t, false),
+            }
+        }
+        table
+    }
+
     /// Counts a participant's first trial at a level in, or out again.
     pub(crate) fn count_first(&mut self, t: &Tally, remove: bool) {
         count_in(&mut self.first_by_variant, t, remove);

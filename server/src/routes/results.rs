@@ -56,7 +56,8 @@ fn pairs(query: Pairs) -> Result<Vec<(String, String)>, String> {
 }
 
 /// Computes the report of `game` for `filter`, asked by `participant`: from the in-memory
-/// counts when the filter keeps every day and every participant, by SQL otherwise.
+/// counts when the filter keeps every day and every participant, otherwise from a table of
+/// the filter's trials read by SQL for this request; counted alike.
 async fn report_for(
     state: &AppState,
     game: &'static GameDefinition,
@@ -93,19 +94,16 @@ async fn report_for(
     } else {
         None
     };
+    // The filter's own table, counted as the in-memory ones are.
+    let tallies = analysable::filtered_tallies(pool, game.name, game.measure, filter, participant).await?;
+    let table = cache::GameCounts::of_tallies(tallies, filter.counted);
+    let (counts, won) = cache::select(&table, game.measure, filter);
     let counts = Counts {
         pending,
         rejected,
-        ..analysable::counts(&state.store.pool, game.name, game.measure, filter, participant).await?
+        ..counts
     };
-    let tallies = analysable::result_tallies(&state.store.pool, game.name, game.measure, filter, participant).await?;
-    Ok(report::build(
-        game,
-        filter,
-        counts,
-        tallies.iter().map(|(v, t, n)| (v, *t, *n)),
-        attrition,
-    ))
+    Ok(report::build(game, filter, counts, won, attrition))
 }
 
 /// Starts counted by fate, as (value, fate, how many).

@@ -8,7 +8,7 @@
 //! the number of trials at each completion time), so a million trials come back as at most
 //! a few thousand rows and never as a million values.
 
-use sqlx::{AnyPool, AssertSqlSafe, Row};
+use sqlx::{AnyPool, AssertSqlSafe};
 use swarm_core::game::{Measure, ParameterValue};
 use swarm_core::input::InputLog;
 
@@ -29,8 +29,8 @@ pub(super) struct Where {
 
 /// What the statistics read: every trial (`analysis_trials`), or for "only mine" the
 /// participant's own live trials, through the participant index (a participant has few);
-/// with `trials=first` those of `game` ranked per participant ([`ranked`]), of which the
-/// `WHERE` clause ([`counted`]) keeps each participant's first per level.
+/// with `trials=first` the analysable ones of `game` ranked per participant ([`firsts`]), of
+/// which the `WHERE` clause ([`counted`]) keeps each participant's first per level.
 fn from_clause(filter: &ResultsFilter, game: &str, participant: &str) -> (String, Vec<Bind>) {
     let (base, mut binds) = if filter.mine {
         (
@@ -43,14 +43,17 @@ fn from_clause(filter: &ResultsFilter, game: &str, participant: &str) -> (String
     match filter.counted {
         Counted::All => (base, binds),
         Counted::FirstPerParticipant => {
+            let mut source = format!("SELECT * FROM {base} WHERE game = ?");
             binds.push(Bind::Text(game.to_owned()));
-            (
-                format!(
-                    "({}) AS ranked",
-                    ranked(&format!("SELECT * FROM {base} WHERE game = ?"))
-                ),
-                binds,
-            )
+            if filter.from.is_some() || filter.to.is_some() {
+                // Only the participants with a trial in the days (and the trials of none,
+                // each a first), each with all their trials: a first is the first of all.
+                source.push_str(" AND (participant IS NULL OR participant IN (SELECT participant FROM analysis_trials WHERE game = ?");
+                binds.push(Bind::Text(game.to_owned()));
+                push_days(&mut source, &mut binds, filter);
+                source.push_str("))");
+            }
+            (format!("({}) AS ranked", firsts(&source)), binds)
         }
     }
 }
@@ -59,9 +62,16 @@ fn from_clause(filter: &ResultsFilter, game: &str, participant: &str) -> (String
 /// columns of `analysis_trials` that the statistics and [`ranked`] read, through the
 /// participant index.
 fn own_trials(placeholder: &str) -> String {
+    format!("({})", live_trials(&format!("participant_id = {placeholder}")))
+}
+
+/// The live and AI trials of `trials` that meet `condition`, in the columns of
+/// `analysis_trials` that the statistics and [`ranked`] read: for a query that needs no
+/// imported trial, without the view's union (whose trials SQLite would read one by one).
+fn live_trials(condition: &str) -> String {
     format!(
-        "(SELECT id, {ORIGIN_OF_SOURCE} AS origin, status, participant_id AS participant, game, variant, \
-         parameter, outcome, completion_ticks, score, created_at FROM trials WHERE participant_id = {placeholder})"
+        "SELECT id, {ORIGIN_OF_SOURCE} AS origin, status, participant_id AS participant, game, variant, \
+         parameter, outcome, end_reason, completion_ticks, score, created_at, started_at FROM trials WHERE {condition}"
     )
 }
 
@@ -73,30 +83,48 @@ fn counted(filter: &ResultsFilter) -> &'static str {
     }
 }
 
+/// The order of a participant's trials: the trial's start (its `started_at`, its
+/// assignment's time; an imported trial has only its stored time), then id. "First" is the
+/// first played, however late its verdict came. (The start and the stored time are two
+/// keys, not one COALESCE: their columns have different collations in PostgreSQL.)
+const PLAYED_ORDER: &str = "ORDER BY r.started_at, r.created_at, r.id";
+
+/// The first-at-level flag of a row `r` among the rows ranked with it: 1 for the first
+/// analysable trial of its participant at its variant and parameter, else 0. A trial with
+/// no participant (an imported one whose participant is unknown) is a first: it cannot be
+/// matched with anyone's.
+fn first_at_level() -> String {
+    format!(
+        "CAST(CASE WHEN r.analysable = 0 THEN 0 WHEN r.participant IS NULL THEN 1 \
+         WHEN ROW_NUMBER() OVER (PARTITION BY r.origin, r.participant, r.game, r.variant, r.parameter, r.analysable \
+         {PLAYED_ORDER}) = 1 THEN 1 ELSE 0 END AS BIGINT) AS first_at_level"
+    )
+}
+
 /// The rows of `source` (a query over `analysis_trials`'s columns) with each trial's place
 /// among its participant's: `participant_trial_index`, its 1-based order among the
-/// participant's trials of its game (any status), and `first_at_level`, 1 for the first
-/// analysable one at its variant and parameter, else 0. Ordered by the trial's start (its
-/// assignment's `created_at`; an imported trial has only its stored time), then id: "first"
-/// is the first played, however late its verdict came. A trial with no participant (an
-/// imported one whose participant is unknown) has no index and is a first: it cannot be
-/// matched with anyone's. The partitions are per participant and game, so `source` may be
-/// narrowed to one game or one participant before the ranking without changing it, never
-/// by date or status. (The start and the stored time are two keys, not one COALESCE: their
-/// columns have different collations in PostgreSQL.)
+/// participant's trials of its game (any status; none for a trial with no participant), and
+/// [`first_at_level`]. The partitions are per participant and game, so `source` may be
+/// narrowed to one game or some participants before the ranking without changing it, never
+/// by date or status. For the downloads; what counts only firsts reads [`firsts`].
 pub(super) fn ranked(source: &str) -> String {
-    let imported = Origin::Imported.as_str();
-    let order = "ORDER BY r.started_at, r.created_at, r.id";
     format!(
         "SELECT r.*, \
          CASE WHEN r.participant IS NULL THEN NULL ELSE \
-         ROW_NUMBER() OVER (PARTITION BY r.origin, r.participant, r.game {order}) END AS participant_trial_index, \
-         CAST(CASE WHEN r.analysable = 0 THEN 0 WHEN r.participant IS NULL THEN 1 \
-         WHEN ROW_NUMBER() OVER (PARTITION BY r.origin, r.participant, r.game, r.variant, r.parameter, r.analysable \
-         {order}) = 1 THEN 1 ELSE 0 END AS BIGINT) AS first_at_level \
-         FROM (SELECT v.*, ta.started_at, CASE WHEN v.{ANALYSABLE} THEN 1 ELSE 0 END AS analysable FROM ({source}) v \
-         LEFT JOIN (SELECT trial_id, created_at AS started_at FROM trial_assignments) ta \
-         ON ta.trial_id = v.id AND v.origin <> '{imported}') r"
+         ROW_NUMBER() OVER (PARTITION BY r.origin, r.participant, r.game {PLAYED_ORDER}) END AS participant_trial_index, \
+         {} FROM (SELECT v.*, CASE WHEN v.{ANALYSABLE} THEN 1 ELSE 0 END AS analysable FROM ({source}) v) r",
+        first_at_level()
+    )
+}
+
+/// The analysable rows of `source` with [`first_at_level`] alone: what the results, the
+/// stars and the in-memory tables count by (half the sorting of [`ranked`], and only the
+/// analysable trials to sort, which are all a first is chosen among). `source` may be
+/// narrowed as [`ranked`]'s may.
+pub(super) fn firsts(source: &str) -> String {
+    format!(
+        "SELECT r.*, {} FROM (SELECT v.*, 1 AS analysable FROM ({source}) v WHERE v.{ANALYSABLE}) r",
+        first_at_level()
     )
 }
 
@@ -223,85 +251,34 @@ pub fn cutoff_key(measure: Measure, filter: &ResultsFilter) -> i64 {
     }
 }
 
-/// The analysable trials of the filter, counted by kind.
-pub async fn counts(
+/// The analysable trials of `game` that `filter` selects (its days, "only mine", its origin
+/// and which trials it counts), tallied as the in-memory tables tally theirs, so the same
+/// counting (`crate::analysis::cache::select`) gives the report of a filter the tables
+/// cannot answer. One query: a participant's first trials are ranked once. The range
+/// `completion_ticks >= 0` holds for every row (a CHECK of both tables) and is there for
+/// SQLite's planner: without a bound on the ticks it reads "only mine" from the game's
+/// index in parameter order, every trial of the game, instead of the participant's own.
+pub async fn filtered_tallies(
     pool: &AnyPool,
     game: &str,
     measure: Measure,
     filter: &ResultsFilter,
     participant: &str,
-) -> sqlx::Result<Counts> {
-    let w = where_clause(ANALYSABLE, Some(game), filter, participant);
-    let (from, from_binds) = from_clause(filter, game, participant);
-    // The cutoff is a time: a share saved is never beyond it.
-    let (slow, mut binds) = if measure.is_time() {
-        ("completion_ticks > ?", vec![Bind::Int(filter.cutoff_ticks())])
-    } else {
-        ("1 = 0", Vec::new())
-    };
-    let has = has_result(measure);
-    let sql = format!(
-        "SELECT origin, CASE WHEN {has} THEN 1 ELSE 0 END AS has_result, \
-         CASE WHEN {slow} THEN 1 ELSE 0 END AS slow, COUNT(*) AS n \
-         FROM {from} WHERE {}{} GROUP BY origin, has_result, slow",
-        w.sql,
-        counted(filter)
-    );
-    binds.extend(from_binds);
-    binds.extend(w.binds);
-    let rows = bind_all!(sqlx::query(AssertSqlSafe(crate::db::numbered(&sql))), binds)
-        .fetch_all(pool)
-        .await?;
-    let mut counts = Counts::default();
-    for row in rows {
-        let origin: String = row.try_get("origin")?;
-        let Some(origin) = Origin::from_name(&origin) else {
-            continue;
-        };
-        counts.add(
-            origin,
-            row.try_get::<i64, _>("has_result")? == 1,
-            row.try_get::<i64, _>("slow")? == 1,
-            count(row.try_get("n")?),
-        );
-    }
-    Ok(counts)
-}
-
-/// The analysable trials of the filter with a result, as (parameter, result key, how
-/// many; values that do not parse are left out): wins slower than the cutoff too, which the report counts per group and leaves
-/// out. The range `completion_ticks >= 0` holds for every row (a CHECK of both tables) and
-/// is there for SQLite's planner: without a bound on the ticks it reads "only mine" from
-/// the game's index in parameter order, every trial of the game, instead of the
-/// participant's own.
-pub async fn result_tallies(
-    pool: &AnyPool,
-    game: &str,
-    measure: Measure,
-    filter: &ResultsFilter,
-    participant: &str,
-) -> sqlx::Result<Vec<(ParameterValue, i64, u64)>> {
+) -> sqlx::Result<Vec<Tally>> {
     let w = where_clause(ANALYSABLE, Some(game), filter, participant);
     let (from, mut binds) = from_clause(filter, game, participant);
     let sql = format!(
-        "SELECT parameter, outcome, completion_ticks, score, COUNT(*) FROM {from} \
-         WHERE {}{} AND {} AND completion_ticks >= 0 GROUP BY parameter, outcome, completion_ticks, score",
+        "SELECT variant, parameter, origin, outcome, end_reason, completion_ticks, score, COUNT(*) FROM {from} \
+         WHERE {}{} AND completion_ticks >= 0 \
+         GROUP BY variant, parameter, origin, outcome, end_reason, completion_ticks, score",
         w.sql,
         counted(filter),
-        has_result(measure)
     );
     binds.extend(w.binds);
-    type Row = (String, String, i64, Option<f64>, i64);
-    let rows: Vec<Row> = bind_all!(sqlx::query_as(AssertSqlSafe(crate::db::numbered(&sql))), binds)
+    let rows: Vec<TallyRow> = bind_all!(sqlx::query_as(AssertSqlSafe(crate::db::numbered(&sql))), binds)
         .fetch_all(pool)
         .await?;
-    Ok(rows
-        .into_iter()
-        .filter_map(|(p, outcome, ticks, score, n)| {
-            let key = result_key(measure, Outcome::from_name(&outcome)?, ticks, score)?;
-            Some((JsonText::parse(&p).ok()?, key, count(n)))
-        })
-        .collect())
+    Ok(tallies(rows, measure))
 }
 
 /// How many of the filter's trials await verification and how many it rejected (counts
@@ -494,24 +471,26 @@ pub enum Firsts {
 
 /// Each participant's first analysable trial per level among `which`, tallied ([`ranked`]).
 pub async fn first_tallies(store: &Store, game: &str, measure: Measure, which: Firsts) -> sqlx::Result<Vec<Tally>> {
-    let (table, status, seq, upto) = match which {
-        Firsts::Verified { upto } => ("trials", VERIFIED, "verified_seq".to_owned(), upto),
-        Firsts::Imported { upto } => (
-            "imported_trials",
-            "1 = 1",
-            store.backend.imported_seq().to_owned(),
+    let (source, upto) = match which {
+        Firsts::Verified { upto } => (
+            live_trials(&format!("game = $1 AND {VERIFIED} AND verified_seq <= $2")),
             upto,
         ),
+        Firsts::Imported { upto } => {
+            let seq = store.backend.imported_seq();
+            let source = format!(
+                "SELECT * FROM analysis_trials WHERE game = $1 AND origin = '{}' AND id IN \
+                 (SELECT id FROM imported_trials WHERE game = $1 AND {seq} <= $2)",
+                Origin::Imported.as_str()
+            );
+            (source, upto)
+        }
     };
-    let source = format!(
-        "SELECT * FROM analysis_trials WHERE game = $1 AND {status} AND id IN \
-         (SELECT id FROM {table} WHERE game = $1 AND {seq} IS NOT NULL AND {seq} <= $2)"
-    );
     let rows: Vec<TallyRow> = sqlx::query_as(AssertSqlSafe(format!(
         "SELECT variant, parameter, origin, outcome, end_reason, completion_ticks, score, COUNT(*) \
          FROM ({}) f WHERE first_at_level = 1 \
          GROUP BY variant, parameter, origin, outcome, end_reason, completion_ticks, score",
-        ranked(&source)
+        firsts(&source)
     )))
     .bind(game)
     .bind(upto)
@@ -536,7 +515,7 @@ pub async fn firsts_of_participant(
     );
     let ids: Vec<(String,)> = sqlx::query_as(AssertSqlSafe(format!(
         "SELECT id FROM ({}) f WHERE first_at_level = 1",
-        ranked(&source)
+        firsts(&source)
     )))
     .bind(participant)
     .bind(game)
@@ -556,7 +535,7 @@ pub async fn first_wins_per_game(pool: &AnyPool, participant: &str) -> sqlx::Res
     );
     let rows: Vec<(String, i64)> = sqlx::query_as(AssertSqlSafe(format!(
         "SELECT game, COUNT(*) FROM ({}) f WHERE first_at_level = 1 AND {WON} GROUP BY game",
-        ranked(&source)
+        firsts(&source)
     )))
     .bind(participant)
     .fetch_all(pool)
@@ -603,8 +582,7 @@ pub async fn verified_of_new_participants(
     );
     let rows: Vec<Row> = sqlx::query_as(AssertSqlSafe(format!(
         "SELECT t.id, t.participant_id, t.variant, t.parameter, {ORIGIN_OF_SOURCE} AS origin, t.outcome, t.end_reason, \
-         t.completion_ticks, t.score, a.created_at, t.created_at, t.verified_seq \
-         FROM trials t LEFT JOIN trial_assignments a ON a.trial_id = t.id \
+         t.completion_ticks, t.score, t.started_at, t.created_at, t.verified_seq FROM trials t \
          WHERE t.game = $1 AND t.{VERIFIED} AND t.verified_seq <= $3 AND t.participant_id IN \
          (SELECT participant_id FROM trials WHERE game = $1 AND {VERIFIED} AND verified_seq > $2 AND verified_seq <= $3)"
     )))

@@ -3,8 +3,6 @@
 
 use sqlx::{AnyPool, Row};
 use swarm_core::game::ParameterValue;
-use time::format_description::well_known::Rfc3339;
-use time::OffsetDateTime;
 
 use super::columns::{seed_i64, JsonText};
 
@@ -24,6 +22,10 @@ pub struct Assignment {
     pub hold: Option<super::holds::Hold>,
     /// The version of the game's definition it was assigned under (a data-defined game's).
     pub definition_version: Option<String>,
+    /// When the server handed it out: the trial's start (a timestamp, `crate::timestamp`).
+    /// Its record must fit between it and its arrival (`super::submit`'s real-time rule),
+    /// and a participant's trials are ordered by it (`super::analysable::ranked`).
+    pub started_at: String,
 }
 
 /// Stores the assignment, tied to the participant's current recruitment (the recruiting
@@ -44,7 +46,7 @@ pub async fn insert(pool: &AnyPool, a: &Assignment) -> sqlx::Result<()> {
     .bind(JsonText(&a.parameter))
     .bind(seed_i64(a.seed))
     .bind(&a.controller)
-    .bind(crate::timestamp::now())
+    .bind(&a.started_at)
     .bind(a.hold.as_ref().map(|h| h.id.as_str()))
     .bind(a.hold.as_ref().map(|h| h.since.as_str()))
     .bind(&a.definition_version)
@@ -54,21 +56,8 @@ pub async fn insert(pool: &AnyPool, a: &Assignment) -> sqlx::Result<()> {
 }
 
 /// The trial `trial_id` handed out to `participant`, if it was (someone else's trial is as
-/// absent as a made-up id: existence is not revealed). The server reads it with its issue
-/// time ([`find_issued`]); the tests read it alone.
-#[cfg(test)]
+/// absent as a made-up id: existence is not revealed).
 pub async fn find(pool: &AnyPool, trial_id: &str, participant: &str) -> sqlx::Result<Option<Assignment>> {
-    Ok(find_issued(pool, trial_id, participant).await?.map(|(a, _)| a))
-}
-
-/// [`find`], with the time the server handed the trial out (`None` if the stored time does
-/// not read as one): a submission's record must fit between it and its arrival
-/// (`super::submit`'s real-time rule).
-pub async fn find_issued(
-    pool: &AnyPool,
-    trial_id: &str,
-    participant: &str,
-) -> sqlx::Result<Option<(Assignment, Option<OffsetDateTime>)>> {
     let Some(row) = sqlx::query(
         "SELECT game, variant, parameter, seed, controller, hold_id, held_since, definition_version, created_at \
          FROM trial_assignments WHERE trial_id = $1 AND participant_id = $2",
@@ -81,7 +70,6 @@ pub async fn find_issued(
         return Ok(None);
     };
     let decode = |e: String| sqlx::Error::Decode(e.into());
-    let issued_at = OffsetDateTime::parse(&row.try_get::<String, _>("created_at")?, &Rfc3339).ok();
     let assignment = Assignment {
         trial_id: trial_id.to_owned(),
         participant_id: participant.to_owned(),
@@ -95,8 +83,9 @@ pub async fn find_issued(
             _ => None,
         },
         definition_version: row.try_get("definition_version")?,
+        started_at: row.try_get("created_at")?,
     };
-    Ok(Some((assignment, issued_at)))
+    Ok(Some(assignment))
 }
 
 /// The recruitment a trial was started under: its id, service name and the service's

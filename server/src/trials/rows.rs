@@ -30,6 +30,9 @@ pub struct NewTrial {
     /// The version of the game's definition it is verified under: its assignment's.
     pub definition_version: Option<String>,
     pub created_at: String,
+    /// Its start: its assignment's (kept on the row, so the analysis orders a participant's
+    /// trials without a join).
+    pub started_at: String,
     /// Why it is stored rejected without a replay (it could not have been played in the
     /// time it took: `super::submit`); `None`: stored pending.
     pub rejected: Option<String>,
@@ -59,6 +62,7 @@ impl NewTrial {
             controller: assigned.controller.clone(),
             definition_version: assigned.definition_version.clone(),
             created_at: crate::timestamp::now(),
+            started_at: assigned.started_at.clone(),
             rejected: None,
         }
     }

@@ -118,6 +118,7 @@ pub async fn start(
             controller: controller.map(str::to_owned),
             hold,
             definition_version: game.version.map(str::to_owned),
+            started_at: crate::timestamp::now(),
         };
         match assignments::insert(&store.pool, &assignment).await {
             Ok(()) => return Ok(started(assignment)),

@@ -21,6 +21,7 @@ use swarm_core::game::GameDefinition;
 use swarm_core::record::{CheckedRecord, TrialRecord};
 use swarm_core::time::TICK_HZ;
 use swarm_core::trial_protocol::{Receipt, Submission, TrialStatus};
+use time::format_description::well_known::Rfc3339;
 use time::OffsetDateTime;
 use uuid::Uuid;
 
@@ -68,9 +69,7 @@ pub async fn submit(
     let diagnostics = diagnostics.unwrap_or_default();
     diagnostics.validate().map_err(TrialError::Refused)?;
     let trial_id = trial_id.hyphenated().to_string();
-    let found = assignments::find_issued(&store.pool, &trial_id, participant).await;
-    let issued_at = found.as_ref().ok().and_then(|f| f.as_ref()).and_then(|(_, at)| *at);
-    let assigned = found.map(|f| f.map(|(a, _)| a));
+    let assigned = assignments::find(&store.pool, &trial_id, participant).await;
     let checked = match record.validate() {
         Ok(checked) => checked,
         // The current definition refuses it; the version it was assigned under may not (its
@@ -89,6 +88,7 @@ pub async fn submit(
     matches_assignment(&checked, &assigned)?;
     let user_agent = user_agent.map(|ua| ua.chars().take(USER_AGENT_MAX_CHARS).collect());
     let mut row = NewTrial::submitted(&checked, &assigned, user_agent, diagnostics);
+    let issued_at = OffsetDateTime::parse(&assigned.started_at, &Rfc3339).ok();
     if let (None, Some(issued_at)) = (&assigned.controller, issued_at) {
         let took = (OffsetDateTime::now_utc() - issued_at)
             .try_into()

@@ -86,8 +86,8 @@ pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
     let done = sqlx::query(
         "INSERT INTO trials (id, participant_id, game, variant, parameter, seed, outcome, completion_ticks, \
          input_log, user_agent, source, controller, status, created_at, end_reason, client_ticks_per_second, \
-         client_frames_per_second, definition_version, rejection_reason) \
-         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18, $19) \
+         client_frames_per_second, definition_version, rejection_reason, started_at) \
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18, $19, $20) \
          ON CONFLICT (id) DO NOTHING",
     )
     .bind(&t.id)
@@ -109,6 +109,7 @@ pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
     .bind(t.diagnostics.frames_per_second)
     .bind(&t.definition_version)
     .bind(&t.rejected)
+    .bind(&t.started_at)
     .execute(&mut **tx)
     .await?;
     if done.rows_affected() != 1 {
