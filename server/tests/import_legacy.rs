@@ -646,6 +646,33 @@ async fn a_database_holding_the_import_gets_unknown_participants_at_its_next_sta
         }
     }
     assert_eq!(unknown_in_json, 169);
+    // The pseudonyms the migration drew for an import made before them.
+    assert_no_original_values(&csv);
+    assert_no_original_values(&jsonl);
+}
+
+/// None of the 2013 file's participant values (the MD5 hashes of IP addresses, the cookies)
+/// is in `download`: the import's pseudonyms stand for them.
+fn assert_no_original_values(download: &str) {
+    let file = std::fs::read_to_string(common::legacy_file()).unwrap();
+    let mut reader = csv::Reader::from_reader(file.as_bytes());
+    let at = reader.headers().unwrap().iter().position(|h| h == "Participant").unwrap();
+    let values: HashSet<String> = reader
+        .records()
+        .map(|r| r.unwrap()[at].to_owned())
+        .filter(|v| v.len() >= 16)
+        .collect();
+    let md5 = values
+        .iter()
+        .filter(|v| v.len() == 32 && v.bytes().all(|b| b.is_ascii_hexdigit()))
+        .count();
+    assert!(md5 > 0 && values.len() > 2_000, "{md5} MD5 values of {}", values.len());
+    let published: HashSet<&str> = download
+        .split(|c: char| c.is_whitespace() || matches!(c, ',' | '"' | ':' | '{' | '}'))
+        .collect();
+    for value in &values {
+        assert!(!published.contains(value.as_str()), "{value} is published");
+    }
 }
 
 #[tokio::test]
@@ -750,6 +777,16 @@ async fn serve_imports_at_start_up() {
     assert_eq!(scalar(&pool, "SELECT COUNT(*) FROM imported_trials").await, 11_936);
     pool.close().await;
     // Still serving.
-    let (status, _) = common::Browser::new(&server).get(&server, "/").await;
+    let browser = common::Browser::consented(&server).await;
+    let (status, _) = browser.get(&server, "/").await;
     assert!(status.is_success() || status.is_redirection(), "{status}");
+    // Its participants under the import's pseudonyms, one per original value, in every download.
+    for path in ["/results/trials.csv", "/results/trials.jsonl", "/results/trials.csv?status=all"] {
+        let (status, download) = browser.get(&server, path).await;
+        assert!(status.is_success(), "{path}: {status}");
+        assert_no_original_values(&download);
+    }
+    let pool = server.db().await;
+    assert_eq!(scalar(&pool, "SELECT COUNT(*) FROM imported_participants").await, 2_915);
+    pool.close().await;
 }

@@ -257,8 +257,8 @@ async fn bad_filters_are_4xx_that_say_what_is_wrong() {
     assert_eq!(status, StatusCode::NOT_FOUND);
 }
 
-/// A row of `analysis_trials`: id, origin, source, status, participant (none for an
-/// imported row of unknown participant), game, variant, parameter, outcome, end reason,
+/// A row of `analysis_trials`: id, origin, source, status, participant (an imported row's:
+/// the import's pseudonym; none for an imported row of unknown participant), game, variant, parameter, outcome, end reason,
 /// completion ticks, created at.
 type StoredRow = (
     String,
@@ -279,8 +279,11 @@ type StoredRow = (
 async fn stored_trials(server: &Server) -> HashMap<String, Vec<String>> {
     let pool = server.db().await;
     let rows: Vec<StoredRow> = sqlx::query_as(
-        "SELECT id, origin, source, status, participant, game, variant, parameter, outcome, \
-             end_reason, completion_ticks, created_at FROM analysis_trials",
+        "SELECT v.id, v.origin, v.source, v.status, \
+             CASE WHEN v.origin = 'imported' THEN ip.pseudonym ELSE v.participant END, v.game, v.variant, \
+             v.parameter, v.outcome, v.end_reason, v.completion_ticks, v.created_at FROM analysis_trials v \
+             LEFT JOIN imported_trials it ON it.id = v.id AND v.origin = 'imported' \
+             LEFT JOIN imported_participants ip ON ip.original = it.original_participant",
     )
     .fetch_all(&pool)
     .await

@@ -7,8 +7,11 @@
 //! The pseudonym is SHA-256 of a fixed label and the id, its first 16 bytes in hex: the same
 //! participant has the same pseudonym in every download, from every server, across restarts,
 //! with no secret to keep or share. It cannot be turned back into the id by trying ids: ours
-//! are random (version 4) UUIDs, 122 random bits. Imported trials keep the original site's
-//! value verbatim: it was never a credential here, and it is what the original export has.
+//! are random (version 4) UUIDs, 122 random bits. Imported trials are published under the
+//! import's own pseudonym of their original value (`imported_participants`, random, drawn
+//! once per value at import; `crate::trials::export` reads it): 88 rows of the 2013 export
+//! carry an MD5 of the player's IP address, which no keyless hash would hide (hashing every
+//! IPv4 address reverses it), so the original value is in no public answer.
 
 use crate::trials::kinds::Origin;
 use sha2::{Digest, Sha256};
@@ -17,8 +20,8 @@ use sha2::{Digest, Sha256};
 const LABEL: &[u8] = b"swarmcontrol participant pseudonym v1\0";
 
 /// The `participant` column of a download: `origin:value`, the value a pseudonym of our id
-/// for `live` and `ai` trials (for `ai`, the participant who watched the run), verbatim for
-/// `imported` ones.
+/// for `live` and `ai` trials (for `ai`, the participant who watched the run), and for
+/// `imported` ones the import's pseudonym, as the query gave it.
 pub fn published_participant(origin: &str, participant: &str) -> String {
     if origin == Origin::Imported.as_str() {
         return format!("{origin}:{participant}");
@@ -63,7 +66,7 @@ mod tests {
     }
 
     #[test]
-    fn imported_values_stay_verbatim() {
+    fn imported_pseudonyms_are_published_as_the_query_gives_them() {
         assert_eq!(published_participant("imported", "#NAME?"), "imported:#NAME?");
         assert_eq!(published_participant("imported", ""), "imported:");
     }

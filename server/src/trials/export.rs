@@ -40,9 +40,11 @@ pub fn download_sql(
     // The filter is applied inside the subquery, whose columns it names unqualified (the
     // joined tables have columns of the same names); the joins find a live or AI trial's
     // stored row (its rejection reason, the browser's report, its input log), its
-    // assignment and its recruitment, each by primary key.
+    // assignment and its recruitment, an imported trial's row and the import's pseudonym of
+    // its participant (the original value is published nowhere), each by primary key.
     let sql = format!(
-        "SELECT a.id, a.origin, a.source, a.status, a.participant, a.game, a.variant, ta.definition_version, a.parameter, a.outcome, \
+        "SELECT a.id, a.origin, a.source, a.status, \
+         CASE WHEN a.origin = '{imported}' THEN ip.pseudonym ELSE a.participant END AS participant, a.game, a.variant, ta.definition_version, a.parameter, a.outcome, \
          a.end_reason, a.completion_ticks, a.score, a.created_at, a.participant_trial_index, a.first_at_level, a.controller, \
          CASE WHEN a.status = '{rejected}' THEN t.rejection_reason END AS rejection_reason, \
          r.service AS recruiter, {ids}, \
@@ -51,6 +53,8 @@ pub fn download_sql(
          LEFT JOIN trials t ON t.id = a.id AND a.origin <> '{imported}' \
          LEFT JOIN trial_assignments ta ON ta.trial_id = a.id AND a.origin <> '{imported}' \
          LEFT JOIN recruitments r ON r.id = ta.recruitment_id \
+         LEFT JOIN imported_trials it ON it.id = a.id AND a.origin = '{imported}' \
+         LEFT JOIN imported_participants ip ON ip.original = it.original_participant \
          ORDER BY a.created_at, a.id",
         w.sql
     );

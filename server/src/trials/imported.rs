@@ -66,6 +66,15 @@ pub async fn insert_all(
         .bind(imported_at)
         .execute(&mut *tx)
         .await?;
+        if crate::legacy::participant_known(t.original_participant) {
+            // The import's own pseudonym, drawn once per original value (see
+            // `crate::analysis::pseudonym`): what the downloads publish instead.
+            sqlx::query("INSERT INTO imported_participants (original, pseudonym) VALUES ($1, $2) ON CONFLICT (original) DO NOTHING")
+                .bind(t.original_participant)
+                .bind(uuid::Uuid::new_v4().simple().to_string())
+                .execute(&mut *tx)
+                .await?;
+        }
         inserted.push(done.rows_affected() == 1);
     }
     tx.commit().await?;

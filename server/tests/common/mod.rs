@@ -444,6 +444,10 @@ impl Browser {
             .cookie_provider(jar.clone())
             .redirect(Policy::none())
             .user_agent("swarm-server-tests/1.0")
+            // Below the server's header-read timeout (10 s), which closes a connection idle
+            // that long: a connection the server may be closing is never reused (a request
+            // on it fails with "incomplete message"; browsers retry, reqwest does not).
+            .pool_idle_timeout(Duration::from_secs(5))
             .build()
             .unwrap();
         Browser {
@@ -634,6 +638,7 @@ pub fn left_record(
 pub fn published_participant(origin: &str, id: &str) -> String {
     use sha2::{Digest, Sha256};
     if origin == "imported" {
+        // `id` is the import's pseudonym (table imported_participants), published as it is.
         return format!("imported:{id}");
     }
     let mut input = b"swarmcontrol participant pseudonym v1\0".to_vec();
