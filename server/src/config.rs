@@ -51,6 +51,17 @@ pub struct ServeConfig {
     #[arg(long, env = "SWARMCONTROL_SECURE_COOKIES")]
     pub secure_cookies: bool,
 
+    /// Days the `participant` cookie (the browser's pseudonymous id) and the `consent`
+    /// cookie last; a returning player within it keeps their id. At least 1.
+    #[arg(long, env = "SWARMCONTROL_PARTICIPANT_COOKIE_DAYS", default_value_t = 365)]
+    pub participant_cookie_days: u32,
+
+    /// Days after which recruiting services' ids (by their last arrival) and trials' user
+    /// agents are deleted, by a task that runs every few minutes on every server; off
+    /// (kept until a withdrawal) when not set. The consent page says which.
+    #[arg(long, env = "SWARMCONTROL_RETENTION_DAYS")]
+    pub retention_days: Option<u32>,
+
     /// Replay verifications run at once (default: the number of cores). 0 verifies nothing:
     /// trials stay pending, durably, until a server with workers starts.
     #[arg(long, env = "SWARMCONTROL_VERIFY_WORKERS")]

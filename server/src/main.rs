@@ -9,22 +9,26 @@
 //! * the tools: [`cli`], one module per subcommand (`serve` among them) over the two above.
 
 // The web.
+mod address_hash;
 mod app;
 mod config;
 mod consented;
 mod decoded_length;
 mod end_screen;
 mod error;
+mod forgetting;
 mod participant;
 mod rate_limit;
 mod recruitment;
 mod request_timeout;
 mod researcher;
+mod retention;
 mod routes;
 mod security;
 mod shared_buckets;
 mod stars;
 mod state;
+mod stored_data;
 mod views;
 
 // The domain and its store; the drawings the pages and the tools share.

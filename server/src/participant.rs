@@ -4,6 +4,7 @@
 //! the database. The id comes from the cookie alone, never from a request body.
 
 use std::sync::Arc;
+use std::time::Duration;
 
 use axum::extract::{FromRequestParts, Query, Request, State};
 use axum::http::header::{COOKIE, SET_COOKIE};
@@ -27,9 +28,6 @@ pub const CONSENT_COOKIE: &str = "consent";
 /// and old cookies then no longer count.
 pub const CONSENT_VERSION: &str = "v1";
 
-/// About 20 years: the id should outlive any study, so a returning player is recognised.
-const COOKIE_MAX_AGE_SECONDS: u64 = 20 * 365 * 24 * 60 * 60;
-
 /// The participant of the current request.
 #[derive(Clone, Debug)]
 pub struct Participant {
@@ -49,15 +47,23 @@ pub struct ParticipantState {
     pub rate_limits: Arc<RateLimits>,
     /// New cookies carry `Secure`.
     pub secure_cookies: bool,
+    /// How long the participant cookie lasts (`--participant-cookie-days`).
+    pub cookie_lifetime: Duration,
+}
+
+/// The lifetime of the participant and consent cookies for `--participant-cookie-days`.
+pub fn cookie_lifetime(days: u32) -> Duration {
+    Duration::from_secs(u64::from(days.max(1)) * 24 * 60 * 60)
 }
 
 /// A `Set-Cookie` value with the attributes all our cookies share. HttpOnly: scripts never
 /// need them; SameSite=Lax: other sites cannot post trials or consent in a player's name;
 /// Secure (`--secure-cookies`, for a site served over TLS): never sent over plain HTTP.
-pub fn cookie_header(name: &str, value: &str, secure: bool) -> HeaderValue {
+pub fn cookie_header(name: &str, value: &str, lifetime: Duration, secure: bool) -> HeaderValue {
     let secure = if secure { "; Secure" } else { "" };
+    let max_age = lifetime.as_secs();
     HeaderValue::try_from(format!(
-        "{name}={value}; Path=/; Max-Age={COOKIE_MAX_AGE_SECONDS}; HttpOnly; SameSite=Lax{secure}"
+        "{name}={value}; Path=/; Max-Age={max_age}; HttpOnly; SameSite=Lax{secure}"
     ))
     .expect("cookie names and values are ASCII tokens")
 }
@@ -154,7 +160,12 @@ pub async fn ensure_participant(State(state): State<ParticipantState>, mut req: 
     if is_new {
         response.headers_mut().append(
             SET_COOKIE,
-            cookie_header(PARTICIPANT_COOKIE, &id.hyphenated().to_string(), state.secure_cookies),
+            cookie_header(
+                PARTICIPANT_COOKIE,
+                &id.hyphenated().to_string(),
+                state.cookie_lifetime,
+                state.secure_cookies,
+            ),
         );
     }
     if another_person {

@@ -18,6 +18,7 @@ use axum::http::{Extensions, HeaderMap, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use uuid::Uuid;
 
+use crate::address_hash::{AddressHash, AddressHasher};
 use crate::error::ApiError;
 use crate::shared_buckets::SharedBuckets;
 use crate::trials::pending_addresses::PendingByAddress;
@@ -92,6 +93,14 @@ impl<K: Hash + Eq + Copy> RateLimiter<K> {
         }
     }
 
+    /// Drops the buckets that have refilled by `now` (as a new one would be): run every few
+    /// seconds by `crate::forgetting`, so no bucket outlives its window by long.
+    pub fn forget_full(&self, now: Instant) {
+        let (capacity, rate) = (self.capacity, self.refill_per_second());
+        let mut buckets = self.buckets.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        buckets.retain(|_, b| b.tokens + now.duration_since(b.at).as_secs_f64() * rate < capacity);
+    }
+
     pub fn per_minute(&self) -> u32 {
         self.per_minute
     }
@@ -112,8 +121,8 @@ impl<K: Hash + Eq + Copy> RateLimiter<K> {
 
 /// The limits of one server.
 pub struct RateLimits {
-    /// Keyed by [`address_key`], as every limit on addresses is.
-    pub per_address: Option<RateLimiter<IpAddr>>,
+    /// Keyed by the address's hash, as every limit on addresses is.
+    pub per_address: Option<RateLimiter<AddressHash>>,
     pub per_participant: Option<RateLimiter<Uuid>>,
     /// The header a trusted reverse proxy puts the client's address in (its last entry
     /// counts, the one the proxy appended); without it, the connection's peer address.
@@ -122,16 +131,19 @@ pub struct RateLimits {
     pub shared: Option<SharedBuckets>,
     /// The replay verification's share of an address: ticks of submitted trials a minute
     /// (`--replay-ticks-per-address`), in bursts of up to a minute's worth.
-    pub replay_ticks_per_address: Option<RateLimiter<IpAddr>>,
+    pub replay_ticks_per_address: Option<RateLimiter<AddressHash>>,
     /// Trials a participant may have pending verification (`--pending-per-participant`).
     pub pending_per_participant: Option<u32>,
     /// Trials an address may have pending verification (`--pending-per-address`).
     pub pending_per_address: Option<PendingByAddress>,
+    /// What every limit on addresses counts an address by: its keyed hash.
+    pub addresses: AddressHasher,
 }
 
 /// How a client address is counted by every limit: an IPv4 address as itself, an IPv6
 /// address by its /64 (one subscriber's network: a host picks any address in it at will,
-/// so a /128 costs nothing new), an IPv4-mapped IPv6 address as the IPv4 one.
+/// so a /128 costs nothing new), an IPv4-mapped IPv6 address as the IPv4 one; then hashed
+/// (`crate::address_hash`).
 pub fn address_key(address: IpAddr) -> IpAddr {
     match address {
         IpAddr::V4(_) => address,
@@ -144,7 +156,11 @@ pub fn address_key(address: IpAddr) -> IpAddr {
 
 impl RateLimits {
     /// The limits `config` sets, counted in `shared` when servers share the store.
-    pub fn from_config(config: &crate::config::ServeConfig, shared: Option<SharedBuckets>) -> Self {
+    pub fn from_config(
+        config: &crate::config::ServeConfig,
+        shared: Option<SharedBuckets>,
+        addresses: AddressHasher,
+    ) -> Self {
         Self {
             per_address: RateLimiter::new(config.rate_limit_address),
             per_participant: RateLimiter::new(config.rate_limit_participant),
@@ -156,6 +172,7 @@ impl RateLimits {
             ),
             pending_per_participant: (config.pending_per_participant > 0).then_some(config.pending_per_participant),
             pending_per_address: PendingByAddress::new(config.pending_per_address),
+            addresses,
         }
     }
 
@@ -181,7 +198,7 @@ impl RateLimits {
         let (Some(limit), Some(address)) = (&self.per_address, address) else {
             return Ok(());
         };
-        let address = address_key(address);
+        let address = self.addresses.hash(address);
         let taken = match &self.shared {
             Some(shared) => limit.take_shared(shared, &format!("address:{address}"), 1.0).await,
             None => limit.take(address, Instant::now()),
@@ -198,7 +215,7 @@ impl RateLimits {
         let (Some(limit), Some(address)) = (&self.replay_ticks_per_address, address) else {
             return Ok(());
         };
-        let address = address_key(address);
+        let address = self.addresses.hash(address);
         let cost = ticks as f64;
         let taken = match &self.shared {
             Some(shared) => {
@@ -297,6 +314,17 @@ mod tests {
     }
 
     #[test]
+    fn a_refilled_bucket_is_forgotten_and_a_spent_one_kept() {
+        let limit = RateLimiter::new(60).unwrap();
+        let t0 = Instant::now();
+        limit.take(1u8, t0).unwrap();
+        limit.forget_full(t0);
+        assert_eq!(limit.buckets.lock().unwrap().len(), 1, "not refilled yet");
+        limit.forget_full(t0 + Duration::from_secs(2));
+        assert_eq!(limit.buckets.lock().unwrap().len(), 0);
+    }
+
+    #[test]
     fn zero_means_no_limit() {
         assert!(RateLimiter::<u8>::new(0).is_none());
     }
@@ -314,6 +342,7 @@ mod tests {
             replay_ticks_per_address: None,
             pending_per_participant: None,
             pending_per_address: None,
+            addresses: AddressHasher::with_key(b"test"),
         };
         assert_eq!(limits.client_address(&headers, Some(peer)), Some(peer.ip()));
         limits.forwarded_header = Some("x-forwarded-for".into());

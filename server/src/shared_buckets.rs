@@ -8,20 +8,27 @@
 //! client a few more requests, and an API request should not wait for a disk flush to be
 //! counted. Trials are written by the other pool, synchronously.
 
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Duration;
 
 use sqlx::any::{AnyConnectOptions, AnyPoolOptions};
 use sqlx::{AnyPool, AssertSqlSafe, Executor};
 
-/// Buckets untouched this long are deleted (a full bucket, as a new one would be).
-const FORGET_AFTER_MS: i64 = 10 * 60 * 1000;
-/// One take in this many also deletes the forgotten buckets.
-const PRUNE_EVERY: u64 = 4096;
+/// Buckets untouched this long are deleted by [`SharedBuckets::forget`]: every bucket has
+/// refilled by then (the longest, the replay budget's, in a minute), so it is as a new one.
+pub const FORGET_AFTER_MS: i64 = 2 * 60 * 1000;
 
 pub struct SharedBuckets {
     pool: AnyPool,
-    takes: AtomicU64,
+}
+
+fn now_ms() -> i64 {
+    i64::try_from(
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .unwrap_or_default()
+            .as_millis(),
+    )
+    .unwrap_or(i64::MAX)
 }
 
 impl SharedBuckets {
@@ -38,10 +45,17 @@ impl SharedBuckets {
                 })
             })
             .connect_lazy_with(options);
-        Ok(Self {
-            pool,
-            takes: AtomicU64::new(0),
-        })
+        Ok(Self { pool })
+    }
+
+    /// Deletes the buckets untouched for [`FORGET_AFTER_MS`] (run on time by
+    /// `crate::forgetting`, whatever the traffic); how many.
+    pub async fn forget(&self) -> sqlx::Result<u64> {
+        let done = sqlx::query("DELETE FROM rate_limit_buckets WHERE at_ms < $1")
+            .bind(now_ms() - FORGET_AFTER_MS)
+            .execute(&self.pool)
+            .await?;
+        Ok(done.rows_affected())
     }
 
     /// Takes `cost` units (at most `capacity`) from `key`'s bucket (capacity `capacity`,
@@ -53,19 +67,7 @@ impl SharedBuckets {
         capacity: f64,
         per_second: f64,
     ) -> sqlx::Result<Result<(), Duration>> {
-        let now_ms = i64::try_from(
-            std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .unwrap_or_default()
-                .as_millis(),
-        )
-        .unwrap_or(i64::MAX);
-        if self.takes.fetch_add(1, Ordering::Relaxed) % PRUNE_EVERY == PRUNE_EVERY - 1 {
-            sqlx::query("DELETE FROM rate_limit_buckets WHERE at_ms < $1")
-                .bind(now_ms - FORGET_AFTER_MS)
-                .execute(&self.pool)
-                .await?;
-        }
+        let now_ms = now_ms();
         // The refilled level: the stored tokens plus what the time since brings, at most the
         // capacity (a server whose clock is behind adds nothing rather than taking away).
         let refilled = "CASE WHEN b.tokens + (CASE WHEN $3 > b.at_ms THEN $3 - b.at_ms ELSE 0 END) * $4 < $2 \

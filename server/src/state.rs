@@ -23,6 +23,9 @@ pub struct AppState {
     pub results_cache: Arc<crate::analysis::cache::ResultsCache>,
     /// Cookies carry `Secure` (the site is served over TLS, behind a proxy or not).
     pub secure_cookies: bool,
+    /// `--participant-cookie-days` and `--retention-days`, which the consent page states.
+    pub cookie_days: u32,
+    pub retention_days: Option<u32>,
     /// Wakes the replay verification of submitted trials.
     pub verifier: Arc<crate::verification::Verifier>,
     pub rate_limits: Arc<RateLimits>,
@@ -46,7 +49,11 @@ impl AppState {
     /// Fails on a `--balanced` name that is no game, so a typo cannot silently leave an
     /// experiment on uniform assignment, and on completion settings or a researcher key
     /// that cannot be right.
-    pub fn new(store: crate::db::Store, config: &ServeConfig) -> Result<Self, String> {
+    pub fn new(
+        store: crate::db::Store,
+        config: &ServeConfig,
+        addresses: crate::address_hash::AddressHasher,
+    ) -> Result<Self, String> {
         let balanced = config
             .balanced
             .iter()
@@ -71,8 +78,10 @@ impl AppState {
             results_cache: Arc::default(),
             consented: Arc::default(),
             secure_cookies: config.secure_cookies,
+            cookie_days: config.participant_cookie_days.max(1),
+            retention_days: config.retention_days,
             verifier: Arc::default(),
-            rate_limits: Arc::new(RateLimits::from_config(config, shared_buckets)),
+            rate_limits: Arc::new(RateLimits::from_config(config, shared_buckets, addresses)),
             request_timeout: Duration::from_secs(config.request_timeout_seconds.max(1)),
             completion,
             plausibility_slack: Duration::from_secs(config.plausibility_slack_seconds),
@@ -91,6 +100,7 @@ impl AppState {
             consented: self.consented.clone(),
             rate_limits: self.rate_limits.clone(),
             secure_cookies: self.secure_cookies,
+            cookie_lifetime: crate::participant::cookie_lifetime(self.cookie_days),
         }
     }
 }

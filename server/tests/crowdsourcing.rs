@@ -1,5 +1,6 @@
 //! Crowdsourcing: a participant sent by Prolific or MTurk arrives with the service's ids in
-//! the study link; they are checked, stored with the participant, tied to every trial
+//! the study link; they are checked, held in a cookie until consent, then stored with the
+//! participant, tied to every trial
 //! started afterwards, downloaded only with the researcher key (never on a public page or
 //! download), and the end screen gives the configured completion code and link once the
 //! study's trials are played (trials left while running earn none). Each study link has its
@@ -13,7 +14,7 @@
 mod common;
 
 use common::{end_screen, Browser, Server};
-use reqwest::header::{AUTHORIZATION, CONTENT_TYPE, LOCATION};
+use reqwest::header::{AUTHORIZATION, LOCATION};
 use reqwest::StatusCode;
 use serde_json::{json, Value};
 
@@ -128,7 +129,7 @@ async fn a_prolific_participant_is_attributed_and_gets_the_code_after_the_studys
     let server = study_server("2");
     let browser = Browser::new(&server);
 
-    // The study link, before consent: stored, then through the consent page.
+    // The study link, before consent: only held in a cookie, then through the consent page.
     let first = browser
         .http
         .get(server.url(&prolific_link("robot-positioning")))
@@ -137,20 +138,9 @@ async fn a_prolific_participant_is_attributed_and_gets_the_code_after_the_studys
         .unwrap();
     assert_eq!(first.status(), StatusCode::SEE_OTHER);
     let consent_path = first.headers()[LOCATION].to_str().unwrap().to_owned();
-    let stored = recruitments(&server).await;
+    assert!(common::set_cookie(&first, "referral").is_some(), "held until consent");
+    assert_eq!(recruitments(&server).await, [], "nothing stored before consent");
     let participant = browser.cookie("participant").unwrap();
-    assert_eq!(
-        stored,
-        [(
-            participant.clone(),
-            "prolific".to_owned(),
-            PID.to_owned(),
-            STUDY.to_owned(),
-            SESSION.to_owned()
-        )],
-        "on {}",
-        common::store_name()
-    );
     let (status, consent) = browser.get(&server, &consent_path).await;
     assert_eq!(status, StatusCode::OK);
     assert!(consent.contains("Recruited through Prolific"), "{consent}");
@@ -160,6 +150,18 @@ async fn a_prolific_participant_is_attributed_and_gets_the_code_after_the_studys
     assert!(consent.contains("Recruited through Prolific"), "{consent}");
     assert!(!consent.contains(PID), "{consent}");
     accept_consent(&browser, &server).await;
+    assert_eq!(
+        recruitments(&server).await,
+        [(
+            participant.clone(),
+            "prolific".to_owned(),
+            PID.to_owned(),
+            STUDY.to_owned(),
+            SESSION.to_owned()
+        )],
+        "stored on consent, on {}",
+        common::store_name()
+    );
     let (status, play) = browser.get(&server, &prolific_link("robot-positioning")).await;
     assert_eq!(status, StatusCode::OK, "{play}");
     assert_eq!(
@@ -386,15 +388,7 @@ async fn each_study_link_has_its_own_trials_and_progress() {
 
 /// Accepts the consent form as the browser's current participant.
 async fn accept_consent(browser: &Browser, server: &Server) {
-    let accepted = browser
-        .http
-        .post(server.url("/consent"))
-        .header(CONTENT_TYPE, "application/x-www-form-urlencoded")
-        .body("next=%2F")
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(accepted.status(), StatusCode::SEE_OTHER);
+    browser.accept_consent(server).await;
 }
 
 /// The participant who started a trial.

@@ -88,9 +88,10 @@ async fn first_visit_gets_a_participant_cookie_that_is_kept() {
         .expect("a persistent cookie")
         .parse()
         .unwrap();
-    assert!(
-        max_age > 10 * 365 * 24 * 3600,
-        "the cookie should last years, not {max_age} s"
+    assert_eq!(
+        max_age,
+        365 * 24 * 3600,
+        "the cookie lasts --participant-cookie-days (a year by default)"
     );
     let value = attributes[0].strip_prefix("participant=").unwrap();
     let id = Uuid::parse_str(value).expect("the participant id is a UUID");

@@ -23,7 +23,9 @@ pub async fn run(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> 
             .map_err(|e| format!("--import-legacy: {e}"))?;
         eprint!("{report}"); // worded by `super::import_legacy`
     }
-    let state = state::AppState::new(store.clone(), &config)?;
+    let addresses = crate::address_hash::AddressHasher::load(&store.pool).await?;
+    let state = state::AppState::new(store.clone(), &config, addresses)?;
+    crate::forgetting::spawn(state.rate_limits.clone(), store.pool.clone(), config.retention_days);
     // Every definition served is kept by version, before any trial is assigned under it.
     experiments::store_versions(&store.pool).await?;
     analysis::cache::warm(state.results_cache.clone(), store.clone());

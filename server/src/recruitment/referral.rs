@@ -45,7 +45,7 @@ impl Service {
     /// The query parameters the service puts into a study link: the participant's id, the
     /// study's, and the submission's (Prolific's session, MTurk's assignment), spelled
     /// exactly as the services spell them.
-    fn parameters(self) -> [&'static str; 3] {
+    pub(super) fn parameters(self) -> [&'static str; 3] {
         match self {
             Service::Prolific => ["PROLIFIC_PID", "STUDY_ID", "SESSION_ID"],
             Service::Mturk => ["workerId", "hitId", "assignmentId"],

@@ -4,6 +4,7 @@
 use axum::extract::rejection::FormRejection;
 use axum::extract::{Query, State};
 use axum::http::header::SET_COOKIE;
+use axum::http::{HeaderMap, HeaderValue};
 use axum::response::{IntoResponse, Redirect, Response};
 use axum::routing::get;
 use axum::{Form, Router};
@@ -13,6 +14,7 @@ use swarm_core::games;
 
 use crate::error::PageError;
 use crate::participant::{self, Participant, CONSENT_COOKIE, CONSENT_VERSION};
+use crate::recruitment::held;
 use crate::recruitment::referral::Arrival;
 use crate::recruitment::store as recruitments;
 use crate::state::AppState;
@@ -25,14 +27,29 @@ pub fn router() -> Router<AppState> {
         .route("/consent", get(consent_page).post(accept_consent))
 }
 
-async fn index(State(state): State<AppState>, participant: Participant, arrival: Arrival) -> Result<Markup, PageError> {
-    arrival.record(&state.store.pool, &participant).await?;
+async fn index(
+    State(state): State<AppState>,
+    participant: Participant,
+    arrival: Arrival,
+) -> Result<Response, PageError> {
+    let hold = arrival
+        .record(&state.store.pool, &participant, state.secure_cookies)
+        .await?;
     let wins = crate::trials::own::wins_per_game(&state.store.pool, &participant.id.hyphenated().to_string()).await?;
     let games: Vec<_> = games::all()
         .iter()
         .map(|game| (*game, wins.get(game.name).copied().unwrap_or_default()))
         .collect();
-    Ok(landing::landing_page(&games))
+    Ok(with_cookie(landing::landing_page(&games), hold))
+}
+
+/// A page with the `Set-Cookie` that holds a study link's ids until consent, if any.
+pub(super) fn with_cookie(page: impl IntoResponse, cookie: Option<HeaderValue>) -> Response {
+    let mut response = page.into_response();
+    if let Some(cookie) = cookie {
+        response.headers_mut().append(SET_COOKIE, cookie);
+    }
+    response
 }
 
 #[derive(Deserialize)]
@@ -60,17 +77,27 @@ fn safe_next(next: Option<&str>) -> &str {
 async fn consent_page(
     State(state): State<AppState>,
     participant: Participant,
+    headers: HeaderMap,
     arrival: Arrival,
     Query(query): Query<NextQuery>,
-) -> Result<Markup, PageError> {
-    arrival.record(&state.store.pool, &participant).await?;
-    let service = recruitments::current_service(&state.store.pool, participant.id).await?;
-    Ok(consent::consent_page(&Consent {
+) -> Result<Response, PageError> {
+    let hold = arrival
+        .record(&state.store.pool, &participant, state.secure_cookies)
+        .await?;
+    // The link's service, before consent only in this request or the cookie holding it.
+    let service = match arrival.0.or_else(|| held::held(&headers)) {
+        Some(referral) => Some(referral.service),
+        None => recruitments::current_service(&state.store.pool, participant.id).await?,
+    };
+    let page: Markup = consent::consent_page(&Consent {
         already: participant.consented,
         recruited_through: service.map(|s| s.title()),
         contact: state.contact.as_deref(),
         next: safe_next(query.next.as_deref()),
-    }))
+        cookie_days: state.cookie_days,
+        retention_days: state.retention_days,
+    });
+    Ok(with_cookie(page, hold))
 }
 
 #[derive(Deserialize)]
@@ -81,15 +108,34 @@ struct ConsentForm {
 async fn accept_consent(
     State(state): State<AppState>,
     participant: Participant,
+    headers: HeaderMap,
     form: Result<Form<ConsentForm>, FormRejection>,
 ) -> Result<Response, PageError> {
     participant::record_consent(&state.store.pool, participant.id).await?;
+    // The study link's ids held until now are stored from this moment on.
+    let held = held::held(&headers);
+    if let Some(referral) = &held {
+        let consented = Participant {
+            consented: true,
+            ..participant
+        };
+        crate::recruitment::store_referral(&state.store.pool, &consented, referral).await?;
+    }
     // A malformed form still carries the decision (the button was pressed); only the place
     // to go next is lost.
     let next = form.ok().and_then(|Form(f)| f.next);
     let mut response = Redirect::to(safe_next(next.as_deref())).into_response();
-    let cookie = participant::cookie_header(CONSENT_COOKIE, CONSENT_VERSION, state.secure_cookies);
+    let cookie = participant::cookie_header(
+        CONSENT_COOKIE,
+        CONSENT_VERSION,
+        participant::cookie_lifetime(state.cookie_days),
+        state.secure_cookies,
+    );
     response.headers_mut().append(SET_COOKIE, cookie);
+    if held.is_some() {
+        let cleared = participant::expired_cookie_header(held::HELD_COOKIE, state.secure_cookies);
+        response.headers_mut().append(SET_COOKIE, cleared);
+    }
     Ok(response)
 }
 

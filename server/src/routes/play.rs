@@ -42,8 +42,10 @@ async fn play(
     RawQuery(query): RawQuery,
 ) -> Result<Response, PageError> {
     let game = game_or_404(&name)?;
-    // Before the consent check: the consent page says what is kept of a recruiting link.
-    arrival.record(&state.store.pool, &participant).await?;
+    // Before the consent check: until consent the link's ids are only held in a cookie.
+    let hold = arrival
+        .record(&state.store.pool, &participant, state.secure_cookies)
+        .await?;
     if !participant.consented {
         // The query comes back after consent: recruiting services pass their participant
         // ids in it, and tests their switches.
@@ -51,7 +53,8 @@ async fn play(
             Some(q) if !q.is_empty() => format!("/play/{}?{q}", game.name),
             _ => format!("/play/{}", game.name),
         };
-        return Ok(Redirect::to(&format!("/consent?next={}", super::pages::encode_query_value(&next))).into_response());
+        let to_consent = Redirect::to(&format!("/consent?next={}", super::pages::encode_query_value(&next)));
+        return Ok(super::pages::with_cookie(to_consent, hold));
     }
     Ok(views::play::play_page(game, game.input()).into_response())
 }

@@ -10,7 +10,7 @@ use sqlx::{AnyPool, AssertSqlSafe};
 
 use super::kinds::PENDING;
 use super::pending_addresses::PendingByAddress;
-use crate::rate_limit::{address_key, RateLimits, TooMany};
+use crate::rate_limit::{RateLimits, TooMany};
 
 /// Trials pending verification in the store (every server's).
 pub async fn count(pool: &AnyPool) -> sqlx::Result<i64> {
@@ -31,7 +31,10 @@ async fn count_of(pool: &AnyPool, participant: &str) -> sqlx::Result<i64> {
 /// Which of `ids` are pending verification.
 async fn still_pending(pool: &AnyPool, ids: &[String]) -> sqlx::Result<Vec<String>> {
     let places: Vec<String> = (1..=ids.len()).map(|n| format!("${n}")).collect();
-    let sql = format!("SELECT id FROM trials WHERE id IN ({}) AND {PENDING}", places.join(", "));
+    let sql = format!(
+        "SELECT id FROM trials WHERE id IN ({}) AND {PENDING}",
+        places.join(", ")
+    );
     let mut query = sqlx::query_scalar(AssertSqlSafe(sql));
     for id in ids {
         query = query.bind(id);
@@ -41,7 +44,11 @@ async fn still_pending(pool: &AnyPool, ids: &[String]) -> sqlx::Result<Vec<Strin
 
 /// The 429 when `key` has as many trials pending as `queue` allows (asking the store only
 /// when this server admitted that many from it).
-async fn check_address(pool: &AnyPool, queue: &PendingByAddress, key: IpAddr) -> Result<(), TooMany> {
+async fn check_address(
+    pool: &AnyPool,
+    queue: &PendingByAddress,
+    key: crate::address_hash::AddressHash,
+) -> Result<(), TooMany> {
     let Some(asked) = queue.at_bound(key) else {
         return Ok(());
     };
@@ -94,7 +101,10 @@ pub async fn admit(
             Err(e) => tracing::warn!("pending trials not counted, submission let through: {e}"),
         }
     }
-    let queue = limits.pending_per_address.as_ref().zip(address.map(address_key));
+    let queue = limits
+        .pending_per_address
+        .as_ref()
+        .zip(address.map(|a| limits.addresses.hash(a)));
     if let Some((queue, key)) = queue {
         check_address(pool, queue, key).await?;
     }

@@ -1,15 +1,17 @@
 //! Which trials each client address has in the verification queue, so that
 //! `--pending-per-address` can bound them. Kept in this server's memory only: the store
-//! never holds an address (the consent says so). Each address (by its `address_key`) keeps
+//! never holds an address (the consent says so). Each address (by its keyed hash,
+//! `crate::address_hash`, never the address itself) keeps
 //! the ids this server admitted from it; those no longer pending (judged, or never stored)
 //! are dropped when the address is at its bound, the only time the store is asked, and an
 //! address quiet for an hour is forgotten. Servers sharing a store each bound their own
 //! share (docs/deploy.md).
 
 use std::collections::HashMap;
-use std::net::IpAddr;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
+
+use crate::address_hash::AddressHash;
 
 /// How long an address's list is kept after its last admission.
 const FORGET_AFTER: Duration = Duration::from_secs(3600);
@@ -23,7 +25,7 @@ pub struct PendingByAddress {
 
 #[derive(Default)]
 struct Inner {
-    lists: HashMap<IpAddr, Admitted>,
+    lists: HashMap<AddressHash, Admitted>,
     since_sweep: u32,
 }
 
@@ -35,12 +37,15 @@ struct Admitted {
 impl PendingByAddress {
     /// `None` when `bound` is 0 (no bound).
     pub fn new(bound: u32) -> Option<Self> {
-        (bound > 0).then(|| Self { bound, inner: Mutex::default() })
+        (bound > 0).then(|| Self {
+            bound,
+            inner: Mutex::default(),
+        })
     }
 
     /// The ids admitted from `key` and not yet dropped, if there are as many as the bound:
     /// only then must the store say which are still pending.
-    pub fn at_bound(&self, key: IpAddr) -> Option<Vec<String>> {
+    pub fn at_bound(&self, key: AddressHash) -> Option<Vec<String>> {
         let inner = self.inner.lock().unwrap();
         let ids = &inner.lists.get(&key)?.ids;
         (ids.len() >= self.bound as usize).then(|| ids.clone())
@@ -48,7 +53,7 @@ impl PendingByAddress {
 
     /// Keeps, of `key`'s ids, only those in `pending` (the store's answer to [`Self::at_bound`];
     /// ids admitted meanwhile stay).
-    pub fn keep_only(&self, key: IpAddr, asked: &[String], pending: &[String]) {
+    pub fn keep_only(&self, key: AddressHash, asked: &[String], pending: &[String]) {
         let mut inner = self.inner.lock().unwrap();
         if let Some(list) = inner.lists.get_mut(&key) {
             list.ids.retain(|id| !asked.contains(id) || pending.contains(id));
@@ -56,14 +61,19 @@ impl PendingByAddress {
     }
 
     /// Notes trial `id` as admitted from `key` at `now`.
-    pub fn admitted(&self, key: IpAddr, id: String, now: Instant) {
+    pub fn admitted(&self, key: AddressHash, id: String, now: Instant) {
         let mut inner = self.inner.lock().unwrap();
         inner.since_sweep += 1;
         if inner.since_sweep >= SWEEP_EVERY {
             inner.since_sweep = 0;
-            inner.lists.retain(|_, list| now.duration_since(list.last) < FORGET_AFTER);
+            inner
+                .lists
+                .retain(|_, list| now.duration_since(list.last) < FORGET_AFTER);
         }
-        let list = inner.lists.entry(key).or_insert_with(|| Admitted { ids: Vec::new(), last: now });
+        let list = inner.lists.entry(key).or_insert_with(|| Admitted {
+            ids: Vec::new(),
+            last: now,
+        });
         list.last = now;
         if !list.ids.contains(&id) {
             list.ids.push(id);
@@ -80,8 +90,8 @@ impl PendingByAddress {
 mod tests {
     use super::*;
 
-    fn address(last: u8) -> IpAddr {
-        IpAddr::from([192, 0, 2, last])
+    fn address(last: u8) -> AddressHash {
+        crate::address_hash::AddressHasher::with_key(b"test").hash(std::net::IpAddr::from([192, 0, 2, last]))
     }
 
     #[test]

@@ -2,6 +2,8 @@
 
 use maud::{html, Markup};
 
+use crate::stored_data::{Kept, STORED};
+
 /// What the consent page says to one visitor.
 pub struct Consent<'a> {
     /// They have agreed already.
@@ -13,6 +15,24 @@ pub struct Consent<'a> {
     pub contact: Option<&'a str>,
     /// Where to go after accepting (a checked local path).
     pub next: &'a str,
+    /// How long the cookies last (`--participant-cookie-days`).
+    pub cookie_days: u32,
+    /// `--retention-days`, if set.
+    pub retention_days: Option<u32>,
+}
+
+/// How long a field is kept, in the page's words.
+fn kept(kept: Kept, retention_days: Option<u32>) -> String {
+    match (kept, retention_days) {
+        (Kept::WithTheData, _) => "Kept with the study's data, until you withdraw.".to_owned(),
+        (Kept::RetentionDays, Some(days)) => format!("Deleted after {days} days, or when you withdraw."),
+        (Kept::RetentionDays, None) => "Kept until the study's data are deleted, or until you withdraw.".to_owned(),
+        (Kept::Minutes, _) => {
+            let seconds =
+                crate::shared_buckets::FORGET_AFTER_MS / 1000 + crate::forgetting::BUCKETS_EVERY.as_secs() as i64;
+            format!("Deleted within {} minutes.", (seconds + 59) / 60)
+        }
+    }
 }
 
 pub fn consent_page(c: &Consent) -> Markup {
@@ -31,22 +51,33 @@ pub fn consent_page(c: &Consent) -> Markup {
                 }
                 ul {
                     li {
-                        strong { "Anonymous." }
-                        " We give your browser a random ID, stored in a cookie, so we can \
-                         tell your games apart from other people's. We do not store your name, e-mail address or IP \
-                         address. With each game we store what you did in it and your browser's user-agent string \
-                         (which browser and system you use)."
+                        strong { "Pseudonymous." }
+                        " We do not store your name, e-mail address or network (IP) address. What we store is listed \
+                         below; the cookie with your browser's id lasts " (c.cookie_days) " days. You can see, \
+                         download or delete everything stored about you on "
+                        a href="/my-data" { "your data's page" } "."
                     }
                     li { strong { "Short." } " A game takes 1 to 10 minutes." }
                     li { strong { "Voluntary." } " You may stop at any time, for any reason, by closing the page." }
                     li { strong { "Age." } " You must be 18 years or older to take part." }
-                    li { strong { "Use of the data." } " The anonymous game records may be published for research." }
+                    li {
+                        strong { "Use of the data." }
+                        " The game records, under your random id only, may be published for research."
+                    }
                     @if let Some(service) = c.recruited_through {
                         li {
                             strong { "Recruited through " (service) "." }
                             " You came here from " (service) ", which passed us your " (service)
-                            " ID; we store it with your games so the researchers can confirm \
+                            " ID; it is stored only once you accept, with your games, so the researchers can confirm \
                              your participation (and pay you). It is never published or shown on this site."
+                        }
+                    }
+                }
+                h2 { "What we store" }
+                ul class="stored-data" {
+                    @for field in STORED {
+                        li data-columns=(field.columns.join(" ")) {
+                            (field.what) " " em { (kept(field.kept, c.retention_days)) }
                         }
                     }
                 }
