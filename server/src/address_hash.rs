@@ -7,13 +7,25 @@
 //! (`crate::forgetting`).
 
 use std::fmt;
-use std::net::IpAddr;
+use std::net::{IpAddr, Ipv6Addr};
 
 use hmac::{Hmac, KeyInit, Mac};
 use sha2::Sha256;
 use sqlx::AnyPool;
 
-use crate::rate_limit::address_key;
+/// How a client address is counted by every limit: an IPv4 address as itself, an IPv6
+/// address by its /64 (one subscriber's network: a host picks any address in it at will,
+/// so a /128 costs nothing new), an IPv4-mapped IPv6 address as the IPv4 one; then hashed
+/// ([`AddressHasher::hash`]).
+fn address_key(address: IpAddr) -> IpAddr {
+    match address {
+        IpAddr::V4(_) => address,
+        IpAddr::V6(v6) => match v6.to_ipv4_mapped() {
+            Some(v4) => IpAddr::V4(v4),
+            None => IpAddr::V6(Ipv6Addr::from(u128::from(v6) & !u128::from(u64::MAX))),
+        },
+    }
+}
 
 const KEY_NAME: &str = "address-hash";
 
@@ -68,6 +80,16 @@ impl AddressHasher {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_ipv6_address_counts_by_its_64_and_an_ipv4_one_by_itself() {
+        let key = |a: &str| address_key(a.parse().unwrap());
+        assert_eq!(key("2001:db8:1:2:aaaa::1"), key("2001:db8:1:2:ffff:1:2:3"));
+        assert_eq!(key("2001:db8:1:2:aaaa::1"), "2001:db8:1:2::".parse::<IpAddr>().unwrap());
+        assert_ne!(key("2001:db8:1:2::1"), key("2001:db8:1:3::1"));
+        assert_ne!(key("203.0.113.9"), key("203.0.113.10"));
+        assert_eq!(key("::ffff:203.0.113.9"), key("203.0.113.9"));
+    }
 
     #[test]
     fn one_network_one_hash_and_the_key_matters() {

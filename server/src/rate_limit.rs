@@ -9,7 +9,7 @@
 
 use std::collections::HashMap;
 use std::hash::Hash;
-use std::net::{IpAddr, Ipv6Addr, SocketAddr};
+use std::net::{IpAddr, SocketAddr};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
@@ -121,7 +121,7 @@ impl<K: Hash + Eq + Copy> RateLimiter<K> {
 
 /// The limits of one server.
 pub struct RateLimits {
-    /// Keyed by the address's hash, as every limit on addresses is.
+    /// Keyed by the address's hash (`crate::address_hash`), as every limit on addresses is.
     pub per_address: Option<RateLimiter<AddressHash>>,
     pub per_participant: Option<RateLimiter<Uuid>>,
     /// The header a trusted reverse proxy puts the client's address in (its last entry
@@ -138,20 +138,6 @@ pub struct RateLimits {
     pub pending_per_address: Option<PendingByAddress>,
     /// What every limit on addresses counts an address by: its keyed hash.
     pub addresses: AddressHasher,
-}
-
-/// How a client address is counted by every limit: an IPv4 address as itself, an IPv6
-/// address by its /64 (one subscriber's network: a host picks any address in it at will,
-/// so a /128 costs nothing new), an IPv4-mapped IPv6 address as the IPv4 one; then hashed
-/// (`crate::address_hash`).
-pub fn address_key(address: IpAddr) -> IpAddr {
-    match address {
-        IpAddr::V4(_) => address,
-        IpAddr::V6(v6) => match v6.to_ipv4_mapped() {
-            Some(v4) => IpAddr::V4(v4),
-            None => IpAddr::V6(Ipv6Addr::from(u128::from(v6) & !u128::from(u64::MAX))),
-        },
-    }
 }
 
 impl RateLimits {
@@ -352,16 +338,6 @@ mod tests {
             "the entry the proxy appended"
         );
         assert_eq!(limits.client_address(&HeaderMap::new(), Some(peer)), Some(peer.ip()));
-    }
-
-    #[test]
-    fn an_ipv6_address_counts_by_its_64_and_an_ipv4_one_by_itself() {
-        let key = |a: &str| address_key(a.parse().unwrap());
-        assert_eq!(key("2001:db8:1:2:aaaa::1"), key("2001:db8:1:2:ffff:1:2:3"));
-        assert_eq!(key("2001:db8:1:2:aaaa::1"), "2001:db8:1:2::".parse::<IpAddr>().unwrap());
-        assert_ne!(key("2001:db8:1:2::1"), key("2001:db8:1:3::1"));
-        assert_ne!(key("203.0.113.9"), key("203.0.113.10"));
-        assert_eq!(key("::ffff:203.0.113.9"), key("203.0.113.9"));
     }
 
     #[test]
