@@ -2,7 +2,8 @@
 //! list of stored fields covers every column of the tables with participant data in the
 //! database a real server made; a study link's ids are held in a cookie until consent and
 //! stored only then; the cookies last `--participant-cookie-days`; the rate-limit buckets
-//! hold a keyed hash of the address, never the address; `--retention-days` deletes old
+//! hold a keyed hash of the address, never the address, and a stale one is deleted on
+//! time; `--retention-days` deletes old
 //! recruiter ids and user agents. Runs on SQLite and, with SWARM_TEST_POSTGRES_URL, on
 //! PostgreSQL.
 
@@ -212,6 +213,32 @@ async fn rate_limits_keep_no_address() {
             "a keyed hash: {buckets:?}"
         );
         assert!(buckets.iter().all(|(b,)| !b.contains("127.0.0.1")), "{buckets:?}");
+
+        // A bucket past its window is deleted on time, with no traffic at all.
+        let pool = server.db_writer().await;
+        sqlx::query(
+            "INSERT INTO rate_limit_buckets (bucket, tokens, at_ms, allowed) VALUES ('address:stale', 1, 0, 1)",
+        )
+        .execute(&pool)
+        .await
+        .unwrap();
+        let started = std::time::Instant::now();
+        loop {
+            let (left,): (i64,) =
+                sqlx::query_as("SELECT COUNT(*) FROM rate_limit_buckets WHERE bucket = 'address:stale'")
+                    .fetch_one(&pool)
+                    .await
+                    .unwrap();
+            if left == 0 {
+                break;
+            }
+            assert!(
+                started.elapsed() < Duration::from_secs(45),
+                "a stale bucket outlived the 30 s prune"
+            );
+            tokio::time::sleep(Duration::from_millis(250)).await;
+        }
+        pool.close().await;
     } else {
         assert_eq!(buckets, [], "a SQLite server keeps its buckets in memory");
     }
