@@ -214,6 +214,22 @@ async fn rate_limits_keep_no_address() {
         );
         assert!(buckets.iter().all(|(b,)| !b.contains("127.0.0.1")), "{buckets:?}");
 
+        // A second server on the store reads the same key: one address, one bucket.
+        let second = Server::start_on_database(
+            &server.database_url,
+            &["--rate-limit-address", "600", "--rate-limit-participant", "600"],
+        );
+        let (status, _) = Browser::new(&second).get(&second, "/").await;
+        assert_eq!(status, StatusCode::OK);
+        let pool = server.db().await;
+        let (addresses,): (i64,) =
+            sqlx::query_as("SELECT COUNT(*) FROM rate_limit_buckets WHERE bucket LIKE 'address:%'")
+                .fetch_one(&pool)
+                .await
+                .unwrap();
+        pool.close().await;
+        assert_eq!(addresses, 1, "the servers share one key");
+
         // A bucket past its window is deleted on time, with no traffic at all.
         let pool = server.db_writer().await;
         sqlx::query(
