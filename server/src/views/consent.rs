@@ -52,9 +52,10 @@ pub fn consent_page(c: &Consent) -> Markup {
                 ul {
                     li {
                         strong { "Pseudonymous." }
-                        " We do not store your name, e-mail address or network (IP) address. What we store is listed \
-                         below; the cookie with your browser's id lasts " (c.cookie_days) " days. You can see, \
-                         download or delete everything stored about you on "
+                        " We do not store your name, e-mail address or network (IP) address (only a keyed \
+                         hash of it, for minutes, against floods of requests). What we store is listed below; \
+                         the cookie with your browser's id lasts " (c.cookie_days) " days. You can see, download \
+                         or delete everything stored about you on "
                         a href="/my-data" { "your data's page" } "."
                     }
                     li { strong { "Short." } " A game takes 1 to 10 minutes." }
