@@ -5,9 +5,9 @@
 use uuid::Uuid;
 
 /// Participants known to have consented, so their requests need no database read. Safe to
-/// keep in memory, and with several servers on one database: a participant row is never
-/// deleted and consent is never withdrawn, so "consented" stays true; everyone else is read
-/// from the database. Bounded: when full it starts again empty (a read each for a while).
+/// keep in memory, and with several servers on one database: consent is withdrawn only
+/// with the participant (`crate::withdrawal`), whose cookie the withdrawal clears, so no
+/// request names them again; everyone else is read from the database. Bounded: when full it starts again empty (a read each for a while).
 #[derive(Default)]
 pub struct ConsentedParticipants {
     ids: std::sync::Mutex<std::collections::HashSet<Uuid>>,
@@ -22,6 +22,14 @@ impl ConsentedParticipants {
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner)
             .contains(id)
+    }
+
+    /// Forgets a withdrawn participant.
+    pub fn remove(&self, id: &Uuid) {
+        self.ids
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .remove(id);
     }
 
     pub fn insert(&self, id: Uuid) {

@@ -38,6 +38,7 @@ mod svg;
 mod timestamp;
 mod trials;
 mod verification;
+mod withdrawal;
 
 // The tools.
 mod cli;

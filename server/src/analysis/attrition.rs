@@ -32,6 +32,9 @@ pub struct AttritionRow {
     pub never_reported: u64,
     /// No record yet, younger than that.
     pub running: u64,
+    /// Started by participants who later withdrew (their trials deleted): neither finished
+    /// nor not, but still starts, so a withdrawal does not silently change a level's figures.
+    pub withdrawn: u64,
 }
 
 impl AttritionRow {
@@ -54,6 +57,7 @@ impl AttritionRow {
             Fate::Pending => &mut self.pending,
             Fate::NeverReported => &mut self.never_reported,
             Fate::Running => &mut self.running,
+            Fate::Withdrawn => &mut self.withdrawn,
         };
         *column += n;
     }
@@ -69,6 +73,7 @@ impl AttritionRow {
         self.pending += other.pending;
         self.never_reported += other.never_reported;
         self.running += other.running;
+        self.withdrawn += other.withdrawn;
     }
 
     /// Finished: won (and verified).
@@ -76,8 +81,8 @@ impl AttritionRow {
         self.won
     }
 
-    /// Not finished: abandoned for any reason, or never reported. Pending, running and
-    /// rejected starts are neither (their end is unknown, or their record untrue).
+    /// Not finished: abandoned for any reason, or never reported. Pending, running,
+    /// rejected and withdrawn starts are neither (their end is unknown, untrue or deleted).
     pub fn not_finished(&self) -> u64 {
         self.time_limit + self.idle + self.left + self.reason_not_recorded + self.never_reported
     }

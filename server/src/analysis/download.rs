@@ -16,7 +16,7 @@ use tokio_stream::wrappers::ReceiverStream;
 use super::download_limit::{DownloadLimit, Ended};
 use super::pseudonym::published_participant;
 use crate::trials::export::download_sql;
-use crate::trials::filters::ResultsFilter;
+use crate::trials::filters::{ResultsFilter, SourceFilter};
 use crate::trials::sql::bind_all;
 
 /// The columns of a download, in order, with what they mean.
@@ -119,23 +119,24 @@ fn csv_header(with_logs: bool) -> String {
     csv_record(&names)
 }
 
-/// One database row of the download query as its fields, in [`COLUMNS`] order.
-struct Trial {
-    id: String,
+/// One database row of the download query as its fields, in [`COLUMNS`] order (also what
+/// `/my-data` shows a participant of their own trials).
+pub struct Trial {
+    pub id: String,
     origin: String,
     source: String,
-    status: String,
+    pub status: String,
     /// `None` for an imported trial whose participant is unknown (the view's NULL).
     participant: Option<String>,
-    game: String,
+    pub game: String,
     variant: String,
     definition_version: Option<String>,
     parameter: String,
-    outcome: String,
+    pub outcome: String,
     end_reason: Option<String>,
     completion_ticks: i64,
     score: Option<f64>,
-    created_at: String,
+    pub created_at: String,
     participant_trial_index: Option<i64>,
     first_at_level: bool,
     controller: Option<String>,
@@ -189,7 +190,7 @@ impl Trial {
     }
 
     /// The parameter as it reads: a number, or a name without JSON quotes.
-    fn parameter_text(&self) -> String {
+    pub fn parameter_text(&self) -> String {
         match serde_json::from_str::<Value>(&self.parameter) {
             Ok(Value::String(s)) => s,
             _ => self.parameter.clone(),
@@ -203,7 +204,7 @@ impl Trial {
         Some(published_participant(&self.origin, participant))
     }
 
-    fn seconds(&self) -> f64 {
+    pub fn seconds(&self) -> f64 {
         self.completion_ticks as f64 / f64::from(TICK_HZ)
     }
 
@@ -244,6 +245,13 @@ impl Trial {
     }
 
     fn json_line(&self, with_logs: bool) -> String {
+        let mut line = self.json(with_logs).to_string();
+        line.push('\n');
+        line
+    }
+
+    /// The row as a JSON object, keyed by [`COLUMNS`]' names.
+    pub fn json(&self, with_logs: bool) -> Value {
         let parameter: Value = serde_json::from_str(&self.parameter).unwrap_or(Value::Null);
         let mut object = json!({
             "trial_id": self.id,
@@ -280,10 +288,33 @@ impl Trial {
                 .unwrap_or(Value::Null);
             object["input_log"] = log;
         }
-        let mut line = object.to_string();
-        line.push('\n');
-        line
+        object
     }
+}
+
+/// Every trial of `participant` (ours, the cookie's id), their own and the automatic
+/// controller's runs they started, whatever its status, with input logs and their
+/// recruiter ids: the participant's copy of their data (`/my-data.json`). Few rows: read
+/// whole.
+pub async fn participant_trials(pool: &AnyPool, participant: &str) -> sqlx::Result<Vec<Trial>> {
+    let mut trials = Vec::new();
+    for origin in [SourceFilter::Live, SourceFilter::Ai] {
+        let filter = ResultsFilter {
+            origin,
+            mine: true,
+            all_statuses: true,
+            input_logs: true,
+            ..ResultsFilter::default()
+        };
+        let (sql, binds) = download_sql(None, &filter, participant, true);
+        let rows = bind_all!(sqlx::query(sqlx::AssertSqlSafe(crate::db::numbered(&sql))), binds)
+            .fetch_all(pool)
+            .await?;
+        for row in &rows {
+            trials.push(Trial::from_row(row)?);
+        }
+    }
+    Ok(trials)
 }
 
 /// Rows sent to the response per channel message, and messages buffered: memory stays at a

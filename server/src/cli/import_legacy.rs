@@ -14,20 +14,13 @@ pub struct ImportArgs {
     /// The original site's CSV export, e.g. show_results1014.csv.
     pub file: PathBuf,
 
-    /// The store (the same default as `serve`): sqlite://FILE, created if missing, or
-    /// postgres://…; migrated if behind.
-    #[arg(
-        long,
-        env = "DATABASE_URL",
-        default_value = "sqlite://data/swarmcontrol.db",
-        hide_env_values = true
-    )]
-    pub database_url: String,
+    #[command(flatten)]
+    pub store: super::store_arg::StoreArg,
 }
 
 /// `swarmcontrol import-legacy`: imports the file and prints the report on stdout.
 pub async fn run(args: &ImportArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let store = db::connect(&args.database_url).await?;
+    let store = db::connect(&args.store.database_url).await?;
     let result = legacy::import_file(&store.pool, &args.file).await;
     store.pool.close().await;
     print!("{}", result?);

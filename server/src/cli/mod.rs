@@ -2,7 +2,7 @@
 //! over library functions that live with their domain (the server's modules, the core's
 //! controller and lab). `serve` is the web server; the others are the research tools.
 //!
-//! A new subcommand (replay, plan, withdraw, …) is a module here with its `Args` and a
+//! A new subcommand (replay, plan, …) is a module here with its `Args` and a
 //! `run`, a variant of [`Command`] and its arm in [`run`].
 
 pub mod check_code;
@@ -12,7 +12,9 @@ pub mod import_legacy;
 pub mod lab;
 mod pool;
 pub mod serve;
+mod store_arg;
 pub mod sweep;
+pub mod withdraw;
 
 use clap::{Parser, Subcommand};
 
@@ -47,6 +49,10 @@ pub enum Command {
     /// Checks a participant's completion code against the study's --completion-secret
     /// (exit 0: it is theirs; 1: it is not).
     CheckCode(check_code::CheckCodeArgs),
+    /// Withdraws a participant: deletes their trials, starts, held levels, recruiter ids and
+    /// participant row (their starts kept only as counts per level and day) and prints what
+    /// was deleted.
+    Withdraw(withdraw::WithdrawArgs),
 }
 
 /// Runs a subcommand. A failure is printed as `swarmcontrol NAME: reason` and ends the
@@ -60,6 +66,7 @@ pub fn run(command: Command) -> Result<(), Box<dyn std::error::Error>> {
         Command::Lab(args) => exit_on_error("lab", 2, lab::run(&args)),
         Command::CheckExperiment(args) => exit_on_error("check-experiment", 1, check_experiment::run(&args)),
         Command::CheckCode(args) => exit_on_error("check-code", 1, check_code::run(&args)),
+        Command::Withdraw(args) => exit_on_error("withdraw", 1, runtime.block_on(withdraw::run(&args))),
     }
     Ok(())
 }

@@ -4,6 +4,7 @@ pub mod api;
 pub mod completions;
 pub mod health;
 mod level_query;
+pub mod my_data;
 pub mod pages;
 pub mod play;
 pub mod preview;

@@ -74,7 +74,9 @@ async fn report_for(
     if filter.from.is_none() && filter.to.is_none() && !filter.mine {
         // Read before the table is locked: the starts not (yet) verified, which are few.
         let unfinished = if with_starts {
-            Some(trials::attrition::unfinished(pool, game.name, now).await?)
+            let mut starts = trials::attrition::unfinished(pool, game.name, now).await?;
+            starts.extend(trials::withdrawn::starts(pool, game.name, filter).await?);
+            Some(starts)
         } else {
             None
         };
@@ -89,7 +91,8 @@ async fn report_for(
         return Ok(report::build(game, filter, counts, won, attrition));
     }
     let attrition = if with_starts {
-        let starts = trials::attrition::of_starts(pool, game.name, filter, participant, now).await?;
+        let mut starts = trials::attrition::of_starts(pool, game.name, filter, participant, now).await?;
+        starts.extend(trials::withdrawn::starts(pool, game.name, filter).await?);
         Some(attrition::build(&levels, fate_counts(&starts)))
     } else {
         None

@@ -43,6 +43,9 @@ pub enum Fate {
     Pending,
     NeverReported,
     Running,
+    /// Its participant withdrew: the trial is deleted, only its level and day are counted
+    /// (`super::withdrawn`).
+    Withdrawn,
 }
 
 impl Fate {

@@ -20,7 +20,8 @@
 //! * [`assignments`]: the trials handed out, and [`holds`]: the level each participant holds
 //!   in an experiment; [`imported`]: the imported rows.
 //! * [`attrition`]: every start by people and how it ended, records or none (the results'
-//!   attrition table; its verified records come from `crate::analysis::cache`).
+//!   attrition table; its verified records come from `crate::analysis::cache`), and
+//!   [`withdrawn`]: a withdrawn participant's trials deleted, their starts kept as counts.
 //!
 //! Status, origin and outcome are typed ([`kinds`]), the record ↔ row mapping is [`rows`]
 //! (its typed columns: [`columns`]); [`filters`] is what a results request selects (its
@@ -48,5 +49,6 @@ pub mod start;
 pub mod submit;
 #[cfg(test)]
 pub mod testing;
+pub mod withdrawn;
 pub mod writer;
 pub mod writes;

@@ -29,6 +29,18 @@ pub async fn trial(pool: &AnyPool, id: &str, participant: &str) -> sqlx::Result<
         .transpose()
 }
 
+/// The browsers `participant`'s trials were sent from (their User-Agent headers as stored),
+/// for `/my-data`.
+pub async fn user_agents(pool: &AnyPool, participant: &str) -> sqlx::Result<Vec<String>> {
+    let rows: Vec<(String,)> = sqlx::query_as(
+        "SELECT DISTINCT user_agent FROM trials WHERE participant_id = $1 AND user_agent IS NOT NULL ORDER BY user_agent",
+    )
+    .bind(participant)
+    .fetch_all(pool)
+    .await?;
+    Ok(rows.into_iter().map(|(ua,)| ua).collect())
+}
+
 /// Where the trial `id` of `participant` is in its verification, and why it was rejected
 /// if it was (the end screen asks this while its verdict is pending; a read of three
 /// columns, not the record).

@@ -74,7 +74,10 @@ fn shell(title: &str, head: Markup, body: Markup) -> Markup {
                     }
                 }
                 main { (body) }
-                footer class="site-footer" { "SwarmControl: a research platform for controlling robot swarms." }
+                footer class="site-footer" {
+                    "SwarmControl: a research platform for controlling robot swarms. "
+                    a href="/my-data" { "Your data" }
+                }
             }
         }
     }

@@ -13,6 +13,7 @@ pub mod error;
 mod form;
 pub mod landing;
 pub mod layout;
+pub mod my_data;
 pub mod play;
 pub mod results;
 pub mod stars;

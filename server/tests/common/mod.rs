@@ -456,7 +456,13 @@ impl Browser {
     /// A browser whose participant has accepted the consent form.
     pub async fn consented(server: &Server) -> Self {
         let browser = Self::new(server);
-        let accepted = browser
+        browser.accept_consent(server).await;
+        browser
+    }
+
+    /// Accepts the consent form as the browser's current participant.
+    pub async fn accept_consent(&self, server: &Server) {
+        let accepted = self
             .http
             .post(server.url("/consent"))
             .header(reqwest::header::CONTENT_TYPE, "application/x-www-form-urlencoded")
@@ -465,7 +471,6 @@ impl Browser {
             .await
             .unwrap();
         assert_eq!(accepted.status(), reqwest::StatusCode::SEE_OTHER);
-        browser
     }
 
     /// POSTs JSON to a path and reads the answer as JSON, whatever its status.

@@ -46,6 +46,7 @@ fn table(parameter_label: &str, label: &str, a: &AttritionReport) -> Markup {
         "Awaiting verification",
         "Never reported",
         "Still running",
+        "Withdrawn",
     ]);
     html! {
         div class="table-scroll" {
@@ -61,7 +62,8 @@ fn table(parameter_label: &str, label: &str, a: &AttritionReport) -> Markup {
         p class="attrition-note" {
             "Left: the page was closed or left while the trial ran (the browser's report). Never reported: no \
              record " (a.never_reported_after_minutes) " minutes after the start (a trial lasts at most 15 minutes \
-             of play and its idle pause); still running: no record yet, and younger than that."
+             of play and its idle pause); still running: no record yet, and younger than that. Withdrawn: \
+             started by participants who later withdrew and had their data deleted; only the count is kept."
         }
     }
 }
@@ -80,6 +82,7 @@ fn row_cells(row: &AttritionRow, unrecorded: bool) -> Markup {
             td class="num" { (row.pending) }
             td class="num" { (row.never_reported) }
             td class="num" { (row.running) }
+            td class="num" { (row.withdrawn) }
         }
     }
 }
@@ -89,8 +92,8 @@ fn finishing(a: &AttritionReport) -> Markup {
     html! {
         p class="finishing-test" {
             "Finished (won) against not finished (abandoned at the time limit, idle or by leaving, or never \
-             reported), per group; trials awaiting verification, still running or rejected by replay are left \
-             out: "
+             reported), per group; trials awaiting verification, still running, rejected by replay or withdrawn \
+             are left out: "
             @match &a.finishing_test {
                 Some(t) => { (figures(t)) }
                 None => { "not enough trials for a test." }
