@@ -38,6 +38,9 @@
 //     to its end, and its share saved is verified and shown.
 //  9. The results page of an experiment shows its ANOVA table (F, p; on the phone the p
 //     column ends within the screen) and its plots at a readable size.
+// 10. On the desktop, last: /my-data reached from the footer shows the participant's id and
+//     trials, the withdrawal is confirmed and says what it deleted, and the landing is then
+//     a fresh visitor's (a new id, no stars, consent asked again).
 //
 // Any uncaught page error, console error or Content-Security-Policy violation fails the
 // step it happened in.
@@ -631,6 +634,39 @@ async function resultsPage({ page }, kind) {
   await shot(page, `${kind}-results`);
 }
 
+/**
+ * /my-data from the footer: the participant's id and trials; the withdrawal confirmed by its
+ * checkbox; afterwards the cookies are cleared and the landing is a fresh visitor's (a new
+ * id, no stars, consent asked before a game). Last of the desktop steps: it deletes this
+ * visitor's trials.
+ */
+async function withdrawal({ context, page }, kind) {
+  const participant = async () => (await context.cookies()).find((c) => c.name === 'participant')?.value;
+  await page.goto(`${server.base}/`);
+  const before = await participant();
+  check(await page.locator('.star.filled').count() > 0, 'expected the stars of the wins before the withdrawal');
+  await Promise.all([page.waitForNavigation(), page.locator('footer a[href="/my-data"]').click()]);
+  check(new URL(page.url()).pathname === '/my-data', `expected the footer's link to reach /my-data, got ${page.url()}`);
+  const text = await page.locator('section.my-data').innerText();
+  check(text.includes(before), `expected /my-data to show the participant's id ${before}`);
+  const rows = await page.locator('table.my-trials tbody tr').count();
+  check(rows > 0, 'expected the trials played on /my-data');
+  await shot(page, `${kind}-my-data`);
+  await page.getByLabel('I understand this cannot be undone').check();
+  await Promise.all([page.waitForNavigation(), page.getByRole('button', { name: 'Withdraw and delete my data' }).click()]);
+  const said = await page.locator('main').innerText();
+  check(/Your data is deleted/.test(said) && said.includes(`${rows} games you played`), `expected the withdrawal to say what it deleted: ${said}`);
+  const left = (await context.cookies()).map((c) => c.name);
+  check(!left.includes('participant') && !left.includes('consent'), `expected the cookies cleared, still there: ${left.join(', ')}`);
+  await shot(page, `${kind}-withdrawn`);
+  await page.goto(`${server.base}/`);
+  const after = await participant();
+  check(after && after !== before, `expected a new participant on the landing after the withdrawal, got ${after}`);
+  check(await page.locator('.star.filled').count() === 0, 'expected no stars for a fresh visitor');
+  await Promise.all([page.waitForNavigation(), page.locator('a[href="/play/varying-number"]').first().click()]);
+  check(new URL(page.url()).pathname === '/consent', `expected consent to be asked again, got ${page.url()}`);
+}
+
 try {
   check(fs.existsSync(keyboardWin), `expected the keyboard autopilot at ${keyboardWin}: cargo test --workspace --no-run builds it`);
   server = await startServer(dir, ['--import-legacy', legacyExport, '--experiments', path.join(repo, 'experiments')], databaseUrl);
@@ -662,6 +698,9 @@ try {
       }
     }
     await step(`${on}: the results page shows its ANOVA and plots`, visit, () => resultsPage(visit, kind));
+    if (kind === 'desktop') {
+      await step(`${on}: /my-data from the footer, the withdrawal confirmed, then a fresh visitor`, visit, () => withdrawal(visit, kind));
+    }
     await visit.context.close();
   }
   console.log(`All ${passed.length} browser steps passed on ${store} in ${((Date.now() - started) / 1000).toFixed(1)} s; screenshots in tests/e2e/screenshots/`);
