@@ -655,7 +655,12 @@ async function withdrawal({ context, page }, kind) {
   await page.getByLabel('I understand this cannot be undone').check();
   await Promise.all([page.waitForNavigation(), page.getByRole('button', { name: 'Withdraw and delete my data' }).click()]);
   const said = await page.locator('main').innerText();
-  check(/Your data is deleted/.test(said) && said.includes(`${rows} games you played`), `expected the withdrawal to say what it deleted: ${said}`);
+  // The table lists their games and the automatic controller's runs they started.
+  const deleted = (what) => Number((said.match(new RegExp(`(\\d+) ${what}`)) || [0, 0])[1]);
+  check(
+    /Your data is deleted/.test(said) && deleted('games you played') > 0 && deleted('games you played') + deleted('runs of the automatic controller') === rows,
+    `expected the withdrawal to say it deleted the ${rows} trials /my-data listed: ${said}`,
+  );
   const left = (await context.cookies()).map((c) => c.name);
   check(!left.includes('participant') && !left.includes('consent'), `expected the cookies cleared, still there: ${left.join(', ')}`);
   await shot(page, `${kind}-withdrawn`);
