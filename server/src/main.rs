@@ -43,6 +43,7 @@ mod timestamp;
 mod trials;
 mod verification;
 mod withdrawal;
+mod wording;
 
 // The tools.
 mod cli;

@@ -49,11 +49,8 @@ impl AppState {
     /// Fails on a `--balanced` name that is no game, so a typo cannot silently leave an
     /// experiment on uniform assignment, and on completion settings or a researcher key
     /// that cannot be right.
-    pub fn new(
-        store: crate::db::Store,
-        config: &ServeConfig,
-        addresses: crate::address_hash::AddressHasher,
-    ) -> Result<Self, String> {
+    /// Only then reads the store (the deployment's address key, made at the first start).
+    pub async fn new(store: crate::db::Store, config: &ServeConfig) -> Result<Self, String> {
         let balanced = config
             .balanced
             .iter()
@@ -65,6 +62,9 @@ impl AppState {
             .collect::<Result<Vec<_>, _>>()?;
         let completion = crate::recruitment::completion::Completion::from_config(config)?.map(Arc::new);
         let researcher_key = crate::researcher::check_key(config.researcher_key.as_deref())?.map(Arc::from);
+        let addresses = crate::address_hash::AddressHasher::load(&store.pool)
+            .await
+            .map_err(|e| format!("the address key cannot be read or stored: {e}"))?;
         // Servers sharing a PostgreSQL share their rate limits through it.
         let shared_buckets = match store.backend {
             crate::db::Backend::Postgres => Some(crate::shared_buckets::SharedBuckets::new(&config.database_url)?),

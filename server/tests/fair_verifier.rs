@@ -232,7 +232,10 @@ async fn a_stored_trial_sent_again_gets_its_receipt_whatever_the_bounds() {
     let browser = Browser::new(&server);
     let a = ai_start(&browser, &server).await;
     let record = idle_log(&a, time_limit_ticks());
-    assert_eq!(submit(&browser, &server, &a, &record).await.status(), StatusCode::CREATED);
+    assert_eq!(
+        submit(&browser, &server, &a, &record).await.status(),
+        StatusCode::CREATED
+    );
     for _ in 0..2 {
         let again = submit(&browser, &server, &a, &record).await;
         assert_eq!(again.status(), StatusCode::OK, "the retry gets the stored receipt");
@@ -258,7 +261,11 @@ async fn an_address_has_a_bound_on_its_pending_trials_whoever_sends_them() {
         if i < 2 {
             assert_eq!(response.status(), StatusCode::CREATED, "trial {i} within the bound");
         } else {
-            assert_too_many(response, "from this address: 2 trials are awaiting verification (at most 2)").await;
+            assert_too_many(
+                response,
+                "from this address: 2 trials are awaiting verification (at most 2)",
+            )
+            .await;
             assert_eq!(trial(&browser, &server, &a["trial_id"]).await.0, StatusCode::NOT_FOUND);
         }
         sent.push(a["trial_id"].as_str().unwrap().to_owned());
@@ -287,7 +294,11 @@ async fn a_replay_that_panics_rejects_its_trial_and_the_next_is_verified() {
     let server = Server::start_with_env(&[], &[("SWARMCONTROL_TEST_PANIC_ON_SEED", &seed.to_string())]);
     let browser = Browser::new(&server);
     let body = json!({"game": "varying-number", "controller": Preset::NAMES[0], "parameter": 10, "seed": seed});
-    let a: Value = post(&browser, &server, "/api/trials/start", &body).await.json().await.unwrap();
+    let a: Value = post(&browser, &server, "/api/trials/start", &body)
+        .await
+        .json()
+        .await
+        .unwrap();
     let response = submit(&browser, &server, &a, &idle_log(&a, 600)).await;
     assert_eq!(response.status(), StatusCode::CREATED);
     let id = a["trial_id"].as_str().unwrap();
@@ -295,17 +306,23 @@ async fn a_replay_that_panics_rejects_its_trial_and_the_next_is_verified() {
     assert_eq!(view["status"], "rejected", "{view}");
     let reason = view["rejection_reason"].as_str().unwrap_or_default();
     assert!(
-        reason.starts_with("the replay failed (the server's error, not the record's): SWARMCONTROL_TEST_PANIC_ON_SEED="),
+        reason
+            .starts_with("the replay failed (the server's error, not the record's): SWARMCONTROL_TEST_PANIC_ON_SEED="),
         "{view}"
     );
 
     // The verifier goes on: a person's trial after it is verified, and it says it is alive.
     let person = Browser::new(&server);
-    let b: Value = post(&person, &server, "/api/trials/start", &json!({"game": "varying-number"}))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let b: Value = post(
+        &person,
+        &server,
+        "/api/trials/start",
+        &json!({"game": "varying-number"}),
+    )
+    .await
+    .json()
+    .await
+    .unwrap();
     let response = submit(&person, &server, &b, &abandoned_record(&b, vec![])).await;
     assert_eq!(response.status(), StatusCode::CREATED);
     let view = person.await_verdict(&server, b["trial_id"].as_str().unwrap()).await;

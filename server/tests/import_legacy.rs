@@ -656,7 +656,12 @@ async fn a_database_holding_the_import_gets_unknown_participants_at_its_next_sta
 fn assert_no_original_values(download: &str) {
     let file = std::fs::read_to_string(common::legacy_file()).unwrap();
     let mut reader = csv::Reader::from_reader(file.as_bytes());
-    let at = reader.headers().unwrap().iter().position(|h| h == "Participant").unwrap();
+    let at = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|h| h == "Participant")
+        .unwrap();
     let values: HashSet<String> = reader
         .records()
         .map(|r| r.unwrap()[at].to_owned())
@@ -781,7 +786,11 @@ async fn serve_imports_at_start_up() {
     let (status, _) = browser.get(&server, "/").await;
     assert!(status.is_success() || status.is_redirection(), "{status}");
     // Its participants under the import's pseudonyms, one per original value, in every download.
-    for path in ["/results/trials.csv", "/results/trials.jsonl", "/results/trials.csv?status=all"] {
+    for path in [
+        "/results/trials.csv",
+        "/results/trials.jsonl",
+        "/results/trials.csv?status=all",
+    ] {
         let (status, download) = browser.get(&server, path).await;
         assert!(status.is_success(), "{path}: {status}");
         assert_no_original_values(&download);

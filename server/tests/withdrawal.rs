@@ -162,9 +162,9 @@ async fn a_participant_sees_takes_and_withdraws_their_data() {
         assert!(set.contains("Max-Age=0"), "{set}");
     }
     let said = done.text().await.unwrap();
-    assert!(said.contains("1 games you played"), "{said}");
-    assert!(said.contains("2 games handed out to you, and 1 levels held"), "{said}");
-    assert!(said.contains("1 recruiter IDs"), "{said}");
+    assert!(said.contains("1 game you played"), "{said}");
+    assert!(said.contains("2 games handed out to you, and 1 level held"), "{said}");
+    assert!(said.contains("1 recruiter ID<"), "{said}");
     assert_eq!(everything_about(&server, &id).await, 0, "every row about them is gone");
 
     // Nowhere any more, while their starts are counted as withdrawn.

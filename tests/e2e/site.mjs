@@ -658,7 +658,7 @@ async function withdrawal({ context, page }, kind) {
   // The table lists their games and the automatic controller's runs they started.
   const deleted = (what) => Number((said.match(new RegExp(`(\\d+) ${what}`)) || [0, 0])[1]);
   check(
-    /Your data is deleted/.test(said) && deleted('games you played') > 0 && deleted('games you played') + deleted('runs of the automatic controller') === rows,
+    /Your data is deleted/.test(said) && deleted('games? you played') > 0 && deleted('games? you played') + deleted('runs? of the automatic controller') === rows,
     `expected the withdrawal to say it deleted the ${rows} trials /my-data listed: ${said}`,
   );
   const left = (await context.cookies()).map((c) => c.name);

@@ -23,8 +23,7 @@ pub async fn run(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> 
             .map_err(|e| format!("--import-legacy: {e}"))?;
         eprint!("{report}"); // worded by `super::import_legacy`
     }
-    let addresses = crate::address_hash::AddressHasher::load(&store.pool).await?;
-    let state = state::AppState::new(store.clone(), &config, addresses)?;
+    let state = state::AppState::new(store.clone(), &config).await?;
     crate::forgetting::spawn(state.rate_limits.clone(), store.pool.clone(), config.retention_days);
     // Every definition served is kept by version, before any trial is assigned under it.
     experiments::store_versions(&store.pool).await?;

@@ -17,6 +17,7 @@ use swarm_core::game::{GameDefinition, Measure, ParameterDomain, ParameterValue}
 use crate::analysis::cache::{Levels, ParameterCounts};
 use crate::svg::{px, Axis, Fixed, Frame, Layout};
 use crate::trials::kinds::{Origin, Status};
+use crate::wording::plural;
 
 /// 560 × 320, a plot area of 488 × 256 px.
 const LAYOUT: Layout = Layout {
@@ -188,14 +189,6 @@ fn result_axis(measure: Measure, slowest: f64) -> Axis {
     match measure {
         Measure::CompletionTime => Axis::nice(0.0, slowest.max(1.0), 5.0),
         Measure::PercentSaved => Axis::nice(0.0, 100.0, 5.0),
-    }
-}
-
-fn plural(n: u64, one: &str, many: &str) -> String {
-    if n == 1 {
-        format!("1 {one}")
-    } else {
-        format!("{n} {many}")
     }
 }
 

@@ -6,6 +6,7 @@ use maud::{html, Markup};
 use super::layout::page;
 use crate::withdrawal::stored::StoredData;
 use crate::withdrawal::Deleted;
+use crate::wording::plural;
 
 pub fn my_data_page(d: &StoredData) -> Markup {
     page(
@@ -113,11 +114,16 @@ pub fn withdrawn_page(deleted: &Deleted) -> Markup {
             h1 { "Your data is deleted" }
             p class="withdrawn" { "You have withdrawn from the study. We deleted:" }
             ul class="deleted" {
-                li { (t.trials) " games you played" }
-                @if t.ai_trials > 0 { li { (t.ai_trials) " runs of the automatic controller you started" } }
-                li { (t.starts) " games handed out to you, and " (t.held_levels) " levels held for you" }
-                li { (deleted.recruitments) " recruiter IDs" }
-                li { (deleted.participants) " participant ID, and this browser's cookies" }
+                li { (plural(t.trials, "game you played", "games you played")) }
+                @if t.ai_trials > 0 {
+                    li { (plural(t.ai_trials, "run of the automatic controller you started", "runs of the automatic controller you started")) }
+                }
+                li {
+                    (plural(t.starts, "game handed out to you", "games handed out to you")) ", and "
+                    (plural(t.held_levels, "level held for you", "levels held for you"))
+                }
+                li { (plural(deleted.recruitments, "recruiter ID", "recruiter IDs")) }
+                li { (plural(deleted.participants, "participant ID", "participant IDs")) ", and this browser's cookies" }
             }
             p { "If you play again, you are a new visitor and will be asked for your consent again." }
             p { a href="/" { "Back to the games" } }
