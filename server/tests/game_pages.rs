@@ -259,3 +259,26 @@ async fn a_still_picture_of_any_trials_start_scene_and_a_json_400_for_a_level_th
         assert!(error.contains(says), "{query}: {error}");
     }
 }
+
+#[tokio::test]
+async fn the_end_screen_names_the_original_sites_players_only_where_their_trials_are() {
+    const ORIGINAL: &str = "by the original site's players (2013)";
+    // No import: nobody from 2013 in the plot, so not in its legend.
+    let server = Server::start();
+    let browser = Browser::consented(&server).await;
+    let id = server
+        .genuine_win(&browser, "varying-number-n30", Some(common::fresh_seed()))
+        .await;
+    let page = common::end_screen(&browser, &server, &id).await;
+    assert!(page.contains("played here") && !page.contains(ORIGINAL), "{page}");
+
+    // With the 2013 data: their trials are in the plot, and the legend says whose they are.
+    let file = common::legacy_file();
+    let server = Server::start_with_args(&["--import-legacy", file.to_str().unwrap()]);
+    let browser = Browser::consented(&server).await;
+    let id = server
+        .genuine_win(&browser, "varying-number-n30", Some(common::fresh_seed()))
+        .await;
+    let page = common::end_screen(&browser, &server, &id).await;
+    assert!(page.contains(ORIGINAL), "{page}");
+}

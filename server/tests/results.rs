@@ -571,3 +571,31 @@ async fn the_in_memory_counts_agree_with_sql_and_follow_new_trials() {
     let (status, _) = browser.get(&server, "/healthz").await;
     assert_eq!(status, StatusCode::OK);
 }
+
+#[tokio::test]
+async fn an_anova_of_groups_whose_times_do_not_vary_says_it_cannot_be_computed() {
+    // Two levels of "Varying number", each played twice in the same time by different
+    // people (an import, so no replay is needed): the groups differ, nothing varies within.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("constant.csv");
+    let mut rows = String::from("Task,Mode,Participant,Run time,Created at,Robot count,\n");
+    for (participant, seconds, robots) in [("p1", 20.0, 10), ("p2", 20.0, 10), ("p3", 40.0, 400), ("p4", 40.0, 400)] {
+        rows.push_str(&format!(
+            "maze_positioning,default,participant-{participant}-abcdefgh,{seconds:.1},2013-09-20 10:00:00 UTC,{robots},UA\n"
+        ));
+    }
+    std::fs::write(&file, rows).unwrap();
+    let server = Server::start_with_args(&["--import-legacy", file.to_str().unwrap()]);
+    let browser = Browser::consented(&server).await;
+    let (status, page) = browser.get(&server, "/results/varying-number").await;
+    assert_eq!(status, StatusCode::OK);
+    assert!(
+        page.contains("The ANOVA cannot be computed: the times do not vary within any group"),
+        "{page}"
+    );
+    assert!(
+        !page.contains("0.00e0") && !page.contains('∞'),
+        "no F = ∞, no p = 0: {page}"
+    );
+    assert!(page.contains("Welch's ANOVA: needs two groups with at least two different times each."));
+}

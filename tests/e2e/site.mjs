@@ -625,6 +625,12 @@ async function resultsPage({ page }, kind) {
   const width = page.viewportSize().width;
   const lastColumn = await anova.locator('tr').first().locator('th, td').last().boundingBox();
   check(lastColumn && lastColumn.x + lastColumn.width <= width, `expected the ANOVA table's last column (p) within the ${width} px screen, it ends at ${lastColumn && Math.round(lastColumn.x + lastColumn.width)} px`);
+  // On a desktop the attrition table fits the text column: its last column is not hidden
+  // behind the sideways scroll (a phone may scroll it).
+  if (kind === 'desktop') {
+    const fits = await page.locator('table.attrition').evaluate((t) => [t.scrollWidth, t.parentElement.clientWidth]);
+    check(fits[0] <= fits[1], `expected the attrition table (${fits[0]} px) within its ${fits[1]} px column`);
+  }
   const plots = await page.locator('svg.results-plot').count();
   check(plots >= 2, `expected the results plots (svg.results-plot), found ${plots}`);
   for (const plot of await page.locator('svg.results-plot').all()) {

@@ -28,7 +28,7 @@ use crate::recruitment::referral::Service;
 use crate::state::AppState;
 use crate::trials::analysable::{cutoff_key, result_key};
 use crate::trials::filters::ResultsFilter;
-use crate::trials::kinds::Status;
+use crate::trials::kinds::{Origin, Status};
 use crate::trials::own::Wins;
 use crate::trials::rows::StoredTrial;
 use crate::trials::{analysable, assignments, own};
@@ -51,6 +51,9 @@ pub struct EndScreen<'s> {
     pub plot: Markup,
     /// The cutoff of the trials in the plot and the ranking (a time measure's).
     pub cutoff_seconds: Option<i64>,
+    /// Whether the plot holds the original site's players' trials (the legend names them
+    /// only then: most experiments have none).
+    pub original_players: bool,
     /// The player's wins of the game.
     pub wins: Wins,
     /// The game after this one ("Next experiment").
@@ -115,6 +118,7 @@ pub async fn of_trial<'s>(
         )
     });
     let plot = plot::results(game, levels, cutoff, &marks, Some(&trial.id));
+    let original_players = levels.is_some_and(|l| l.values().any(|c| c.of(Origin::Imported).trials > 0));
     drop(table);
     Ok(Some(EndScreen {
         game,
@@ -123,6 +127,7 @@ pub async fn of_trial<'s>(
         ranking,
         plot,
         cutoff_seconds: measure.is_time().then_some(cutoff / 60),
+        original_players,
         wins,
         next: next_game(game),
     }))

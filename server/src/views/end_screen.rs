@@ -33,7 +33,7 @@ pub fn end_screen(e: &EndScreen) -> Markup {
                     @if let Some(cutoff) = e.cutoff_seconds { " within " (cutoff) " s" }
                     ": "
                     span class="key other" { "played here" } ", "
-                    span class="key original" { "by the original site's players (2013)" } ", "
+                    @if e.original_players { span class="key original" { "by the original site's players (2013)" } ", " }
                     span class="key mine" { "yours" }
                     " (hollow while being checked), this one ringed."
                 }

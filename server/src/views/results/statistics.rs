@@ -96,6 +96,14 @@ pub fn tests_section(report: &ResultsReport) -> Markup {
     html! {
         h2 { "Does the parameter change " (report.measure.noun().to_lowercase()) "?" }
         @match &report.anova {
+            // Constant groups that differ: F = ∞ and p = 0 in the table's arithmetic, but no
+            // F test without error variance; said like Welch's row says it.
+            Some(a) if a.within.ss == 0.0 => {
+                p class="no-test" {
+                    "The ANOVA cannot be computed: the times do not vary within any group, so there is \
+                     no variance within groups to test the differences between them against."
+                }
+            }
             Some(a) => {
                 div class="table-scroll" {
                     table class="anova" {
