@@ -387,6 +387,8 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
             "recruiter_session",
             "client_ticks_per_second",
             "client_frames_per_second",
+            "seed",
+            "final_hash",
             "input_log"
         ]
     );
@@ -415,13 +417,21 @@ async fn the_csv_download_gives_back_every_trial_exactly() {
         assert_eq!(fields[15..19], ["", "", "", ""], "nobody was recruited");
         if fields[0] == live_id {
             assert_eq!(fields[19..21], ["47.5", "23.8"], "the browser's frame report as sent");
-            let log: InputLog = serde_json::from_str(&fields[21]).unwrap();
+            assert!(
+                !fields[21].is_empty() && fields[22].len() == 16,
+                "its seed and final hash"
+            );
+            let log: InputLog = serde_json::from_str(&fields[23]).unwrap();
             let fixture: TrialRecord =
                 serde_json::from_str(include_str!("../../tests/fixtures/won-varying-number-n30.json")).unwrap();
             assert_eq!(log, fixture.input, "the input log comes back exactly");
         } else {
             assert_eq!(fields[19..21], ["", ""], "imported trials have no frame report");
-            assert_eq!(fields[21], "", "imported trials have no input log");
+            assert_eq!(
+                fields[21..24],
+                ["", "", ""],
+                "imported trials have no seed, final hash or input log"
+            );
         }
         // Identifiers no spreadsheet can take for a number, a date or a formula.
         // (Empty: an imported trial of unknown participant.)

@@ -302,7 +302,20 @@ impl fmt::Display for RuleBreach {
 
 /// How a log plays out under rules: where it ended, or the first rule it breaks.
 pub fn play_log(sim: Simulation, rules: TrialRules, log: &InputLog) -> (TrialRun, Result<End, RuleBreach>) {
+    play_log_watched(sim, rules, log, |_, _| {})
+}
+
+/// [`play_log`], showing `watch` the run before its first tick (input `None`) and after every
+/// tick it simulates with that tick's input: the derived measures see the very replay the
+/// verifier judges.
+pub fn play_log_watched(
+    sim: Simulation,
+    rules: TrialRules,
+    log: &InputLog,
+    mut watch: impl FnMut(&TrialRun, Option<ControlInput>),
+) -> (TrialRun, Result<End, RuleBreach>) {
     let mut run = TrialRun::new(sim, rules);
+    watch(&run, None);
     for input in log.iter() {
         match run.state() {
             State::Ended(end) => {
@@ -317,6 +330,7 @@ pub fn play_log(sim: Simulation, rules: TrialRules, log: &InputLog) -> (TrialRun
             State::Running => {}
         }
         run.step(input);
+        watch(&run, Some(input));
     }
     let end = match run.state() {
         State::Ended(end) => Ok(end),

@@ -8,9 +8,10 @@
 
 use std::fmt;
 
+use crate::input::ControlInput;
 use crate::record::{CheckedRecord, EndReason, Outcome, RecordError, TrialRecord};
 use crate::sim::Simulation;
-use crate::trial_run::{play_log, End, RuleBreach, TrialRules};
+use crate::trial_run::{play_log_watched, End, RuleBreach, TrialRules, TrialRun};
 
 /// Why a replay disagrees with its record.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -91,6 +92,9 @@ pub struct Checked {
     /// A verified trial's result under its game's measure where it is not the completion
     /// time (the share of robots saved): found by the replay, never taken from the record.
     pub score: Option<f64>,
+    /// A verified trial's [`Simulation::state_hash`] after its last tick: the fingerprint a
+    /// download's `final_hash` carries, so anyone's replay can be compared bit for bit.
+    pub final_hash: Option<u64>,
 }
 
 /// Replays `record` under the rules of `by` and compares; an invalid record is an error,
@@ -112,14 +116,25 @@ pub fn verify_ending(record: &TrialRecord, by: PlayedBy) -> Result<Checked, Reco
 /// experiment file never changes a stored verdict). An error only where the game cannot
 /// build the record's scene.
 pub fn verify_checked(checked: &CheckedRecord<'_>, by: PlayedBy) -> Result<Checked, RecordError> {
+    verify_watched(checked, by, |_, _| {})
+}
+
+/// [`verify_checked`], showing `watch` the replay after every tick (`swarmcontrol replay`'s
+/// derived measures): one replay gives both the verdict and what the measures see.
+pub fn verify_watched(
+    checked: &CheckedRecord<'_>,
+    by: PlayedBy,
+    watch: impl FnMut(&TrialRun, Option<ControlInput>),
+) -> Result<Checked, RecordError> {
     let (record, game) = (checked.record(), checked.game());
     let sim = Simulation::for_trial(game, &record.parameter, Some(checked.variant()), record.seed)?;
-    let (run, end) = play_log(sim, by.rules(game), &record.input);
+    let (run, end) = play_log_watched(sim, by.rules(game), &record.input, watch);
     let rejected = |m| {
         Ok(Checked {
             verdict: Verdict::Rejected(m),
             end_reason: None,
             score: None,
+            final_hash: None,
         })
     };
     let left = record.end_reason == Some(EndReason::Left);
@@ -155,5 +170,6 @@ pub fn verify_checked(checked: &CheckedRecord<'_>, by: PlayedBy) -> Result<Check
         verdict: Verdict::Verified,
         end_reason: end.reason(),
         score: (!game.measure.is_time()).then(|| run.result(game.measure)).flatten(),
+        final_hash: Some(run.sim().state_hash()),
     })
 }

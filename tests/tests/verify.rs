@@ -19,7 +19,7 @@ use swarm_core::input::{InputLog, InputRun};
 use swarm_core::record::{EndReason, Outcome, RecordError, TrialRecord};
 use swarm_core::trial_run::End;
 use swarm_core::trial_run::{RuleBreach, IDLE_TICKS_BEFORE_PAUSE};
-use swarm_core::verify::{verify, verify_ending, Checked, Mismatch, PlayedBy, Verdict};
+use swarm_core::verify::{verify, verify_ending, Mismatch, PlayedBy, Verdict};
 use swarm_tests::{played_by, won_records};
 
 #[cfg(target_arch = "wasm32")]
@@ -148,13 +148,10 @@ fn a_stated_end_reason_is_checked_where_the_replay_can_see_it() {
         // Left mid-run, or during the pause's countdown: the browser's word, believed.
         for idle in [60, IDLE_TICKS_BEFORE_PAUSE] {
             let left = with(&left_early(&honest, 30, idle), EndReason::Left);
+            let checked = verify_ending(&left, PlayedBy::Person).unwrap();
             assert_eq!(
-                verify_ending(&left, PlayedBy::Person).unwrap(),
-                Checked {
-                    verdict: Verdict::Verified,
-                    end_reason: Some(EndReason::Left),
-                    score: None,
-                },
+                (checked.verdict, checked.end_reason, checked.score),
+                (Verdict::Verified, Some(EndReason::Left), None),
                 "{}",
                 honest.game
             );

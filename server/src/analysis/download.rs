@@ -20,7 +20,7 @@ use crate::trials::filters::{ResultsFilter, SourceFilter};
 use crate::trials::sql::bind_all;
 
 /// The columns of a download, in order, with what they mean.
-pub const COLUMNS: [(&str, &str); 26] = [
+pub const COLUMNS: [(&str, &str); 28] = [
     ("trial_id", "The trial's id: a UUID (live trials, issued by the server at start; imported trials, derived from the original row)."),
     ("origin", "live: played on this site by a person; ai: played on this site by the automatic controller (/watch); imported: from another platform's export. source=all selects live and imported, never ai."),
     ("source", "Where the row comes from: live, ai, or the import's name (swarmcontrol-2013 for the original site's export of 2013-10-14)."),
@@ -46,6 +46,8 @@ pub const COLUMNS: [(&str, &str); 26] = [
     ("recruiter_session", "The participant's submission, as service:id (prolific:<SESSION_ID>, mturk:<assignmentId>); empty when the link carried none. Researcher key only, as recruiter_participant."),
     ("client_ticks_per_second", "The browser's own report, not verified: simulated ticks per wall second over the trial's running phase (pauses left out). 60 is real time; below it the device could not keep up and the game ran in slow motion (the page cuts a frame's ticks to keep drawing), so the player had more wall time per simulated second than others. Empty for imported and ai trials and trials sent by pages from before the report."),
     ("client_frames_per_second", "The browser's own report, not verified: animation frames per wall second over the running phase (each frame that ran ticks draws the new state; a 144 Hz screen gives frames without a tick). Empty where client_ticks_per_second is."),
+    ("seed", "The seed of the trial's random draws (the start scene, the noise), which with the input log and the definition replays it: `swarmcontrol replay`. Empty for imported trials."),
+    ("final_hash", "The verifier's hash of the final state of a verified trial's replay (every body's position, rotation and velocity bit for bit, and the tick; FNV-1a, 16 hex digits): a replay elsewhere that ends with the same hash played the same game. Empty for imported, pending and rejected trials and trials verified before it was kept."),
     ("input_log", "Only with input_logs=true: the run-length input log as JSON ([{\"n\":ticks,\"k\":keys,\"p\":[x,y]}]; the controller's force as \"u\":[x,y] in ten-thousandths of full force), empty for imported trials."),
 ];
 
@@ -147,6 +149,8 @@ pub struct Trial {
     recruiter_session: Option<String>,
     client_ticks_per_second: Option<f64>,
     client_frames_per_second: Option<f64>,
+    seed: Option<i64>,
+    final_hash: Option<String>,
     input_log: Option<String>,
 }
 
@@ -177,6 +181,8 @@ impl Trial {
             recruiter_session: row.try_get("recruiter_session")?,
             client_ticks_per_second: row.try_get("client_ticks_per_second")?,
             client_frames_per_second: row.try_get("client_frames_per_second")?,
+            seed: row.try_get("seed")?,
+            final_hash: row.try_get("final_hash")?,
             input_log: row.try_get("input_log")?,
         })
     }
@@ -237,6 +243,8 @@ impl Trial {
                 .unwrap_or_default(),
             optional_number(self.client_ticks_per_second),
             optional_number(self.client_frames_per_second),
+            self.seed.map(|s| s.to_string()).unwrap_or_default(),
+            self.final_hash.clone().unwrap_or_default(),
         ];
         if with_logs {
             fields.push(self.input_log.clone().unwrap_or_default());
@@ -279,6 +287,8 @@ impl Trial {
             "recruiter_session": self.recruiting_id(self.recruiter_session.as_deref()),
             "client_ticks_per_second": self.client_ticks_per_second,
             "client_frames_per_second": self.client_frames_per_second,
+            "seed": self.seed,
+            "final_hash": self.final_hash,
         });
         if with_logs {
             let log = self

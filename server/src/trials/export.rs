@@ -48,7 +48,7 @@ pub fn download_sql(
          a.end_reason, a.completion_ticks, a.score, a.created_at, a.participant_trial_index, a.first_at_level, a.controller, \
          CASE WHEN a.status = '{rejected}' THEN t.rejection_reason END AS rejection_reason, \
          r.service AS recruiter, {ids}, \
-         t.client_ticks_per_second, t.client_frames_per_second, \
+         t.client_ticks_per_second, t.client_frames_per_second, t.seed, t.final_hash, \
          {logs} AS input_log FROM (SELECT * FROM ({ranked_source}) ranked WHERE {}) a \
          LEFT JOIN trials t ON t.id = a.id AND a.origin <> '{imported}' \
          LEFT JOIN trial_assignments ta ON ta.trial_id = a.id AND a.origin <> '{imported}' \

@@ -56,7 +56,7 @@ async fn ready(pool: &AnyPool, trial: ClaimedTrial) -> Replay {
 /// Who played a stored trial, from its `controller` column: the rules its replay applies
 /// (a person's: the length limit and the idle pause; the controller's: its timeout, and its
 /// NaN guard may stop it).
-fn played_by(controller: Option<&str>) -> Result<PlayedBy, String> {
+pub fn played_by(controller: Option<&str>) -> Result<PlayedBy, String> {
     match controller {
         None => Ok(PlayedBy::Person),
         Some(name) => Preset::from_name(name)
@@ -118,13 +118,14 @@ mod tests {
         assert!(again.is_empty(), "held by the lease");
         let verdicts: Vec<TrialVerdict> = replays.into_iter().map(judge).collect();
         let of = |id: &str| verdicts.iter().find(|v| v.id == id).unwrap();
+        let honest_checked = of(&honest.trial_id).verdict.clone().unwrap();
         assert_eq!(
-            of(&honest.trial_id).verdict,
-            Ok(Checked {
-                verdict: Verdict::Verified,
-                end_reason: Some(EndReason::Idle),
-                score: None
-            })
+            (honest_checked.verdict, honest_checked.end_reason, honest_checked.score),
+            (Verdict::Verified, Some(EndReason::Idle), None)
+        );
+        assert!(
+            honest_checked.final_hash.is_some(),
+            "a verified trial's final hash is kept"
         );
         assert!(
             matches!(

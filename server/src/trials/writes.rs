@@ -57,11 +57,11 @@ impl TrialVerdict {
 
     /// What the replay found beside the verdict (a rejected trial's: nothing): a verified
     /// abandoned trial's end (kept as claimed if `None`), and its score where its game's
-    /// measure is not a time.
-    fn findings(&self) -> (Option<EndReason>, Option<f64>) {
+    /// measure is not a time, and its final state's hash (16 hex digits, as downloads show it).
+    fn findings(&self) -> (Option<EndReason>, Option<f64>, Option<String>) {
         match &self.verdict {
-            Ok(c) => (c.end_reason, c.score),
-            Err(_) => (None, None),
+            Ok(c) => (c.end_reason, c.score, c.final_hash.map(swarm_core::hash::format_hash)),
+            Err(_) => (None, None, None),
         }
     }
 }
@@ -128,7 +128,7 @@ pub async fn insert(tx: &mut Tx, t: &NewTrial) -> Result<Written, sqlx::Error> {
 pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::Error> {
     for v in verdicts {
         let status = v.status();
-        let (end_reason, score) = v.findings();
+        let (end_reason, score, final_hash) = v.findings();
         // Only a pending row changes: a verdict is given once. A verified trial takes the
         // next `verified_seq`, by which the results pick it up; the numbers follow the commits
         // (SQLite's one writer; on PostgreSQL the advisory lock the writer takes, held to the
@@ -137,7 +137,7 @@ pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::E
         sqlx::query(AssertSqlSafe(format!(
             "UPDATE trials SET status = $1, rejection_reason = $2, verified_seq = CASE WHEN $3 = 1 \
              THEN (SELECT COALESCE(MAX(verified_seq), 0) + 1 FROM trials WHERE verified_seq IS NOT NULL) END, \
-             end_reason = COALESCE($5, end_reason), score = $6 WHERE id = $4 AND {PENDING}"
+             end_reason = COALESCE($5, end_reason), score = $6, final_hash = $7 WHERE id = $4 AND {PENDING}"
         )))
         .bind(status.as_str())
         .bind(v.rejection_reason())
@@ -145,6 +145,7 @@ pub async fn judge(tx: &mut Tx, verdicts: &[TrialVerdict]) -> Result<(), sqlx::E
         .bind(&v.id)
         .bind(end_reason.map(EndReason::as_str))
         .bind(score)
+        .bind(final_hash)
         .execute(&mut **tx)
         .await?;
     }
