@@ -38,6 +38,7 @@ pub mod input;
 pub mod lab;
 pub mod look;
 pub mod matching;
+pub mod measures;
 pub mod mouse;
 pub mod outcome;
 pub mod record;

@@ -11,6 +11,7 @@ mod connections;
 pub mod import_legacy;
 pub mod lab;
 mod pool;
+pub mod replay;
 pub mod serve;
 mod store_arg;
 pub mod sweep;
@@ -53,6 +54,11 @@ pub enum Command {
     /// participant row (their starts kept only as counts per level and day) and prints what
     /// was deleted.
     Withdraw(withdraw::WithdrawArgs),
+    /// Re-verifies JSON Lines downloads made with input logs: replays every verified trial
+    /// under its definition on every core and says per trial whether the replay gives the
+    /// row's outcome, time, score and final-state hash (exit 1 when any differs);
+    /// --measures OUT.csv writes the derived measures (docs/data-dictionary.md).
+    Replay(replay::ReplayArgs),
 }
 
 /// Runs a subcommand. A failure is printed as `swarmcontrol NAME: reason` and ends the
@@ -67,6 +73,7 @@ pub fn run(command: Command) -> Result<(), Box<dyn std::error::Error>> {
         Command::CheckExperiment(args) => exit_on_error("check-experiment", 1, check_experiment::run(&args)),
         Command::CheckCode(args) => exit_on_error("check-code", 1, check_code::run(&args)),
         Command::Withdraw(args) => exit_on_error("withdraw", 1, runtime.block_on(withdraw::run(&args))),
+        Command::Replay(args) => exit_on_error("replay", 1, replay::run(&args)),
     }
     Ok(())
 }
