@@ -28,7 +28,14 @@ for i in range(int(sys.argv[1])):
         "seed": r["seed"], "final_hash": None, "input_log": r["input"],
     }))
 PY
-START=$(date +%s.%N)
-"$BIN" replay "$DIR/trials.jsonl" --measures "$DIR/measures.csv" | tail -1
-END=$(date +%s.%N)
-echo "$TRIALS trials replayed with measures in $(echo "$END - $START" | bc) s wall on $(nproc) core(s); $(($(wc -l <"$DIR/measures.csv") - 1)) measure rows"
+# Wall seconds of a command.
+timed() {
+  local start end
+  start=$(date +%s.%N)
+  "$@" 2>/dev/null | tail -1 >&2
+  end=$(date +%s.%N)
+  printf "%.1f" "$(echo "$end - $start" | bc)"
+}
+PLAIN=$(timed "$BIN" replay "$DIR/trials.jsonl")
+MEASURED=$(timed "$BIN" replay "$DIR/trials.jsonl" --measures "$DIR/measures.csv")
+echo "$TRIALS trials on $(nproc) core(s): replayed in $PLAIN s, replayed with measures in $MEASURED s; $(($(wc -l <"$DIR/measures.csv") - 1)) measure rows"
