@@ -60,6 +60,7 @@ pub const STORED: &[StoredField] = &[
             "trials.input_log",
             "trials.end_reason",
             "trials.score",
+            "trials.final_hash",
             "trials.started_at",
             "trials.created_at",
             "trial_assignments.created_at",
