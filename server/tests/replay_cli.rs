@@ -1,8 +1,8 @@
 //! `swarmcontrol replay` against a real server's download: an untouched JSON Lines download
 //! with input logs replays to every row's outcome, time and final-state hash; a row whose
 //! time, outcome or hash is changed, or whose log is cut, fails the run naming the row; a
-//! download without logs is refused saying how to make one; `--measures` gives the derived
-//! measures a hand count gives. Runs on SQLite and, with SWARM_TEST_POSTGRES_URL, on
+//! download without logs is refused saying how to make one; a file experiment's trial needs
+//! its file (`--experiments`); `--measures` gives the derived measures a hand count gives. Runs on SQLite and, with SWARM_TEST_POSTGRES_URL, on
 //! PostgreSQL.
 
 mod common;
@@ -26,18 +26,23 @@ async fn verified_download(server: &Server) -> (Vec<Value>, String) {
     let record = abandoned_record(&a, vec![InputRun::keys(60, 2)]);
     let abandoned = submit_record(&player, server, &a, &serde_json::to_value(&record).unwrap()).await;
     assert_eq!(player.await_verdict(server, &abandoned).await["status"], "verified");
+    let rows = download_with_logs(server).await;
+    assert_eq!(rows.len(), 4, "{rows:?}");
+    for row in &rows {
+        assert!(row["final_hash"].as_str().is_some_and(|h| h.len() == 16), "{row}");
+    }
+    (rows, abandoned)
+}
+
+/// The server's download of every verified trial with input logs, as JSON rows.
+async fn download_with_logs(server: &Server) -> Vec<Value> {
     let text = reqwest::get(server.url("/results/trials.jsonl?input_logs=true"))
         .await
         .unwrap()
         .text()
         .await
         .unwrap();
-    let rows: Vec<Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
-    assert_eq!(rows.len(), 4, "{text}");
-    for row in &rows {
-        assert!(row["final_hash"].as_str().is_some_and(|h| h.len() == 16), "{row}");
-    }
-    (rows, abandoned)
+    text.lines().map(|l| serde_json::from_str(l).unwrap()).collect()
 }
 
 fn write_rows(path: &Path, rows: &[Value]) {
@@ -197,4 +202,30 @@ async fn measures_are_those_a_hand_count_gives() {
             _ => {}
         }
     }
+}
+
+#[tokio::test]
+async fn a_file_experiment_replays_under_its_file_given_with_experiments() {
+    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("../experiments");
+    let server = Server::start_with_args(&["--experiments", folder.to_str().unwrap()]);
+    let player = Browser::consented(&server).await;
+    let a = player
+        .post_json(&server, "/api/trials/start", &json!({"game": "peg-in-hole"}))
+        .await;
+    let record = abandoned_record(&a, vec![InputRun::keys(30, 4)]);
+    let id = submit_record(&player, &server, &a, &serde_json::to_value(&record).unwrap()).await;
+    assert_eq!(player.await_verdict(&server, &id).await["status"], "verified");
+    let rows = download_with_logs(&server).await;
+    let dir = tempfile::tempdir().unwrap();
+
+    let (ok, text) = replay(dir.path(), &rows, &[]);
+    assert!(!ok);
+    let line = differs_line(&text, &id);
+    assert!(
+        line.contains("of \"peg-in-hole\" is not at hand: give its experiment file with --experiments DIR"),
+        "{line}"
+    );
+    let (ok, text) = replay(dir.path(), &rows, &["--experiments", folder.to_str().unwrap()]);
+    assert!(ok, "{text}");
+    assert!(text.contains(&format!("ok      {id}")), "{text}");
 }
