@@ -4,6 +4,9 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+/// The journal paper of the original site's experiments (docs/original.md, [J]).
+pub const DEFAULT_CITATION: &str = "S. Shahrokhi, L. Lin, C. Ertel, M. Wan and A. T. Becker, \"Steering a Swarm of Particles Using Global Inputs and Swarm Statistics\", IEEE Transactions on Robotics 34(1), 207-219, 2018.";
+
 #[derive(Args, Debug, Clone)]
 pub struct ServeConfig {
     /// A folder of experiment files (docs/experiments.md) served beside the built-in games;
@@ -174,6 +177,21 @@ pub struct ServeConfig {
     /// whose scripted players run faster than real time; never on a study's server.
     #[arg(long, env = "SWARMCONTROL_PLAUSIBILITY_SLACK_SECONDS", default_value_t = 3)]
     pub plausibility_slack_seconds: u64,
+
+    /// The licence under which `/results/<game>/dataset.zip` is published: its
+    /// `dataset_description.json`'s `license` (a URL or an SPDX identifier) and its README.
+    #[arg(
+        long,
+        env = "SWARMCONTROL_DATASET_LICENSE",
+        default_value = "https://creativecommons.org/licenses/by/4.0/"
+    )]
+    pub dataset_license: String,
+
+    /// How users of `/results/<game>/dataset.zip` are asked to cite it: its
+    /// `dataset_description.json`'s `citation` and its README. The default is the paper of
+    /// the original site's experiments (docs/original.md, [J]).
+    #[arg(long, env = "SWARMCONTROL_DATASET_CITATION", default_value = DEFAULT_CITATION)]
+    pub dataset_citation: String,
 
     /// A secret (16 characters or more) that opens the recruiting services' ids in the trial
     /// downloads: a request with `Authorization: Bearer KEY` gets them, every other download

@@ -43,6 +43,8 @@ pub struct AppState {
     pub researcher_key: Option<Arc<str>>,
     /// Downloads streamed at once and how long each waits for its client.
     pub downloads: Arc<crate::analysis::download_limit::DownloadLimit>,
+    /// The licence and citation of the datasets (`--dataset-license`, `--dataset-citation`).
+    pub dataset_terms: Arc<crate::analysis::dataset_description::Terms>,
 }
 
 impl AppState {
@@ -90,6 +92,10 @@ impl AppState {
                 config.download_streams,
                 Duration::from_secs(config.download_send_timeout_seconds.max(1)),
             )),
+            dataset_terms: Arc::new(crate::analysis::dataset_description::Terms {
+                license: config.dataset_license.clone(),
+                citation: config.dataset_citation.clone(),
+            }),
         })
     }
 

@@ -13,7 +13,7 @@
 
 mod common;
 
-use common::{end_screen, Browser, Server};
+use common::{csv_rows, end_screen, Browser, Server};
 use reqwest::header::{AUTHORIZATION, LOCATION};
 use reqwest::StatusCode;
 use serde_json::{json, Value};
@@ -106,22 +106,6 @@ async fn download(browser: &Browser, server: &Server, path: &str, key: Option<&s
     }
     let response = request.send().await.unwrap();
     (response.status(), response.text().await.unwrap())
-}
-
-/// The CSV's rows as maps from column name to value.
-fn csv_rows(body: &str) -> Vec<std::collections::HashMap<String, String>> {
-    let mut reader = csv::ReaderBuilder::new().from_reader(body.as_bytes());
-    let header: Vec<String> = reader.headers().unwrap().iter().map(str::to_owned).collect();
-    reader
-        .records()
-        .map(|r| {
-            header
-                .iter()
-                .cloned()
-                .zip(r.unwrap().iter().map(str::to_owned))
-                .collect()
-        })
-        .collect()
 }
 
 #[tokio::test]

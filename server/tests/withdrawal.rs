@@ -10,7 +10,7 @@ mod common;
 
 use std::process::Command;
 
-use common::{analysed_n, fresh_seed, Browser, Server};
+use common::{analysed_n, fresh_seed, recruited, Browser, Server};
 use reqwest::header::{CONTENT_TYPE, COOKIE};
 use reqwest::StatusCode;
 use serde_json::{json, Value};
@@ -18,17 +18,6 @@ use serde_json::{json, Value};
 const LEVEL: &str = "varying-number-n30";
 const GAME: &str = "varying-number";
 const KEY: &str = "researcher-key-for-tests-0123456789";
-
-/// A browser that came with a Prolific study link for `pid`, consented, and came again (so
-/// its recruiter id is stored whether the server stores it on arrival or at consent).
-async fn recruited(server: &Server, pid: &str) -> Browser {
-    let browser = Browser::new(server);
-    let link = format!("/?PROLIFIC_PID={pid}&STUDY_ID=study1&SESSION_ID=session1");
-    assert_eq!(browser.get(server, &link).await.0, StatusCode::OK);
-    browser.accept_consent(server).await;
-    assert_eq!(browser.get(server, &link).await.0, StatusCode::OK);
-    browser
-}
 
 /// Rows of `table` about participant `id` (the participants table: its row).
 async fn rows_of(server: &Server, table: &str, id: &str) -> i64 {

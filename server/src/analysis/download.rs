@@ -49,6 +49,19 @@ pub const COLUMNS: [(&str, &str); 26] = [
     ("input_log", "Only with input_logs=true: the run-length input log as JSON ([{\"n\":ticks,\"k\":keys,\"p\":[x,y]}]; the controller's force as \"u\":[x,y] in ten-thousandths of full force), empty for imported trials."),
 ];
 
+/// The unit of a column of [`COLUMNS`] that measures something (the datasets' `unitText`);
+/// `None` for ids, names, dates, flags and counts.
+pub fn unit(column: &str) -> Option<&'static str> {
+    match column {
+        "completion_ticks" => Some("ticks (1/60 s of simulated time)"),
+        "completion_seconds" => Some("s"),
+        "score" => Some("percent"),
+        "client_ticks_per_second" => Some("ticks per second"),
+        "client_frames_per_second" => Some("frames per second"),
+        _ => None,
+    }
+}
+
 /// CSV or JSON Lines.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
@@ -110,7 +123,7 @@ fn optional_number(value: Option<f64>) -> String {
 }
 
 /// The header line of a CSV download.
-fn csv_header(with_logs: bool) -> String {
+pub(super) fn csv_header(with_logs: bool) -> String {
     let names: Vec<String> = COLUMNS
         .iter()
         .filter(|(name, _)| with_logs || *name != "input_log")
@@ -130,7 +143,7 @@ pub struct Trial {
     participant: Option<String>,
     pub game: String,
     variant: String,
-    definition_version: Option<String>,
+    pub(super) definition_version: Option<String>,
     parameter: String,
     pub outcome: String,
     end_reason: Option<String>,
@@ -151,7 +164,7 @@ pub struct Trial {
 }
 
 impl Trial {
-    fn from_row(row: &sqlx::any::AnyRow) -> sqlx::Result<Self> {
+    pub(super) fn from_row(row: &sqlx::any::AnyRow) -> sqlx::Result<Self> {
         Ok(Self {
             id: row.try_get("id")?,
             origin: row.try_get("origin")?,
@@ -208,7 +221,7 @@ impl Trial {
         self.completion_ticks as f64 / f64::from(TICK_HZ)
     }
 
-    fn csv(&self, with_logs: bool) -> String {
+    pub(super) fn csv(&self, with_logs: bool) -> String {
         let mut fields = vec![
             self.id.clone(),
             self.origin.clone(),
@@ -244,7 +257,7 @@ impl Trial {
         csv_record(&fields)
     }
 
-    fn json_line(&self, with_logs: bool) -> String {
+    pub(super) fn json_line(&self, with_logs: bool) -> String {
         let mut line = self.json(with_logs).to_string();
         line.push('\n');
         line
@@ -319,8 +332,8 @@ pub async fn participant_trials(pool: &AnyPool, participant: &str) -> sqlx::Resu
 
 /// Rows sent to the response per channel message, and messages buffered: memory stays at a
 /// few hundred rows however large the download.
-const ROWS_PER_CHUNK: usize = 256;
-const CHUNKS_BUFFERED: usize = 4;
+pub(super) const ROWS_PER_CHUNK: usize = 256;
+pub(super) const CHUNKS_BUFFERED: usize = 4;
 
 /// The streamed response of a download of `game` (all games when `None`), with the
 /// recruiting services' ids when `recruiting_ids` (the researcher key was given); 429 when
@@ -394,16 +407,25 @@ pub fn response(
         }
     });
     let name = format!("swarmcontrol-{}-trials.{}", game.unwrap_or("all"), format.extension());
+    attachment(
+        &name,
+        format.content_type(),
+        recruiting_ids,
+        Body::from_stream(ReceiverStream::new(rx)),
+    )
+}
+
+/// A streamed download's response: the file `name` of `content_type`, never cached when it
+/// holds the recruiting services' ids.
+pub(super) fn attachment(name: &str, content_type: &str, recruiting_ids: bool, body: Body) -> Response {
     let mut response = Response::builder()
-        .header(header::CONTENT_TYPE, format.content_type())
+        .header(header::CONTENT_TYPE, content_type)
         .header(header::CONTENT_DISPOSITION, format!("attachment; filename=\"{name}\""));
     if recruiting_ids {
         // The services' ids are personal data: no cache (a browser's, a proxy's) keeps them.
         response = response.header(header::CACHE_CONTROL, "no-store");
     }
-    response
-        .body(Body::from_stream(ReceiverStream::new(rx)))
-        .expect("static headers are valid")
+    response.body(body).expect("static headers are valid")
 }
 
 #[cfg(test)]

@@ -8,6 +8,8 @@ pub mod attrition;
 pub mod cache;
 pub mod charts;
 pub mod cutoff;
+pub mod dataset;
+pub mod dataset_description;
 pub mod download;
 pub mod download_limit;
 pub mod levels;

@@ -1,6 +1,7 @@
 //! The research side: `/results` (every experiment), `/results/<game>` (its statistics and
 //! plots, without JavaScript), `/api/results/<game>` (the same numbers as JSON), downloads of
-//! every trial (`/results/<game>/trials.csv`, `.jsonl`; `/results/trials.csv` for all games)
+//! every trial (`/results/<game>/trials.csv`, `.jsonl`; `/results/trials.csv` for all games),
+//! the Psych-DS dataset (`/results/<game>/dataset.zip`)
 //! and the data dictionary (`/results/columns`). The pages are `crate::views::results`'s.
 
 use axum::extract::rejection::QueryRejection;
@@ -14,6 +15,7 @@ use swarm_core::game::{GameDefinition, ParameterValue};
 use swarm_core::games;
 
 use crate::ai_worlds::drivable;
+use crate::analysis::dataset;
 use crate::analysis::download::{self, Format, COLUMNS};
 use crate::analysis::levels::Levels;
 use crate::analysis::report::{self, ResultsReport};
@@ -172,6 +174,9 @@ async fn game_download(
     query: Pairs,
 ) -> Result<Response, PageError> {
     let game = games::find(&name).ok_or(PageError::NotFound)?;
+    if file == "dataset.zip" {
+        return dataset_download(state, participant, headers, game, query);
+    }
     let format = file
         .strip_prefix("trials.")
         .and_then(Format::from_extension)
@@ -189,6 +194,27 @@ async fn game_download(
         format,
         recruiting_ids,
     ))
+}
+
+/// `/results/<game>/dataset.zip`: the same trials as the downloads, as a Psych-DS dataset.
+fn dataset_download(
+    state: AppState,
+    participant: Participant,
+    headers: HeaderMap,
+    game: &'static GameDefinition,
+    query: Pairs,
+) -> Result<Response, PageError> {
+    let filter = ResultsFilter::parse(&pairs(query).map_err(PageError::BadRequest)?, Some(game))
+        .map_err(PageError::BadRequest)?;
+    let recruiting_ids = researcher::may_see_recruiting_ids(state.researcher_key.as_deref(), &headers)?;
+    let request = dataset::Request {
+        game,
+        filter,
+        participant: participant.id.hyphenated().to_string(),
+        recruiting_ids,
+        terms: state.dataset_terms.clone(),
+    };
+    Ok(dataset::response(state.store.pool.clone(), &state.downloads, request))
 }
 
 async fn index(State(state): State<AppState>) -> Result<Markup, PageError> {

@@ -665,3 +665,30 @@ pub fn set_cookie(response: &reqwest::Response, name: &str) -> Option<String> {
         .map(|v| v.to_str().unwrap().to_owned())
         .find(|v| v.starts_with(&format!("{name}=")))
 }
+
+/// A CSV download's rows as maps from column name to value.
+pub fn csv_rows(body: &str) -> Vec<std::collections::HashMap<String, String>> {
+    let mut reader = csv::ReaderBuilder::new().from_reader(body.as_bytes());
+    let header: Vec<String> = reader.headers().unwrap().iter().map(str::to_owned).collect();
+    reader
+        .records()
+        .map(|r| {
+            header
+                .iter()
+                .cloned()
+                .zip(r.unwrap().iter().map(str::to_owned))
+                .collect()
+        })
+        .collect()
+}
+
+/// A browser that came with a Prolific study link for `pid`, consented, and came again (so
+/// its recruiter id is stored whether the server stores it on arrival or at consent).
+pub async fn recruited(server: &Server, pid: &str) -> Browser {
+    let browser = Browser::new(server);
+    let link = format!("/?PROLIFIC_PID={pid}&STUDY_ID=study1&SESSION_ID=session1");
+    assert_eq!(browser.get(server, &link).await.0, reqwest::StatusCode::OK);
+    browser.accept_consent(server).await;
+    assert_eq!(browser.get(server, &link).await.0, reqwest::StatusCode::OK);
+    browser
+}
