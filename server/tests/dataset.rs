@@ -273,6 +273,16 @@ async fn a_dataset_holds_the_filters_trials_as_psych_ds() {
         [&recruited_win, &withdrawn_win].iter().map(|s| s.to_string()).collect()
     );
     assert!(!recent.text(LOGS).contains(&old_win));
+    // The results page links to the dataset of its own filter.
+    let (_, page) = Browser::new(&server)
+        .get(&server, &format!("/results/{GAME}?from=2024-01-01"))
+        .await;
+    let link = page
+        .split("href=\"")
+        .find_map(|s| s.split('"').next().filter(|h| h.contains("/dataset.zip")))
+        .unwrap_or_else(|| panic!("no dataset link: {page}"));
+    assert!(link.starts_with(&format!("/results/{GAME}/dataset.zip?")), "{link}");
+    assert!(link.contains("from=2024-01-01"), "{link}");
 
     // A withdrawal takes the participant's trials out of it.
     let done = leaver

@@ -58,6 +58,7 @@ pub fn game_page(
                 a href={ "/results/" (name) "/trials.jsonl?" (q) } { "JSON Lines" } " · with input logs: "
                 a href={ "/results/" (name) "/trials.csv?" (q) "&input_logs=true" } { "CSV" } " · "
                 a href={ "/results/" (name) "/trials.jsonl?" (q) "&input_logs=true" } { "JSON Lines" } " · "
+                a href={ "/results/" (name) "/dataset.zip?" (q) } { "Psych-DS dataset (zip)" } " · "
                 a href={ "/api/results/" (name) "?" (q) } { "these numbers as JSON" } " · "
                 a href="/results/columns" { "data dictionary" }
             }
