@@ -5,25 +5,13 @@
 #   bench/dataset-1m.sh [TRIALS]        (default 1000000; needs the sqlite3 CLI)
 #   BIN=path/to/swarmcontrol bench/dataset-1m.sh   (another build)
 # Builds the release server, fills a fresh database as bench/results-1m.sh does
-# (bench/lib/fill.sh), restarts the server on it, downloads the dataset once with curl and
+# (bench/lib/filled.sh), restarts the server on it, downloads the dataset once with curl and
 # checks that the zip opens and holds every trial.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TRIALS="${1:-1000000}"
-source bench/lib/server.sh
-source bench/lib/fill.sh
-release_server
-DIR="$(mktemp -d)"
-trap '[ -z "${PID:-}" ] || kill "$PID" 2>/dev/null || true; rm -rf "$DIR"' EXIT
-DB="$DIR/bench.db"
-start() { start_server --rate-limit-address 0 --rate-limit-participant 0 "$@"; }
-
-start # creates the schema
-stop_server
-
-fill_won_trials "$TRIALS"
-
-start
+source bench/lib/filled.sh
+filled_server "$TRIALS"
 peak() { awk '/VmHWM/ {printf "%.1f MiB", $2 / 1024}' "/proc/$PID/status"; }
 curl -s -o /dev/null -c "$DIR/jar" "$URL/results"
 echo "server's peak memory before the download: $(peak)"
