@@ -2,7 +2,7 @@
 //! with input logs replays to every row's outcome, time and final-state hash; a row whose
 //! time, outcome or hash is changed, or whose log is cut, fails the run naming the row; a
 //! download without logs is refused saying how to make one; a file experiment's trial needs
-//! its file (`--experiments`); `--measures` gives the derived measures a hand count gives. Runs on SQLite and, with SWARM_TEST_POSTGRES_URL, on
+//! its file (`--experiments`), or from its dataset (`dataset.zip`), which carries it; `--measures` gives the derived measures a hand count gives. Runs on SQLite and, with SWARM_TEST_POSTGRES_URL, on
 //! PostgreSQL.
 
 mod common;
@@ -54,9 +54,14 @@ fn write_rows(path: &Path, rows: &[Value]) {
 fn replay(dir: &Path, rows: &[Value], extra: &[&str]) -> (bool, String) {
     let file = dir.join("trials.jsonl");
     write_rows(&file, rows);
+    replay_file(&file, extra)
+}
+
+/// Runs `swarmcontrol replay FILE`; whether it succeeded and what it printed.
+fn replay_file(file: &Path, extra: &[&str]) -> (bool, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_swarmcontrol"))
         .arg("replay")
-        .arg(&file)
+        .arg(file)
         .args(extra)
         .output()
         .unwrap();
@@ -228,4 +233,21 @@ async fn a_file_experiment_replays_under_its_file_given_with_experiments() {
     let (ok, text) = replay(dir.path(), &rows, &["--experiments", folder.to_str().unwrap()]);
     assert!(ok, "{text}");
     assert!(text.contains(&format!("ok      {id}")), "{text}");
+
+    // Its dataset carries the definition: the zip itself replays, with no --experiments.
+    let zip = player
+        .http
+        .get(server.url("/results/peg-in-hole/dataset.zip"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(zip.status(), reqwest::StatusCode::OK);
+    let dataset = dir.path().join("peg-in-hole.zip");
+    std::fs::write(&dataset, zip.bytes().await.unwrap()).unwrap();
+    let (ok, text) = replay_file(&dataset, &[]);
+    assert!(ok, "{text}");
+    assert!(
+        text.contains(&format!("ok      {id}")) && text.contains("1 trials replayed"),
+        "{text}"
+    );
 }

@@ -272,19 +272,20 @@ fn readme(game: &GameDefinition, key: &str, seen: &Seen, terms: &Terms) -> Strin
          input log (the keys or pointer held, tick by tick at 60 Hz).\n\
          - `definitions/`: the experiment's definition for every version its trials were \
          played under (the `definition_version` column):\n{versions}\n\
-         Written by SwarmControl {engine} (swarm-core); the store keeps no final-state hash \
-         per trial, so none is in the rows.\n\n\
+         Written by SwarmControl {engine} (swarm-core). Each verified trial's row has its \
+         `seed` and `final_hash`, the hash of the final state the server's replay reached \
+         (empty for trials verified before the hash was kept).\n\n\
          ## Re-verifying it\n\n\
          Every trial played on the site was verified by re-simulating its input log in the \
          deterministic core; anyone can do it again:\n\n\
          ```sh\n\
-         unzip swarmcontrol-{name}-dataset.zip -d dataset && cd dataset\n\
-         swarmcontrol replay logs/study-{key}_trials.jsonl\n\
+         swarmcontrol replay swarmcontrol-{name}-dataset.zip\n\
          ```\n\n\
-         `swarmcontrol replay` replays each trial under its definition version (those of \
-         `definitions/`) and reports \
-         whether it reaches the row's outcome and time; it exits non-zero naming any row that \
-         disagrees. Imported trials (`origin` imported) have no input log and cannot be \
+         `swarmcontrol replay` reads the zip as it is (or the JSON Lines file \
+         `logs/study-{key}_trials.jsonl` alone, with `--experiments DIR` for a file \
+         experiment), replays each trial under its definition version (those of \
+         `definitions/`) and reports whether it reaches the row's outcome, time, score and \
+         final hash; it exits non-zero naming any row that disagrees. Imported trials (`origin` imported) have no input log and cannot be \
          replayed.\n\n\
          ## Licence and citation\n\n\
          Licence: {license}\n\n\

@@ -1,5 +1,6 @@
 //! The definitions a download's trials are replayed under: the built-in games (and the
-//! automatic controller's worlds) and the experiment files given with `--experiments`, found
+//! automatic controller's worlds), the experiment files given with `--experiments` and those
+//! a dataset carries (`definitions/`), found
 //! as the server finds a trial's (`crate::experiments::definition_for`): by version, or by
 //! name for trials from before versions.
 
@@ -13,11 +14,14 @@ pub struct Definitions {
 }
 
 impl Definitions {
-    pub fn load(experiments: Option<&Path>) -> Result<Self, String> {
-        let files = match experiments {
+    /// The built-in games, the files of `experiments` and the definitions `carried` by the
+    /// datasets read.
+    pub fn load(experiments: Option<&Path>, carried: Vec<GameDefinition>) -> Result<Self, String> {
+        let mut files = match experiments {
             Some(dir) => crate::experiments::load_dir(dir)?,
             None => Vec::new(),
         };
+        files.extend(carried);
         Ok(Self { files })
     }
 

@@ -6,6 +6,7 @@
 //! `swarm_core::measures`, computed on the same replay.
 
 mod check;
+mod dataset;
 mod definitions;
 mod measures_csv;
 mod row;
@@ -20,7 +21,8 @@ use super::pool;
 
 #[derive(clap::Args)]
 pub struct ReplayArgs {
-    /// JSON Lines downloads made with input logs (/results/trials.jsonl?input_logs=true).
+    /// JSON Lines downloads made with input logs (/results/trials.jsonl?input_logs=true), or
+    /// datasets (/results/<game>/dataset.zip), which carry their own definitions.
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
     /// The experiment files the trials were played under, as `serve --experiments` loads
@@ -43,24 +45,47 @@ struct Rows {
     not_verified: usize,
 }
 
-fn read(files: &[PathBuf]) -> Result<Rows, String> {
+/// The rows of `files` and the definitions the datasets among them carry.
+fn read(files: &[PathBuf]) -> Result<(Rows, Vec<swarm_core::game::GameDefinition>), String> {
     let mut rows = Rows::default();
+    let mut carried = Vec::new();
     for file in files {
-        let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
-        for (n, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
-            match row::parse(line).map_err(|e| format!("{}, line {}: {e}", file.display(), n + 1))? {
-                Ok(trial) => rows.trials.push(trial),
-                Err(Skip::Imported) => rows.imported += 1,
-                Err(Skip::NotVerified) => rows.not_verified += 1,
-            }
+        let texts = if dataset::is_dataset(file) {
+            let dataset = dataset::read(file)?;
+            carried.extend(dataset.definitions);
+            let shown = file.display();
+            dataset
+                .logs
+                .into_iter()
+                .map(|(name, text)| (format!("{shown}: {name}"), text))
+                .collect()
+        } else {
+            let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
+            vec![(file.display().to_string(), text)]
+        };
+        for (source, text) in texts {
+            rows.add(&source, &text)?;
         }
     }
-    Ok(rows)
+    Ok((rows, carried))
+}
+
+impl Rows {
+    fn add(&mut self, source: &str, text: &str) -> Result<(), String> {
+        for (n, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+            match row::parse(line).map_err(|e| format!("{source}, line {}: {e}", n + 1))? {
+                Ok(trial) => self.trials.push(trial),
+                Err(Skip::Imported) => self.imported += 1,
+                Err(Skip::NotVerified) => self.not_verified += 1,
+            }
+        }
+        Ok(())
+    }
 }
 
 pub fn run(args: &ReplayArgs) -> Result<(), String> {
-    let definitions = Definitions::load(args.experiments.as_deref())?;
-    let rows = read(&args.files)?;
+    let (rows, carried) = read(&args.files)?;
+    let definitions = Definitions::load(args.experiments.as_deref(), carried)?;
     let started = std::time::Instant::now();
     let progress = pool::Progress::new(("replay", "trials"), rows.trials.len(), std::io::stderr().is_terminal());
     let with_measures = args.measures.is_some();
