@@ -18,15 +18,8 @@ pub struct ServeConfig {
     #[arg(long, env = "SWARMCONTROL_ADDR", default_value = "127.0.0.1:8080")]
     pub addr: String,
 
-    /// The store: `sqlite://FILE` (the file and its directory are created if missing) or
-    /// `postgres://USER@HOST:PORT/DATABASE`, shared by several servers (docs/deploy.md).
-    #[arg(
-        long,
-        env = "DATABASE_URL",
-        default_value = "sqlite://data/swarmcontrol.db",
-        hide_env_values = true
-    )]
-    pub database_url: String,
+    #[command(flatten)]
+    pub store: StoreArg,
 
     /// Directory served under /static/ (css/, js/, the wasm client).
     #[arg(long, env = "SWARMCONTROL_STATIC_DIR", default_value = "static")]
@@ -198,4 +191,20 @@ pub struct ServeConfig {
     /// leaves those columns empty. Prefer the environment variable (flags show in `ps`).
     #[arg(long, env = "SWARMCONTROL_RESEARCHER_KEY", hide_env_values = true)]
     pub researcher_key: Option<String>,
+}
+
+/// `--database-url`, the store, as `serve` and the research tools that work on it
+/// (import-legacy, withdraw) all take it: one flag, variable and default.
+#[derive(clap::Args, Debug, Clone)]
+pub struct StoreArg {
+    /// The store: `sqlite://FILE` (the file and its directory are created if missing) or
+    /// `postgres://USER@HOST:PORT/DATABASE`, shared by several servers (docs/deploy.md);
+    /// migrated if behind.
+    #[arg(
+        long,
+        env = "DATABASE_URL",
+        default_value = "sqlite://data/swarmcontrol.db",
+        hide_env_values = true
+    )]
+    pub database_url: String,
 }

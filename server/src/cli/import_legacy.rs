@@ -15,7 +15,7 @@ pub struct ImportArgs {
     pub file: PathBuf,
 
     #[command(flatten)]
-    pub store: super::store_arg::StoreArg,
+    pub store: crate::config::StoreArg,
 }
 
 /// `swarmcontrol import-legacy`: imports the file and prints the report on stdout.

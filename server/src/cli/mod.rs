@@ -13,7 +13,6 @@ pub mod lab;
 mod pool;
 pub mod replay;
 pub mod serve;
-mod store_arg;
 pub mod sweep;
 pub mod withdraw;
 

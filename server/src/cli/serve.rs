@@ -16,7 +16,7 @@ pub async fn run(config: ServeConfig) -> Result<(), Box<dyn std::error::Error>> 
         let names: Vec<&str> = loaded.iter().map(|g| g.name).collect();
         tracing::info!(folder = %dir.display(), experiments = ?names, "experiments loaded");
     }
-    let store = db::connect(&config.database_url).await?;
+    let store = db::connect(&config.store.database_url).await?;
     if let Some(file) = &config.import_legacy {
         let report = legacy::import_file(&store.pool, file)
             .await

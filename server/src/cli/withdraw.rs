@@ -24,7 +24,7 @@ pub struct WithdrawArgs {
     pub recruiter_participant: Option<String>,
 
     #[command(flatten)]
-    pub store: super::store_arg::StoreArg,
+    pub store: crate::config::StoreArg,
 }
 
 pub async fn run(args: &WithdrawArgs) -> Result<(), Box<dyn std::error::Error>> {

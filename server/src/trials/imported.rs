@@ -66,16 +66,18 @@ pub async fn insert_all(
         .bind(imported_at)
         .execute(&mut *tx)
         .await?;
-        if crate::legacy::participant_known(t.original_participant) {
+        let inserted_now = done.rows_affected() == 1;
+        if inserted_now && crate::legacy::participant_known(t.original_participant) {
             // The import's own pseudonym, drawn once per original value (see
-            // `crate::analysis::pseudonym`): what the downloads publish instead.
+            // `crate::analysis::pseudonym`): what the downloads publish instead. A row
+            // stored before has one already (its import's, or the migration's).
             sqlx::query("INSERT INTO imported_participants (original, pseudonym) VALUES ($1, $2) ON CONFLICT (original) DO NOTHING")
                 .bind(t.original_participant)
                 .bind(uuid::Uuid::new_v4().simple().to_string())
                 .execute(&mut *tx)
                 .await?;
         }
-        inserted.push(done.rows_affected() == 1);
+        inserted.push(inserted_now);
     }
     tx.commit().await?;
     Ok(inserted)
