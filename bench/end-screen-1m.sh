@@ -14,19 +14,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TRIALS="${1:-1000000}"
-source bench/lib/server.sh
-source bench/lib/fill.sh
-release_server
-DIR="$(mktemp -d)"
-trap '[ -z "${PID:-}" ] || kill "$PID" 2>/dev/null || true; rm -rf "$DIR"' EXIT
-DB="$DIR/bench.db"
-
-# The rate limits off: the timed requests come faster than a participant may ask (429).
-start() { start_server --rate-limit-address 0 --rate-limit-participant 0 "$@"; }
-start # creates the schema
-stop_server
-fill_won_trials "$TRIALS"
-start
+source bench/lib/filled.sh
+filled_server "$TRIALS"
 
 # The player: a participant cookie, the consent, one trial at N = 30 on a seed no filled
 # trial has (they have 1..TRIALS).

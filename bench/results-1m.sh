@@ -13,21 +13,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TRIALS="${1:-1000000}"
-source bench/lib/server.sh
-source bench/lib/fill.sh
-release_server
-DIR="$(mktemp -d)"
-trap '[ -z "${PID:-}" ] || kill "$PID" 2>/dev/null || true; rm -rf "$DIR"' EXIT
-DB="$DIR/bench.db"
-# The rate limits off: one client asks hundreds of times a minute, which would be refused (429).
-start() { start_server --rate-limit-address 0 --rate-limit-participant 0 "$@"; }
-
-start # creates the schema
-stop_server
-
-fill_won_trials "$TRIALS"
-
-start
+source bench/lib/filled.sh
+filled_server "$TRIALS"
 # One participant for every request (a first visit would add a participant insert).
 curl -s -o /dev/null -c "$DIR/jar" "$URL/results"
 curl -s -o /dev/null -b "$DIR/jar" -w 'first view (builds the in-memory counts): %{time_total} s\n' "$URL/results/varying-number"

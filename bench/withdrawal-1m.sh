@@ -10,18 +10,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TRIALS="${1:-1000000}"
-source bench/lib/server.sh
-source bench/lib/fill.sh
-release_server
-DIR="$(mktemp -d)"
-trap '[ -z "${PID:-}" ] || kill "$PID" 2>/dev/null || true; rm -rf "$DIR"' EXIT
-DB="$DIR/bench.db"
-start() { start_server --rate-limit-address 0 --rate-limit-participant 0 "$@"; }
-
-start # creates the schema
-stop_server
-fill_won_trials "$TRIALS"
-start
+source bench/lib/filled.sh
+filled_server "$TRIALS"
 curl -s -o /dev/null -c "$DIR/jar" "$URL/results"
 view() { curl -s -o /dev/null -b "$DIR/jar" -w "$1: %{time_total} s\n" "$URL/results/varying-number"; }
 view "first view (builds the in-memory tables)"
