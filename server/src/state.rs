@@ -69,7 +69,9 @@ impl AppState {
             .map_err(|e| format!("the address key cannot be read or stored: {e}"))?;
         // Servers sharing a PostgreSQL share their rate limits through it.
         let shared_buckets = match store.backend {
-            crate::db::Backend::Postgres => Some(crate::shared_buckets::SharedBuckets::new(&config.store.database_url)?),
+            crate::db::Backend::Postgres => {
+                Some(crate::shared_buckets::SharedBuckets::new(&config.store.database_url)?)
+            }
             crate::db::Backend::Sqlite => None,
         };
         Ok(Self {
