@@ -22,16 +22,8 @@ pub fn load_dir(dir: &Path) -> Result<Vec<GameDefinition>, String> {
     let mut out = Vec::with_capacity(files.len());
     for file in files {
         let text = std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", shown(&file)))?;
-        let game = experiment::load(&text).map_err(|e| format!("{}: {e}", shown(&file)))?;
         let stem = file.file_stem().and_then(|s| s.to_str()).unwrap_or_default();
-        if stem != game.name {
-            return Err(format!(
-                "{}: name: the file of experiment {:?} must be called {}.json",
-                shown(&file),
-                game.name,
-                game.name
-            ));
-        }
+        let game = experiment::file::load_file(stem, &text).map_err(|e| format!("{}: {e}", shown(&file)))?;
         out.push(game);
     }
     Ok(out)

@@ -179,6 +179,38 @@ impl TrialRecord {
     }
 }
 
+impl TrialRecord {
+    /// What a page would submit of `run`, a trial of `game` at `parameter` (under
+    /// `variant`) from `seed` played by a program (the Python and Node libraries): won,
+    /// abandoned at the time limit, or, while it still runs, abandoned because its player
+    /// left (the one end a replay believes at any tick the log does not contradict).
+    pub fn of_run(
+        game: &GameDefinition,
+        variant: Option<&str>,
+        parameter: &ParameterValue,
+        seed: u64,
+        run: &crate::trial_run::TrialRun,
+    ) -> Self {
+        let (outcome, end_reason) = match run.end() {
+            Some(End::Won) => (Outcome::Won, None),
+            Some(End::TimeLimit) => (Outcome::Abandoned, Some(EndReason::TimeLimit)),
+            Some(End::Inactivity) => (Outcome::Abandoned, Some(EndReason::Idle)),
+            Some(End::Stopped) => (Outcome::Abandoned, None),
+            Some(End::Left) | None => (Outcome::Abandoned, Some(EndReason::Left)),
+        };
+        Self {
+            game: game.name.to_owned(),
+            variant: variant.map(str::to_owned),
+            parameter: parameter.clone(),
+            seed,
+            input: run.log().clone(),
+            outcome,
+            completion_ticks: run.tick(),
+            end_reason,
+        }
+    }
+}
+
 /// A record that passed [`TrialRecord::validate`] against `game`: only validation makes
 /// one, so whatever takes it (the store's row, the replay) knows the record is well formed
 /// without checking again, and has its game and resolved variant at hand.
@@ -230,7 +262,13 @@ pub struct ReplayResult {
 /// determinism fixtures' replay; verification replays under the player's rules,
 /// [`crate::verify`]).
 pub fn replay(record: &TrialRecord) -> Result<ReplayResult, RecordError> {
-    let checked = record.validate()?;
+    replay_checked(&record.validate()?)
+}
+
+/// [`replay`] of a record already checked (against a definition that need not be
+/// registered: a file experiment the Python and Node libraries loaded).
+pub fn replay_checked(checked: &CheckedRecord<'_>) -> Result<ReplayResult, RecordError> {
+    let record = checked.record();
     let sim = Simulation::for_trial(checked.game(), &record.parameter, Some(checked.variant()), record.seed)?;
     let (run, end) = play_log(sim, TrialRules::win_test_only(), &record.input);
     let won = matches!(end, Ok(End::Won) | Err(RuleBreach::GoesOnAfter { end: End::Won, .. }));

@@ -60,6 +60,18 @@ impl TrialRules {
         }
     }
 
+    /// A program's trial of `game` (the Python and Node libraries' stepping): the game's
+    /// length limit as for people, no idle pause (a program does not wander off), and it
+    /// ends only by a win or the limit. Its log verifies as a person's wherever it never
+    /// idles for [`IDLE_TICKS_BEFORE_PAUSE`] ticks in a row.
+    pub fn for_programs(game: &GameDefinition) -> Self {
+        Self {
+            time_limit: game.max_ticks,
+            idle_pause_ticks: None,
+            may_stop: false,
+        }
+    }
+
     /// The automatic controller's trial: `timeout_ticks`, no pause, and its NaN guard may
     /// stop it.
     pub fn for_controller(timeout_ticks: u32) -> Self {

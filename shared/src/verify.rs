@@ -75,6 +75,19 @@ pub enum PlayedBy {
 }
 
 impl PlayedBy {
+    /// Who played a trial whose row names `controller` (a preset's name, or none for a
+    /// person): the server's judge and the libraries' replay read it the same way.
+    pub fn of_controller(controller: Option<&str>) -> Result<Self, String> {
+        match controller {
+            None => Ok(PlayedBy::Person),
+            Some(name) => crate::controller::config::Preset::from_name(name)
+                .map(|p| PlayedBy::Controller {
+                    timeout_ticks: p.config().timeout_ticks,
+                })
+                .ok_or_else(|| format!("unknown controller {name:?}")),
+        }
+    }
+
     pub fn rules(self, game: &crate::game::GameDefinition) -> TrialRules {
         match self {
             PlayedBy::Person => TrialRules::for_people(game),

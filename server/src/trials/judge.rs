@@ -5,7 +5,6 @@
 //! ([`TrialVerdict`], through [`super::writer`]).
 
 use sqlx::AnyPool;
-use swarm_core::controller::config::Preset;
 use swarm_core::game::GameDefinition;
 use swarm_core::record::TrialRecord;
 use swarm_core::verify::{verify_checked, PlayedBy};
@@ -57,14 +56,7 @@ async fn ready(pool: &AnyPool, trial: ClaimedTrial) -> Replay {
 /// (a person's: the length limit and the idle pause; the controller's: its timeout, and its
 /// NaN guard may stop it).
 pub fn played_by(controller: Option<&str>) -> Result<PlayedBy, String> {
-    match controller {
-        None => Ok(PlayedBy::Person),
-        Some(name) => Preset::from_name(name)
-            .map(|p| PlayedBy::Controller {
-                timeout_ticks: p.config().timeout_ticks,
-            })
-            .ok_or_else(|| format!("unknown controller {name:?}")),
-    }
+    PlayedBy::of_controller(controller)
 }
 
 /// The verdict on a claimed trial: its replay's (CPU-bound: run it off the async threads).

@@ -8,6 +8,7 @@
 
 pub mod build;
 pub mod expr;
+pub mod file;
 pub mod format;
 pub mod patch;
 pub mod quantity;
