@@ -58,11 +58,10 @@ impl Controller {
             self.pilot.observe(trial.run.sim());
             self.observed = tick;
         }
-        let u = self.pilot.input().force.map_or((0.0, 0.0), |f| {
+        self.pilot.input().force.map_or((0.0, 0.0), |f| {
             let v = f.vector();
             (v.x, v.y)
-        });
-        u
+        })
     }
 
     /// The mode of the last decision: "push", "variance", "regather", "stuck", "failed"

@@ -102,11 +102,12 @@ impl Game {
     }
 
     /// The verifier's answer on one record (its JSON), as `controller` played it (a
-    /// preset's name, or `None` for a person), without the GIL.
-    #[pyo3(signature = (record_json, controller=None))]
-    fn verify(&self, py: Python<'_>, record_json: &str, controller: Option<&str>) -> PyResult<Verdict> {
+    /// preset's name, or `None` for a person), with the derived measures if `measures`,
+    /// without the GIL.
+    #[pyo3(signature = (record_json, controller=None, measures=false))]
+    fn verify(&self, py: Python<'_>, record_json: &str, controller: Option<&str>, measures: bool) -> PyResult<Verdict> {
         let def = self.def;
-        py.detach(|| verify_one(def, record_json, controller))
+        py.detach(|| verify_one(def, record_json, controller, measures))
             .map_err(PyValueError::new_err)
     }
 

@@ -6,13 +6,14 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use swarm_core::game::GameDefinition;
 use swarm_core::hash::format_hash;
+use swarm_core::measures::{TickState, MEASURES};
 use swarm_core::record::{replay_checked, TrialRecord};
 use swarm_core::verify::{self, PlayedBy};
 
 use crate::game::Game;
 
-/// (verdict, why rejected, outcome, completion_ticks, end_reason, score, final_hash): the
-/// Python side makes it a dict.
+/// (verdict, why rejected, outcome, completion_ticks, end_reason, score, final_hash, the
+/// derived measures where asked for and verified): the Python side makes it a dict.
 pub type Verdict = (
     &'static str,
     Option<String>,
@@ -21,15 +22,30 @@ pub type Verdict = (
     Option<&'static str>,
     Option<f64>,
     Option<String>,
+    Option<Vec<(&'static str, Option<f64>)>>,
 );
 
-/// The verdict on one record of `game`; `Err`: the record is malformed or cannot be laid
-/// out (the server answers such a submission with 400).
-pub fn verify_one(game: &GameDefinition, record_json: &str, controller: Option<&str>) -> Result<Verdict, String> {
+/// The verdict on one record of `game`, with the derived measures of `measures::MEASURES`
+/// computed on the same replay when `measures` (as `swarmcontrol replay --measures` does);
+/// `Err`: the record is malformed or cannot be laid out (the server answers such a
+/// submission with 400).
+pub fn verify_one(
+    game: &GameDefinition,
+    record_json: &str,
+    controller: Option<&str>,
+    measures: bool,
+) -> Result<Verdict, String> {
     let record: TrialRecord = serde_json::from_str(record_json).map_err(|e| format!("not a trial record: {e}"))?;
     let by = PlayedBy::of_controller(controller)?;
     let checked = record.validate_for(game).map_err(|e| e.to_string())?;
-    let c = verify::verify_checked(&checked, by).map_err(|e| e.to_string())?;
+    let mut states = Vec::new();
+    let c = verify::verify_watched(&checked, by, |run, input| {
+        if measures {
+            states.push(TickState::of(run, input));
+        }
+    })
+    .map_err(|e| e.to_string())?;
+    let derived = || measures.then(|| MEASURES.iter().map(|m| (m.name, (m.of)(&states))).collect::<Vec<_>>());
     Ok(match c.verdict {
         verify::Verdict::Verified => (
             "verified",
@@ -39,6 +55,7 @@ pub fn verify_one(game: &GameDefinition, record_json: &str, controller: Option<&
             c.end_reason.map(|r| r.as_str()),
             c.score,
             c.final_hash.map(format_hash),
+            derived(),
         ),
         verify::Verdict::Rejected(m) => (
             "rejected",
@@ -46,6 +63,7 @@ pub fn verify_one(game: &GameDefinition, record_json: &str, controller: Option<&
             record.outcome.as_str(),
             record.completion_ticks,
             record.end_reason.map(|r| r.as_str()),
+            None,
             None,
             None,
         ),
@@ -72,6 +90,7 @@ pub fn verify_many(
     records: Vec<String>,
     controllers: Vec<Option<String>>,
     threads: usize,
+    measures: bool,
 ) -> PyResult<Vec<(Option<Verdict>, Option<String>)>> {
     if games.len() != records.len() || controllers.len() != records.len() {
         return Err(PyValueError::new_err("games, records and controllers differ in length"));
@@ -88,10 +107,12 @@ pub fn verify_many(
                     let (defs, records, controllers) = (&defs, &records, &controllers);
                     s.spawn(move || {
                         (start..end)
-                            .map(|i| match verify_one(defs[i], &records[i], controllers[i].as_deref()) {
-                                Ok(v) => (Some(v), None),
-                                Err(e) => (None, Some(e)),
-                            })
+                            .map(
+                                |i| match verify_one(defs[i], &records[i], controllers[i].as_deref(), measures) {
+                                    Ok(v) => (Some(v), None),
+                                    Err(e) => (None, Some(e)),
+                                },
+                            )
                             .collect::<Vec<_>>()
                     })
                 })

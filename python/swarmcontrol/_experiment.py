@@ -11,8 +11,8 @@ _loaded = {}
 
 
 def _verdict(t):
-    verdict, reason, outcome, ticks, end_reason, score, final_hash = t
-    return {
+    verdict, reason, outcome, ticks, end_reason, score, final_hash, measures = t
+    out = {
         "verdict": verdict,
         "reason": reason,
         "outcome": outcome,
@@ -21,6 +21,9 @@ def _verdict(t):
         "score": score,
         "final_hash": final_hash,
     }
+    if measures is not None:
+        out["measures"] = dict(measures)
+    return out
 
 
 # The keys of a record as the API takes it (TrialRecord); a download row has others.
@@ -94,14 +97,17 @@ class Experiment:
     def max_ticks(self):
         return self._game.max_ticks
 
-    def replay(self, record):
+    def replay(self, record, measures=False):
         """The verifier's answer on a record (a dict as the API, the downloads or
         ``env.record()`` give it): ``verdict`` (``"verified"`` or ``"rejected"``, with
         ``reason``), ``outcome``, ``completion_ticks``, ``end_reason``, ``score`` (the share
-        saved, where that is the measure) and ``final_hash``. A malformed record raises
-        ``ValueError`` with the server's message."""
+        saved, where that is the measure) and ``final_hash``; with ``measures=True`` also
+        ``measures``, the derived measures of ``swarmcontrol replay --measures``
+        (docs/data-dictionary.md, "Derived measures") computed on the same replay, for a
+        verified record. A malformed record raises ``ValueError`` with the server's
+        message."""
         text, controller = _as_record(record)
-        return _verdict(self._game.verify(text, controller))
+        return _verdict(self._game.verify(text, controller, measures))
 
     def replay_log(self, record):
         """The bare replay of a record's log, under no rule but the win test (input after a
@@ -159,21 +165,27 @@ def _game_of(name):
     return _core.Game.builtin(name)
 
 
-def replay_many(records, threads=None):
+def replay_many(records, threads=None, measures=False):
     """``Experiment.replay`` of many records (of any built-in game, or of one loaded from a
     file), on ``threads`` threads (default: every core), the GIL released. Returns the
-    answers in order; a malformed record's answer has verdict ``"invalid"`` and its reason."""
-    texts, controllers, games = [], [], []
-    for r in records:
-        text, controller = _as_record(r)
+    answers in order; a record that cannot be replayed (malformed, of a game not loaded, an
+    imported row without a log) has verdict ``"invalid"`` and its reason."""
+    answers = [None] * len(records)
+    texts, controllers, games, at = [], [], [], []
+    for i, r in enumerate(records):
+        try:
+            if r.get("origin") == "imported":
+                raise ValueError("an imported trial has no input log to replay")
+            text, controller = _as_record(r)
+            game = _game_of(r["game"])
+        except ValueError as e:
+            answers[i] = {"verdict": "invalid", "reason": str(e)}
+            continue
         texts.append(text)
         controllers.append(controller)
-        games.append(_game_of(r["game"]))
+        games.append(game)
+        at.append(i)
     n = threads or os.cpu_count() or 1
-    out = []
-    for ok, err in _core.verify_many(games, texts, controllers, int(n)):
-        if ok is not None:
-            out.append(_verdict(ok))
-        else:
-            out.append({"verdict": "invalid", "reason": err})
-    return out
+    for i, (ok, err) in zip(at, _core.verify_many(games, texts, controllers, int(n), bool(measures))):
+        answers[i] = _verdict(ok) if ok is not None else {"verdict": "invalid", "reason": err}
+    return answers

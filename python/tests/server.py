@@ -23,6 +23,7 @@ LIMITS_OFF = [
 
 class Server:
     def __init__(self, binary, cwd, experiments=None):
+        self.binary = binary
         self.dir = tempfile.TemporaryDirectory()
         args = [binary, "serve", "--addr", "127.0.0.1:0", "--database-url", "sqlite://%s/t.db" % self.dir.name]
         if experiments is not None:

@@ -4,7 +4,8 @@ built server, a trial started through the API, played through ``env`` with a won
 inputs, submitted as ``env.record()`` and verified; then the download of it, read with
 ``read_trials``, replays in Python to the hash the server stored."""
 
-import json
+import csv
+import subprocess
 
 import swarmcontrol as sc
 from conftest import HERE, fixture
@@ -53,12 +54,25 @@ def test_a_python_trial_of_our_own_experiment_verifies_on_the_server(server, tmp
 
     status, text = browser.request("GET", "/results/%s/trials.csv?input_logs=true" % e.name)
     assert status == 200
-    csv = tmp_path / "trials.csv"
-    csv.write_text(text)
-    row = sc.read_trials(csv).iloc[0]
+    as_csv = tmp_path / "trials.csv"
+    as_csv.write_text(text)
+    row = sc.read_trials(as_csv).iloc[0]
     assert row["parameter"] == 30 and row["input_log"] == record["input"]
     assert e.replay(row.to_dict())["final_hash"] == mine["final_hash"]
-    assert json.loads(json.dumps(record)) == record
+
+    # The derived measures from Python are swarmcontrol replay --measures' own.
+    out = tmp_path / "measures.csv"
+    cli = subprocess.run(
+        [server.binary, "replay", str(download), "--experiments", str(HERE / "experiments"), "--measures", str(out)],
+        capture_output=True,
+        text=True,
+    )
+    assert cli.returncode == 0, cli.stderr
+    theirs = next(csv.DictReader(out.open()))
+    ours = e.replay(record, measures=True)["measures"]
+    assert len(ours) == 10
+    for name, value in ours.items():
+        assert theirs[name] == ("" if value is None else repr(value)) or float(theirs[name]) == value, name
 
 
 def test_a_forged_python_record_is_rejected_by_the_server(server):
