@@ -117,7 +117,7 @@ class Experiment:
         outcome, ticks, final_hash = self._game.replay_log(text)
         return {"outcome": outcome, "ticks": ticks, "final_hash": final_hash}
 
-    def env(self, level, seed, variant=None, render_mode=None):
+    def env(self, level, seed, variant=None):
         """A Gymnasium environment of one level (needs the ``gymnasium`` extra)."""
         from .env import SwarmEnv
 
