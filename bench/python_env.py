@@ -21,6 +21,15 @@ def best_of(n, f):
     return min(f() for _ in range(n))
 
 
+def interleaved(n, *fs):
+    """The best of `n` runs of each, taken in turn, so a neighbour's load hits all alike."""
+    best = [float("inf")] * len(fs)
+    for _ in range(n):
+        for i, f in enumerate(fs):
+            best[i] = min(best[i], f())
+    return best
+
+
 def native(game, robots):
     def once():
         t = game.trial(robots, 1)
@@ -28,7 +37,7 @@ def native(game, robots):
         t.hold(RIGHT, TICKS)
         return time.perf_counter() - t0
 
-    return best_of(3, once)
+    return once
 
 
 def through_env(game, robots):
@@ -40,7 +49,7 @@ def through_env(game, robots):
             env.step(RIGHT)
         return time.perf_counter() - t0
 
-    return best_of(3, once)
+    return once
 
 
 def replays(records, threads):
@@ -52,10 +61,10 @@ def replays(records, threads):
 
 
 game = sc.load("varying-number")
-print("ticks per run: %d (varying-number, right held, best of 3)" % TICKS)
+print("ticks per run: %d (varying-number, right held, best of 5, interleaved)" % TICKS)
 print("robots  native steps/s  env.step steps/s  boundary cost")
 for robots in (100, 500):
-    n, e = native(game, robots), through_env(game, robots)
+    n, e = interleaved(5, native(game, robots), through_env(game, robots))
     print("%6d  %14.0f  %16.0f  %12.1f %%" % (robots, TICKS / n, TICKS / e, 100 * (e - n) / n))
 
 fixtures = ["won-varying-number-n30.json", "won-varying-noise-0.json", "won-robot-positioning-n1.json",
