@@ -60,6 +60,14 @@ def test_a_python_trial_of_our_own_experiment_verifies_on_the_server(server, tmp
     assert row["parameter"] == 30 and row["input_log"] == record["input"]
     assert e.replay(row.to_dict())["final_hash"] == mine["final_hash"]
 
+    # The Psych-DS dataset of the experiment: its logs carry every column.
+    req = browser.opener.open(server.base + "/results/%s/dataset.zip" % e.name)
+    dataset = tmp_path / "dataset.zip"
+    dataset.write_bytes(req.read())
+    rows = sc.read_trials(dataset)
+    assert list(rows["trial_id"]) == [receipt["id"]]
+    assert sc.replay_many(rows.to_dict("records"))[0]["final_hash"] == mine["final_hash"]
+
     # The derived measures from Python are swarmcontrol replay --measures' own.
     out = tmp_path / "measures.csv"
     cli = subprocess.run(
