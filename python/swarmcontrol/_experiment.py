@@ -26,6 +26,13 @@ def _verdict(t):
     return out
 
 
+def _plain(v):
+    """numpy's scalars (a DataFrame row's numbers) as the Python numbers JSON takes."""
+    if hasattr(v, "item"):
+        return v.item()
+    raise TypeError("%r is not JSON" % (v,))
+
+
 # The keys of a record as the API takes it (TrialRecord); a download row has others.
 _RECORD_KEYS = ("game", "variant", "parameter", "seed", "input", "outcome", "completion_ticks", "end_reason")
 
@@ -50,8 +57,8 @@ def _as_record(record):
         controller = record.get("controller")
         if controller is not None and controller != controller:  # NaN from pandas
             controller = None
-        return json.dumps(rec), controller or None
-    return json.dumps(record), None
+        return json.dumps(rec, default=_plain), controller or None
+    return json.dumps(record, default=_plain), None
 
 
 class Experiment:
