@@ -87,3 +87,12 @@ def test_replay_many_on_two_threads_equals_one():
     assert one == two
     assert [v["verdict"] for v in one] == ["verified"] * 4 + ["rejected"]
     assert one[0] == sc.load("varying-number").replay(records[0])
+
+
+def test_a_record_with_numpy_numbers_replays_as_with_python_ones():
+    import numpy as np
+
+    record = fixture("won-varying-number-n30.json")
+    plain = sc.load("varying-number").replay(record)
+    record.update(parameter=np.int64(30), seed=np.uint32(1), completion_ticks=np.int32(3103))
+    assert sc.load("varying-number").replay(record) == plain
