@@ -126,7 +126,12 @@ class Experiment:
 
     def env(self, level, seed, variant=None):
         """A Gymnasium environment of one level (needs the ``gymnasium`` extra)."""
-        from .env import SwarmEnv
+        try:
+            from .env import SwarmEnv
+        except ImportError as e:
+            if e.name != "gymnasium":
+                raise
+            raise ImportError("Experiment.env needs gymnasium: pip install './python[gymnasium]'") from None
 
         return SwarmEnv(self, level, seed, variant)
 

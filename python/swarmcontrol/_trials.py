@@ -35,7 +35,10 @@ def read_trials(path):
     level as it is (a number, or a name such as ``"mean"``), and ``input_log``, where
     present, the parsed run-length log (a list of runs), so a row passes as it is to
     ``Experiment.replay`` or ``replay_many``."""
-    import pandas as pd
+    try:
+        import pandas as pd
+    except ImportError:
+        raise ImportError("read_trials needs pandas: pip install './python[pandas]'") from None
 
     path = os.fspath(path)
     lower = path.lower()
