@@ -12,6 +12,11 @@ pub const STATUS_ROUTE: &str = "/api/trials/{id}/status";
 /// `GET`: the end screen of a saved trial, an HTML fragment.
 pub const END_SCREEN_ROUTE: &str = "/trials/{id}/end";
 
+/// `GET`: the replay page of a trial, played back in the browser by the same core: public
+/// for a verified trial (its id is unguessable), its sender's alone while pending or
+/// rejected, gone with a withdrawal.
+pub const REPLAY_ROUTE: &str = "/trials/{id}/replay";
+
 /// The prefix every API path shares (the server nests the API's router under it).
 pub const API_PREFIX: &str = "/api";
 
@@ -25,6 +30,10 @@ pub fn status(id: &str) -> String {
 
 pub fn end_screen(id: &str) -> String {
     END_SCREEN_ROUTE.replace("{id}", id)
+}
+
+pub fn replay(id: &str) -> String {
+    REPLAY_ROUTE.replace("{id}", id)
 }
 
 /// A route pattern below [`API_PREFIX`], for the API's nested router.
@@ -43,6 +52,7 @@ mod tests {
         assert_eq!(trial("abc"), "/api/trials/abc");
         assert_eq!(status("abc"), "/api/trials/abc/status");
         assert_eq!(end_screen("abc"), "/trials/abc/end");
+        assert_eq!(replay("abc"), "/trials/abc/replay");
         assert_eq!(within_api(START), "/trials/start");
         assert_eq!(within_api(SUBMIT), "/trials");
         assert_eq!(within_api(TRIAL_ROUTE), "/trials/{id}");
