@@ -42,6 +42,8 @@ pub(crate) mod play;
 pub mod pointer;
 pub mod preview;
 pub mod render;
+#[cfg(feature = "watch")]
+pub mod replay;
 pub mod text;
 pub mod tilt;
 pub mod trial;
@@ -75,6 +77,21 @@ pub async fn start_watch(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsVal
     outbox::page_loaded();
     page::experiments::register_from_page().map_err(|m| js_sys::Error::new(&m))?;
     watch::app::start(canvas)
+        .await
+        .map_err(|message| js_sys::Error::new(&message).into())
+}
+
+/// Plays a stored trial back on `canvas` (the `<canvas data-replay="ID">` of
+/// `/trials/{id}/replay`), from the trial the page carries. In /watch's bundle: the race
+/// beside it is the automatic controller's. Rejects with a readable `Error` if the trial
+/// cannot be replayed here (the reason is also in #game-status).
+#[cfg(feature = "watch")]
+#[wasm_bindgen]
+pub async fn start_replay(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+    install_panic_hook();
+    outbox::page_loaded();
+    page::experiments::register_from_page().map_err(|m| js_sys::Error::new(&m))?;
+    replay::app::start(canvas)
         .await
         .map_err(|message| js_sys::Error::new(&message).into())
 }

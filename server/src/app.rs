@@ -27,6 +27,7 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
         .merge(routes::play::router())
         .merge(routes::results::router())
         .merge(routes::watch::router())
+        .merge(routes::replay::router())
         .merge(routes::my_data::router())
         .nest("/api", api)
         .fallback(error::page_not_found)

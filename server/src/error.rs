@@ -126,6 +126,9 @@ pub async fn api_method_not_allowed() -> ApiError {
 #[derive(Debug)]
 pub enum PageError {
     NotFound,
+    /// Nothing at this address, for the reason the sentence gives (a replay that is not
+    /// there, or not the asker's to see).
+    Absent(String),
     /// A page asked for with values it cannot show (the sentence says which).
     BadRequest(String),
     /// A request for something its credentials do not open (the sentence says why).
@@ -143,6 +146,7 @@ impl PageError {
     pub fn described(&self) -> (StatusCode, &'static str, &str) {
         match self {
             Self::NotFound => (StatusCode::NOT_FOUND, "Not found", "There is no page at this address."),
+            Self::Absent(why) => (StatusCode::NOT_FOUND, "Not found", why.as_str()),
             Self::BadRequest(why) => (StatusCode::BAD_REQUEST, "Bad request", why.as_str()),
             Self::Forbidden(why) => (StatusCode::FORBIDDEN, "Forbidden", why.as_str()),
             Self::Internal => (

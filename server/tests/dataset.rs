@@ -285,15 +285,7 @@ async fn a_dataset_holds_the_filters_trials_as_psych_ds() {
     assert!(link.contains("from=2024-01-01"), "{link}");
 
     // A withdrawal takes the participant's trials out of it.
-    let done = leaver
-        .http
-        .post(server.url("/my-data/withdraw"))
-        .header(CONTENT_TYPE, "application/x-www-form-urlencoded")
-        .header("sec-fetch-site", "same-origin")
-        .body("confirm=yes")
-        .send()
-        .await
-        .unwrap();
+    let done = common::withdraw(&leaver, &server).await;
     assert_eq!(done.status(), StatusCode::OK);
     let after = dataset(&server, "?status=all", Some(KEY)).await;
     assert_eq!(

@@ -166,6 +166,14 @@ async fn a_trial_is_verified_under_the_version_it_was_assigned_under() {
         verdict["status"], "verified",
         "verified under the version it was played under: {verdict}"
     );
+    // Its replay page hands the browser that version too, not the file as it is now.
+    let (status, page) = browser.get(&server, &format!("/trials/{id}/replay")).await;
+    assert_eq!(status, reqwest::StatusCode::OK, "{page}");
+    let from = page.find(r#"id="experiment-definitions">"#).unwrap() + r#"id="experiment-definitions">"#.len();
+    let sources: Vec<String> =
+        serde_json::from_str(&page[from..from + page[from..].find("</script>").unwrap()]).unwrap();
+    let carried = swarm_core::experiment::load_checked_source(&sources[0]).unwrap();
+    assert_eq!(carried.version, swarm_core::experiment::load(&first).unwrap().version);
     // New trials get the new version.
     let b = browser
         .post_json(&server, "/api/trials/start", &json!({"game": "reach-the-goal"}))

@@ -42,6 +42,7 @@ pub mod measures;
 pub mod mouse;
 pub mod outcome;
 pub mod record;
+pub mod replay_protocol;
 pub mod rng;
 pub mod s_maze;
 pub mod sim;

@@ -9,6 +9,9 @@
 //! docs/decisions.md, "One trial stepper".
 
 pub mod headline;
+mod log_player;
+
+pub use log_player::LogPlayer;
 
 use std::fmt;
 
@@ -314,37 +317,16 @@ pub fn play_log_watched(
     log: &InputLog,
     mut watch: impl FnMut(&TrialRun, Option<ControlInput>),
 ) -> (TrialRun, Result<End, RuleBreach>) {
-    let mut run = TrialRun::new(sim, rules);
-    watch(&run, None);
+    let mut player = LogPlayer::new(sim, rules);
+    watch(player.run(), None);
     for input in log.iter() {
-        match run.state() {
-            State::Ended(end) => {
-                let tick = run.tick();
-                return (run, Err(RuleBreach::GoesOnAfter { end, tick }));
-            }
-            State::IdlePaused if input == ControlInput::default() => {
-                let tick = run.tick();
-                return (run, Err(RuleBreach::IdleThroughPause { tick }));
-            }
-            State::IdlePaused => run.resume(),
-            State::Running => {}
+        if let Err(breach) = player.play(input) {
+            return (player.into_run(), Err(breach));
         }
-        run.step(input);
-        watch(&run, Some(input));
+        watch(player.run(), Some(input));
     }
-    let end = match run.state() {
-        State::Ended(end) => Ok(end),
-        State::IdlePaused => {
-            run.leave();
-            Ok(End::Inactivity)
-        }
-        State::Running if rules.may_stop => {
-            run.stop();
-            Ok(End::Stopped)
-        }
-        State::Running => Err(RuleBreach::EndsWhileRunning { tick: run.tick() }),
-    };
-    (run, end)
+    let end = player.finish();
+    (player.into_run(), end)
 }
 
 #[cfg(test)]

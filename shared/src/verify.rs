@@ -75,6 +75,20 @@ pub enum PlayedBy {
 }
 
 impl PlayedBy {
+    /// Who played a stored trial, by its `controller` (a preset's name, `None` for a
+    /// person): the server's verifier, `swarmcontrol replay` and the replay page all read
+    /// the rules this way.
+    pub fn of_controller(controller: Option<&str>) -> Result<Self, String> {
+        match controller {
+            None => Ok(PlayedBy::Person),
+            Some(name) => crate::controller::config::Preset::from_name(name)
+                .map(|p| PlayedBy::Controller {
+                    timeout_ticks: p.config().timeout_ticks,
+                })
+                .ok_or_else(|| format!("unknown controller {name:?}")),
+        }
+    }
+
     pub fn rules(self, game: &crate::game::GameDefinition) -> TrialRules {
         match self {
             PlayedBy::Person => TrialRules::for_people(game),

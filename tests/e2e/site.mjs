@@ -20,6 +20,10 @@
 //     same N (held levels). An N the autopilot cannot win (it wins about 17 in 20) is left
 //     unplayed and a new participant (a new browser context) tried, at most 40: a reload
 //     would give the same N.
+//     Then its replay, by the end screen's "Watch your replay" (tests/e2e/lib/replay.mjs):
+//     played to its end it wins at the trial's tick with the server's final-state hash; the
+//     scrub bar seeks to a tick whose state equals a fresh replay's to that tick; the views
+//     switch without changing the state; on a phone the field and the controls are in view.
 //  4. A trial left by a reload and one left by following a link are stored as abandoned,
 //     `left`, with the ticks played, and verified (the one left by a link delivered while
 //     the next page, which runs no client, is open: by the keepalive request); the level
@@ -32,7 +36,10 @@
 //     by touch: its field and on-screen arrows in view together, touch targets of at least
 //     44 px, a tapped arrow takes the swarm over and "Hand back" gives it back. On the
 //     desktop, a control-law lab run (the hybrid) steps with its overlays, and over a slow
-//     link (1.6 Mbit/s, 150 ms, no cache) the load bar shows a true percentage.
+//     link (1.6 Mbit/s, 150 ms, no cache) the load bar shows a true percentage. On the
+//     desktop the run is replayed, with the controller racing beside it (delivering at the
+//     same tick, being the same trial), and a rejected trial's replay is its sender's only
+//     (anyone else gets 404).
 //  8. An experiment loaded from a file: its card and preview on the landing page, and its
 //     sandbox plays. On the desktop, a 2017 game (predator) is played on its recorded page
 //     to its end, and its share saved is verified and shown.
@@ -77,6 +84,7 @@ import {
   waitForPhase,
   watchPage,
 } from './lib/harness.mjs';
+import { controlsInView, openReplay, raceDelivers, rejectedTrial, replayMatches } from './lib/replay.mjs';
 
 const EXPERIMENTS = [
   'varying-number',
@@ -382,7 +390,7 @@ async function winVaryingNumber(visit, kind) {
     checkClean(other.page, 'while looking for a level the autopilot can win');
     await other.context.close();
   }
-  return { n: s.parameter, ticks: record.completion_ticks, participants: others.length + 1 };
+  return { n: s.parameter, ticks: record.completion_ticks, participants: others.length + 1, id: end.saved_id };
 }
 
 /** Whether the trial `id` is stored (its sender may read it) within `ms`. */
@@ -495,6 +503,49 @@ async function watchTheAi({ page }, kind) {
   check(['won', 'delivered'].includes(end.outcome), `expected the automatic controller to deliver the object on /watch, it ended ${end.outcome} at tick ${end.tick}`);
   check(end.driver === 'ai', `expected the controller, not a human, to have driven: ${end.driver}`);
   await shot(page, `${kind}-watch-won`);
+  return end;
+}
+
+/**
+ * The won trial's replay, reached by the end screen's link: the win at its tick with the
+ * server's final-state hash, a seek by the scrub bar equal to a fresh replay, the views;
+ * on a phone the field and the controls in view together.
+ */
+async function replayOfWin({ page }, kind, won) {
+  const link = page.locator('#end-screen').getByRole('link', { name: /Watch your replay/ });
+  check(await link.count() === 1, 'expected the end screen to link to the replay ("Watch your replay")');
+  await Promise.all([page.waitForNavigation(), link.click()]);
+  const url = new URL(page.url());
+  check(url.pathname === `/trials/${won.id}/replay`, `expected the link to open /trials/${won.id}/replay, got ${url.pathname}`);
+  await openReplay(page, page.url());
+  if (kind === 'phone') await controlsInView(page);
+  await shot(page, `${kind}-replay-start`);
+  await openReplay(page, `${url.pathname}?clock=manual`);
+  await replayMatches(page, { ticks: won.ticks, end: 'won' });
+  await shot(page, `${kind}-replay-scrubbed`);
+}
+
+/** The automatic controller's stored run replayed, and the controller racing beside it. */
+async function replayOfAi({ page }, kind, run) {
+  check(run.saved_id, `expected /watch's run to be stored: ${JSON.stringify(run)}`);
+  await openReplay(page, `${server.base}/trials/${run.saved_id}/replay?clock=manual`);
+  await replayMatches(page, { ticks: run.tick, end: 'won' });
+  await raceDelivers(page, run.tick);
+  await shot(page, `${kind}-replay-race`);
+}
+
+/** A rejected trial's replay: its sender sees it, saying so; anyone else is told there is none. */
+async function rejectedReplay({ page }) {
+  const sender = await consentedVisitor('desktop');
+  const id = await rejectedTrial(sender.page, server.base);
+  const own = await openReplay(sender.page, `${server.base}/trials/${id}/replay`);
+  const notice = await sender.page.locator('.notice').innerText();
+  check(own.last_tick === 120 && /Only you can watch this replay: the server rejected the game/.test(notice), `expected the sender to watch their rejected trial, told it is theirs alone; the page says: ${notice}`);
+  checkClean(sender.page, 'watching a rejected trial');
+  await sender.context.close();
+  const other = await page.goto(`${server.base}/trials/${id}/replay`);
+  const said = await page.locator('main').innerText();
+  check(other.status() === 404 && /there is no replay of trial/.test(said), `expected anyone else to get 404 for a rejected trial's replay, got ${other.status()}: ${said.slice(0, 200)}`);
 }
 
 // Over a slow link (1.6 Mbit/s, 150 ms, no cache) the load bar shows a true percentage of
@@ -685,17 +736,26 @@ try {
   for (const kind of storePass ? ['desktop'] : ['desktop', 'phone']) {
     const visit = await visitor(kind);
     const on = `${kind}${storePass ? `, on ${store}` : ''}`;
+    let won = null;
     await step(`${on}: first visit, consent, the landing lists every experiment`, visit, () => firstVisit(visit, kind));
     await step(`${on}: the trial is asked for, and its start scene shown, while the module downloads`, visit, () => trialBesideModule(visit));
     await step(`${on}: Varying number won with key events, saved and verified`, visit, async () => {
-      const won = await winVaryingNumber(visit, kind);
+      won = await winVaryingNumber(visit, kind);
       console.log(`   N = ${won.n}, won in ${won.ticks} ticks (participants tried: ${won.participants})`);
     });
+    await step(`${on}: the won trial's replay from the end screen: the win at its tick and hash, a scrub, the views`, visit, () => replayOfWin(visit, kind, won));
     if (!storePass) {
       await step(`${on}: a trial left by a reload and one left by a link are stored as left`, visit, () => leftTrials(visit));
       await step(`${on}: a real-time trial's download carries the browser's frame report`, visit, () => frameReport(visit));
       await step(`${on}: a mouse game won with pointer events`, visit, () => mouseGame(visit, kind));
-      await step(`${on}: /watch, the automatic controller wins`, visit, () => watchTheAi(visit, kind));
+      let run = null;
+      await step(`${on}: /watch, the automatic controller wins`, visit, async () => {
+        run = await watchTheAi(visit, kind);
+      });
+      if (kind === 'desktop') {
+        await step(`${on}: /watch's run replayed, the controller racing beside it`, visit, () => replayOfAi(visit, kind, run));
+        await step(`${on}: a rejected trial's replay is its sender's alone`, visit, () => rejectedReplay(visit));
+      }
       if (kind === 'phone') {
         await step(`${on}: /watch by touch, an arrow takes over and "Hand back" returns`, visit, () => watchByTouch(visit, kind));
       }

@@ -20,9 +20,16 @@ use crate::keyboard::direction_bit;
 /// primary pointer is coarse (phones, tablets), so the same media query. Called once at
 /// the start: a device does not change its primary pointer while a page runs.
 pub(crate) fn show(window: &Window) -> bool {
+    reveal_on_touch(window, ".touch-arrows")
+}
+
+/// On a touch screen (the primary pointer coarse, as the CSS asks), scrolls the least that
+/// brings the element `selector` finds into view; whether it did. The replay page does so
+/// for its controls under the field.
+pub(crate) fn reveal_on_touch(window: &Window, selector: &str) -> bool {
     let Some(block) = window
         .document()
-        .and_then(|d| d.query_selector(".touch-arrows").ok().flatten())
+        .and_then(|d| d.query_selector(selector).ok().flatten())
     else {
         return false;
     };

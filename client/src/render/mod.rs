@@ -15,6 +15,7 @@ pub mod controller;
 mod hud;
 mod overlay;
 mod pointer;
+mod replay;
 mod swarm;
 
 use std::f64::consts::TAU;
@@ -22,6 +23,7 @@ use std::f64::consts::TAU;
 use swarm_core::game::{Shape, WinTest};
 use swarm_core::look::{self, BACKGROUND, GOAL, GOAL_TAKEN, OBJECT_EDGE, OBJECT_FILL, WALL};
 use swarm_core::sim::{Occupancy, Simulation};
+use swarm_core::visualization::Visualization;
 use swarm_core::Vec2;
 use wasm_bindgen::JsValue;
 use web_sys::CanvasRenderingContext2d;
@@ -56,6 +58,8 @@ pub struct Renderer {
     discs: Vec<f64>,
     /// The robot centres as points for the summary views, reused every frame.
     points: Vec<Vec2>,
+    /// The view the swarm is drawn in instead of its scene's (the replay page's choice).
+    view: Option<Visualization>,
 }
 
 impl Renderer {
@@ -69,7 +73,13 @@ impl Renderer {
             positions: Vec::new(),
             discs: Vec::new(),
             points: Vec::new(),
+            view: None,
         }
+    }
+
+    /// Draws the swarm in `view` from now on, whatever its scene's (`None`: the scene's).
+    pub fn set_view(&mut self, view: Option<Visualization>) {
+        self.view = view;
     }
 
     /// Scales the drawing to the canvas's backing store. Set at the start of every

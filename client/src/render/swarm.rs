@@ -35,8 +35,8 @@ impl Renderer {
     /// The robots as the scene's visualisation shows them; `on_goal` marks robots to draw
     /// light blue (robot positioning).
     pub(super) fn draw_swarm(&mut self, sim: &Simulation, on_goal: Option<&[bool]>) -> Draw {
-        let scene = sim.scene();
-        if scene.visualization == Visualization::FullState {
+        let view = self.view.unwrap_or(sim.scene().visualization);
+        if view == Visualization::FullState {
             let marked = |i: usize| on_goal.is_some_and(|g| g[i]) || sim.is_carrying(i);
             self.draw_robots(sim, marked)?;
             return self.draw_carried_food(sim);
@@ -54,7 +54,7 @@ impl Renderer {
         let Some(moments) = Moments::of(points) else {
             return Ok(());
         };
-        match scene.visualization {
+        match view {
             Visualization::ConvexHull => self.draw_hull(points),
             Visualization::Mean => self.draw_mean(&moments),
             Visualization::MeanVariance => {
@@ -142,7 +142,7 @@ impl Renderer {
     }
 
     /// Mean + variance mode: the covariance ellipse, semi-axes ELLIPSE_SIGMA_SCALE·σ.
-    fn draw_ellipse(&self, m: &Moments) -> Draw {
+    pub(super) fn draw_ellipse(&self, m: &Moments) -> Draw {
         let e = m.ellipse(ELLIPSE_SIGMA_SCALE);
         let ctx = &self.ctx;
         ctx.set_stroke_style_str(SWARM_OUTLINE);

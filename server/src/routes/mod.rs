@@ -8,5 +8,6 @@ pub mod my_data;
 pub mod pages;
 pub mod play;
 pub mod preview;
+pub mod replay;
 pub mod results;
 pub mod watch;

@@ -5,7 +5,6 @@
 //! ([`TrialVerdict`], through [`super::writer`]).
 
 use sqlx::AnyPool;
-use swarm_core::controller::config::Preset;
 use swarm_core::game::GameDefinition;
 use swarm_core::record::TrialRecord;
 use swarm_core::verify::{verify_checked, PlayedBy};
@@ -42,7 +41,7 @@ pub async fn claim(pool: &AnyPool, writer: &TrialWriter, claim: Claim) -> sqlx::
 async fn ready(pool: &AnyPool, trial: ClaimedTrial) -> Replay {
     let input = match trial
         .record
-        .and_then(|record| Ok((record, played_by(trial.controller.as_deref())?)))
+        .and_then(|record| Ok((record, PlayedBy::of_controller(trial.controller.as_deref())?)))
     {
         // Verified under the definition the trial was assigned under.
         Ok((record, by)) => crate::experiments::definition_for(pool, &record.game, trial.definition_version.as_deref())
@@ -51,20 +50,6 @@ async fn ready(pool: &AnyPool, trial: ClaimedTrial) -> Replay {
         Err(e) => Err(e),
     };
     Replay { id: trial.id, input }
-}
-
-/// Who played a stored trial, from its `controller` column: the rules its replay applies
-/// (a person's: the length limit and the idle pause; the controller's: its timeout, and its
-/// NaN guard may stop it).
-pub fn played_by(controller: Option<&str>) -> Result<PlayedBy, String> {
-    match controller {
-        None => Ok(PlayedBy::Person),
-        Some(name) => Preset::from_name(name)
-            .map(|p| PlayedBy::Controller {
-                timeout_ticks: p.config().timeout_ticks,
-            })
-            .ok_or_else(|| format!("unknown controller {name:?}")),
-    }
 }
 
 /// The verdict on a claimed trial: its replay's (CPU-bound: run it off the async threads).
@@ -168,6 +153,9 @@ mod tests {
             verdict.rejection_reason().as_deref(),
             Some("the stored trial does not parse: unknown controller \"hal\"")
         );
-        assert_eq!(played_by(Some("hal")), Err("unknown controller \"hal\"".into()));
+        assert_eq!(
+            PlayedBy::of_controller(Some("hal")),
+            Err("unknown controller \"hal\"".into())
+        );
     }
 }

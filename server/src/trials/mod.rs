@@ -15,6 +15,8 @@
 //!   two leave out trials whose page went away while they ran).
 //! * [`own`]: one participant's own trials, any status, each marked with it: the end
 //!   screen, `GET /api/trials/{id}`, the stars, their marks on the results plots.
+//! * [`replayable`]: one trial for its replay page: anyone's once verified, else its
+//!   sender's only.
 //! * [`writes`]: a submission (pending), the verification queue's claims and verdicts, all
 //!   committed in groups by [`writer`].
 //! * [`assignments`]: the trials handed out, and [`holds`]: the level each participant holds
@@ -43,6 +45,7 @@ pub mod own;
 pub mod pending;
 pub mod pending_addresses;
 pub mod read;
+pub mod replayable;
 pub mod rows;
 pub mod sql;
 pub mod start;

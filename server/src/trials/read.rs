@@ -55,7 +55,7 @@ pub async fn status(store: &Store, participant: &str, id: &str) -> Result<Status
 }
 
 /// A trial id as stored (hyphenated, lower case), from any spelling of a UUID.
-fn trial_id(id: &str) -> Result<String, TrialError> {
+pub(super) fn trial_id(id: &str) -> Result<String, TrialError> {
     let id = Uuid::try_parse(id).map_err(|_| TrialError::Malformed(format!("trial id {id:?} is not a UUID")))?;
     Ok(id.hyphenated().to_string())
 }

@@ -15,6 +15,7 @@ pub mod landing;
 pub mod layout;
 pub mod my_data;
 pub mod play;
+pub mod replay;
 pub mod results;
 pub mod stars;
 mod touch_arrows;

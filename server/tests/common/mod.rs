@@ -532,6 +532,19 @@ impl Browser {
 /// A seed no other call in this test program has had: seeds are given out once per store,
 /// and the test-only assignment path must not collide with itself (nor with the fixtures'
 /// own small seeds).
+/// `browser`'s participant withdraws from the study (the confirmed form of /my-data).
+pub async fn withdraw(browser: &Browser, server: &Server) -> reqwest::Response {
+    browser
+        .http
+        .post(server.url("/my-data/withdraw"))
+        .header(reqwest::header::CONTENT_TYPE, "application/x-www-form-urlencoded")
+        .header("sec-fetch-site", "same-origin")
+        .body("confirm=yes")
+        .send()
+        .await
+        .unwrap()
+}
+
 pub fn fresh_seed() -> u64 {
     static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1_000_000);
     NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)

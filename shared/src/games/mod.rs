@@ -36,6 +36,12 @@ pub fn builtins() -> [&'static GameDefinition; 6] {
     ]
 }
 
+/// Whether `name` is a built-in game's or controller world's: every client knows its
+/// definition, so no page hands it over.
+pub fn is_built_in(name: &str) -> bool {
+    builtins().iter().chain(controller_worlds()).any(|b| b.name == name)
+}
+
 /// Definitions added at run time (a server's `--experiments` folder, a page's definition).
 static REGISTERED: RwLock<Vec<&'static GameDefinition>> = RwLock::new(Vec::new());
 
@@ -61,7 +67,7 @@ impl std::fmt::Display for NameTaken {
 pub fn register(defs: Vec<GameDefinition>) -> Result<Vec<&'static GameDefinition>, NameTaken> {
     let mut registered = REGISTERED.write().expect("the registry lock is never poisoned");
     for (i, d) in defs.iter().enumerate() {
-        let built_in = builtins().iter().chain(controller_worlds()).any(|b| b.name == d.name);
+        let built_in = is_built_in(d.name);
         let clash = registered.iter().any(|r| r.name == d.name && r.version != d.version)
             || defs[..i].iter().any(|o| o.name == d.name);
         if built_in || clash {

@@ -4,10 +4,9 @@
 use swarm_core::game::{GameDefinition, ParameterValue};
 use swarm_core::hash::format_hash;
 use swarm_core::measures::TickState;
-use swarm_core::verify::{verify_watched, Verdict};
+use swarm_core::verify::{verify_watched, PlayedBy, Verdict};
 
 use super::row::Trial;
-use crate::trials::judge::played_by;
 
 /// What the replay of a row found: what differs (empty: it agrees) and whether its final
 /// hash was compared (rows verified before the hash was kept have none).
@@ -22,7 +21,7 @@ pub fn check(trial: &Trial, game: &GameDefinition, mut states: Option<&mut Vec<T
         differences: Vec::new(),
         hash_checked: false,
     };
-    let checked = played_by(trial.controller.as_deref()).and_then(|by| {
+    let checked = PlayedBy::of_controller(trial.controller.as_deref()).and_then(|by| {
         let record = trial.record.validate_for(game).map_err(|e| e.to_string())?;
         verify_watched(&record, by, |run, input| {
             if let Some(states) = states.as_deref_mut() {

@@ -5,7 +5,7 @@
 mod attrition;
 mod filter;
 mod index;
-mod numbers;
+pub(crate) mod numbers;
 mod statistics;
 
 use maud::{html, Markup};
