@@ -21,9 +21,10 @@ use web_sys::{Document, Element, HtmlCanvasElement, KeyboardEvent, Window};
 use super::session::{ReplaySession, RACE_PRESET};
 use super::text;
 use crate::api;
+use crate::clock;
 use crate::controls::Controls;
 use crate::keyboard::{game_takes_activation, game_takes_shortcut, Target};
-use crate::page::dom::{context_2d, on, window};
+use crate::page::dom::{self, context_2d, on, window};
 use crate::page::keys::{self, KeyPage};
 use crate::page::{arrows, canvas_fit};
 use crate::page::{drive, Page, PageApp, Settled};
@@ -62,8 +63,20 @@ impl PageApp for ReplayApp {
         self.session.run_ticks(n)
     }
 
+    /// A seek under way goes on, a frame's budget at a time (on the manual clock too: a
+    /// seek is the viewer's, not the clock's).
     fn settle(&mut self, _now_ms: f64) -> Settled<()> {
-        Settled::default()
+        if self.session.seeking().is_none() {
+            return Settled::default();
+        }
+        let started = dom::now_ms();
+        let ran = self
+            .session
+            .go_on_seeking(|ran| clock::within_budget(ran, dom::now_ms() - started));
+        Settled {
+            changed: ran > 0 || self.session.seeking().is_none(),
+            ..Settled::default()
+        }
     }
 
     fn render(&mut self) -> Result<(), JsValue> {
@@ -81,6 +94,7 @@ impl PageApp for ReplayApp {
         let agreement = s.agreement();
         json!({
             "tick": s.tick(),
+            "seeking": s.seeking(),
             "last_tick": s.last_tick(),
             "playing": s.is_playing(),
             "speed": s.speed(),
@@ -182,6 +196,9 @@ impl ReplayApp {
     fn status_line(&self) -> String {
         let s = &self.session;
         let speed = speed_name(s.speed());
+        if let Some(target) = s.seeking() {
+            return text::seeking(target, s.tick());
+        }
         let mut line = if s.is_playing() {
             // A live region: while playing it changes with the speed only (the time is on
             // the field and the scrub bar).
@@ -239,7 +256,7 @@ impl ReplayApp {
         let Some(el) = self.document.as_ref().and_then(|d| d.get_element_by_id("replay-scrub")) else {
             return;
         };
-        let tick = self.session.tick();
+        let tick = self.session.shown_tick();
         let _ = js_sys::Reflect::set(&el, &"value".into(), &tick.to_string().into());
         let _ = el.set_attribute("aria-valuetext", &format!("{} s", crate::text::seconds(tick)));
     }

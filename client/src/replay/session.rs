@@ -32,6 +32,9 @@ pub struct ReplaySession {
     /// How the race's trial ends, and when (known once it is computed).
     race_result: Option<(AiOutcome, u32)>,
     playing: bool,
+    /// A seek under way: the tick it goes to, reached a frame's budget at a time so the page
+    /// never stalls (the first seek to the end of a long trial simulates all of it).
+    seeking: Option<u32>,
     speed: f64,
     clock: FixedStep,
     /// The view drawn; `None`: the player's own.
@@ -65,6 +68,7 @@ impl ReplaySession {
             race: None,
             race_result: None,
             playing: false,
+            seeking: None,
             speed: 1.0,
             clock: FixedStep::new(),
             shown_view: None,
@@ -131,7 +135,8 @@ impl ReplaySession {
                     self.race_result = Some(result);
                     track
                 }));
-                self.follow();
+                // The race catches up with the replay in the next frames.
+                self.seek(self.shown_tick());
             }
         }
     }
@@ -162,7 +167,7 @@ impl ReplaySession {
             self.playing = false;
         } else {
             if self.track.at_end() {
-                self.seek(0);
+                self.seek_now(0);
             }
             self.playing = true;
             self.reset_clock();
@@ -179,8 +184,12 @@ impl ReplaySession {
     }
 
     /// The ticks the frame at `now_ms` is due while playing, each allowed by `more(ran)`
-    /// (the frame's budget); the number run. Stops at the end.
+    /// (the frame's budget); the number run. Stops at the end; none while a seek is under
+    /// way (the page goes on with it: [`Self::go_on_seeking`]).
     pub fn frame(&mut self, now_ms: f64, more: impl FnMut(u32) -> bool) -> u32 {
+        if self.seeking.is_some() {
+            return 0;
+        }
         if !self.playing {
             return 0;
         }
@@ -198,16 +207,53 @@ impl ReplaySession {
         ran
     }
 
-    /// `n` ticks now, whatever the clock (a browser test's manual clock); the number run.
+    /// `n` ticks now, whatever the clock (a browser test's manual clock), after finishing a
+    /// seek under way; the number run.
     pub fn run_ticks(&mut self, n: u32) -> u32 {
+        self.go_on_seeking(|_| true);
         let ran = self.track.forward(n, |_| true);
         self.follow();
+        ran
+    }
+
+    /// The tick a seek under way goes to.
+    pub fn seeking(&self) -> Option<u32> {
+        self.seeking
+    }
+
+    /// The tick the scrub bar shows: where a seek goes, else where the replay is.
+    pub fn shown_tick(&self) -> u32 {
+        self.seeking.unwrap_or_else(|| self.tick())
+    }
+
+    /// Ticks of the seek under way while `more(ran)` allows, the replay's then the race's;
+    /// the number run.
+    pub fn go_on_seeking(&mut self, mut more: impl FnMut(u32) -> bool) -> u32 {
+        let Some(target) = self.seeking else { return 0 };
+        let mut ran = 0;
+        while more(ran) {
+            let stepped = if self.track.tick() < target {
+                self.track.step()
+            } else {
+                match &mut self.race {
+                    Some(Ok(race)) if race.tick() < target.min(race.last_tick()) => race.step(),
+                    _ => false,
+                }
+            };
+            if !stepped {
+                self.seeking = None;
+                self.reset_clock();
+                break;
+            }
+            ran += 1;
+        }
         ran
     }
 
     /// One tick on, paused.
     pub fn step(&mut self) {
         self.playing = false;
+        self.go_on_seeking(|_| true);
         self.track.step();
         self.follow();
     }
@@ -216,14 +262,24 @@ impl ReplaySession {
     pub fn step_back(&mut self) {
         self.playing = false;
         let t = self.track.tick();
-        self.seek(t.saturating_sub(1));
+        self.seek_now(t.saturating_sub(1));
     }
 
-    /// To tick `target` (clamped), keeping play or pause.
+    /// Starts a seek to tick `target` (clamped), keeping play or pause: going back restores
+    /// a snapshot at once, the ticks from there come in the next frames
+    /// ([`Self::go_on_seeking`]).
     pub fn seek(&mut self, target: u32) {
-        self.track.seek(target);
-        self.follow();
-        self.reset_clock();
+        let target = self.track.rewind_for(target);
+        if let Some(Ok(race)) = &mut self.race {
+            race.rewind_for(target);
+        }
+        self.seeking = Some(target);
+    }
+
+    /// [`Self::seek`] to the end at once (the tests').
+    pub fn seek_now(&mut self, target: u32) {
+        self.seek(target);
+        self.go_on_seeking(|_| true);
     }
 
     /// The replay's findings against the stored trial, once its end is reached.

@@ -81,16 +81,16 @@ fn a_seek_gives_the_state_playing_through_gives() {
     }
     let (mut seeker, _) = session_of(KEYS_WIN);
     // Forward from the start, back from the end, then in a jumble, as a scrub bar goes.
-    seeker.seek(ticks);
+    seeker.seek_now(ticks);
     for &(t, hash) in expected.iter().rev().chain(expected.iter()) {
-        seeker.seek(t);
+        seeker.seek_now(t);
         assert_eq!((seeker.tick(), state_hash(&seeker)), (t, hash), "seek to {t}");
     }
-    seeker.seek(SNAPSHOT_TICKS + 8);
+    seeker.seek_now(SNAPSHOT_TICKS + 8);
     seeker.step_back();
     assert_eq!(seeker.tick(), SNAPSHOT_TICKS + 7);
     assert_eq!(state_hash(&seeker), expected[4].1, "a step back is a seek");
-    seeker.seek(u32::MAX);
+    seeker.seek_now(u32::MAX);
     assert_eq!(seeker.tick(), ticks, "a seek stops at the log's end");
 }
 
@@ -146,4 +146,22 @@ fn the_race_is_the_controllers_own_trial_on_the_level_and_seed() {
     assert_eq!(s.race_result(), Some((AiOutcome::Delivered, 3111)));
     s.set_overlay(ReplayOverlay::Race, false);
     assert!(s.race().is_none());
+}
+
+#[test]
+fn a_seek_goes_on_a_budget_at_a_time_and_ends_where_a_seek_at_once_does() {
+    let (mut now, _) = session_of(KEYS_WIN);
+    let ticks = now.record().completion_ticks;
+    now.seek_now(ticks - 5);
+    let (mut paced, _) = session_of(KEYS_WIN);
+    paced.seek(ticks - 5);
+    assert_eq!(paced.shown_tick(), ticks - 5, "the scrub bar shows where it goes");
+    let mut frames = 0;
+    while paced.seeking().is_some() {
+        assert_eq!(paced.frame(0.0, |_| true), 0, "no playing ticks while seeking");
+        paced.go_on_seeking(|ran| ran < 100);
+        frames += 1;
+    }
+    assert_eq!(frames, (ticks - 5).div_ceil(100) as usize, "100 ticks a frame");
+    assert_eq!((paced.tick(), state_hash(&paced)), (now.tick(), state_hash(&now)));
 }

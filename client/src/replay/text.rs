@@ -21,6 +21,11 @@ pub fn position(tick: u32, last: u32, playing: bool, speed: &str) -> String {
     )
 }
 
+/// A seek under way: "Seeking to 51.9 s (at 12.0 s)…".
+pub fn seeking(target: u32, tick: u32) -> String {
+    format!("Seeking to {} s (at {} s)…", seconds(target), seconds(tick))
+}
+
 /// How the game ended, as the replay found it.
 pub fn ending(end: End, tick: u32) -> String {
     match end {

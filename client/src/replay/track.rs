@@ -157,17 +157,24 @@ impl Track {
         ran
     }
 
-    /// To tick `target` (clamped to the log): from the nearest snapshot at or before it when
-    /// that is nearer than here, or when going back.
+    /// To tick `target` (clamped to the log) at once: [`Self::rewind_for`], then the ticks
+    /// from there.
     pub fn seek(&mut self, target: u32) {
+        let target = self.rewind_for(target);
+        while self.tick() < target && self.step() {}
+    }
+
+    /// The start of a seek to `target`: back to the nearest snapshot at or before it when
+    /// that is nearer than here, or when going back; the target clamped to the log, which
+    /// [`Self::step`] then reaches (the page, a frame's budget at a time).
+    pub fn rewind_for(&mut self, target: u32) -> u32 {
         let target = target.min(self.last_tick());
         let here = self.tick();
         let k = (target / SNAPSHOT_TICKS).min(self.snapshots.len() as u32 - 1);
-        let snapshot_tick = k * SNAPSHOT_TICKS;
-        if target < here || snapshot_tick > here {
+        if target < here || k * SNAPSHOT_TICKS > here {
             self.player = self.snapshots[k as usize].clone();
         }
-        while self.tick() < target && self.step() {}
+        target
     }
 
     /// The paths are kept for every tick reached; a tick reached again adds nothing.

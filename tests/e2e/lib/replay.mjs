@@ -45,6 +45,8 @@ export async function replayMatches(page, { ticks, end }) {
   const scrub = page.locator('#replay-scrub');
   await scrub.fill(String(Math.floor(ticks / 3)));
   await scrub.fill(String(target));
+  // A seek goes on a frame's budget at a time (the page never stalls).
+  await page.waitForFunction((t) => window.swarmControl.state().seeking === null && window.swarmControl.state().tick === t, target, { timeout: 30000 });
   const scrubbed = await state(page);
   check(scrubbed.tick === target, `expected the scrub bar to seek to tick ${target}, the replay is at ${scrubbed.tick}`);
   await page.reload();
