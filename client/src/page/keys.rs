@@ -2,8 +2,9 @@
 //! every page with a game: plain direction keys are the game's while it wants them, its
 //! field is on screen and no form field or focused control needs them ([`crate::keyboard`],
 //! [`crate::key_target`]); they go into the controls, and the page is told. Any other plain
-//! key is offered to the page. Released keys always come out (a key must never stay stuck
-//! down), a blurred window releases everything, and a click on a finished field plays again.
+//! key, or a direction key the game does not take, is offered to the page. Released keys
+//! always come out (a key must never stay stuck down), a blurred window releases
+//! everything, and a click on a finished field plays again.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -54,8 +55,12 @@ pub(crate) fn listen<A: KeyPage>(
                 page.controls.tilt.keyboard_used();
                 page.app.direction_pressed(&down_window, &down_canvas);
                 page.dirty = true;
+                return;
             }
-        } else if page.app.other_key(e, &down_window, target, field_on_screen) {
+        }
+        // Any other plain key, and a direction key the game does not take now (the replay
+        // page steps with the arrows), is the page's to take or leave.
+        if page.app.other_key(e, &down_window, target, field_on_screen) {
             e.prevent_default();
             page.dirty = true;
         }

@@ -23,7 +23,7 @@ use super::text;
 use crate::api;
 use crate::clock;
 use crate::controls::Controls;
-use crate::keyboard::{game_takes_activation, game_takes_shortcut, Target};
+use crate::keyboard::{game_takes_activation, game_takes_direction, game_takes_shortcut, Target};
 use crate::page::dom::{self, context_2d, on, window};
 use crate::page::keys::{self, KeyPage};
 use crate::page::{arrows, canvas_fit};
@@ -271,13 +271,19 @@ impl KeyPage for ReplayApp {
     fn direction_pressed(&mut self, _window: &Window, _canvas: &HtmlCanvasElement) {}
 
     fn other_key(&mut self, e: &KeyboardEvent, _window: &Window, target: Target, field_on_screen: bool) -> bool {
-        let space = e.code() == "Space" || e.key() == " ";
+        let key = e.key();
+        let space = e.code() == "Space" || key == " ";
+        let arrow = matches!(key.as_str(), "ArrowLeft" | "ArrowRight" | "Home");
+        // Space and the arrows only where a focused control (the scrub bar, a menu) does
+        // not need them itself; letters anywhere but in a text field.
         let ours = if space {
             game_takes_activation(true, target, field_on_screen)
+        } else if arrow {
+            game_takes_direction(true, target, field_on_screen)
         } else {
             game_takes_shortcut(target, field_on_screen)
         };
-        let action = match e.key().as_str() {
+        let action = match key.as_str() {
             _ if !ours => return false,
             _ if space => ReplayAction::Play,
             "ArrowRight" | "." | "n" | "N" => ReplayAction::Step,

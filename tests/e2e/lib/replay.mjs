@@ -58,6 +58,17 @@ export async function replayMatches(page, { ticks, end }) {
     `expected the state at tick ${target} after a seek (${scrubbed.state_hash}) to equal a fresh replay's (${fresh.state_hash} at ${fresh.tick})`,
   );
 
+  // The keys: → and ← step a tick, Space plays and pauses.
+  await page.locator('#game-canvas').focus();
+  await page.keyboard.press('ArrowRight');
+  check((await state(page)).tick === target + 1, 'expected → to step one tick on');
+  await page.keyboard.press('ArrowLeft');
+  check((await state(page)).tick === target, 'expected ← to step one tick back');
+  await page.keyboard.press('Space');
+  check((await state(page)).playing, 'expected Space to play');
+  await page.keyboard.press('Space');
+  check(!(await state(page)).playing, 'expected Space again to pause');
+
   for (const view of ['mean', 'convex-hull', 'mean-variance', 'full-state']) {
     await page.selectOption('#replay-view', view);
     const s = await state(page);
