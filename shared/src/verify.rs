@@ -75,8 +75,9 @@ pub enum PlayedBy {
 }
 
 impl PlayedBy {
-    /// Who played a trial whose row names `controller` (a preset's name, or none for a
-    /// person): the server's judge and the libraries' replay read it the same way.
+    /// Who played a stored trial, by its `controller` (a preset's name, `None` for a
+    /// person): the server's verifier, `swarmcontrol replay` and the replay page all read
+    /// the rules this way.
     pub fn of_controller(controller: Option<&str>) -> Result<Self, String> {
         match controller {
             None => Ok(PlayedBy::Person),
