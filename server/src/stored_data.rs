@@ -134,3 +134,10 @@ pub const NOT_PERSONAL: &[&str] = &[
     "rate_limit_buckets.at_ms",
     "rate_limit_buckets.allowed",
 ];
+
+/// Who may watch a game's replay, in the words the consent page and `/my-data` both say (and
+/// docs/deploy.md, "Participants' data"): the replay page (`/trials/{id}/replay`) shows a
+/// verified trial to anyone with its link, and a withdrawal deletes it with the trial.
+#[allow(dead_code)] // server/tests/consent_scope.rs includes this file and does not read it
+pub const REPLAYS_ARE_PUBLIC: &str = "A verified game's replay (the game played back from your recorded \
+     inputs) can be watched by anyone who has its link; withdrawing deletes your replays with your games.";

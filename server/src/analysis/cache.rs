@@ -29,6 +29,7 @@ use swarm_core::game::{GameDefinition, Measure, ParameterValue};
 use swarm_core::rng::SimRng;
 use tokio::sync::Mutex;
 
+use super::exemplars::Exemplar;
 use crate::db::Store;
 use crate::trials::analysable::{self, cutoff_key, Counts, Firsts, ParticipantLevel, Played, Tally, Versions};
 use crate::trials::attrition::Fate;
@@ -46,6 +47,9 @@ pub struct OriginCounts {
     pub abandoned: u64,
     /// The abandoned trials by end reason (`None`: verified before end reasons were stored).
     pub abandoned_by: HashMap<Option<EndReason>, u64>,
+    /// The abandoned trials by how long they ran (completion ticks) → how many: the typical
+    /// abandoned trial's replay (`crate::analysis::exemplars`).
+    pub abandoned_ticks: HashMap<i64, u64>,
     pub trials: u64,
     pub max_result: i64,
 }
@@ -69,6 +73,11 @@ impl OriginCounts {
             Outcome::Abandoned => {
                 step(&mut self.abandoned, t.n, remove);
                 step(self.abandoned_by.entry(t.end_reason).or_default(), t.n, remove);
+                let at = self.abandoned_ticks.entry(t.ticks).or_default();
+                step(at, t.n, remove);
+                if *at == 0 {
+                    self.abandoned_ticks.remove(&t.ticks);
+                }
             }
         }
         step(&mut self.trials, t.n, remove);
@@ -120,7 +129,14 @@ pub struct GameCounts {
     pub by_variant: Variants,
     /// Each participant's first verified (or imported) trial per level.
     pub first_by_variant: Variants,
+    /// The exemplar replays found for the filters asked since the table last changed
+    /// (`exemplars::memo_key`), so a page over an unchanged table looks none up again.
+    pub exemplars: HashMap<String, Vec<Vec<Exemplar>>>,
 }
+
+/// Exemplar memos a table keeps at most (a cutoff is any number: each is a key); more, and
+/// the memo starts again.
+pub const EXEMPLAR_MEMOS: usize = 64;
 
 fn count_in(variants: &mut Variants, t: &Tally, remove: bool) {
     let levels = variants.entry(t.variant.clone()).or_default();
@@ -273,6 +289,7 @@ impl ResultsCache {
             };
         }
         let after = counts.read.verified_seq;
+        let read = counts.read;
         if after < now.verified_seq {
             for tally in analysable::verified_between(store, game, measure, after, now.verified_seq).await? {
                 counts.add(tally);
@@ -305,6 +322,9 @@ impl ResultsCache {
                 counts.count_first(&tally, false);
             }
             counts.read.imported_seq = now.imported_seq;
+        }
+        if counts.read != read {
+            counts.exemplars.clear();
         }
         Ok(counts)
     }
@@ -390,6 +410,7 @@ mod tests {
                 outcome: Outcome::Won,
                 end_reason: None,
                 result: Some(ticks),
+                ticks,
                 n: 1,
             },
         }

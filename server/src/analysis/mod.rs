@@ -1,8 +1,8 @@
 //! The analysis behind the results pages: which trials (`crate::trials::filters`), in which
 //! groups (levels), counted and tallied (in SQL by `crate::trials::analysable`, or in memory
 //! by cache), turned into statistics (report), drawn (charts) and downloaded (download, with
-//! participants as pseudonyms); how every start ended (attrition) and what the cutoff leaves
-//! out (cutoff).
+//! participants as pseudonyms); how every start ended (attrition), what the cutoff leaves
+//! out (cutoff) and which replays a page links per group (exemplars).
 
 pub mod attrition;
 pub mod cache;
@@ -12,6 +12,7 @@ pub mod dataset;
 pub mod dataset_description;
 pub mod download;
 pub mod download_limit;
+pub mod exemplars;
 pub mod levels;
 pub mod pseudonym;
 pub mod report;

@@ -10,6 +10,7 @@ use swarm_core::stats::{self, Tally};
 
 use super::attrition::AttritionReport;
 use super::cutoff::{self, CutoffCheck, GroupWins};
+use super::exemplars::Exemplar;
 use super::levels::Levels;
 use crate::trials::analysable::{cutoff_key, Counts};
 use crate::trials::filters::ResultsFilter;
@@ -89,6 +90,9 @@ pub struct LevelReport {
     pub max: Option<f64>,
     /// 95 % confidence interval of the mean (Student's t), when n ≥ 2.
     pub ci95: Option<[f64; 2]>,
+    /// Replays of the group's trials counted here (`crate::analysis::exemplars`): the best,
+    /// median and worst result, a typical abandoned trial; filled in after [`build`].
+    pub exemplars: Vec<Exemplar>,
 }
 
 #[derive(Debug, Serialize)]
@@ -275,6 +279,7 @@ fn level_report(label: String, tally: &Tally, excluded: u64) -> LevelReport {
         min: s.as_ref().map(|s| s.min),
         max: s.as_ref().map(|s| s.max),
         ci95: s.as_ref().and_then(|s| s.ci95).map(|(lo, hi)| [lo, hi]),
+        exemplars: Vec::new(),
     }
 }
 

@@ -335,6 +335,7 @@ mod tests {
                 outcome: Outcome::Won,
                 end_reason: None,
                 result: Some(*ticks),
+                ticks: *ticks,
                 n: *n,
             });
         }

@@ -69,6 +69,7 @@ mod tests {
                 outcome: *outcome,
                 end_reason: None,
                 result: (*outcome == Outcome::Won).then_some(*ticks),
+                ticks: *ticks,
                 n: 1,
             });
         }

@@ -19,7 +19,7 @@ use crate::analysis::dataset;
 use crate::analysis::download::{self, Format, COLUMNS};
 use crate::analysis::levels::Levels;
 use crate::analysis::report::{self, ResultsReport};
-use crate::analysis::{attrition, cache};
+use crate::analysis::{attrition, cache, exemplars};
 use crate::error::{ApiError, PageError};
 use crate::participant::Participant;
 use crate::researcher;
@@ -82,7 +82,20 @@ async fn report_for(
         } else {
             None
         };
-        let table = state.results_cache.game(&state.store, game.name).await?;
+        let mut table = state.results_cache.game(&state.store, game.name).await?;
+        let memo = exemplars::memo_key(game.measure, filter);
+        let found = match table.exemplars.get(&memo) {
+            Some(found) => found.clone(),
+            None => {
+                let found =
+                    exemplars::find(pool, game.name, game.measure, filter, participant, &table, &levels).await?;
+                if table.exemplars.len() >= cache::EXEMPLAR_MEMOS {
+                    table.exemplars.clear();
+                }
+                table.exemplars.insert(memo, found.clone());
+                found
+            }
+        };
         let attrition = unfinished.map(|u| attrition::build(&levels, table.live_fates().chain(fate_counts(&u))));
         let (counts, won) = cache::select(&table, game.measure, filter);
         let counts = Counts {
@@ -90,7 +103,10 @@ async fn report_for(
             rejected,
             ..counts
         };
-        return Ok(report::build(game, filter, counts, won, attrition));
+        return Ok(with_exemplars(
+            report::build(game, filter, counts, won, attrition),
+            found,
+        ));
     }
     let attrition = if with_starts {
         let mut starts = trials::attrition::of_starts(pool, game.name, filter, participant, now).await?;
@@ -102,13 +118,25 @@ async fn report_for(
     // The filter's own table, counted as the in-memory ones are.
     let tallies = analysable::filtered_tallies(pool, game.name, game.measure, filter, participant).await?;
     let table = cache::GameCounts::of_tallies(tallies, filter.counted);
+    let found = exemplars::find(pool, game.name, game.measure, filter, participant, &table, &levels).await?;
     let (counts, won) = cache::select(&table, game.measure, filter);
     let counts = Counts {
         pending,
         rejected,
         ..counts
     };
-    Ok(report::build(game, filter, counts, won, attrition))
+    Ok(with_exemplars(
+        report::build(game, filter, counts, won, attrition),
+        found,
+    ))
+}
+
+/// The report with each group's exemplar replays (in the groups' order).
+fn with_exemplars(mut report: ResultsReport, found: Vec<Vec<exemplars::Exemplar>>) -> ResultsReport {
+    for (level, found) in report.levels.iter_mut().zip(found) {
+        level.exemplars = found;
+    }
+    report
 }
 
 /// Starts counted by fate, as (value, fate, how many).

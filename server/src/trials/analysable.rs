@@ -281,6 +281,91 @@ pub async fn filtered_tallies(
     Ok(tallies(rows, measure))
 }
 
+/// Which trial an exemplar replay of a results page is (`crate::analysis::exemplars`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ExemplarOf {
+    /// A trial with this result key (a win of these completion ticks, or this share saved).
+    Result(i64),
+    /// An abandoned trial that ran this many ticks.
+    Abandoned(i64),
+}
+
+/// One trial of `game` at one of `values` that `filter` counts (its origin, days, "only
+/// mine", and which trials: with `trials=first` only a participant's first at its level,
+/// ranked by [`firsts`] over every trial of the candidates' participants, so a first is the
+/// first of all whatever the days) and that can be replayed: verified, played here (never
+/// imported, which has no input log; never pending or rejected). The smallest id of those
+/// `of` describes; `None` when there is none (any more). The candidates come off the index
+/// `trials_results` (game, parameter, outcome, completion ticks, status, source), a few rows.
+pub async fn exemplar(
+    pool: &AnyPool,
+    game: &str,
+    measure: Measure,
+    filter: &ResultsFilter,
+    participant: &str,
+    values: &[ParameterValue],
+    of: ExemplarOf,
+) -> sqlx::Result<Option<String>> {
+    let Some(source) = trials_source(filter) else {
+        return Ok(None);
+    };
+    if values.is_empty() {
+        return Ok(None);
+    }
+    let marks = vec!["?"; values.len()].join(", ");
+    let mut candidate = format!("game = ? AND parameter IN ({marks}) AND {VERIFIED} AND {source} AND ");
+    let mut binds = vec![Bind::Text(game.to_owned())];
+    for value in values {
+        binds.push(Bind::Text(serde_json::to_string(value).expect("a parameter is JSON")));
+    }
+    match of {
+        ExemplarOf::Result(key) if measure.is_time() => {
+            candidate.push_str("outcome = ? AND completion_ticks = ?");
+            binds.extend([Bind::Text(Outcome::Won.as_str().to_owned()), Bind::Int(key)]);
+        }
+        ExemplarOf::Result(key) => {
+            // The shares whose key (`Measure::key_of_score`, hundredths rounded) is `key`.
+            candidate.push_str("score >= ? AND score < ?");
+            let scale = measure.key_scale();
+            binds.extend([
+                Bind::Float((key as f64 - 0.5) / scale),
+                Bind::Float((key as f64 + 0.5) / scale),
+            ]);
+        }
+        ExemplarOf::Abandoned(ticks) => {
+            candidate.push_str("outcome = ? AND completion_ticks = ?");
+            binds.extend([Bind::Text(Outcome::Abandoned.as_str().to_owned()), Bind::Int(ticks)]);
+        }
+    }
+    let candidates = || binds.iter().cloned();
+    let mut all: Vec<Bind> = Vec::new();
+    let inner = match filter.counted {
+        Counted::All => {
+            all.extend(candidates());
+            live_trials(&candidate)
+        }
+        Counted::FirstPerParticipant => {
+            all.push(Bind::Text(game.to_owned()));
+            all.extend(candidates());
+            firsts(&live_trials(&format!(
+                "game = ? AND participant_id IN (SELECT participant_id FROM trials WHERE {candidate})"
+            )))
+        }
+    };
+    let w = where_clause(ANALYSABLE, Some(game), filter, participant);
+    all.extend(w.binds);
+    all.extend(candidates());
+    let sql = format!(
+        "SELECT id FROM ({inner}) f WHERE {}{} AND id IN (SELECT id FROM trials WHERE {candidate}) ORDER BY id LIMIT 1",
+        w.sql,
+        counted(filter),
+    );
+    let row: Option<(String,)> = bind_all!(sqlx::query_as(AssertSqlSafe(crate::db::numbered(&sql))), all)
+        .fetch_optional(pool)
+        .await?;
+    Ok(row.map(|(id,)| id))
+}
+
 /// How many of the filter's trials await verification and how many it rejected (counts
 /// only: which trials they are is their senders' business). Read from `trials` (imported
 /// trials are neither) through the partial index `trials_unverified`, whose condition the
@@ -414,6 +499,8 @@ pub struct Tally {
     pub end_reason: Option<EndReason>,
     /// Its result under its game's measure ([`result_key`]).
     pub result: Option<i64>,
+    /// Its completion ticks: a win's time, how long an abandoned trial ran.
+    pub ticks: i64,
     pub n: u64,
 }
 
@@ -456,6 +543,7 @@ fn tally_of(row: TallyRow, measure: Measure) -> Option<Tally> {
         outcome,
         end_reason: end_reason.as_deref().and_then(EndReason::from_name),
         result: result_key(measure, outcome, ticks, score),
+        ticks,
         n: count(n),
     })
 }
@@ -640,6 +728,7 @@ pub async fn imported_between(store: &Store, game: &str, after: i64, upto: i64) 
                 outcome: Outcome::Won,
                 end_reason: None,
                 result: Some(ticks),
+                ticks,
                 n: count(n),
             })
         })

@@ -4,7 +4,7 @@
 //! participant id, which is all it takes to act as that participant.
 
 use swarm_core::time::ticks_to_seconds;
-use swarm_core::trial_protocol::{StatusView, TrialStatus, TrialView};
+use swarm_core::trial_protocol::{paths, StatusView, TrialStatus, TrialView};
 use uuid::Uuid;
 
 use super::error::TrialError;
@@ -36,6 +36,7 @@ pub async fn trial(store: &Store, participant: &str, id: &str) -> Result<TrialVi
         status: shown(&id, trial.status)?,
         rejection_reason: trial.rejection_reason,
         created_at: trial.created_at,
+        replay_url: paths::replay(&trial.id),
         id: trial.id,
         participant_id: trial.participant_id,
     })
@@ -90,6 +91,8 @@ mod tests {
             (&record.parameter, record.seed, &record.input)
         );
         assert_eq!((view.status, view.source.as_str()), (TrialStatus::Pending, "live"));
+        let replay = format!("/trials/{}/replay", started.trial_id);
+        assert_eq!(view.replay_url, replay, "its sender may watch it while pending");
         let shown = status(&t.store, &t.me, &started.trial_id.to_uppercase()).await.unwrap();
         assert_eq!(
             shown,

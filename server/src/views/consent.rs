@@ -2,7 +2,7 @@
 
 use maud::{html, Markup};
 
-use crate::stored_data::{Kept, STORED};
+use crate::stored_data::{Kept, REPLAYS_ARE_PUBLIC, STORED};
 
 /// What the consent page says to one visitor.
 pub struct Consent<'a> {
@@ -65,6 +65,7 @@ pub fn consent_page(c: &Consent) -> Markup {
                         strong { "Use of the data." }
                         " The game records, under your random id only, may be published for research."
                     }
+                    li { strong { "Replays." } " " (REPLAYS_ARE_PUBLIC) }
                     @if let Some(service) = c.recruited_through {
                         li {
                             strong { "Recruited through " (service) "." }

@@ -1,11 +1,12 @@
 //! The end screen after a saved trial (`/trials/{id}/end`), an HTML fragment the client puts
 //! under the field: what became of the game, the study's progress for a recruited
-//! participant, where the time stands, the plot, the stars and where to go next. Its
-//! `data-status` says where the verdict is (the client asks `GET /api/trials/{id}/status`,
-//! and fetches the fragment anew once it is in).
+//! participant, where the time stands, the plot, the stars and where to go next (its replay
+//! among them). Its `data-status` says where the verdict is (the client asks
+//! `GET /api/trials/{id}/status`, and fetches the fragment anew once it is in).
 
 use maud::{html, Markup};
 use swarm_core::game::{GameDefinition, Measure};
+use swarm_core::trial_protocol::paths;
 use swarm_core::trial_run::{self, headline::Ending};
 
 use super::{completion, stars};
@@ -44,6 +45,10 @@ pub fn end_screen(e: &EndScreen) -> Markup {
                 (stars::checking(e.wins.pending))
             }
             p class="end-actions" {
+                // Its sender may watch it whatever its status (the replay page shows a
+                // pending or rejected trial to its sender alone).
+                a class="button" href=(paths::replay(&e.trial.id)) { "Watch your replay" }
+                " "
                 a class="button" href={ "/play/" (game.name) } { "Play again" }
                 " "
                 a class="button" href={ "/play/" (e.next.name) } { "Next experiment: " (e.next.title) }

@@ -4,6 +4,7 @@
 use maud::{html, Markup};
 
 use super::layout::page;
+use crate::stored_data::REPLAYS_ARE_PUBLIC;
 use crate::withdrawal::stored::StoredData;
 use crate::withdrawal::Deleted;
 use crate::wording::plural;
@@ -65,6 +66,7 @@ pub fn my_data_page(d: &StoredData) -> Markup {
                         "With each game we store what you did in it (your inputs, tick by tick), how it ended, and \
                          whether our replay of your inputs confirmed it (the verdict)."
                     }
+                    p class="replays" { (REPLAYS_ARE_PUBLIC) }
                     div class="table-scroll" {
                         table class="my-trials" {
                             thead { tr { th { "Game" } th { "Level" } th { "Outcome" } th { "Time (s)" } th { "Played" } th { "Verdict" } } }

@@ -339,12 +339,25 @@ impl Server {
         parameter: &serde_json::Value,
         seed: u64,
     ) -> serde_json::Value {
+        let trial_id = uuid::Uuid::new_v4().hyphenated().to_string();
+        self.assign_with_id(browser, game, parameter, seed, &trial_id).await
+    }
+
+    /// [`Server::assign`] under the trial id `trial_id` (a UUID), for a test that needs to
+    /// know how its trials' ids sort.
+    pub async fn assign_with_id(
+        &self,
+        browser: &Browser,
+        game: &str,
+        parameter: &serde_json::Value,
+        seed: u64,
+        trial_id: &str,
+    ) -> serde_json::Value {
         let participant = browser
             .cookie("participant")
             .expect("the browser has a participant (visit a page first)");
         let definition = swarm_core::games::find(game).expect("a game");
         let variant = definition.default_variant();
-        let trial_id = uuid::Uuid::new_v4().hyphenated().to_string();
         let pool = self.db_writer().await;
         sqlx::query(
             "INSERT INTO trial_assignments (trial_id, participant_id, game, variant, parameter, seed, controller, created_at, \
@@ -352,7 +365,7 @@ impl Server {
              VALUES ($1, $2, $3, $4, $5, $6, NULL, $7, $8, \
              (SELECT id FROM recruitments WHERE participant_id = $2 ORDER BY last_seen_at DESC, id DESC LIMIT 1))",
         )
-        .bind(&trial_id)
+        .bind(trial_id)
         .bind(&participant)
         .bind(game)
         .bind(variant)

@@ -185,6 +185,10 @@ pub struct TrialView {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rejection_reason: Option<String>,
     pub created_at: String,
+    /// The trial's replay page ([`super::paths::replay`]): always given, since this view is
+    /// its sender's, who may watch it in every status (pending and rejected included); to
+    /// anyone else the page shows it once verified.
+    pub replay_url: String,
 }
 
 /// Every error answer of the API: `{"error": "what is wrong"}`.

@@ -102,10 +102,11 @@ fn receipts_statuses_and_errors() {
 #[test]
 fn a_trials_view() {
     let view = same_bytes::<TrialView>(
-        r#"{"id":"t","participant_id":"p","game":"varying-number","variant":"constant-total-force","parameter":137,"seed":5,"outcome":"abandoned","end_reason":"idle","completion_ticks":600,"completion_seconds":10.0,"input":[{"k":0,"n":600}],"user_agent":null,"source":"live","status":"rejected","rejection_reason":"why","created_at":"2026-12-24T10:00:00Z"}"#,
+        r#"{"id":"t","participant_id":"p","game":"varying-number","variant":"constant-total-force","parameter":137,"seed":5,"outcome":"abandoned","end_reason":"idle","completion_ticks":600,"completion_seconds":10.0,"input":[{"k":0,"n":600}],"user_agent":null,"source":"live","status":"rejected","rejection_reason":"why","created_at":"2026-12-24T10:00:00Z","replay_url":"/trials/t/replay"}"#,
     );
     assert_eq!(view.input.runs()[0].n, 600);
+    assert_eq!(view.replay_url, paths::replay(&view.id));
     same_bytes::<TrialView>(
-        r#"{"id":"t","participant_id":"p","game":"foraging","variant":"standard","parameter":"global","seed":5,"outcome":"won","completion_ticks":3,"completion_seconds":0.05,"score":0.9,"input":[{"k":0,"n":3,"p":[1000,930]}],"user_agent":"UA","source":"ai","controller":"vi","status":"verified","created_at":"x"}"#,
+        r#"{"id":"t","participant_id":"p","game":"foraging","variant":"standard","parameter":"global","seed":5,"outcome":"won","completion_ticks":3,"completion_seconds":0.05,"score":0.9,"input":[{"k":0,"n":3,"p":[1000,930]}],"user_agent":"UA","source":"ai","controller":"vi","status":"verified","created_at":"x","replay_url":"/trials/t/replay"}"#,
     );
 }

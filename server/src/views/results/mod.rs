@@ -1,8 +1,10 @@
 //! The research side's pages: `/results` and the data dictionary (`index`), and
-//! `/results/<game>`: its filter form, the counts, the per-level table, the plots, the
-//! tests, every started trial and how it ended, and the downloads of the trials counted.
+//! `/results/<game>`: its filter form, the counts, the per-level table, replays of a few of
+//! each level's games, the plots, the tests, every started trial and how it ended, and the
+//! downloads of the trials counted.
 
 mod attrition;
+mod exemplars;
 mod filter;
 mod index;
 mod numbers;
@@ -49,6 +51,7 @@ pub fn game_page(
                 (counted_sentence(filter.counted))
             }
             (statistics::levels_table(report))
+            (exemplars::exemplars_section(report))
             div class="plots" { (charts::plots(game, filter, report, own)) }
             (statistics::tests_section(report))
             (attrition::attrition_section(report))
