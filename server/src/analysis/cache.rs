@@ -29,7 +29,7 @@ use swarm_core::game::{GameDefinition, Measure, ParameterValue};
 use swarm_core::rng::SimRng;
 use tokio::sync::Mutex;
 
-use super::exemplars::Exemplar;
+use super::exemplar::Exemplar;
 use crate::db::Store;
 use crate::trials::analysable::{self, cutoff_key, Counts, Firsts, ParticipantLevel, Played, Tally, Versions};
 use crate::trials::attrition::Fate;

@@ -12,6 +12,7 @@ pub mod dataset;
 pub mod dataset_description;
 pub mod download;
 pub mod download_limit;
+pub mod exemplar;
 pub mod exemplars;
 pub mod levels;
 pub mod pseudonym;

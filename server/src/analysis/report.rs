@@ -10,7 +10,7 @@ use swarm_core::stats::{self, Tally};
 
 use super::attrition::AttritionReport;
 use super::cutoff::{self, CutoffCheck, GroupWins};
-use super::exemplars::Exemplar;
+use super::exemplar::Exemplar;
 use super::levels::Levels;
 use crate::trials::analysable::{cutoff_key, Counts};
 use crate::trials::filters::ResultsFilter;

@@ -296,7 +296,9 @@ pub enum ExemplarOf {
 /// first of all whatever the days) and that can be replayed: verified, played here (never
 /// imported, which has no input log; never pending or rejected). The smallest id of those
 /// `of` describes; `None` when there is none (any more). The candidates come off the index
-/// `trials_results` (game, parameter, outcome, completion ticks, status, source), a few rows.
+/// `trials_results` (game, parameter, outcome, completion ticks, status, source), a few rows,
+/// and their participants' trials off the participant index (under a millisecond each over
+/// a million trials in SQLite).
 pub async fn exemplar(
     pool: &AnyPool,
     game: &str,
@@ -344,15 +346,19 @@ pub async fn exemplar(
             all.extend(candidates());
             live_trials(&candidate)
         }
+        // Every trial of the candidates' participants, through the participant index (with a
+        // condition on the game too, SQLite reads the game's every trial instead: 5 s over a
+        // million); the ranking's partitions are per game, the outer query keeps `game`'s.
         Counted::FirstPerParticipant => {
-            all.push(Bind::Text(game.to_owned()));
             all.extend(candidates());
             firsts(&live_trials(&format!(
-                "game = ? AND participant_id IN (SELECT participant_id FROM trials WHERE {candidate})"
+                "participant_id IN (SELECT participant_id FROM trials WHERE {candidate})"
             )))
         }
     };
-    let w = where_clause(ANALYSABLE, Some(game), filter, participant);
+    // The candidates are of `game` already; the condition on it again would lead SQLite to
+    // the game's index, every trial of it, instead of the few candidates.
+    let w = where_clause(ANALYSABLE, None, filter, participant);
     all.extend(w.binds);
     all.extend(candidates());
     let sql = format!(
