@@ -13,51 +13,35 @@
 //! rule of which trials a view counts. The median is the lower median: the trial at rank
 //! ⌈n/2⌉ in order of result, a trial that was played (n even has no middle trial).
 
-use std::collections::BTreeMap;
-
 use swarm_core::game::{Measure, ParameterValue};
 use swarm_core::trial_protocol::paths;
 
-use super::cache::GameCounts;
+use super::cache::{GameCounts, ParameterCounts};
 pub use super::exemplar::{Exemplar, Kind};
 use super::levels::Levels;
 use crate::trials::analysable::{self, cutoff_key, ExemplarOf};
 use crate::trials::filters::ResultsFilter;
 use crate::trials::kinds::Origin;
 
-/// A key's trials in one group: how many, at which parameter values.
-#[derive(Default)]
-struct AtKey<'t> {
-    n: u64,
-    values: Vec<&'t ParameterValue>,
+/// A group's keys (results, or abandoned trials' lengths) with how many trials have each,
+/// sorted ascending: a frequency table, one entry per distinct key and value.
+fn sorted(mut keys: Vec<(i64, u64)>) -> Vec<(i64, u64)> {
+    keys.sort_unstable();
+    keys
 }
 
-/// Keys (results, or abandoned trials' lengths) of one group in ascending order.
-type Keys<'t> = BTreeMap<i64, AtKey<'t>>;
-
-fn add<'t>(keys: &mut Keys<'t>, key: i64, n: u64, value: &'t ParameterValue) {
-    if n == 0 {
-        return;
-    }
-    let at = keys.entry(key).or_default();
-    at.n += n;
-    if !at.values.contains(&value) {
-        at.values.push(value);
-    }
-}
-
-/// The key at 1-based rank `rank` in ascending order.
-fn at_rank(keys: &Keys, rank: u64) -> Option<i64> {
+/// The key at 1-based rank `rank` of sorted `keys`.
+fn at_rank(keys: &[(i64, u64)], rank: u64) -> Option<i64> {
     let mut seen = 0;
-    keys.iter().find_map(|(key, at)| {
-        seen += at.n;
+    keys.iter().find_map(|(key, n)| {
+        seen += n;
         (seen >= rank).then_some(*key)
     })
 }
 
 /// The lower median's key: rank ⌈n/2⌉.
-fn median(keys: &Keys) -> Option<i64> {
-    let n: u64 = keys.values().map(|a| a.n).sum();
+fn median(keys: &[(i64, u64)]) -> Option<i64> {
+    let n: u64 = keys.iter().map(|(_, n)| n).sum();
     at_rank(keys, n.div_ceil(2))
 }
 
@@ -80,29 +64,50 @@ pub fn wanted(table: &GameCounts, measure: Measure, filter: &ResultsFilter, leve
         .filter(|o| filter.origin.selects(*o))
         .collect();
     let cutoff = cutoff_key(measure, filter);
-    let mut results: Vec<Keys> = (0..levels.len()).map(|_| Keys::new()).collect();
-    let mut abandoned: Vec<Keys> = (0..levels.len()).map(|_| Keys::new()).collect();
-    for variant in table.counted(filter.counted).values() {
-        for (value, counts) in variant {
-            let Some(group) = levels.index_of(value) else {
-                continue;
-            };
-            for origin in &origins {
-                let of = counts.of(*origin);
-                for (key, n) in &of.results {
-                    if *key <= cutoff {
-                        add(&mut results[group], *key, *n, value);
-                    }
-                }
-                for (ticks, n) in &of.abandoned_ticks {
-                    add(&mut abandoned[group], *ticks, *n, value);
-                }
-            }
+    // Every counted (value, its counts) with its group.
+    let values: Vec<(usize, &ParameterValue, &ParameterCounts)> = table
+        .counted(filter.counted)
+        .values()
+        .flat_map(|variant| variant.iter())
+        .filter_map(|(value, counts)| Some((levels.index_of(value)?, value, counts)))
+        .collect();
+    let mut results: Vec<Vec<(i64, u64)>> = vec![Vec::new(); levels.len()];
+    let mut abandoned: Vec<Vec<(i64, u64)>> = vec![Vec::new(); levels.len()];
+    for (group, _, counts) in &values {
+        for origin in &origins {
+            let of = counts.of(*origin);
+            results[*group].extend(
+                of.results
+                    .iter()
+                    .filter(|(key, _)| **key <= cutoff)
+                    .map(|(k, n)| (*k, *n)),
+            );
+            abandoned[*group].extend(of.abandoned_ticks.iter().map(|(k, n)| (*k, *n)));
         }
     }
+    // The values of `group` with a trial at `key` (a result, or an abandoned trial's length).
+    let at = |group: usize, key: i64, is_result: bool| -> Vec<ParameterValue> {
+        let mut found: Vec<ParameterValue> = Vec::new();
+        for (g, value, counts) in &values {
+            let there = origins.iter().any(|o| {
+                let of = counts.of(*o);
+                let n = if is_result {
+                    of.results.get(&key)
+                } else {
+                    of.abandoned_ticks.get(&key)
+                };
+                n.is_some_and(|n| *n > 0)
+            });
+            if *g == group && there && !found.contains(value) {
+                found.push((*value).clone());
+            }
+        }
+        found
+    };
     let mut wanted = Vec::new();
-    for (group, (results, abandoned)) in results.iter().zip(&abandoned).enumerate() {
-        let (lowest, highest) = (results.keys().next(), results.keys().next_back());
+    for (group, (results, abandoned)) in results.into_iter().zip(abandoned).enumerate() {
+        let results = sorted(results);
+        let (lowest, highest) = (results.first().map(|r| r.0), results.last().map(|r| r.0));
         let (best, worst) = if measure.is_time() {
             (lowest, highest)
         } else {
@@ -110,9 +115,9 @@ pub fn wanted(table: &GameCounts, measure: Measure, filter: &ResultsFilter, leve
         };
         let mut keys: Vec<(i64, Vec<Kind>)> = Vec::new();
         for (key, kind) in [
-            (best.copied(), Kind::Best),
-            (median(results), Kind::Median),
-            (worst.copied(), Kind::Worst),
+            (best, Kind::Best),
+            (median(&results), Kind::Median),
+            (worst, Kind::Worst),
         ] {
             let Some(key) = key else { continue };
             match keys.iter_mut().find(|(k, _)| *k == key) {
@@ -125,15 +130,15 @@ pub fn wanted(table: &GameCounts, measure: Measure, filter: &ResultsFilter, leve
                 group,
                 kinds,
                 of: ExemplarOf::Result(key),
-                values: results[&key].values.iter().map(|v| (*v).clone()).collect(),
+                values: at(group, key, true),
             });
         }
-        if let Some(ticks) = median(abandoned) {
+        if let Some(ticks) = median(&sorted(abandoned)) {
             wanted.push(Wanted {
                 group,
                 kinds: vec![Kind::TypicalAbandoned],
                 of: ExemplarOf::Abandoned(ticks),
-                values: abandoned[&ticks].values.iter().map(|v| (*v).clone()).collect(),
+                values: at(group, ticks, false),
             });
         }
     }
