@@ -151,6 +151,24 @@ async fn a_share_saved_is_replayed_stored_analysed_compared_and_downloaded() {
     let mean = level["mean"].as_f64().unwrap();
     let expected = (herded_share + idle_share) / 2.0;
     assert!((mean - expected).abs() < 1e-2, "{mean} against {expected}");
+    // Its replays: the largest share, the lower median of two (the smaller, which is also
+    // the smallest), and the abandoned trial of median length (of the idle one's 300 ticks
+    // and the left one's 10, the lower: the left one).
+    let exemplars: Vec<(Value, &str)> = level["exemplars"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| (e["kinds"].clone(), e["trial"].as_str().unwrap()))
+        .collect();
+    assert_eq!(
+        exemplars,
+        [
+            (json!(["best"]), herded_id.as_str()),
+            (json!(["median", "worst"]), idle_id.as_str()),
+            (json!(["typical-abandoned"]), left_id.as_str()),
+        ],
+        "{results}"
+    );
     let (_, page) = browser.get(&server, "/results/shepherd").await;
     assert!(
         page.contains("Robots saved (%) of the trials that ran to their end"),
@@ -159,6 +177,8 @@ async fn a_share_saved_is_replayed_stored_analysed_compared_and_downloaded() {
     assert!(page.contains("Does the parameter change robots saved?"));
     assert!(!page.contains("name=\"cutoff\""), "no cutoff for a share");
     assert!(page.contains("robots saved (%)"), "the plots' axis");
+    let link = format!(r#"<a href="/trials/{herded_id}/replay" aria-label="largest share saved, 66.7 %"#);
+    assert!(page.contains(&link), "{page}");
 
     // The end screen: the share, and where it stands (the idle trial saved fewer).
     let (_, end) = browser.get(&server, &format!("/trials/{herded_id}/end")).await;
