@@ -86,8 +86,11 @@ fn counted(filter: &ResultsFilter) -> &'static str {
 /// The order of a participant's trials: the trial's start (its `started_at`, its
 /// assignment's time; an imported trial has only its stored time), then id. "First" is the
 /// first played, however late its verdict came. (The start and the stored time are two
-/// keys, not one COALESCE: their columns have different collations in PostgreSQL.)
-const PLAYED_ORDER: &str = "ORDER BY r.started_at, r.created_at, r.id";
+/// keys, not one COALESCE: their columns have different collations in PostgreSQL.) A
+/// missing start (a trial stored before starts were kept, without an assignment) sorts
+/// first in both stores, as SQLite sorts NULL by default, so both rank alike and the
+/// downloads' [`place_columns`] can compare with `COALESCE(started_at, '')`.
+const PLAYED_ORDER: &str = "ORDER BY r.started_at NULLS FIRST, r.created_at, r.id";
 
 /// The first-at-level flag of a row `r` among the rows ranked with it: 1 for the first
 /// analysable trial of its participant at its variant and parameter, else 0. A trial with
@@ -101,19 +104,67 @@ fn first_at_level() -> String {
     )
 }
 
-/// The rows of `source` (a query over `analysis_trials`'s columns) with each trial's place
-/// among its participant's: `participant_trial_index`, its 1-based order among the
-/// participant's trials of its game (any status; none for a trial with no participant), and
-/// [`first_at_level`]. The partitions are per participant and game, so `source` may be
-/// narrowed to one game or some participants before the ranking without changing it, never
-/// by date or status. For the downloads; what counts only firsts reads [`firsts`].
-pub(super) fn ranked(source: &str) -> String {
+/// Which of the two tables behind `analysis_trials` a download's rows come from: the live
+/// and AI trials (`trials`) or the imported ones (`imported_trials`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Table {
+    Trials,
+    Imported,
+}
+
+impl Table {
+    /// The table, its participant column (an imported one as stored: the view's NULL for
+    /// an unknown one is the outer row's, which is never matched), its origin's SQL and the
+    /// condition of its analysable trials (each imported one is), over its row `p`.
+    fn parts(self) -> (&'static str, &'static str, &'static str, String) {
+        match self {
+            Table::Trials => ("trials", "participant_id", ORIGIN_OF_SOURCE, format!("p.{ANALYSABLE}")),
+            Table::Imported => (
+                "imported_trials",
+                "original_participant",
+                "'imported'",
+                "1 = 1".to_owned(),
+            ),
+        }
+    }
+}
+
+/// Whether the trial `p` of `table` was played before the row `a` ([`PLAYED_ORDER`]; with
+/// `or_same`, or is `a`). An imported trial has no start (NULL for all): its stored time
+/// alone orders it. A start that is NULL sorts first, as `NULLS FIRST` does.
+fn played_before(table: Table, or_same: bool) -> String {
+    let id = if or_same { "<=" } else { "<" };
+    let stored = format!("(p.created_at < a.created_at OR (p.created_at = a.created_at AND p.id {id} a.id))");
+    match table {
+        Table::Imported => stored,
+        Table::Trials => format!(
+            "(COALESCE(p.started_at, '') < COALESCE(a.started_at, '') OR \
+             (COALESCE(p.started_at, '') = COALESCE(a.started_at, '') AND {stored}))"
+        ),
+    }
+}
+
+/// A row `a` of `table` (in `analysis_trials`'s columns, with its `started_at`) with its
+/// place among its participant's trials, the columns a window over every trial gave: its
+/// `participant_trial_index`, its 1-based order among the participant's trials of its game
+/// (any status; none for a trial with no participant), and [`first_at_level`]'s flag. Each
+/// is a correlated subquery over the participant's own trials through an index
+/// (`trials_played`, `imported_trials_played`, migration 20261224000011), not a window over
+/// every trial: a download streams in its own order without sorting a million rows first
+/// (docs/results.md "Speed over a million trials"). The same values as the window's: the
+/// trials counted are those of the window's partition (origin, participant, game, and for
+/// the flag variant, parameter and analysable), the order [`PLAYED_ORDER`]'s.
+pub(super) fn place_columns(table: Table) -> String {
+    let (from, participant, origin, analysable) = table.parts();
+    let same = format!("p.{participant} = a.participant AND p.game = a.game AND {origin} = a.origin");
     format!(
-        "SELECT r.*, \
-         CASE WHEN r.participant IS NULL THEN NULL ELSE \
-         ROW_NUMBER() OVER (PARTITION BY r.origin, r.participant, r.game {PLAYED_ORDER}) END AS participant_trial_index, \
-         {} FROM (SELECT v.*, CASE WHEN v.{ANALYSABLE} THEN 1 ELSE 0 END AS analysable FROM ({source}) v) r",
-        first_at_level()
+        "CASE WHEN a.participant IS NULL THEN NULL ELSE \
+         (SELECT COUNT(*) FROM {from} p WHERE {same} AND {}) END AS participant_trial_index, \
+         CAST(CASE WHEN NOT (a.{ANALYSABLE}) THEN 0 WHEN a.participant IS NULL THEN 1 \
+         WHEN EXISTS (SELECT 1 FROM {from} p WHERE {same} AND p.variant = a.variant AND p.parameter = a.parameter \
+         AND {analysable} AND {}) THEN 0 ELSE 1 END AS BIGINT) AS first_at_level",
+        played_before(table, true),
+        played_before(table, false),
     )
 }
 

@@ -1,11 +1,18 @@
 //! The query of a download: the analysable trials of a filter (or with `status=all` every
 //! stored one, with its rejection reason), oldest first, each with its place among its
-//! participant's trials (`crate::trials::analysable::ranked`), in the columns of
+//! participant's trials (`crate::trials::analysable::place_columns`), in the columns of
 //! `crate::analysis::download::COLUMNS`. Run as a stream by the caller, never all in memory.
+//!
+//! The query is a `UNION ALL` of the live and AI trials (`trials`) and the imported ones,
+//! each read in the download's order (stored time, then id) from its index
+//! (`trials_download`, `imported_trials_download`), so SQLite merges the two as it goes
+//! and sorts nothing: the first row goes out at once and the memory stays flat however many
+//! trials there are (docs/results.md "Speed over a million trials"). A download of all
+//! games sorts: its rows are few only for "my data", and docs/performance.md gives it.
 
-use super::analysable::{ranked, where_clause};
+use super::analysable::{place_columns, where_clause, Table};
 use super::filters::ResultsFilter;
-use super::kinds::{Origin, Status, ANALYSABLE};
+use super::kinds::{Status, ANALYSABLE, ORIGIN_OF_SOURCE};
 use super::sql::Bind;
 
 /// The SQL and its values. Each trial's recruiting service comes with it; the service's ids
@@ -19,17 +26,6 @@ pub fn download_sql(
 ) -> (String, Vec<Bind>) {
     let statuses = if filter.all_statuses { "1 = 1" } else { ANALYSABLE };
     let w = where_clause(statuses, game, filter, participant);
-    // Each trial's place among its participant's is ranked before the filter narrows the
-    // trials by day or status (by game only, which the ranking's partitions respect).
-    let (ranked_source, mut binds) = match game {
-        Some(game) => (
-            ranked("SELECT * FROM analysis_trials WHERE game = ?"),
-            vec![Bind::Text(game.to_owned())],
-        ),
-        None => (ranked("SELECT * FROM analysis_trials"), Vec::new()),
-    };
-    binds.extend(w.binds);
-    let imported = Origin::Imported.as_str();
     let rejected = Status::Rejected.as_str();
     let logs = if filter.input_logs { "t.input_log" } else { "NULL" };
     let ids = if recruiting_ids {
@@ -37,26 +33,49 @@ pub fn download_sql(
     } else {
         "NULL AS recruiter_participant, NULL AS recruiter_study, NULL AS recruiter_session"
     };
-    // The filter is applied inside the subquery, whose columns it names unqualified (the
-    // joined tables have columns of the same names); the joins find a live or AI trial's
-    // stored row (its rejection reason, the browser's report, its input log), its
-    // assignment and its recruitment, an imported trial's row and the import's pseudonym of
-    // its participant (the original value is published nowhere), each by primary key.
+    // Each arm's rows in `analysis_trials`'s columns (as the view gives them), narrowed by
+    // the filter, whose columns it names unqualified (the joined tables have columns of the
+    // same names). A trial's place among its participant's is counted over all of its
+    // participant's trials of its game, whatever the filter's days or statuses.
+    let live = format!(
+        "SELECT * FROM (SELECT id, {ORIGIN_OF_SOURCE} AS origin, source, status, participant_id AS participant, \
+         game, variant, parameter, outcome, completion_ticks, created_at, controller, end_reason, score, started_at \
+         FROM trials) v WHERE {}",
+        w.sql
+    );
+    let imported = format!(
+        "SELECT * FROM (SELECT id, 'imported' AS origin, source, 'imported' AS status, \
+         CASE WHEN original_participant IN ('', '#NAME?') THEN NULL ELSE original_participant END AS participant, \
+         game, variant, parameter, 'won' AS outcome, completion_ticks, created_at, original_participant \
+         FROM imported_trials) v WHERE {}",
+        w.sql
+    );
+    // The joins find a live or AI trial's stored row (its rejection reason, the browser's
+    // report, its input log), its assignment and its recruitment, an imported trial's
+    // import's pseudonym of its participant (the original value is published nowhere),
+    // each by primary key.
     let sql = format!(
-        "SELECT a.id, a.origin, a.source, a.status, \
-         CASE WHEN a.origin = '{imported}' THEN ip.pseudonym ELSE a.participant END AS participant, a.game, a.variant, ta.definition_version, a.parameter, a.outcome, \
-         a.end_reason, a.completion_ticks, a.score, a.created_at, a.participant_trial_index, a.first_at_level, a.controller, \
+        "SELECT a.id, a.origin, a.source, a.status, a.participant, a.game, a.variant, ta.definition_version, \
+         a.parameter, a.outcome, a.end_reason, a.completion_ticks, a.score, a.created_at, {live_place}, a.controller, \
          CASE WHEN a.status = '{rejected}' THEN t.rejection_reason END AS rejection_reason, \
          r.service AS recruiter, {ids}, \
          t.client_ticks_per_second, t.client_frames_per_second, t.seed, t.final_hash, \
-         {logs} AS input_log FROM (SELECT * FROM ({ranked_source}) ranked WHERE {}) a \
-         LEFT JOIN trials t ON t.id = a.id AND a.origin <> '{imported}' \
-         LEFT JOIN trial_assignments ta ON ta.trial_id = a.id AND a.origin <> '{imported}' \
+         {logs} AS input_log FROM ({live}) a \
+         JOIN trials t ON t.id = a.id \
+         LEFT JOIN trial_assignments ta ON ta.trial_id = a.id \
          LEFT JOIN recruitments r ON r.id = ta.recruitment_id \
-         LEFT JOIN imported_trials it ON it.id = a.id AND a.origin = '{imported}' \
-         LEFT JOIN imported_participants ip ON ip.original = it.original_participant \
-         ORDER BY a.created_at, a.id",
-        w.sql
+         UNION ALL \
+         SELECT a.id, a.origin, a.source, a.status, ip.pseudonym, a.game, a.variant, NULL, \
+         a.parameter, a.outcome, NULL, a.completion_ticks, NULL, a.created_at, {imported_place}, NULL, \
+         NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL \
+         FROM ({imported}) a \
+         LEFT JOIN imported_participants ip ON ip.original = a.original_participant \
+         ORDER BY created_at, id",
+        live_place = place_columns(Table::Trials),
+        imported_place = place_columns(Table::Imported),
     );
+    // The filter's values for each arm's clause, in order.
+    let mut binds = w.binds;
+    binds.extend(where_clause(statuses, game, filter, participant).binds);
     (sql, binds)
 }
