@@ -3,7 +3,7 @@
 //! now counted per row (`crate::trials::analysable::place_columns`), equals what the window
 //! over every trial gave before, on a store of interleaved participants, levels, statuses,
 //! origins, ties and missing starts, beside the imported 2013 trials; and the rows come in
-//! the documented order, stored time then id (docs/results.md "The downloads' order").
+//! the documented order, stored time then id (docs/data-dictionary.md).
 
 mod common;
 

@@ -79,3 +79,36 @@ pub fn download_sql(
     binds.extend(where_clause(statuses, game, filter, participant).binds);
     (sql, binds)
 }
+
+#[cfg(test)]
+mod tests {
+    use sqlx::Row;
+
+    use super::*;
+    use crate::trials::testing;
+
+    /// SQLite's plan of a download: read in order from the indexes, merged, no sort.
+    #[tokio::test]
+    async fn a_download_is_read_in_order_without_a_sort() {
+        let t = testing::bench().await;
+        let filters = [
+            ResultsFilter::default(),
+            ResultsFilter {
+                all_statuses: true,
+                input_logs: true,
+                ..ResultsFilter::default()
+            },
+        ];
+        for filter in filters {
+            let (sql, binds) = download_sql(Some("varying-number"), &filter, &t.me, true);
+            let sql = format!("EXPLAIN QUERY PLAN {}", crate::db::numbered(&sql));
+            let rows = crate::trials::sql::bind_all!(sqlx::query(sqlx::AssertSqlSafe(sql)), binds)
+                .fetch_all(&t.store.pool)
+                .await
+                .unwrap();
+            let plan: Vec<String> = rows.iter().map(|r| r.get::<String, _>("detail")).collect();
+            eprintln!("{}", plan.join("\n"));
+            assert!(!plan.iter().any(|d| d.contains("TEMP B-TREE")), "{plan:#?}");
+        }
+    }
+}
