@@ -7,8 +7,10 @@
 //! each read in the download's order (stored time, then id) from its index
 //! (`trials_download`, `imported_trials_download`), so SQLite merges the two as it goes
 //! and sorts nothing: the first row goes out at once and the memory stays flat however many
-//! trials there are (docs/results.md "Speed over a million trials"). A download of all
-//! games sorts: its rows are few only for "my data", and docs/performance.md gives it.
+//! trials there are (docs/results.md "The Psych-DS dataset"). A download of all games
+//! (`/results/trials.csv`, "my data") has no index in its order: SQLite sorts its rows,
+//! spilling to temporary files past its cache (a million trials: 22 s, 2.4 MiB of the
+//! server's memory).
 
 use super::analysable::{place_columns, where_clause, Table};
 use super::filters::ResultsFilter;
