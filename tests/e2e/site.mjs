@@ -44,7 +44,8 @@
 //     sandbox plays. On the desktop, a 2017 game (predator) is played on its recorded page
 //     to its end, and its share saved is verified and shown.
 //  9. The results page of an experiment shows its ANOVA table (F, p; on the phone the p
-//     column ends within the screen) and its plots at a readable size.
+//     column ends within the screen), its plots at a readable size, and exemplar replays
+//     whose link opens a replay.
 // 10. On the desktop, last: /my-data reached from the footer shows the participant's id and
 //     trials, the withdrawal is confirmed and says what it deleted, and the landing is then
 //     a fresh visitor's (a new id, no stars, consent asked again).
@@ -386,11 +387,14 @@ async function winVaryingNumber(visit, kind) {
   const trial = await waitForVerdict(page, end.saved_id);
   check(trial.status === 'verified', `expected the server to verify the trial, it says ${JSON.stringify(trial)}`);
   check(trial.outcome === 'won' && trial.completion_ticks === record.completion_ticks, `expected the stored trial to be the win, got ${JSON.stringify(trial)}`);
+  // The winner's page stays open for its replay (won.page; won.winner, another
+  // participant's context, is closed after it).
+  const winner = others.find((o) => o.page === page) || null;
   for (const other of others) {
     checkClean(other.page, 'while looking for a level the autopilot can win');
-    await other.context.close();
+    if (other !== winner) await other.context.close();
   }
-  return { n: s.parameter, ticks: record.completion_ticks, participants: others.length + 1, id: end.saved_id };
+  return { n: s.parameter, ticks: record.completion_ticks, participants: others.length + 1, id: end.saved_id, page, winner };
 }
 
 /** Whether the trial `id` is stored (its sender may read it) within `ms`. */
@@ -511,7 +515,8 @@ async function watchTheAi({ page }, kind) {
  * server's final-state hash, a seek by the scrub bar equal to a fresh replay, the views;
  * on a phone the field and the controls in view together.
  */
-async function replayOfWin({ page }, kind, won) {
+async function replayOfWin(kind, won) {
+  const page = won.page;
   const link = page.locator('#end-screen').getByRole('link', { name: /Watch your replay/ });
   check(await link.count() === 1, 'expected the end screen to link to the replay ("Watch your replay")');
   await Promise.all([page.waitForNavigation(), link.click()]);
@@ -520,14 +525,18 @@ async function replayOfWin({ page }, kind, won) {
   await openReplay(page, page.url());
   if (kind === 'phone') await controlsInView(page);
   await shot(page, `${kind}-replay-start`);
-  await openReplay(page, `${url.pathname}?clock=manual`);
+  await openReplay(page, `${server.base}${url.pathname}?clock=manual`);
   await replayMatches(page, { ticks: won.ticks, end: 'won' });
   await shot(page, `${kind}-replay-scrubbed`);
+  checkClean(page, 'watching the replay');
+  if (won.winner) await won.winner.context.close();
 }
 
 /** The automatic controller's stored run replayed, and the controller racing beside it. */
 async function replayOfAi({ page }, kind, run) {
   check(run.saved_id, `expected /watch's run to be stored: ${JSON.stringify(run)}`);
+  const stored = await waitForVerdict(page, run.saved_id);
+  check(stored.status === 'verified', `expected /watch's run to be verified: ${JSON.stringify(stored)}`);
   await openReplay(page, `${server.base}/trials/${run.saved_id}/replay?clock=manual`);
   await replayMatches(page, { ticks: run.tick, end: 'won' });
   await raceDelivers(page, run.tick);
@@ -543,8 +552,9 @@ async function rejectedReplay({ page }) {
   check(own.last_tick === 120 && /Only you can watch this replay: the server rejected the game/.test(notice), `expected the sender to watch their rejected trial, told it is theirs alone; the page says: ${notice}`);
   checkClean(sender.page, 'watching a rejected trial');
   await sender.context.close();
-  const other = await page.goto(`${server.base}/trials/${id}/replay`);
-  const said = await page.locator('main').innerText();
+  // Asked for outside the page: a 404 document would log the browser's console error.
+  const other = await page.request.get(`${server.base}/trials/${id}/replay`);
+  const said = await other.text();
   check(other.status() === 404 && /there is no replay of trial/.test(said), `expected anyone else to get 404 for a rejected trial's replay, got ${other.status()}: ${said.slice(0, 200)}`);
 }
 
@@ -688,6 +698,12 @@ async function resultsPage({ page }, kind) {
     const box = await plot.boundingBox();
     check(box && box.width > 100 && box.height > 100, `expected every plot to be drawn at a readable size, one is ${JSON.stringify(box)}`);
   }
+  // Exemplar replays: the winning trial played here is one of them; its link opens a replay.
+  const exemplar = page.locator('section.exemplars a[href*="/replay"]').first();
+  check(await exemplar.count() === 1, 'expected the results page to link exemplar replays (section.exemplars)');
+  const href = await exemplar.getAttribute('href');
+  const replay = await page.request.get(`${server.base}${href}`);
+  check(replay.ok() && /id="replay-trial"/.test(await replay.text()), `expected the exemplar ${href} to open a replay, got ${replay.status()}`);
   await shot(page, `${kind}-results`);
 }
 
@@ -743,7 +759,7 @@ try {
       won = await winVaryingNumber(visit, kind);
       console.log(`   N = ${won.n}, won in ${won.ticks} ticks (participants tried: ${won.participants})`);
     });
-    await step(`${on}: the won trial's replay from the end screen: the win at its tick and hash, a scrub, the views`, visit, () => replayOfWin(visit, kind, won));
+    await step(`${on}: the won trial's replay from the end screen: the win at its tick and hash, a scrub, the views`, visit, () => replayOfWin(kind, won));
     if (!storePass) {
       await step(`${on}: a trial left by a reload and one left by a link are stored as left`, visit, () => leftTrials(visit));
       await step(`${on}: a real-time trial's download carries the browser's frame report`, visit, () => frameReport(visit));

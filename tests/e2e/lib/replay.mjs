@@ -82,7 +82,10 @@ export async function replayMatches(page, { ticks, end }) {
 /** Race the controller: its trial on the same level and seed, delivered at `ticks`. */
 export async function raceDelivers(page, ticks) {
   await page.locator('[data-replay-overlay="race"]').check();
-  await page.waitForFunction(() => window.swarmControl.state().race_result !== null, null, { timeout: 60000 });
+  // Its trial is computed at once; its replay then catches up with this one's tick.
+  await page.waitForFunction(() => window.swarmControl.state().race_result !== null && window.swarmControl.state().seeking === null, null, {
+    timeout: 60000,
+  });
   const s = await state(page);
   check(
     s.race_result.outcome === 'delivered' && s.race_result.ticks === ticks && s.race_tick === s.tick,
