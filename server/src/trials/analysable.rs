@@ -136,9 +136,8 @@ fn played_before(table: Table, or_same: bool) -> String {
     let id = if or_same { "<=" } else { "<" };
     let stored = format!("(p.created_at < a.created_at OR (p.created_at = a.created_at AND p.id {id} a.id))");
     match table {
-        Table::Imported | Table::Trials => stored,
-        #[allow(unreachable_patterns)]
-        _ => format!(
+        Table::Imported => stored,
+        Table::Trials => format!(
             "(COALESCE(p.started_at, '') < COALESCE(a.started_at, '') OR \
              (COALESCE(p.started_at, '') = COALESCE(a.started_at, '') AND {stored}))"
         ),
