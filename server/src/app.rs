@@ -14,6 +14,8 @@ use crate::routes;
 use crate::state::AppState;
 
 pub fn router(state: AppState, static_dir: &Path) -> Router {
+    // The static files' hashed names, from the files as they are now (server/src/static_names.rs).
+    let names = std::sync::Arc::new(crate::static_names::StaticNames::compute(static_dir));
     let api = routes::api::router()
         .merge(routes::results::api_router())
         .fallback(error::api_not_found)
@@ -43,7 +45,8 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
 
     // The wasm bundle's .br and .gz siblings (written by build_wasm_bundle) to browsers that
     // accept them, with Vary: Accept-Encoding; every other file as it is. The module also
-    // says its decompressed size, for the load bar.
+    // says its decompressed size, for the load bar. A hashed name (`/static/h/<hash>/…`) is
+    // served as the unhashed one, cached for a year; the unhashed names are `no-cache`.
     let statics = Router::new()
         .nest_service(
             "/static",
@@ -52,6 +55,10 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
         .layer(middleware::from_fn_with_state(
             std::sync::Arc::new(static_dir.to_path_buf()),
             crate::decoded_length::add,
+        ))
+        .layer(middleware::from_fn_with_state(
+            names.clone(),
+            crate::static_names::serve,
         ));
 
     Router::new()
@@ -64,6 +71,7 @@ pub fn router(state: AppState, static_dir: &Path) -> Router {
         .route("/preview/{game}", axum::routing::get(routes::preview::still))
         .merge(statics)
         .layer(DefaultBodyLimit::max(BODY_LIMIT))
+        .layer(middleware::from_fn_with_state(names, crate::static_names::scope))
         .layer(middleware::from_fn_with_state(
             state.request_timeout,
             crate::request_timeout::deadline,

@@ -28,6 +28,7 @@ mod security;
 mod shared_buckets;
 mod stars;
 mod state;
+mod static_names;
 mod stored_data;
 mod views;
 

@@ -297,6 +297,7 @@ async fn the_watch_page_carries_its_settings_and_refuses_bad_ones() {
     assert!(html.contains(
         r#"data-world="journal-maze" data-preset="vi-pf-or" data-robots="" data-noise="5" data-shape="hexagon" data-view="" data-seed="3""#
     ));
+    let html = common::unhashed(&html);
     assert!(html.contains(r#"<script type="module" src="/static/js/watch.js"></script>"#));
     assert!(
         html.contains(r#"id="client-glue" href="/static/watch-pkg/swarm_client.js""#)

@@ -26,6 +26,7 @@ async fn every_game_has_a_play_page_with_its_instructions_and_science() {
     for game in games::all() {
         let (status, html) = browser.get(&server, &format!("/play/{}", game.name)).await;
         assert_eq!(status, StatusCode::OK, "{}", game.name);
+        let html = common::unhashed(&html);
         assert!(html.contains(&format!(r#"data-game="{}""#, game.name)), "{}", game.name);
         assert!(
             html.contains(r#"role="img" aria-label="The game field of "#),
@@ -173,7 +174,7 @@ async fn the_landing_page_has_a_preview_per_game_and_the_players_stars() {
             game.name
         );
     }
-    assert!(html.contains(r#"src="/static/js/previews.js""#));
+    assert!(common::unhashed(&html).contains(r#"src="/static/js/previews.js""#));
     for game in games::all() {
         assert!(
             html.contains(&format!(r#"<img class="preview-still" src="/preview/{}""#, game.name)),

@@ -146,7 +146,7 @@ async fn landing_page_lists_the_games_in_the_layout() {
         .unwrap()
         .starts_with("text/html"));
     let html = response.text().await.unwrap();
-    assert!(html.contains(r#"<link rel="stylesheet" href="/static/css/site.css">"#));
+    assert!(common::unhashed(&html).contains(r#"<link rel="stylesheet" href="/static/css/site.css">"#));
     assert!(html.contains(r#"<a class="site-name" href="/">SwarmControl</a>"#));
     for game in swarm_core::games::all() {
         assert!(
@@ -209,7 +209,7 @@ async fn playing_needs_consent_which_is_remembered() {
     let html = page.text().await.unwrap();
     assert!(html.contains(CANVAS), "{html}");
     assert!(html.contains(r#"<div id="game-status" role="status"></div>"#));
-    assert!(html.contains(r#"<script type="module" src="/static/js/play.js"></script>"#));
+    assert!(common::unhashed(&html).contains(r#"<script type="module" src="/static/js/play.js"></script>"#));
     assert!(html.contains("How to play"));
     for line in swarm_core::games::find("varying-number").unwrap().how_to_play {
         assert!(html.contains(&format!("<li>{line}</li>")), "{line}");

@@ -31,7 +31,8 @@ async fn a_verified_trials_replay_is_anyones_and_carries_the_stored_trial() {
         assert_eq!(status, StatusCode::OK, "{who}: {page}");
         assert!(page.contains(&format!(r#"data-replay="{id}""#)), "{page}");
         assert!(
-            page.contains("/static/js/replay.js") && page.contains("/static/watch-pkg/"),
+            common::unhashed(&page).contains("/static/js/replay.js")
+                && common::unhashed(&page).contains("/static/watch-pkg/"),
             "{page}"
         );
         let trial = data_block(&page, "replay-trial");

@@ -4,7 +4,10 @@
 
 async function main() {
   try {
-    const client = await import("/static/pkg/swarm_client.js");
+    // The server names the glue (its hashed name, server/src/views/layout.rs); the glue
+    // finds its module beside it.
+    const glue = document.getElementById("client-glue");
+    const client = await import(glue ? glue.href : "/static/pkg/swarm_client.js");
     await client.default();
     client.draw_previews();
   } catch (error) {

@@ -45,7 +45,8 @@ pub fn landing_page(games: &[(&GameDefinition, Wins)]) -> Markup {
                  whenever you like."
             }
             (super::loaded_experiments())
-            script type="module" src="/static/js/previews.js" {}
+            (super::layout::client_glue(super::layout::Bundle::Play))
+            script type="module" src=(crate::static_names::url("/static/js/previews.js")) {}
         },
     )
 }

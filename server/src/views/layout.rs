@@ -2,6 +2,8 @@
 
 use maud::{html, Markup, DOCTYPE};
 
+use crate::static_names::url;
+
 /// A complete page titled `title` (plain text) around `body`.
 pub fn page(title: &str, body: Markup) -> Markup {
     shell(title, html! {}, body)
@@ -30,7 +32,8 @@ impl Bundle {
 /// scripts and the module at once, beside the HTML, where the scripts' imports would find
 /// them one after another: four round trips fewer on a slow link (docs/performance.md).
 /// `static/js/boot.js` loads the glue and the module these links name (`client-glue`,
-/// `client-module`), so the bundle is named here only; the module's preload matches its
+/// `client-module`), so the bundle is named here only; every name is the file's hashed one
+/// (`crate::static_names`), so a repeat visit finds them all in the browser's cache; the module's preload matches its
 /// fetch (same URL, CORS mode, same-origin credentials), so it is downloaded once.
 pub fn game_page(title: &str, bundle: Bundle, body: Markup) -> Markup {
     let dir = bundle.dir();
@@ -44,12 +47,20 @@ pub fn game_page(title: &str, bundle: Bundle, body: Markup) -> Markup {
     };
     let head = html! {
         @for script in scripts {
-            link rel="modulepreload" href=(script);
+            link rel="modulepreload" href=(url(script));
         }
-        link rel="modulepreload" id="client-glue" href={ (dir) "/swarm_client.js" };
-        link rel="preload" id="client-module" href={ (dir) "/swarm_client_bg.wasm" } as="fetch" crossorigin="anonymous";
+        (client_glue(bundle))
+        link rel="preload" id="client-module" href=(url(&format!("{dir}/swarm_client_bg.wasm"))) as="fetch" crossorigin="anonymous";
     };
     shell(title, head, body)
+}
+
+/// The preload link of `bundle`'s glue, whose `href` `boot.js` (and the landing page's
+/// `previews.js`) import.
+pub fn client_glue(bundle: Bundle) -> Markup {
+    html! {
+        link rel="modulepreload" id="client-glue" href=(url(&format!("{}/swarm_client.js", bundle.dir())));
+    }
 }
 
 fn shell(title: &str, head: Markup, body: Markup) -> Markup {
@@ -60,8 +71,8 @@ fn shell(title: &str, head: Markup, body: Markup) -> Markup {
                 meta charset="utf-8";
                 meta name="viewport" content="width=device-width, initial-scale=1";
                 title { (title) " – SwarmControl" }
-                link rel="stylesheet" href="/static/css/site.css";
-                link rel="icon" href="/static/favicon.svg" type="image/svg+xml";
+                link rel="stylesheet" href=(url("/static/css/site.css"));
+                link rel="icon" href=(url("/static/favicon.svg")) type="image/svg+xml";
                 (head)
             }
             body {

@@ -95,7 +95,7 @@ fn game_body(game: &GameDefinition, input: InputModel, sandbox: Option<&Sandbox>
         @if sandbox.is_none() {
             (super::json_script(START_SCRIPT_ID, &StartScript::for_game(game.name)))
         }
-        script type="module" src="/static/js/play.js" {}
+        script type="module" src=(crate::static_names::url("/static/js/play.js")) {}
     }
 }
 

@@ -106,7 +106,7 @@ pub fn replay_page(game: &GameDefinition, view: &ReplayView, own: bool, driveabl
             // A file experiment's definition, the version the trial was played under; the
             // client knows the built-in ones.
             (json_script("experiment-definitions", &game.source.filter(|_| !games::is_built_in(game.name)).into_iter().collect::<Vec<_>>()))
-            script type="module" src="/static/js/replay.js" {}
+            script type="module" src=(crate::static_names::url("/static/js/replay.js")) {}
         },
     )
 }

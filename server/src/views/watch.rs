@@ -104,7 +104,7 @@ pub fn watch_page(s: &Settings, worlds: &[&str], limits: &Limits) -> Markup {
             }
             @if s.lab.is_some() { (lab_science()) } @else { (science()) }
             (super::loaded_experiments())
-            script type="module" src="/static/js/watch.js" {}
+            script type="module" src=(crate::static_names::url("/static/js/watch.js")) {}
         },
     )
 }

@@ -101,6 +101,32 @@ pub fn legacy_file() -> PathBuf {
     path
 }
 
+/// `html` with every hashed static name (`/static/h/<16 hex digits>/…`, the server's
+/// content-hashed names) written as the unhashed one (`/static/…`), for tests that check
+/// which file a page names rather than its hash (server/tests/static_names.rs checks those).
+#[allow(dead_code)]
+pub fn unhashed(html: &str) -> String {
+    let mut out = String::with_capacity(html.len());
+    let mut rest = html;
+    while let Some(at) = rest.find("/static/h/") {
+        let (before, from) = rest.split_at(at);
+        out.push_str(before);
+        let after = &from["/static/h/".len()..];
+        let hash = after
+            .get(..17)
+            .filter(|h| h.ends_with('/') && h[..16].bytes().all(|b| b.is_ascii_hexdigit()));
+        if hash.is_some() {
+            out.push_str("/static/");
+            rest = &after[17..];
+        } else {
+            out.push_str("/static/h/");
+            rest = after;
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
 pub fn repo_static_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../static")
 }
