@@ -14,11 +14,16 @@
 //
 //   source scripts/lib/toolchain.sh && build_wasm_bundle && cargo build -p swarm-server
 //   node bench/page-weight.mjs [--runs 5] [--wasm-opt] [--json out.json]
-//                              [--link slow] [--device desktop|phone]
+//                              [--link slow] [--device desktop|phone] [--repeat]
 //
 // --link slow loads over DevTools' network emulation of a slow mobile link (1.6 Mbit/s
 // down, 0.75 up, 150 ms latency: Lighthouse's "slow 4G"), the link of issue 22; --device
-// phone in a 390 × 844 viewport at devicePixelRatio 3, with touch.
+// phone in a 390 × 844 viewport at devicePixelRatio 3, with touch. --repeat times a second
+// visit instead: each load opens the page, waits for its first frame, closes it and opens
+// it again in the same browser context (its HTTP cache kept), and the second visit is
+// timed; the table says which static files that visit still fetched over the network
+// (transferSize above 0: a download, or a revalidation answered 304) rather than from the
+// browser's cache.
 //
 // bench/browser.sh builds what it needs and runs this and bench/browser-frames.mjs.
 import { execFileSync } from 'node:child_process';
@@ -38,6 +43,7 @@ const withWasmOpt = args.includes('--wasm-opt');
 const jsonOut = option('json', null);
 const link = option('link', 'local');
 const device = option('device', 'desktop');
+const repeat = args.includes('--repeat');
 const LINKS = {
   local: null,
   slow: { offline: false, latency: 150, downloadThroughput: (1.6e6 / 8) | 0, uploadThroughput: (0.75e6 / 8) | 0 },
@@ -117,19 +123,27 @@ async function firstFrame(browser, base, pagePath) {
       const answer = await context.request.post(`${base}/consent`, { form: { next: '/healthz' }, maxRedirects: 0 });
       if (answer.status() !== 303 && answer.status() !== 302) throw new Error(`consent answered ${answer.status()}`);
     }
-    const page = await context.newPage();
-    const errors = [];
-    page.on('pageerror', (e) => errors.push(e.message));
-    if (LINKS[link]) {
-      const cdp = await context.newCDPSession(page);
-      await cdp.send('Network.enable');
-      await cdp.send('Network.emulateNetworkConditions', LINKS[link]);
-    }
-    await page.goto(`${base}${pagePath}`);
-    try {
-      await page.waitForFunction(() => performance.getEntriesByName('swarmcontrol:first-frame').length > 0, null, { timeout: 60000, polling: 20 });
-    } catch {
-      throw new Error(`${pagePath}: no first frame within 60 s (${errors.join('; ') || 'no page error'})`);
+    const open = async () => {
+      const page = await context.newPage();
+      const errors = [];
+      page.on('pageerror', (e) => errors.push(e.message));
+      if (LINKS[link]) {
+        const cdp = await context.newCDPSession(page);
+        await cdp.send('Network.enable');
+        await cdp.send('Network.emulateNetworkConditions', LINKS[link]);
+      }
+      await page.goto(`${base}${pagePath}`);
+      try {
+        await page.waitForFunction(() => performance.getEntriesByName('swarmcontrol:first-frame').length > 0, null, { timeout: 60000, polling: 20 });
+      } catch {
+        throw new Error(`${pagePath}: no first frame within 60 s (${errors.join('; ') || 'no page error'})`);
+      }
+      return page;
+    };
+    let page = await open();
+    if (repeat) {
+      await page.close();
+      page = await open();
     }
     return await page.evaluate((wasm) => {
       const nav = performance.getEntriesByType('navigation')[0];
@@ -147,6 +161,11 @@ async function firstFrame(browser, base, pagePath) {
         resources: performance.getEntriesByType('resource').length + 1,
         wasmRequests: performance.getEntriesByType('resource').filter((r) => r.name.endsWith(`/${wasm}`)).length,
         bytes: performance.getEntriesByType('resource').reduce((sum, r) => sum + r.transferSize, nav.transferSize),
+        // The static files fetched over the network (not from the browser's cache).
+        fetched: performance
+          .getEntriesByType('resource')
+          .filter((r) => r.transferSize > 0 && new URL(r.name).pathname.startsWith('/static/'))
+          .map((r) => new URL(r.name).pathname.replace(/^\/static\/h\/[0-9a-f]+\//, '/static/')),
       };
     }, WASM);
   } finally {
@@ -180,7 +199,8 @@ try {
     for (const v of variants) console.log(`| ${v.variant} | ${kb(v.raw)} | ${kb(v.gz)} | ${kb(v.br)} |`);
   }
   const over = link === 'slow' ? 'over the slow link (1.6 Mbit/s, 150 ms)' : 'localhost';
-  console.log(`\nFirst frame, ${over}, ${device}, cold cache (fresh context), ${runs} loads each, Chromium ${env.chromium} headless, ${env.cpu}; ms from navigation start:\n`);
+  const cache = repeat ? 'repeat visit (the second load in a context, its cache kept)' : 'cold cache (fresh context)';
+  console.log(`\nFirst frame, ${over}, ${device}, ${cache}, ${runs} loads each, Chromium ${env.chromium} headless, ${env.cpu}; ms from navigation start:\n`);
   console.log('| page | first frame median | slowest | DOMContentLoaded median | start scene still received (median) | wasm fetched (median) | wasm on the wire | wasm requests | requests | bytes on the wire |');
   console.log('|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
   for (const [pagePath, rows] of Object.entries(loads)) {
@@ -189,6 +209,13 @@ try {
       `| ${pagePath} | ${ms(median(pick('firstFrame')), 0)} | ${ms(Math.max(...pick('firstFrame')), 0)} | ${ms(median(pick('domContentLoaded')), 0)} | ${ms(median(pick('stillEnd')), 0)} | ${ms(median(pick('wasmResponseEnd')), 0)} | ${kb(rows[0].wasmEncoded)} of ${kb(rows[0].wasmDecoded)} | ${rows[0].wasmRequests} | ${rows[0].resources} | ${kb(rows[0].bytes)} |`,
     );
   }
+  if (repeat) {
+    console.log('\nStatic files the repeat visit fetched over the network (first load of each page; hashed names shown unhashed):\n');
+    for (const [pagePath, rows] of Object.entries(loads)) {
+      const fetched = rows[0].fetched;
+      console.log(`- ${pagePath}: ${fetched.length ? `${fetched.length}: ${fetched.join(', ')}` : 'none'}`);
+    }
+  }
   console.log('\nTargets:');
   for (const bundle of BUNDLES) {
     const wasmBr = files.find((f) => f.file === `${bundle}/${WASM}`)?.br;
@@ -196,7 +223,9 @@ try {
   }
   for (const [pagePath, rows] of Object.entries(loads)) {
     const slowest = Math.max(...rows.map((r) => r.firstFrame));
-    console.log(`- first frame of ${pagePath}: slowest of ${runs} ${ms(slowest, 0)} ms against ${TARGET_FIRST_FRAME_MS[link]} ms: ${slowest < TARGET_FIRST_FRAME_MS[link] ? 'met' : 'missed'}`);
+    // Issue 34's for a repeat visit, whatever the link.
+    const target = repeat ? 500 : TARGET_FIRST_FRAME_MS[link];
+    console.log(`- first frame of ${pagePath}: slowest of ${runs} ${ms(slowest, 0)} ms against ${target} ms: ${slowest < target ? 'met' : 'missed'}`);
   }
   if (jsonOut) fs.writeFileSync(jsonOut, JSON.stringify({ env, files, variants, loads }, null, 1));
 } finally {
