@@ -41,6 +41,7 @@ pub mod matching;
 pub mod measures;
 pub mod mouse;
 pub mod outcome;
+pub mod planner;
 pub mod record;
 pub mod replay_protocol;
 pub mod rng;

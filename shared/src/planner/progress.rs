@@ -1,0 +1,260 @@
+//! How far a simulation is from its win, per win test: the number the search makes small.
+//! `object-in-goal`: the object's geodesic distance to the goal around the walls, and the
+//! swarm's distance from behind it; `robots-on-goals`: the distances of a greedy matching of
+//! robots to goals; `blocks-cover-goals`: the same for blocks, and the swarm behind the
+//! first block not yet home; `items-home`: the food still out, the carriers' way home, the
+//! swarm's way to the food; `pieces-within`, `piece-near`: the distances still to close;
+//! `all-of`: the sum; predation: the robots still in the field and their way home.
+
+use crate::game::{Scene, WinTest};
+use crate::sim::Simulation;
+use crate::Vec2;
+
+use super::grid::{len, DistanceField, Free};
+
+/// How much a unit of the swarm's distance from where it should push costs, against a unit
+/// of the object's progress (plan_maze's 0.15).
+const SWARM_WEIGHT: f32 = 0.15;
+/// How far behind an object the swarm is best placed.
+const BEHIND: f32 = 2.0;
+/// What a goal already won is worth, in units of distance.
+const DONE: f32 = 10.0;
+
+/// The progress measure of one scene's win test.
+#[derive(Clone, Debug)]
+pub struct Progress {
+    test: Test,
+}
+
+#[derive(Clone, Debug)]
+enum Test {
+    Never,
+    /// An object to a goal; `field`: the geodesic distance to the goal's centre.
+    Object {
+        object: usize,
+        field: DistanceField,
+    },
+    Robots {
+        fields: Vec<DistanceField>,
+        capture: f32,
+    },
+    Blocks {
+        fields: Vec<DistanceField>,
+        goals: Vec<Vec2>,
+    },
+    Food {
+        needed: u32,
+        home: Vec2,
+        home_radius: f32,
+    },
+    Pairs {
+        pairs: Vec<(usize, usize)>,
+        distance: f32,
+    },
+    Near {
+        piece: usize,
+        field: DistanceField,
+        distance: f32,
+    },
+    All(Vec<Test>),
+    Prey {
+        field: DistanceField,
+    },
+}
+
+impl Progress {
+    pub fn of(scene: &Scene) -> Self {
+        let object_free = |i: usize| {
+            let reach = scene.workpieces.get(i).map_or(0.3, |w| w.shape.reach());
+            Free::of(scene, 0.5 * reach)
+        };
+        let robot_free = Free::of(scene, scene.robots.first().map_or(0.1, |r| r.radius));
+        Self {
+            test: Self::test(scene, &scene.win, &object_free, &robot_free),
+        }
+    }
+
+    fn test(scene: &Scene, win: &WinTest, object_free: &dyn Fn(usize) -> Free, robot_free: &Free) -> Test {
+        let goal = |g: usize| scene.goals.get(g).map_or(Vec2::new(10.0, 10.0), |g| g.position);
+        match win {
+            WinTest::Never => Test::Never,
+            WinTest::ObjectInGoal { object, goal: g } | WinTest::ObjectCentreInGoal { object, goal: g } => {
+                Test::Object {
+                    object: *object,
+                    field: DistanceField::to(goal(*g), &object_free(*object)),
+                }
+            }
+            WinTest::RobotsOnGoals { capture_radius } => Test::Robots {
+                fields: scene
+                    .goals
+                    .iter()
+                    .map(|g| DistanceField::to(g.position, robot_free))
+                    .collect(),
+                capture: *capture_radius,
+            },
+            WinTest::BlocksCoverGoals => {
+                let free = object_free(0);
+                Test::Blocks {
+                    fields: scene
+                        .goals
+                        .iter()
+                        .map(|g| DistanceField::to(g.position, &free))
+                        .collect(),
+                    goals: scene.goals.iter().map(|g| g.position).collect(),
+                }
+            }
+            WinTest::FoodHome { needed } => {
+                let (home, home_radius) = scene
+                    .carriers
+                    .map_or((Vec2::new(10.0, 10.0), 1.0), |c| (c.home_center, c.home_radius));
+                Test::Food {
+                    needed: *needed,
+                    home,
+                    home_radius,
+                }
+            }
+            WinTest::PiecesWithin { pairs, distance } => Test::Pairs {
+                pairs: pairs.clone(),
+                distance: *distance,
+            },
+            WinTest::PieceNear { piece, point, distance } => Test::Near {
+                piece: *piece,
+                field: DistanceField::to(*point, &object_free(*piece)),
+                distance: *distance,
+            },
+            WinTest::AllOf(tests) => Test::All(
+                tests
+                    .iter()
+                    .map(|t| Self::test(scene, t, object_free, robot_free))
+                    .collect(),
+            ),
+            WinTest::EveryRobotSavedOrCaught => {
+                let home = scene.predation.map_or(Vec2::new(10.0, 10.0), |p| p.home_center);
+                Test::Prey {
+                    field: DistanceField::to(home, robot_free),
+                }
+            }
+        }
+    }
+
+    /// The distance still to go: 0 or less once won, the smaller the better.
+    pub fn cost(&self, sim: &Simulation) -> f32 {
+        if sim.is_won() {
+            return f32::NEG_INFINITY;
+        }
+        cost(&self.test, sim)
+    }
+}
+
+fn mean(sim: &Simulation) -> Vec2 {
+    sim.swarm_moments().map_or(Vec2::ZERO, |m| m.mean)
+}
+
+/// The object's way to go along `field`, and the swarm's distance from behind it.
+fn push(sim: &Simulation, at: Vec2, field: &DistanceField) -> f32 {
+    let behind = at - field.downhill(at) * BEHIND;
+    field.at(at) + SWARM_WEIGHT * len(mean(sim) - behind)
+}
+
+fn cost(test: &Test, sim: &Simulation) -> f32 {
+    match test {
+        Test::Never => 0.0,
+        Test::Object { object, field } => push(sim, sim.workpiece_pose(*object).0, field),
+        Test::Robots { fields, capture } => {
+            let robots: Vec<Vec2> = sim.robot_positions();
+            let pairs = greedy(fields.len(), robots.len(), |g, r| fields[g].at(robots[r]));
+            pairs.iter().map(|&(_, _, d)| (d - 0.5 * capture).max(0.0)).sum()
+        }
+        Test::Blocks { fields, goals } => {
+            let n = sim.scene().workpieces.len();
+            let at: Vec<Vec2> = (0..n).map(|i| sim.workpiece_pose(i).0).collect();
+            let pairs = greedy(goals.len(), n, |g, b| fields[g].at(at[b]));
+            let cover = sim.block_cover();
+            let mut total = 0.0;
+            let mut active = None;
+            for &(g, b, d) in &pairs {
+                if cover.goals.get(g).copied().unwrap_or(false) {
+                    continue;
+                }
+                total += d + DONE;
+                if active.is_none_or(|(_, _, ad)| d < ad) {
+                    active = Some((g, b, d));
+                }
+            }
+            if let Some((g, b, _)) = active {
+                let behind = at[b] - fields[g].downhill(at[b]) * BEHIND;
+                total += SWARM_WEIGHT * len(mean(sim) - behind);
+            }
+            total
+        }
+        Test::Food {
+            needed,
+            home,
+            home_radius,
+        } => {
+            let left = needed.saturating_sub(sim.food_collected());
+            let carriers: Vec<usize> = (0..sim.robot_count()).filter(|&i| sim.is_carrying(i)).collect();
+            let food: Vec<Vec2> = (0..sim.scene().workpieces.len())
+                .filter(|&i| sim.workpiece_present(i))
+                .map(|i| sim.workpiece_pose(i).0)
+                .collect();
+            let base = DONE * 2.0 * left as f32;
+            if let Some(d) = carriers
+                .iter()
+                .map(|&i| (len(sim.robot_position(i) - *home) - home_radius).max(0.0))
+                .reduce(f32::min)
+            {
+                base - DONE + d
+            } else {
+                let m = mean(sim);
+                base + food.iter().map(|f| len(*f - m)).reduce(f32::min).unwrap_or(0.0)
+            }
+        }
+        Test::Pairs { pairs, distance } => {
+            let mut total = 0.0;
+            let mut first = None;
+            for &(a, b) in pairs {
+                let (pa, pb) = (sim.workpiece_pose(a).0, sim.workpiece_pose(b).0);
+                let gap = (len(pa - pb) - 0.9 * distance).max(0.0);
+                if gap > 0.0 && first.is_none() {
+                    first = Some((pa, pb));
+                }
+                total += gap;
+            }
+            if let Some((pa, pb)) = first {
+                let d = pb - pa;
+                let l = len(d).max(1e-6);
+                total += SWARM_WEIGHT * len(mean(sim) - (pa - d / l * BEHIND));
+            }
+            total
+        }
+        Test::Near { piece, field, distance } => {
+            let at = sim.workpiece_pose(*piece).0;
+            (push(sim, at, field) - 0.9 * distance).max(0.0)
+        }
+        Test::All(tests) => tests.iter().map(|t| cost(t, sim)).sum(),
+        Test::Prey { field, .. } => {
+            let present: Vec<usize> = (0..sim.robot_count()).filter(|&i| sim.robot_present(i)).collect();
+            present.iter().map(|&i| DONE + field.at(sim.robot_position(i))).sum()
+        }
+    }
+}
+
+/// Goals matched to items by increasing distance, each once: (goal, item, distance).
+fn greedy(goals: usize, items: usize, d: impl Fn(usize, usize) -> f32) -> Vec<(usize, usize, f32)> {
+    let mut all: Vec<(f32, usize, usize)> = (0..goals)
+        .flat_map(|g| (0..items).map(move |i| (g, i)))
+        .map(|(g, i)| (d(g, i), g, i))
+        .collect();
+    all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let (mut goal_used, mut item_used) = (vec![false; goals], vec![false; items]);
+    let mut out = Vec::new();
+    for (dist, g, i) in all {
+        if !goal_used[g] && !item_used[i] {
+            goal_used[g] = true;
+            item_used[i] = true;
+            out.push((g, i, dist));
+        }
+    }
+    out
+}

@@ -1,0 +1,189 @@
+//! The beam search: every decision, each of the beam's trials tries every action for the
+//! decision's ticks; the children that won end the search (the earliest win, ties in their
+//! fixed order), the rest are ranked by progress, one per (progress, swarm cell) bucket so
+//! the beam keeps swarms regrouping beside the greediest pushes, and the best go on.
+
+use std::collections::HashSet;
+
+use crate::game::{GameDefinition, GameError, ParameterValue};
+use crate::sim::Simulation;
+use crate::trial_run::{End, State, TrialRules, TrialRun};
+
+use super::actions::{self, Action};
+use super::progress::Progress;
+
+/// How the search runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Options {
+    /// Trials kept from one decision to the next.
+    pub beam: usize,
+    /// Ticks an action is held.
+    pub hold_ticks: u32,
+    /// The budget: candidates simulated (one action held from one trial) at most.
+    pub candidates: u64,
+    /// Threads simulating a decision's candidates (the result does not depend on it).
+    pub threads: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            beam: 6,
+            hold_ticks: 30,
+            candidates: 200_000,
+            threads: 1,
+        }
+    }
+}
+
+/// What the search found: a trial ended by a win, or (budget spent, or no way found) the best
+/// trial played on to the time limit.
+#[derive(Clone)]
+pub struct Found {
+    pub run: TrialRun,
+    /// Candidates simulated.
+    pub candidates: u64,
+    /// Ticks simulated in all.
+    pub simulated_ticks: u64,
+    /// Decisions taken.
+    pub decisions: u32,
+}
+
+impl Found {
+    pub fn won(&self) -> bool {
+        self.run.end() == Some(End::Won)
+    }
+}
+
+#[derive(Clone)]
+struct Node {
+    run: TrialRun,
+    cost: f32,
+    last: Action,
+}
+
+/// Plans a trial of `game` at `parameter` (and `variant`) on `seed` under a person's rules.
+/// `stop` is asked between decisions (a wall-clock budget; `|| false` for a reproducible one).
+pub fn plan(
+    game: &GameDefinition,
+    parameter: &ParameterValue,
+    variant: Option<&str>,
+    seed: u64,
+    options: Options,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Found, GameError> {
+    let sim = Simulation::for_trial(game, parameter, variant, seed)?;
+    let progress = Progress::of(sim.scene());
+    let all = actions::all(sim.scene().input);
+    let start = TrialRun::new(sim, TrialRules::for_people(game));
+    let cost = progress.cost(start.sim());
+    let mut beam = vec![Node {
+        run: start,
+        cost,
+        last: all[0],
+    }];
+    let (mut candidates, mut simulated, mut decisions) = (0u64, 0u64, 0u32);
+    let mut ended_best: Option<Node> = None;
+    loop {
+        let jobs: Vec<(usize, Action)> = (0..beam.len()).flat_map(|n| all.iter().map(move |&a| (n, a))).collect();
+        if beam.is_empty() || candidates + jobs.len() as u64 > options.candidates || stop() {
+            break;
+        }
+        candidates += jobs.len() as u64;
+        decisions += 1;
+        let children = simulate(&beam, &jobs, &progress, options);
+        simulated += children.iter().map(|c| u64::from(c.run.tick())).sum::<u64>()
+            - jobs.iter().map(|&(n, _)| u64::from(beam[n].run.tick())).sum::<u64>();
+        // The earliest win, in the children's fixed order among equals.
+        if let Some(won) = children
+            .iter()
+            .filter(|c| c.run.end() == Some(End::Won))
+            .min_by_key(|c| c.run.tick())
+        {
+            return Ok(Found {
+                run: won.run.clone(),
+                candidates,
+                simulated_ticks: simulated,
+                decisions,
+            });
+        }
+        let mut ranked: Vec<(usize, Node)> = Vec::new();
+        for (i, child) in children.into_iter().enumerate() {
+            if child.run.state() == State::Running {
+                ranked.push((i, child));
+            } else if ended_best.as_ref().is_none_or(|b| child.cost < b.cost) {
+                ended_best = Some(child);
+            }
+        }
+        ranked.sort_by(|a, b| a.1.cost.total_cmp(&b.1.cost).then(a.0.cmp(&b.0)));
+        let mut seen = HashSet::new();
+        beam = ranked
+            .into_iter()
+            .filter(|(_, c)| seen.insert(bucket(c)))
+            .take(options.beam)
+            .map(|(_, c)| c)
+            .collect();
+    }
+    // No win: the best trial still running, played on with its last action to the limit
+    // (a person's trial ends only by a win, the time limit or the pause), or the best that
+    // reached the limit.
+    let best = match (beam.into_iter().next(), ended_best) {
+        (Some(running), _) => {
+            let mut run = running.run;
+            while run.state() == State::Running {
+                let input = actions::input(running.last, run.sim());
+                run.step(input);
+                simulated += 1;
+            }
+            run
+        }
+        (None, Some(ended)) => ended.run,
+        (None, None) => unreachable!("a search simulates at least its start"),
+    };
+    Ok(Found {
+        run: best,
+        candidates,
+        simulated_ticks: simulated,
+        decisions,
+    })
+}
+
+fn bucket(node: &Node) -> (i64, i32, i32) {
+    let mean = node.run.sim().swarm_moments().map_or(crate::Vec2::ZERO, |m| m.mean);
+    ((node.cost * 2.0).floor() as i64, mean.x as i32, mean.y as i32)
+}
+
+/// Each job's child, in the jobs' order, on `options.threads` threads.
+fn simulate(beam: &[Node], jobs: &[(usize, Action)], progress: &Progress, options: Options) -> Vec<Node> {
+    let one = |&(n, action): &(usize, Action)| {
+        let mut run = beam[n].run.clone();
+        // Keys are held, the pointer stays where it was pressed: one input for the decision.
+        let input = actions::input(action, run.sim());
+        for _ in 0..options.hold_ticks {
+            if run.step(input) != State::Running {
+                break;
+            }
+        }
+        let cost = progress.cost(run.sim());
+        Node {
+            run,
+            cost,
+            last: action,
+        }
+    };
+    let threads = options.threads.max(1).min(jobs.len().max(1));
+    if threads == 1 {
+        return jobs.iter().map(one).collect();
+    }
+    let chunk = jobs.len().div_ceil(threads);
+    std::thread::scope(|s| {
+        let handles: Vec<_> = jobs
+            .chunks(chunk)
+            .map(|part| s.spawn(move || part.iter().map(one).collect::<Vec<_>>()))
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("a planner thread does not panic"))
+            .collect()
+    })
+}
