@@ -10,6 +10,7 @@ pub mod check_experiment;
 mod connections;
 pub mod import_legacy;
 pub mod lab;
+pub mod plan;
 mod pool;
 pub mod replay;
 pub mod serve;
@@ -58,6 +59,9 @@ pub enum Command {
     /// row's outcome, time, score and final-state hash (exit 1 when any differs);
     /// --measures OUT.csv writes the derived measures (docs/data-dictionary.md).
     Replay(replay::ReplayArgs),
+    /// Plans one trial with the core's planner (a search with full knowledge of the
+    /// simulation) and prints the time found; the record (--out) verifies as a person's.
+    Plan(plan::PlanArgs),
 }
 
 /// Runs a subcommand. A failure is printed as `swarmcontrol NAME: reason` and ends the
@@ -73,6 +77,7 @@ pub fn run(command: Command) -> Result<(), Box<dyn std::error::Error>> {
         Command::CheckCode(args) => exit_on_error("check-code", 1, check_code::run(&args)),
         Command::Withdraw(args) => exit_on_error("withdraw", 1, runtime.block_on(withdraw::run(&args))),
         Command::Replay(args) => exit_on_error("replay", 1, replay::run(&args)),
+        Command::Plan(args) => exit_on_error("plan", 1, plan::run(&args)),
     }
     Ok(())
 }

@@ -1,0 +1,144 @@
+//! `swarmcontrol plan EXPERIMENT --level L --seed S [--budget SECONDS] [--out record.json]`:
+//! the best time the core's planner (`swarm_core::planner`) finds for one trial of a
+//! built-in experiment or an experiment file (checked as the server checks its
+//! `--experiments` files), verified as a person's trial before it is printed or written.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use swarm_core::game::{GameDefinition, ParameterDomain, ParameterValue};
+use swarm_core::planner::{plan, Found, Options};
+use swarm_core::record::{Outcome, TrialRecord};
+use swarm_core::verify::{verify_checked, PlayedBy, Verdict};
+use swarm_core::{experiment, games};
+
+#[derive(clap::Args)]
+pub struct PlanArgs {
+    /// A built-in experiment's name, or the path of an experiment file (NAME.json).
+    pub experiment: String,
+    /// The level (the parameter's value: a number, or a choice's name).
+    #[arg(long)]
+    pub level: String,
+    /// The trial's seed.
+    #[arg(long)]
+    pub seed: u64,
+    /// The game's variant (its default if absent).
+    #[arg(long)]
+    pub variant: Option<String>,
+    /// Wall-clock budget in seconds, checked between decisions (the result then depends on
+    /// the machine's speed; --candidates alone is reproducible).
+    #[arg(long)]
+    pub budget: Option<f64>,
+    /// Budget in candidates simulated (one action held from one trial of the beam).
+    #[arg(long, default_value_t = Options::default().candidates)]
+    pub candidates: u64,
+    /// Trials kept per decision.
+    #[arg(long, default_value_t = Options::default().beam)]
+    pub beam: usize,
+    /// Ticks an action is held.
+    #[arg(long, default_value_t = Options::default().hold_ticks)]
+    pub hold: u32,
+    /// Threads (the result does not depend on them).
+    #[arg(long, default_value_t = 1)]
+    pub threads: usize,
+    /// Where the record (TrialRecord JSON) goes.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// The experiment by name or file: a path (anything ending in `.json` or naming a file) is
+/// loaded with the server's checks, its name the file's own.
+fn experiment_of(name: &str) -> Result<&'static GameDefinition, String> {
+    let path = Path::new(name);
+    if name.ends_with(".json") || path.is_file() {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or_default();
+        let game = experiment::file::load_file(stem, &text).map_err(|e| format!("{}: {e}", path.display()))?;
+        return Ok(Box::leak(Box::new(game)));
+    }
+    games::find(name).ok_or_else(|| format!("there is no experiment {name:?} (a built-in name or a file)"))
+}
+
+fn level_of(game: &GameDefinition, level: &str) -> Result<ParameterValue, String> {
+    let value = match game.domain {
+        ParameterDomain::Integer { .. } => {
+            ParameterValue::Integer(level.parse().map_err(|e| format!("--level {level:?}: {e}"))?)
+        }
+        ParameterDomain::Choice(_) => ParameterValue::Choice(level.to_owned()),
+    };
+    game.check_parameter(&value).map_err(|e| e.to_string())?;
+    Ok(value)
+}
+
+/// A found trial as the record a person's page would send.
+pub fn record_of(
+    game: &GameDefinition,
+    variant: Option<&str>,
+    parameter: ParameterValue,
+    seed: u64,
+    found: &Found,
+) -> TrialRecord {
+    let run = &found.run;
+    TrialRecord {
+        game: game.name.into(),
+        variant: variant.map(str::to_owned),
+        parameter,
+        seed,
+        outcome: if found.won() { Outcome::Won } else { Outcome::Abandoned },
+        completion_ticks: run.tick(),
+        input: run.log().clone(),
+        end_reason: run.end().and_then(|e| e.reason()),
+    }
+}
+
+pub fn run(args: &PlanArgs) -> Result<(), String> {
+    let game = experiment_of(&args.experiment)?;
+    let parameter = level_of(game, &args.level)?;
+    if args.threads == 0 || args.beam == 0 || args.hold == 0 {
+        return Err("--threads, --beam and --hold must be at least 1".into());
+    }
+    let options = Options {
+        beam: args.beam,
+        hold_ticks: args.hold,
+        candidates: args.candidates,
+        threads: args.threads,
+    };
+    let started = Instant::now();
+    let deadline = match args.budget {
+        Some(s) if s.is_finite() && s > 0.0 => Some(started + Duration::from_secs_f64(s)),
+        Some(_) => return Err("--budget must be a positive number of seconds".into()),
+        None => None,
+    };
+    let stop = move || deadline.is_some_and(|d| Instant::now() >= d);
+    let found =
+        plan(game, &parameter, args.variant.as_deref(), args.seed, options, &stop).map_err(|e| e.to_string())?;
+    let record = record_of(game, args.variant.as_deref(), parameter, args.seed, &found);
+    let checked = record.validate_for(game).map_err(|e| e.to_string())?;
+    match verify_checked(&checked, PlayedBy::Person)
+        .map_err(|e| e.to_string())?
+        .verdict
+    {
+        Verdict::Verified => {}
+        Verdict::Rejected(m) => return Err(format!("the planned log does not verify: {m}")),
+    }
+    let seconds = f64::from(record.completion_ticks) / f64::from(swarm_core::time::TICK_HZ);
+    let what = format!("{} {} seed {}", game.name, record.parameter, args.seed);
+    if found.won() {
+        println!("{what}: won in {seconds:.2} s ({} ticks)", record.completion_ticks);
+    } else {
+        println!("{what}: not won within the budget (abandoned at the time limit, {seconds:.2} s)");
+    }
+    println!(
+        "  {} candidates, {} decisions, {} ticks simulated, {:.1} s wall, verified as a person's trial",
+        found.candidates,
+        found.decisions,
+        found.simulated_ticks,
+        started.elapsed().as_secs_f64()
+    );
+    if let Some(out) = &args.out {
+        let json = serde_json::to_string(&record).map_err(|e| e.to_string())?;
+        std::fs::write(out, json).map_err(|e| format!("{}: {e}", out.display()))?;
+        println!("  record: {}", out.display());
+    }
+    Ok(())
+}
