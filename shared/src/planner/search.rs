@@ -28,8 +28,8 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Self {
-            beam: 6,
-            hold_ticks: 30,
+            beam: 4,
+            hold_ticks: 60,
             candidates: 200_000,
             threads: 1,
         }
@@ -62,8 +62,34 @@ struct Node {
     last: Action,
 }
 
-/// Plans a trial of `game` at `parameter` (and `variant`) on `seed` under a person's rules.
-/// `stop` is asked between decisions (a wall-clock budget; `|| false` for a reproducible one).
+/// The searches a plan tries, each with an equal share of the budget: the given beam and
+/// hold, half the hold (finer steering: one robot onto its goal), and twice the beam at a
+/// quarter of the hold (the pointer games' short presses). No one setting wins every game.
+fn schedule(options: Options) -> [Options; 3] {
+    let share = options.candidates / 3;
+    [
+        Options {
+            candidates: share,
+            ..options
+        },
+        Options {
+            candidates: share,
+            hold_ticks: (options.hold_ticks / 2).max(1),
+            ..options
+        },
+        Options {
+            candidates: share,
+            beam: options.beam * 2,
+            hold_ticks: (options.hold_ticks / 4).max(1),
+            ..options
+        },
+    ]
+}
+
+/// Plans a trial of `game` at `parameter` (and `variant`) on `seed` under a person's rules:
+/// the earliest win of the [`schedule`]'s searches (the first among equals), else the one
+/// that came closest. `stop` is asked between decisions (a wall-clock budget; `|| false` for
+/// a reproducible one).
 pub fn plan(
     game: &GameDefinition,
     parameter: &ParameterValue,
@@ -72,6 +98,40 @@ pub fn plan(
     options: Options,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<Found, GameError> {
+    let mut best: Option<(Found, f32)> = None;
+    let (mut candidates, mut simulated, mut decisions) = (0, 0, 0);
+    for attempt in schedule(options) {
+        let (found, cost) = search(game, parameter, variant, seed, attempt, stop)?;
+        candidates += found.candidates;
+        simulated += found.simulated_ticks;
+        decisions += found.decisions;
+        let better = match &best {
+            None => true,
+            Some((b, b_cost)) => match (found.won(), b.won()) {
+                (true, true) => found.run.tick() < b.run.tick(),
+                (true, false) => true,
+                (false, true) => false,
+                (false, false) => cost < *b_cost,
+            },
+        };
+        if better {
+            best = Some((found, cost));
+        }
+    }
+    let (mut found, _) = best.expect("a schedule has searches");
+    (found.candidates, found.simulated_ticks, found.decisions) = (candidates, simulated, decisions);
+    Ok(found)
+}
+
+/// One beam search; the found trial and its progress cost where it ended.
+fn search(
+    game: &GameDefinition,
+    parameter: &ParameterValue,
+    variant: Option<&str>,
+    seed: u64,
+    options: Options,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<(Found, f32), GameError> {
     let sim = Simulation::for_trial(game, parameter, variant, seed)?;
     let progress = Progress::of(sim.scene());
     let all = actions::all(sim.scene().input);
@@ -100,12 +160,15 @@ pub fn plan(
             .filter(|c| c.run.end() == Some(End::Won))
             .min_by_key(|c| c.run.tick())
         {
-            return Ok(Found {
-                run: won.run.clone(),
-                candidates,
-                simulated_ticks: simulated,
-                decisions,
-            });
+            return Ok((
+                Found {
+                    run: won.run.clone(),
+                    candidates,
+                    simulated_ticks: simulated,
+                    decisions,
+                },
+                f32::NEG_INFINITY,
+            ));
         }
         let mut ranked: Vec<(usize, Node)> = Vec::new();
         for (i, child) in children.into_iter().enumerate() {
@@ -127,7 +190,7 @@ pub fn plan(
     // No win: the best trial still running, played on with its last action to the limit
     // (a person's trial ends only by a win, the time limit or the pause), or the best that
     // reached the limit.
-    let best = match (beam.into_iter().next(), ended_best) {
+    let (best, cost) = match (beam.into_iter().next(), ended_best) {
         (Some(running), _) => {
             let mut run = running.run;
             while run.state() == State::Running {
@@ -135,17 +198,20 @@ pub fn plan(
                 run.step(input);
                 simulated += 1;
             }
-            run
+            (run, running.cost)
         }
-        (None, Some(ended)) => ended.run,
+        (None, Some(ended)) => (ended.run, ended.cost),
         (None, None) => unreachable!("a search simulates at least its start"),
     };
-    Ok(Found {
-        run: best,
-        candidates,
-        simulated_ticks: simulated,
-        decisions,
-    })
+    Ok((
+        Found {
+            run: best,
+            candidates,
+            simulated_ticks: simulated,
+            decisions,
+        },
+        cost,
+    ))
 }
 
 fn bucket(node: &Node) -> (i64, i32, i32) {

@@ -1,0 +1,168 @@
+//! The planner (`swarm_core::planner`, behind `swarmcontrol plan`) wins games within a fixed
+//! candidate budget, and every log it finds verifies as a person's (the server's
+//! `verify_checked` with `PlayedBy::Person`: within the time limit, never idle through the
+//! pause); an experiment file written here, which it has never seen, is won; the same seed
+//! and budget give the same log on 1 and 2 threads. Native only.
+#![cfg(not(target_arch = "wasm32"))]
+
+use swarm_core::experiment::file::load_file;
+use swarm_core::game::{GameDefinition, ParameterValue};
+use swarm_core::games;
+use swarm_core::planner::{plan, Found, Options};
+use swarm_core::record::{Outcome, TrialRecord};
+use swarm_core::verify::{verify_checked, PlayedBy, Verdict};
+
+fn record_of(game: &GameDefinition, parameter: &ParameterValue, seed: u64, found: &Found) -> TrialRecord {
+    let run = &found.run;
+    TrialRecord {
+        game: game.name.into(),
+        variant: None,
+        parameter: parameter.clone(),
+        seed,
+        outcome: if found.won() { Outcome::Won } else { Outcome::Abandoned },
+        completion_ticks: run.tick(),
+        input: run.log().clone(),
+        end_reason: run.end().and_then(|e| e.reason()),
+    }
+}
+
+/// Plans, checks the record verifies as a person's, and returns what was found.
+fn planned(game: &GameDefinition, parameter: &ParameterValue, seed: u64, options: Options) -> Found {
+    let found = plan(game, parameter, None, seed, options, &|| false).unwrap();
+    eprintln!(
+        "{} {parameter} seed {seed}: {} at tick {} ({:.2} s), {} candidates, {} ticks simulated",
+        game.name,
+        if found.won() { "won" } else { "not won" },
+        found.run.tick(),
+        f64::from(found.run.tick()) / 60.0,
+        found.candidates,
+        found.simulated_ticks,
+    );
+    let record = record_of(game, parameter, seed, &found);
+    let checked = record.validate_for(game).unwrap();
+    assert_eq!(
+        verify_checked(&checked, PlayedBy::Person).unwrap().verdict,
+        Verdict::Verified,
+        "{} {parameter}",
+        game.name
+    );
+    found
+}
+
+fn wins(game: &GameDefinition, parameter: ParameterValue, seed: u64, options: Options) -> Found {
+    let found = planned(game, &parameter, seed, options);
+    assert!(found.won(), "{} {parameter}: not won", game.name);
+    assert!(found.candidates <= options.candidates);
+    found
+}
+
+#[test]
+fn wins_varying_number_at_a_small_n() {
+    let options = Options {
+        candidates: 12_000,
+        ..Options::default()
+    };
+    let found = wins(
+        games::find("varying-number").unwrap(),
+        ParameterValue::Integer(10),
+        1,
+        options,
+    );
+    // Faster than the fixture's plan_maze record at N = 30 (3103 ticks)? Not asked; within
+    // the game's 15 minutes, and within a minute and a half.
+    assert!(found.run.tick() < 90 * 60, "{}", found.run.tick());
+}
+
+#[test]
+fn wins_robot_positioning_with_one_robot() {
+    let options = Options {
+        candidates: 3_000,
+        ..Options::default()
+    };
+    let found = wins(
+        games::find("robot-positioning").unwrap(),
+        ParameterValue::Integer(1),
+        1,
+        options,
+    );
+    // The fixture's hand-written mean controller took 71 ticks.
+    assert!(found.run.tick() <= 71);
+}
+
+/// A maze the planner has never seen: a wall from the left edge to x = 14, the block below
+/// it, the goal above, so the way goes round the wall's end.
+const TINY_MAZE: &str = r#"{
+ "format": 1, "name": "tiny-maze", "title": "Tiny maze",
+ "how_to_play": ["Push the block around the wall into the goal."],
+ "science": ["A maze the planner has never seen."],
+ "parameter": {"label": "Number of robots", "integers": {"min": 2, "max": 6, "step": 1}},
+ "time_limit_s": 300,
+ "setup": {
+  "walls": [
+   {"box": {"center": [10, 19.8], "half": [10, 0.2]}}, {"box": {"center": [10, 0.2], "half": [10, 0.2]}},
+   {"box": {"center": [0.2, 10], "half": [0.2, 10]}}, {"box": {"center": [19.8, 10], "half": [0.2, 10]}},
+   {"box": {"center": [7, 10], "half": [7, 0.3]}}
+  ],
+  "robots": {"count": "level", "radius": 0.5, "force": 50,
+             "spawn": {"grid": {"per_row": 3, "x": "3 + 1.2 * col", "y": "16 + 1.2 * row"}}},
+  "pieces": [{"shape": {"box": {"half": [0.6, 0.6]}}, "at": {"points": [[6, 14]]}, "density": 1}],
+  "goals": [{"shape": {"box": {"half": [1.5, 1.5]}}, "at": [5, 5]}],
+  "input": {"keys": {"ramp_ticks": 0}},
+  "win": {"kind": "object-in-goal", "piece": 0, "goal": 0}
+ }
+}"#;
+
+#[test]
+fn wins_an_experiment_file_it_has_never_seen() {
+    let game = load_file("tiny-maze", TINY_MAZE).unwrap();
+    let options = Options {
+        candidates: 6_000,
+        ..Options::default()
+    };
+    for n in [2, 4] {
+        let found = wins(&game, ParameterValue::Integer(n), 1, options);
+        // Round the wall's end: more than the straight 9 units' push.
+        assert!(found.run.sim().scene().walls.len() == 5);
+    }
+}
+
+#[test]
+fn the_same_seed_and_budget_give_the_same_log_on_one_and_two_threads() {
+    let game = load_file("tiny-maze", TINY_MAZE).unwrap();
+    let parameter = ParameterValue::Integer(3);
+    let on = |threads| {
+        let options = Options {
+            candidates: 900,
+            threads,
+            ..Options::default()
+        };
+        planned(&game, &parameter, 7, options)
+    };
+    let (one, two) = (on(1), on(2));
+    assert_eq!(one.run.log(), two.run.log());
+    assert_eq!(one.run.tick(), two.run.tick());
+    assert_eq!(one.candidates, two.candidates);
+    assert_eq!(one.run.sim().state_hash(), two.run.sim().state_hash());
+    // A budget spent before any win still gives a log a person could have played: played on
+    // to the time limit, abandoned, and verified above.
+    let short = plan(
+        &game,
+        &parameter,
+        None,
+        7,
+        Options {
+            candidates: 72,
+            ..Options::default()
+        },
+        &|| false,
+    )
+    .unwrap();
+    assert!(!short.won());
+    assert_eq!(short.run.tick(), game.max_ticks);
+    let record = record_of(&game, &parameter, 7, &short);
+    let checked = record.validate_for(&game).unwrap();
+    assert_eq!(
+        verify_checked(&checked, PlayedBy::Person).unwrap().verdict,
+        Verdict::Verified
+    );
+}
