@@ -28,7 +28,7 @@ fn record_of(game: &GameDefinition, parameter: &ParameterValue, seed: u64, found
 
 /// Plans, checks the record verifies as a person's, and returns what was found.
 fn planned(game: &GameDefinition, parameter: &ParameterValue, seed: u64, options: Options) -> Found {
-    let found = plan(game, parameter, None, seed, options, &|| false).unwrap();
+    let found = plan(game, parameter, None, seed, options, &|_| false).unwrap();
     eprintln!(
         "{} {parameter} seed {seed}: {} at tick {} ({:.2} s), {} candidates, {} ticks simulated",
         game.name,
@@ -126,6 +126,29 @@ fn wins_an_experiment_file_it_has_never_seen() {
     }
 }
 
+/// The tiny maze steered by the attractive pointer law (pressed on a half-unit grid around
+/// the swarm): a pointer game.
+#[test]
+fn wins_a_pointer_game() {
+    let text = TINY_MAZE
+        .replace(r#""name": "tiny-maze""#, r#""name": "tiny-pointer""#)
+        .replace(
+            r#"{"keys": {"ramp_ticks": 0}}"#,
+            r#"{"pointer": {"law": "attractive"}}"#,
+        );
+    let game = load_file("tiny-pointer", &text).unwrap();
+    assert!(matches!(game.input(), swarm_core::game::InputModel::Mouse { .. }));
+    let options = Options {
+        candidates: 6_000,
+        ..Options::default()
+    };
+    let found = wins(&game, ParameterValue::Integer(2), 1, options);
+    assert!(
+        found.run.log().runs().iter().all(|r| r.p.is_some()),
+        "pressed on every tick"
+    );
+}
+
 #[test]
 fn the_same_seed_and_budget_give_the_same_log_on_one_and_two_threads() {
     let game = load_file("tiny-maze", TINY_MAZE).unwrap();
@@ -154,7 +177,7 @@ fn the_same_seed_and_budget_give_the_same_log_on_one_and_two_threads() {
             candidates: 72,
             ..Options::default()
         },
-        &|| false,
+        &|_| false,
     )
     .unwrap();
     assert!(!short.won());

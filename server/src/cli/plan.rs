@@ -104,12 +104,12 @@ pub fn run(args: &PlanArgs) -> Result<(), String> {
         threads: args.threads,
     };
     let started = Instant::now();
-    let deadline = match args.budget {
-        Some(s) if s.is_finite() && s > 0.0 => Some(started + Duration::from_secs_f64(s)),
+    let budget = match args.budget {
+        Some(s) if s.is_finite() && s > 0.0 => Some(Duration::from_secs_f64(s)),
         Some(_) => return Err("--budget must be a positive number of seconds".into()),
         None => None,
     };
-    let stop = move || deadline.is_some_and(|d| Instant::now() >= d);
+    let stop = move |part: f64| budget.is_some_and(|b| started.elapsed() >= b.mul_f64(part));
     let found =
         plan(game, &parameter, args.variant.as_deref(), args.seed, options, &stop).map_err(|e| e.to_string())?;
     let record = record_of(game, args.variant.as_deref(), parameter, args.seed, &found);

@@ -88,20 +88,24 @@ fn schedule(options: Options) -> [Options; 3] {
 
 /// Plans a trial of `game` at `parameter` (and `variant`) on `seed` under a person's rules:
 /// the earliest win of the [`schedule`]'s searches (the first among equals), else the one
-/// that came closest. `stop` is asked between decisions (a wall-clock budget; `|| false` for
-/// a reproducible one).
+/// that came closest. `stop(part)` is asked between decisions: whether the share `part` (of
+/// 1) of a wall-clock budget is spent, the searches running one after the other, each to its
+/// part (`|_| false` for a budget in candidates alone, which is reproducible).
 pub fn plan(
     game: &GameDefinition,
     parameter: &ParameterValue,
     variant: Option<&str>,
     seed: u64,
     options: Options,
-    stop: &(dyn Fn() -> bool + Sync),
+    stop: &(dyn Fn(f64) -> bool + Sync),
 ) -> Result<Found, GameError> {
     let mut best: Option<(Found, f32)> = None;
     let (mut candidates, mut simulated, mut decisions) = (0, 0, 0);
-    for attempt in schedule(options) {
-        let (found, cost) = search(game, parameter, variant, seed, attempt, stop)?;
+    let searches = schedule(options);
+    for (i, attempt) in searches.iter().enumerate() {
+        // The i-th search may run until its share of a wall-clock budget is spent.
+        let part = (i + 1) as f64 / searches.len() as f64;
+        let (found, cost) = search(game, parameter, variant, seed, *attempt, &|| stop(part))?;
         candidates += found.candidates;
         simulated += found.simulated_ticks;
         decisions += found.decisions;
