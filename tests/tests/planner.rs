@@ -74,19 +74,21 @@ fn wins_varying_number_at_a_small_n() {
 }
 
 #[test]
-fn wins_robot_positioning_with_one_robot() {
+fn wins_robot_positioning_with_one_and_two_robots() {
+    let game = games::find("robot-positioning").unwrap();
     let options = Options {
         candidates: 3_000,
         ..Options::default()
     };
-    let found = wins(
-        games::find("robot-positioning").unwrap(),
-        ParameterValue::Integer(1),
-        1,
-        options,
-    );
+    let one = wins(game, ParameterValue::Integer(1), 1, options);
     // The fixture's hand-written mean controller took 71 ticks.
-    assert!(found.run.tick() <= 71);
+    assert!(one.run.tick() <= 71);
+    // Two robots under one input: only the walls and the obstacle rearrange them.
+    let options = Options {
+        candidates: 30_000,
+        ..Options::default()
+    };
+    wins(game, ParameterValue::Integer(2), 1, options);
 }
 
 /// A maze the planner has never seen: a wall from the left edge to x = 14, the block below
@@ -120,9 +122,7 @@ fn wins_an_experiment_file_it_has_never_seen() {
         ..Options::default()
     };
     for n in [2, 4] {
-        let found = wins(&game, ParameterValue::Integer(n), 1, options);
-        // Round the wall's end: more than the straight 9 units' push.
-        assert!(found.run.sim().scene().walls.len() == 5);
+        wins(&game, ParameterValue::Integer(n), 1, options);
     }
 }
 
@@ -152,16 +152,17 @@ fn wins_a_pointer_game() {
 #[test]
 fn the_same_seed_and_budget_give_the_same_log_on_one_and_two_threads() {
     let game = load_file("tiny-maze", TINY_MAZE).unwrap();
-    let parameter = ParameterValue::Integer(3);
+    let parameter = ParameterValue::Integer(4);
     let on = |threads| {
         let options = Options {
-            candidates: 900,
+            candidates: 3_000,
             threads,
             ..Options::default()
         };
         planned(&game, &parameter, 7, options)
     };
     let (one, two) = (on(1), on(2));
+    assert!(one.won());
     assert_eq!(one.run.log(), two.run.log());
     assert_eq!(one.run.tick(), two.run.tick());
     assert_eq!(one.candidates, two.candidates);

@@ -36,6 +36,7 @@ enum Test {
     },
     Robots {
         fields: Vec<DistanceField>,
+        goals: Vec<Vec2>,
         capture: f32,
     },
     Blocks {
@@ -90,6 +91,7 @@ impl Progress {
                     .iter()
                     .map(|g| DistanceField::to(g.position, robot_free))
                     .collect(),
+                goals: scene.goals.iter().map(|g| g.position).collect(),
                 capture: *capture_radius,
             },
             WinTest::BlocksCoverGoals => {
@@ -160,10 +162,11 @@ fn cost(test: &Test, sim: &Simulation) -> f32 {
     match test {
         Test::Never => 0.0,
         Test::Object { object, field } => push(sim, sim.workpiece_pose(*object).0, field),
-        Test::Robots { fields, capture } => {
+        Test::Robots { fields, goals, capture } => {
             let robots: Vec<Vec2> = sim.robot_positions();
             let pairs = greedy(fields.len(), robots.len(), |g, r| fields[g].at(robots[r]));
-            pairs.iter().map(|&(_, _, d)| (d - 0.5 * capture).max(0.0)).sum()
+            let reach: f32 = pairs.iter().map(|&(_, _, d)| (d - 0.5 * capture).max(0.0)).sum();
+            reach + SHAPE_WEIGHT * shape_error(goals, &robots)
         }
         Test::Blocks { fields, goals } => {
             let n = sim.scene().workpieces.len();
@@ -238,6 +241,28 @@ fn cost(test: &Test, sim: &Simulation) -> f32 {
             present.iter().map(|&i| DONE + field.at(sim.robot_position(i))).sum()
         }
     }
+}
+
+/// How much the swarm's shape counts against the goals' (robot positioning): one global
+/// input moves every robot alike, so only the walls change their arrangement, and the
+/// search must see that as progress.
+const SHAPE_WEIGHT: f32 = 6.0;
+
+/// How far the robots' arrangement about their mean is from the goals' about theirs: the
+/// offsets of a greedy matching of the two, summed (the robots nearest the goals' mean, as
+/// many as there are goals).
+fn shape_error(goals: &[Vec2], robots: &[Vec2]) -> f32 {
+    if goals.len() < 2 || robots.len() < goals.len() {
+        return 0.0;
+    }
+    let centre = |ps: &[Vec2]| ps.iter().fold(Vec2::ZERO, |a, p| a + *p) / ps.len() as f32;
+    let (gc, rc) = (centre(goals), centre(robots));
+    let pairs = greedy(
+        goals.len(),
+        robots.len(),
+        |g, r| len((goals[g] - gc) - (robots[r] - rc)),
+    );
+    pairs.iter().map(|&(_, _, d)| d).sum()
 }
 
 /// Goals matched to items by increasing distance, each once: (goal, item, distance).
