@@ -88,9 +88,9 @@ fn schedule(options: Options) -> [Options; 3] {
 
 /// Plans a trial of `game` at `parameter` (and `variant`) on `seed` under a person's rules:
 /// the earliest win of the [`schedule`]'s searches (the first among equals), else the one
-/// that came closest. `stop(part)` is asked between decisions: whether the share `part` (of
-/// 1) of a wall-clock budget is spent, the searches running one after the other, each to its
-/// part (`|_| false` for a budget in candidates alone, which is reproducible).
+/// that came closest. `stop(part)` is asked between decisions: whether the share `part`
+/// (0 to 1) of a wall-clock budget is spent, the searches running one after the other, each
+/// to its part (`|_| false` for a budget in candidates alone, which is reproducible).
 pub fn plan(
     game: &GameDefinition,
     parameter: &ParameterValue,
