@@ -205,7 +205,10 @@ async fn a_submitted_trial_is_stored_and_read_back() {
         created_at.len() == 24 && created_at.ends_with('Z') && created_at.as_bytes()[10] == b'T',
         "{created_at}"
     );
-    assert_eq!(got["replay_url"], format!("/trials/{}/replay", got["id"].as_str().unwrap()));
+    assert_eq!(
+        got["replay_url"],
+        format!("/trials/{}/replay", got["id"].as_str().unwrap())
+    );
     // Once verified, the replay's end reason (the idle pause) joins them.
     let verified = got["status"] == "verified";
     assert_eq!(got.get("end_reason").is_some(), verified, "{got}");
