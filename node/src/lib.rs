@@ -9,7 +9,7 @@ use swarm_core::hash::format_hash;
 use swarm_core::input::{ControlInput, Force, Keys, Pointer};
 use swarm_core::record::{replay_checked, TrialRecord};
 use swarm_core::sim::Simulation;
-use swarm_core::trial_run::{End, State, TrialRules, TrialRun};
+use swarm_core::trial_run::{TrialRules, TrialRun};
 use swarm_core::verify::{verify_checked, PlayedBy, Verdict};
 use swarm_core::{experiment, games, Vec2};
 use wasm_bindgen::prelude::*;
@@ -121,16 +121,6 @@ pub struct Trial {
     run: TrialRun,
 }
 
-fn state_name(s: State) -> &'static str {
-    match s {
-        State::Running => "running",
-        State::IdlePaused => "paused",
-        State::Ended(End::Won) => "won",
-        State::Ended(End::TimeLimit) => "time-limit",
-        State::Ended(_) => "ended",
-    }
-}
-
 #[wasm_bindgen]
 impl Trial {
     /// `level_json`: the level as JSON (`30`, `"mean"`); `seed` a whole number.
@@ -160,7 +150,7 @@ impl Trial {
         if !Keys(keys).is_valid() {
             return Err(err(format!("key bits {keys}; only bits 0-3 exist")));
         }
-        Ok(state_name(self.run.step(ControlInput::keys(keys))).to_owned())
+        Ok(self.run.step(ControlInput::keys(keys)).name().to_owned())
     }
 
     /// One tick with the pointer pressed at (x, y) in world units, or released.
@@ -174,7 +164,7 @@ impl Trial {
         } else {
             ControlInput::default()
         };
-        state_name(self.run.step(input)).to_owned()
+        self.run.step(input).name().to_owned()
     }
 
     /// One tick with a control vector in full-force units (the automatic controller's kind).
@@ -184,12 +174,12 @@ impl Trial {
             force: Some(Force::of(Vec2::new(ux, uy))),
             ..ControlInput::default()
         };
-        state_name(self.run.step(input)).to_owned()
+        self.run.step(input).name().to_owned()
     }
 
     #[wasm_bindgen(getter)]
     pub fn state(&self) -> String {
-        state_name(self.run.state()).to_owned()
+        self.run.state().name().to_owned()
     }
 
     #[wasm_bindgen(getter)]

@@ -13,7 +13,7 @@ use swarm_core::input::{ControlInput, Force, Keys, Pointer};
 use swarm_core::record::TrialRecord;
 use swarm_core::sim::Simulation;
 use swarm_core::swarm_stats::{convex_hull, Moments};
-use swarm_core::trial_run::{End, State, TrialRules, TrialRun};
+use swarm_core::trial_run::{TrialRules, TrialRun};
 use swarm_core::Vec2;
 
 use crate::game::Game;
@@ -31,16 +31,6 @@ pub struct Trial {
 fn bytes<'py>(py: Python<'py>, v: &[f32]) -> Bound<'py, PyBytes> {
     let raw: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
     PyBytes::new(py, &raw)
-}
-
-fn state_name(s: State) -> &'static str {
-    match s {
-        State::Running => "running",
-        State::IdlePaused => "paused",
-        State::Ended(End::Won) => "won",
-        State::Ended(End::TimeLimit) => "time-limit",
-        State::Ended(_) => "ended",
-    }
 }
 
 #[pymethods]
@@ -89,13 +79,13 @@ impl Trial {
             pointer: pointer.map(|(x, y)| Pointer::at(Vec2::new(x, y))),
             force: force.map(|(x, y)| Force::of(Vec2::new(x, y))),
         };
-        Ok(state_name(self.run.step(input)))
+        Ok(self.run.step(input).name())
     }
 
     /// Runs `ticks` ticks of the same held keys (or until the end): a policy that holds a key
     /// for a while costs one call, not one per tick.
     fn hold(&mut self, keys: u8, ticks: u32) -> PyResult<&'static str> {
-        let mut state = state_name(self.run.state());
+        let mut state = self.run.state().name();
         for _ in 0..ticks {
             state = self.step(keys, None, None)?;
             if state != "running" {
@@ -107,7 +97,7 @@ impl Trial {
 
     #[getter]
     fn state(&self) -> &'static str {
-        state_name(self.run.state())
+        self.run.state().name()
     }
 
     #[getter]

@@ -155,6 +155,20 @@ pub enum State {
     Ended(End),
 }
 
+impl State {
+    /// Its name where a library reports it (the Python and Node bindings): `running`,
+    /// `paused` (the idle pause), `won`, `time-limit`, or `ended` for the other ends.
+    pub fn name(self) -> &'static str {
+        match self {
+            State::Running => "running",
+            State::IdlePaused => "paused",
+            State::Ended(End::Won) => "won",
+            State::Ended(End::TimeLimit) => "time-limit",
+            State::Ended(_) => "ended",
+        }
+    }
+}
+
 /// A trial in progress: the simulation, the input log and the counters the rules need.
 #[derive(Clone)]
 pub struct TrialRun {

@@ -31,7 +31,7 @@ use super::world::PUSH_FORCE;
 
 /// The key sets worth holding: none, the four arrows, the four diagonals. Opposite arrows
 /// together cancel or let the newer one win, which one of these already gives.
-const CHOICES: [u8; 9] = [
+pub(crate) const CHOICES: [u8; 9] = [
     0,
     Keys::LEFT,
     Keys::RIGHT,

@@ -5,7 +5,7 @@
 //! field's centre).
 
 use crate::game::InputModel;
-use crate::input::{ControlInput, Keys};
+use crate::input::ControlInput;
 use crate::mouse::{MouseController, FIELD_CENTRE};
 use crate::sim::Simulation;
 use crate::Vec2;
@@ -19,16 +19,11 @@ pub enum Action {
     Pointer(i8, i8),
 }
 
-const KEYS: [u8; 8] = [
-    Keys::LEFT,
-    Keys::RIGHT,
-    Keys::UP,
-    Keys::DOWN,
-    Keys::LEFT | Keys::UP,
-    Keys::RIGHT | Keys::UP,
-    Keys::LEFT | Keys::DOWN,
-    Keys::RIGHT | Keys::DOWN,
-];
+/// The keys held: the keyboard autopilot's choices but none (a planner never idles, so its
+/// logs never open the idle pause), in its order.
+fn keys() -> &'static [u8] {
+    &crate::controller::keyboard::CHOICES[1..]
+}
 
 /// Eight directions, in half units (a unit step, a diagonal about as long).
 const DIRECTIONS: [(i8, i8); 8] = [(2, 0), (-2, 0), (0, 2), (0, -2), (1, 1), (1, -1), (-1, 1), (-1, -1)];
@@ -36,7 +31,7 @@ const DIRECTIONS: [(i8, i8); 8] = [(2, 0), (-2, 0), (0, 2), (0, -2), (1, 1), (1,
 /// Every action of an input kind, in a fixed order.
 pub fn all(input: InputModel) -> Vec<Action> {
     match input {
-        InputModel::Keyboard { .. } => KEYS.iter().map(|&k| Action::Keys(k)).collect(),
+        InputModel::Keyboard { .. } => keys().iter().map(|&k| Action::Keys(k)).collect(),
         InputModel::Mouse {
             controller: MouseController::Global,
         } => DIRECTIONS.iter().map(|&(x, y)| Action::Pointer(4 * x, 4 * y)).collect(),
