@@ -7,7 +7,7 @@
 // (rAF timestamps, `window.swarmControl.state().tick` against performance.now()).
 //
 //   source scripts/lib/toolchain.sh && build_wasm_bundle && cargo build -p swarm-server
-//   node bench/phone-frames.mjs [--rates 1,4,8,12] [--seconds 10] [--pages varying-number,watch]
+//   node bench/phone-frames.mjs [--rates 1,4,8,12] [--seconds 10] [--settle 1] [--density D] [--pages varying-number,watch]
 //                               [--device desktop|phone] [--json out.json]
 //
 // Prints a Markdown table (docs/performance.md, "Frames on a slow device"). Beside it goes
@@ -23,6 +23,8 @@ const option = (name, fallback) => {
 };
 const rates = option('rates', '1,4,8,12').split(',').map(Number);
 const seconds = Number(option('seconds', '10'));
+const startDensity = option('density', null);
+const settle = Number(option('settle', '1'));
 const device = option('device', 'desktop');
 const jsonOut = option('json', null);
 
@@ -73,13 +75,20 @@ async function stopRecording(page) {
   return page.evaluate(() => {
     const rec = window.__frameRecord;
     rec.on = false;
-    return { frames: rec.frames, ticks: rec.ticks };
+    // The density the canvas is drawn at by then (client/src/density.rs caps it below the
+    // screen's ratio where frames are slow).
+    const canvas = document.querySelector('#game-canvas');
+    const density = Number(canvas?.dataset.density ?? devicePixelRatio);
+    return { frames: rec.frames, ticks: rec.ticks, density };
   });
 }
 
 async function measure(browser, base, name, rate) {
   const spec = PAGES[name];
   const context = await browser.newContext(DEVICES[device]);
+  // --density D: start where an earlier trial of the visit left the density governor
+  // (client/src/density.rs keeps it in sessionStorage), not at the screen's ratio.
+  if (startDensity) await context.addInitScript((d) => sessionStorage.setItem('swarmcontrol.density', d), startDensity);
   const errors = [];
   try {
     await context.request.get(`${base}/consent`);
@@ -102,11 +111,12 @@ async function measure(browser, base, name, rate) {
       release = () => page.mouse.up();
     }
     if (spec.hold !== 'none') await phaseIs(page, ['running'], 30000);
-    // One second to settle (the first ticks, the JIT), then the measured stretch.
-    await page.waitForTimeout(1000);
+    // A second to settle (the first ticks, the JIT; --settle longer for the density
+    // governor's steady state), then the measured stretch.
+    await page.waitForTimeout(settle * 1000);
     await startRecording(page);
     await page.waitForTimeout(seconds * 1000);
-    const { frames, ticks } = await stopRecording(page);
+    const { frames, ticks, density } = await stopRecording(page);
     await release();
     await cdp.send('Emulation.setCPUThrottlingRate', { rate: 1 });
     if (errors.length) throw new Error(`${name} at ${rate}x: page errors: ${errors.join('; ')}`);
@@ -122,6 +132,7 @@ async function measure(browser, base, name, rate) {
       over33: intervals.filter((d) => d > 33.4).length / intervals.length,
       fps: intervals.length / wall,
       ticksPerSecond: (ticks[ticks.length - 1] - ticks[0]) / wall,
+      density,
     };
   } finally {
     await context.close();
@@ -137,15 +148,15 @@ try {
     for (const rate of rates) {
       const r = await measure(browser, server.base, name, rate);
       results.push(r);
-      console.error(`${name} ${rate}x: median ${ms(r.median, 1)} ms, ${r.fps.toFixed(1)} fps, ${r.ticksPerSecond.toFixed(1)} ticks/s`);
+      console.error(`${name} ${rate}x: median ${ms(r.median, 1)} ms, ${r.fps.toFixed(1)} fps, ${r.ticksPerSecond.toFixed(1)} ticks/s, density ${r.density}`);
     }
   }
-  console.log(`Measured ${env.date}: Chromium ${env.chromium}, ${env.cpu}, ${device}, ${seconds} s held per run\n`);
-  console.log('| page | CPU | frame median (ms) | p99 (ms) | frames > 33 ms | frames per second | simulated ticks per wall second |');
-  console.log('|---|---:|---:|---:|---:|---:|---:|');
+  console.log(`Measured ${env.date}: Chromium ${env.chromium}, ${env.cpu}, ${device}, ${settle} s settled, ${seconds} s measured per run\n`);
+  console.log('| page | CPU | frame median (ms) | p99 (ms) | frames > 33 ms | frames per second | simulated ticks per wall second | density at the end |');
+  console.log('|---|---:|---:|---:|---:|---:|---:|---:|');
   for (const r of results) {
     console.log(
-      `| \`${r.path}\` | ${r.rate}x | ${ms(r.median, 1)} | ${ms(r.p99, 1)} | ${(100 * r.over33).toFixed(0)} % | ${r.fps.toFixed(1)} | ${r.ticksPerSecond.toFixed(1)} |`,
+      `| \`${r.path}\` | ${r.rate}x | ${ms(r.median, 1)} | ${ms(r.p99, 1)} | ${(100 * r.over33).toFixed(0)} % | ${r.fps.toFixed(1)} | ${r.ticksPerSecond.toFixed(1)} | ${r.density} |`,
     );
   }
   if (jsonOut) fs.writeFileSync(jsonOut, JSON.stringify({ env, device, seconds, results }, null, 2));

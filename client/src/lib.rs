@@ -10,8 +10,8 @@
 //!   acknowledges them; [`trial`]: the trial state machine of the page (its ticks and rules
 //!   are the core's `TrialRun`); [`clock`]: frames → ticks; [`keyboard`]: key events → key
 //!   bits, and when keys are the game's; [`render`]: the canvas drawing; [`backing`] (and
-//!   `page::canvas_fit`): the canvas's backing store at the screen's resolution; [`text`]:
-//!   every string the player reads.
+//!   `page::canvas_fit`): the canvas's backing store at the screen's resolution, or at the
+//!   lower density the frames afford ([`density`]); [`text`]: every string the player reads.
 //! * [`bench_frames`] and [`bench_physics`]: the benchmarks' scenes; their entry points for
 //!   JavaScript exist with the `bench` feature only, built into a bundle of their own
 //!   (`build_bench_bundle`), not the site's.
@@ -31,6 +31,7 @@ mod colour;
 pub mod controls;
 #[cfg(test)]
 mod css_contrast;
+pub mod density;
 pub mod end_screen;
 pub mod frame_meter;
 pub mod key_target;
@@ -56,13 +57,19 @@ use wasm_bindgen::prelude::*;
 /// from `static/js/trial-start.js`; none on the sandbox page), shows the overview, then
 /// runs it from browser callbacks until it is finished and saved. Resolves once the
 /// overview is shown; rejects with a readable `Error` if no trial could be started (the
-/// message is already on the canvas and in #game-status).
+/// message is already on the canvas and in #game-status). `early_keys` are the keys
+/// pressed while the module loaded (`static/js/early-keys.js`; undefined for none): the
+/// first starts the trial as soon as it is shown.
 #[wasm_bindgen]
-pub async fn start_play(canvas: web_sys::HtmlCanvasElement, trial: Option<js_sys::Promise>) -> Result<(), JsValue> {
+pub async fn start_play(
+    canvas: web_sys::HtmlCanvasElement,
+    trial: Option<js_sys::Promise>,
+    early_keys: JsValue,
+) -> Result<(), JsValue> {
     install_panic_hook();
     outbox::page_loaded();
     page::experiments::register_from_page().map_err(|m| js_sys::Error::new(&m))?;
-    play::start(canvas, trial)
+    play::start(canvas, trial, early_keys)
         .await
         .map_err(|message| js_sys::Error::new(&message).into())
 }

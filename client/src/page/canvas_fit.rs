@@ -3,7 +3,9 @@
 //! before the first drawing, then again whenever the canvas's size or the screen's pixel
 //! ratio changes. The page's CSS decides the size on screen (static/css/site.css); the
 //! backing store never feeds back into it. The renderer scales its 600 × 600 field to
-//! whatever the backing store is ([`crate::render::Renderer`]).
+//! whatever the backing store is ([`crate::render::Renderer`]). Where frames are too slow
+//! for the screen's pixel ratio, the page's density governor ([`crate::density`]) caps it
+//! on the canvas ([`set_density`]), and every measure here honours the cap.
 
 use std::rc::Rc;
 
@@ -23,11 +25,34 @@ pub(crate) fn measure(window: &Window, canvas: &HtmlCanvasElement) -> (u32, u32)
     // no padding here.
     let border_x = f64::from(canvas.offset_width() - canvas.client_width());
     let border_y = f64::from(canvas.offset_height() - canvas.client_height());
-    backing_size(
-        rect.width() - border_x,
-        rect.height() - border_y,
-        window.device_pixel_ratio(),
-    )
+    backing_size(rect.width() - border_x, rect.height() - border_y, ratio(window, canvas))
+}
+
+/// Where the density cap lives: on the canvas, so each canvas has its own and a test or
+/// benchmark can read it.
+const DENSITY_ATTRIBUTE: &str = "data-density";
+
+/// Device pixels per CSS pixel for this canvas: the screen's ratio, or the cap below it.
+fn ratio(window: &Window, canvas: &HtmlCanvasElement) -> f64 {
+    let screen = window.device_pixel_ratio();
+    match canvas
+        .get_attribute(DENSITY_ATTRIBUTE)
+        .and_then(|v| v.parse::<f64>().ok())
+    {
+        Some(cap) if cap > 0.0 && cap < screen => cap,
+        _ => screen,
+    }
+}
+
+/// Caps the canvas at `density` device pixels per CSS pixel (none at or above the screen's
+/// ratio) and sizes it again; true if that changed the backing store (draw it again).
+pub(crate) fn set_density(window: &Window, canvas: &HtmlCanvasElement, density: f64) -> bool {
+    if density < window.device_pixel_ratio() {
+        let _ = canvas.set_attribute(DENSITY_ATTRIBUTE, &density.to_string());
+    } else {
+        let _ = canvas.remove_attribute(DENSITY_ATTRIBUTE);
+    }
+    apply(canvas, measure(window, canvas))
 }
 
 /// Gives the canvas a backing store of `(w, h)`; true if that changed it (which also
@@ -101,7 +126,8 @@ fn device_pixel_box_supported() -> bool {
 
 /// Whether the browser's device-pixel size is the measured one but for rounding. It is
 /// the more exact, but Chromium's device emulation (DevTools, the phone viewport of the
-/// browser tests) reports it at the real screen's ratio, not the emulated one.
+/// browser tests) reports it at the real screen's ratio, not the emulated one, and under a
+/// density cap it is not what is drawn.
 fn agrees(exact: (u32, u32), measured: (u32, u32)) -> bool {
     exact.0.abs_diff(measured.0) <= 2 && exact.1.abs_diff(measured.1) <= 2
 }

@@ -15,6 +15,7 @@ use web_sys::{HtmlCanvasElement, KeyboardEvent, Window};
 
 use super::dom::{on, reload};
 use super::{Page, PageApp};
+use crate::controls::Controls;
 use crate::key_target::{on_screen, target_of};
 use crate::keyboard::{direction_bit, game_takes_direction, is_plain, Target};
 
@@ -38,39 +39,14 @@ pub(crate) fn listen<A: KeyPage>(
 ) -> Result<(), JsValue> {
     let (down_page, down_window, down_canvas) = (Rc::clone(page), window.clone(), canvas.clone());
     on(window, "keydown", move |e| {
-        let Some(e) = e.dyn_ref::<KeyboardEvent>() else { return };
-        if !is_plain(e.ctrl_key(), e.meta_key(), e.alt_key()) {
-            return;
-        }
-        let Ok(mut page) = down_page.try_borrow_mut() else {
-            return;
-        };
-        let target = target_of(e);
-        let field_on_screen = on_screen(&down_window, &down_canvas);
-        if let Some(bit) = direction_bit(&e.code(), &e.key()) {
-            if game_takes_direction(page.app.wants_direction_keys(), target, field_on_screen) {
-                // The game's: steering must not scroll the page.
-                e.prevent_default();
-                page.controls.keys.press(bit);
-                page.controls.tilt.keyboard_used();
-                page.app.direction_pressed(&down_window, &down_canvas);
-                page.dirty = true;
-                return;
-            }
-        }
-        // Any other plain key, and a direction key the game does not take now (the replay
-        // page steps with the arrows), is the page's to take or leave.
-        if page.app.other_key(e, &down_window, target, field_on_screen) {
-            e.prevent_default();
-            page.dirty = true;
+        if let Some(e) = e.dyn_ref::<KeyboardEvent>() {
+            key_down(&down_page, &down_window, &down_canvas, e);
         }
     })?;
     let up_controls = Rc::clone(&page.borrow().controls);
     on(window, "keyup", move |e| {
-        let Some(e) = e.dyn_ref::<KeyboardEvent>() else { return };
-        // Released whatever the modifiers and wherever the focus.
-        if let Some(bit) = direction_bit(&e.code(), &e.key()) {
-            up_controls.keys.release(bit);
+        if let Some(e) = e.dyn_ref::<KeyboardEvent>() {
+            key_up(&up_controls, e);
         }
     })?;
     let blur_controls = Rc::clone(&page.borrow().controls);
@@ -81,4 +57,72 @@ pub(crate) fn listen<A: KeyPage>(
             reload(&click_window);
         }
     })
+}
+
+fn key_down<A: KeyPage>(page: &Rc<RefCell<Page<A>>>, window: &Window, canvas: &HtmlCanvasElement, e: &KeyboardEvent) {
+    if !is_plain(e.ctrl_key(), e.meta_key(), e.alt_key()) {
+        return;
+    }
+    let Ok(mut page) = page.try_borrow_mut() else {
+        return;
+    };
+    let target = target_of(e);
+    let field_on_screen = on_screen(window, canvas);
+    if let Some(bit) = direction_bit(&e.code(), &e.key()) {
+        if game_takes_direction(page.app.wants_direction_keys(), target, field_on_screen) {
+            // The game's: steering must not scroll the page.
+            e.prevent_default();
+            page.controls.keys.press(bit);
+            page.controls.tilt.keyboard_used();
+            page.app.direction_pressed(window, canvas);
+            page.dirty = true;
+            return;
+        }
+    }
+    // Any other plain key, and a direction key the game does not take now (the replay
+    // page steps with the arrows), is the page's to take or leave.
+    if page.app.other_key(e, window, target, field_on_screen) {
+        e.prevent_default();
+        page.dirty = true;
+    }
+}
+
+fn key_up(controls: &Controls, e: &KeyboardEvent) {
+    // Released whatever the modifiers and wherever the focus.
+    if let Some(bit) = direction_bit(&e.code(), &e.key()) {
+        controls.keys.release(bit);
+    }
+}
+
+/// The keys pressed while the module loaded (static/js/early-keys.js kept them: `events`,
+/// and `stop()` to end its keeping), played through the page's own key handling now that
+/// it listens, in their order: a direction key pressed then starts the trial as it would
+/// have, and one released since is released. Call it right after [`listen`]: nothing runs
+/// between the two, so no key is missed or seen twice.
+pub(crate) fn replay_early<A: KeyPage>(
+    window: &Window,
+    canvas: &HtmlCanvasElement,
+    page: &Rc<RefCell<Page<A>>>,
+    early: &JsValue,
+) {
+    if early.is_undefined() || early.is_null() {
+        return;
+    }
+    if let Ok(stop) = js_sys::Reflect::get(early, &"stop".into()).and_then(|f| f.dyn_into::<js_sys::Function>()) {
+        let _ = stop.call0(early);
+    }
+    let Ok(events) = js_sys::Reflect::get(early, &"events".into()).and_then(|a| a.dyn_into::<js_sys::Array>()) else {
+        return;
+    };
+    let controls = Rc::clone(&page.borrow().controls);
+    for event in events.iter() {
+        let Some(e) = event.dyn_ref::<KeyboardEvent>() else {
+            continue;
+        };
+        match e.type_().as_str() {
+            "keydown" => key_down(page, window, canvas, e),
+            "keyup" => key_up(&controls, e),
+            _ => {}
+        }
+    }
 }

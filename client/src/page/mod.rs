@@ -22,6 +22,7 @@ use web_sys::{Element, HtmlCanvasElement, Window};
 
 use crate::api::js_error_text;
 use crate::controls::Controls;
+use crate::density::Governor;
 
 /// What is a page's own: its run, its picture, its texts and its test-hook state.
 pub(crate) trait PageApp: 'static {
@@ -84,7 +85,20 @@ pub(crate) struct Page<A> {
     status: Option<Element>,
     /// What `#game-status` shows, to touch the DOM (and screen readers) only on change.
     last_status: String,
+    /// The canvas's density under the frame budget (none under the manual clock, whose
+    /// frames are a test's, not the device's).
+    density: Option<Density>,
 }
+
+/// A canvas and the governor of the device pixels it is drawn at.
+struct Density {
+    window: Window,
+    canvas: HtmlCanvasElement,
+    governor: Governor,
+}
+
+/// Where the density chosen is kept for the session, so the next trial starts at it.
+const DENSITY_KEY: &str = "swarmcontrol.density";
 
 impl<A: PageApp> Page<A> {
     pub(crate) fn new(window: &Window, app: A, controls: Rc<Controls>) -> Self {
@@ -95,6 +109,37 @@ impl<A: PageApp> Page<A> {
             dirty: true,
             status: dom::status_element(window),
             last_status: String::new(),
+            density: None,
+        }
+    }
+
+    /// Lets the frames decide the canvas's density from now on (real clock only).
+    fn govern_density(&mut self, window: &Window, canvas: &HtmlCanvasElement) {
+        if self.manual_clock {
+            return;
+        }
+        let storage = window.session_storage().ok().flatten();
+        let kept = storage
+            .and_then(|s| s.get_item(DENSITY_KEY).ok().flatten())
+            .and_then(|v| v.parse().ok());
+        let governor = Governor::new(window.device_pixel_ratio(), kept);
+        canvas_fit::set_density(window, canvas, governor.density());
+        self.density = Some(Density {
+            window: window.clone(),
+            canvas: canvas.clone(),
+            governor,
+        });
+    }
+
+    /// A frame drew at `now_ms`: the governor's measure, and its new density applied.
+    fn drew(&mut self, now_ms: f64) {
+        let Some(d) = &mut self.density else { return };
+        let Some(density) = d.governor.drew(now_ms) else { return };
+        if let Ok(Some(storage)) = d.window.session_storage() {
+            let _ = storage.set_item(DENSITY_KEY, &density.to_string());
+        }
+        if canvas_fit::set_density(&d.window, &d.canvas, density) {
+            self.redraw();
         }
     }
 
@@ -113,6 +158,7 @@ impl<A: PageApp> Page<A> {
         }
         if std::mem::take(&mut self.dirty) {
             self.redraw();
+            self.drew(now_ms);
         }
         settled.record
     }
@@ -146,6 +192,9 @@ impl<A: PageApp> Page<A> {
             // The keyup of a key held now would never arrive.
             self.controls.clear();
         }
+        if let Some(d) = &mut self.density {
+            d.governor.paused();
+        }
         self.dirty |= self.app.page_hidden(hidden);
     }
 }
@@ -164,6 +213,7 @@ pub(crate) fn drive<A: PageApp, F: std::future::Future<Output = ()> + 'static>(
 ) -> Result<(), String> {
     // Redrawn at once, in the same task: waiting for the next frame would show the cleared
     // canvas for a frame at every step of a window resize.
+    page.borrow_mut().govern_density(window, canvas);
     let resized = Rc::clone(&page);
     canvas_fit::follow(window, canvas, move || {
         if let Ok(mut page) = resized.try_borrow_mut() {

@@ -264,7 +264,11 @@ fn show_start_failure(window: &Window, canvas: &HtmlCanvasElement, message: &str
 /// Starts a trial of the game named by the canvas's `data-game` and runs it.
 /// Resolves once the overview is on screen; the rest runs from callbacks. The error is the
 /// sentence also shown on the canvas and in #game-status.
-pub async fn start(canvas: HtmlCanvasElement, requested: Option<js_sys::Promise>) -> Result<(), String> {
+pub async fn start(
+    canvas: HtmlCanvasElement,
+    requested: Option<js_sys::Promise>,
+    early_keys: JsValue,
+) -> Result<(), String> {
     let window = window()?;
     let (trial, ctx) = match prepare(&window, &canvas, requested).await {
         Ok(ready) => ready,
@@ -292,6 +296,7 @@ pub async fn start(canvas: HtmlCanvasElement, requested: Option<js_sys::Promise>
     page.borrow_mut().frame(0.0);
 
     keys::listen(&window, &canvas, &page).map_err(|e| api::js_error_text(&e))?;
+    keys::replay_early(&window, &canvas, &page, &early_keys);
     listeners::listen(&window, &canvas, &page).map_err(|e| api::js_error_text(&e))?;
     drive(&window, &canvas, page, save)
 }
