@@ -12,6 +12,15 @@ function show(message) {
   if (status) status.textContent = message;
 }
 
+// The loading messages, with the page's note after them (`note()`), and the last one said
+// so that a change of the note can say it again.
+let loading = "";
+let noteOf = () => "";
+function sayLoading(message) {
+  loading = message;
+  show(message + noteOf());
+}
+
 function describe(error) {
   if (error instanceof Error) return error.message;
   return String(error);
@@ -46,8 +55,11 @@ function preloaded(id) {
 }
 
 // `start(client, canvas)` runs the page; `failed(message)` words a failure to start;
-// `noun` names what is loading ("game").
-export async function boot({ noun, start, failed }) {
+// `noun` names what is loading ("game"); `note()`, if given, is said after each loading
+// message, and `onSteer(restate)` hands over the call that says the message again with it.
+export async function boot({ noun, start, failed, note, onSteer }) {
+  if (note) noteOf = note;
+  if (onSteer) onSteer(() => loading && sayLoading(loading));
   if (!canvas) {
     show(`The ${noun} could not start: this page has no ${noun} canvas.`);
     return;
@@ -59,7 +71,7 @@ export async function boot({ noun, start, failed }) {
     );
     return;
   }
-  show(`Loading the ${noun}…`);
+  sayLoading(`Loading the ${noun}…`);
   const progress = progressIndicator(canvas, noun);
 
   // A dynamic import, so a missing or broken bundle lands in the catch below instead of
@@ -71,7 +83,7 @@ export async function boot({ noun, start, failed }) {
     // "Starting…" for the rest of compiling and the start-up.
     const wasm = await fetchWasm(preloaded("client-module"), progress.downloaded, () => {
       progress.starting();
-      show(`Starting the ${noun}…`);
+      sayLoading(`Starting the ${noun}…`);
     });
     await client.default({ module_or_path: wasm });
   } catch (error) {
@@ -85,6 +97,7 @@ export async function boot({ noun, start, failed }) {
     return;
   }
   progress.remove();
+  loading = "";
 
   try {
     // Resolves once the page is running; the rest runs from browser callbacks.

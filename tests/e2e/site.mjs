@@ -241,6 +241,36 @@ async function trialBesideModule({ page }) {
   check(s.trial_id === trial.trial_id, `expected the client to run the trial the page asked for (${trial.trial_id}), it runs ${s.trial_id}`);
 }
 
+// A key pressed while the module loads (held back here) is not lost: the page says the key
+// will start the game, and the trial starts with it once the module is there. On the
+// sandbox, whose trials are never recorded, so the visitor's first trials stay the ones the
+// later steps play.
+async function earlyKey({ page }) {
+  let releaseWasm;
+  const held = new Promise((resolve) => (releaseWasm = resolve));
+  await page.route('**/*.wasm', async (route) => {
+    await held;
+    await route.continue();
+  });
+  await page.goto(`${server.base}/sandbox/varying-number?parameter=20&clock=manual`);
+  await page.waitForFunction(() => /Loading/.test(document.getElementById('game-status')?.textContent ?? ''), null, { timeout: 10000 });
+  await page.locator('#game-canvas').focus();
+  await page.keyboard.down('ArrowRight');
+  const note = await page.locator('#game-status').textContent();
+  check(/Your key starts it/.test(note), `expected the loading status to say the key starts the game, it says ${JSON.stringify(note)}`);
+  releaseWasm();
+  await waitForPhase(page, ['running'], 20000, 'the key pressed while loading to start the trial once the module arrived');
+  await page.unroute('**/*.wasm');
+  // Still held: the manual clock's ticks steer with it, to the right.
+  const [ran, before, after] = await page.evaluate(() => {
+    const before = window.swarmControl.state().swarm_mean;
+    const ran = window.swarmControl.advance(60);
+    return [ran, before, window.swarmControl.state().swarm_mean];
+  });
+  await page.keyboard.up('ArrowRight');
+  check(ran === 60 && after[0] > before[0], `expected 60 ticks moving the swarm right with the early key held, ran ${ran} from ${before} to ${after}`);
+}
+
 // /watch on a touch screen: the field and the on-screen arrows in view together, touch
 // targets of at least 44 px, a press takes the swarm over and "Hand back" gives it back.
 async function watchByTouch({ page }, kind) {
@@ -387,6 +417,15 @@ async function winVaryingNumber(visit, kind) {
   const trial = await waitForVerdict(page, end.saved_id);
   check(trial.status === 'verified', `expected the server to verify the trial, it says ${JSON.stringify(trial)}`);
   check(trial.outcome === 'won' && trial.completion_ticks === record.completion_ticks, `expected the stored trial to be the win, got ${JSON.stringify(trial)}`);
+  // The verified win earns its participant a star on the landing (a page beside the end
+  // screen, which stays for the replay).
+  const landing = await page.context().newPage();
+  await landing.goto(`${server.base}/`);
+  check(
+    (await landing.locator(`.game-card:has(a[href="/play/varying-number"]) .star.filled`).count()) === 1,
+    'expected the verified win to fill one star of Varying number on the landing',
+  );
+  await landing.close();
   // The winner's page stays open for its replay (won.page; won.winner, another
   // participant's context, is closed after it).
   const winner = others.find((o) => o.page === page) || null;
@@ -713,11 +752,13 @@ async function resultsPage({ page }, kind) {
  * id, no stars, consent asked before a game). Last of the desktop steps: it deletes this
  * visitor's trials.
  */
-async function withdrawal({ context, page }, kind) {
+async function withdrawal({ context, page }, kind, won) {
   const participant = async () => (await context.cookies()).find((c) => c.name === 'participant')?.value;
   await page.goto(`${server.base}/`);
   const before = await participant();
-  check(await page.locator('.star.filled').count() > 0, 'expected the stars of the wins before the withdrawal');
+  // The Varying number win is this visitor's when the autopilot won its own level (else
+  // another participant's, whose star winVaryingNumber checked).
+  if (!won.winner) check(await page.locator('.star.filled').count() > 0, 'expected the stars of the wins before the withdrawal');
   await Promise.all([page.waitForNavigation(), page.locator('footer a[href="/my-data"]').click()]);
   check(new URL(page.url()).pathname === '/my-data', `expected the footer's link to reach /my-data, got ${page.url()}`);
   const text = await page.locator('section.my-data').innerText();
@@ -755,6 +796,7 @@ try {
     let won = null;
     await step(`${on}: first visit, consent, the landing lists every experiment`, visit, () => firstVisit(visit, kind));
     await step(`${on}: the trial is asked for, and its start scene shown, while the module downloads`, visit, () => trialBesideModule(visit));
+    await step(`${on}: a key pressed while the module loads starts the trial`, visit, () => earlyKey(visit));
     await step(`${on}: Varying number won with key events, saved and verified`, visit, async () => {
       won = await winVaryingNumber(visit, kind);
       console.log(`   N = ${won.n}, won in ${won.ticks} ticks (participants tried: ${won.participants})`);
@@ -786,7 +828,7 @@ try {
     }
     await step(`${on}: the results page shows its ANOVA and plots`, visit, () => resultsPage(visit, kind));
     if (kind === 'desktop') {
-      await step(`${on}: /my-data from the footer, the withdrawal confirmed, then a fresh visitor`, visit, () => withdrawal(visit, kind));
+      await step(`${on}: /my-data from the footer, the withdrawal confirmed, then a fresh visitor`, visit, () => withdrawal(visit, kind, won));
     }
     await visit.context.close();
   }

@@ -42,6 +42,7 @@ pub fn game_page(title: &str, bundle: Bundle, body: Markup) -> Markup {
             "/static/js/boot.js",
             "/static/js/load-progress.js",
             "/static/js/trial-start.js",
+            "/static/js/early-keys.js",
         ],
         Bundle::Watch => &["/static/js/boot.js", "/static/js/load-progress.js"],
     };
