@@ -56,9 +56,11 @@ export function progressIndicator(canvas, noun) {
   };
 }
 
-// Fetches the wasm at `url` and returns a Response for wasm-bindgen's init that reports every chunk
-// to `downloaded(loaded, total, wire)` as the browser compiles it (streaming compilation is
-// kept), and calls `finished()` after the last one.
+// Fetches the wasm at `url` and returns the browser's own Response for wasm-bindgen's init
+// (streaming compilation, and Chromium's cache of the compiled code, which it keeps only for
+// a Response it fetched itself: a repeat visit then skips compiling), while a copy of the
+// body (`clone()`) reports every chunk to `downloaded(loaded, total, wire)` and calls
+// `finished()` after the last one.
 export async function fetchWasm(url, downloaded, finished) {
   const response = await fetch(url);
   if (!response.ok) {
@@ -68,23 +70,21 @@ export async function fetchWasm(url, downloaded, finished) {
   const length = Number(response.headers.get("Content-Length")) || null;
   const decoded = Number(response.headers.get("X-Decoded-Length")) || null;
   const total = encoding === "identity" ? length : decoded;
-  if (!response.body || typeof TransformStream !== "function") {
+  if (!response.body || typeof response.clone !== "function") {
     return response; // no streams: the bar stays indeterminate
   }
+  const reader = response.clone().body.getReader();
   let loaded = 0;
-  const counted = response.body.pipeThrough(
-    new TransformStream({
-      transform(chunk, controller) {
-        loaded += chunk.byteLength;
-        downloaded(loaded, total, length);
-        controller.enqueue(chunk);
-      },
-      flush() {
-        finished();
-      },
-    }),
-  );
-  return new Response(counted, {
-    headers: { "Content-Type": response.headers.get("Content-Type") || "application/wasm" },
-  });
+  const count = async () => {
+    for (;;) {
+      const { done, value } = await reader.read();
+      if (done) break;
+      loaded += value.byteLength;
+      downloaded(loaded, total, length);
+    }
+    finished();
+  };
+  // A failed copy only stops the bar; the compile reads the original and reports its own.
+  count().catch(() => {});
+  return response;
 }
