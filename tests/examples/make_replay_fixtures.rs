@@ -49,7 +49,7 @@ fn main() {
             scripted_record(500, Some(varying_number::DIAMETER_FORCE), 7, 900),
         ),
         ("n1-constant-force", scripted_record(1, None, 3, 1200)),
-        // A won trial, found by the plan_maze example (beam search); kept as its own file.
+        // A won trial, found by the since removed plan_maze example (beam search); kept as its own file.
         (
             "n30-won",
             serde_json::from_str(include_str!("../fixtures/won-varying-number-n30.json")).unwrap(),

@@ -336,7 +336,7 @@ impl Player {
 }
 
 /// Keys that move the first robot toward the first goal (a 0.05 dead band per axis, as the
-/// one-robot planner of `examples/plan_robot_positioning.rs`); none when it is there.
+/// fixture's one-robot planner, since removed); none when it is there.
 fn toward_goal(sim: &Simulation) -> u8 {
     let d = sim.scene().goals[0].position - sim.robot_position(0);
     let mut keys = 0;

@@ -6,7 +6,6 @@ pub mod config_overrides;
 pub mod honest_trials;
 pub mod keyboard_search;
 pub mod maze_driver;
-pub mod planning;
 
 use serde::{Deserialize, Serialize};
 use swarm_core::controller::config::Preset;
@@ -29,11 +28,11 @@ pub fn replay_fixtures() -> Vec<ReplayFixture> {
     serde_json::from_str(include_str!("../fixtures/replays.json")).expect("tests/fixtures/replays.json parses")
 }
 
-/// Won trials of every game, each found by a planner in `examples/`: "Varying number" with
-/// N = 30 and "Varying visualization" in mean mode with seed 7 (`plan_maze.rs`), "Varying
-/// noise" at 0 % (`plan_varying_noise.rs`), "Varying control" with the attractive controller
-/// (`plan_varying_control.rs`) and "Foraging" with the attractive controller
-/// (`plan_foraging.rs`), and "Robot positioning" with one robot (`plan_robot_positioning.rs`).
+/// Won trials of every game, each found by a hand-tuned planner of `examples/` since replaced
+/// by the core's (`swarmcontrol plan`; docs/testing.md, "Fixtures"): "Varying number" with
+/// N = 30 and "Varying visualization" in mean mode with seed 7, "Varying noise" at 0 %,
+/// "Varying control" and "Foraging" with the attractive controller, and "Robot positioning"
+/// with one robot.
 pub fn won_records() -> Vec<TrialRecord> {
     [
         include_str!("../fixtures/won-varying-number-n30.json"),
@@ -90,8 +89,8 @@ pub fn register_2017_experiments() -> Vec<&'static swarm_core::game::GameDefinit
         .clone()
 }
 
-/// Won trials of the 2017 games, each found by `examples/plan_2017.rs` (seed 1):
-/// peg-in-hole with 40 robots, assembly at noise 0, assembly-and-delivery at density
+/// Won trials of the 2017 games, each found by the since removed `examples/plan_2017.rs`
+/// (seed 1): peg-in-hole with 40 robots, assembly at noise 0, assembly-and-delivery at density
 /// 1000 g/m² and puzzle at size 200 %. Call [`register_2017_experiments`] before replaying.
 pub fn won_2017_records() -> Vec<TrialRecord> {
     [

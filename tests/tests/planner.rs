@@ -68,7 +68,7 @@ fn wins_varying_number_at_a_small_n() {
         1,
         options,
     );
-    // Faster than the fixture's plan_maze record at N = 30 (3103 ticks)? Not asked; within
+    // Faster than the fixture's record at N = 30 (3103 ticks)? Not asked; within
     // the game's 15 minutes, and within a minute and a half.
     assert!(found.run.tick() < 90 * 60, "{}", found.run.tick());
 }

@@ -1,6 +1,6 @@
 //! The win tests of the 2017 games shipped as experiment files are real: a known winning
-//! input log of each (found by the beam search of `examples/plan_2017.rs`: peg-in-hole with
-//! 40 robots, 42.5 s; assembly at noise 0, 33.9 s; assembly-and-delivery at 1000 g/m²,
+//! input log of each (found by the beam search of the since removed
+//! `examples/plan_2017.rs`: peg-in-hole with 40 robots, 42.5 s; assembly at noise 0, 33.9 s; assembly-and-delivery at 1000 g/m²,
 //! 279.0 s; puzzle at 200 %, 51.4 s; tests/fixtures/won-*.json) wins, on exactly its last
 //! tick, and neither the same log cut 30 ticks short nor doing nothing as long does; and
 //! its replay ends in the final state the native build recorded, bit for bit. Predator,

@@ -13,7 +13,7 @@ use crate::Vec2;
 use super::grid::{len, DistanceField, Free};
 
 /// How much a unit of the swarm's distance from where it should push costs, against a unit
-/// of the object's progress (plan_maze's 0.15).
+/// of the object's progress (0.15, as the S-maze's hand-tuned planner had it).
 const SWARM_WEIGHT: f32 = 0.15;
 /// How far behind an object the swarm is best placed.
 const BEHIND: f32 = 2.0;
