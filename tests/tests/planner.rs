@@ -91,6 +91,23 @@ fn wins_robot_positioning_with_one_and_two_robots() {
     wins(game, ParameterValue::Integer(2), 1, options);
 }
 
+/// The block pyramid (three goals on the short wall's far side) with the global pointer
+/// law: every block round the wall, one stage at a time, the placed ones kept placed.
+#[test]
+fn wins_varying_control_with_the_global_law() {
+    let options = Options {
+        candidates: 9_000,
+        ..Options::default()
+    };
+    let found = wins(
+        games::find("varying-control").unwrap(),
+        ParameterValue::Choice("global".into()),
+        1,
+        options,
+    );
+    assert!(found.run.log().runs().iter().all(|r| r.p.is_some()));
+}
+
 /// A maze the planner has never seen: a wall from the left edge to x = 14, the block below
 /// it, the goal above, so the way goes round the wall's end.
 const TINY_MAZE: &str = r#"{
@@ -166,6 +183,21 @@ fn the_same_seed_and_budget_give_the_same_log_on_one_and_two_threads() {
     assert_eq!(one.run.log(), two.run.log());
     assert_eq!(one.run.tick(), two.run.tick());
     assert_eq!(one.candidates, two.candidates);
+    assert_eq!(one.run.sim().state_hash(), two.run.sim().state_hash());
+    // The block measure's cached fields (filled by whichever thread asks first) change
+    // nothing either: a short search of the pyramid, played on to the limit.
+    let blocks = games::find("varying-control").unwrap();
+    let global = ParameterValue::Choice("global".into());
+    let short_on = |threads| {
+        let options = Options {
+            candidates: 600,
+            threads,
+            ..Options::default()
+        };
+        plan(blocks, &global, None, 1, options, &|_| false).unwrap()
+    };
+    let (one, two) = (short_on(1), short_on(2));
+    assert_eq!(one.run.log(), two.run.log());
     assert_eq!(one.run.sim().state_hash(), two.run.sim().state_hash());
     // A budget spent before any win still gives a log a person could have played: played on
     // to the time limit, abandoned, and verified above.

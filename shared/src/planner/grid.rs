@@ -36,6 +36,19 @@ impl Free {
     }
 }
 
+impl Free {
+    /// These cells less those within `radius` of `at`: a body the way must go round.
+    pub fn without_disc(&self, at: Vec2, radius: f32) -> Self {
+        let mut free = self.free.clone();
+        for (i, cell) in free.iter_mut().enumerate() {
+            if len(centre(i) - at) < radius {
+                *cell = false;
+            }
+        }
+        Self { free }
+    }
+}
+
 fn inside_convex(poly: &[Vec2], p: Vec2) -> bool {
     if poly.len() < 3 {
         return false;

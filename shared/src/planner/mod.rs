@@ -8,6 +8,7 @@
 //! fixed order). Its log verifies as a person's (docs/planner.md).
 
 pub mod actions;
+mod approach;
 pub mod grid;
 pub mod progress;
 mod search;

@@ -10,6 +10,7 @@ use crate::game::{Scene, WinTest};
 use crate::sim::Simulation;
 use crate::Vec2;
 
+use super::approach::Approach;
 use super::grid::{len, DistanceField, Free};
 
 /// How much a unit of the swarm's distance from where it should push costs, against a unit
@@ -39,9 +40,12 @@ enum Test {
         goals: Vec<Vec2>,
         capture: f32,
     },
+    /// `order`: the goals in the order they are filled, nearest a wall first (a goal
+    /// covered in front of another walls that one in).
     Blocks {
         fields: Vec<DistanceField>,
-        goals: Vec<Vec2>,
+        order: Vec<usize>,
+        approach: Approach,
     },
     Food {
         needed: u32,
@@ -96,13 +100,19 @@ impl Progress {
             },
             WinTest::BlocksCoverGoals => {
                 let free = object_free(0);
+                let clearance: Vec<f32> = scene.goals.iter().map(|g| wall_clearance(scene, g.position)).collect();
+                let mut order: Vec<usize> = (0..scene.goals.len()).collect();
+                order.sort_by(|&a, &b| clearance[a].total_cmp(&clearance[b]).then(a.cmp(&b)));
+                let reach = scene.workpieces.first().map_or(0.5, |w| w.shape.reach());
+                let radius = scene.robots.first().map_or(0.1, |r| r.radius);
                 Test::Blocks {
                     fields: scene
                         .goals
                         .iter()
                         .map(|g| DistanceField::to(g.position, &free))
                         .collect(),
-                    goals: scene.goals.iter().map(|g| g.position).collect(),
+                    order,
+                    approach: Approach::new(robot_free.clone(), reach + radius),
                 }
             }
             WinTest::FoodHome { needed } => {
@@ -168,25 +178,30 @@ fn cost(test: &Test, sim: &Simulation) -> f32 {
             let reach: f32 = pairs.iter().map(|&(_, _, d)| (d - 0.5 * capture).max(0.0)).sum();
             reach + SHAPE_WEIGHT * shape_error(goals, &robots)
         }
-        Test::Blocks { fields, goals } => {
-            let n = sim.scene().workpieces.len();
-            let at: Vec<Vec2> = (0..n).map(|i| sim.workpiece_pose(i).0).collect();
-            let pairs = greedy(goals.len(), n, |g, b| fields[g].at(at[b]));
+        Test::Blocks {
+            fields,
+            order,
+            approach,
+        } => {
+            // One stage at a time: every goal not covered costs DONE (so a placed block knocked
+            // off costs more than any push gains), and only the first of them in `order`
+            // counts its nearest free block's way there and the swarm's from behind it.
             let cover = sim.block_cover();
-            let mut total = 0.0;
-            let mut active = None;
-            for &(g, b, d) in &pairs {
-                if cover.goals.get(g).copied().unwrap_or(false) {
-                    continue;
-                }
-                total += d + DONE;
-                if active.is_none_or(|(_, _, ad)| d < ad) {
-                    active = Some((g, b, d));
-                }
-            }
-            if let Some((g, b, _)) = active {
-                let behind = at[b] - fields[g].downhill(at[b]) * BEHIND;
-                total += SWARM_WEIGHT * len(mean(sim) - behind);
+            let open: Vec<usize> = order.iter().copied().filter(|&g| !cover.goals[g]).collect();
+            let mut total = DONE * open.len() as f32;
+            let Some(&g) = open.first() else {
+                return total;
+            };
+            let nearest = (0..sim.scene().workpieces.len())
+                .filter(|&b| !cover.robots[b])
+                .map(|b| {
+                    let at = sim.workpiece_pose(b).0;
+                    (fields[g].at(at), at)
+                })
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            if let Some((d, at)) = nearest {
+                let behind = at - fields[g].downhill(at) * BEHIND;
+                total += d + SWARM_WEIGHT * approach.mean_way(sim, behind, at);
             }
             total
         }
@@ -241,6 +256,21 @@ fn cost(test: &Test, sim: &Simulation) -> f32 {
             present.iter().map(|&i| DONE + field.at(sim.robot_position(i))).sum()
         }
     }
+}
+
+/// How far a point is from the nearest wall box (0 inside one).
+fn wall_clearance(scene: &Scene, p: Vec2) -> f32 {
+    scene
+        .walls
+        .iter()
+        .map(|w| {
+            let d = Vec2::new(
+                ((p.x - w.center.x).abs() - w.half.x).max(0.0),
+                ((p.y - w.center.y).abs() - w.half.y).max(0.0),
+            );
+            len(d)
+        })
+        .fold(f32::INFINITY, f32::min)
 }
 
 /// How much the swarm's shape counts against the goals' (robot positioning): one global
