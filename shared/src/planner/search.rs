@@ -99,19 +99,19 @@ pub fn plan(
     options: Options,
     stop: &(dyn Fn(f64) -> bool + Sync),
 ) -> Result<Found, GameError> {
-    let mut best: Option<(Found, f32)> = None;
+    let mut best: Option<(Found, f32, Option<Action>)> = None;
     let (mut candidates, mut simulated, mut decisions) = (0, 0, 0);
     let searches = schedule(options);
     for (i, attempt) in searches.iter().enumerate() {
         // The i-th search may run until its share of a wall-clock budget is spent.
         let part = (i + 1) as f64 / searches.len() as f64;
-        let (found, cost) = search(game, parameter, variant, seed, *attempt, &|| stop(part))?;
+        let (found, cost, last) = search(game, parameter, variant, seed, *attempt, &|| stop(part))?;
         candidates += found.candidates;
         simulated += found.simulated_ticks;
         decisions += found.decisions;
         let better = match &best {
             None => true,
-            Some((b, b_cost)) => match (found.won(), b.won()) {
+            Some((b, b_cost, _)) => match (found.won(), b.won()) {
                 (true, true) => found.run.tick() < b.run.tick(),
                 (true, false) => true,
                 (false, true) => false,
@@ -119,15 +119,21 @@ pub fn plan(
             },
         };
         if better {
-            best = Some((found, cost));
+            best = Some((found, cost, last));
         }
     }
-    let (mut found, _) = best.expect("a schedule has searches");
+    let (mut found, _, last) = best.expect("a schedule has searches");
+    let before = found.simulated_ticks;
+    if let Some(last) = last {
+        play_on(&mut found, last);
+    }
+    simulated += found.simulated_ticks - before;
     (found.candidates, found.simulated_ticks, found.decisions) = (candidates, simulated, decisions);
     Ok(found)
 }
 
-/// One beam search; the found trial and its progress cost where it ended.
+/// One beam search; the found trial, its progress cost where it ended and, if it is still
+/// running, the action it last held.
 fn search(
     game: &GameDefinition,
     parameter: &ParameterValue,
@@ -135,7 +141,7 @@ fn search(
     seed: u64,
     options: Options,
     stop: &(dyn Fn() -> bool + Sync),
-) -> Result<(Found, f32), GameError> {
+) -> Result<(Found, f32, Option<Action>), GameError> {
     let sim = Simulation::for_trial(game, parameter, variant, seed)?;
     let progress = Progress::of(sim.scene());
     let all = actions::all(sim.scene().input);
@@ -172,6 +178,7 @@ fn search(
                     decisions,
                 },
                 f32::NEG_INFINITY,
+                None,
             ));
         }
         let mut ranked: Vec<(usize, Node)> = Vec::new();
@@ -191,20 +198,11 @@ fn search(
             .map(|(_, c)| c)
             .collect();
     }
-    // No win: the best trial still running, played on with its last action to the limit
-    // (a person's trial ends only by a win, the time limit or the pause), or the best that
-    // reached the limit.
-    let (best, cost) = match (beam.into_iter().next(), ended_best) {
-        (Some(running), _) => {
-            let mut run = running.run;
-            while run.state() == State::Running {
-                let input = actions::input(running.last, run.sim());
-                run.step(input);
-                simulated += 1;
-            }
-            (run, running.cost)
-        }
-        (None, Some(ended)) => (ended.run, ended.cost),
+    // No win: the best trial still running (played on by `plan` if it is the one kept), or
+    // the best that reached the limit.
+    let (best, cost, last) = match (beam.into_iter().next(), ended_best) {
+        (Some(running), _) => (running.run, running.cost, Some(running.last)),
+        (None, Some(ended)) => (ended.run, ended.cost, None),
         (None, None) => unreachable!("a search simulates at least its start"),
     };
     Ok((
@@ -215,7 +213,18 @@ fn search(
             decisions,
         },
         cost,
+        last,
     ))
+}
+
+/// A person's trial ends only by a win, the time limit or the pause: a trial the budget
+/// left running is played on with its last action to the limit.
+fn play_on(found: &mut Found, last: Action) {
+    while found.run.state() == State::Running {
+        let input = actions::input(last, found.run.sim());
+        found.run.step(input);
+        found.simulated_ticks += 1;
+    }
 }
 
 fn bucket(node: &Node) -> (i64, i32, i32) {
