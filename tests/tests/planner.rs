@@ -74,7 +74,7 @@ fn wins_varying_number_at_a_small_n() {
 }
 
 #[test]
-fn wins_robot_positioning_with_one_and_two_robots() {
+fn wins_robot_positioning_with_one_two_and_four_robots() {
     let game = games::find("robot-positioning").unwrap();
     let options = Options {
         candidates: 3_000,
@@ -89,6 +89,12 @@ fn wins_robot_positioning_with_one_and_two_robots() {
         ..Options::default()
     };
     wins(game, ParameterValue::Integer(2), 1, options);
+    // Four: the walls and the obstacle sort them onto four goals.
+    let options = Options {
+        candidates: 9_000,
+        ..Options::default()
+    };
+    wins(game, ParameterValue::Integer(4), 1, options);
 }
 
 /// The block pyramid (three goals on the short wall's far side) with the global pointer
