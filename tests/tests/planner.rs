@@ -68,13 +68,13 @@ fn wins_varying_number_at_a_small_n() {
         1,
         options,
     );
-    // Faster than the fixture's plan_maze record at N = 30 (3103 ticks)? Not asked; within
+    // Faster than the fixture's record at N = 30 (3103 ticks)? Not asked; within
     // the game's 15 minutes, and within a minute and a half.
     assert!(found.run.tick() < 90 * 60, "{}", found.run.tick());
 }
 
 #[test]
-fn wins_robot_positioning_with_one_and_two_robots() {
+fn wins_robot_positioning_with_one_two_and_four_robots() {
     let game = games::find("robot-positioning").unwrap();
     let options = Options {
         candidates: 3_000,
@@ -89,6 +89,29 @@ fn wins_robot_positioning_with_one_and_two_robots() {
         ..Options::default()
     };
     wins(game, ParameterValue::Integer(2), 1, options);
+    // Four: the walls and the obstacle sort them onto four goals.
+    let options = Options {
+        candidates: 9_000,
+        ..Options::default()
+    };
+    wins(game, ParameterValue::Integer(4), 1, options);
+}
+
+/// The block pyramid (three goals on the short wall's far side) with the global pointer
+/// law: every block round the wall, one stage at a time, the placed ones kept placed.
+#[test]
+fn wins_varying_control_with_the_global_law() {
+    let options = Options {
+        candidates: 9_000,
+        ..Options::default()
+    };
+    let found = wins(
+        games::find("varying-control").unwrap(),
+        ParameterValue::Choice("global".into()),
+        1,
+        options,
+    );
+    assert!(found.run.log().runs().iter().all(|r| r.p.is_some()));
 }
 
 /// A maze the planner has never seen: a wall from the left edge to x = 14, the block below
@@ -166,6 +189,21 @@ fn the_same_seed_and_budget_give_the_same_log_on_one_and_two_threads() {
     assert_eq!(one.run.log(), two.run.log());
     assert_eq!(one.run.tick(), two.run.tick());
     assert_eq!(one.candidates, two.candidates);
+    assert_eq!(one.run.sim().state_hash(), two.run.sim().state_hash());
+    // The block measure's cached fields (filled by whichever thread asks first) change
+    // nothing either: a short search of the pyramid, played on to the limit.
+    let blocks = games::find("varying-control").unwrap();
+    let global = ParameterValue::Choice("global".into());
+    let short_on = |threads| {
+        let options = Options {
+            candidates: 600,
+            threads,
+            ..Options::default()
+        };
+        plan(blocks, &global, None, 1, options, &|_| false).unwrap()
+    };
+    let (one, two) = (short_on(1), short_on(2));
+    assert_eq!(one.run.log(), two.run.log());
     assert_eq!(one.run.sim().state_hash(), two.run.sim().state_hash());
     // A budget spent before any win still gives a log a person could have played: played on
     // to the time limit, abandoned, and verified above.
