@@ -14,6 +14,12 @@ pub struct ServeConfig {
     #[arg(long, env = "SWARMCONTROL_EXPERIMENTS")]
     pub experiments: Option<PathBuf>,
 
+    /// A folder of the planner's reference files (`swarmcontrol plan --reference`), drawn
+    /// on the results pages; default `references` when that folder exists. A file computed
+    /// for another definition version than the one served is ignored with a log line.
+    #[arg(long, env = "SWARMCONTROL_REFERENCES")]
+    pub references: Option<PathBuf>,
+
     /// Address to listen on; port 0 picks a free port (the real one is printed).
     #[arg(long, env = "SWARMCONTROL_ADDR", default_value = "127.0.0.1:8080")]
     pub addr: String,

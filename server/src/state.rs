@@ -45,6 +45,8 @@ pub struct AppState {
     pub downloads: Arc<crate::analysis::download_limit::DownloadLimit>,
     /// The licence and citation of the datasets (`--dataset-license`, `--dataset-citation`).
     pub dataset_terms: Arc<crate::analysis::dataset_description::Terms>,
+    /// The planner's reference times per game (`--references`), read once at start.
+    pub references: Arc<crate::analysis::reference::References>,
 }
 
 impl AppState {
@@ -63,6 +65,7 @@ impl AppState {
             })
             .collect::<Result<Vec<_>, _>>()?;
         let completion = crate::recruitment::completion::Completion::from_config(config)?.map(Arc::new);
+        let references = crate::analysis::reference::References::from_config(config.references.as_deref())?;
         let researcher_key = crate::researcher::check_key(config.researcher_key.as_deref())?.map(Arc::from);
         let addresses = crate::address_hash::AddressHasher::load(&store.pool)
             .await
@@ -98,6 +101,7 @@ impl AppState {
                 license: config.dataset_license.clone(),
                 citation: config.dataset_citation.clone(),
             }),
+            references: Arc::new(references),
         })
     }
 

@@ -59,7 +59,12 @@ pub fn plots(game: &GameDefinition, filter: &ResultsFilter, report: &ResultsRepo
 /// from 0 to 100 %.
 fn result_axis(report: &ResultsReport) -> Axis {
     let top = match report.measure {
-        Measure::CompletionTime => report.levels.iter().filter_map(|l| l.max).fold(1.0, f64::max),
+        Measure::CompletionTime => report
+            .levels
+            .iter()
+            .flat_map(|l| [l.max, l.planner.as_ref().and_then(|p| p.median)])
+            .flatten()
+            .fold(1.0, f64::max),
         Measure::PercentSaved => 100.0,
     };
     Axis::nice(0.0, top, 6.0)
@@ -111,6 +116,12 @@ pub fn box_plot(report: &ResultsReport, own: &[(usize, f64)]) -> Markup {
                 }
             }
         }
+        @for (i, level) in report.levels.iter().enumerate() {
+            @if let Some(median) = level.planner.as_ref().and_then(|p| p.median) {
+                @let cx = LAYOUT.left + column * (i as f64 + 0.5);
+                (planner_mark(cx - half - 4.0, cx + half + 4.0, y(median), median))
+            }
+        }
         @for (i, (level, secs)) in own.iter().enumerate() {
             @let x = LAYOUT.left + column * (*level as f64 + 0.5) - half - 8.0 - (i % 3) as f64 * 3.0;
             circle class="mine" cx=(px(x)) cy=(px(y(*secs))) r="4" {
@@ -118,11 +129,27 @@ pub fn box_plot(report: &ResultsReport, own: &[(usize, f64)]) -> Markup {
             }
         }
     };
+    let planner = if report.reference.is_some() {
+        " The planner's median best time (the best found by a search with full knowledge of the simulation, not the optimum) as a dashed green bar."
+    } else {
+        ""
+    };
     frame(
         &format!("{} by {}", report.measure.noun(), report.parameter_label.to_lowercase()),
-        "Box plot per group: box from the first to the third quartile, line at the median, whiskers to the lowest and highest result (of trials within the cutoff, for a time), diamond at the mean with its 95% confidence interval; your own trials as orange dots.",
+        &format!("Box plot per group: box from the first to the third quartile, line at the median, whiskers to the lowest and highest result (of trials within the cutoff, for a time), diamond at the mean with its 95% confidence interval; your own trials as orange dots.{planner}"),
         body,
     )
+}
+
+/// The planner's median best time at a group or level: a dashed green bar from `x1` to
+/// `x2` (coloured here, not in the stylesheet, so it reads the same in a saved SVG).
+fn planner_mark(x1: f64, x2: f64, y: f64, seconds: f64) -> Markup {
+    html! {
+        line class="planner" x1=(px(x1)) x2=(px(x2)) y1=(px(y)) y2=(px(y))
+            stroke="#2e7d32" stroke-width="3" stroke-dasharray="6 3" {
+            title { "the planner's median best time: " (Fixed(seconds, 1)) " s" }
+        }
+    }
 }
 
 /// Scatter of the result against a numeric parameter, with the linear and quadratic
@@ -150,6 +177,13 @@ pub fn scatter(report: &ResultsReport, x_range: (f64, f64), own: &[(f64, f64)]) 
             @for (fit, class) in [(&trend.linear, "fit linear"), (&trend.quadratic, "fit quadratic")] {
                 @if let Some(fit) = fit {
                     path class=(class) d=(trend_line(&fit.coefficients, &x_axis, &axis, x_range)) {}
+                }
+            }
+        }
+        @for p in report.levels.iter().filter_map(|l| l.planner.as_ref()) {
+            @if let (Some(median), [level]) = (p.median, p.levels.as_slice()) {
+                @if let Ok(v) = level.parse::<f64>() {
+                    (planner_mark(x(v) - 8.0, x(v) + 8.0, y(median), median))
                 }
             }
         }

@@ -90,6 +90,41 @@ impl Levels {
     }
 }
 
+/// A level written as text (a command's `--level`, a reference file's `level`): a number
+/// for an integer domain, a name for a choice, checked against the game's domain.
+pub fn parse_value(game: &GameDefinition, text: &str) -> Result<ParameterValue, String> {
+    let value = match game.domain {
+        ParameterDomain::Integer { .. } => {
+            ParameterValue::Integer(text.parse().map_err(|e| format!("level {text:?}: {e}"))?)
+        }
+        ParameterDomain::Choice(_) => ParameterValue::Choice(text.to_owned()),
+    };
+    game.check_parameter(&value).map_err(|e| e.to_string())?;
+    Ok(value)
+}
+
+/// The levels that stand for `game`'s default groups where one value must (the planner's
+/// reference, `swarmcontrol plan --reference`): each name, each value, or a bin's middle
+/// value on the domain's step, so a bin's players are compared with a level in the middle
+/// of theirs rather than at an edge.
+pub fn representatives(game: &GameDefinition) -> Vec<ParameterValue> {
+    let levels = Levels::of(game, None);
+    match (&levels, game.domain) {
+        (Levels::Names(names), _) => names.iter().map(|n| ParameterValue::Choice(n.clone())).collect(),
+        (Levels::Values(values), _) => values.iter().map(|v| ParameterValue::Integer(*v)).collect(),
+        (Levels::Bins(edges), ParameterDomain::Integer { min, step, .. }) => (0..levels.len())
+            .map(|i| {
+                let last = edges[i + 1] - u32::from(i + 2 < edges.len());
+                let middle = edges[i] + (last - edges[i]) / 2;
+                // On the domain's grid (min + k·step), rounded down but never below the bin.
+                let on_grid = min + (middle - min) / step * step;
+                ParameterValue::Integer(if on_grid >= edges[i] { on_grid } else { on_grid + step })
+            })
+            .collect(),
+        (Levels::Bins(_), ParameterDomain::Choice(_)) => unreachable!("bins are of integer domains"),
+    }
+}
+
 /// Default bins: a 1-2-5 series for a domain spanning orders of magnitude (robot counts:
 /// the effect of N is roughly logarithmic), equal widths for one starting at 0 (noise).
 fn default_edges(min: u32, max: u32) -> Vec<u32> {
@@ -156,6 +191,38 @@ mod tests {
         assert_eq!(at(0), None);
         assert_eq!(at(11), None);
         assert_eq!([bins.label(0), bins.label(1), bins.label(2)], ["1", "2–4", "5–10"]);
+    }
+
+    #[test]
+    fn each_group_has_a_representative_level_inside_it() {
+        let counts: Vec<u32> = representatives(&varying_number::GAME)
+            .into_iter()
+            .map(|v| match v {
+                ParameterValue::Integer(n) => n,
+                ParameterValue::Choice(_) => unreachable!(),
+            })
+            .collect();
+        assert_eq!(counts, [1, 3, 7, 14, 34, 74, 149, 350]);
+        let bins = Levels::of(&varying_noise::GAME, None);
+        for (i, v) in representatives(&varying_noise::GAME).iter().enumerate() {
+            assert_eq!(bins.index_of(v), Some(i), "{v}");
+        }
+        assert_eq!(representatives(&robot_positioning::GAME).len(), 10);
+        assert_eq!(
+            representatives(&varying_visualization::GAME)[3],
+            ParameterValue::Choice("mean".into())
+        );
+    }
+
+    #[test]
+    fn a_level_is_read_by_its_domain() {
+        assert_eq!(
+            parse_value(&varying_number::GAME, "14"),
+            Ok(ParameterValue::Integer(14))
+        );
+        assert!(parse_value(&varying_number::GAME, "0").is_err());
+        assert!(parse_value(&varying_number::GAME, "ten").is_err());
+        assert!(parse_value(&varying_visualization::GAME, "nonesuch").is_err());
     }
 
     #[test]

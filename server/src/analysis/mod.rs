@@ -16,4 +16,5 @@ pub mod exemplar;
 pub mod exemplars;
 pub mod levels;
 pub mod pseudonym;
+pub mod reference;
 pub mod report;

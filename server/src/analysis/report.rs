@@ -12,6 +12,7 @@ use super::attrition::AttritionReport;
 use super::cutoff::{self, CutoffCheck, GroupWins};
 use super::exemplar::Exemplar;
 use super::levels::Levels;
+use super::reference::{LevelReference, ReferenceEcho};
 use crate::trials::analysable::{cutoff_key, Counts};
 use crate::trials::filters::ResultsFilter;
 
@@ -37,6 +38,10 @@ pub struct ResultsReport {
     /// Every trial people started here, per group, by how it ended, and whether finishing
     /// depends on the group; `None` for imported or the controller's trials (no starts).
     pub attrition: Option<AttritionReport>,
+    /// The planner's reference file behind each group's `planner`, where the server has one
+    /// for this definition (`super::reference`); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference: Option<ReferenceEcho>,
     /// Trials analysed: (parameter value, result, how many) for numeric
     /// parameters, for the scatter plot. Not serialised (the downloads have every trial).
     #[serde(skip)]
@@ -93,6 +98,10 @@ pub struct LevelReport {
     /// Replays of the group's trials counted here (`crate::analysis::exemplars`): the best,
     /// median and worst result, a typical abandoned trial; filled in after [`build`].
     pub exemplars: Vec<Exemplar>,
+    /// The planner's best times at this group's levels and the group's median over theirs;
+    /// absent without a reference (filled in by `References::attach`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub planner: Option<LevelReference>,
 }
 
 #[derive(Debug, Serialize)]
@@ -260,6 +269,7 @@ pub fn build<'a>(
         }),
         trend,
         attrition,
+        reference: None,
         points,
     }
 }
@@ -280,6 +290,7 @@ fn level_report(label: String, tally: &Tally, excluded: u64) -> LevelReport {
         max: s.as_ref().map(|s| s.max),
         ci95: s.as_ref().and_then(|s| s.ci95).map(|(lo, hi)| [lo, hi]),
         exemplars: Vec::new(),
+        planner: None,
     }
 }
 

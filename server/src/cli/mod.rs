@@ -11,6 +11,7 @@ mod connections;
 pub mod import_legacy;
 pub mod lab;
 pub mod plan;
+pub mod plan_reference;
 mod pool;
 pub mod replay;
 pub mod serve;

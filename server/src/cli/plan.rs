@@ -2,11 +2,13 @@
 //! the best time the core's planner (`swarm_core::planner`) finds for one trial of a
 //! built-in experiment or an experiment file (checked as the server checks its
 //! `--experiments` files), verified as a person's trial before it is printed or written.
+//! With `--reference OUT.csv --seeds N` instead, every level and seeds 1..N
+//! (`super::plan_reference`).
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use swarm_core::game::{GameDefinition, ParameterDomain, ParameterValue};
+use swarm_core::game::{GameDefinition, ParameterValue};
 use swarm_core::planner::{plan, Found, Options};
 use swarm_core::record::{Outcome, TrialRecord};
 use swarm_core::verify::{verify_checked, PlayedBy, Verdict};
@@ -17,11 +19,18 @@ pub struct PlanArgs {
     /// A built-in experiment's name, or the path of an experiment file (NAME.json).
     pub experiment: String,
     /// The level (the parameter's value: a number, or a choice's name).
-    #[arg(long)]
-    pub level: String,
+    #[arg(long, required_unless_present = "reference", conflicts_with = "reference")]
+    pub level: Option<String>,
     /// The trial's seed.
-    #[arg(long)]
-    pub seed: u64,
+    #[arg(long, required_unless_present = "reference", conflicts_with = "reference")]
+    pub seed: Option<u64>,
+    /// Plans every level (a large integer domain at the results pages' bins) on seeds
+    /// 1..--seeds and writes the reference file the server reads (docs/results.md).
+    #[arg(long, requires = "seeds", conflicts_with = "out")]
+    pub reference: Option<PathBuf>,
+    /// Seeds per level of --reference (1..N).
+    #[arg(long, requires = "reference")]
+    pub seeds: Option<u64>,
     /// The game's variant (its default if absent).
     #[arg(long)]
     pub variant: Option<String>,
@@ -48,7 +57,7 @@ pub struct PlanArgs {
 
 /// The experiment by name or file: a path (anything ending in `.json` or naming a file) is
 /// loaded with the server's checks, its name the file's own.
-fn experiment_of(name: &str) -> Result<&'static GameDefinition, String> {
+pub fn experiment_of(name: &str) -> Result<&'static GameDefinition, String> {
     let path = Path::new(name);
     if name.ends_with(".json") || path.is_file() {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -57,17 +66,6 @@ fn experiment_of(name: &str) -> Result<&'static GameDefinition, String> {
         return Ok(Box::leak(Box::new(game)));
     }
     games::find(name).ok_or_else(|| format!("there is no experiment {name:?} (a built-in name or a file)"))
-}
-
-fn level_of(game: &GameDefinition, level: &str) -> Result<ParameterValue, String> {
-    let value = match game.domain {
-        ParameterDomain::Integer { .. } => {
-            ParameterValue::Integer(level.parse().map_err(|e| format!("--level {level:?}: {e}"))?)
-        }
-        ParameterDomain::Choice(_) => ParameterValue::Choice(level.to_owned()),
-    };
-    game.check_parameter(&value).map_err(|e| e.to_string())?;
-    Ok(value)
 }
 
 /// A found trial as the record a person's page would send.
@@ -91,9 +89,9 @@ pub fn record_of(
     }
 }
 
-pub fn run(args: &PlanArgs) -> Result<(), String> {
-    let game = experiment_of(&args.experiment)?;
-    let parameter = level_of(game, &args.level)?;
+/// The planner's options and stop rule from the flags shared by both forms of the command:
+/// the stop rule gives each call its wall-clock `--budget` from the moment it is made.
+pub fn options_of(args: &PlanArgs) -> Result<(Options, Option<Duration>), String> {
     if args.threads == 0 || args.beam == 0 || args.hold == 0 {
         return Err("--threads, --beam and --hold must be at least 1".into());
     }
@@ -103,26 +101,53 @@ pub fn run(args: &PlanArgs) -> Result<(), String> {
         candidates: args.candidates,
         threads: args.threads,
     };
-    let started = Instant::now();
     let budget = match args.budget {
         Some(s) if s.is_finite() && s > 0.0 => Some(Duration::from_secs_f64(s)),
         Some(_) => return Err("--budget must be a positive number of seconds".into()),
         None => None,
     };
+    Ok((options, budget))
+}
+
+/// Plans one trial and verifies the record found as the server verifies a person's: the
+/// one home of both forms of the command, so no reference time is one the server would
+/// reject.
+pub fn plan_verified(
+    game: &GameDefinition,
+    variant: Option<&str>,
+    parameter: &ParameterValue,
+    seed: u64,
+    options: Options,
+    budget: Option<Duration>,
+) -> Result<(Found, TrialRecord), String> {
+    let started = Instant::now();
     let stop = move |part: f64| budget.is_some_and(|b| started.elapsed() >= b.mul_f64(part));
-    let found =
-        plan(game, &parameter, args.variant.as_deref(), args.seed, options, &stop).map_err(|e| e.to_string())?;
-    let record = record_of(game, args.variant.as_deref(), parameter, args.seed, &found);
+    let found = plan(game, parameter, variant, seed, options, &stop).map_err(|e| e.to_string())?;
+    let record = record_of(game, variant, parameter.clone(), seed, &found);
     let checked = record.validate_for(game).map_err(|e| e.to_string())?;
     match verify_checked(&checked, PlayedBy::Person)
         .map_err(|e| e.to_string())?
         .verdict
     {
-        Verdict::Verified => {}
-        Verdict::Rejected(m) => return Err(format!("the planned log does not verify: {m}")),
+        Verdict::Verified => Ok((found, record)),
+        Verdict::Rejected(m) => Err(format!("the planned log does not verify: {m}")),
     }
+}
+
+pub fn run(args: &PlanArgs) -> Result<(), String> {
+    let game = experiment_of(&args.experiment)?;
+    if let Some(out) = &args.reference {
+        return super::plan_reference::run(args, game, out);
+    }
+    let (Some(level), Some(seed)) = (&args.level, args.seed) else {
+        return Err("give --level and --seed, or --reference OUT.csv and --seeds N".into());
+    };
+    let parameter = crate::analysis::levels::parse_value(game, level).map_err(|e| format!("--{e}"))?;
+    let (options, budget) = options_of(args)?;
+    let started = Instant::now();
+    let (found, record) = plan_verified(game, args.variant.as_deref(), &parameter, seed, options, budget)?;
     let seconds = f64::from(record.completion_ticks) / f64::from(swarm_core::time::TICK_HZ);
-    let what = format!("{} {} seed {}", game.name, record.parameter, args.seed);
+    let what = format!("{} {} seed {}", game.name, record.parameter, seed);
     if found.won() {
         println!("{what}: won in {seconds:.2} s ({} ticks)", record.completion_ticks);
     } else {

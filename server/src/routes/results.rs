@@ -66,6 +66,20 @@ async fn report_for(
     filter: &ResultsFilter,
     participant: &str,
 ) -> sqlx::Result<ResultsReport> {
+    let mut report = counted_report(state, game, filter, participant).await?;
+    state
+        .references
+        .attach(game, &Levels::of(game, filter.bins.as_deref()), &mut report);
+    Ok(report)
+}
+
+/// [`report_for`]'s numbers of the trials counted, before the planner's reference.
+async fn counted_report(
+    state: &AppState,
+    game: &'static GameDefinition,
+    filter: &ResultsFilter,
+    participant: &str,
+) -> sqlx::Result<ResultsReport> {
     let pool = &state.store.pool;
     let (pending, rejected) = analysable::unverified(pool, game.name, filter, participant).await?;
     let levels = Levels::of(game, filter.bins.as_deref());

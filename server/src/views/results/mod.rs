@@ -8,6 +8,7 @@ mod exemplars;
 mod filter;
 mod index;
 pub(crate) mod numbers;
+mod reference;
 mod statistics;
 
 use maud::{html, Markup};

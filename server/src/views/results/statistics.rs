@@ -5,11 +5,24 @@
 use maud::{html, Markup};
 
 use super::column_heads;
-use super::numbers::{fmt_num, fmt_opt, fmt_p, fmt_percent, fmt_result};
+use super::numbers::{fmt_num, fmt_opt, fmt_p, fmt_percent, fmt_ratio, fmt_result};
+use crate::analysis::reference::LevelReference;
 use crate::analysis::report::{FitReport, ResultsReport};
 
 pub fn levels_table(report: &ResultsReport) -> Markup {
     let label = report.parameter_label.to_lowercase();
+    let mut heads = vec![
+        report.parameter_label,
+        "n",
+        "excluded by the cutoff",
+        "mean",
+        "SD",
+        "median",
+        "95% CI of the mean",
+    ];
+    if report.reference.is_some() {
+        heads.extend(["planner's best (median of seeds)", "median ÷ planner's"]);
+    }
     html! {
         div class="table-scroll" {
             table class="levels" {
@@ -20,12 +33,7 @@ pub fn levels_table(report: &ResultsReport) -> Markup {
                         (report.measure.label()) " of the trials that ran to their end, per " (label)
                     }
                 }
-                thead {
-                    (column_heads(&[
-                        report.parameter_label, "n", "excluded by the cutoff", "mean", "SD", "median",
-                        "95% CI of the mean",
-                    ]))
-                }
+                thead { (column_heads(&heads)) }
                 tbody {
                     @for l in &report.levels {
                         tr {
@@ -44,12 +52,31 @@ pub fn levels_table(report: &ResultsReport) -> Markup {
                                     None => { "–" }
                                 }
                             }
+                            @if report.reference.is_some() { (planner_cells(l.planner.as_ref())) }
                         }
                     }
                 }
             }
         }
         (cutoff_warning(report))
+        (super::reference::reference_note(report))
+    }
+}
+
+/// A group's planner columns: its median best time (with the wins out of the seeds when
+/// some were not won) and the group's median over it.
+fn planner_cells(planner: Option<&LevelReference>) -> Markup {
+    html! {
+        @match planner {
+            Some(p) => {
+                td class="num planner" {
+                    (fmt_result(p.median))
+                    @if p.won < p.seeds { " (won " (p.won) " of " (p.seeds) ")" }
+                }
+                td class="num planner-ratio" { (p.ratio.map_or_else(|| "–".to_owned(), fmt_ratio)) }
+            }
+            None => { td class="num planner" { "–" } td class="num planner-ratio" { "–" } }
+        }
     }
 }
 

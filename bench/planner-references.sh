@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Regenerates the planner's reference files the results pages draw (references/*.csv):
+# `swarmcontrol plan EXPERIMENT --reference` over every level (a large integer domain at
+# the pages' default bins, one level in the middle of each) and seeds 1..SEEDS, one thread,
+# on the release build.
+#   bench/planner-references.sh [SEEDS]
+# Budgets: 15 000 candidates per search (the reproducible budget), and a wall-clock cap of
+# 60 s per search, so the large swarms (hundreds of robots, which the planner does not win
+# within any budget we can afford) stop; the CSV records both, and a level not won says so.
+# Takes about half an hour on one core (2026-12-24). A file computed for an experiment is
+# ignored by a server serving another definition version of it: rerun this after changing
+# an experiment's file.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SEEDS="${1:-3}"
+source scripts/lib/toolchain.sh
+cargo build -q -p swarm-server --release
+BIN="${CARGO_TARGET_DIR:-$PWD/target}/release/swarmcontrol"
+mkdir -p references
+for experiment in varying-number robot-positioning; do
+  "$BIN" plan "$experiment" --reference "references/$experiment.csv" --seeds "$SEEDS" \
+    --candidates 15000 --budget 60 --threads 1
+done
