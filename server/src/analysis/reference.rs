@@ -279,7 +279,7 @@ mod tests {
         assert!(text.starts_with(
             "experiment,definition_version,variant,level,seed,won,ticks,seconds,candidates,budget,budget_seconds\n"
         ));
-        assert_eq!(read_csv(&text).unwrap(), [row.clone()]);
+        assert_eq!(read_csv(&text).unwrap(), std::slice::from_ref(&row));
         let other = ReferenceRow {
             definition_version: "fedcba9876543210".into(),
             ..row.clone()

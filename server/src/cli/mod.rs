@@ -34,7 +34,7 @@ pub struct Cli {
 #[derive(Subcommand)]
 pub enum Command {
     /// Runs the web server.
-    Serve(crate::config::ServeConfig),
+    Serve(Box<crate::config::ServeConfig>),
     /// Imports the original SwarmControl.net's CSV export (show_results1014.csv) into the
     /// database, skipping rows already imported, and prints a report.
     ImportLegacy(import_legacy::ImportArgs),
@@ -70,7 +70,7 @@ pub enum Command {
 pub fn run(command: Command) -> Result<(), Box<dyn std::error::Error>> {
     let runtime = tokio::runtime::Runtime::new()?;
     match command {
-        Command::Serve(config) => exit_on_error("serve", 1, runtime.block_on(serve::run(config))),
+        Command::Serve(config) => exit_on_error("serve", 1, runtime.block_on(serve::run(*config))),
         Command::ImportLegacy(args) => exit_on_error("import-legacy", 1, runtime.block_on(import_legacy::run(&args))),
         Command::Sweep(args) => exit_on_error("sweep", 2, sweep::run(&args)),
         Command::Lab(args) => exit_on_error("lab", 2, lab::run(&args)),
