@@ -17,7 +17,9 @@ source scripts/lib/toolchain.sh
 cargo build -q -p swarm-server --release
 BIN="${CARGO_TARGET_DIR:-$PWD/target}/release/swarmcontrol"
 mkdir -p references
-for experiment in varying-number robot-positioning; do
-  "$BIN" plan "$experiment" --reference "references/$experiment.csv" --seeds "$SEEDS" \
-    --candidates 15000 --budget 60 --threads 1
-done
+# Varying number under the scaling the 2013 players played (its results page pools the
+# variants; the reference names its own).
+"$BIN" plan varying-number --variant diameter-force --reference references/varying-number.csv \
+  --seeds "$SEEDS" --candidates 15000 --budget 60 --threads 1
+"$BIN" plan robot-positioning --reference references/robot-positioning.csv \
+  --seeds "$SEEDS" --candidates 15000 --budget 60 --threads 1
