@@ -262,3 +262,33 @@ fn bad_reference_runs_are_refused_with_a_reason() {
     assert!(!ok && said.contains("there is no experiment \"nonesuch\""), "{said}");
     assert!(!Path::new("/tmp/never.csv").exists());
 }
+
+/// The committed references (`references/`, `bench/planner-references.sh`) are of the
+/// definitions the built-in games are today: a changed experiment file needs its reference
+/// computed again, or its page silently loses it.
+#[test]
+fn the_committed_references_are_of_the_served_definitions() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../references");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|x| x != "csv") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some(HEADER.trim_end()), "{}", path.display());
+        for line in lines {
+            let row: Vec<&str> = line.split(',').collect();
+            let game = swarm_core::games::find(row[0]).unwrap_or_else(|| panic!("{line}"));
+            assert_eq!(
+                game.version,
+                Some(row[1]),
+                "{}: rerun bench/planner-references.sh",
+                path.display()
+            );
+        }
+        seen += 1;
+    }
+    assert!(seen >= 1, "varying number's reference is committed");
+}

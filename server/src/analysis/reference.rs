@@ -51,6 +51,7 @@ pub struct GameReference {
     /// The variant the planner played (empty: the default).
     pub variant: String,
     pub budget: u64,
+    pub budget_seconds: Option<f64>,
     pub times: Vec<(ParameterValue, Option<f64>)>,
 }
 
@@ -66,8 +67,10 @@ pub struct ReferenceEcho {
     pub definition_version: String,
     /// The variant the planner played: the page pools its game's variants, so it names it.
     pub variant: String,
-    /// The candidate budget of each search.
+    /// The candidate budget of each search, and its wall-clock budget if it had one (the
+    /// times then depend on the machine that computed them).
     pub budget_candidates: u64,
+    pub budget_seconds: Option<f64>,
 }
 
 /// A group's reference (`planner` in each level of the JSON).
@@ -202,6 +205,7 @@ impl References {
             definition_version: reference.definition_version.clone(),
             variant: reference.variant.clone(),
             budget_candidates: reference.budget,
+            budget_seconds: reference.budget_seconds,
         });
     }
 }
@@ -226,6 +230,7 @@ fn of_rows(game: &GameDefinition, file: &str, rows: &[ReferenceRow]) -> Result<G
             rows[0].variant.clone()
         },
         budget: rows.iter().map(|r| r.budget).max().unwrap_or_default(),
+        budget_seconds: rows.iter().filter_map(|r| r.budget_seconds).reduce(f64::max),
         times,
     })
 }

@@ -29,7 +29,9 @@ pub fn reference_note(report: &ResultsReport) -> Markup {
                 strong { "The planner's best times" } " (" (reference.what) "): "
                 code { "swarmcontrol plan --reference" } ", "
                 @if let Some(seeds) = seeds { "up to " (seeds) " seeds per level, " }
-                (reference.budget_candidates) " candidates each"
+                (reference.budget_candidates) " candidates"
+                @if let Some(wall) = reference.budget_seconds { " and " (wall) " s of wall clock" }
+                " per search"
                 @if !reference.variant.is_empty() { ", variant " code { (reference.variant) } }
                 " (" (reference.file) ", definition version " code { (reference.definition_version) }
                 "). Drawn as a dashed green bar on the plots."
