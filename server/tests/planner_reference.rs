@@ -158,27 +158,14 @@ async fn a_bad_reference_folder_stops_the_start() {
     assert!(said.contains("broken.csv"), "{said}");
 }
 
-/// The test planner's maze (tests/tests/planner.rs) with two levels: 2 and 3 robots.
-const TINY_MAZE: &str = r#"{
- "format": 1, "name": "tiny-maze", "title": "Tiny maze",
- "how_to_play": ["Push the block around the wall into the goal."],
- "science": ["A maze the planner has never seen."],
- "parameter": {"label": "Number of robots", "integers": {"min": 2, "max": 3, "step": 1}},
- "time_limit_s": 300,
- "setup": {
-  "walls": [
-   {"box": {"center": [10, 19.8], "half": [10, 0.2]}}, {"box": {"center": [10, 0.2], "half": [10, 0.2]}},
-   {"box": {"center": [0.2, 10], "half": [0.2, 10]}}, {"box": {"center": [19.8, 10], "half": [0.2, 10]}},
-   {"box": {"center": [7, 10], "half": [7, 0.3]}}
-  ],
-  "robots": {"count": "level", "radius": 0.5, "force": 50,
-             "spawn": {"grid": {"per_row": 3, "x": "3 + 1.2 * col", "y": "16 + 1.2 * row"}}},
-  "pieces": [{"shape": {"box": {"half": [0.6, 0.6]}}, "at": {"points": [[6, 14]]}, "density": 1}],
-  "goals": [{"shape": {"box": {"half": [1.5, 1.5]}}, "at": [5, 5]}],
-  "input": {"keys": {"ramp_ticks": 0}},
-  "win": {"kind": "object-in-goal", "piece": 0, "goal": 0}
- }
-}"#;
+/// The planner test's maze (tests/fixtures/tiny-maze.json) with two levels, 2 and 3 robots,
+/// so the reference plans two.
+fn tiny_maze() -> String {
+    let text = include_str!("../../tests/fixtures/tiny-maze.json");
+    let levels = r#""integers": {"min": 2, "max": 6, "step": 1}"#;
+    assert!(text.contains(levels), "the fixture's levels changed");
+    text.replace(levels, r#""integers": {"min": 2, "max": 3, "step": 1}"#)
+}
 
 fn plan(args: &[&str]) -> (bool, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_swarmcontrol"))
@@ -196,7 +183,7 @@ async fn plan_reference_writes_the_file_a_server_then_draws() {
     let experiments = tempfile::tempdir().unwrap();
     let references = tempfile::tempdir().unwrap();
     let maze = experiments.path().join("tiny-maze.json");
-    std::fs::write(&maze, TINY_MAZE).unwrap();
+    std::fs::write(&maze, tiny_maze()).unwrap();
     let out = references.path().join("tiny-maze.csv");
     let (ok, said) = plan(&[
         maze.to_str().unwrap(),
@@ -208,7 +195,7 @@ async fn plan_reference_writes_the_file_a_server_then_draws() {
         "6000",
     ]);
     assert!(ok, "{said}");
-    let version = swarm_core::experiment::file::load_file("tiny-maze", TINY_MAZE)
+    let version = swarm_core::experiment::file::load_file("tiny-maze", &tiny_maze())
         .unwrap()
         .version
         .unwrap();

@@ -114,28 +114,9 @@ fn wins_varying_control_with_the_global_law() {
     assert!(found.run.log().runs().iter().all(|r| r.p.is_some()));
 }
 
-/// A maze the planner has never seen: a wall from the left edge to x = 14, the block below
-/// it, the goal above, so the way goes round the wall's end.
-const TINY_MAZE: &str = r#"{
- "format": 1, "name": "tiny-maze", "title": "Tiny maze",
- "how_to_play": ["Push the block around the wall into the goal."],
- "science": ["A maze the planner has never seen."],
- "parameter": {"label": "Number of robots", "integers": {"min": 2, "max": 6, "step": 1}},
- "time_limit_s": 300,
- "setup": {
-  "walls": [
-   {"box": {"center": [10, 19.8], "half": [10, 0.2]}}, {"box": {"center": [10, 0.2], "half": [10, 0.2]}},
-   {"box": {"center": [0.2, 10], "half": [0.2, 10]}}, {"box": {"center": [19.8, 10], "half": [0.2, 10]}},
-   {"box": {"center": [7, 10], "half": [7, 0.3]}}
-  ],
-  "robots": {"count": "level", "radius": 0.5, "force": 50,
-             "spawn": {"grid": {"per_row": 3, "x": "3 + 1.2 * col", "y": "16 + 1.2 * row"}}},
-  "pieces": [{"shape": {"box": {"half": [0.6, 0.6]}}, "at": {"points": [[6, 14]]}, "density": 1}],
-  "goals": [{"shape": {"box": {"half": [1.5, 1.5]}}, "at": [5, 5]}],
-  "input": {"keys": {"ramp_ticks": 0}},
-  "win": {"kind": "object-in-goal", "piece": 0, "goal": 0}
- }
-}"#;
+/// A maze the planner has never seen (tests/fixtures/tiny-maze.json): a wall from the left
+/// edge to x = 14, the block below it, the goal above, so the way goes round the wall's end.
+const TINY_MAZE: &str = include_str!("../fixtures/tiny-maze.json");
 
 #[test]
 fn wins_an_experiment_file_it_has_never_seen() {
