@@ -101,14 +101,14 @@ async fn a_reference_of_the_served_version_shows_the_planners_median_and_the_rat
     assert!(level(&report, "1").get("planner").is_none());
 
     let (_, page) = browser.get(&server, "/results/varying-number?source=imported").await;
-    assert!(page.contains("planner&#39;s best (median of seeds)") || page.contains("planner's best (median of seeds)"));
+    assert!(page.contains("planner&#39;s best") || page.contains("planner's best"));
     assert!(page.contains("full knowledge of the simulation, not the optimum"));
     let said = format!("people's median is <strong>{ratio:.1} times</strong> the planner's");
     assert!(
         common::unhashed(&page).contains(&said) || page.contains(&said.replace('\'', "&#39;")),
         "the page says {said:?}"
     );
-    assert!(page.contains("<td class=\"num planner\">12.0</td>"));
+    assert!(page.contains(" s against 12.0 s)"), "the planner's median in the note");
     assert!(page.contains("class=\"planner\""), "a planner bar on the plots");
     assert!(page.contains("not won by the planner on most of its 3 seeds"));
 

@@ -5,13 +5,14 @@
 use maud::{html, Markup};
 
 use super::column_heads;
-use super::numbers::{fmt_num, fmt_opt, fmt_p, fmt_percent, fmt_ratio, fmt_result};
-use crate::analysis::reference::LevelReference;
+use super::numbers::{fmt_num, fmt_opt, fmt_p, fmt_percent, fmt_result};
 use crate::analysis::report::{FitReport, ResultsReport};
 
 pub fn levels_table(report: &ResultsReport) -> Markup {
     let label = report.parameter_label.to_lowercase();
-    let mut heads = vec![
+    // The planner's reference is not a column here (the table would overflow the page's
+    // column): the note under it gives it per level, and the plots draw it.
+    let heads = [
         report.parameter_label,
         "n",
         "excluded by the cutoff",
@@ -20,9 +21,6 @@ pub fn levels_table(report: &ResultsReport) -> Markup {
         "median",
         "95% CI of the mean",
     ];
-    if report.reference.is_some() {
-        heads.extend(["planner's best (median of seeds)", "median ÷ planner's"]);
-    }
     html! {
         div class="table-scroll" {
             table class="levels" {
@@ -52,7 +50,6 @@ pub fn levels_table(report: &ResultsReport) -> Markup {
                                     None => { "–" }
                                 }
                             }
-                            @if report.reference.is_some() { (planner_cells(l.planner.as_ref())) }
                         }
                     }
                 }
@@ -60,23 +57,6 @@ pub fn levels_table(report: &ResultsReport) -> Markup {
         }
         (cutoff_warning(report))
         (super::reference::reference_note(report))
-    }
-}
-
-/// A group's planner columns: its median best time (with the wins out of the seeds when
-/// some were not won) and the group's median over it.
-fn planner_cells(planner: Option<&LevelReference>) -> Markup {
-    html! {
-        @match planner {
-            Some(p) => {
-                td class="num planner" {
-                    (fmt_result(p.median))
-                    @if p.won < p.seeds { " (won " (p.won) " of " (p.seeds) ")" }
-                }
-                td class="num planner-ratio" { (p.ratio.map_or_else(|| "–".to_owned(), fmt_ratio)) }
-            }
-            None => { td class="num planner" { "–" } td class="num planner-ratio" { "–" } }
-        }
     }
 }
 
