@@ -12,7 +12,6 @@ use swarm_core::game::{GameDefinition, ParameterValue};
 use swarm_core::games;
 
 use super::levels::{self, Levels};
-use super::report::ResultsReport;
 
 /// What a reference time is, in the words every page and JSON use.
 pub const WHAT: &str = "the best found by a search with full knowledge of the simulation, not the optimum";
@@ -168,46 +167,57 @@ impl References {
         Ok(Self(out))
     }
 
-    /// Puts `game`'s reference beside `report`'s groups, if there is one (completion times
-    /// only: a share saved has no best time).
-    pub fn attach(&self, game: &GameDefinition, levels: &Levels, report: &mut ResultsReport) {
-        let Some(reference) = self.0.get(game.name).filter(|_| game.measure.is_time()) else {
-            return;
-        };
-        for (i, level) in report.levels.iter_mut().enumerate() {
-            let seeds: Vec<&(ParameterValue, Option<f64>)> = reference
-                .times
-                .iter()
-                .filter(|(v, _)| levels.index_of(v) == Some(i))
-                .collect();
-            if seeds.is_empty() {
-                continue;
-            }
-            let mut planned: Vec<String> = Vec::new();
-            for (v, _) in &seeds {
-                let v = v.to_string();
-                if !planned.contains(&v) {
-                    planned.push(v);
+    /// `game`'s reference beside a report's groups, whose people's medians are `medians` (in
+    /// the groups' order, as `levels` makes them), if there is one (completion times only: a
+    /// share saved has no best time). `ResultsReport::set_reference` puts it in the report.
+    pub fn beside(&self, game: &GameDefinition, levels: &Levels, medians: &[Option<f64>]) -> Option<Beside> {
+        let reference = self.0.get(game.name).filter(|_| game.measure.is_time())?;
+        let per_level = medians
+            .iter()
+            .enumerate()
+            .map(|(i, people)| {
+                let seeds: Vec<&(ParameterValue, Option<f64>)> = reference
+                    .times
+                    .iter()
+                    .filter(|(v, _)| levels.index_of(v) == Some(i))
+                    .collect();
+                if seeds.is_empty() {
+                    return None;
                 }
-            }
-            let median = median_won(seeds.iter().map(|(_, t)| *t));
-            level.planner = Some(LevelReference {
-                levels: planned,
-                seeds: seeds.len(),
-                won: seeds.iter().filter(|(_, t)| t.is_some()).count(),
-                median,
-                ratio: level.median.zip(median).map(|(people, planner)| people / planner),
-            });
-        }
-        report.reference = Some(ReferenceEcho {
+                let mut planned: Vec<String> = Vec::new();
+                for (v, _) in &seeds {
+                    let v = v.to_string();
+                    if !planned.contains(&v) {
+                        planned.push(v);
+                    }
+                }
+                let median = median_won(seeds.iter().map(|(_, t)| *t));
+                Some(LevelReference {
+                    levels: planned,
+                    seeds: seeds.len(),
+                    won: seeds.iter().filter(|(_, t)| t.is_some()).count(),
+                    median,
+                    ratio: people.zip(median).map(|(people, planner)| people / planner),
+                })
+            })
+            .collect();
+        let echo = ReferenceEcho {
             what: WHAT,
             file: reference.file.clone(),
             definition_version: reference.definition_version.clone(),
             variant: reference.variant.clone(),
             budget_candidates: reference.budget,
             budget_seconds: reference.budget_seconds,
-        });
+        };
+        Some(Beside { per_level, echo })
     }
+}
+
+/// A reference laid beside a report's groups: per group its planner's times (none where
+/// the file has no level in it), and what the reference is.
+pub struct Beside {
+    pub per_level: Vec<Option<LevelReference>>,
+    pub echo: ReferenceEcho,
 }
 
 fn of_rows(game: &GameDefinition, file: &str, rows: &[ReferenceRow]) -> Result<GameReference, String> {

@@ -12,7 +12,7 @@ use super::attrition::AttritionReport;
 use super::cutoff::{self, CutoffCheck, GroupWins};
 use super::exemplar::Exemplar;
 use super::levels::Levels;
-use super::reference::{LevelReference, ReferenceEcho};
+use super::reference::{Beside, LevelReference, ReferenceEcho};
 use crate::trials::analysable::{cutoff_key, Counts};
 use crate::trials::filters::ResultsFilter;
 
@@ -46,6 +46,16 @@ pub struct ResultsReport {
     /// parameters, for the scatter plot. Not serialised (the downloads have every trial).
     #[serde(skip)]
     pub points: Vec<(f64, f64, u64)>,
+}
+
+impl ResultsReport {
+    /// The planner's reference beside the groups (`super::reference::References::beside`).
+    pub fn set_reference(&mut self, beside: Beside) {
+        for (level, planner) in self.levels.iter_mut().zip(beside.per_level) {
+            level.planner = planner;
+        }
+        self.reference = Some(beside.echo);
+    }
 }
 
 /// The filter the numbers are for, as the API echoes it.
@@ -99,7 +109,7 @@ pub struct LevelReport {
     /// median and worst result, a typical abandoned trial; filled in after [`build`].
     pub exemplars: Vec<Exemplar>,
     /// The planner's best times at this group's levels and the group's median over theirs;
-    /// absent without a reference (filled in by `References::attach`).
+    /// absent without a reference (filled in by `ResultsReport::set_reference`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub planner: Option<LevelReference>,
 }

@@ -78,7 +78,15 @@ pub fn run(command: Command) -> Result<(), Box<dyn std::error::Error>> {
         Command::CheckCode(args) => exit_on_error("check-code", 1, check_code::run(&args)),
         Command::Withdraw(args) => exit_on_error("withdraw", 1, runtime.block_on(withdraw::run(&args))),
         Command::Replay(args) => exit_on_error("replay", 1, replay::run(&args)),
-        Command::Plan(args) => exit_on_error("plan", 1, plan::run(&args)),
+        // `--reference OUT.csv` plans every level (plan_reference), else one (plan).
+        Command::Plan(args) => exit_on_error(
+            "plan",
+            1,
+            match &args.reference {
+                Some(out) => plan_reference::run(&args, out),
+                None => plan::run(&args),
+            },
+        ),
     }
     Ok(())
 }

@@ -136,9 +136,6 @@ pub fn plan_verified(
 
 pub fn run(args: &PlanArgs) -> Result<(), String> {
     let game = experiment_of(&args.experiment)?;
-    if let Some(out) = &args.reference {
-        return super::plan_reference::run(args, game, out);
-    }
     let (Some(level), Some(seed)) = (&args.level, args.seed) else {
         return Err("give --level and --seed, or --reference OUT.csv and --seeds N".into());
     };

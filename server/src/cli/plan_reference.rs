@@ -7,13 +7,12 @@
 use std::path::Path;
 use std::time::Instant;
 
-use swarm_core::game::GameDefinition;
-
-use super::plan::{options_of, plan_verified, PlanArgs};
+use super::plan::{experiment_of, options_of, plan_verified, PlanArgs};
 use crate::analysis::levels;
 use crate::analysis::reference::{self, ReferenceRow};
 
-pub fn run(args: &PlanArgs, game: &GameDefinition, out: &Path) -> Result<(), String> {
+pub fn run(args: &PlanArgs, out: &Path) -> Result<(), String> {
+    let game = experiment_of(&args.experiment)?;
     let seeds = args.seeds.unwrap_or(0);
     if seeds == 0 {
         return Err("--seeds must be at least 1".into());

@@ -67,9 +67,13 @@ async fn report_for(
     participant: &str,
 ) -> sqlx::Result<ResultsReport> {
     let mut report = counted_report(state, game, filter, participant).await?;
-    state
+    let medians: Vec<Option<f64>> = report.levels.iter().map(|l| l.median).collect();
+    if let Some(beside) = state
         .references
-        .attach(game, &Levels::of(game, filter.bins.as_deref()), &mut report);
+        .beside(game, &Levels::of(game, filter.bins.as_deref()), &medians)
+    {
+        report.set_reference(beside);
+    }
     Ok(report)
 }
 
