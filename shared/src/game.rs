@@ -168,6 +168,14 @@ pub struct Wall {
     pub half: Vec2,
 }
 
+impl Wall {
+    /// How far `p` is from the box (0 on or inside it); libm's square root, as everywhere
+    /// the core's numbers must be the same natively and in wasm.
+    pub fn gap(&self, p: Vec2) -> f32 {
+        libm::sqrtf(((p - self.center).abs() - self.half).max(Vec2::ZERO).length_squared())
+    }
+}
+
 /// One robot (particle) at its start position.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {

@@ -143,7 +143,7 @@ pub fn run(args: &PlanArgs) -> Result<(), String> {
     let (options, budget) = options_of(args)?;
     let started = Instant::now();
     let (found, record) = plan_verified(game, args.variant.as_deref(), &parameter, seed, options, budget)?;
-    let seconds = f64::from(record.completion_ticks) / f64::from(swarm_core::time::TICK_HZ);
+    let seconds = swarm_core::time::ticks_to_seconds(record.completion_ticks);
     let what = format!("{} {} seed {}", game.name, record.parameter, seed);
     if found.won() {
         println!("{what}: won in {seconds:.2} s ({} ticks)", record.completion_ticks);

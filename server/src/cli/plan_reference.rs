@@ -37,7 +37,7 @@ pub fn run(args: &PlanArgs, out: &Path) -> Result<(), String> {
         for seed in 1..=seeds {
             let (found, record) = plan_verified(game, variant, &level, seed, options, budget)?;
             let ticks = record.completion_ticks;
-            let seconds = f64::from(ticks) / f64::from(swarm_core::time::TICK_HZ);
+            let seconds = swarm_core::time::ticks_to_seconds(ticks);
             eprintln!(
                 "{} {level} seed {seed}: {} ({} candidates, {:.0} s wall so far)",
                 game.name,

@@ -113,7 +113,7 @@ mod tests {
         assert!(nearest > 0.0, "a robot overlaps the hexagon: gap {nearest}");
         for r in &scene.robots {
             for w in &scene.walls {
-                let gap = ((r.position - w.center).abs() - w.half).max(Vec2::ZERO).length();
+                let gap = w.gap(r.position);
                 let inside = (r.position - w.center).abs().cmplt(w.half).all();
                 assert!(!inside && gap >= r.radius, "robot at {} touches wall {w:?}", r.position);
             }

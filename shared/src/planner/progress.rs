@@ -260,17 +260,7 @@ fn cost(test: &Test, sim: &Simulation) -> f32 {
 
 /// How far a point is from the nearest wall box (0 inside one).
 fn wall_clearance(scene: &Scene, p: Vec2) -> f32 {
-    scene
-        .walls
-        .iter()
-        .map(|w| {
-            let d = Vec2::new(
-                ((p.x - w.center.x).abs() - w.half.x).max(0.0),
-                ((p.y - w.center.y).abs() - w.half.y).max(0.0),
-            );
-            len(d)
-        })
-        .fold(f32::INFINITY, f32::min)
+    scene.walls.iter().map(|w| w.gap(p)).fold(f32::INFINITY, f32::min)
 }
 
 /// How much the swarm's shape counts against the goals' (robot positioning): one global
