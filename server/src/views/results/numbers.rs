@@ -41,9 +41,9 @@ pub fn fmt_percent(share: f64) -> String {
     format!("{:.1} %", 100.0 * share)
 }
 
-/// How many times one result is another's: "4.2×" (a tenth, as the results are given).
-pub fn fmt_ratio(ratio: f64) -> String {
-    format!("{ratio:.1}×")
+/// How many times one result is another's: "4.2 times" (a tenth, as the results are given).
+pub fn fmt_times(ratio: f64) -> String {
+    format!("{ratio:.1} times")
 }
 
 #[cfg(test)]
@@ -60,6 +60,6 @@ mod tests {
         assert_eq!(fmt_p(0.01234), "= 0.0123");
         assert_eq!(fmt_p(4.2e-11), "< 0.0001 (4.20e-11)");
         assert_eq!(fmt_percent(213.0 / 819.0), "26.0 %");
-        assert_eq!(fmt_ratio(57.3 / 13.64), "4.2×");
+        assert_eq!(fmt_times(57.3 / 13.64), "4.2 times");
     }
 }

@@ -5,7 +5,7 @@
 
 use maud::{html, Markup};
 
-use super::numbers::{fmt_ratio, fmt_result};
+use super::numbers::{fmt_result, fmt_times};
 use crate::analysis::report::ResultsReport;
 
 pub fn reference_note(report: &ResultsReport) -> Markup {
@@ -43,7 +43,7 @@ pub fn reference_note(report: &ResultsReport) -> Markup {
                             (l.label) ": "
                             @match (p.ratio, p.median) {
                                 (Some(ratio), Some(planner)) => {
-                                    (whose) " median is " strong { (fmt_ratio(ratio).trim_end_matches('×')) " times" }
+                                    (whose) " median is " strong { (fmt_times(ratio)) }
                                     " the planner's (" (fmt_result(l.median)) " s against " (fmt_result(Some(planner))) " s)"
                                 }
                                 (None, Some(planner)) => {
