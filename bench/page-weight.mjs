@@ -31,7 +31,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import zlib from 'node:zlib';
-import { environment, launchBrowser, median, ms, repo, startServer } from './lib/harness.mjs';
+import { DEVICES, environment, giveConsent, launchBrowser, median, ms, repo, startServer } from './lib/harness.mjs';
 
 const args = process.argv.slice(2);
 const option = (name, fallback) => {
@@ -47,10 +47,6 @@ const repeat = args.includes('--repeat');
 const LINKS = {
   local: null,
   slow: { offline: false, latency: 150, downloadThroughput: (1.6e6 / 8) | 0, uploadThroughput: (0.75e6 / 8) | 0 },
-};
-const DEVICES = {
-  desktop: { viewport: { width: 1280, height: 800 } },
-  phone: { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true },
 };
 if (!(link in LINKS) || !(device in DEVICES)) throw new Error(`--link is local or slow, --device desktop or phone`);
 const staticDir = process.env.BENCH_STATIC_DIR || path.join(repo, 'static');
@@ -119,9 +115,7 @@ async function firstFrame(browser, base, pagePath) {
   try {
     if (pagePath.startsWith('/play/')) {
       // Consent over HTTP (the context's cookie jar), so the page load is the first of ours.
-      await context.request.get(`${base}/consent`);
-      const answer = await context.request.post(`${base}/consent`, { form: { next: '/healthz' }, maxRedirects: 0 });
-      if (answer.status() !== 303 && answer.status() !== 302) throw new Error(`consent answered ${answer.status()}`);
+      await giveConsent(context, base);
     }
     const open = async () => {
       const page = await context.newPage();

@@ -14,7 +14,7 @@
 // the machine's AI-trial figure (docs/performance.md, "Headless AI trials"), which says how
 // fast this machine is next to the one behind the other figures.
 import fs from 'node:fs';
-import { environment, launchBrowser, median, ms, quantile, startServer } from './lib/harness.mjs';
+import { DEVICES, environment, giveConsent, launchBrowser, median, ms, quantile, startServer } from './lib/harness.mjs';
 
 const args = process.argv.slice(2);
 const option = (name, fallback) => {
@@ -43,10 +43,6 @@ const PAGES = {
 const pages = option('pages', Object.keys(PAGES).join(',')).split(',');
 for (const p of pages) if (!PAGES[p]) throw new Error(`unknown page ${p} (${Object.keys(PAGES).join(', ')})`);
 
-const DEVICES = {
-  desktop: { viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 },
-  phone: { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true },
-};
 
 async function phaseIs(page, phases, timeout) {
   await page.waitForFunction(
@@ -91,8 +87,7 @@ async function measure(browser, base, name, rate) {
   if (startDensity) await context.addInitScript((d) => sessionStorage.setItem('swarmcontrol.density', d), startDensity);
   const errors = [];
   try {
-    await context.request.get(`${base}/consent`);
-    await context.request.post(`${base}/consent`, { form: { next: '/healthz' }, maxRedirects: 0 });
+    await giveConsent(context, base);
     const page = await context.newPage();
     page.on('pageerror', (e) => errors.push(String(e)));
     const cdp = await context.newCDPSession(page);

@@ -5,7 +5,7 @@
 //   node bench/phone-trace.mjs [--page /sandbox/varying-number?parameter=500] [--rate 4]
 //                              [--device phone|desktop] [--density D] [--settle 6] [--seconds 4] [--out trace.json]
 import fs from 'node:fs';
-import { launchBrowser, startServer } from './lib/harness.mjs';
+import { DEVICES, giveConsent, launchBrowser, startServer } from './lib/harness.mjs';
 
 const args = process.argv.slice(2);
 const option = (name, fallback) => {
@@ -19,10 +19,6 @@ const startDensity = option('density', null);
 const settle = Number(option('settle', '6'));
 const seconds = Number(option('seconds', '4'));
 const out = option('out', null);
-const DEVICES = {
-  desktop: { viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 },
-  phone: { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true },
-};
 const CATEGORIES = ['devtools.timeline', 'disabled-by-default-devtools.timeline', 'viz', 'cc', 'gpu', 'blink'];
 
 /// Per thread: the share of wall time inside any top-level task, and the names with the
@@ -67,8 +63,7 @@ try {
   const context = await browser.newContext(DEVICES[device]);
   // --density D: start where an earlier trial of the visit left the density governor.
   if (startDensity) await context.addInitScript((d) => sessionStorage.setItem('swarmcontrol.density', d), startDensity);
-  await context.request.get(`${server.base}/consent`);
-  await context.request.post(`${server.base}/consent`, { form: { next: '/healthz' }, maxRedirects: 0 });
+  await giveConsent(context, server.base);
   const page = await context.newPage();
   const cdp = await context.newCDPSession(page);
   await page.goto(`${server.base}${path}`);

@@ -10,7 +10,7 @@
 //   node bench/replay-seek.mjs [--rates 1,4]
 //
 // Prints a Markdown table (docs/performance.md, "The replay page").
-import { environment, launchBrowser, median, ms, startServer } from './lib/harness.mjs';
+import { DEVICES, environment, launchBrowser, median, ms, startServer } from './lib/harness.mjs';
 
 const args = process.argv.slice(2);
 const i = args.indexOf('--rates');
@@ -34,7 +34,7 @@ try {
   for (const rate of rates) {
     const phone = rate > 1;
     const context = await browser.newContext(
-      phone ? { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true } : { viewport: { width: 1280, height: 800 } },
+      phone ? DEVICES.phone : DEVICES.desktop,
     );
     const page = await context.newPage();
     const errors = [];

@@ -24,6 +24,18 @@ export const CHROMIUM_ARGS = [
   '--disable-quic',
 ];
 
+// The browser tests' desktop window and phone (390 × 844 CSS px at 3×, touch), as the
+// benchmarks' `--device`s.
+export { VIEWPORTS as DEVICES } from '../../tests/e2e/lib/harness.mjs';
+
+// Gives consent over HTTP in `context`'s cookie jar, so a page load after it is the first
+// of ours (nothing of the site cached yet).
+export async function giveConsent(context, base) {
+  await context.request.get(`${base}/consent`);
+  const answer = await context.request.post(`${base}/consent`, { form: { next: '/healthz' }, maxRedirects: 0 });
+  if (answer.status() !== 303 && answer.status() !== 302) throw new Error(`consent answered ${answer.status()}`);
+}
+
 // Starts `swarmcontrol serve` (tests/e2e/lib/server.mjs) on 127.0.0.1, a free port and a
 // temporary database; resolves to { base, stop }, stop also removing the database.
 export async function startServer() {
