@@ -144,8 +144,15 @@ async function firstFrame(browser, base, pagePath) {
       const module = performance.getEntriesByType('resource').find((r) => r.name.endsWith(`/${wasm}`));
       // The play page's still of its trial's start scene, behind the field until the client draws.
       const still = performance.getEntriesByType('resource').find((r) => r.name.includes('/preview/'));
+      const mark = (name) => performance.getEntriesByName(name)[0]?.startTime ?? NaN;
+      const trial = performance.getEntriesByType('resource').find((r) => r.name.endsWith('/api/trials/start'));
       return {
-        firstFrame: performance.getEntriesByName('swarmcontrol:first-frame')[0].startTime,
+        firstFrame: mark('swarmcontrol:first-frame'),
+        // The timeline: the page's last byte, the trial's request sent and answered, the module ready.
+        pageEnd: nav.responseEnd,
+        trialSent: trial ? trial.startTime : NaN,
+        trialAnswered: trial ? trial.responseEnd : NaN,
+        moduleReady: mark('swarmcontrol:module-ready'),
         domContentLoaded: nav.domContentLoadedEventEnd,
         stillEnd: still ? still.responseEnd : NaN,
         wasmResponseEnd: module ? module.responseEnd : NaN,
@@ -202,6 +209,13 @@ try {
     console.log(
       `| ${pagePath} | ${ms(median(pick('firstFrame')), 0)} | ${ms(Math.max(...pick('firstFrame')), 0)} | ${ms(median(pick('domContentLoaded')), 0)} | ${ms(median(pick('stillEnd')), 0)} | ${ms(median(pick('wasmResponseEnd')), 0)} | ${kb(rows[0].wasmEncoded)} of ${kb(rows[0].wasmDecoded)} | ${rows[0].wasmRequests} | ${rows[0].resources} | ${kb(rows[0].bytes)} |`,
     );
+  }
+  console.log('\nWhere the time goes (medians, ms from navigation start): the page\'s last byte, the trial\'s request sent and answered (the play page only), the module ready to start (`swarmcontrol:module-ready`), the first frame:\n');
+  console.log('| page | page received | trial asked | trial answered | module ready | first frame |');
+  console.log('|---|---:|---:|---:|---:|---:|');
+  for (const [pagePath, rows] of Object.entries(loads)) {
+    const at = (k) => ms(median(rows.map((r) => r[k])), 0);
+    console.log(`| ${pagePath} | ${at('pageEnd')} | ${at('trialSent')} | ${at('trialAnswered')} | ${at('moduleReady')} | ${at('firstFrame')} |`);
   }
   if (repeat) {
     console.log('\nStatic files the repeat visit fetched over the network (first load of each page; hashed names shown unhashed):\n');

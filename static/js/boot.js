@@ -86,6 +86,8 @@ export async function boot({ noun, start, failed, note, onSteer }) {
       sayLoading(`Starting the ${noun}…`);
     });
     await client.default({ module_or_path: wasm });
+    // For bench/page-weight.mjs's timeline: when the module was ready to start.
+    performance.mark("swarmcontrol:module-ready");
   } catch (error) {
     progress.remove();
     console.error(`SwarmControl: loading the ${noun} failed`, error);
