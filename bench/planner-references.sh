@@ -21,3 +21,9 @@ mkdir -p references
 # variants; the reference names its own).
 "$BIN" plan varying-number --variant diameter-force --reference references/varying-number.csv \
   --seeds "$SEEDS" --candidates 15000 --budget 60 --threads 1
+# The games it wins at some levels: robot positioning (1–4 robots within the budget) and
+# varying control (the global law).
+for experiment in robot-positioning varying-control; do
+  "$BIN" plan "$experiment" --reference "references/$experiment.csv" \
+    --seeds "$SEEDS" --candidates 15000 --budget 60 --threads 1
+done
