@@ -7,7 +7,7 @@
 # Budgets: 15 000 candidates per search (the reproducible budget), and a wall-clock cap of
 # 60 s per search, so the large swarms (hundreds of robots, which the planner does not win
 # within any budget we can afford) stop; the CSV records both, and a level not won says so.
-# Takes about 25 minutes on one core shared with other work (2026-12-24). A file computed for an experiment is
+# Takes about 30 minutes on one core shared with other work (2026-12-24). A file computed for an experiment is
 # ignored by a server serving another definition version of it: rerun this after changing
 # an experiment's file.
 set -euo pipefail
