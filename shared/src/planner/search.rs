@@ -153,7 +153,9 @@ fn search(
         last: all[0],
     }];
     let (mut candidates, mut simulated, mut decisions) = (0u64, 0u64, 0u32);
-    let mut ended_best: Option<Node> = None;
+    // The closest trial ever seen, running or ended (the first among equals): the beam keeps
+    // only children, so without it a search given more candidates could end worse.
+    let mut closest: Option<Node> = None;
     loop {
         let jobs: Vec<(usize, Action)> = (0..beam.len()).flat_map(|n| all.iter().map(move |&a| (n, a))).collect();
         if beam.is_empty() || candidates + jobs.len() as u64 > options.candidates || stop() {
@@ -183,10 +185,11 @@ fn search(
         }
         let mut ranked: Vec<(usize, Node)> = Vec::new();
         for (i, child) in children.into_iter().enumerate() {
+            if closest.as_ref().is_none_or(|b| child.cost < b.cost) {
+                closest = Some(child.clone());
+            }
             if child.run.state() == State::Running {
                 ranked.push((i, child));
-            } else if ended_best.as_ref().is_none_or(|b| child.cost < b.cost) {
-                ended_best = Some(child);
             }
         }
         ranked.sort_by(|a, b| a.1.cost.total_cmp(&b.1.cost).then(a.0.cmp(&b.0)));
@@ -198,13 +201,11 @@ fn search(
             .map(|(_, c)| c)
             .collect();
     }
-    // No win: the best trial still running (played on by `plan` if it is the one kept), or
-    // the best that reached the limit.
-    let (best, cost, last) = match (beam.into_iter().next(), ended_best) {
-        (Some(running), _) => (running.run, running.cost, Some(running.last)),
-        (None, Some(ended)) => (ended.run, ended.cost, None),
-        (None, None) => unreachable!("a search simulates at least its start"),
-    };
+    // No win: the closest trial seen (played on by `plan` if it is the one kept and still
+    // running), else the start.
+    let best = closest.unwrap_or_else(|| beam.swap_remove(0));
+    let last = (best.run.state() == State::Running).then_some(best.last);
+    let (best, cost) = (best.run, best.cost);
     Ok((
         Found {
             run: best,
