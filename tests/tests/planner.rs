@@ -114,6 +114,42 @@ fn wins_varying_control_with_the_global_law() {
     assert!(found.run.log().runs().iter().all(|r| r.p.is_some()));
 }
 
+/// The pyramid by keys, without noise: six blocks round the short wall, each to within 0.3
+/// of its goal, the placed ones kept placed. A beam of 16 (the default 4 covers three goals
+/// at most; the hand-tuned planner used 128 and routes drawn by hand).
+#[test]
+fn wins_varying_noise_without_noise() {
+    let options = Options {
+        beam: 16,
+        candidates: 45_000,
+        ..Options::default()
+    };
+    let found = wins(
+        games::find("varying-noise").unwrap(),
+        ParameterValue::Integer(0),
+        1,
+        options,
+    );
+    // The fixture's hand-tuned planner took 85.0 s; within the game's 15 minutes, and two.
+    assert!(found.run.tick() < 120 * 60, "{}", found.run.tick());
+}
+
+/// A 2017 game, an experiment file: the peg pushed through the wall's hole by 40 robots
+/// (the fixture's hand-tuned planner took 42.5 s).
+#[test]
+fn wins_peg_in_hole_with_forty_robots() {
+    let game = swarm_tests::register_2017_experiments()
+        .into_iter()
+        .find(|g| g.name == "peg-in-hole")
+        .unwrap();
+    let options = Options {
+        candidates: 15_000,
+        ..Options::default()
+    };
+    let found = wins(game, ParameterValue::Integer(40), 1, options);
+    assert!(found.run.tick() < 90 * 60, "{}", found.run.tick());
+}
+
 /// A maze the planner has never seen (tests/fixtures/tiny-maze.json): a wall from the left
 /// edge to x = 14, the block below it, the goal above, so the way goes round the wall's end.
 const TINY_MAZE: &str = include_str!("../fixtures/tiny-maze.json");

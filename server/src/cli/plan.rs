@@ -148,7 +148,11 @@ pub fn run(args: &PlanArgs) -> Result<(), String> {
     if found.won() {
         println!("{what}: won in {seconds:.2} s ({} ticks)", record.completion_ticks);
     } else {
-        println!("{what}: not won within the budget (abandoned at the time limit, {seconds:.2} s)");
+        println!(
+            "{what}: not won within the budget (abandoned at the time limit, {seconds:.2} s; \
+             the closest trial had {:.2} of the progress measure still to go)",
+            found.left
+        );
     }
     println!(
         "  {} candidates, {} decisions, {} ticks simulated, {:.1} s wall, verified as a person's trial",

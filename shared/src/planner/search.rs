@@ -47,6 +47,10 @@ pub struct Found {
     pub simulated_ticks: u64,
     /// Decisions taken.
     pub decisions: u32,
+    /// The progress measure's distance still to go where the kept trial was chosen (before a
+    /// lost one is played on): what the CLI prints, so a search that did not win says how
+    /// close it came.
+    pub left: f32,
 }
 
 impl Found {
@@ -178,6 +182,7 @@ fn search(
                     candidates,
                     simulated_ticks: simulated,
                     decisions,
+                    left: f32::NEG_INFINITY,
                 },
                 f32::NEG_INFINITY,
                 None,
@@ -212,6 +217,7 @@ fn search(
             candidates,
             simulated_ticks: simulated,
             decisions,
+            left: cost,
         },
         cost,
         last,
