@@ -150,6 +150,21 @@ fn wins_peg_in_hole_with_forty_robots() {
     assert!(found.run.tick() < 90 * 60, "{}", found.run.tick());
 }
 
+/// The 2017 predator game with the global pointer law: every robot saved (home) or caught
+/// ends it, so the measure is the robots still in the field and their way home.
+#[test]
+fn wins_predator_with_the_global_law() {
+    let game = swarm_tests::register_2017_experiments()
+        .into_iter()
+        .find(|g| g.name == "predator")
+        .unwrap();
+    let options = Options {
+        candidates: 3_000,
+        ..Options::default()
+    };
+    wins(game, ParameterValue::Choice("global".into()), 1, options);
+}
+
 /// A maze the planner has never seen (tests/fixtures/tiny-maze.json): a wall from the left
 /// edge to x = 14, the block below it, the goal above, so the way goes round the wall's end.
 const TINY_MAZE: &str = include_str!("../fixtures/tiny-maze.json");
