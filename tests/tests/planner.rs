@@ -116,12 +116,13 @@ fn wins_varying_control_with_the_global_law() {
 
 /// The pyramid by keys, without noise: six blocks round the short wall, each to within 0.3
 /// of its goal, the placed ones kept placed. A beam of 16 (the default 4 covers three goals
-/// at most; the hand-tuned planner used 128 and routes drawn by hand).
+/// at most; the hand-tuned planner used 128 and routes drawn by hand); the schedule's third
+/// search wins, within its third of 33 000 candidates (at 30 000 it stops one decision short).
 #[test]
 fn wins_varying_noise_without_noise() {
     let options = Options {
         beam: 16,
-        candidates: 45_000,
+        candidates: 33_000,
         ..Options::default()
     };
     let found = wins(
@@ -132,6 +133,25 @@ fn wins_varying_noise_without_noise() {
     );
     // The fixture's hand-tuned planner took 85.0 s; within the game's 15 minutes, and two.
     assert!(found.run.tick() < 120 * 60, "{}", found.run.tick());
+}
+
+/// The same pyramid with the attractive pointer law: a beam of 16 again (the default 4 left
+/// the second goal's block 0.5 short at 30 000); the third search wins within its 7 000.
+#[test]
+fn wins_varying_control_with_the_attractive_law() {
+    let options = Options {
+        beam: 16,
+        candidates: 21_000,
+        ..Options::default()
+    };
+    let found = wins(
+        games::find("varying-control").unwrap(),
+        ParameterValue::Choice("attractive".into()),
+        1,
+        options,
+    );
+    // The fixture's hand-tuned planner took 36.2 s.
+    assert!(found.run.tick() < 60 * 60, "{}", found.run.tick());
 }
 
 /// A 2017 game, an experiment file: the peg pushed through the wall's hole by 40 robots
