@@ -116,8 +116,8 @@ fn wins_varying_control_with_the_global_law() {
 
 /// The pyramid by keys, without noise: six blocks round the short wall, each to within 0.3
 /// of its goal, the placed ones kept placed. A beam of 16 (the default 4 covers three goals
-/// at most; the hand-tuned planner used 128 and routes drawn by hand); the schedule's third
-/// search wins, within its third of 33 000 candidates (at 30 000 it stops one decision short).
+/// at most; the hand-tuned planner used 128 and routes drawn by hand). The winning search of
+/// the schedule needs about 10 100 candidates: a third of 33 000 holds them, of 30 000 not.
 #[test]
 fn wins_varying_noise_without_noise() {
     let options = Options {
@@ -136,7 +136,8 @@ fn wins_varying_noise_without_noise() {
 }
 
 /// The same pyramid with the attractive pointer law: a beam of 16 again (the default 4 left
-/// the second goal's block 0.5 short at 30 000); the third search wins within its 7 000.
+/// the second goal's block 0.5 short at 30 000); its winning search needs about 6 000 of
+/// its third.
 #[test]
 fn wins_varying_control_with_the_attractive_law() {
     let options = Options {
