@@ -1,12 +1,14 @@
 //! Measures one step of docs/controller.md's "which change buys what" table: the `ours`
 //! preset (or PRESET) with its added switches overridden from the environment, over seeds
-//! SEED.. (N of them, default 1..=100) on two threads; prints deliveries, mean ± SD and median
+//! SEED.. (N of them, default 1..=100) on THREADS threads (default 2); prints deliveries, mean ± SD and median
 //! of the delivered trials' seconds (as `swarmcontrol sweep` computes them) and the slow or
-//! failed seeds. Overrides as `swarm_tests::config_overrides` reads them (FALLBACK, RGLIMIT,
+//! failed seeds, and for the lookahead preset the look-ahead's simulated ticks per trial
+//! tick and the wall time per simulated second (per thread). Overrides as `swarm_tests::config_overrides` reads them (FALLBACK, RGLIMIT,
 //! RHO0; ROBOTS, NOISE, SHAPE).
 //! `FALLBACK=1 RGLIMIT=0 RHO0=3 cargo run --release -p swarm-tests --example ours_steps`
 use std::sync::atomic::{AtomicU64, Ordering};
-use swarm_core::controller::ai_trial::{run_journal, AiOutcome};
+use swarm_core::controller::ai_trial::{AiOutcome, AiRun};
+use swarm_core::controller::autopilot::Autopilot;
 use swarm_core::controller::config::Preset;
 use swarm_core::controller::hybrid::SolvedPlanner;
 use swarm_core::controller::world::scene_for;
@@ -22,20 +24,54 @@ fn main() {
     let first: u64 = env("SEED").unwrap_or(1);
     let scene = scene_for(&c);
     let planner = SolvedPlanner::for_scene(&scene, &c).unwrap();
+    let threads: usize = env("THREADS").unwrap_or(2);
     let next = AtomicU64::new(0);
     let res = std::sync::Mutex::new(Vec::new());
+    let (ticks, ahead) = (AtomicU64::new(0), AtomicU64::new(0));
+    let wall = std::time::Instant::now();
     std::thread::scope(|s| {
-        for _ in 0..2 {
+        for _ in 0..threads {
             s.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
                 if i >= n {
                     break;
                 }
-                let t = run_journal(&c, &planner, first + i);
+                // run_journal's loop, keeping the autopilot to read the look-ahead's cost.
+                let pilot = Autopilot::with_planner(c.clone(), planner.clone());
+                let mut run = AiRun::new(scene_for(&c), pilot, first + i, c.timeout_ticks);
+                let trace: u32 = env("TRACE").unwrap_or(0);
+                while run.step(None).is_none() {
+                    let sim = run.sim();
+                    if trace > 0 && sim.tick() % trace == 0 {
+                        let (o, m) = (sim.workpiece_pose(0).0, sim.swarm_moments().unwrap().mean);
+                        let d = run.pilot().decision().unwrap();
+                        let push = run.pilot().lookahead().and_then(|l| l.push());
+                        eprintln!(
+                            "t {:6.1} object ({:5.2}, {:5.2}) mean ({:5.2}, {:5.2}) {:?} push {:?}",
+                            sim.tick() as f32 / 60.0,
+                            o.x,
+                            o.y,
+                            m.x,
+                            m.y,
+                            d.mode,
+                            push
+                        );
+                    }
+                }
+                let t = run.trial().unwrap();
+                ticks.fetch_add(u64::from(t.ticks), Ordering::Relaxed);
+                let la = run.pilot().lookahead().map_or(0, |l| l.cost().0);
+                ahead.fetch_add(la, Ordering::Relaxed);
                 res.lock().unwrap().push((first + i, t.outcome, t.seconds()));
             });
         }
     });
+    let (ticks, ahead) = (ticks.into_inner() as f64, ahead.into_inner() as f64);
+    eprintln!(
+        "look-ahead: {:.2} simulated ticks per trial tick; {:.3} s wall per simulated second per thread",
+        ahead / ticks,
+        wall.elapsed().as_secs_f64() * threads as f64 / (ticks / 60.0)
+    );
     let mut r = res.into_inner().unwrap();
     r.sort_by_key(|x| x.0);
     let ok: Vec<f64> = r.iter().filter(|x| x.1 == AiOutcome::Delivered).map(|x| x.2).collect();

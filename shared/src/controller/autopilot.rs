@@ -11,6 +11,7 @@ use crate::Vec2;
 use super::config::ControllerConfig;
 use super::hybrid::{Decision, HybridController, Observation, SolvedPlanner};
 use super::layout::MazeLayout;
+use super::lookahead::Lookahead;
 use super::world::PUSH_FORCE;
 
 /// The controller plus the buffers it reads the simulation into (no allocation per tick).
@@ -22,6 +23,8 @@ pub struct Autopilot {
     last: Option<Decision>,
     positions: Vec<Vec2>,
     velocities: Vec<Vec2>,
+    /// The `lookahead` preset's planner where the object stalls; `None` in every other.
+    lookahead: Option<Box<Lookahead>>,
 }
 
 impl Autopilot {
@@ -48,6 +51,7 @@ impl Autopilot {
     pub fn with_planner(config: ControllerConfig, planner: SolvedPlanner) -> Self {
         let n = config.robot_count as usize;
         Self {
+            lookahead: config.lookahead.map(|c| Box::new(Lookahead::new(c))),
             controller: HybridController::with_planner(config, planner),
             last: None,
             positions: Vec::with_capacity(n),
@@ -58,6 +62,9 @@ impl Autopilot {
     /// This tick's input: the last decision's u in units of the robots' full force (the
     /// push force Kp·1 is full force), or nothing before the first decision.
     pub fn input(&self) -> ControlInput {
+        if let Some(push) = self.lookahead.as_ref().and_then(|l| l.push()) {
+            return ControlInput::force(push);
+        }
         let u = self.last.map_or(Vec2::ZERO, |d| d.u);
         ControlInput::force(u / PUSH_FORCE)
     }
@@ -76,7 +83,19 @@ impl Autopilot {
             velocities: &self.velocities,
             object: sim.workpiece_pose(0).0,
         };
-        self.last.insert(self.controller.step(&obs))
+        let decision = self.controller.step(&obs);
+        self.last = Some(decision);
+        // The look-ahead simulates clones of this autopilot without itself.
+        if let Some(mut lookahead) = self.lookahead.take() {
+            lookahead.after_tick(sim, self);
+            self.lookahead = Some(lookahead);
+        }
+        self.last.as_ref().expect("just set")
+    }
+
+    /// The look-ahead, in the `lookahead` preset.
+    pub fn lookahead(&self) -> Option<&Lookahead> {
+        self.lookahead.as_deref()
     }
 
     /// The decision behind the current input.

@@ -13,6 +13,7 @@ use crate::Vec2;
 
 use super::hysteresis::{CornerStep, ThresholdRule};
 use super::layout::MazeLayout;
+use super::lookahead::LookaheadConfig;
 use super::pd::PdGains;
 use super::stats::IndexLoop;
 
@@ -187,6 +188,9 @@ pub struct ControllerConfig {
     /// A re-gather episode lasts at most this many ticks and is followed by as many in
     /// which none starts ([`super::regather_limit::EpisodeLimit`]); `None`: unlimited.
     pub regather_limit_ticks: Option<u32>,
+    /// The `lookahead` preset's look-ahead where the object stalls
+    /// ([`super::lookahead::Lookahead`]); `None`: the controller alone.
+    pub lookahead: Option<LookaheadConfig>,
 
     // World (C2.3–C2.6).
     /// Brownian noise W: a force of magnitude U[0, W) per robot per tick.
@@ -232,12 +236,27 @@ pub enum Preset {
     /// Not the paper's: VI+PF+OR's world and controller with two changes aimed at the
     /// causes of its slow and failed trials (docs/controller/tail.md).
     Ours,
+    /// Not the paper's: ours with the planner looking ahead where the object stalls
+    /// ([`super::lookahead`]; docs/controller.md, "The lookahead preset").
+    Lookahead,
 }
 
 impl Preset {
     /// Names in the table's order.
-    pub const NAMES: &'static [&'static str] = &["vi", "vi-pf", "vi-or", "bfs-pf-or", "vi-pf-or", "ours"];
-    pub const ALL: [Self; 6] = [
+    pub const NAMES: &'static [&'static str] = &["vi", "vi-pf", "vi-or", "bfs-pf-or", "vi-pf-or", "ours", "lookahead"];
+    pub const ALL: [Self; 7] = [
+        Self::Vi,
+        Self::ViPf,
+        Self::ViOr,
+        Self::BfsPfOr,
+        Self::ViPfOr,
+        Self::Ours,
+        Self::Lookahead,
+    ];
+    /// The reproduced table's rows (`sweep --preset all`): the paper's five and ours. The
+    /// lookahead is left out: it simulates ahead, so it is not a controller of the paper's
+    /// kind, and it would make the table's sweep several times slower.
+    pub const TABLE: [Self; 6] = [
         Self::Vi,
         Self::ViPf,
         Self::ViOr,
@@ -265,13 +284,13 @@ impl Preset {
             Self::ViOr => Some((245.81, 135.37)),
             Self::BfsPfOr => Some((183.37, 179.29)),
             Self::ViPfOr => Some((90.83, 35.70)),
-            Self::Ours => None,
+            Self::Ours | Self::Lookahead => None,
         }
     }
 
     /// Whether the row is ours rather than one of the paper's.
     pub fn is_ours(self) -> bool {
-        self == Self::Ours
+        matches!(self, Self::Ours | Self::Lookahead)
     }
 
     /// The configuration the row's file ran (C3.10).
@@ -321,6 +340,10 @@ impl Preset {
                 empty_region_fallback: true,
                 regather_limit_ticks: Some(40 * TICK_HZ),
                 ..base
+            },
+            Self::Lookahead => ControllerConfig {
+                lookahead: Some(LookaheadConfig::PRESET),
+                ..Self::Ours.config()
             },
         }
     }
@@ -379,6 +402,7 @@ impl ControllerConfig {
             regather_exit_radius: 4.0,
             empty_region_fallback: false,
             regather_limit_ticks: None,
+            lookahead: None,
             noise_w: 5.0,
             robot_count: 100,
             robot_radius: 0.15,
@@ -528,6 +552,18 @@ mod tests {
             Preset::ViPfOr.config()
         );
         assert_eq!(Preset::ALL[..5], Preset::PAPER);
+        assert_eq!(Preset::ALL[..6], Preset::TABLE);
+    }
+
+    #[test]
+    fn lookahead_is_ours_with_the_look_ahead_only() {
+        let la = Preset::Lookahead.config();
+        assert!(Preset::Lookahead.is_ours() && Preset::Lookahead.reported_seconds().is_none());
+        assert_eq!(la.lookahead, Some(LookaheadConfig::PRESET));
+        assert_eq!(ControllerConfig { lookahead: None, ..la }, Preset::Ours.config());
+        for p in Preset::TABLE {
+            assert_eq!(p.config().lookahead, None, "{p:?}");
+        }
     }
 
     #[test]

@@ -11,6 +11,7 @@ pub mod hybrid;
 pub mod hysteresis;
 pub mod keyboard;
 pub mod layout;
+pub mod lookahead;
 pub mod pd;
 pub mod potential_field;
 pub mod regather_limit;

@@ -74,7 +74,7 @@ impl Plan {
             return Err("--trials must be at least 1".into());
         }
         let presets: Vec<Preset> = if args.preset == "all" {
-            Preset::ALL.to_vec()
+            Preset::TABLE.to_vec()
         } else {
             list(&args.preset, "--preset", |s| {
                 Preset::from_name(s).ok_or_else(|| format!("one of all, {}", Preset::NAMES.join(", ")))
