@@ -42,7 +42,7 @@ fn main() {
                 let trace: u32 = env("TRACE").unwrap_or(0);
                 while run.step(None).is_none() {
                     let sim = run.sim();
-                    if trace > 0 && sim.tick() % trace == 0 {
+                    if trace > 0 && sim.tick().is_multiple_of(trace) {
                         let (o, m) = (sim.workpiece_pose(0).0, sim.swarm_moments().unwrap().mean);
                         let d = run.pilot().decision().unwrap();
                         let push = run.pilot().lookahead().and_then(|l| l.push());

@@ -11,7 +11,7 @@ use crate::Vec2;
 use super::config::ControllerConfig;
 use super::hybrid::{Decision, HybridController, Observation, SolvedPlanner};
 use super::layout::MazeLayout;
-use super::lookahead::Lookahead;
+use super::lookahead::{Lookahead, Pilot};
 use super::world::PUSH_FORCE;
 
 /// The controller plus the buffers it reads the simulation into (no allocation per tick).
@@ -109,5 +109,15 @@ impl Autopilot {
 
     pub fn planner(&self) -> &SolvedPlanner {
         self.controller.planner()
+    }
+}
+
+impl Pilot for Autopilot {
+    fn input(&self) -> ControlInput {
+        Autopilot::input(self)
+    }
+
+    fn observe(&mut self, sim: &Simulation) {
+        Autopilot::observe(self, sim);
     }
 }

@@ -15,7 +15,14 @@ use crate::planner::progress::Progress;
 use crate::sim::Simulation;
 use crate::Vec2;
 
-use super::autopilot::Autopilot;
+/// What the look-ahead simulates at the wheel of a clone: the autopilot without it (a trait
+/// here, so this file need not import the autopilot that holds it).
+pub trait Pilot: Clone {
+    /// The next tick's input.
+    fn input(&self) -> ControlInput;
+    /// Reads the simulation after a tick and decides.
+    fn observe(&mut self, sim: &Simulation);
+}
 
 /// When the look-ahead acts and how far it looks.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -127,7 +134,7 @@ impl Lookahead {
     /// After the tick `sim` just ran and `pilot` (the controller without this look-ahead)
     /// observed it: track the object's progress and, every `period_ticks`, decide whether
     /// a push replaces the controller until the next decision.
-    pub fn after_tick(&mut self, sim: &Simulation, pilot: &Autopilot) {
+    pub fn after_tick(&mut self, sim: &Simulation, pilot: &impl Pilot) {
         let c = self.config;
         let measure = self.measure.get_or_insert_with(|| Measure::of(sim));
         let d = measure.object.at(sim.workpiece_pose(0).0);
@@ -188,7 +195,7 @@ impl Lookahead {
 /// `horizon_ticks` of `push` (if any) held for `hold_ticks` and the controller after it, on a
 /// clone: the simulation at the end, and a score below any measure if it won (the earlier,
 /// the lower).
-fn rollout(sim: &Simulation, pilot: &Autopilot, push: Option<Vec2>, c: &LookaheadConfig) -> (f32, Simulation) {
+fn rollout(sim: &Simulation, pilot: &impl Pilot, push: Option<Vec2>, c: &LookaheadConfig) -> (f32, Simulation) {
     let mut sim = sim.clone();
     let mut pilot = pilot.clone();
     for t in 0..c.horizon_ticks {
