@@ -3,7 +3,8 @@
 //! SEED.. (N of them, default 1..=100) on THREADS threads (default 2); prints deliveries, mean ± SD and median
 //! of the delivered trials' seconds (as `swarmcontrol sweep` computes them) and the slow or
 //! failed seeds, and for the lookahead preset the look-ahead's simulated ticks per trial
-//! tick and the wall time per simulated second (per thread). Overrides as `swarm_tests::config_overrides` reads them (FALLBACK, RGLIMIT,
+//! tick, the wall time per simulated second (per thread) and the longest single tick.
+//! Overrides as `swarm_tests::config_overrides` reads them (FALLBACK, RGLIMIT,
 //! RHO0; ROBOTS, NOISE, SHAPE).
 //! `FALLBACK=1 RGLIMIT=0 RHO0=3 cargo run --release -p swarm-tests --example ours_steps`
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -27,7 +28,7 @@ fn main() {
     let threads: usize = env("THREADS").unwrap_or(2);
     let next = AtomicU64::new(0);
     let res = std::sync::Mutex::new(Vec::new());
-    let (ticks, ahead) = (AtomicU64::new(0), AtomicU64::new(0));
+    let (ticks, ahead, longest) = (AtomicU64::new(0), AtomicU64::new(0), AtomicU64::new(0));
     let wall = std::time::Instant::now();
     std::thread::scope(|s| {
         for _ in 0..threads {
@@ -40,7 +41,13 @@ fn main() {
                 let pilot = Autopilot::with_planner(c.clone(), planner.clone());
                 let mut run = AiRun::new(scene_for(&c), pilot, first + i, c.timeout_ticks);
                 let trace: u32 = env("TRACE").unwrap_or(0);
-                while run.step(None).is_none() {
+                loop {
+                    let tick_start = std::time::Instant::now();
+                    let done = run.step(None).is_some();
+                    longest.fetch_max(tick_start.elapsed().as_micros() as u64, Ordering::Relaxed);
+                    if done {
+                        break;
+                    }
                     let sim = run.sim();
                     if trace > 0 && sim.tick().is_multiple_of(trace) {
                         let (o, m) = (sim.workpiece_pose(0).0, sim.swarm_moments().unwrap().mean);
@@ -68,9 +75,10 @@ fn main() {
     });
     let (ticks, ahead) = (ticks.into_inner() as f64, ahead.into_inner() as f64);
     eprintln!(
-        "look-ahead: {:.2} simulated ticks per trial tick; {:.3} s wall per simulated second per thread",
+        "look-ahead: {:.2} simulated ticks per trial tick; {:.3} s wall per simulated second per thread; longest tick {:.1} ms",
         ahead / ticks,
-        wall.elapsed().as_secs_f64() * threads as f64 / (ticks / 60.0)
+        wall.elapsed().as_secs_f64() * threads as f64 / (ticks / 60.0),
+        longest.into_inner() as f64 / 1000.0
     );
     let mut r = res.into_inner().unwrap();
     r.sort_by_key(|x| x.0);
