@@ -1,13 +1,14 @@
-//! The `lookahead` preset's addition to the controller: where the object stalls or is pushed
-//! back, the core planner's machinery decides instead of the state machine alone. Every
-//! `period_ticks` of a stall it simulates, on clones of the real simulation, the
-//! controller's own next `horizon_ticks` and, beside it, each of eight full-force pushes
-//! held for `hold_ticks` and then handed back to the controller; it keeps the one that ends
-//! lowest on the planner's progress measure (the object's geodesic distance to the goal,
-//! plus the swarm's distance from behind it). A push that wins is given as the input until
-//! the next decision; the controller observes every tick meanwhile, as under a human's
-//! takeover. Clones carry the noise stream, so this is the planner's "full knowledge of the
-//! simulation": deterministic, no clock, no threads (docs/controller.md, "The lookahead").
+//! The `lookahead` preset's addition to the controller: where the object stalls, is pushed
+//! back, or the controller's own next 2 s would push it back (the guard), the core
+//! planner's machinery decides instead of the state machine alone. Every `period_ticks` it
+//! simulates, on clones of the real simulation, the controller's next `horizon_ticks`; if
+//! triggered, also each of eight full-force pushes held for `hold_ticks` and then handed
+//! back to the controller, and gives the push that ends `margin` lower on the planner's
+//! progress measure (the object's geodesic distance to the goal, plus the swarm's distance
+//! from behind it) until the next check, capped so a local minimum cannot hold the swarm.
+//! The controller observes every tick meanwhile, as under a human's takeover. Clones carry
+//! the noise stream, so this is the planner's "full knowledge of the simulation":
+//! deterministic, no clock, no threads (docs/controller.md, "The lookahead preset").
 
 use crate::input::ControlInput;
 use crate::planner::grid::{DistanceField, Free};
