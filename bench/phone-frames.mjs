@@ -39,6 +39,8 @@ const PAGES = {
   'robot-positioning': { path: '/sandbox/robot-positioning?parameter=10', hold: 'key' },
   foraging: { path: '/sandbox/foraging?parameter=attractive', hold: 'mouse' },
   watch: { path: '/watch', hold: 'none' },
+  // The lookahead preset: its look-ahead runs inside one tick, so its frames show the bursts.
+  'watch-lookahead': { path: '/watch?preset=lookahead', hold: 'none' },
 };
 const pages = option('pages', Object.keys(PAGES).join(',')).split(',');
 for (const p of pages) if (!PAGES[p]) throw new Error(`unknown page ${p} (${Object.keys(PAGES).join(', ')})`);
@@ -124,6 +126,7 @@ async function measure(browser, base, name, rate) {
       frames: intervals.length,
       median: median(intervals),
       p99: quantile(intervals, 0.99),
+      longest: Math.max(...intervals),
       over33: intervals.filter((d) => d > 33.4).length / intervals.length,
       fps: intervals.length / wall,
       ticksPerSecond: (ticks[ticks.length - 1] - ticks[0]) / wall,
@@ -147,11 +150,11 @@ try {
     }
   }
   console.log(`Measured ${env.date}: Chromium ${env.chromium}, ${env.cpu}, ${device}, ${settle} s settled, ${seconds} s measured per run\n`);
-  console.log('| page | CPU | frame median (ms) | p99 (ms) | frames > 33 ms | frames per second | simulated ticks per wall second | density at the end |');
-  console.log('|---|---:|---:|---:|---:|---:|---:|---:|');
+  console.log('| page | CPU | frame median (ms) | p99 (ms) | longest (ms) | frames > 33 ms | frames per second | simulated ticks per wall second | density at the end |');
+  console.log('|---|---:|---:|---:|---:|---:|---:|---:|---:|');
   for (const r of results) {
     console.log(
-      `| \`${r.path}\` | ${r.rate}x | ${ms(r.median, 1)} | ${ms(r.p99, 1)} | ${(100 * r.over33).toFixed(0)} % | ${r.fps.toFixed(1)} | ${r.ticksPerSecond.toFixed(1)} | ${r.density} |`,
+      `| \`${r.path}\` | ${r.rate}x | ${ms(r.median, 1)} | ${ms(r.p99, 1)} | ${ms(r.longest, 1)} | ${(100 * r.over33).toFixed(0)} % | ${r.fps.toFixed(1)} | ${r.ticksPerSecond.toFixed(1)} | ${r.density} |`,
     );
   }
   if (jsonOut) fs.writeFileSync(jsonOut, JSON.stringify({ env, device, seconds, results }, null, 2));
