@@ -24,7 +24,7 @@ pub struct Autopilot {
     positions: Vec<Vec2>,
     velocities: Vec<Vec2>,
     /// The `lookahead` preset's planner where the object stalls; `None` in every other.
-    lookahead: Option<Box<Lookahead>>,
+    lookahead: Option<Box<Lookahead<Autopilot>>>,
 }
 
 impl Autopilot {
@@ -94,7 +94,7 @@ impl Autopilot {
     }
 
     /// The look-ahead, in the `lookahead` preset.
-    pub fn lookahead(&self) -> Option<&Lookahead> {
+    pub fn lookahead(&self) -> Option<&Lookahead<Autopilot>> {
         self.lookahead.as_deref()
     }
 
