@@ -253,19 +253,13 @@ impl Preset {
         Self::Ours,
         Self::Lookahead,
     ];
-    /// The reproduced table's rows (`sweep --preset all`): the paper's five and ours. The
-    /// lookahead is left out: it simulates ahead, so it is not a controller of the paper's
-    /// kind, and it would make the table's sweep several times slower.
-    pub const TABLE: [Self; 6] = [
-        Self::Vi,
-        Self::ViPf,
-        Self::ViOr,
-        Self::BfsPfOr,
-        Self::ViPfOr,
-        Self::Ours,
-    ];
-    /// The paper's five rows, without ours.
-    pub const PAPER: [Self; 5] = [Self::Vi, Self::ViPf, Self::ViOr, Self::BfsPfOr, Self::ViPfOr];
+    /// The reproduced table's rows (`sweep --preset all`): the paper's five and ours, the
+    /// first six of [`Self::ALL`]. The lookahead is left out: it simulates ahead, so it is not
+    /// a controller of the paper's kind, and it would make the table's sweep several times
+    /// slower.
+    pub const TABLE: &'static [Self] = Self::ALL.split_at(6).0;
+    /// The paper's five rows, without ours: the first five.
+    pub const PAPER: &'static [Self] = Self::ALL.split_at(5).0;
 
     pub fn from_name(name: &str) -> Option<Self> {
         Self::NAMES.iter().position(|n| *n == name).map(|i| Self::ALL[i])
@@ -551,8 +545,8 @@ mod tests {
             },
             Preset::ViPfOr.config()
         );
-        assert_eq!(Preset::ALL[..5], Preset::PAPER);
-        assert_eq!(Preset::ALL[..6], Preset::TABLE);
+        assert_eq!(&Preset::ALL[..5], Preset::PAPER);
+        assert_eq!(&Preset::ALL[..6], Preset::TABLE);
     }
 
     #[test]
