@@ -69,6 +69,20 @@ impl LookaheadConfig {
     };
 }
 
+impl LookaheadConfig {
+    /// Whether the object's distance `d` betters the trial's `best` (by `progress_m`, or
+    /// as the first distance seen).
+    fn betters(&self, d: f32, best: f32) -> bool {
+        d < best - self.progress_m || best == f32::INFINITY
+    }
+
+    /// Whether a decision at `tick`, the object at distance `d`, is a stall or a push back,
+    /// given the best distance and the tick it was reached.
+    fn stalled(&self, tick: u32, d: f32, (best, best_tick): (f32, u32)) -> bool {
+        tick.saturating_sub(best_tick) >= self.stall_ticks || d > best + self.regress_m
+    }
+}
+
 const D: f32 = std::f32::consts::FRAC_1_SQRT_2;
 /// The candidate pushes, in the fixed order ties are broken in (after the controller).
 const PUSHES: [Vec2; 8] = [
@@ -145,7 +159,7 @@ impl<P: Pilot> Lookahead<P> {
         let measure = self.measure.get_or_insert_with(|| Measure::of(sim));
         let d = measure.object.at(sim.workpiece_pose(0).0);
         let tick = sim.tick();
-        if d < self.best - c.progress_m || self.best == f32::INFINITY {
+        if c.betters(d, self.best) {
             self.best = d;
             self.best_tick = tick;
             self.episode_start = None;
@@ -181,7 +195,7 @@ impl<P: Pilot> Lookahead<P> {
         if tick < self.cooldown_until {
             return;
         }
-        let stalled = tick.saturating_sub(self.best_tick) >= c.stall_ticks || d > self.best + c.regress_m;
+        let stalled = c.stalled(tick, d, (self.best, self.best_tick));
         if !stalled && c.guard_m <= 0.0 {
             return;
         }
@@ -236,14 +250,12 @@ struct Job<P> {
     /// The rollout under way: none yet, the controller's own, then pushes 0..8.
     rollout: Option<Rollout<P>>,
     next: usize,
-    own: f32,
     own_d: f32,
     /// The best so far: the controller's own less the margin, or a push under it.
     best_cost: f32,
     chosen: Option<Vec2>,
     /// Whether the pushes are to be simulated (known once the controller's rollout is).
     pushes: Option<bool>,
-    done: bool,
 }
 
 #[derive(Clone)]
@@ -255,13 +267,21 @@ struct Rollout<P> {
     won: Option<f32>,
 }
 
+impl<P> Job<P> {
+    /// Whether every rollout the decision needs has run: the pushes', or only the
+    /// controller's when they are not needed.
+    fn done(&self) -> bool {
+        self.next > PUSHES.len() || self.pushes == Some(false)
+    }
+}
+
 /// A simulation has no `Debug`; what a job has done is its decision's tick and its stage.
 impl<P> std::fmt::Debug for Job<P> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Job")
             .field("at", &self.at)
             .field("next", &self.next)
-            .field("done", &self.done)
+            .field("done", &self.done())
             .finish()
     }
 }
@@ -276,12 +296,10 @@ impl<P: Pilot> Job<P> {
             best,
             rollout: None,
             next: 0,
-            own: f32::INFINITY,
             own_d: f32::INFINITY,
             best_cost: f32::INFINITY,
             chosen: None,
             pushes: None,
-            done: false,
         }
     }
 
@@ -295,7 +313,6 @@ impl<P: Pilot> Job<P> {
         let mut spent = self.work(u32::MAX, measure, c);
         if stalled && self.pushes == Some(false) {
             self.pushes = Some(true);
-            self.done = false;
             spent += self.work(u32::MAX, measure, c);
         }
         spent
@@ -305,13 +322,13 @@ impl<P: Pilot> Job<P> {
     /// figure: the ticks played to the decision, and every rollout's `horizon_ticks`).
     fn work(&mut self, mut budget: u32, measure: &Measure, c: &LookaheadConfig) -> u64 {
         let mut spent = 0;
-        while budget > 0 && !self.done {
+        while budget > 0 && !self.done() {
             if self.sim.tick() < self.at {
                 let input = self.push.map_or_else(|| self.pilot.input(), ControlInput::force);
                 self.sim.step(input);
                 self.pilot.observe(&self.sim);
                 let d = measure.object.at(self.sim.workpiece_pose(0).0);
-                if d < self.best.0 - c.progress_m || self.best.0 == f32::INFINITY {
+                if c.betters(d, self.best.0) {
                     self.best = (d, self.sim.tick());
                 }
                 budget -= 1;
@@ -339,18 +356,15 @@ impl<P: Pilot> Job<P> {
             let cost = rollout.won.unwrap_or(f32::INFINITY);
             let cost = measure.progress.cost(&rollout.sim).min(cost);
             if self.next == 0 {
-                self.own = cost;
                 self.own_d = measure.object.at(rollout.sim.workpiece_pose(0).0);
-                self.best_cost = self.own - c.margin;
+                self.best_cost = cost - c.margin;
                 let d = measure.object.at(self.sim.workpiece_pose(0).0);
-                let stalled = self.at.saturating_sub(self.best.1) >= c.stall_ticks || d > self.best.0 + c.regress_m;
-                self.pushes = Some(stalled || self.own_d > d + c.guard_m);
+                self.pushes = Some(c.stalled(self.at, d, self.best) || self.own_d > d + c.guard_m);
             } else if cost < self.best_cost {
                 self.best_cost = cost;
                 self.chosen = Some(PUSHES[self.next - 1]);
             }
             self.next += 1;
-            self.done = self.next > PUSHES.len() || self.pushes == Some(false);
         }
         spent
     }
