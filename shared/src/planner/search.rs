@@ -103,30 +103,30 @@ pub fn plan(
     options: Options,
     stop: &(dyn Fn(f64) -> bool + Sync),
 ) -> Result<Found, GameError> {
-    let mut best: Option<(Found, f32, Option<Action>)> = None;
+    let mut best: Option<(Found, Option<Action>)> = None;
     let (mut candidates, mut simulated, mut decisions) = (0, 0, 0);
     let searches = schedule(options);
     for (i, attempt) in searches.iter().enumerate() {
         // The i-th search may run until its share of a wall-clock budget is spent.
         let part = (i + 1) as f64 / searches.len() as f64;
-        let (found, cost, last) = search(game, parameter, variant, seed, *attempt, &|| stop(part))?;
+        let (found, last) = search(game, parameter, variant, seed, *attempt, &|| stop(part))?;
         candidates += found.candidates;
         simulated += found.simulated_ticks;
         decisions += found.decisions;
         let better = match &best {
             None => true,
-            Some((b, b_cost, _)) => match (found.won(), b.won()) {
+            Some((b, _)) => match (found.won(), b.won()) {
                 (true, true) => found.run.tick() < b.run.tick(),
                 (true, false) => true,
                 (false, true) => false,
-                (false, false) => cost < *b_cost,
+                (false, false) => found.left < b.left,
             },
         };
         if better {
-            best = Some((found, cost, last));
+            best = Some((found, last));
         }
     }
-    let (mut found, _, last) = best.expect("a schedule has searches");
+    let (mut found, last) = best.expect("a schedule has searches");
     let before = found.simulated_ticks;
     if let Some(last) = last {
         play_on(&mut found, last);
@@ -136,8 +136,8 @@ pub fn plan(
     Ok(found)
 }
 
-/// One beam search; the found trial, its progress cost where it ended and, if it is still
-/// running, the action it last held.
+/// One beam search; the found trial (its progress cost where it ended in `left`) and, if it
+/// is still running, the action it last held.
 fn search(
     game: &GameDefinition,
     parameter: &ParameterValue,
@@ -145,7 +145,7 @@ fn search(
     seed: u64,
     options: Options,
     stop: &(dyn Fn() -> bool + Sync),
-) -> Result<(Found, f32, Option<Action>), GameError> {
+) -> Result<(Found, Option<Action>), GameError> {
     let sim = Simulation::for_trial(game, parameter, variant, seed)?;
     let progress = Progress::of(sim.scene());
     let all = actions::all(sim.scene().input);
@@ -184,15 +184,22 @@ fn search(
                     decisions,
                     left: f32::NEG_INFINITY,
                 },
-                f32::NEG_INFINITY,
                 None,
             ));
         }
+        // The first child closer than any trial before it, cloned once.
+        let mut nearer = None;
+        let mut nearest = closest.as_ref().map_or(f32::INFINITY, |b| b.cost);
+        for (i, child) in children.iter().enumerate() {
+            if child.cost < nearest || (closest.is_none() && nearer.is_none()) {
+                (nearest, nearer) = (child.cost, Some(i));
+            }
+        }
+        if let Some(i) = nearer {
+            closest = Some(children[i].clone());
+        }
         let mut ranked: Vec<(usize, Node)> = Vec::new();
         for (i, child) in children.into_iter().enumerate() {
-            if closest.as_ref().is_none_or(|b| child.cost < b.cost) {
-                closest = Some(child.clone());
-            }
             if child.run.state() == State::Running {
                 ranked.push((i, child));
             }
@@ -210,16 +217,14 @@ fn search(
     // running), else the start.
     let best = closest.unwrap_or_else(|| beam.swap_remove(0));
     let last = (best.run.state() == State::Running).then_some(best.last);
-    let (best, cost) = (best.run, best.cost);
     Ok((
         Found {
-            run: best,
+            run: best.run,
             candidates,
             simulated_ticks: simulated,
             decisions,
-            left: cost,
+            left: best.cost,
         },
-        cost,
         last,
     ))
 }
