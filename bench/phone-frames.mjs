@@ -39,7 +39,7 @@ const PAGES = {
   'robot-positioning': { path: '/sandbox/robot-positioning?parameter=10', hold: 'key' },
   foraging: { path: '/sandbox/foraging?parameter=attractive', hold: 'mouse' },
   watch: { path: '/watch', hold: 'none' },
-  // The lookahead preset: its look-ahead runs inside one tick, so its frames show the bursts.
+  // The lookahead preset: its look-ahead's simulations, spread over the ticks, show in the frames.
   'watch-lookahead': { path: '/watch?preset=lookahead', hold: 'none' },
 };
 const pages = option('pages', Object.keys(PAGES).join(',')).split(',');

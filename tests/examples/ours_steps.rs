@@ -26,6 +26,7 @@ fn main() {
     let scene = scene_for(&c);
     let planner = SolvedPlanner::for_scene(&scene, &c).unwrap();
     let threads: usize = env("THREADS").unwrap_or(2);
+    let trace: u32 = env("TRACE").unwrap_or(0);
     let next = AtomicU64::new(0);
     let res = std::sync::Mutex::new(Vec::new());
     let (ticks, ahead, longest) = (AtomicU64::new(0), AtomicU64::new(0), AtomicU64::new(0));
@@ -40,7 +41,6 @@ fn main() {
                 // run_journal's loop, keeping the autopilot to read the look-ahead's cost.
                 let pilot = Autopilot::with_planner(c.clone(), planner.clone());
                 let mut run = AiRun::new(scene_for(&c), pilot, first + i, c.timeout_ticks);
-                let trace: u32 = env("TRACE").unwrap_or(0);
                 loop {
                     let tick_start = std::time::Instant::now();
                     let done = run.step(None).is_some();

@@ -6,6 +6,13 @@
 
 use swarm_core::controller::config::{ControllerConfig, ObjectShape};
 
+/// `*v` replaced by the variable `key`, where it is set.
+fn set<T: std::str::FromStr>(v: &mut T, key: &str) {
+    if let Some(x) = env(key) {
+        *v = x;
+    }
+}
+
 /// The environment variable `key` parsed, if it is set and parses.
 pub fn env<T: std::str::FromStr>(key: &str) -> Option<T> {
     std::env::var(key).ok().and_then(|v| v.parse().ok())
@@ -13,45 +20,26 @@ pub fn env<T: std::str::FromStr>(key: &str) -> Option<T> {
 
 /// `config` with every override the environment sets.
 pub fn from_env(mut c: ControllerConfig) -> ControllerConfig {
-    if let Some(v) = env("RHO0") {
-        c.rho0 = v;
-    }
+    set(&mut c.rho0, "RHO0");
     if let Some(v) = env::<u32>("RGLIMIT") {
         c.regather_limit_ticks = (v != 0).then_some(v);
     }
     if let Some(v) = env::<u8>("FALLBACK") {
         c.empty_region_fallback = v == 1;
     }
-    if let Some(v) = env("ROBOTS") {
-        c.robot_count = v;
-    }
-    if let Some(v) = env("NOISE") {
-        c.noise_w = v;
-    }
+    set(&mut c.robot_count, "ROBOTS");
+    set(&mut c.noise_w, "NOISE");
     if let Some(mut la) = c.lookahead {
-        let set = |v: &mut u32, key| {
-            if let Some(x) = env(key) {
-                *v = x;
-            }
-        };
         set(&mut la.stall_ticks, "LA_STALL");
         set(&mut la.period_ticks, "LA_PERIOD");
         set(&mut la.hold_ticks, "LA_HOLD");
         set(&mut la.horizon_ticks, "LA_HORIZON");
         set(&mut la.episode_ticks, "LA_EPISODE");
         set(&mut la.cooldown_ticks, "LA_COOLDOWN");
-        if let Some(v) = env("LA_GUARD") {
-            la.guard_m = v;
-        }
-        if let Some(v) = env("LA_MARGIN") {
-            la.margin = v;
-        }
-        if let Some(v) = env("LA_PROGRESS") {
-            la.progress_m = v;
-        }
-        if let Some(v) = env("LA_REGRESS") {
-            la.regress_m = v;
-        }
+        set(&mut la.guard_m, "LA_GUARD");
+        set(&mut la.margin, "LA_MARGIN");
+        set(&mut la.progress_m, "LA_PROGRESS");
+        set(&mut la.regress_m, "LA_REGRESS");
         c.lookahead = (la.stall_ticks != 0).then_some(la);
     }
     if let Ok(name) = std::env::var("SHAPE") {

@@ -155,14 +155,19 @@ fn wins_varying_control_with_the_attractive_law() {
     assert!(found.run.tick() < 60 * 60, "{}", found.run.tick());
 }
 
+/// A 2017 game by its name (experiment files, registered once).
+fn experiment_2017(name: &str) -> &'static GameDefinition {
+    swarm_tests::register_2017_experiments()
+        .into_iter()
+        .find(|g| g.name == name)
+        .unwrap()
+}
+
 /// A 2017 game, an experiment file: the peg pushed through the wall's hole by 40 robots
 /// (the fixture's hand-tuned planner took 42.5 s).
 #[test]
 fn wins_peg_in_hole_with_forty_robots() {
-    let game = swarm_tests::register_2017_experiments()
-        .into_iter()
-        .find(|g| g.name == "peg-in-hole")
-        .unwrap();
+    let game = experiment_2017("peg-in-hole");
     let options = Options {
         candidates: 15_000,
         ..Options::default()
@@ -175,10 +180,7 @@ fn wins_peg_in_hole_with_forty_robots() {
 /// ends it, so the measure is the robots still in the field and their way home.
 #[test]
 fn wins_predator_with_the_global_law() {
-    let game = swarm_tests::register_2017_experiments()
-        .into_iter()
-        .find(|g| g.name == "predator")
-        .unwrap();
+    let game = experiment_2017("predator");
     let options = Options {
         candidates: 3_000,
         ..Options::default()
