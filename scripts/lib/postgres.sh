@@ -329,7 +329,8 @@ _pg_discard() {
 
 # The EXIT trap, once per shell: the script's own EXIT trap first (it stops the servers that
 # use the database), then ours; with errexit off, so that a failing step of theirs does not
-# leave the cluster running.
+# leave the cluster running. Theirs sees the script's exit status in `$?` (stages.sh prints
+# it), so it is restored after `set +e`, which would otherwise leave 0 there.
 _pg_register_exit_trap() {
   if [ "${_SWARM_PG_TRAP_SHELL:-}" = "$BASHPID" ]; then
     return 0
@@ -342,7 +343,9 @@ _pg_register_exit_trap() {
     previous="${words[2]}"
   fi
   # shellcheck disable=SC2064 # the script's trap is expanded now, on purpose
-  trap "set +e
+  trap "_swarm_pg_exit_status=\$?
+set +e
+(exit \$_swarm_pg_exit_status)
 ${previous}
 stop_postgres_cluster" EXIT
   _SWARM_PG_TRAP_SHELL="$BASHPID"

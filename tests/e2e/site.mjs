@@ -60,9 +60,10 @@
 //
 // Uses the server binary target/debug/swarmcontrol and target/debug/examples/keyboard_win
 // (both built by `cargo test --workspace --no-run`; $SWARMCONTROL_BIN, $KEYBOARD_WIN), and
-// Debian's Chromium (/usr/bin/chromium, or $CHROMIUM). About 2 minutes, most of it the two
-// "Varying number" wins (the autopilot's plan, 5–30 s natively, and some 6,000–11,000 ticks
-// played in the page).
+// Debian's Chromium (/usr/bin/chromium, or $CHROMIUM). About 75 s with the fixed seeds
+// (`--seeds-from`, below); with `--seeds-from random` 2–6 minutes, most of it the two
+// "Varying number" wins (the autopilot's plan, up to a minute natively at large N, and some
+// 6,000–13,000 ticks played in the page and replayed by the debug server).
 //   (cd tests/e2e && npm ci) && node tests/e2e/site.mjs
 import { execFile } from 'node:child_process';
 import fs from 'node:fs';
@@ -112,6 +113,13 @@ const option = (name) => {
   return i >= 0 ? args[i + 1] : null;
 };
 const databaseUrl = option('--database-url');
+// The debug server's drawn seeds in order from this one (SWARMCONTROL_TEST_SEEDS_FROM,
+// docs/testing.md): every run is assigned the same levels and layouts, so its path and its
+// time are not chance. From 34 the desktop's visitor is assigned N = 30 and the phone's
+// N = 38, both won by the autopilot at the first participant. `--seeds-from random` draws
+// them as a deployment does (any N, and a new participant when a level cannot be won).
+const seedsFrom = option('--seeds-from') ?? '34';
+const seedEnv = seedsFrom === 'random' ? {} : { SWARMCONTROL_TEST_SEEDS_FROM: seedsFrom };
 const storePass = option('--pass') === 'store';
 const store = databaseUrl ? databaseUrl.split(':')[0] : 'sqlite';
 // The store pass's screenshots beside the first pass's, not over them.
@@ -426,14 +434,14 @@ async function winVaryingNumber(visit, kind) {
     'expected the verified win to fill one star of Varying number on the landing',
   );
   await landing.close();
-  // The winner's page stays open for its replay (won.page; won.winner, another
+  // The winner's page stays open for its replay and withdrawal (won.page; won.winner, another
   // participant's context, is closed after it).
   const winner = others.find((o) => o.page === page) || null;
   for (const other of others) {
     checkClean(other.page, 'while looking for a level the autopilot can win');
     if (other !== winner) await other.context.close();
   }
-  return { n: s.parameter, ticks: record.completion_ticks, participants: others.length + 1, id: end.saved_id, page, winner };
+  return { n: s.parameter, seed: s.seed, ticks: record.completion_ticks, participants: others.length + 1, id: end.saved_id, page, winner };
 }
 
 /** Whether the trial `id` is stored (its sender may read it) within `ms`. */
@@ -568,7 +576,6 @@ async function replayOfWin(kind, won) {
   await replayMatches(page, { ticks: won.ticks, end: 'won' });
   await shot(page, `${kind}-replay-scrubbed`);
   checkClean(page, 'watching the replay');
-  if (won.winner) await won.winner.context.close();
 }
 
 /** The automatic controller's stored run replayed, and the controller racing beside it. */
@@ -752,13 +759,17 @@ async function resultsPage({ page }, kind) {
  * id, no stars, consent asked before a game). Last of the desktop steps: it deletes this
  * visitor's trials.
  */
-async function withdrawal({ context, page }, kind, won) {
+/**
+ * The withdrawal of the participant who won Varying number (`winner`): the visitor's own, or
+ * another's when the autopilot could not win the visitor's level. Never a participant who
+ * only saw overviews: they have no trials to list (on the store pass no other step gives
+ * the visitor any).
+ */
+async function withdrawal({ context, page }, kind) {
   const participant = async () => (await context.cookies()).find((c) => c.name === 'participant')?.value;
   await page.goto(`${server.base}/`);
   const before = await participant();
-  // The Varying number win is this visitor's when the autopilot won its own level (else
-  // another participant's, whose star winVaryingNumber checked).
-  if (!won.winner) check(await page.locator('.star.filled').count() > 0, 'expected the stars of the wins before the withdrawal');
+  check(await page.locator('.star.filled').count() > 0, 'expected the stars of the wins before the withdrawal');
   await Promise.all([page.waitForNavigation(), page.locator('footer a[href="/my-data"]').click()]);
   check(new URL(page.url()).pathname === '/my-data', `expected the footer's link to reach /my-data, got ${page.url()}`);
   const text = await page.locator('section.my-data').innerText();
@@ -788,7 +799,7 @@ async function withdrawal({ context, page }, kind, won) {
 
 try {
   check(fs.existsSync(keyboardWin), `expected the keyboard autopilot at ${keyboardWin}: cargo test --workspace --no-run builds it`);
-  server = await startServer(dir, ['--import-legacy', legacyExport, '--experiments', path.join(repo, 'experiments')], databaseUrl);
+  server = await startServer(dir, ['--import-legacy', legacyExport, '--experiments', path.join(repo, 'experiments')], databaseUrl, seedEnv);
   browser = await launchBrowser();
   for (const kind of storePass ? ['desktop'] : ['desktop', 'phone']) {
     const visit = await visitor(kind);
@@ -799,7 +810,7 @@ try {
     await step(`${on}: a key pressed while the module loads starts the trial`, visit, () => earlyKey(visit));
     await step(`${on}: Varying number won with key events, saved and verified`, visit, async () => {
       won = await winVaryingNumber(visit, kind);
-      console.log(`   N = ${won.n}, won in ${won.ticks} ticks (participants tried: ${won.participants})`);
+      console.log(`   N = ${won.n}, seed ${won.seed}, won in ${won.ticks} ticks (participants tried: ${won.participants})`);
     });
     await step(`${on}: the won trial's replay from the end screen: the win at its tick and hash, a scrub, the views`, visit, () => replayOfWin(kind, won));
     if (!storePass) {
@@ -828,15 +839,20 @@ try {
     }
     await step(`${on}: the results page shows its ANOVA and plots`, visit, () => resultsPage(visit, kind));
     if (kind === 'desktop') {
-      await step(`${on}: /my-data from the footer, the withdrawal confirmed, then a fresh visitor`, visit, () => withdrawal(visit, kind, won));
+      await step(`${on}: /my-data from the footer, the withdrawal confirmed, then a fresh visitor`, visit, () => withdrawal(won.winner ?? visit, kind));
+    }
+    if (won.winner) {
+      checkClean(won.winner.page, "on the winner's pages (the replay, the withdrawal)");
+      await won.winner.context.close();
     }
     await visit.context.close();
   }
   console.log(`All ${passed.length} browser steps passed on ${store} in ${((Date.now() - started) / 1000).toFixed(1)} s; screenshots in tests/e2e/screenshots/`);
 } catch (e) {
+  // The failure last: a CI log that keeps only its tail still shows it.
+  if (server) console.error(`server log (tail):\n${server.log().slice(-1500)}`);
   console.error(`FAILED after: ${passed.join('; ') || 'nothing'}`);
   console.error(e instanceof Failure ? e.message : e);
-  if (server) console.error(`server log (tail):\n${server.log().slice(-1500)}`);
   process.exitCode = 1;
 } finally {
   if (browser) await browser.close();

@@ -151,7 +151,29 @@ fn ai_controller(game: &GameDefinition, name: &str) -> Result<&'static str, Tria
 /// A seed from the OS generator: players must not be able to predict, and pick, their
 /// layouts. MAX_SEED + 1 is a power of two, so masking keeps the draw uniform.
 fn drawn_seed() -> Result<u64, TrialError> {
+    #[cfg(debug_assertions)]
+    if let Some(seed) = test_seed() {
+        return Ok(seed);
+    }
     Ok(getrandom::u64().map_err(|e| TrialError::Internal(e.to_string()))? & MAX_SEED)
+}
+
+/// Debug builds only (the ones `cargo test` runs): with `SWARMCONTROL_TEST_SEEDS_FROM=S` the
+/// drawn seeds are S, S + 1, S + 2 … in the order the starts come, so the browser suite, one
+/// start at a time, draws the same levels and layouts on every run and its time is not
+/// chance (docs/testing.md). A release build, the one `scripts/serve` and a deployment
+/// run, has no such switch.
+#[cfg(debug_assertions)]
+fn test_seed() -> Option<u64> {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    use std::sync::OnceLock;
+    static NEXT: OnceLock<Option<AtomicU64>> = OnceLock::new();
+    let next = NEXT.get_or_init(|| {
+        let from = std::env::var("SWARMCONTROL_TEST_SEEDS_FROM").ok()?;
+        let from = from.parse::<u64>().expect("SWARMCONTROL_TEST_SEEDS_FROM is a seed");
+        Some(AtomicU64::new(from))
+    });
+    next.as_ref().map(|n| n.fetch_add(1, Ordering::Relaxed) & MAX_SEED)
 }
 
 /// A level drawn from the trial's seed: balanced or uniform, as `draw` says for `game`.

@@ -34,11 +34,12 @@ export function check(condition, message) {
 /**
  * Starts the server (`./server.mjs`) on a free port and a fresh SQLite database in `dir` (or
  * on `databaseUrl`, a PostgreSQL database of the caller's); resolves
- * to { base, log(), stop() } once it prints its address. Extra flags go after the defaults.
+ * to { base, log(), stop() } once it prints its address. Extra flags go after the defaults;
+ * `env` is added to its environment.
  */
-export async function startServer(dir, extra = [], databaseUrl = null) {
+export async function startServer(dir, extra = [], databaseUrl = null, env = {}) {
   try {
-    return await startRealServer({ database: path.join(dir, 'e2e.db'), databaseUrl, flags: extra });
+    return await startRealServer({ database: path.join(dir, 'e2e.db'), databaseUrl, flags: extra, env });
   } catch (e) {
     throw new Failure(e.message);
   }

@@ -29,7 +29,7 @@ function installCleanup() {
  * Starts `swarmcontrol serve` on 127.0.0.1:`port` (0: a free port) with the SQLite file
  * `database` (created if missing), or the store at `databaseUrl` when given, and the static
  * files of `staticDir`; `flags` go after the
- * defaults. Resolves once the server prints its address, to
+ * defaults, `env` beside this process's environment. Resolves once the server prints its address, to
  * { addr, base, port, log(), stop(), kill() }: `log()` is the tail of its stderr, `stop()`
  * ends it with SIGTERM (a clean shutdown), `kill()` with SIGKILL (a crash), each awaited.
  * Rejects if it exits first or prints no address within `listenTimeoutMs`.
@@ -40,6 +40,7 @@ export async function startServer({
   port = 0,
   staticDir = path.join(repo, 'static'),
   flags = [],
+  env = {},
   listenTimeoutMs = 60000,
 }) {
   installCleanup();
@@ -56,7 +57,7 @@ export async function startServer({
       '--replay-ticks-per-address', '0',
       ...flags,
     ],
-    { stdio: ['ignore', 'pipe', 'pipe'] },
+    { stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env, ...env } },
   );
   running.add(child);
   child.once('exit', () => running.delete(child));
