@@ -97,6 +97,26 @@ fn wins_robot_positioning_with_one_two_and_four_robots() {
     wins(game, ParameterValue::Integer(4), 1, options);
 }
 
+/// The S-maze at 100 robots with Brownian noise (the view, the level, changes only what a
+/// person sees). Seed 3 at the default beam: seeds 1 and 2 stop 2.47 and 3.39 short at 15 000
+/// candidates, and seed 7 needs a beam of 12 (docs/planner.md).
+#[test]
+fn wins_varying_visualization_at_seed_three() {
+    let options = Options {
+        candidates: 15_000,
+        ..Options::default()
+    };
+    let found = wins(
+        games::find("varying-visualization").unwrap(),
+        ParameterValue::Choice("mean".into()),
+        3,
+        options,
+    );
+    // 123.35 s (7401 ticks) with 13 904 candidates; the fixture's hand-tuned planner took
+    // 24.8 s on seed 7. Within the game's limit, and two and a half minutes.
+    assert!(found.run.tick() < 150 * 60, "{}", found.run.tick());
+}
+
 /// The block pyramid (three goals on the short wall's far side) with the global pointer
 /// law: every block round the wall, one stage at a time, the placed ones kept placed.
 #[test]
