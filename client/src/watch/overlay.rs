@@ -118,10 +118,20 @@ pub fn marks(pilot: &Autopilot, decision: &Decision, object: Vec2, on: Toggles) 
     if on.control {
         m.control = Some(Arrow {
             from: decision.mean,
-            to: decision.mean + decision.u / PUSH_FORCE * CONTROL_UNITS_PER_FORCE,
+            to: decision.mean + given(pilot, decision) * CONTROL_UNITS_PER_FORCE,
         });
     }
     m
+}
+
+/// The input the swarm is given, in units of full force: the look-ahead's push while one is
+/// in force (the lookahead preset), else the decision's u. The arrow shows what moves the
+/// robots, not what the controller would have done.
+fn given(pilot: &Autopilot, decision: &Decision) -> Vec2 {
+    pilot
+        .lookahead()
+        .and_then(|l| l.push())
+        .unwrap_or(decision.u / PUSH_FORCE)
 }
 
 /// The mode as the page names it.
@@ -273,6 +283,32 @@ mod tests {
         assert_eq!(marks(&pilot, &failed, object, Toggles::ALL_ON), Marks::default());
         assert_eq!(mode_name(DecisionMode::Variance), "Gather (variance)");
         assert_eq!(mode_id(DecisionMode::Regather), "regather");
+    }
+
+    /// Under the lookahead preset, while a push is in force the control arrow is the push
+    /// (full force, 2 units long), not the controller's u it replaces.
+    #[test]
+    fn the_control_arrow_is_the_lookaheads_push_while_one_is_in_force() {
+        let settings = WatchSettings {
+            preset: swarm_core::controller::config::Preset::Lookahead,
+            seed: 8,
+            ..WatchSettings::default()
+        };
+        let p = settings.prepare().unwrap();
+        let mut pilot = Autopilot::for_scene(&p.scene, p.config.clone()).unwrap();
+        let mut sim = Simulation::new(p.scene, settings.seed);
+        let push = (0..6000).find_map(|_| {
+            sim.step(pilot.input());
+            pilot.observe(&sim);
+            pilot.lookahead().unwrap().push()
+        });
+        let push = push.expect("the look-ahead pushes on seed 8 within 100 s");
+        let d = *pilot.decision().unwrap();
+        assert_ne!(d.u / PUSH_FORCE, push, "the push replaces the controller's u");
+        let arrow = marks(&pilot, &d, sim.workpiece_pose(0).0, Toggles::ALL_ON)
+            .control
+            .unwrap();
+        assert_eq!(arrow.to - arrow.from, push * CONTROL_UNITS_PER_FORCE);
     }
 
     #[test]
