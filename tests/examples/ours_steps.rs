@@ -52,7 +52,7 @@ fn main() {
                     if trace > 0 && sim.tick().is_multiple_of(trace) {
                         let (o, m) = (sim.workpiece_pose(0).0, sim.swarm_moments().unwrap().mean);
                         let d = run.pilot().decision().unwrap();
-                        let push = run.pilot().lookahead().and_then(|l| l.push());
+                        let push = run.pilot().push();
                         eprintln!(
                             "t {:6.1} object ({:5.2}, {:5.2}) mean ({:5.2}, {:5.2}) {:?} push {:?}",
                             sim.tick() as f32 / 60.0,

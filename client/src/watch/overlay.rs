@@ -128,10 +128,7 @@ pub fn marks(pilot: &Autopilot, decision: &Decision, object: Vec2, on: Toggles) 
 /// in force (the lookahead preset), else the decision's u. The arrow shows what moves the
 /// robots, not what the controller would have done.
 fn given(pilot: &Autopilot, decision: &Decision) -> Vec2 {
-    pilot
-        .lookahead()
-        .and_then(|l| l.push())
-        .unwrap_or(decision.u / PUSH_FORCE)
+    pilot.push().unwrap_or(decision.u / PUSH_FORCE)
 }
 
 /// The mode as the page names it.
@@ -300,7 +297,7 @@ mod tests {
         let push = (0..6000).find_map(|_| {
             sim.step(pilot.input());
             pilot.observe(&sim);
-            pilot.lookahead().unwrap().push()
+            pilot.push()
         });
         let push = push.expect("the look-ahead pushes on seed 8 within 100 s");
         let d = *pilot.decision().unwrap();

@@ -62,7 +62,7 @@ impl Autopilot {
     /// This tick's input: the last decision's u in units of the robots' full force (the
     /// push force Kp·1 is full force), or nothing before the first decision.
     pub fn input(&self) -> ControlInput {
-        if let Some(push) = self.lookahead.as_ref().and_then(|l| l.push()) {
+        if let Some(push) = self.push() {
             return ControlInput::force(push);
         }
         let u = self.last.map_or(Vec2::ZERO, |d| d.u);
@@ -91,6 +91,12 @@ impl Autopilot {
             self.lookahead = Some(lookahead);
         }
         self.last.as_ref().expect("just set")
+    }
+
+    /// The look-ahead's push in force, which replaces the last decision's u as the input
+    /// (the `lookahead` preset), in units of full force.
+    pub fn push(&self) -> Option<Vec2> {
+        self.lookahead.as_ref().and_then(|l| l.push())
     }
 
     /// The look-ahead, in the `lookahead` preset.
