@@ -756,14 +756,11 @@ async function resultsPage({ page }, kind) {
 /**
  * /my-data from the footer: the participant's id and trials; the withdrawal confirmed by its
  * checkbox; afterwards the cookies are cleared and the landing is a fresh visitor's (a new
- * id, no stars, consent asked before a game). Last of the desktop steps: it deletes this
- * visitor's trials.
- */
-/**
- * The withdrawal of the participant who won Varying number (`winner`): the visitor's own, or
- * another's when the autopilot could not win the visitor's level. Never a participant who
- * only saw overviews: they have no trials to list (on the store pass no other step gives
- * the visitor any).
+ * id, no stars, consent asked before a game). Last of the desktop steps: it deletes the
+ * trials of the participant it is given, the one who won Varying number (the visitor, or
+ * another when the autopilot could not win the visitor's level). Never a participant who
+ * only saw overviews: they have no trials to list, and on the store pass no other step
+ * gives the visitor any.
  */
 async function withdrawal({ context, page }, kind) {
   const participant = async () => (await context.cookies()).find((c) => c.name === 'participant')?.value;

@@ -28,8 +28,8 @@ function installCleanup() {
 /**
  * Starts `swarmcontrol serve` on 127.0.0.1:`port` (0: a free port) with the SQLite file
  * `database` (created if missing), or the store at `databaseUrl` when given, and the static
- * files of `staticDir`; `flags` go after the
- * defaults, `env` beside this process's environment. Resolves once the server prints its address, to
+ * files of `staticDir`; `flags` go after the defaults, `env` beside this process's
+ * environment. Resolves once the server prints its address, to
  * { addr, base, port, log(), stop(), kill() }: `log()` is the tail of its stderr, `stop()`
  * ends it with SIGTERM (a clean shutdown), `kill()` with SIGKILL (a crash), each awaited.
  * Rejects if it exits first or prints no address within `listenTimeoutMs`.
