@@ -14,16 +14,17 @@
 //
 //   source scripts/lib/toolchain.sh && build_wasm_bundle && cargo build -p swarm-server
 //   node bench/page-weight.mjs [--runs 5] [--wasm-opt] [--json out.json]
-//                              [--link slow] [--device desktop|phone] [--repeat]
+//                              [--link slow] [--device desktop|phone] [--repeat [window]]
 //
 // --link slow loads over DevTools' network emulation of a slow mobile link (1.6 Mbit/s
 // down, 0.75 up, 150 ms latency: Lighthouse's "slow 4G"), the link of issue 22; --device
 // phone in a 390 × 844 viewport at devicePixelRatio 3, with touch. --repeat times a second
-// visit instead: each load opens the page, waits for its first frame, closes it and opens
-// it again in the same browser context (its HTTP cache kept), and the second visit is
-// timed; the table says which static files that visit still fetched over the network
-// (transferSize above 0: a download, or a revalidation answered 304) rather than from the
-// browser's cache.
+// visit instead: each load opens the page, waits for its first frame, and loads it again in
+// the same tab, as the end screen's "Play again" does (`--repeat window`: closes it and
+// opens it in a new window of the same browser context, which adds the new window's
+// renderer process); the HTTP cache is kept, the second visit is timed, and the table says
+// which static files that visit still fetched over the network (transferSize above 0: a
+// download, or a revalidation answered 304) rather than from the browser's cache.
 //
 // bench/browser.sh builds what it needs and runs this and bench/browser-frames.mjs.
 import { execFileSync } from 'node:child_process';
@@ -43,7 +44,8 @@ const withWasmOpt = args.includes('--wasm-opt');
 const jsonOut = option('json', null);
 const link = option('link', 'local');
 const device = option('device', 'desktop');
-const repeat = args.includes('--repeat');
+// null, 'tab' (--repeat) or 'window' (--repeat window).
+const repeat = args.includes('--repeat') ? (option('repeat', 'tab') === 'window' ? 'window' : 'tab') : null;
 const LINKS = {
   local: null,
   slow: { offline: false, latency: 150, downloadThroughput: (1.6e6 / 8) | 0, uploadThroughput: (0.75e6 / 8) | 0 },
@@ -117,27 +119,33 @@ async function firstFrame(browser, base, pagePath) {
       // Consent over HTTP (the context's cookie jar), so the page load is the first of ours.
       await giveConsent(context, base);
     }
+    const errors = [];
     const open = async () => {
       const page = await context.newPage();
-      const errors = [];
       page.on('pageerror', (e) => errors.push(e.message));
       if (LINKS[link]) {
         const cdp = await context.newCDPSession(page);
         await cdp.send('Network.enable');
         await cdp.send('Network.emulateNetworkConditions', LINKS[link]);
       }
+      return page;
+    };
+    const load = async (page) => {
       await page.goto(`${base}${pagePath}`);
       try {
         await page.waitForFunction(() => performance.getEntriesByName('swarmcontrol:first-frame').length > 0, null, { timeout: 60000, polling: 20 });
       } catch {
         throw new Error(`${pagePath}: no first frame within 60 s (${errors.join('; ') || 'no page error'})`);
       }
-      return page;
     };
     let page = await open();
-    if (repeat) {
+    await load(page);
+    if (repeat === 'window') {
       await page.close();
       page = await open();
+      await load(page);
+    } else if (repeat === 'tab') {
+      await load(page); // "Play again": the page again, in its own tab
     }
     return await page.evaluate((wasm) => {
       const nav = performance.getEntriesByType('navigation')[0];
@@ -200,7 +208,10 @@ try {
     for (const v of variants) console.log(`| ${v.variant} | ${kb(v.raw)} | ${kb(v.gz)} | ${kb(v.br)} |`);
   }
   const over = link === 'slow' ? 'over the slow link (1.6 Mbit/s, 150 ms)' : 'localhost';
-  const cache = repeat ? 'repeat visit (the second load in a context, its cache kept)' : 'cold cache (fresh context)';
+  const cache = {
+    tab: 'repeat visit (the page loaded again in its tab, as "Play again" does)',
+    window: 'repeat visit in a new window (the second load in a context, its cache kept)',
+  }[repeat] ?? 'cold cache (fresh context)';
   console.log(`\nFirst frame, ${over}, ${device}, ${cache}, ${runs} loads each, Chromium ${env.chromium} headless, ${env.cpu}; ms from navigation start:\n`);
   console.log('| page | first frame median | slowest | DOMContentLoaded median | start scene still received (median) | wasm fetched (median) | wasm on the wire | wasm requests | requests | bytes on the wire |');
   console.log('|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|');

@@ -7,22 +7,16 @@ import path from 'node:path';
 import { createRequire } from 'node:module';
 
 import { repo, startServer as startRealServer } from '../../tests/e2e/lib/server.mjs';
+import { CHROMIUM_ARGS as TEST_ARGS, chromiumPath } from '../../tests/e2e/lib/harness.mjs';
 
 export { repo };
 const require = createRequire(path.join(repo, 'tests/e2e/package.json'));
 export const { chromium } = require('playwright-core');
 
-export const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
-export const CHROMIUM_ARGS = [
-  '--headless',
-  '--no-sandbox',
-  '--disable-gpu',
-  '--disable-background-networking',
-  '--disable-component-update',
-  '--disable-sync',
-  '--no-first-run',
-  '--disable-quic',
-];
+// The browser tests' Chromium and flags, headless and without QUIC (the emulated links
+// throttle TCP).
+export { chromiumPath };
+export const CHROMIUM_ARGS = [...TEST_ARGS, '--headless', '--disable-quic'];
 
 // The browser tests' desktop window and phone (390 × 844 CSS px at 3×, touch), as the
 // benchmarks' `--device`s.

@@ -264,7 +264,7 @@ pub fn parse_page_start<'de, J: Deserializer<'de>>(answer: PageStart<J>) -> Resu
     }
 }
 
-/// Awaits the play page's trial request (the promise of `requestTrial`) and takes its
+/// Awaits the play page's trial request (the promise `trial-start.js` made) and takes its
 /// answer over as the object the script parsed: read from it, not parsed again.
 pub async fn started_trial(request: js_sys::Promise) -> Result<Started, String> {
     let answer = JsFuture::from(request).await.map_err(|e| js_error_text(&e))?;

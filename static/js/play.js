@@ -1,12 +1,12 @@
-// Entry point of the play page: asks for the trial and loads the wasm client side by side,
-// then starts the trial on the canvas. Everything else (simulation, drawing, keyboard,
-// saving) happens in Rust.
+// Entry point of the play page: loads the wasm client while the trial the page asked for
+// (trial-start.js, first in the head) is on its way, then starts the trial on the canvas.
+// Everything else (simulation, drawing, keyboard, saving) happens in Rust.
 
 import { boot } from "./boot.js";
 import { keepEarlyKeys } from "./early-keys.js";
-import { requestTrial } from "./trial-start.js";
 
-const trial = requestTrial(document.getElementById("game-canvas"));
+// The sandbox asks for none (its page has no settings, so trial-start.js made no request).
+const trial = window.swarmControlTrialRequest ?? null;
 let steered = () => {};
 const early = keepEarlyKeys(() => steered());
 

@@ -6,7 +6,7 @@ use crate::static_names::url;
 
 /// A complete page titled `title` (plain text) around `body`.
 pub fn page(title: &str, body: Markup) -> Markup {
-    shell(title, html! {}, body)
+    shell(title, html! {}, html! {}, body)
 }
 
 /// Which build of the wasm client a page runs (scripts/lib/toolchain.sh builds both).
@@ -35,13 +35,14 @@ impl Bundle {
 /// `client-module`), so the bundle is named here only; every name is the file's hashed one
 /// (`crate::static_names`), so a repeat visit finds them all in the browser's cache; the module's preload matches its
 /// fetch (same URL, CORS mode, same-origin credentials), so it is downloaded once.
-pub fn game_page(title: &str, bundle: Bundle, body: Markup) -> Markup {
+/// `first` opens the head, before the stylesheet (which holds back every script after it):
+/// the play page's trial request (`play::trial_request`).
+pub fn game_page(title: &str, bundle: Bundle, first: Markup, body: Markup) -> Markup {
     let dir = bundle.dir();
     let scripts: &[&str] = match bundle {
         Bundle::Play => &[
             "/static/js/boot.js",
             "/static/js/load-progress.js",
-            "/static/js/trial-start.js",
             "/static/js/early-keys.js",
         ],
         Bundle::Watch => &["/static/js/boot.js", "/static/js/load-progress.js"],
@@ -53,7 +54,7 @@ pub fn game_page(title: &str, bundle: Bundle, body: Markup) -> Markup {
         (client_glue(bundle))
         link rel="preload" id="client-module" href=(url(&format!("{dir}/swarm_client_bg.wasm"))) as="fetch" crossorigin="anonymous";
     };
-    shell(title, head, body)
+    shell(title, first, head, body)
 }
 
 /// The preload link of `bundle`'s glue, whose `href` `boot.js` (and the landing page's
@@ -64,12 +65,13 @@ pub fn client_glue(bundle: Bundle) -> Markup {
     }
 }
 
-fn shell(title: &str, head: Markup, body: Markup) -> Markup {
+fn shell(title: &str, first: Markup, head: Markup, body: Markup) -> Markup {
     html! {
         (DOCTYPE)
         html lang="en" {
             head {
                 meta charset="utf-8";
+                (first)
                 meta name="viewport" content="width=device-width, initial-scale=1";
                 title { (title) " – SwarmControl" }
                 link rel="stylesheet" href=(url("/static/css/site.css"));

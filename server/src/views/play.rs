@@ -33,7 +33,23 @@ pub fn play_page(game: &GameDefinition, input: InputModel) -> Markup {
             " (not recorded)."
         }
     };
-    game_page(game.title, Bundle::Play, game_body(game, input, None, intro))
+    game_page(
+        game.title,
+        Bundle::Play,
+        trial_request(game),
+        game_body(game, input, None, intro),
+    )
+}
+
+/// The head's start on the play page: the start script's settings and the script, which
+/// sends the trial's request while the rest of the page arrives (a classic script, so it
+/// runs at once; it is in the browser's cache on a repeat visit). The sandbox has neither:
+/// its trial is the page's own.
+fn trial_request(game: &GameDefinition) -> Markup {
+    html! {
+        (super::json_script(START_SCRIPT_ID, &StartScript::for_game(game.name)))
+        script src=(crate::static_names::url("/static/js/trial-start.js")) {}
+    }
 }
 
 /// The sandbox page of `game` with settings `s`.
@@ -49,6 +65,7 @@ pub fn sandbox_page(game: &GameDefinition, input: InputModel, s: &Sandbox) -> Ma
     game_page(
         &format!("{} sandbox", game.title),
         Bundle::Play,
+        html! {},
         game_body(game, input, Some(s), intro),
     )
 }
@@ -91,10 +108,6 @@ fn game_body(game: &GameDefinition, input: InputModel, sandbox: Option<&Sandbox>
             }
         }
         (super::loaded_experiments())
-        // The play page's start script asks for its trial with these; the sandbox has none.
-        @if sandbox.is_none() {
-            (super::json_script(START_SCRIPT_ID, &StartScript::for_game(game.name)))
-        }
         script type="module" src=(crate::static_names::url("/static/js/play.js")) {}
     }
 }
@@ -186,8 +199,25 @@ mod tests {
             "{play}"
         );
         assert!(
-            !sandbox().contains(START_SCRIPT_ID),
+            !sandbox().contains(START_SCRIPT_ID) && !sandbox().contains("trial-start.js"),
             "the sandbox asks the server for nothing"
+        );
+    }
+
+    #[test]
+    fn the_trial_is_asked_for_before_the_stylesheet_holds_scripts_back() {
+        let play = play_page(game(), game().input()).into_string();
+        let at = |what: &str| play.find(what).unwrap_or_else(|| panic!("no {what} in {play}"));
+        let script = at(r#"/js/trial-start.js"></script>"#);
+        assert!(
+            at(START_SCRIPT_ID) < script,
+            "the settings are there when the script runs"
+        );
+        assert!(script < at(r#"rel="stylesheet""#), "{play}");
+        let tag = &play[play[..script].rfind("<script").unwrap()..script];
+        assert!(
+            !tag.contains("type=") && !tag.contains("defer") && !tag.contains("async"),
+            "a classic script, run as it is parsed, not after the page: {tag}"
         );
     }
 

@@ -36,6 +36,7 @@ pub fn replay_page(game: &GameDefinition, view: &ReplayView, own: bool, driveabl
     game_page(
         &format!("Replay: {}", game.title),
         Bundle::Watch,
+        html! {},
         html! {
             h1 { "Replay: " (game.title) }
             p class="intro" {

@@ -54,6 +54,7 @@ pub fn watch_page(s: &Settings, worlds: &[&str], limits: &Limits) -> Markup {
     game_page(
         "Watch the AI play",
         Bundle::Watch,
+        html! {},
         html! {
             h1 { "Watch the AI play" }
             p class="intro" {

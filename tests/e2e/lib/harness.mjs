@@ -10,6 +10,10 @@ export { binary, repo } from './server.mjs';
 export const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
 export const shots = path.join(repo, 'tests/e2e/screenshots');
 
+// The omnibox's suggestion popup is a WebUI page that headless Chromium loads in a renderer
+// of its own for every new window, which every `newPage()` is: about 0.4 s of CPU beside the
+// page under test, on these two cores (docs/testing.md, "The browser tests"). A person's
+// browser has its window already; none of our pages needs it.
 export const CHROMIUM_ARGS = [
   '--no-sandbox',
   '--disable-gpu',
@@ -17,6 +21,7 @@ export const CHROMIUM_ARGS = [
   '--disable-component-update',
   '--disable-sync',
   '--no-first-run',
+  '--disable-features=WebUIOmniboxPopup,WebUIOmniboxFullPopup,WebUIOmniboxAimPopup',
 ];
 
 /** A desktop window and a phone (iPhone-12-like: 390×844 CSS pixels at 3×, touch). */
