@@ -7,28 +7,27 @@ targets named after --except. scripts/test runs them itself: the server's again 
 PostgreSQL, the wasm32 ones two at a time.
 """
 
+import argparse
 import json
 import sys
 
 
-def main(argv):
-    if not argv or argv[0].startswith("-"):
-        sys.exit("usage: test_programs.py DIR [--except NAME …]")
-    folder, rest = argv[0], argv[1:]
-    excepted = set(rest[1:]) if rest[:1] == ["--except"] else set()
-    if rest and rest[0] != "--except":
-        sys.exit(f"unknown argument {rest[0]!r}")
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("folder", help="the package's workspace folder: server, tests")
+    parser.add_argument("--except", dest="excepted", nargs="+", default=[], metavar="NAME")
+    args = parser.parse_args()
     for line in sys.stdin:
         m = json.loads(line)
         if (
             m.get("reason") == "compiler-artifact"
             and m.get("executable")
             and m["profile"]["test"]
-            and m["package_id"].split("#")[0].endswith("/" + folder)
-            and m["target"]["name"] not in excepted
+            and m["package_id"].split("#")[0].endswith("/" + args.folder)
+            and m["target"]["name"] not in args.excepted
         ):
             print(m["executable"])
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    main()

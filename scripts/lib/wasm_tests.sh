@@ -1,6 +1,6 @@
 # The wasm32 test programs under Node, two at a time: each runs on one core
 # (wasm-bindgen-test-runner runs a program's tests one after another), so `cargo test`,
-# which runs one program after another, left the second core idle for three minutes.
+# which runs one program after another, left the second core idle for about four minutes.
 # Sourced, not run; needs toolchain.sh (REPO_ROOT, say).
 
 # Builds the wasm32 tests of swarm-tests and runs every program, the largest first (more
