@@ -175,6 +175,25 @@ fn wins_varying_control_with_the_attractive_law() {
     assert!(found.run.tick() < 60 * 60, "{}", found.run.tick());
 }
 
+/// Foraging with the global law: a hundred robots, 45 of the 50 items home. The measure is
+/// the swarm's tour still to go, out to the farthest item the win needs and home; it finds a
+/// win in about 16 s of the game's time (the fixture's person-like player, with the
+/// attractive law, took 301.6 s).
+#[test]
+fn wins_foraging_with_the_global_law() {
+    let options = Options {
+        candidates: 6_000,
+        ..Options::default()
+    };
+    let found = wins(
+        games::find("foraging").unwrap(),
+        ParameterValue::Choice("global".into()),
+        1,
+        options,
+    );
+    assert!(found.run.tick() < 60 * 60, "{}", found.run.tick());
+}
+
 /// A 2017 game by its name (experiment files, registered once).
 fn experiment_2017(name: &str) -> &'static GameDefinition {
     swarm_tests::register_2017_experiments()

@@ -1,20 +1,15 @@
 //! The swarm's way to where it should push from: every robot's geodesic distance to a point
 //! behind a body, around the walls and the body itself (a robot on the far side of a wall,
 //! or in front of the block, is far from behind it, however near the swarm's mean is). The
-//! fields are cached by the half-unit cells of the point and the body, and each is computed
-//! for those cells' centres: a pure function of its key, so which thread fills the cache
-//! first does not change any result.
+//! fields are cached by the half-unit cells of the point and the body ([`FieldCache`]).
 
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use crate::sim::Simulation;
 use crate::Vec2;
 
+use super::field_cache::{half_cell, FieldCache};
 use super::grid::{DistanceField, Free};
-
-/// Fields kept at most; the cache is emptied when full (its contents never change a result).
-const CAPACITY: usize = 512;
 
 type Key = (i32, i32, i32, i32);
 
@@ -23,13 +18,7 @@ pub struct Approach {
     robot_free: Free,
     /// A robot's radius plus the body's reach: how near a robot's centre comes to the body's.
     body_radius: f32,
-    cache: Arc<Mutex<HashMap<Key, Arc<DistanceField>>>>,
-}
-
-/// The half-unit cell a point is in, and that cell's centre.
-fn half_cell(p: Vec2) -> ((i32, i32), Vec2) {
-    let (x, y) = ((p.x * 2.0).floor() as i32, (p.y * 2.0).floor() as i32);
-    ((x, y), Vec2::new((x as f32 + 0.5) * 0.5, (y as f32 + 0.5) * 0.5))
+    cache: FieldCache<Key>,
 }
 
 impl Approach {
@@ -37,7 +26,7 @@ impl Approach {
         Self {
             robot_free,
             body_radius,
-            cache: Arc::new(Mutex::new(HashMap::new())),
+            cache: FieldCache::default(),
         }
     }
 
@@ -54,17 +43,8 @@ impl Approach {
     fn field(&self, behind: Vec2, body: Vec2) -> Arc<DistanceField> {
         let ((bx, by), target) = half_cell(behind);
         let ((ox, oy), body) = half_cell(body);
-        let key = (bx, by, ox, oy);
-        if let Some(f) = self.cache.lock().expect("the cache lock is never poisoned").get(&key) {
-            return f.clone();
-        }
-        let free = self.robot_free.without_disc(body, self.body_radius);
-        let field = Arc::new(DistanceField::to(target, &free));
-        let mut cache = self.cache.lock().expect("the cache lock is never poisoned");
-        if cache.len() >= CAPACITY {
-            cache.clear();
-        }
-        cache.insert(key, field.clone());
-        field
+        self.cache.get((bx, by, ox, oy), || {
+            DistanceField::to(target, &self.robot_free.without_disc(body, self.body_radius))
+        })
     }
 }

@@ -9,6 +9,8 @@
 
 pub mod actions;
 mod approach;
+mod field_cache;
+mod food;
 pub mod grid;
 pub mod progress;
 mod search;

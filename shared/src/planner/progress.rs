@@ -2,8 +2,8 @@
 //! `object-in-goal`: the object's geodesic distance to the goal around the walls, and the
 //! swarm's distance from behind it; `robots-on-goals`: the distances of a greedy matching of
 //! robots to goals; `blocks-cover-goals`: the same for blocks, and the swarm behind the
-//! first block not yet home; `items-home`: the food still out, the carriers' way home, the
-//! swarm's way to the food; `pieces-within`, `piece-near`: the distances still to close;
+//! first block not yet home; `items-home`: the food still needed and the swarm's tour to
+//! pick it up and bring it home; `pieces-within`, `piece-near`: the distances still to close;
 //! `all-of`: the sum; predation: the robots still in the field and their way home.
 
 use crate::game::{Scene, WinTest};
@@ -11,6 +11,7 @@ use crate::sim::Simulation;
 use crate::Vec2;
 
 use super::approach::Approach;
+use super::food::Food;
 use super::grid::{len, DistanceField, Free};
 
 /// How much a unit of the swarm's distance from where it should push costs, against a unit
@@ -47,11 +48,7 @@ enum Test {
         order: Vec<usize>,
         approach: Approach,
     },
-    Food {
-        needed: u32,
-        home: Vec2,
-        home_radius: f32,
-    },
+    Food(Food),
     Pairs {
         pairs: Vec<(usize, usize)>,
         distance: f32,
@@ -115,16 +112,7 @@ impl Progress {
                     approach: Approach::new(robot_free.clone(), reach + radius),
                 }
             }
-            WinTest::FoodHome { needed } => {
-                let (home, home_radius) = scene
-                    .carriers
-                    .map_or((Vec2::new(10.0, 10.0), 1.0), |c| (c.home_center, c.home_radius));
-                Test::Food {
-                    needed: *needed,
-                    home,
-                    home_radius,
-                }
-            }
+            WinTest::FoodHome { needed } => Test::Food(Food::new(scene, *needed, robot_free)),
             WinTest::PiecesWithin { pairs, distance } => Test::Pairs {
                 pairs: pairs.clone(),
                 distance: *distance,
@@ -205,29 +193,7 @@ fn cost(test: &Test, sim: &Simulation) -> f32 {
             }
             total
         }
-        Test::Food {
-            needed,
-            home,
-            home_radius,
-        } => {
-            let left = needed.saturating_sub(sim.food_collected());
-            let carriers: Vec<usize> = (0..sim.robot_count()).filter(|&i| sim.is_carrying(i)).collect();
-            let food: Vec<Vec2> = (0..sim.scene().workpieces.len())
-                .filter(|&i| sim.workpiece_present(i))
-                .map(|i| sim.workpiece_pose(i).0)
-                .collect();
-            let base = DONE * 2.0 * left as f32;
-            if let Some(d) = carriers
-                .iter()
-                .map(|&i| (len(sim.robot_position(i) - *home) - home_radius).max(0.0))
-                .reduce(f32::min)
-            {
-                base - DONE + d
-            } else {
-                let m = mean(sim);
-                base + food.iter().map(|f| len(*f - m)).reduce(f32::min).unwrap_or(0.0)
-            }
-        }
+        Test::Food(food) => food.cost(sim),
         Test::Pairs { pairs, distance } => {
             let mut total = 0.0;
             let mut first = None;
