@@ -27,3 +27,8 @@ for experiment in robot-positioning varying-control; do
   "$BIN" plan "$experiment" --reference "references/$experiment.csv" \
     --seeds "$SEEDS" --candidates 15000 --budget 60 --threads 1
 done
+# Foraging: the global law wins within 6 000 candidates (docs/planner.md); the pointer laws
+# do not within any budget tried, so the budget stays small and has no wall-clock cap (the
+# file is then the same on any machine).
+"$BIN" plan foraging --reference references/foraging.csv \
+  --seeds "$SEEDS" --candidates 6000 --threads 1
