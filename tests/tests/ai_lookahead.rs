@@ -2,7 +2,7 @@
 //! seed 8, where ours and VI+PF+OR push it back into the start's dead end and time out
 //! (docs/controller/tail.md, cause 1), and does so deterministically: the same trial twice,
 //! and the same final hash as the native build recorded (the look-ahead simulates clones,
-//! so a platform difference in them would change the trial). One trial of about 42 s
+//! so a platform difference in them would change the trial). One trial of about 27 s
 //! simulated with its look-ahead: a few seconds of test time.
 
 use swarm_core::controller::ai_trial::{run_journal, AiOutcome};
@@ -16,8 +16,8 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 
 /// Seed 8's trial as the native release build ran it (`ours_steps`, PRESET=lookahead).
 const SEED: u64 = 8;
-const TICKS: u32 = 2528;
-const FINAL_HASH: &str = "b744eb091a31c52d";
+const TICKS: u32 = 1648;
+const FINAL_HASH: &str = "2db1276f1285fc5f";
 
 #[test]
 fn lookahead_delivers_where_ours_times_out_and_repeats_itself() {

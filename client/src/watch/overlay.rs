@@ -305,7 +305,13 @@ mod tests {
         let arrow = marks(&pilot, &d, sim.workpiece_pose(0).0, Toggles::ALL_ON)
             .control
             .unwrap();
-        assert_eq!(arrow.to - arrow.from, push * CONTROL_UNITS_PER_FORCE);
+        // Drawn from the swarm's mean to a point beside it: a diagonal push loses a few bits
+        // in the subtraction.
+        let drawn = arrow.to - arrow.from;
+        assert!(
+            (drawn - push * CONTROL_UNITS_PER_FORCE).length() < 1e-5,
+            "{drawn} for {push}"
+        );
     }
 
     #[test]

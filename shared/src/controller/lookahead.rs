@@ -1,5 +1,5 @@
 //! The `lookahead` preset's addition to the controller: where the object stalls, is pushed
-//! back, or the controller's own next 2 s would push it back (the guard), the core
+//! back, or the controller's own next 4 s would push it back (the guard), the core
 //! planner's machinery decides instead of the state machine alone. Every `period_ticks` it
 //! simulates, on clones of the real simulation, the controller's next `horizon_ticks`; if
 //! triggered, also each of eight full-force pushes held for `hold_ticks` and then handed
@@ -56,13 +56,13 @@ pub struct LookaheadConfig {
 impl LookaheadConfig {
     /// The preset's values (docs/controller.md says how they were chosen).
     pub const PRESET: Self = Self {
-        stall_ticks: 300,
+        stall_ticks: 120,
         progress_m: 0.5,
         regress_m: 1.0,
         guard_m: 0.5,
         period_ticks: 60,
         hold_ticks: 60,
-        horizon_ticks: 120,
+        horizon_ticks: 240,
         margin: 0.3,
         episode_ticks: 300,
         cooldown_ticks: 300,
