@@ -196,6 +196,38 @@ fn wins_peg_in_hole_with_forty_robots() {
     assert!(found.run.tick() < 90 * 60, "{}", found.run.tick());
 }
 
+/// The 2017 assembly without noise: the two halves of the hexagon pushed together, piece 0
+/// around piece 1's body and in along the way its tab slides into the notch (the fit's
+/// geodesic, `fit.rs`). The first search wins with about 760 candidates (2 100 in all does
+/// not, 2 400 does); the fixture's hand-tuned planner took 33.9 s (2032 ticks).
+#[test]
+fn wins_assembly_without_noise() {
+    let game = experiment_2017("assembly");
+    let options = Options {
+        candidates: 3_000,
+        ..Options::default()
+    };
+    let found = wins(game, ParameterValue::Integer(0), 1, options);
+    // 23.50 s (1410 ticks).
+    assert!(found.run.tick() < 60 * 60, "{}", found.run.tick());
+}
+
+/// The 2017 puzzle at twice the smallest size: four pieces into one hexagon, each pair that
+/// touches there a contact with its own way in (piece 3 into piece 2 too, which the win's
+/// pairs do not name). The first search wins with about 2 850 candidates (8 400 in all does
+/// not, 9 000 does); the fixture's hand-tuned planner took 51.4 s (3083 ticks).
+#[test]
+fn wins_puzzle_at_twice_the_size() {
+    let game = experiment_2017("puzzle");
+    let options = Options {
+        candidates: 10_500,
+        ..Options::default()
+    };
+    let found = wins(game, ParameterValue::Integer(200), 1, options);
+    // 88.97 s (5338 ticks).
+    assert!(found.run.tick() < 120 * 60, "{}", found.run.tick());
+}
+
 /// The 2017 predator game with the global pointer law: every robot saved (home) or caught
 /// ends it, so the measure is the robots still in the field and their way home.
 #[test]

@@ -9,6 +9,7 @@
 
 pub mod actions;
 mod approach;
+mod fit;
 pub mod grid;
 pub mod progress;
 mod search;

@@ -11,6 +11,7 @@ use crate::sim::Simulation;
 use crate::Vec2;
 
 use super::approach::Approach;
+use super::fit::Fit;
 use super::grid::{len, DistanceField, Free};
 
 /// How much a unit of the swarm's distance from where it should push costs, against a unit
@@ -52,8 +53,9 @@ enum Test {
         home: Vec2,
         home_radius: f32,
     },
+    /// `fit`: the pairs' contacts, each a way around the anchor into the fit.
     Pairs {
-        pairs: Vec<(usize, usize)>,
+        fit: Fit,
         distance: f32,
     },
     Near {
@@ -126,7 +128,7 @@ impl Progress {
                 }
             }
             WinTest::PiecesWithin { pairs, distance } => Test::Pairs {
-                pairs: pairs.clone(),
+                fit: Fit::new(scene, pairs),
                 distance: *distance,
             },
             WinTest::PieceNear { piece, point, distance } => Test::Near {
@@ -228,21 +230,20 @@ fn cost(test: &Test, sim: &Simulation) -> f32 {
                 base + food.iter().map(|f| len(*f - m)).reduce(f32::min).unwrap_or(0.0)
             }
         }
-        Test::Pairs { pairs, distance } => {
+        Test::Pairs { fit, distance } => {
             let mut total = 0.0;
             let mut first = None;
-            for &(a, b) in pairs {
-                let (pa, pb) = (sim.workpiece_pose(a).0, sim.workpiece_pose(b).0);
-                let gap = (len(pa - pb) - 0.9 * distance).max(0.0);
+            for c in &fit.contacts {
+                let s = fit.state(c, sim);
+                let gap = (s.gap - 0.9 * distance).max(0.0);
                 if gap > 0.0 && first.is_none() {
-                    first = Some((pa, pb));
+                    first = Some((c.mover, s.downhill));
                 }
-                total += gap;
+                total += gap + fit.in_the_way(&s);
             }
-            if let Some((pa, pb)) = first {
-                let d = pb - pa;
-                let l = len(d).max(1e-6);
-                total += SWARM_WEIGHT * len(mean(sim) - (pa - d / l * BEHIND));
+            if let Some((m, way)) = first {
+                let pm = sim.workpiece_pose(m).0;
+                total += SWARM_WEIGHT * len(mean(sim) - (pm - way * BEHIND));
             }
             total
         }
