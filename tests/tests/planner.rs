@@ -212,6 +212,23 @@ fn wins_assembly_without_noise() {
     assert!(found.run.tick() < 60 * 60, "{}", found.run.tick());
 }
 
+/// The 2017 assembly and delivery at density 1000: the pair assembled (the fit's measure),
+/// then pushed into the goal, the `all-of` one test at a time and the swarm's way round the
+/// assembled body. The first search wins near the end of its third (about 6 450
+/// candidates; 20 000 in all is barely enough); the fixture's hand-tuned planner took
+/// 278.95 s (16 737 ticks).
+#[test]
+fn wins_assembly_and_delivery_at_density_one() {
+    let game = experiment_2017("assembly-and-delivery");
+    let options = Options {
+        candidates: 22_000,
+        ..Options::default()
+    };
+    let found = wins(game, ParameterValue::Integer(1000), 1, options);
+    // 202.85 s (12 171 ticks).
+    assert!(found.run.tick() < 240 * 60, "{}", found.run.tick());
+}
+
 /// The 2017 puzzle at twice the smallest size: four pieces into one hexagon, each pair that
 /// touches there a contact with its own way in (piece 3 into piece 2 too, which the win's
 /// pairs do not name). The first search wins with about 2 850 candidates (8 400 in all does

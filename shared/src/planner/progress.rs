@@ -21,6 +21,9 @@ const SWARM_WEIGHT: f32 = 0.15;
 const BEHIND: f32 = 2.0;
 /// What a goal already won is worth, in units of distance.
 const DONE: f32 = 10.0;
+/// How much the tests of an `all-of` after the first not passed count (the hand-tuned
+/// assembly-and-delivery planner's weight of the delivery, 0.3).
+const LATER: f32 = 0.3;
 
 /// The progress measure of one scene's win test.
 #[derive(Clone, Debug)]
@@ -60,8 +63,12 @@ enum Test {
     },
     Near {
         piece: usize,
+        point: Vec2,
         field: DistanceField,
         distance: f32,
+        /// Within an `all-of` that also fits the piece to others: the robots' way round the
+        /// body (the assembled pair) to behind it, instead of the swarm mean's distance.
+        approach: Option<Approach>,
     },
     All(Vec<Test>),
     Prey {
@@ -133,15 +140,45 @@ impl Progress {
             },
             WinTest::PieceNear { piece, point, distance } => Test::Near {
                 piece: *piece,
+                point: *point,
                 field: DistanceField::to(*point, &object_free(*piece)),
                 distance: *distance,
+                approach: None,
             },
-            WinTest::AllOf(tests) => Test::All(
-                tests
+            WinTest::AllOf(tests) => {
+                let fitted: Vec<usize> = tests
                     .iter()
-                    .map(|t| Self::test(scene, t, object_free, robot_free))
-                    .collect(),
-            ),
+                    .flat_map(|t| match t {
+                        WinTest::PiecesWithin { pairs, .. } => pairs.iter().flat_map(|&(a, b)| [a, b]).collect(),
+                        _ => Vec::new(),
+                    })
+                    .collect();
+                let radius = scene.robots.first().map_or(0.1, |r| r.radius);
+                Test::All(
+                    tests
+                        .iter()
+                        .map(|t| match Self::test(scene, t, object_free, robot_free) {
+                            Test::Near {
+                                piece,
+                                point,
+                                field,
+                                distance,
+                                ..
+                            } if fitted.contains(&piece) => Test::Near {
+                                piece,
+                                point,
+                                field,
+                                distance,
+                                approach: Some(Approach::new(
+                                    robot_free.clone(),
+                                    scene.workpieces[piece].shape.reach() + radius,
+                                )),
+                            },
+                            other => other,
+                        })
+                        .collect(),
+                )
+            }
             WinTest::EveryRobotSavedOrCaught => {
                 let home = scene.predation.map_or(Vec2::new(10.0, 10.0), |p| p.home_center);
                 Test::Prey {
@@ -247,15 +284,59 @@ fn cost(test: &Test, sim: &Simulation) -> f32 {
             }
             total
         }
-        Test::Near { piece, field, distance } => {
+        Test::Near {
+            piece,
+            field,
+            distance,
+            approach,
+            ..
+        } => {
             let at = sim.workpiece_pose(*piece).0;
-            (push(sim, at, field) - 0.9 * distance).max(0.0)
+            let to_go = match approach {
+                Some(approach) => {
+                    let behind = at - field.downhill(at) * BEHIND;
+                    field.at(at) + SWARM_WEIGHT * approach.mean_way(sim, behind, at)
+                }
+                None => push(sim, at, field),
+            };
+            (to_go - 0.9 * distance).max(0.0)
         }
-        Test::All(tests) => tests.iter().map(|t| cost(t, sim)).sum(),
+        Test::All(tests) => {
+            // In order: each test not yet passed costs DONE (so a pair assembled and pulled
+            // apart again costs more than the push gained), and those after the first not
+            // passed count LATER of their measure (the goal pulls the pieces a little while
+            // they are put together).
+            let mut total = 0.0;
+            let mut open = false;
+            for t in tests {
+                let c = cost(t, sim);
+                total += if open { LATER * c } else { c };
+                if !passes(t, sim) {
+                    total += DONE;
+                    open = true;
+                }
+            }
+            total
+        }
         Test::Prey { field, .. } => {
             let present: Vec<usize> = (0..sim.robot_count()).filter(|&i| sim.robot_present(i)).collect();
             present.iter().map(|&i| DONE + field.at(sim.robot_position(i))).sum()
         }
+    }
+}
+
+/// Whether a test of pieces is passed, as the win test asks (the pairs: every contact; the
+/// others: never, here).
+fn passes(test: &Test, sim: &Simulation) -> bool {
+    match test {
+        Test::Pairs { fit, distance } => fit
+            .contacts
+            .iter()
+            .all(|c| len(sim.workpiece_pose(c.mover).0 - sim.workpiece_pose(c.anchor).0) < *distance),
+        Test::Near {
+            piece, point, distance, ..
+        } => len(sim.workpiece_pose(*piece).0 - *point) < *distance,
+        _ => false,
     }
 }
 
