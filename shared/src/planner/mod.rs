@@ -10,6 +10,7 @@
 pub mod actions;
 mod approach;
 mod field_cache;
+mod fit;
 mod food;
 pub mod grid;
 pub mod progress;

@@ -11,6 +11,7 @@ use crate::sim::Simulation;
 use crate::Vec2;
 
 use super::approach::Approach;
+use super::fit::Fit;
 use super::food::Food;
 use super::grid::{len, DistanceField, Free};
 
@@ -21,6 +22,9 @@ const SWARM_WEIGHT: f32 = 0.15;
 const BEHIND: f32 = 2.0;
 /// What a goal already won is worth, in units of distance.
 const DONE: f32 = 10.0;
+/// How much the tests of an `all-of` after the first not passed count (the hand-tuned
+/// assembly-and-delivery planner's weight of the delivery, 0.3).
+const LATER: f32 = 0.3;
 
 /// The progress measure of one scene's win test.
 #[derive(Clone, Debug)]
@@ -49,14 +53,19 @@ enum Test {
         approach: Approach,
     },
     Food(Food),
+    /// `fit`: the pairs' contacts, each a way around the anchor into the fit.
     Pairs {
-        pairs: Vec<(usize, usize)>,
+        fit: Fit,
         distance: f32,
     },
     Near {
         piece: usize,
+        point: Vec2,
         field: DistanceField,
         distance: f32,
+        /// Within an `all-of` that also fits the piece to others: the robots' way round the
+        /// body (the assembled pair) to behind it, instead of the swarm mean's distance.
+        approach: Option<Approach>,
     },
     All(Vec<Test>),
     Prey {
@@ -114,20 +123,50 @@ impl Progress {
             }
             WinTest::FoodHome { needed } => Test::Food(Food::new(scene, *needed, robot_free)),
             WinTest::PiecesWithin { pairs, distance } => Test::Pairs {
-                pairs: pairs.clone(),
+                fit: Fit::new(scene, pairs),
                 distance: *distance,
             },
             WinTest::PieceNear { piece, point, distance } => Test::Near {
                 piece: *piece,
+                point: *point,
                 field: DistanceField::to(*point, &object_free(*piece)),
                 distance: *distance,
+                approach: None,
             },
-            WinTest::AllOf(tests) => Test::All(
-                tests
+            WinTest::AllOf(tests) => {
+                let fitted: Vec<usize> = tests
                     .iter()
-                    .map(|t| Self::test(scene, t, object_free, robot_free))
-                    .collect(),
-            ),
+                    .flat_map(|t| match t {
+                        WinTest::PiecesWithin { pairs, .. } => pairs.iter().flat_map(|&(a, b)| [a, b]).collect(),
+                        _ => Vec::new(),
+                    })
+                    .collect();
+                let radius = scene.robots.first().map_or(0.1, |r| r.radius);
+                Test::All(
+                    tests
+                        .iter()
+                        .map(|t| match Self::test(scene, t, object_free, robot_free) {
+                            Test::Near {
+                                piece,
+                                point,
+                                field,
+                                distance,
+                                ..
+                            } if fitted.contains(&piece) => Test::Near {
+                                piece,
+                                point,
+                                field,
+                                distance,
+                                approach: Some(Approach::new(
+                                    robot_free.clone(),
+                                    scene.workpieces[piece].shape.reach() + radius,
+                                )),
+                            },
+                            other => other,
+                        })
+                        .collect(),
+                )
+            }
             WinTest::EveryRobotSavedOrCaught => {
                 let home = scene.predation.map_or(Vec2::new(10.0, 10.0), |p| p.home_center);
                 Test::Prey {
@@ -194,33 +233,76 @@ fn cost(test: &Test, sim: &Simulation) -> f32 {
             total
         }
         Test::Food(food) => food.cost(sim),
-        Test::Pairs { pairs, distance } => {
+        Test::Pairs { fit, distance } => {
             let mut total = 0.0;
             let mut first = None;
-            for &(a, b) in pairs {
-                let (pa, pb) = (sim.workpiece_pose(a).0, sim.workpiece_pose(b).0);
-                let gap = (len(pa - pb) - 0.9 * distance).max(0.0);
+            for c in &fit.contacts {
+                let s = fit.state(c, sim);
+                let gap = (s.gap - 0.9 * distance).max(0.0);
                 if gap > 0.0 && first.is_none() {
-                    first = Some((pa, pb));
+                    first = Some((c.mover, s.downhill));
                 }
-                total += gap;
+                total += gap + fit.in_the_way(&s);
             }
-            if let Some((pa, pb)) = first {
-                let d = pb - pa;
-                let l = len(d).max(1e-6);
-                total += SWARM_WEIGHT * len(mean(sim) - (pa - d / l * BEHIND));
+            if let Some((m, way)) = first {
+                let pm = sim.workpiece_pose(m).0;
+                total += SWARM_WEIGHT * len(mean(sim) - (pm - way * BEHIND));
             }
             total
         }
-        Test::Near { piece, field, distance } => {
+        Test::Near {
+            piece,
+            field,
+            distance,
+            approach,
+            ..
+        } => {
             let at = sim.workpiece_pose(*piece).0;
-            (push(sim, at, field) - 0.9 * distance).max(0.0)
+            let to_go = match approach {
+                Some(approach) => {
+                    let behind = at - field.downhill(at) * BEHIND;
+                    field.at(at) + SWARM_WEIGHT * approach.mean_way(sim, behind, at)
+                }
+                None => push(sim, at, field),
+            };
+            (to_go - 0.9 * distance).max(0.0)
         }
-        Test::All(tests) => tests.iter().map(|t| cost(t, sim)).sum(),
+        Test::All(tests) => {
+            // In order: each test not yet passed costs DONE (so a pair assembled and pulled
+            // apart again costs more than the push gained), and those after the first not
+            // passed count LATER of their measure (the goal pulls the pieces a little while
+            // they are put together).
+            let mut total = 0.0;
+            let mut open = false;
+            for t in tests {
+                let c = cost(t, sim);
+                total += if open { LATER * c } else { c };
+                if !passes(t, sim) {
+                    total += DONE;
+                    open = true;
+                }
+            }
+            total
+        }
         Test::Prey { field, .. } => {
             let present: Vec<usize> = (0..sim.robot_count()).filter(|&i| sim.robot_present(i)).collect();
             present.iter().map(|&i| DONE + field.at(sim.robot_position(i))).sum()
         }
+    }
+}
+
+/// Whether a test of pieces is passed, as the win test asks (the pairs: every contact; the
+/// others: never, here).
+fn passes(test: &Test, sim: &Simulation) -> bool {
+    match test {
+        Test::Pairs { fit, distance } => fit
+            .contacts
+            .iter()
+            .all(|c| len(sim.workpiece_pose(c.mover).0 - sim.workpiece_pose(c.anchor).0) < *distance),
+        Test::Near {
+            piece, point, distance, ..
+        } => len(sim.workpiece_pose(*piece).0 - *point) < *distance,
+        _ => false,
     }
 }
 
