@@ -7,14 +7,11 @@
 //! from the pieces' shapes and set-up angles: the pieces fit at the relative angles they
 //! are set up at, the origins of the pairs of one connected set at one point.
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
 use crate::game::{Scene, Shape};
 use crate::sim::Simulation;
 use crate::Vec2;
 
-use super::grid::len;
+use super::grid::{dijkstra, len};
 
 /// Directions tried for a way into the fit (every 5°).
 const DIRECTIONS: usize = 72;
@@ -159,17 +156,6 @@ struct LocalField {
     dist: Vec<f32>,
 }
 
-const STEPS: [(i32, i32, f32); 8] = [
-    (1, 0, 1.0),
-    (-1, 0, 1.0),
-    (0, 1, 1.0),
-    (0, -1, 1.0),
-    (1, 1, std::f32::consts::SQRT_2),
-    (1, -1, std::f32::consts::SQRT_2),
-    (-1, 1, std::f32::consts::SQRT_2),
-    (-1, -1, std::f32::consts::SQRT_2),
-];
-
 impl LocalField {
     fn centre(&self, x: usize, y: usize) -> Vec2 {
         Vec2::new(
@@ -193,33 +179,7 @@ impl LocalField {
             dist: vec![f32::INFINITY; side * side],
         };
         let (sx, sy) = field.cell_of(Vec2::ZERO);
-        let start = sy * side + sx;
-        field.dist[start] = 0.0;
-        let mut heap = BinaryHeap::new();
-        heap.push(Reverse((0u64, start)));
-        while let Some(Reverse((d, i))) = heap.pop() {
-            if d as f32 / 1000.0 > field.dist[i] {
-                continue;
-            }
-            let (x, y) = ((i % side) as i32, (i / side) as i32);
-            for (dx, dy, cost) in STEPS {
-                let (nx, ny) = (x + dx, y + dy);
-                if nx < 0 || ny < 0 || nx >= side as i32 || ny >= side as i32 {
-                    continue;
-                }
-                let j = ny as usize * side + nx as usize;
-                let corner_free = free[y as usize * side + nx as usize] && free[ny as usize * side + x as usize];
-                if !free[j] || (dx != 0 && dy != 0 && !corner_free) {
-                    continue;
-                }
-                let key = d + (cost * 1000.0) as u64;
-                let nd = key as f32 / 1000.0;
-                if nd < field.dist[j] {
-                    field.dist[j] = nd;
-                    heap.push(Reverse((key, j)));
-                }
-            }
-        }
+        field.dist = dijkstra(side, sy * side + sx, free);
         for d in &mut field.dist {
             *d *= cell;
         }

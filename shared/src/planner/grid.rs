@@ -101,38 +101,7 @@ impl DistanceField {
     /// Distances to `target` through `free` cells (the target's own cell always counts as
     /// free, so a goal drawn against a wall is still reachable).
     pub fn to(target: Vec2, free: &Free) -> Self {
-        let mut dist = vec![f32::INFINITY; SIDE * SIDE];
-        let start = cell_of(target);
-        dist[start] = 0.0;
-        // Distances in 1/1000 cells: integer keys, so the order is total and the same everywhere.
-        let mut heap = BinaryHeap::new();
-        heap.push(Reverse((0u64, start)));
-        while let Some(Reverse((d, i))) = heap.pop() {
-            let here = d as f32 / 1000.0;
-            if here > dist[i] {
-                continue;
-            }
-            let (x, y) = ((i % SIDE) as i32, (i / SIDE) as i32);
-            for (dx, dy, cost) in STEPS {
-                let (nx, ny) = (x + dx, y + dy);
-                if nx < 0 || ny < 0 || nx >= SIDE as i32 || ny >= SIDE as i32 {
-                    continue;
-                }
-                let j = ny as usize * SIDE + nx as usize;
-                // A diagonal step may not cut a blocked corner.
-                let corner_free =
-                    free.free[y as usize * SIDE + nx as usize] && free.free[ny as usize * SIDE + x as usize];
-                if !free.free[j] || (dx != 0 && dy != 0 && !corner_free) {
-                    continue;
-                }
-                let key = d + (cost * 1000.0) as u64;
-                let nd = key as f32 / 1000.0;
-                if nd < dist[j] {
-                    dist[j] = nd;
-                    heap.push(Reverse((key, j)));
-                }
-            }
-        }
+        let dist = dijkstra(SIDE, cell_of(target), &free.free);
         Self { target, dist }
     }
 
@@ -221,6 +190,41 @@ impl DistanceField {
         }
         best
     }
+}
+
+/// Each cell's distance, in cells, from `start` on a `side` × `side` grid through the
+/// `free` cells (eight neighbours, no diagonal step past a blocked corner; `start` counts as
+/// free). Distances are summed in thousandths of a cell as integers, so the order is total
+/// and the same on every target. Shared by the field's grid and the pieces' fit grids.
+pub(super) fn dijkstra(side: usize, start: usize, free: &[bool]) -> Vec<f32> {
+    let mut dist = vec![f32::INFINITY; side * side];
+    dist[start] = 0.0;
+    let mut heap = BinaryHeap::new();
+    heap.push(Reverse((0u64, start)));
+    while let Some(Reverse((d, i))) = heap.pop() {
+        if d as f32 / 1000.0 > dist[i] {
+            continue;
+        }
+        let (x, y) = ((i % side) as i32, (i / side) as i32);
+        for (dx, dy, cost) in STEPS {
+            let (nx, ny) = (x + dx, y + dy);
+            if nx < 0 || ny < 0 || nx >= side as i32 || ny >= side as i32 {
+                continue;
+            }
+            let j = ny as usize * side + nx as usize;
+            let corner_free = free[y as usize * side + nx as usize] && free[ny as usize * side + x as usize];
+            if !free[j] || (dx != 0 && dy != 0 && !corner_free) {
+                continue;
+            }
+            let key = d + (cost * 1000.0) as u64;
+            let nd = key as f32 / 1000.0;
+            if nd < dist[j] {
+                dist[j] = nd;
+                heap.push(Reverse((key, j)));
+            }
+        }
+    }
+    dist
 }
 
 /// A vector's length with libm's square root: the same on every target.
