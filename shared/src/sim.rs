@@ -397,7 +397,9 @@ impl Simulation {
         self.passes(&self.scene.win)
     }
 
-    fn passes(&self, test: &WinTest) -> bool {
+    /// Whether `test` is met now: the scene's win test, or one part of an `all-of` (the
+    /// planner's measure scores those one at a time).
+    pub fn passes(&self, test: &WinTest) -> bool {
         let origin = |i: usize| self.world.bodies[self.workpieces[i]].translation();
         match *test {
             WinTest::Never => false,

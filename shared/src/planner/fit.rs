@@ -9,6 +9,7 @@
 
 use crate::game::{Scene, Shape};
 use crate::sim::Simulation;
+use crate::swarm_stats::convex_hull;
 use crate::Vec2;
 
 use super::grid::{dijkstra, len};
@@ -67,57 +68,16 @@ fn rot_by(v: Vec2, angle: f32) -> Vec2 {
 /// A shape's convex parts, counter-clockwise, in its own frame.
 fn parts(shape: &Shape) -> Vec<Vec<Vec2>> {
     match shape {
-        Shape::Circle { radius } => {
-            let n = 16;
-            vec![(0..n)
-                .map(|k| {
-                    rot_by(
-                        Vec2::new(*radius, 0.0),
-                        2.0 * std::f32::consts::PI * k as f32 / n as f32,
-                    )
-                })
-                .collect()]
-        }
+        Shape::Circle { radius } => parts(&Shape::regular_polygon(16, *radius)),
         Shape::Rect { half } => vec![vec![
             Vec2::new(-half.x, -half.y),
             Vec2::new(half.x, -half.y),
             Vec2::new(half.x, half.y),
             Vec2::new(-half.x, half.y),
         ]],
-        Shape::Polygon { vertices } => vec![hull(vertices.clone())],
-        Shape::Compound { parts } => parts.iter().map(|p| hull(p.clone())).collect(),
+        Shape::Polygon { vertices } => vec![convex_hull(vertices)],
+        Shape::Compound { parts } => parts.iter().map(|p| convex_hull(p)).collect(),
     }
-}
-
-fn cross(o: Vec2, a: Vec2, b: Vec2) -> f32 {
-    (a - o).perp_dot(b - o)
-}
-
-/// The convex hull, counter-clockwise (Andrew's monotone chain).
-fn hull(mut points: Vec<Vec2>) -> Vec<Vec2> {
-    points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    points.dedup();
-    if points.len() < 3 {
-        return points;
-    }
-    let mut lower: Vec<Vec2> = Vec::new();
-    for &p in &points {
-        while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], p) <= 0.0 {
-            lower.pop();
-        }
-        lower.push(p);
-    }
-    let mut upper: Vec<Vec2> = Vec::new();
-    for &p in points.iter().rev() {
-        while upper.len() >= 2 && cross(upper[upper.len() - 2], upper[upper.len() - 1], p) <= 0.0 {
-            upper.pop();
-        }
-        upper.push(p);
-    }
-    lower.pop();
-    upper.pop();
-    lower.extend(upper);
-    lower
 }
 
 /// How far `p` is outside a counter-clockwise convex polygon (negative inside: the depth).
@@ -141,7 +101,8 @@ fn minkowski(anchor: &[Vec<Vec2>], mover: &[Vec<Vec2>], angle: f32) -> Vec<Vec<V
     for p in anchor {
         for q in mover {
             let q: Vec<Vec2> = q.iter().map(|v| rot(*v, c, s)).collect();
-            out.push(hull(p.iter().flat_map(|a| q.iter().map(move |b| *a - *b)).collect()));
+            let sums: Vec<Vec2> = p.iter().flat_map(|a| q.iter().map(move |b| *a - *b)).collect();
+            out.push(convex_hull(&sums));
         }
     }
     out
@@ -169,21 +130,25 @@ impl LocalField {
         (q(p.x), q(p.y))
     }
 
-    /// The field through the `free` cells from the origin's cell.
-    fn new(cell: f32, side: usize, free: &[bool]) -> Self {
-        let half = cell * side as f32 / 2.0;
-        let mut field = Self {
+    /// The grid of `side` × `side` cells of `cell` centred on the origin, its distances not
+    /// yet computed (see [`LocalField::through`]).
+    fn grid(cell: f32, side: usize) -> Self {
+        Self {
             cell,
             side,
-            half,
-            dist: vec![f32::INFINITY; side * side],
-        };
-        let (sx, sy) = field.cell_of(Vec2::ZERO);
-        field.dist = dijkstra(side, sy * side + sx, free);
-        for d in &mut field.dist {
-            *d *= cell;
+            half: cell * side as f32 / 2.0,
+            dist: Vec::new(),
         }
-        field
+    }
+
+    /// This grid's distances through the `free` cells from the origin's cell.
+    fn through(mut self, free: &[bool]) -> Self {
+        let (sx, sy) = self.cell_of(Vec2::ZERO);
+        self.dist = dijkstra(self.side, sy * self.side + sx, free);
+        for d in &mut self.dist {
+            *d *= self.cell;
+        }
+        self
     }
 
     /// The way from `p` to the origin; beyond the grid, straight to its edge first.
@@ -230,10 +195,10 @@ impl Contact {
         // Odd: the fit is a cell's centre.
         let side = 2 * ((reach + margin) / cell).ceil() as usize + 9;
         let field = {
-            let probe = LocalField::new(cell, side, &vec![false; side * side]);
+            let grid = LocalField::grid(cell, side);
             let mut free: Vec<bool> = (0..side * side)
                 .map(|i| {
-                    let p = probe.centre(i % side, i / side);
+                    let p = grid.centre(i % side, i / side);
                     obstacle.iter().all(|h| outside(h, p) >= margin)
                 })
                 .collect();
@@ -264,7 +229,7 @@ impl Contact {
                 let mut t = 0.0;
                 while t < reach + margin + cell {
                     let p = u * t;
-                    let (x, y) = probe.cell_of(p);
+                    let (x, y) = grid.cell_of(p);
                     free[y * side + x] = true;
                     if obstacle.iter().all(|h| outside(h, p) >= margin) {
                         break;
@@ -276,7 +241,7 @@ impl Contact {
             if ways == 0 {
                 free = vec![true; side * side];
             }
-            LocalField::new(cell, side, &free)
+            grid.through(&free)
         };
         let mover_at_fit = mp
             .iter()
@@ -294,12 +259,6 @@ impl Contact {
             anchor_at_fit,
             near: NEAR * reach,
         }
-    }
-
-    /// The mover's origin in the anchor's frame.
-    fn offset(&self, sim: &Simulation) -> (Vec2, f32, f32) {
-        let ((pm, am), (pn, an)) = (sim.workpiece_pose(self.mover), sim.workpiece_pose(self.anchor));
-        (rot_by(pm - pn, -an), am, an)
     }
 }
 
@@ -351,7 +310,9 @@ impl Fit {
     }
 
     pub fn state(&self, c: &Contact, sim: &Simulation) -> State {
-        let (d, am, an) = c.offset(sim);
+        let ((pm, am), (pn, an)) = (sim.workpiece_pose(c.mover), sim.workpiece_pose(c.anchor));
+        // The mover's origin in the anchor's frame.
+        let d = rot_by(pm - pn, -an);
         let gap = c.field.at(d);
         let h = 0.5 * c.field.cell;
         let g = Vec2::new(
@@ -361,7 +322,6 @@ impl Fit {
         let l = len(g);
         let downhill = if l > 0.0 { rot_by(-g / l, an) } else { Vec2::ZERO };
         let in_the_way = if gap < c.near {
-            let ((pm, _), (pn, _)) = (sim.workpiece_pose(c.mover), sim.workpiece_pose(c.anchor));
             sim.robot_positions()
                 .into_iter()
                 .filter(|&r| {

@@ -60,14 +60,14 @@ enum Test {
     },
     Near {
         piece: usize,
-        point: Vec2,
         field: DistanceField,
         distance: f32,
         /// Within an `all-of` that also fits the piece to others: the robots' way round the
         /// body (the assembled pair) to behind it, instead of the swarm mean's distance.
         approach: Option<Approach>,
     },
-    All(Vec<Test>),
+    /// Each part's win test (whether it is passed is the simulation's own rule) and measure.
+    All(Vec<(WinTest, Test)>),
     Prey {
         field: DistanceField,
     },
@@ -128,7 +128,6 @@ impl Progress {
             },
             WinTest::PieceNear { piece, point, distance } => Test::Near {
                 piece: *piece,
-                point: *point,
                 field: DistanceField::to(*point, &object_free(*piece)),
                 distance: *distance,
                 approach: None,
@@ -142,30 +141,22 @@ impl Progress {
                     })
                     .collect();
                 let radius = scene.robots.first().map_or(0.1, |r| r.radius);
-                Test::All(
-                    tests
-                        .iter()
-                        .map(|t| match Self::test(scene, t, object_free, robot_free) {
-                            Test::Near {
-                                piece,
-                                point,
-                                field,
-                                distance,
-                                ..
-                            } if fitted.contains(&piece) => Test::Near {
-                                piece,
-                                point,
-                                field,
-                                distance,
-                                approach: Some(Approach::new(
-                                    robot_free.clone(),
-                                    scene.workpieces[piece].shape.reach() + radius,
-                                )),
-                            },
-                            other => other,
-                        })
-                        .collect(),
-                )
+                let part = |t: &WinTest| match Self::test(scene, t, object_free, robot_free) {
+                    // A piece the all-of also fits to others is pushed as the assembled body.
+                    Test::Near {
+                        piece, field, distance, ..
+                    } if fitted.contains(&piece) => Test::Near {
+                        piece,
+                        field,
+                        distance,
+                        approach: Some(Approach::new(
+                            robot_free.clone(),
+                            scene.workpieces[piece].shape.reach() + radius,
+                        )),
+                    },
+                    test => test,
+                };
+                Test::All(tests.iter().map(|t| (t.clone(), part(t))).collect())
             }
             WinTest::EveryRobotSavedOrCaught => {
                 let home = scene.predation.map_or(Vec2::new(10.0, 10.0), |p| p.home_center);
@@ -189,16 +180,21 @@ fn mean(sim: &Simulation) -> Vec2 {
     sim.swarm_moments().map_or(Vec2::ZERO, |m| m.mean)
 }
 
-/// The object's way to go along `field`, and the swarm's distance from behind it.
-fn push(sim: &Simulation, at: Vec2, field: &DistanceField) -> f32 {
+/// The object's way to go along `field`, and the swarm's from behind it: the mean's straight
+/// distance, or with `approach` the robots' mean way round the walls and the body.
+fn push(sim: &Simulation, at: Vec2, field: &DistanceField, approach: Option<&Approach>) -> f32 {
     let behind = at - field.downhill(at) * BEHIND;
-    field.at(at) + SWARM_WEIGHT * len(mean(sim) - behind)
+    let swarm = match approach {
+        Some(approach) => approach.mean_way(sim, behind, at),
+        None => len(mean(sim) - behind),
+    };
+    field.at(at) + SWARM_WEIGHT * swarm
 }
 
 fn cost(test: &Test, sim: &Simulation) -> f32 {
     match test {
         Test::Never => 0.0,
-        Test::Object { object, field } => push(sim, sim.workpiece_pose(*object).0, field),
+        Test::Object { object, field } => push(sim, sim.workpiece_pose(*object).0, field, None),
         Test::Robots { fields, goals, capture } => {
             let robots: Vec<Vec2> = sim.robot_positions();
             let pairs = greedy(fields.len(), robots.len(), |g, r| fields[g].at(robots[r]));
@@ -226,9 +222,8 @@ fn cost(test: &Test, sim: &Simulation) -> f32 {
                     (fields[g].at(at), at)
                 })
                 .min_by(|a, b| a.0.total_cmp(&b.0));
-            if let Some((d, at)) = nearest {
-                let behind = at - fields[g].downhill(at) * BEHIND;
-                total += d + SWARM_WEIGHT * approach.mean_way(sim, behind, at);
+            if let Some((_, at)) = nearest {
+                total += push(sim, at, &fields[g], Some(approach));
             }
             total
         }
@@ -255,18 +250,7 @@ fn cost(test: &Test, sim: &Simulation) -> f32 {
             field,
             distance,
             approach,
-            ..
-        } => {
-            let at = sim.workpiece_pose(*piece).0;
-            let to_go = match approach {
-                Some(approach) => {
-                    let behind = at - field.downhill(at) * BEHIND;
-                    field.at(at) + SWARM_WEIGHT * approach.mean_way(sim, behind, at)
-                }
-                None => push(sim, at, field),
-            };
-            (to_go - 0.9 * distance).max(0.0)
-        }
+        } => (push(sim, sim.workpiece_pose(*piece).0, field, approach.as_ref()) - 0.9 * distance).max(0.0),
         Test::All(tests) => {
             // In order: each test not yet passed costs DONE (so a pair assembled and pulled
             // apart again costs more than the push gained), and those after the first not
@@ -274,10 +258,10 @@ fn cost(test: &Test, sim: &Simulation) -> f32 {
             // they are put together).
             let mut total = 0.0;
             let mut open = false;
-            for t in tests {
+            for (win, t) in tests {
                 let c = cost(t, sim);
                 total += if open { LATER * c } else { c };
-                if !passes(t, sim) {
+                if !sim.passes(win) {
                     total += DONE;
                     open = true;
                 }
@@ -288,21 +272,6 @@ fn cost(test: &Test, sim: &Simulation) -> f32 {
             let present: Vec<usize> = (0..sim.robot_count()).filter(|&i| sim.robot_present(i)).collect();
             present.iter().map(|&i| DONE + field.at(sim.robot_position(i))).sum()
         }
-    }
-}
-
-/// Whether a test of pieces is passed, as the win test asks (the pairs: every contact; the
-/// others: never, here).
-fn passes(test: &Test, sim: &Simulation) -> bool {
-    match test {
-        Test::Pairs { fit, distance } => fit
-            .contacts
-            .iter()
-            .all(|c| len(sim.workpiece_pose(c.mover).0 - sim.workpiece_pose(c.anchor).0) < *distance),
-        Test::Near {
-            piece, point, distance, ..
-        } => len(sim.workpiece_pose(*piece).0 - *point) < *distance,
-        _ => false,
     }
 }
 
